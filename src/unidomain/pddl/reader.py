@@ -1,0 +1,784 @@
+"""PDDL reader: s-expressions to the typed model, strict or lenient, with diagnostics.
+
+We write our own reader because none of the available ones reports source positions, and the
+lenient repairs of LLM-written text (recorded as diagnostics) need them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from unidomain.errors import InputError, PDDLError
+from unidomain.pddl.diagnostics import Diagnostic, Severity, has_errors, sort_diagnostics
+from unidomain.pddl.model import (
+    EQUALITY,
+    OBJECT,
+    TOTAL_COST,
+    Atom,
+    Cost,
+    Domain,
+    Literal,
+    Operator,
+    Predicate,
+    Problem,
+    SourcePos,
+    TypedName,
+)
+from unidomain.pddl.sexpr import SExpr, SList, Symbol, parse_define
+
+SUPPORTED_REQUIREMENTS = frozenset(
+    {":strips", ":typing", ":negative-preconditions", ":equality", ":action-costs"}
+)
+KNOWN_REQUIREMENTS = SUPPORTED_REQUIREMENTS | {
+    ":disjunctive-preconditions", ":existential-preconditions", ":universal-preconditions",
+    ":quantified-preconditions", ":conditional-effects", ":fluents", ":numeric-fluents",
+    ":object-fluents", ":adl", ":durative-actions", ":duration-inequalities",
+    ":continuous-effects", ":derived-predicates", ":timed-initial-literals", ":preferences",
+    ":constraints",
+}
+_UNSUPPORTED_GD = {
+    "or": "disjunctive precondition (or)",
+    "imply": "implication (imply)",
+    "exists": "existential quantifier (exists)",
+    "forall": "universal quantifier (forall)",
+    "when": "conditional effect (when)",
+    "<": "numeric comparison (<)",
+    ">": "numeric comparison (>)",
+    "<=": "numeric comparison (<=)",
+    ">=": "numeric comparison (>=)",
+    "preference": "preference",
+}
+_NUMERIC_EFFECTS = {"assign", "scale-up", "scale-down", "decrease", "increase"}
+_UNSUPPORTED_SECTIONS = {
+    ":derived": "derived predicate (:derived)",
+    ":durative-action": "durative action (:durative-action)",
+    ":constraints": "constraints (:constraints)",
+}
+
+
+_KEYWORDS = frozenset({"define", "domain", "problem", "and", "not", "either", "-", "number"})
+
+
+@dataclass
+class ReadResult:
+    """A model (None when the text is unusable) and everything found while reading it."""
+
+    model: Domain | Problem | None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        """Whether a model was built and no error was found."""
+        return self.model is not None and not has_errors(self.diagnostics)
+
+
+class _Builder:
+    """Builds a model from a parsed `(define ...)` form, collecting diagnostics."""
+
+    def __init__(self, file: str | None, lenient: bool, diags: list[Diagnostic]):
+        self.file = file
+        self.lenient = lenient
+        self.diags = diags
+        self.used_negative = False
+        self.used_equality = False
+        self.used_costs = False
+        self.used_types = False
+
+    # -- diagnostics ---------------------------------------------------------------------
+    def error(self, code: str, message: str, pos: SourcePos | None) -> None:
+        self.diags.append(Diagnostic.at(Severity.ERROR, code, message, pos, self.file))
+
+    def warn(self, code: str, message: str, pos: SourcePos | None) -> None:
+        self.diags.append(Diagnostic.at(Severity.WARNING, code, message, pos, self.file))
+
+    def repair(self, code: str, message: str, pos: SourcePos | None) -> None:
+        """A repair in lenient mode (warning), an error in strict mode."""
+        if self.lenient:
+            self.warn(code, message, pos)
+        else:
+            self.error(code.replace("repair-", ""), message, pos)
+
+    def unsupported(self, construct: str, pos: SourcePos | None) -> None:
+        self.error(
+            "unsupported",
+            f"{construct} is outside the supported subset "
+            "(STRIPS, typing, negative preconditions, equality, action costs)",
+            pos,
+        )
+
+    # -- shared pieces -------------------------------------------------------------------
+    def typed_list(
+        self, items: list[SExpr], what: str, variables: bool | None
+    ) -> list[TypedName]:
+        """Parse `a b - t c` into typed names; `variables` True/False demands ?-names."""
+        out: list[TypedName] = []
+        pending: list[Symbol] = []
+        items = self._split_dash_types(items, what)
+        i = 0
+        while i < len(items):
+            item = items[i]
+            if isinstance(item, SList):
+                if item.head == "either":
+                    self.unsupported("'either' type", item.pos)
+                else:
+                    self.error("syntax", f"unexpected list in {what}", item.pos)
+                i += 1
+                continue
+            if item.text == "-":
+                if i + 1 >= len(items):
+                    self.error("syntax", f"'-' without a type in {what}", item.pos)
+                    break
+                tp = items[i + 1]
+                if isinstance(tp, SList):
+                    if tp.head == "either":
+                        self.unsupported("'either' type", tp.pos)
+                        tname = OBJECT
+                    else:
+                        self.error("syntax", f"bad type in {what}", tp.pos)
+                        tname = OBJECT
+                else:
+                    tname = tp.text
+                if not pending:
+                    self.error("syntax", f"type '{tname}' without names in {what}", item.pos)
+                self.used_types = True
+                out.extend(TypedName(s.text, tname, s.pos) for s in pending)
+                pending = []
+                i += 2
+                continue
+            if variables is True and not item.text.startswith("?"):
+                self.error("syntax", f"expected a ?variable in {what}, got '{item.raw}'", item.pos)
+            elif variables is False and item.text.startswith("?"):
+                self.error("syntax", f"unexpected variable '{item.raw}' in {what}", item.pos)
+            pending.append(item)
+            i += 1
+        out.extend(TypedName(s.text, OBJECT, s.pos) for s in pending)
+        return out
+
+    def _split_dash_types(self, items: list[SExpr], what: str) -> list[SExpr]:
+        """`?x -ball` written for `?x - ball`: split in lenient mode, error in strict mode."""
+        out: list[SExpr] = []
+        for item in items:
+            if isinstance(item, Symbol) and len(item.text) > 1 and item.text[0] == "-" \
+                    and item.text[1].isalpha():
+                self.repair(
+                    "repair-whitespace",
+                    f"'{item.raw}' in {what} read as '- {item.raw[1:]}' (missing whitespace)",
+                    item.pos,
+                )
+                if self.lenient:
+                    out.append(Symbol("-", "-", item.pos))
+                    out.append(Symbol(item.text[1:], item.raw[1:], item.pos))
+                    continue
+            out.append(item)
+        return out
+
+    def atom(self, lst: SList, context: str) -> Atom | None:
+        """An atom `(p t1 t2)`; lenient mode drops `- type` written inside it."""
+        if not lst.items:
+            self.error("syntax", f"empty atom in {context}", lst.pos)
+            return None
+        head = lst.items[0]
+        if not isinstance(head, Symbol):
+            self.error("syntax", f"expected a predicate name in {context}", lst.pos)
+            return None
+        args: list[str] = []
+        items = lst.items[1:]
+        i = 0
+        while i < len(items):
+            item = items[i]
+            if isinstance(item, SList):
+                self.error(
+                    "syntax", f"nested list inside atom '{head.raw}' in {context}", item.pos
+                )
+                return None
+            if item.text == "-" and args:
+                tp = items[i + 1] if i + 1 < len(items) else None
+                tname = str(tp) if isinstance(tp, Symbol) else "?"
+                self.repair(
+                    "repair-typed-atom",
+                    f"removed type '- {tname}' written inside atom '{head.raw}'",
+                    item.pos,
+                )
+                i += 2
+                continue
+            args.append(item.text)
+            i += 1
+        return Atom(head.text, tuple(args), lst.pos)
+
+    def condition(self, expr: SExpr, out: list[Literal], context: str, goal: bool = False) -> None:
+        """Flatten a conjunctive condition into literals; report unsupported constructs."""
+        if isinstance(expr, Symbol):
+            self.error("syntax", f"expected a condition in {context}, got '{expr.raw}'", expr.pos)
+            return
+        head = expr.head
+        if head is None:
+            if expr.items:
+                self.error("syntax", f"expected a condition in {context}", expr.pos)
+            return  # () is the empty condition
+        if head == "and":
+            for sub in expr.items[1:]:
+                self.condition(sub, out, context, goal)
+            return
+        if head == "not":
+            if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
+                self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
+                return
+            inner = expr.items[1]
+            if inner.head in _UNSUPPORTED_GD or inner.head in ("and", "not"):
+                self.unsupported(f"negated '{inner.head}'", inner.pos)
+                return
+            atom = self.atom(inner, context)
+            if atom is not None:
+                self._note_atom(atom, negative=True)
+                out.append(Literal(atom, False))
+            return
+        if head in _UNSUPPORTED_GD:
+            self.unsupported(_UNSUPPORTED_GD[head], expr.pos)
+            return
+        if head == EQUALITY and any(isinstance(x, SList) for x in expr.items[1:]):
+            self.unsupported("numeric comparison (=)", expr.pos)
+            return
+        atom = self.atom(expr, context)
+        if atom is not None:
+            self._note_atom(atom, negative=False)
+            out.append(Literal(atom, True))
+
+    def _note_atom(self, atom: Atom, negative: bool) -> None:
+        if atom.predicate == EQUALITY:
+            self.used_equality = True
+        if negative:
+            self.used_negative = True
+
+    def effect(self, expr: SExpr, out: list[Literal], costs: list[Cost], context: str) -> None:
+        """Flatten a conjunctive effect into literals and action-cost increments."""
+        if isinstance(expr, Symbol):
+            self.error("syntax", f"expected an effect in {context}, got '{expr.raw}'", expr.pos)
+            return
+        head = expr.head
+        if head is None:
+            if expr.items:
+                self.error("syntax", f"expected an effect in {context}", expr.pos)
+            return
+        if head == "and":
+            for sub in expr.items[1:]:
+                self.effect(sub, out, costs, context)
+            return
+        if head in ("forall", "when"):
+            self.unsupported(_UNSUPPORTED_GD[head], expr.pos)
+            return
+        if head in ("probabilistic", "oneof"):
+            self.unsupported(f"non-deterministic effect ({head})", expr.pos)
+            return
+        if head in _NUMERIC_EFFECTS:
+            cost = self._cost(expr) if head == "increase" else None
+            if cost is None:
+                self.unsupported(f"numeric effect ({head})", expr.pos)
+            else:
+                costs.append(cost)
+            return
+        if head == "not":
+            if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
+                self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
+                return
+            atom = self.atom(expr.items[1], context)
+            if atom is not None:
+                out.append(Literal(atom, False))
+            return
+        atom = self.atom(expr, context)
+        if atom is not None:
+            out.append(Literal(atom, True))
+
+    def _cost(self, expr: SList) -> Cost | None:
+        # (increase (total-cost) 5) or (increase (total-cost) (f ?a ?b))
+        if len(expr.items) != 3:
+            return None
+        target, amount = expr.items[1], expr.items[2]
+        if not (isinstance(target, SList) and target.head == TOTAL_COST and len(target.items) == 1):
+            return None
+        self.used_costs = True
+        if isinstance(amount, Symbol):
+            try:
+                value = int(amount.text)
+            except ValueError:
+                try:
+                    fvalue = float(amount.text)
+                except ValueError:
+                    return None
+                if fvalue != int(fvalue):
+                    return None
+                value = int(fvalue)
+            if value < 0:
+                self.error("syntax", "negative action cost", amount.pos)
+            return value
+        fn = self.atom(amount, "action cost")
+        return fn
+
+    def requirements(self, lst: SList) -> set[str]:
+        reqs: set[str] = set()
+        for item in lst.items[1:]:
+            if not isinstance(item, Symbol) or not item.text.startswith(":"):
+                self.error("syntax", "expected a :requirement keyword", item.pos)
+                continue
+            if item.text not in KNOWN_REQUIREMENTS:
+                self.warn("unknown-requirement", f"unknown requirement '{item.raw}'", item.pos)
+            elif item.text not in SUPPORTED_REQUIREMENTS:
+                self.warn(
+                    "requirement-outside-subset",
+                    f"requirement '{item.raw}' is declared; only constructs outside the "
+                    "supported subset that are actually used are errors",
+                    item.pos,
+                )
+            reqs.add(item.text)
+        return reqs
+
+    def complete_requirements(self, declared: set[str], pos: SourcePos | None) -> frozenset[str]:
+        needed = {":strips"}
+        if self.used_types:
+            needed.add(":typing")
+        if self.used_negative:
+            needed.add(":negative-preconditions")
+        if self.used_equality:
+            needed.add(":equality")
+        if self.used_costs:
+            needed.add(":action-costs")
+        implied = set(declared)
+        if ":adl" in declared:
+            implied |= {":strips", ":typing", ":negative-preconditions", ":equality"}
+        missing = sorted(needed - implied - ({":strips"} if declared else set()))
+        if not declared:
+            self.warn(
+                "missing-requirements",
+                "no :requirements section; added " + " ".join(sorted(needed)),
+                pos,
+            )
+            return frozenset(needed)
+        if missing:
+            self.warn(
+                "missing-requirements",
+                "requirements used but not declared: " + " ".join(missing) + " (added)",
+                pos,
+            )
+        return frozenset(declared | set(missing))
+
+    def header(self, form: SList, kind: str) -> str | None:
+        """Check `(define (kind NAME) ...)` and return NAME."""
+        if form.head != "define" or len(form.items) < 2 or not isinstance(form.items[1], SList):
+            self.error("syntax", f"expected (define ({kind} NAME) ...)", form.pos)
+            return None
+        hdr = form.items[1]
+        if hdr.head != kind or len(hdr.items) != 2 or not isinstance(hdr.items[1], Symbol):
+            found = hdr.head or "?"
+            self.error("syntax", f"expected ({kind} NAME), found ({found} ...)", hdr.pos)
+            return None
+        return hdr.items[1].text
+
+    def sections(self, form: SList) -> list[SList]:
+        out = []
+        for item in form.items[2:]:
+            if not isinstance(item, SList) or not (item.head or "").startswith(":"):
+                self.error("syntax", "expected a (:section ...) here", item.pos)
+                continue
+            out.append(item)
+        return out
+
+    # -- domain ----------------------------------------------------------------------------
+    def domain(self, form: SList) -> Domain | None:
+        name = self.header(form, "domain")
+        if name is None:
+            return None
+        dom = Domain(name=name, pos=form.pos)
+        declared_reqs: set[str] = set()
+        seen_sections: dict[str, SourcePos] = {}
+        raw_predicates: list[Predicate] = []
+        for sec in self.sections(form):
+            head = sec.head or ""
+            repeatable = (":action", ":derived", ":durative-action")
+            if head not in repeatable and head in seen_sections:
+                self.repair(
+                    "repair-duplicate-section",
+                    f"section '{head}' appears again (first at line "
+                    f"{seen_sections[head].line}); merged",
+                    sec.pos,
+                )
+            seen_sections.setdefault(head, sec.pos)
+            if head == ":requirements":
+                declared_reqs |= self.requirements(sec)
+            elif head == ":types":
+                for t in self.typed_list(sec.items[1:], ":types", variables=False):
+                    if t.name in dom.types and dom.types[t.name] != t.type:
+                        self.warn(
+                            "duplicate-type",
+                            f"type '{t.name}' declared twice, with parents "
+                            f"'{dom.types[t.name]}' and '{t.type}'; the last is kept",
+                            t.pos,
+                        )
+                    if t.name != OBJECT:
+                        dom.types[t.name] = t.type
+                        if t.pos:
+                            dom.type_pos.setdefault(t.name, t.pos)
+                self.used_types = True
+            elif head == ":constants":
+                for c in self.typed_list(sec.items[1:], ":constants", variables=False):
+                    dom.constants[c.name] = c.type
+                    if c.pos:
+                        dom.constant_pos[c.name] = c.pos
+            elif head == ":predicates":
+                for item in sec.items[1:]:
+                    pred = self.predicate_decl(item, ":predicates")
+                    if pred is not None:
+                        raw_predicates.append(pred)
+            elif head == ":functions":
+                self.functions(sec, dom)
+            elif head == ":action":
+                op = self.action(sec)
+                if op is None:
+                    continue
+                if op.name in dom.operators:
+                    first = dom.operators[op.name].pos
+                    self.repair(
+                        "repair-duplicate-action",
+                        f"action '{op.name}' defined again (first at line "
+                        f"{first.line if first else '?'}); the last definition is kept",
+                        op.pos,
+                    )
+                    del dom.operators[op.name]
+                dom.operators[op.name] = op
+            elif head in _UNSUPPORTED_SECTIONS:
+                self.unsupported(_UNSUPPORTED_SECTIONS[head], sec.pos)
+            else:
+                self.error("syntax", f"unknown domain section '{head}'", sec.pos)
+        for pred in raw_predicates:
+            old = dom.predicates.get(pred.name)
+            if old is not None:
+                if old.arity != pred.arity:
+                    self.error(
+                        "duplicate-predicate",
+                        f"predicate '{pred.name}' declared with arity {old.arity} and "
+                        f"{pred.arity}",
+                        pred.pos,
+                    )
+                else:
+                    self.warn(
+                        "duplicate-predicate", f"predicate '{pred.name}' declared twice", pred.pos
+                    )
+                continue
+            dom.predicates[pred.name] = pred
+        if ":typing" in declared_reqs:
+            self.used_types = True
+        dom.requirements = self.complete_requirements(declared_reqs, form.pos)
+        if self.lenient:
+            self.declare_used_predicates(dom)
+            self.infer_parameter_types(dom)
+        return dom
+
+    def predicate_decl(self, item: SExpr, where: str) -> Predicate | None:
+        if not isinstance(item, SList) or item.head is None:
+            self.error("syntax", f"expected (name ?param ...) in {where}", item.pos)
+            return None
+        params = self.typed_list(item.items[1:], f"predicate '{item.head}'", variables=None)
+        for p in params:
+            if not p.name.startswith("?"):
+                self.repair(
+                    "repair-parameter-name",
+                    f"parameter '{p.name}' of predicate '{item.head}' lacks '?'",
+                    p.pos,
+                )
+        params = [TypedName(p.name if p.name.startswith("?") else "?" + p.name, p.type, p.pos)
+                  for p in params]
+        return Predicate(item.head, tuple(params), item.pos)
+
+    def functions(self, sec: SList, dom: Domain) -> None:
+        items = sec.items[1:]
+        i = 0
+        while i < len(items):
+            item = items[i]
+            if isinstance(item, Symbol) and item.text == "-":
+                tp = items[i + 1] if i + 1 < len(items) else None
+                if not (isinstance(tp, Symbol) and tp.text == "number"):
+                    self.unsupported("object fluent (non-number function)", item.pos)
+                i += 2
+                continue
+            fn = self.predicate_decl(item, ":functions")
+            if fn is not None:
+                dom.functions[fn.name] = fn
+            i += 1
+
+    def action(self, sec: SList) -> Operator | None:
+        items = sec.items[1:]
+        if not items or not isinstance(items[0], Symbol):
+            self.error("syntax", "action without a name", sec.pos)
+            return None
+        name = items[0].text
+        fields: dict[str, SExpr] = {}
+        i = 1
+        while i < len(items):
+            key = items[i]
+            if not isinstance(key, Symbol) or not key.text.startswith(":"):
+                self.error(
+                    "syntax", f"expected :parameters, :precondition or :effect in action '{name}'",
+                    key.pos,
+                )
+                i += 1
+                continue
+            if i + 1 >= len(items):
+                self.error("syntax", f"'{key.raw}' without a value in action '{name}'", key.pos)
+                break
+            if key.text in fields:
+                self.repair(
+                    "repair-duplicate-section",
+                    f"'{key.text}' given twice in action '{name}'; the last is kept",
+                    key.pos,
+                )
+            if key.text == ":vars":
+                self.unsupported("action variables (:vars)", key.pos)
+            elif key.text not in (":parameters", ":precondition", ":effect"):
+                self.error("syntax", f"unknown action field '{key.raw}' in '{name}'", key.pos)
+            fields[key.text] = items[i + 1]
+            i += 2
+        params: list[TypedName] = []
+        if ":parameters" in fields:
+            plist = fields[":parameters"]
+            if isinstance(plist, SList):
+                params = self.typed_list(plist.items, f"parameters of '{name}'", variables=True)
+            else:
+                self.error("syntax", f"parameters of '{name}' must be a list", plist.pos)
+        pre: list[Literal] = []
+        if ":precondition" in fields:
+            self.condition(fields[":precondition"], pre, f"precondition of '{name}'")
+        eff: list[Literal] = []
+        costs: list[Cost] = []
+        if ":effect" in fields:
+            self.effect(fields[":effect"], eff, costs, f"effect of '{name}'")
+        cost: Cost | None = None
+        if len(costs) > 1:
+            self.unsupported("several total-cost increases in one action", sec.pos)
+        elif costs:
+            cost = costs[0]
+        return Operator(name, tuple(params), frozenset(pre), frozenset(eff), cost, sec.pos)
+
+    def declare_used_predicates(self, dom: Domain) -> None:
+        """Lenient: declare predicates used but never declared, with the used arity."""
+        for op in dom.operators.values():
+            types = {p.name: p.type for p in op.parameters}
+            for lit in sorted(op.literals(), key=lambda x: (x.pos.line if x.pos else 0)):
+                pred = lit.predicate
+                if pred == EQUALITY or pred in dom.predicates:
+                    continue
+                params = tuple(
+                    TypedName(f"?x{k}", types.get(a, dom.constants.get(a, OBJECT)))
+                    for k, a in enumerate(lit.args)
+                )
+                dom.predicates[pred] = Predicate(pred, params, lit.pos)
+                self.warn(
+                    "undeclared-predicate",
+                    f"predicate '{pred}' used in action '{op.name}' but not declared; "
+                    f"declared with arity {len(params)}",
+                    lit.pos,
+                )
+
+    def infer_parameter_types(self, dom: Domain) -> None:
+        """Lenient: give untyped parameters of a typed domain the type their uses imply."""
+        if not dom.types:
+            return
+        for name, op in list(dom.operators.items()):
+            new_params = []
+            changed = False
+            for p in op.parameters:
+                if p.type != OBJECT:
+                    new_params.append(p)
+                    continue
+                seen: set[str] = set()
+                for lit in op.literals():
+                    pred = dom.predicates.get(lit.predicate)
+                    if pred is None or pred.arity != len(lit.args):
+                        continue
+                    for arg, tp in zip(lit.args, pred.types):
+                        if arg == p.name and tp != OBJECT:
+                            seen.add(tp)
+                if len(seen) == 1:
+                    tp = seen.pop()
+                    self.warn(
+                        "untyped-parameter",
+                        f"parameter '{p.name}' of '{name}' has no type; typed '{tp}' from its use",
+                        p.pos,
+                    )
+                    new_params.append(TypedName(p.name, tp, p.pos))
+                    changed = True
+                else:
+                    new_params.append(p)
+            if changed:
+                dom.operators[name] = Operator(
+                    op.name, tuple(new_params), op.precondition, op.effect, op.cost, op.pos
+                )
+
+    # -- problem ---------------------------------------------------------------------------
+    def problem(self, form: SList) -> Problem | None:
+        name = self.header(form, "problem")
+        if name is None:
+            return None
+        prob = Problem(name=name, domain_name="", pos=form.pos)
+        declared_reqs: set[str] = set()
+        seen: dict[str, SourcePos] = {}
+        init: list[Atom] = []
+        goal: list[Literal] = []
+        for sec in self.sections(form):
+            head = sec.head or ""
+            if head in seen:
+                self.repair(
+                    "repair-duplicate-section",
+                    f"section '{head}' appears again (first at line {seen[head].line}); merged",
+                    sec.pos,
+                )
+            seen.setdefault(head, sec.pos)
+            if head == ":domain":
+                if len(sec.items) == 2 and isinstance(sec.items[1], Symbol):
+                    prob.domain_name = sec.items[1].text
+                else:
+                    self.error("syntax", "expected (:domain NAME)", sec.pos)
+            elif head == ":requirements":
+                declared_reqs |= self.requirements(sec)
+            elif head == ":objects":
+                for o in self.typed_list(sec.items[1:], ":objects", variables=False):
+                    if o.name in prob.objects:
+                        self.warn("duplicate-object", f"object '{o.name}' declared twice", o.pos)
+                    prob.objects[o.name] = o.type
+                    if o.pos:
+                        prob.object_pos.setdefault(o.name, o.pos)
+            elif head == ":init":
+                self.init(sec, init, prob)
+            elif head == ":goal":
+                if len(sec.items) != 2:
+                    self.error("syntax", "(:goal ...) takes one condition", sec.pos)
+                for item in sec.items[1:]:
+                    self.condition(item, goal, "goal", goal=True)
+            elif head == ":metric":
+                prob.metric = self.metric(sec)
+            elif head in (":constraints",):
+                self.unsupported("constraints (:constraints)", sec.pos)
+            else:
+                self.error("syntax", f"unknown problem section '{head}'", sec.pos)
+        if not prob.domain_name:
+            self.error("syntax", "problem has no (:domain NAME)", form.pos)
+        prob.init = frozenset(init)
+        prob.goal = frozenset(goal)
+        prob.requirements = frozenset(declared_reqs)
+        return prob
+
+    def init(self, sec: SList, out: list[Atom], prob: Problem) -> None:
+        for item in sec.items[1:]:
+            if not isinstance(item, SList):
+                self.error("syntax", "expected a fact in :init", item.pos)
+                continue
+            if item.head == EQUALITY and len(item.items) == 3 and isinstance(item.items[1], SList):
+                fn = self.atom(item.items[1], ":init")
+                val = item.items[2]
+                if fn is None or not isinstance(val, Symbol):
+                    self.error("syntax", "expected (= (function args) number)", item.pos)
+                    continue
+                try:
+                    fval = float(val.text)
+                except ValueError:
+                    self.error("syntax", f"'{val.raw}' is not a number", val.pos)
+                    continue
+                if fval != int(fval):
+                    self.unsupported("non-integer function value", val.pos)
+                    continue
+                prob.function_values[fn] = int(fval)
+                continue
+            if item.head == "not":
+                self.warn("negative-init", "negative fact in :init ignored (closed world)", item.pos)
+                continue
+            if item.head in ("and", "forall", "when"):
+                self.unsupported(f"'{item.head}' in :init", item.pos)
+                continue
+            atom = self.atom(item, ":init")
+            if atom is not None:
+                out.append(atom)
+
+    def metric(self, sec: SList) -> str | None:
+        parts = sec.items[1:]
+        if (
+            len(parts) == 2
+            and isinstance(parts[0], Symbol)
+            and parts[0].text == "minimize"
+            and isinstance(parts[1], SList)
+            and parts[1].head == TOTAL_COST
+            and len(parts[1].items) == 1
+        ):
+            return "minimize (total-cost)"
+        self.unsupported("metric other than (minimize (total-cost))", sec.pos)
+        return None
+
+
+def _case_diagnostics(variants: dict[str, set[str]], file: str | None) -> list[Diagnostic]:
+    out = []
+    for low, spellings in sorted(variants.items()):
+        if len(spellings) > 1 and not low.startswith(":") and low not in _KEYWORDS:
+            names = ", ".join(sorted(spellings))
+            out.append(
+                Diagnostic(
+                    Severity.INFO, "case-normalized",
+                    f"'{low}' is written as {names}; PDDL names are case-insensitive",
+                    file,
+                )
+            )
+    return out
+
+
+def _read(text: str, kind: str, file: str | None, lenient: bool) -> ReadResult:
+    parsed = parse_define(text, file=file, lenient=lenient, kind=kind)
+    diags = list(parsed.diagnostics)
+    model: Domain | Problem | None = None
+    if parsed.form is not None:
+        builder = _Builder(file, lenient, diags)
+        model = builder.domain(parsed.form) if kind == "domain" else builder.problem(parsed.form)
+    diags.extend(_case_diagnostics(parsed.case_variants, file))
+    return ReadResult(model, sort_diagnostics(diags))
+
+
+def parse_domain(text: str, file: str | None = None, lenient: bool = True) -> ReadResult:
+    """Read domain text; never raises for bad content, reports it in the diagnostics."""
+    return _read(text, "domain", file, lenient)
+
+
+def parse_problem(text: str, file: str | None = None, lenient: bool = True) -> ReadResult:
+    """Read problem text; never raises for bad content, reports it in the diagnostics."""
+    return _read(text, "problem", file, lenient)
+
+
+def read_text(path: str | Path) -> str:
+    """Read a text file, raising InputError with the file name when it cannot be read."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8", errors="replace")
+    except FileNotFoundError:
+        raise InputError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{p}: is a directory, expected a PDDL file") from None
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read ({exc.strerror})") from None
+
+
+def _raise_on_errors(result: ReadResult, what: str) -> None:
+    if result.model is None or has_errors(result.diagnostics):
+        errors = [d for d in result.diagnostics if d.is_error]
+        first = str(errors[0]) if errors else f"cannot read {what}"
+        more = f" (and {len(errors) - 1} more errors)" if len(errors) > 1 else ""
+        raise PDDLError(first + more, result.diagnostics)
+
+
+def read_domain(path: str | Path, lenient: bool = True) -> Domain:
+    """Read a domain file; raises PDDLError (with diagnostics) when it has errors."""
+    result = parse_domain(read_text(path), str(path), lenient)
+    _raise_on_errors(result, "domain")
+    assert isinstance(result.model, Domain)
+    return result.model
+
+
+def read_problem(path: str | Path, lenient: bool = True) -> Problem:
+    """Read a problem file; raises PDDLError (with diagnostics) when it has errors."""
+    result = parse_problem(read_text(path), str(path), lenient)
+    _raise_on_errors(result, "problem")
+    assert isinstance(result.model, Problem)
+    return result.model
