@@ -46,13 +46,20 @@ def _packages(_: bool) -> dict[str, Any]:
 add_section("packages", _packages)
 
 
+def _broken(module: str, exc: Exception) -> Section:
+    def report(_: bool) -> dict[str, Any]:
+        return {"ok": False, "error": f"cannot import {module}: {exc}"}
+
+    return report
+
+
 def collect(ping: bool = False) -> dict[str, Any]:
     """Run every registered section and return the report."""
     for module in SECTION_MODULES:
         try:
             importlib.import_module(module)
         except Exception as exc:  # a broken component must not break doctor
-            SECTIONS[module] = lambda _p, e=exc: {"ok": False, "error": str(e)}
+            SECTIONS[module] = _broken(module, exc)
     report: dict[str, Any] = {
         "unidomain": unidomain.__version__,
         "python": sys.version.split()[0],

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 
 class UnidomainError(Exception):
     """Base class of every error the CLI reports as a one-line message with exit code 2."""
@@ -16,7 +18,7 @@ class InputError(UnidomainError):
 class PDDLError(InputError):
     """PDDL text that cannot be read; carries the diagnostics that explain why."""
 
-    def __init__(self, message: str, diagnostics: list | None = None) -> None:  # type: ignore[type-arg]
+    def __init__(self, message: str, diagnostics: list[Any] | None = None) -> None:
         super().__init__(message)
         self.diagnostics = list(diagnostics or [])
 

@@ -30,7 +30,12 @@ class Diagnostic:
 
     @classmethod
     def at(
-        cls, severity: Severity, code: str, message: str, pos: SourcePos | None, file: str | None = None
+        cls,
+        severity: Severity,
+        code: str,
+        message: str,
+        pos: SourcePos | None,
+        file: str | None = None,
     ) -> Diagnostic:
         """Build a diagnostic located at `pos` (or only in `file` when there is no position)."""
         if pos is None:

@@ -102,7 +102,7 @@ class Predicate:
 
 
 # An action cost: a constant, or a function term such as (road-length ?from ?to).
-Cost = Union[int, Atom]
+Cost = Union[int, Atom]  # noqa: UP007 (a runtime alias, must work on 3.10)
 
 
 @dataclass(frozen=True)

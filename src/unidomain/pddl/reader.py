@@ -687,7 +687,9 @@ class _Builder:
                 prob.function_values[fn] = int(fval)
                 continue
             if item.head == "not":
-                self.warn("negative-init", "negative fact in :init ignored (closed world)", item.pos)
+                self.warn(
+                    "negative-init", "negative fact in :init ignored (closed world)", item.pos
+                )
                 continue
             if item.head in ("and", "forall", "when"):
                 self.unsupported(f"'{item.head}' in :init", item.pos)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -54,7 +55,7 @@ class SList:
         return None
 
 
-SExpr = Union[Symbol, SList]
+SExpr = Union[Symbol, SList]  # noqa: UP007 (a runtime alias)
 
 
 @dataclass
@@ -129,7 +130,7 @@ class _Scanner:
             return [(token, offset)]
         pieces = []
         bounds = [0, *cut, len(token)]
-        for a, b in zip(bounds, bounds[1:]):
+        for a, b in itertools.pairwise(bounds):
             pieces.append((token[a:b], offset + a))
         self.diags.append(
             Diagnostic.at(
