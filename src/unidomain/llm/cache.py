@@ -1,0 +1,162 @@
+"""Content-addressed response cache in SQLite (WAL), shared safely by several processes."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sqlite3
+import threading
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from unidomain.errors import InputError
+from unidomain.llm.config import CacheMode
+
+__all__ = ["CacheMode", "CachedAnswer", "ResponseCache", "request_key"]
+
+SCHEMA_VERSION = 1
+# An entry records either an answer or the fact that the server refused `response_format`,
+# so a replay takes the same fallback path as the recorded run.
+KIND_ANSWER = "answer"
+KIND_REJECTED = "rejected_response_format"
+
+
+def canonical_json(value: Any) -> str:
+    """Key-sorted, compact JSON: the same value always gives the same text."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+
+
+def request_key(payload: dict[str, Any], sample: int = 0) -> str:
+    """The cache key of a request: sha256 of model, messages (with image bytes) and parameters.
+
+    `sample` separates deliberate repeats of one request (several samples at temperature > 0).
+    """
+    body = canonical_json({"payload": payload, "sample": sample})
+    return hashlib.sha256(body.encode("utf-8")).hexdigest()
+
+
+@dataclass(frozen=True)
+class CachedAnswer:
+    """What the cache holds for one request."""
+
+    text: str
+    finish_reason: str
+    model: str
+    tokens_in: int
+    tokens_out: int
+    latency_s: float
+    kind: str = KIND_ANSWER
+
+
+class ResponseCache:
+    """request key -> answer, in one SQLite file; `mode` decides whether it is read or written."""
+
+    def __init__(self, path: Path, mode: CacheMode = CacheMode.READ_WRITE) -> None:
+        self.path = Path(path)
+        self.mode = mode
+        self._lock = threading.Lock()
+        self._conn: sqlite3.Connection | None = None
+        if mode is CacheMode.OFF:
+            return
+        if mode in (CacheMode.REPLAY, CacheMode.READ_ONLY) and not self.path.exists():
+            if mode is CacheMode.REPLAY:
+                raise InputError(f"{self.path}: replay cache not found")
+            return  # read-only on a cache that does not exist yet: every lookup misses
+        self._conn = self._connect()
+
+    def _connect(self) -> sqlite3.Connection:
+        try:
+            if self.mode is CacheMode.READ_WRITE:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None,
+                                       check_same_thread=False)
+                conn.execute("PRAGMA journal_mode=WAL")
+                conn.execute("PRAGMA synchronous=NORMAL")
+                conn.execute(
+                    "CREATE TABLE IF NOT EXISTS answers ("
+                    " key TEXT PRIMARY KEY, kind TEXT NOT NULL, model TEXT NOT NULL,"
+                    " stage TEXT NOT NULL, prompt_id TEXT NOT NULL, request TEXT NOT NULL,"
+                    " answer TEXT NOT NULL, created_at REAL NOT NULL)"
+                )
+                conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+            else:
+                uri = f"{self.path.resolve().as_uri()}?mode=ro"
+                conn = sqlite3.connect(uri, uri=True, timeout=60.0, isolation_level=None,
+                                       check_same_thread=False)
+                conn.execute("SELECT count(*) FROM answers")
+        except sqlite3.DatabaseError as exc:
+            raise InputError(f"{self.path}: not a usable LLM cache ({exc})") from None
+        return conn
+
+    @property
+    def readable(self) -> bool:
+        """Whether lookups can hit."""
+        return self._conn is not None
+
+    @property
+    def writable(self) -> bool:
+        """Whether new answers are stored."""
+        return self._conn is not None and self.mode is CacheMode.READ_WRITE
+
+    def get(self, key: str) -> CachedAnswer | None:
+        """The stored answer for `key`, or None."""
+        if self._conn is None:
+            return None
+        with self._lock:
+            row = self._conn.execute(
+                "SELECT kind, answer FROM answers WHERE key = ?", (key,)
+            ).fetchone()
+        if row is None:
+            return None
+        data = json.loads(row[1])
+        return CachedAnswer(kind=row[0], **data)
+
+    def put(
+        self,
+        key: str,
+        answer: CachedAnswer,
+        *,
+        stage: str,
+        prompt_id: str,
+        request_summary: dict[str, Any],
+    ) -> None:
+        """Store `answer` under `key` (the first writer wins; a no-op unless read-write)."""
+        if not self.writable:
+            return
+        assert self._conn is not None
+        data = asdict(answer)
+        kind = data.pop("kind")
+        with self._lock:
+            self._conn.execute(
+                "INSERT OR IGNORE INTO answers"
+                " (key, kind, model, stage, prompt_id, request, answer, created_at)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                (key, kind, answer.model, stage, prompt_id, canonical_json(request_summary),
+                 canonical_json(data), time.time()),
+            )
+
+    def __len__(self) -> int:
+        if self._conn is None:
+            return 0
+        with self._lock:
+            return int(self._conn.execute("SELECT count(*) FROM answers").fetchone()[0])
+
+    def entries(self) -> list[dict[str, Any]]:
+        """Every entry's key, kind, stage, prompt id and model, sorted by key."""
+        if self._conn is None:
+            return []
+        with self._lock:
+            rows = self._conn.execute(
+                "SELECT key, kind, stage, prompt_id, model FROM answers ORDER BY key"
+            ).fetchall()
+        return [dict(zip(("key", "kind", "stage", "prompt_id", "model"), r, strict=True))
+                for r in rows]
+
+    def close(self) -> None:
+        """Close the database."""
+        with self._lock:
+            if self._conn is not None:
+                self._conn.close()
+                self._conn = None

@@ -1,0 +1,497 @@
+"""LLM configuration: defaults < TOML file < environment < CLI flags, with per-stage overrides."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Any
+from urllib.parse import urlparse
+
+from unidomain.errors import ConfigError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+# Stages that may carry their own model settings. A dotted stage name ("baselines.saycan")
+# inherits from its prefix ("baselines"), so each baseline can be tuned on its own.
+STAGES: tuple[str, ...] = (
+    "proposal",
+    "revision",
+    "test_problems",
+    "verification",
+    "fusion_judge",
+    "grouping",
+    "grounding",
+    "baselines",
+    "ask",
+)
+
+DEFAULT_BASE_URL = "https://api.openai.com/v1"
+DEFAULT_MODEL = "gpt-4o-mini"
+CACHE_FILENAME = "llm-cache.sqlite"
+# Sent instead of a real key to endpoints on this machine: the openai client refuses to run
+# without one, and local servers (vLLM, Ollama, llama.cpp) ignore it.
+LOCAL_DUMMY_KEY = "unidomain-local-no-key"
+
+
+class BackendKind(str, Enum):
+    """Where answers come from."""
+
+    OPENAI = "openai"
+    REPLAY = "replay"
+    SCRIPTED = "scripted"
+    OFF = "off"
+
+
+class CacheMode(str, Enum):
+    """How the response cache is used."""
+
+    READ_WRITE = "read-write"
+    READ_ONLY = "read-only"
+    REPLAY = "replay"
+    OFF = "off"
+
+
+class JSONMode(str, Enum):
+    """How structured output is requested from the server."""
+
+    SCHEMA = "json_schema"
+    OBJECT = "json_object"
+    PROMPT = "prompt"
+
+
+@dataclass(frozen=True)
+class Price:
+    """USD per million tokens, input (prompt) and output (completion)."""
+
+    input_per_mtok: float
+    output_per_mtok: float
+
+    def cost(self, tokens_in: int, tokens_out: int) -> float:
+        """Cost in USD of one call."""
+        return (tokens_in * self.input_per_mtok + tokens_out * self.output_per_mtok) / 1e6
+
+
+@dataclass(frozen=True)
+class StageOverride:
+    """Settings one stage changes; None keeps the global value."""
+
+    model: str | None = None
+    base_url: str | None = None
+    api_key_env: str | None = None
+    temperature: float | None = None
+    max_tokens: int | None = None
+    timeout: float | None = None
+    json_mode: JSONMode | None = None
+
+
+@dataclass(frozen=True)
+class StageSettings:
+    """Fully resolved settings for one call's stage."""
+
+    stage: str
+    model: str
+    base_url: str
+    api_key_env: str
+    temperature: float
+    max_tokens: int
+    timeout: float
+    json_mode: JSONMode
+
+
+def default_cache_dir(env: Mapping[str, str] | None = None) -> Path:
+    """$UNIDOMAIN_CACHE_DIR, else $XDG_CACHE_HOME/unidomain, else ~/.cache/unidomain."""
+    env = os.environ if env is None else env
+    if env.get("UNIDOMAIN_CACHE_DIR"):
+        return Path(env["UNIDOMAIN_CACHE_DIR"]).expanduser()
+    if env.get("XDG_CACHE_HOME"):
+        return Path(env["XDG_CACHE_HOME"]).expanduser() / "unidomain"
+    return Path.home() / ".cache" / "unidomain"
+
+
+def is_local_url(url: str) -> bool:
+    """True for endpoints on this machine (localhost, 127.0.0.0/8, ::1)."""
+    host = (urlparse(url).hostname or "").lower()
+    return host in {"localhost", "::1"} or host.startswith("127.")
+
+
+@dataclass(frozen=True)
+class LLMConfig:
+    """Resolved configuration of the LLM layer; `load_config` builds it from all sources."""
+
+    backend: BackendKind = BackendKind.OPENAI
+    script_path: Path | None = None
+    base_url: str = DEFAULT_BASE_URL
+    model: str = DEFAULT_MODEL
+    api_key_env: str = "OPENAI_API_KEY"
+    temperature: float = 0.0
+    max_tokens: int = 2048
+    # Newer hosted reasoning models only accept "max_completion_tokens".
+    token_limit_param: str = "max_tokens"
+    timeout: float = 120.0
+    seed: int | None = None
+    json_mode: JSONMode = JSONMode.OBJECT
+    json_attempts: int = 3
+    max_attempts: int = 6
+    backoff_base: float = 1.0
+    backoff_max: float = 60.0
+    retry_after_max: float = 300.0
+    max_concurrency: int = 4
+    requests_per_minute: float | None = None
+    image_max_side: int = 1024
+    cache_mode: CacheMode = CacheMode.READ_WRITE
+    cache_dir: Path = field(default_factory=default_cache_dir)
+    cache_path: Path | None = None
+    prices: Mapping[str, Price] = field(default_factory=dict)
+    stages: Mapping[str, StageOverride] = field(default_factory=dict)
+    sources: tuple[str, ...] = ("defaults",)
+
+    def __post_init__(self) -> None:
+        if self.cache_path is None:  # derived default
+            object.__setattr__(self, "cache_path", self.cache_dir / CACHE_FILENAME)
+        if self.backend is BackendKind.REPLAY:
+            object.__setattr__(self, "cache_mode", CacheMode.REPLAY)
+
+    @property
+    def resolved_cache_path(self) -> Path:
+        """The cache database file."""
+        assert self.cache_path is not None
+        return self.cache_path
+
+    def for_stage(self, stage: str) -> StageSettings:
+        """Settings for `stage`: global values, then its prefixes' overrides, then its own."""
+        values: dict[str, Any] = {
+            "model": self.model,
+            "base_url": self.base_url,
+            "api_key_env": self.api_key_env,
+            "temperature": self.temperature,
+            "max_tokens": self.max_tokens,
+            "timeout": self.timeout,
+            "json_mode": self.json_mode,
+        }
+        parts = stage.split(".")
+        for i in range(1, len(parts) + 1):
+            override = self.stages.get(".".join(parts[:i]))
+            if override is None:
+                continue
+            for name, value in dataclasses.asdict(override).items():
+                if value is not None:
+                    values[name] = value
+        return StageSettings(stage=stage, **values)
+
+    def api_key(self, stage: str = "ask") -> str | None:
+        """The key from the stage's key variable, a dummy for local endpoints, or None."""
+        settings = self.for_stage(stage)
+        key = os.environ.get(settings.api_key_env)
+        if key:
+            return key
+        if is_local_url(settings.base_url):
+            return LOCAL_DUMMY_KEY
+        return None
+
+    def price_for(self, model: str) -> Price | None:
+        """The price of `model`, if the table lists it."""
+        return self.prices.get(model)
+
+    def describe(self) -> dict[str, Any]:
+        """JSON-able view for doctor and run config files; shows whether a key is set, never it."""
+        out: dict[str, Any] = {
+            "backend": self.backend.value,
+            "script_path": str(self.script_path) if self.script_path else None,
+            "base_url": self.base_url,
+            "model": self.model,
+            "api_key_env": self.api_key_env,
+            "api_key_set": bool(os.environ.get(self.api_key_env)),
+            "temperature": self.temperature,
+            "max_tokens": self.max_tokens,
+            "timeout_s": self.timeout,
+            "seed": self.seed,
+            "json_mode": self.json_mode.value,
+            "json_attempts": self.json_attempts,
+            "max_attempts": self.max_attempts,
+            "backoff_base_s": self.backoff_base,
+            "max_concurrency": self.max_concurrency,
+            "requests_per_minute": self.requests_per_minute,
+            "image_max_side": self.image_max_side,
+            "cache_mode": self.cache_mode.value,
+            "cache_path": str(self.resolved_cache_path),
+            "priced_models": sorted(self.prices),
+            "sources": list(self.sources),
+        }
+        stages = {}
+        for name in sorted(self.stages):
+            override = {k: (v.value if isinstance(v, Enum) else v)
+                        for k, v in dataclasses.asdict(self.stages[name]).items() if v is not None}
+            stages[name] = override
+        out["stages"] = stages
+        return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Loading
+
+
+def _to_float(value: Any) -> float:
+    if isinstance(value, bool):
+        raise ValueError("expected a number")
+    return float(value)
+
+
+def _to_int(value: Any) -> int:
+    if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
+        raise ValueError("expected an integer")
+    return int(value)
+
+
+def _to_str(value: Any) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise ValueError("expected a non-empty string")
+    return value.strip()
+
+
+def _to_optional_float(value: Any) -> float | None:
+    if value in (None, "", "none", "off", 0, "0"):
+        return None
+    return _to_float(value)
+
+
+def _to_optional_int(value: Any) -> int | None:
+    if value in (None, "", "none"):
+        return None
+    return _to_int(value)
+
+
+def _to_path(value: Any) -> Path:
+    return Path(_to_str(value)).expanduser()
+
+
+def _enum(kind: type[Enum]) -> Callable[[Any], Any]:
+    def convert(value: Any) -> Any:
+        try:
+            return kind(str(value).strip().lower().replace("_", "-") if kind is CacheMode
+                        else str(value).strip().lower())
+        except ValueError:
+            choices = ", ".join(m.value for m in kind)
+            raise ValueError(f"expected one of {choices}") from None
+
+    return convert
+
+
+def _token_param(value: Any) -> str:
+    text = _to_str(value)
+    if text not in ("max_tokens", "max_completion_tokens"):
+        raise ValueError("expected max_tokens or max_completion_tokens")
+    return text
+
+
+# field -> (converter, check, what the check requires)
+_FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
+    "base_url": (_to_str, lambda v: v.startswith(("http://", "https://")), "an http(s) URL"),
+    "model": (_to_str, lambda v: True, ""),
+    "api_key_env": (_to_str, lambda v: v.replace("_", "").isalnum(), "a variable name"),
+    "temperature": (_to_float, lambda v: 0.0 <= v <= 2.0, "between 0 and 2"),
+    "max_tokens": (_to_int, lambda v: v > 0, "positive"),
+    "token_limit_param": (_token_param, lambda v: True, ""),
+    "timeout": (_to_float, lambda v: v > 0, "positive"),
+    "seed": (_to_optional_int, lambda v: True, ""),
+    "json_mode": (_enum(JSONMode), lambda v: True, ""),
+    "json_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
+    "max_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
+    "backoff_base": (_to_float, lambda v: v >= 0, "non-negative"),
+    "backoff_max": (_to_float, lambda v: v >= 0, "non-negative"),
+    "retry_after_max": (_to_float, lambda v: v >= 0, "non-negative"),
+    "max_concurrency": (_to_int, lambda v: v >= 1, "at least 1"),
+    "requests_per_minute": (_to_optional_float, lambda v: v is None or v > 0, "positive"),
+    "image_max_side": (_to_int, lambda v: v >= 16, "at least 16"),
+    "cache_mode": (_enum(CacheMode), lambda v: True, ""),
+    "cache_dir": (_to_path, lambda v: True, ""),
+    "cache_path": (_to_path, lambda v: True, ""),
+}
+_STAGE_FIELDS = ("model", "base_url", "api_key_env", "temperature", "max_tokens", "timeout",
+                 "json_mode")
+# Environment variables besides UNIDOMAIN_LLM_<FIELD>; later entries win.
+_ENV_ALIASES: tuple[tuple[str, str], ...] = (
+    ("OPENAI_BASE_URL", "base_url"),
+    ("UNIDOMAIN_CACHE_DIR", "cache_dir"),
+    ("UNIDOMAIN_LLM_RPM", "requests_per_minute"),
+    ("UNIDOMAIN_LLM_CACHE", "cache_path"),
+)
+
+
+def _convert(name: str, value: Any, origin: str) -> Any:
+    converter, check, need = _FIELDS[name]
+    try:
+        converted = converter(value)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"{origin}: {name}: {exc}, got {value!r}") from None
+    if converted is not None and not check(converted):
+        raise ConfigError(f"{origin}: {name}: must be {need}, got {value!r}")
+    return converted
+
+
+def parse_spec(spec: str, origin: str = "--llm") -> dict[str, Any]:
+    """Turn an `--llm` spec (openai, openai:MODEL, replay:PATH, scripted:PATH, off) into values."""
+    text = spec.strip()
+    kind, _, arg = text.partition(":")
+    kind = kind.lower()
+    if kind == "openai":
+        return {"backend": BackendKind.OPENAI, **({"model": arg} if arg else {})}
+    if kind == "off" and not arg:
+        return {"backend": BackendKind.OFF}
+    if kind in ("replay", "scripted"):
+        if not arg:
+            raise ConfigError(f"{origin}: '{text}' needs a path, e.g. {kind}:PATH")
+        path = Path(arg).expanduser()
+        if kind == "scripted":
+            return {"backend": BackendKind.SCRIPTED, "script_path": path}
+        if path.is_dir():
+            path = path / CACHE_FILENAME
+        return {"backend": BackendKind.REPLAY, "cache_path": path, "cache_mode": CacheMode.REPLAY}
+    raise ConfigError(
+        f"{origin}: unknown LLM spec '{text}' (use openai, openai:MODEL, replay:PATH, "
+        "scripted:PATH or off)"
+    )
+
+
+def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], dict[str, Price]]:
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: config file not found") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read config file: {exc.strerror}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+    table = raw.get("llm", {})
+    if not isinstance(table, dict):
+        raise ConfigError(f"{path}: [llm] must be a table")
+    values: dict[str, Any] = {}
+    stages: dict[str, StageOverride] = {}
+    prices: dict[str, Price] = {}
+    for key, value in table.items():
+        origin = f"{path}: [llm]"
+        if key == "llm":
+            values.update(parse_spec(str(value), f"{origin} llm"))
+        elif key == "stages":
+            if not isinstance(value, dict):
+                raise ConfigError(f"{path}: [llm.stages] must be a table")
+            _read_stages(path, value, "", stages)
+        elif key == "prices":
+            prices.update(_read_prices(path, value))
+        elif key in _FIELDS:
+            values[key] = _convert(key, value, origin)
+        else:
+            raise ConfigError(f"{origin}: unknown key '{key}'")
+    return values, stages, prices
+
+
+def _read_stages(
+    path: Path, table: dict[str, Any], prefix: str, out: dict[str, StageOverride]
+) -> None:
+    for name, body in table.items():
+        full = f"{prefix}{name}"
+        if not prefix and name not in STAGES:
+            raise ConfigError(
+                f"{path}: [llm.stages.{name}]: unknown stage (known: {', '.join(STAGES)})"
+            )
+        if not isinstance(body, dict):
+            raise ConfigError(f"{path}: [llm.stages.{full}] must be a table")
+        fields: dict[str, Any] = {}
+        for key, value in body.items():
+            if isinstance(value, dict):
+                _read_stages(path, {key: value}, f"{full}.", out)
+            elif key in _STAGE_FIELDS:
+                fields[key] = _convert(key, value, f"{path}: [llm.stages.{full}]")
+            else:
+                raise ConfigError(f"{path}: [llm.stages.{full}]: unknown key '{key}'")
+        out[full] = StageOverride(**fields)
+
+
+def _read_prices(path: Path, table: Any) -> dict[str, Price]:
+    if not isinstance(table, dict):
+        raise ConfigError(f"{path}: [llm.prices] must be a table")
+    prices = {}
+    for model, body in table.items():
+        origin = f"{path}: [llm.prices.\"{model}\"]"
+        if not isinstance(body, dict) or set(body) != {"input", "output"}:
+            raise ConfigError(f"{origin}: expected {{input = USD/Mtok, output = USD/Mtok}}")
+        try:
+            price = Price(_to_float(body["input"]), _to_float(body["output"]))
+        except (TypeError, ValueError):
+            raise ConfigError(f"{origin}: prices must be numbers") from None
+        if price.input_per_mtok < 0 or price.output_per_mtok < 0:
+            raise ConfigError(f"{origin}: prices must be non-negative")
+        prices[model] = price
+    return prices
+
+
+def _from_env(env: Mapping[str, str]) -> dict[str, Any]:
+    values: dict[str, Any] = {}
+    for var, name in _ENV_ALIASES[:2]:
+        if env.get(var):
+            values[name] = _convert(name, env[var], f"environment {var}")
+    for name in _FIELDS:
+        var = f"UNIDOMAIN_LLM_{name.upper()}"
+        if env.get(var):
+            values[name] = _convert(name, env[var], f"environment {var}")
+    for var, name in _ENV_ALIASES[2:]:
+        if env.get(var):
+            values[name] = _convert(name, env[var], f"environment {var}")
+    if env.get("UNIDOMAIN_LLM"):
+        values.update(parse_spec(env["UNIDOMAIN_LLM"], "environment UNIDOMAIN_LLM"))
+    return values
+
+
+def load_config(
+    config_file: Path | None = None,
+    *,
+    spec: str | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    env: Mapping[str, str] | None = None,
+) -> LLMConfig:
+    """Resolve the configuration: defaults < TOML file < environment < `spec` and `overrides`.
+
+    `config_file` defaults to $UNIDOMAIN_CONFIG when set. `overrides` are CLI flag values by
+    field name; None values are ignored so unset flags keep lower layers.
+    """
+    env = os.environ if env is None else env
+    values: dict[str, Any] = {"cache_dir": default_cache_dir(env)}
+    stages: dict[str, StageOverride] = {}
+    prices: dict[str, Price] = {}
+    sources = ["defaults"]
+    if config_file is None and env.get("UNIDOMAIN_CONFIG"):
+        config_file = Path(env["UNIDOMAIN_CONFIG"]).expanduser()
+    if config_file is not None:
+        file_values, stages, prices = _read_file(config_file)
+        values.update(file_values)
+        sources.append(f"file:{config_file}")
+    env_values = _from_env(env)
+    if env_values:
+        values.update(env_values)
+        sources.append("env")
+    flag_values: dict[str, Any] = {}
+    for name, value in (overrides or {}).items():
+        if value is None:
+            continue
+        if name not in _FIELDS:
+            raise ConfigError(f"unknown LLM setting '{name}'")
+        flag_values[name] = _convert(name, value, f"--{name.replace('_', '-')}")
+    if spec:
+        flag_values.update(parse_spec(spec))
+    if flag_values:
+        values.update(flag_values)
+        sources.append("flags")
+    # The cache path is derived from the cache dir unless some layer set it explicitly.
+    config = LLMConfig(prices=prices, stages=stages, sources=tuple(sources), **values)
+    if config.backend is BackendKind.SCRIPTED and config.script_path is None:
+        raise ConfigError("the scripted backend needs a script file: --llm scripted:PATH")
+    if config.backend is BackendKind.REPLAY and not config.resolved_cache_path.exists():
+        raise ConfigError(f"{config.resolved_cache_path}: replay cache not found")
+    return config

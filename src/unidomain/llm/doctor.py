@@ -1,0 +1,50 @@
+"""Doctor section "llm": the resolved configuration (never the key) and an optional ping."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import unidomain.doctor
+from unidomain.errors import UnidomainError
+
+
+def check(ping: bool) -> dict[str, Any]:
+    """Resolved LLM settings; with `ping`, list the endpoint's models and time the request."""
+    from unidomain.llm.client import redact
+    from unidomain.llm.config import BackendKind, load_config
+
+    try:
+        config = load_config()
+    except UnidomainError as exc:
+        return {"ok": False, "error": str(exc)}
+    report: dict[str, Any] = {"ok": True, **config.describe()}
+    if config.backend is BackendKind.REPLAY:
+        report["cache_exists"] = config.resolved_cache_path.exists()
+    if not ping:
+        return report
+    if config.backend is not BackendKind.OPENAI:
+        report["ping"] = f"skipped: backend is {config.backend.value}"
+        return report
+    key = config.api_key()
+    if key is None:
+        report.update(ok=False, ping=f"no API key: ${config.api_key_env} is not set")
+        return report
+    from unidomain.llm.backend import OpenAIBackend
+    from unidomain.llm.errors import TransportError
+
+    backend = OpenAIBackend(config.base_url, key, config.timeout)
+    started = time.monotonic()
+    try:
+        models = backend.list_models(timeout=min(config.timeout, 10.0))
+    except TransportError as exc:
+        report.update(ok=False, ping=f"failed: {redact(exc.reason, [key])}")
+        return report
+    finally:
+        backend.close()
+    report["ping"] = f"ok in {time.monotonic() - started:.3f} s, {len(models)} model(s)"
+    report["model_listed"] = config.model in models
+    return report
+
+
+unidomain.doctor.add_section("llm", check)

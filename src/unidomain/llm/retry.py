@@ -1,0 +1,103 @@
+"""Retry policy: exponential backoff with jitter; Retry-After honoured; only transient errors."""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import random
+import time
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass
+from typing import TypeVar
+
+from unidomain.llm.errors import TransportError
+
+T = TypeVar("T")
+log = logging.getLogger("unidomain.llm")
+
+
+@dataclass(frozen=True)
+class RetryPolicy:
+    """How often and how long to wait between attempts of one request."""
+
+    max_attempts: int = 6
+    base: float = 1.0
+    max_delay: float = 60.0
+    # Full jitter on this fraction of each delay, so a batch that failed together spreads out.
+    jitter: float = 0.5
+    # A Retry-After longer than this is not waited for: the call fails at once.
+    retry_after_max: float = 300.0
+
+    def delay(self, attempt: int, error: TransportError, rng: random.Random) -> float:
+        """Seconds to wait after failed attempt number `attempt` (1-based)."""
+        backoff = min(self.max_delay, self.base * (2 ** (attempt - 1)))
+        backoff *= 1.0 - self.jitter * rng.random()
+        if error.retry_after is not None and error.retry_after > 0:
+            return error.retry_after  # the server said how long; wait exactly that
+        return backoff
+
+    def should_retry(self, attempt: int, error: TransportError) -> bool:
+        """Whether another attempt follows failed attempt `attempt`."""
+        if not error.retryable or attempt >= self.max_attempts:
+            return False
+        return error.retry_after is None or error.retry_after <= self.retry_after_max
+
+
+@dataclass
+class Attempts:
+    """What happened across the attempts of one request."""
+
+    count: int = 0
+    waited_s: float = 0.0
+    last_error: TransportError | None = None
+
+
+def _note(attempts: Attempts, error: TransportError, delay: float) -> None:
+    attempts.waited_s += delay
+    log.warning("LLM request failed (%s); attempt %d, retrying in %.2f s",
+                error.reason, attempts.count, delay)
+
+
+def call_with_retry(
+    send: Callable[[], T],
+    policy: RetryPolicy,
+    attempts: Attempts,
+    *,
+    rng: random.Random | None = None,
+    sleep: Callable[[float], None] = time.sleep,
+) -> T:
+    """Run `send` until it succeeds, a non-retryable error, or the attempts run out."""
+    rng = rng or random.Random()
+    while True:
+        attempts.count += 1
+        try:
+            return send()
+        except TransportError as error:
+            attempts.last_error = error
+            if not policy.should_retry(attempts.count, error):
+                raise
+            delay = policy.delay(attempts.count, error, rng)
+            _note(attempts, error, delay)
+            sleep(delay)
+
+
+async def acall_with_retry(
+    send: Callable[[], Awaitable[T]],
+    policy: RetryPolicy,
+    attempts: Attempts,
+    *,
+    rng: random.Random | None = None,
+) -> T:
+    """Async `call_with_retry`."""
+    rng = rng or random.Random()
+    while True:
+        attempts.count += 1
+        try:
+            return await send()
+        except TransportError as error:
+            attempts.last_error = error
+            if not policy.should_retry(attempts.count, error):
+                raise
+            delay = policy.delay(attempts.count, error, rng)
+            _note(attempts, error, delay)
+            await asyncio.sleep(delay)
