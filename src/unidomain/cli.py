@@ -25,6 +25,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.pddl.commands",
     "unidomain.planner.commands",
     "unidomain.doctor",
+    "unidomain.llm.commands",
 ]
 
 

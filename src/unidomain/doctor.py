@@ -17,7 +17,7 @@ Section = Callable[[bool], dict[str, Any]]
 SECTIONS: dict[str, Section] = {}
 
 # Modules that contribute a doctor section when imported (kept lazy so doctor stays fast).
-SECTION_MODULES: list[str] = ["unidomain.planner.doctor"]
+SECTION_MODULES: list[str] = ["unidomain.planner.doctor", "unidomain.llm.doctor"]
 
 
 def add_section(name: str, check: Section) -> None:
