@@ -92,12 +92,12 @@ class _Builder:
     def warn(self, code: str, message: str, pos: SourcePos | None) -> None:
         self.diags.append(Diagnostic.at(Severity.WARNING, code, message, pos, self.file))
 
-    def repair(self, code: str, message: str, pos: SourcePos | None) -> None:
-        """A repair in lenient mode (warning), an error in strict mode."""
+    def repair(self, code: str, problem: str, fix: str, pos: SourcePos | None) -> None:
+        """Lenient mode repairs (a warning saying what was done); strict mode reports an error."""
         if self.lenient:
-            self.warn(code, message, pos)
+            self.warn(code, f"{problem}; {fix}", pos)
         else:
-            self.error(code.replace("repair-", ""), message, pos)
+            self.error(code.replace("repair-", ""), problem, pos)
 
     def unsupported(self, construct: str, pos: SourcePos | None) -> None:
         self.error(
@@ -163,7 +163,8 @@ class _Builder:
                     and item.text[1].isalpha():
                 self.repair(
                     "repair-whitespace",
-                    f"'{item.raw}' in {what} read as '- {item.raw[1:]}' (missing whitespace)",
+                    f"missing whitespace in '{item.raw}' in {what}",
+                    f"read as '- {item.raw[1:]}'",
                     item.pos,
                 )
                 if self.lenient:
@@ -197,7 +198,8 @@ class _Builder:
                 tname = str(tp) if isinstance(tp, Symbol) else "?"
                 self.repair(
                     "repair-typed-atom",
-                    f"removed type '- {tname}' written inside atom '{head.raw}'",
+                    f"type '- {tname}' written inside atom '{head.raw}'",
+                    "removed",
                     item.pos,
                 )
                 i += 2
@@ -398,7 +400,8 @@ class _Builder:
                 self.repair(
                     "repair-duplicate-section",
                     f"section '{head}' appears again (first at line "
-                    f"{seen_sections[head].line}); merged",
+                    f"{seen_sections[head].line})",
+                    "merged",
                     sec.pos,
                 )
             seen_sections.setdefault(head, sec.pos)
@@ -439,7 +442,8 @@ class _Builder:
                     self.repair(
                         "repair-duplicate-action",
                         f"action '{op.name}' defined again (first at line "
-                        f"{first.line if first else '?'}); the last definition is kept",
+                        f"{first.line if first else '?'})",
+                        "the last definition is kept",
                         op.pos,
                     )
                     del dom.operators[op.name]
@@ -482,6 +486,7 @@ class _Builder:
                 self.repair(
                     "repair-parameter-name",
                     f"parameter '{p.name}' of predicate '{item.head}' lacks '?'",
+                    f"read as '?{p.name}'",
                     p.pos,
                 )
         params = [TypedName(p.name if p.name.startswith("?") else "?" + p.name, p.type, p.pos)
@@ -527,7 +532,8 @@ class _Builder:
             if key.text in fields:
                 self.repair(
                     "repair-duplicate-section",
-                    f"'{key.text}' given twice in action '{name}'; the last is kept",
+                    f"'{key.text}' given twice in action '{name}'",
+                    "the last is kept",
                     key.pos,
                 )
             if key.text == ":vars":
@@ -627,7 +633,8 @@ class _Builder:
             if head in seen:
                 self.repair(
                     "repair-duplicate-section",
-                    f"section '{head}' appears again (first at line {seen[head].line}); merged",
+                    f"section '{head}' appears again (first at line {seen[head].line})",
+                    "merged",
                     sec.pos,
                 )
             seen.setdefault(head, sec.pos)
@@ -713,16 +720,19 @@ class _Builder:
         return None
 
 
-def _case_diagnostics(variants: dict[str, set[str]], file: str | None) -> list[Diagnostic]:
+def _case_diagnostics(
+    variants: dict[str, dict[str, SourcePos]], file: str | None
+) -> list[Diagnostic]:
     out = []
     for low, spellings in sorted(variants.items()):
         if len(spellings) > 1 and not low.startswith(":") and low not in _KEYWORDS:
             names = ", ".join(sorted(spellings))
+            second = sorted(spellings.values(), key=lambda p: (p.line, p.column))[1]
             out.append(
-                Diagnostic(
+                Diagnostic.at(
                     Severity.INFO, "case-normalized",
                     f"'{low}' is written as {names}; PDDL names are case-insensitive",
-                    file,
+                    second, file,
                 )
             )
     return out

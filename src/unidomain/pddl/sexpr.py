@@ -64,7 +64,7 @@ class ParsedText:
 
     form: SList | None
     diagnostics: list[Diagnostic] = field(default_factory=list)
-    case_variants: dict[str, set[str]] = field(default_factory=dict)
+    case_variants: dict[str, dict[str, SourcePos]] = field(default_factory=dict)
 
 
 class _Scanner:
@@ -75,7 +75,7 @@ class _Scanner:
         self.file = file
         self.lenient = lenient
         self.diags = diags
-        self.case_variants: dict[str, set[str]] = {}
+        self.case_variants: dict[str, dict[str, SourcePos]] = {}
         self._line_starts = [0]
         for m in re.finditer("\n", text):
             self._line_starts.append(m.end())
@@ -143,8 +143,9 @@ class _Scanner:
     def symbol(self, raw: str, offset: int) -> Symbol:
         """A lower-cased symbol; remembers spellings so case differences can be reported."""
         low = raw.lower()
-        self.case_variants.setdefault(low, set()).add(raw)
-        return Symbol(low, raw, self.position(offset))
+        pos = self.position(offset)
+        self.case_variants.setdefault(low, {}).setdefault(raw, pos)
+        return Symbol(low, raw, pos)
 
 
 def _blank_fences(
@@ -209,9 +210,22 @@ def parse_define(
         )
         diags.append(Diagnostic.at(sev, code, msg, scanner.position(first)))
     form, end = _parse_form(scanner, start, diags)
-    scanner_tail = _strip_comments(text[end:]) if end is not None else ""
-    if form is not None and end is not None and scanner_tail.strip():
-        _report_tail(scanner, end, text, lenient, diags)
+    if form is None or end is None:
+        return ParsedText(form, diags, scanner.case_variants)
+    # Text after the form, up to the next (define ...) form if the text holds several.
+    later = [s for s in starts if s >= end]
+    stop = later[0] if later else len(text)
+    if _strip_comments(text[end:stop]).strip():
+        _report_tail(scanner, end, text[:stop], lenient, diags)
+    if later:
+        sev = Severity.WARNING if lenient else Severity.ERROR
+        diags.append(
+            Diagnostic.at(
+                sev, "repair-prose" if lenient else "syntax",
+                f"ignored another (define ...) form; only the {kind or 'first'} form is read",
+                scanner.position(later[0]),
+            )
+        )
     return ParsedText(form, diags, scanner.case_variants)
 
 
@@ -222,7 +236,7 @@ def _strip_comments(text: str) -> str:
 def _report_tail(
     scanner: _Scanner, end: int, text: str, lenient: bool, diags: list[Diagnostic]
 ) -> None:
-    tokens = scanner.tokens(end)
+    tokens = [(t, off) for t, off in scanner.tokens(end) if off < len(text)]
     tail_keywords = [
         (t, off) for t, off in tokens if t.lower() in SECTION_HEADS | ACTION_KEYS
     ]

@@ -208,9 +208,13 @@ def status_for_exit(code: int | None, has_plan: bool, optimal: bool) -> tuple[Pl
         reason = _EXIT_REASON.get(code, "")
         if has_plan:
             return PlanStatus.SOLVED_SATISFICING, reason + "; the best plan found is reported"
-    if code is None or code < 0:
-        sig = -code if code is not None else 0
-        return PlanStatus.ERROR, f"planner killed by signal {sig}"
+    # A component killed by SIGXCPU hit the CPU-time limit the driver set; the driver passes
+    # the signal on as a negative code or as 256 - signal.
+    if code in (-signal.SIGXCPU, 256 - signal.SIGXCPU):
+        return PlanStatus.TIMEOUT, "the CPU time limit was reached"
+    if code is None or code < 0 or code > 128:
+        sig = -code if code is not None and code < 0 else (code - 256 if code else 0)
+        return PlanStatus.ERROR, f"planner killed by signal {abs(sig)}"
     if code in _EXIT_STATUS:
         return _EXIT_STATUS[code], _EXIT_REASON[code]
     return PlanStatus.ERROR, f"unexpected planner exit code {code}"

@@ -1,0 +1,5 @@
+(define (problem bowl-to-table)
+  (:domain rack_bowl)
+  (:objects arm - robot bowl - object rack1 - rack table1 - table)
+  (:init (hand_free arm) (on_rack bowl rack1) (clear_surface table1))
+  (:goal (and (on_table bowl table1) (hand_free arm))))

@@ -1,0 +1,5 @@
+"""`python -m unidomain` runs the CLI."""
+
+from unidomain.cli import main
+
+main()
