@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import pytest
@@ -105,8 +106,8 @@ def test_input_errors_do_not_reach_the_planner(tmp_path: Path) -> None:
 
 def _tower_problem(n: int) -> str:
     blocks = [f"b{i}" for i in range(n)]
-    on = " ".join(f"(on {a} {b})" for a, b in zip(blocks, blocks[1:]))
-    goal = " ".join(f"(on {b} {a})" for a, b in zip(blocks, blocks[1:]))
+    on = " ".join(f"(on {a} {b})" for a, b in itertools.pairwise(blocks))
+    goal = " ".join(f"(on {b} {a})" for a, b in itertools.pairwise(blocks))
     return (f"(define (problem tower) (:domain blocks) (:objects {' '.join(blocks)} - block)"
             f" (:init (handempty) (clear b0) (ontable {blocks[-1]}) {on})"
             f" (:goal (and {goal})))")
