@@ -35,7 +35,7 @@ def ask(
     model: str | None = typer.Option(None, "--model", help="Model id (overrides config)."),
     base_url: str | None = typer.Option(None, "--base-url", help="OpenAI-compatible endpoint."),
     config_file: Path | None = typer.Option(
-        None, "--config", help="TOML config file with an [llm] table (default $UNIDOMAIN_CONFIG)."
+        None, "--config", help="TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
     ),
     cache_mode: str | None = typer.Option(
         None, "--cache-mode", help="read-write, read-only, replay or off."

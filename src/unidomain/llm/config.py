@@ -154,6 +154,16 @@ class LLMConfig:
     sources: tuple[str, ...] = ("defaults",)
 
     def __post_init__(self) -> None:
+        # Accept plain strings from Python callers for the enum fields.
+        for name, kind in (("backend", BackendKind), ("cache_mode", CacheMode),
+                           ("json_mode", JSONMode)):
+            value = getattr(self, name)
+            if not isinstance(value, kind):
+                object.__setattr__(self, name, kind(value))
+        for name in ("cache_dir", "cache_path", "script_path"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, Path):
+                object.__setattr__(self, name, Path(value))
         if self.cache_path is None:  # derived default
             object.__setattr__(self, "cache_path", self.cache_dir / CACHE_FILENAME)
         if self.backend is BackendKind.REPLAY:
@@ -241,13 +251,19 @@ class LLMConfig:
 def _to_float(value: Any) -> float:
     if isinstance(value, bool):
         raise ValueError("expected a number")
-    return float(value)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError("expected a number") from None
 
 
 def _to_int(value: Any) -> int:
     if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
         raise ValueError("expected an integer")
-    return int(value)
+    try:
+        return int(value)
+    except (TypeError, ValueError):
+        raise ValueError("expected an integer") from None
 
 
 def _to_str(value: Any) -> str:

@@ -134,12 +134,13 @@ def _clean_json(text: str) -> tuple[str, list[int]]:
     return "".join(out), origin
 
 
-def _candidates(text: str) -> list[str]:
-    """Places JSON may be in an answer: fenced blocks (json-labelled first), then the whole."""
-    fenced = [(m.group(1).lower(), m.group(2)) for m in _FENCE.finditer(text)]
-    ordered = [body for label, body in fenced if label in ("json", "jsonc", "json5")]
-    ordered += [body for label, body in fenced if label not in ("json", "jsonc", "json5")]
-    return [*ordered, text]
+def _candidates(text: str) -> list[tuple[int, str]]:
+    """(offset, text) of places JSON may be: fenced blocks (json-labelled first), the whole."""
+    labels = ("json", "jsonc", "json5")
+    fenced = [(m.group(1).lower(), m.start(2), m.group(2)) for m in _FENCE.finditer(text)]
+    ordered = [(at, body) for label, at, body in fenced if label in labels]
+    ordered += [(at, body) for label, at, body in fenced if label not in labels]
+    return [*ordered, (0, text)]
 
 
 def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
@@ -151,14 +152,14 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
     """
     cut_off = finish_reason == "length"
     first_problem: ExtractionError | None = None
-    for candidate in _candidates(text):
+    for offset, candidate in _candidates(text):
         pos = 0
         while (match := _BRACKET.search(candidate, pos)) is not None:
             seg = _json_segment(candidate, match.start())
             pos = seg.end  # never look inside a value that was tried as a whole
             body = candidate[seg.start:seg.end]
             if not seg.closed:
-                line, col = _line_col(candidate, seg.start)
+                line, col = _line_col(text, offset + seg.start)
                 reason = (
                     "the answer was cut off by the output token limit before the JSON was "
                     "complete" if cut_off else
@@ -174,9 +175,9 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
                 # Prose like "{like this}" is skipped; only report what looks like JSON.
                 if first_problem is None and len(body) > 2 and ('"' in body or ":" in body):
                     at = origin[exc.pos] if exc.pos < len(origin) else len(body)
-                    line, col = _line_col(body, at)
+                    line, col = _line_col(text, offset + seg.start + at)
                     first_problem = ExtractionError(
-                        f"invalid JSON at line {line}, column {col} of the JSON value: "
+                        f"invalid JSON at line {line}, column {col} of the answer: "
                         f"{exc.msg}, near `{_snippet(body, at)}`"
                     )
     if first_problem is not None:
@@ -340,7 +341,7 @@ class JSONConversation(Generic[T]):
 # PDDL
 
 
-_DEFINE = re.compile(r"\(\s*define\b", re.I)
+_DEFINE = re.compile(r"\(\s*define\s*\(", re.I)
 _KIND = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\b", re.I)
 
 
