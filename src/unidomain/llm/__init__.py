@@ -1,54 +1,45 @@
-"""LLM and VLM layer: one client for OpenAI-compatible endpoints, with cache, retries and ledger."""
+"""LLM and VLM layer: one client for OpenAI-compatible endpoints, with cache, retries and ledger.
 
-from unidomain.llm.cache import CacheMode, ResponseCache
-from unidomain.llm.client import LLMClient, LLMResponse
-from unidomain.llm.config import LLMConfig, load_config
-from unidomain.llm.errors import (
-    ExtractionError,
-    LLMCallError,
-    LLMDisabledError,
-    LLMError,
-    ReplayMissError,
-    StructuredOutputError,
-)
-from unidomain.llm.messages import (
-    Message,
-    assistant,
-    image_from_array,
-    image_from_file,
-    system,
-    user,
-)
-from unidomain.llm.structured import (
-    StructuredResult,
-    StructuredStatus,
-    extract_json,
-    extract_pddl,
-    extract_pddl_blocks,
-)
+Names are loaded on first use so that importing the CLI does not import the `openai` package.
+"""
 
-__all__ = [
-    "CacheMode",
-    "ExtractionError",
-    "LLMCallError",
-    "LLMClient",
-    "LLMConfig",
-    "LLMDisabledError",
-    "LLMError",
-    "LLMResponse",
-    "Message",
-    "ReplayMissError",
-    "ResponseCache",
-    "StructuredOutputError",
-    "StructuredResult",
-    "StructuredStatus",
-    "assistant",
-    "extract_json",
-    "extract_pddl",
-    "extract_pddl_blocks",
-    "image_from_array",
-    "image_from_file",
-    "load_config",
-    "system",
-    "user",
-]
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "CacheMode": "unidomain.llm.config",
+    "LLMConfig": "unidomain.llm.config",
+    "load_config": "unidomain.llm.config",
+    "ResponseCache": "unidomain.llm.cache",
+    "LLMClient": "unidomain.llm.client",
+    "LLMResponse": "unidomain.llm.client",
+    "ExtractionError": "unidomain.llm.errors",
+    "LLMCallError": "unidomain.llm.errors",
+    "LLMDisabledError": "unidomain.llm.errors",
+    "LLMError": "unidomain.llm.errors",
+    "ReplayMissError": "unidomain.llm.errors",
+    "StructuredOutputError": "unidomain.llm.errors",
+    "Message": "unidomain.llm.messages",
+    "assistant": "unidomain.llm.messages",
+    "image_from_array": "unidomain.llm.messages",
+    "image_from_file": "unidomain.llm.messages",
+    "system": "unidomain.llm.messages",
+    "user": "unidomain.llm.messages",
+    "StructuredResult": "unidomain.llm.structured",
+    "StructuredStatus": "unidomain.llm.structured",
+    "extract_json": "unidomain.llm.structured",
+    "extract_pddl": "unidomain.llm.structured",
+    "extract_pddl_blocks": "unidomain.llm.structured",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    """Import the module that defines `name` when it is first asked for."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'unidomain.llm' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)

@@ -252,6 +252,8 @@ class LLMClient:
                 raise self._replay_miss(call)
             return None
         if hit.kind == KIND_REJECTED:
+            with self._lock:
+                self._rejects_format.add((call.settings.base_url, call.settings.model))
             self._record(call, Outcome.REJECTED_RESPONSE_FORMAT, CacheUse.HIT, requests=0,
                          latency=time.monotonic() - started)
             raise _RejectedFormat

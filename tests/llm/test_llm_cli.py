@@ -1,0 +1,167 @@
+"""`unidomain llm ask` and the doctor section, run through the real CLI entry point."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+from llm_testutil import clean_env, run_cli
+from PIL import Image
+
+from unidomain.llm.config import CACHE_FILENAME
+from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.llm.scripted import Reply
+
+
+def test_must_show_429_then_500_then_success_then_cache_hit(
+    fake_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    fake_server.add(Reply.error(429, retry_after=1), Reply.error(500),
+                    "Hi! How can I help you today?")
+    env = clean_env(OPENAI_BASE_URL=fake_server.base_url, UNIDOMAIN_CACHE_DIR=str(tmp_path),
+                    UNIDOMAIN_LLM_BACKOFF_BASE="0.05")
+    started = time.monotonic()
+    first = run_cli(["llm", "ask", "hi", "--json"], env)
+    assert first.returncode == 0, first.stderr.decode()
+    out = json.loads(first.stdout)
+    assert out["answer"] == "Hi! How can I help you today?"
+    assert (out["cached"], out["requests"]) == (False, 3)
+    assert [r.status for r in fake_server.chat_requests] == [429, 500, 200]
+    gap = fake_server.chat_requests[1].at - fake_server.chat_requests[0].at
+    assert gap >= 1.0  # Retry-After: 1 was honoured
+    assert time.monotonic() - started >= 1.0
+
+    second = run_cli(["llm", "ask", "hi", "--json"], env)
+    assert second.returncode == 0, second.stderr.decode()
+    again = json.loads(second.stdout)
+    assert again["answer"] == out["answer"]
+    assert (again["cached"], again["requests"]) == (True, 0)
+    assert len(fake_server.requests) == 3  # zero new requests
+
+    plain = run_cli(["llm", "ask", "hi"], env)
+    assert plain.stdout == b"Hi! How can I help you today?\n"
+
+
+def test_image_answer_json_and_replay_byte_for_byte(
+    fake_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    image = tmp_path / "scene.png"
+    pixels = np.zeros((600, 800, 3), np.uint8)
+    pixels[:, 400:] = (30, 160, 60)
+    Image.fromarray(pixels).save(image)
+    fake_server.add("The left half is black; the right half looks like a green table.  ",
+                    match="Describe")
+    fake_server.add('Here are the objects:\n```json\n{"objects": ["table", "cloth",],\n'
+                    '"count": 2}\n```\nAnything else?', match="objects")
+    run = tmp_path / "run"
+    env = clean_env(UNIDOMAIN_LLM_BASE_URL=fake_server.base_url,
+                    UNIDOMAIN_CACHE_DIR=str(tmp_path / "cache"), UNIDOMAIN_LLM_IMAGE_MAX_SIDE="256")
+    describe = ["llm", "ask", "Describe this scene.", "--image", str(image), "--stage", "proposal",
+                "--run-dir", str(run)]
+    objects = ["llm", "ask", "List the objects.", "--answer-json", "--stage", "grounding"]
+    recorded = [run_cli(describe, env), run_cli(objects, env)]
+    for proc in recorded:
+        assert proc.returncode == 0, proc.stderr.decode()
+    assert json.loads(recorded[1].stdout) == {"count": 2, "objects": ["table", "cloth"]}
+    seen = fake_server.chat_requests
+    assert len(seen) == 2 and fake_server.shape_errors == []
+    assert seen[0].stage == "proposal"
+    assert seen[0].messages[0]["content"][1]["image_url"]["url"].startswith("data:image/png")
+    assert seen[1].body["response_format"] == {"type": "json_object"}
+    trace = [json.loads(x) for x in (run / "trace.jsonl").read_text().splitlines()]
+    assert [x["stage"] for x in trace] == ["proposal"]
+    assert json.loads((run / "summary.json").read_text())["llm"]["calls"] == 1
+
+    cache = tmp_path / "cache" / CACHE_FILENAME
+    # Same settings (the image size is part of the request), but the cache alone answers.
+    replay_env = clean_env(UNIDOMAIN_LLM_BASE_URL=fake_server.base_url,
+                           UNIDOMAIN_LLM_IMAGE_MAX_SIDE="256")
+    replayed = [run_cli([*describe[:-2], "--llm", f"replay:{cache}"], replay_env),
+                run_cli([*objects, "--llm", f"replay:{cache.parent}"], replay_env)]
+    for got, want in zip(replayed, recorded, strict=True):
+        assert got.returncode == 0, got.stderr.decode()
+        assert got.stdout == want.stdout
+    assert len(fake_server.requests) == 2  # replay made no HTTP request
+
+    miss = run_cli(["llm", "ask", "Something new.", "--stage", "revision",
+                    "--llm", f"replay:{cache}"], replay_env)
+    assert miss.returncode == 2
+    err = miss.stderr.decode().strip()
+    assert err.startswith("error: ") and len(err.splitlines()) == 1
+    assert "stage 'revision'" in err and "prompt '" in err
+
+
+def test_clear_errors(tmp_path: Path) -> None:
+    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path))
+    off = run_cli(["llm", "ask", "hi", "--llm", "off"], env)
+    assert off.returncode == 2
+    assert off.stderr.decode().strip() == (
+        "error: stage 'ask' (prompt '" + off.stderr.decode().split("prompt '")[1].split("'")[0]
+        + "') needs a model, but the LLM layer is off (--llm off); choose a backend with --llm")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[llm]\ntemperature = 'warm'\n")
+    proc = run_cli(["llm", "ask", "hi", "--config", str(bad)], env)
+    assert proc.returncode == 2
+    assert proc.stderr.decode().strip() == (
+        f"error: {bad}: [llm]: temperature: expected a number, got 'warm'")
+    proc = run_cli(["llm", "ask", "hi", "--llm", f"replay:{tmp_path}/none.sqlite"], env)
+    assert proc.returncode == 2 and "replay cache not found" in proc.stderr.decode()
+    proc = run_cli(["llm", "ask", "hi", "--image", str(tmp_path / "nope.png"),
+                    "--base-url", "http://127.0.0.1:9/v1"], env)
+    assert proc.returncode == 2 and "nope.png: image file not found" in proc.stderr.decode()
+    hosted = run_cli(["llm", "ask", "hi", "--base-url", "https://api.example.com/v1"], env)
+    assert hosted.returncode == 2 and "no API key for https://api.example.com/v1: set " \
+        "$OPENAI_API_KEY" in hosted.stderr.decode()
+    for proc in (off, hosted):
+        assert b"Traceback" not in proc.stderr
+
+
+def test_endpoint_down_is_reported_with_attempts(tmp_path: Path) -> None:
+    with fake_openai_server() as server:
+        url = server.base_url  # a port that is free again once the server stops
+    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_MAX_ATTEMPTS="3",
+                    UNIDOMAIN_LLM_BACKOFF_BASE="0.01")
+    proc = run_cli(["llm", "ask", "hi", "--base-url", url], env)
+    assert proc.returncode == 1
+    last = proc.stderr.decode().strip().splitlines()[-1]
+    assert last.startswith("error: LLM call failed for stage 'ask'")
+    assert "after 3 attempt(s): connection error" in last
+
+
+def test_scripted_backend_from_file(tmp_path: Path) -> None:
+    script = tmp_path / "script.json"
+    script.write_text(json.dumps({"rules": [
+        {"stage": "ask", "match": "capital", "replies": ["Paris, of course."]},
+        {"replies": [{"status": 500}, "fallback answer"]},
+    ]}))
+    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_BACKOFF_BASE="0.01")
+    proc = run_cli(["llm", "ask", "What is the capital of France?", "--llm",
+                    f"scripted:{script}", "--cache-mode", "off"], env)
+    assert proc.returncode == 0 and proc.stdout == b"Paris, of course.\n"
+    proc = run_cli(["llm", "ask", "Anything?", "--llm", f"scripted:{script}", "--json",
+                    "--cache-mode", "off"], env)
+    out = json.loads(proc.stdout)
+    assert (out["answer"], out["requests"]) == ("fallback answer", 2)
+    script.write_text('{"rules": [{"replies": "not a list"}]}')
+    proc = run_cli(["llm", "ask", "x", "--llm", f"scripted:{script}"], env)
+    assert proc.returncode == 2 and "rule 1: needs a \"replies\" list" in proc.stderr.decode()
+
+
+def test_doctor_shows_config_without_key_and_pings(fake_server: FakeOpenAIServer,
+                                                   tmp_path: Path) -> None:
+    key = "sk-doctor-secret-4242424242"
+    env = clean_env(OPENAI_BASE_URL=fake_server.base_url, OPENAI_API_KEY=key,
+                    UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_MODEL="fake-model")
+    proc = run_cli(["doctor", "--json", "--ping"], env)
+    assert proc.returncode == 0, proc.stderr.decode()
+    assert key.encode() not in proc.stdout
+    llm = json.loads(proc.stdout)["llm"]
+    assert llm["ok"] is True and llm["api_key_set"] is True
+    assert llm["base_url"] == fake_server.base_url and llm["model"] == "fake-model"
+    assert llm["ping"].startswith("ok in ") and llm["model_listed"] is True
+    assert [r.path for r in fake_server.requests] == ["/v1/models"]
+    plain = run_cli(["doctor"], env)
+    assert plain.returncode == 0 and b"api_key_set" in plain.stdout and key.encode() not in (
+        plain.stdout)
