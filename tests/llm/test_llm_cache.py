@@ -1,4 +1,4 @@
-"""Response cache: hits and misses, read-only, off, replay byte for byte, replay misses, processes."""
+"""Response cache: hit, miss, read-only, off, replay byte for byte, replay misses, processes."""
 
 from __future__ import annotations
 
@@ -183,7 +183,7 @@ def test_replay_miss_names_stage_and_prompt(
 def test_broken_cache_file_is_an_input_error(tmp_path: Path) -> None:
     path = tmp_path / "llm-cache.sqlite"
     path.write_text("this is not a database")
-    with pytest.raises(InputError, match="llm-cache.sqlite: not a usable LLM cache"):
+    with pytest.raises(InputError, match=r"llm-cache\.sqlite: not a usable LLM cache"):
         ResponseCache(path)
 
 

@@ -35,7 +35,8 @@ def test_trace_and_totals(
     client.complete("What is in the bowl?", stage="proposal", prompt_id="p/bowl")
 
     lines = [json.loads(x) for x in (run / "trace.jsonl").read_text().splitlines()]
-    assert [(x["stage"], x["prompt_id"], x["cache"], x["outcome"], x["requests"]) for x in lines] == [
+    got = [(x["stage"], x["prompt_id"], x["cache"], x["outcome"], x["requests"]) for x in lines]
+    assert got == [
         ("grounding", "g/spoon", "miss", "ok", 2),
         ("grounding", "g/spoon", "hit", "ok", 0),
         ("proposal", "p/broken", "miss", "error", 1),
