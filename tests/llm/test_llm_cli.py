@@ -7,7 +7,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from llm_testutil import clean_env, run_cli
+import pytest
+from llm_testutil import call_main, clean_env, run_cli
 from PIL import Image
 
 from unidomain.llm.config import CACHE_FILENAME
@@ -93,29 +94,34 @@ def test_image_answer_json_and_replay_byte_for_byte(
     assert "stage 'revision'" in err and "prompt '" in err
 
 
-def test_clear_errors(tmp_path: Path) -> None:
-    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path))
-    off = run_cli(["llm", "ask", "hi", "--llm", "off"], env)
-    assert off.returncode == 2
-    assert off.stderr.decode().strip() == (
-        "error: stage 'ask' (prompt '" + off.stderr.decode().split("prompt '")[1].split("'")[0]
-        + "') needs a model, but the LLM layer is off (--llm off); choose a backend with --llm")
+def test_clear_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                      capsys: pytest.CaptureFixture[str]) -> None:
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path)}
+
+    def cli(*args: str) -> tuple[int, str]:
+        code, _, err = call_main(list(args), env, monkeypatch, capsys)
+        assert "Traceback" not in err
+        return code, err.strip()
+
+    code, err = cli("llm", "ask", "hi", "--llm", "off")
+    assert code == 2 and err.startswith("error: stage 'ask' (prompt '")
+    assert err.endswith("') needs a model, but the LLM layer is off (--llm off); choose a "
+                        "backend with --llm")
     bad = tmp_path / "bad.toml"
     bad.write_text("[llm]\ntemperature = 'warm'\n")
-    proc = run_cli(["llm", "ask", "hi", "--config", str(bad)], env)
-    assert proc.returncode == 2
-    assert proc.stderr.decode().strip() == (
-        f"error: {bad}: [llm]: temperature: expected a number, got 'warm'")
-    proc = run_cli(["llm", "ask", "hi", "--llm", f"replay:{tmp_path}/none.sqlite"], env)
-    assert proc.returncode == 2 and "replay cache not found" in proc.stderr.decode()
-    proc = run_cli(["llm", "ask", "hi", "--image", str(tmp_path / "nope.png"),
-                    "--base-url", "http://127.0.0.1:9/v1"], env)
-    assert proc.returncode == 2 and "nope.png: image file not found" in proc.stderr.decode()
-    hosted = run_cli(["llm", "ask", "hi", "--base-url", "https://api.example.com/v1"], env)
-    assert hosted.returncode == 2 and "no API key for https://api.example.com/v1: set " \
-        "$OPENAI_API_KEY" in hosted.stderr.decode()
-    for proc in (off, hosted):
-        assert b"Traceback" not in proc.stderr
+    assert cli("llm", "ask", "hi", "--config", str(bad)) == (
+        2, f"error: {bad}: [llm]: temperature: expected a number, got 'warm'")
+    code, err = cli("llm", "ask", "hi", "--llm", f"replay:{tmp_path}/none.sqlite")
+    assert code == 2 and "none.sqlite: replay cache not found" in err
+    code, err = cli("llm", "ask", "hi", "--image", str(tmp_path / "nope.png"),
+                    "--base-url", "http://127.0.0.1:9/v1")
+    assert code == 2 and "nope.png: image file not found" in err
+    code, err = cli("llm", "ask", "hi", "--base-url", "https://api.example.com/v1")
+    assert code == 2
+    assert err == ("error: no API key for https://api.example.com/v1: set $OPENAI_API_KEY"
+                   " (or point api_key_env at the variable that holds it)")
+    code, err = cli("llm", "ask", "hi", "--cache-mode", "sometimes")
+    assert code == 2 and "--cache-mode: cache_mode: expected one of read-write" in err
 
 
 def test_endpoint_down_is_reported_with_attempts(tmp_path: Path) -> None:
@@ -130,23 +136,25 @@ def test_endpoint_down_is_reported_with_attempts(tmp_path: Path) -> None:
     assert "after 3 attempt(s): connection error" in last
 
 
-def test_scripted_backend_from_file(tmp_path: Path) -> None:
+def test_scripted_backend_from_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
     script = tmp_path / "script.json"
     script.write_text(json.dumps({"rules": [
         {"stage": "ask", "match": "capital", "replies": ["Paris, of course."]},
         {"replies": [{"status": 500}, "fallback answer"]},
     ]}))
-    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_BACKOFF_BASE="0.01")
-    proc = run_cli(["llm", "ask", "What is the capital of France?", "--llm",
-                    f"scripted:{script}", "--cache-mode", "off"], env)
-    assert proc.returncode == 0 and proc.stdout == b"Paris, of course.\n"
-    proc = run_cli(["llm", "ask", "Anything?", "--llm", f"scripted:{script}", "--json",
-                    "--cache-mode", "off"], env)
-    out = json.loads(proc.stdout)
-    assert (out["answer"], out["requests"]) == ("fallback answer", 2)
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01"}
+    spec = f"scripted:{script}"
+    code, out, _ = call_main(["llm", "ask", "What is the capital of France?", "--llm", spec,
+                              "--cache-mode", "off"], env, monkeypatch, capsys)
+    assert (code, out) == (0, "Paris, of course.\n")
+    code, out, _ = call_main(["llm", "ask", "Anything?", "--llm", spec, "--json",
+                              "--cache-mode", "off"], env, monkeypatch, capsys)
+    answer = json.loads(out)
+    assert (code, answer["answer"], answer["requests"]) == (0, "fallback answer", 2)
     script.write_text('{"rules": [{"replies": "not a list"}]}')
-    proc = run_cli(["llm", "ask", "x", "--llm", f"scripted:{script}"], env)
-    assert proc.returncode == 2 and "rule 1: needs a \"replies\" list" in proc.stderr.decode()
+    code, _, err = call_main(["llm", "ask", "x", "--llm", spec], env, monkeypatch, capsys)
+    assert code == 2 and err.strip() == f'error: {script}: rule 1: needs a "replies" list'
 
 
 def test_doctor_shows_config_without_key_and_pings(fake_server: FakeOpenAIServer,
