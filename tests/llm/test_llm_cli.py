@@ -173,3 +173,27 @@ def test_doctor_shows_config_without_key_and_pings(fake_server: FakeOpenAIServer
     plain = run_cli(["doctor"], env)
     assert plain.returncode == 0 and b"api_key_set" in plain.stdout and key.encode() not in (
         plain.stdout)
+
+
+def test_readme_demo_with_standalone_fake_server(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import subprocess
+    import sys
+
+    server = subprocess.Popen(
+        [sys.executable, "-m", "unidomain.llm.fakeserver",
+         "--reply", "Hello from the fake server."],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert server.stdout is not None
+        url = server.stdout.readline().strip()
+        assert url.startswith("http://127.0.0.1:") and url.endswith("/v1")
+        env = {"OPENAI_BASE_URL": url, "UNIDOMAIN_CACHE_DIR": str(tmp_path)}
+        assert call_main(["llm", "ask", "hi"], env, monkeypatch, capsys)[:2] == (
+            0, "Hello from the fake server.\n")
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+    replay = ["llm", "ask", "hi", "--llm", f"replay:{tmp_path / CACHE_FILENAME}"]
+    assert call_main(replay, {}, monkeypatch, capsys)[:2] == (0, "Hello from the fake server.\n")

@@ -405,3 +405,41 @@ def client_for(server: FakeOpenAIServer, cache_dir: Path, *, run_dir: Path | Non
                               "backoff_max": 0.05, "timeout": 5.0}
     values.update(settings)
     return LLMClient(LLMConfig(**values), run_dir=run_dir)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """`python -m unidomain.llm.fakeserver`: serve a script in the foreground (for demos)."""
+    import argparse
+    import sys
+
+    from unidomain.errors import UnidomainError
+
+    parser = argparse.ArgumentParser(
+        prog="python -m unidomain.llm.fakeserver",
+        description="A fake OpenAI-compatible server on 127.0.0.1 with scripted replies.")
+    parser.add_argument("--port", type=int, default=0, help="port (default: any free one)")
+    parser.add_argument("--script", type=Path, help="JSON script file of rules and replies")
+    parser.add_argument("--reply", default=None,
+                        help="answer every request not covered by the script with this text")
+    parser.add_argument("--model", default="fake-model", help="model id to report")
+    args = parser.parse_args(argv)
+    try:
+        script = Script.load(args.script) if args.script else Script()
+    except UnidomainError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    if args.reply is not None:
+        script.add(args.reply, repeat_last=True)
+    server = _Server(("127.0.0.1", args.port), _Handler)
+    server.state = _State(script, args.model, None, True)
+    print(f"http://127.0.0.1:{server.server_address[1]}/v1", flush=True)
+    try:
+        server.serve_forever(poll_interval=0.2)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.server_close()
+
+
+if __name__ == "__main__":
+    main()
