@@ -3,6 +3,11 @@
 from __future__ import annotations
 
 import json
+import os
+import re
+import socket
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -175,25 +180,29 @@ def test_doctor_shows_config_without_key_and_pings(fake_server: FakeOpenAIServer
         plain.stdout)
 
 
-def test_readme_demo_with_standalone_fake_server(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    import subprocess
-    import sys
+def test_readme_llm_section_runs(tmp_path: Path) -> None:
+    """The README's "LLM endpoints" shell block runs as written (on a free port, fresh HOME)."""
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    section = readme.split("\n## LLM endpoints\n", 1)[1].split("\n## ", 1)[0]
+    block = re.findall(r"```bash\n(.*?)\n```\n", section, re.S)[0]
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    Image.new("RGB", (640, 480), (90, 60, 30)).save(tmp_path / "scene.png")
+    script = ("set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n"
+              + block.replace("8765", str(port)))
+    path = f"{Path(sys.executable).parent}:{os.environ.get('PATH', '/usr/bin:/bin')}"
+    env = clean_env(HOME=str(tmp_path), PATH=path)
+    proc = subprocess.run(["bash", "-c", script], cwd=tmp_path, env=env, capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    url, out = proc.stdout.split("\n", 1)  # the fake server prints its URL first
+    assert url == f"http://127.0.0.1:{port}/v1"
+    assert out.startswith("Hello from the fake server.\n{\n")
+    assert '"cached": true' in out and '"requests": 0' in out
+    assert '{\n  "objects": [\n    "cup",\n    "plate"\n  ]\n}' in out
+    assert out.splitlines().count("Hello from the fake server.") == 3  # ask, image, replay
+    assert (tmp_path / "out" / "ask" / "trace.jsonl").exists()
+    assert (tmp_path / ".cache" / "unidomain" / CACHE_FILENAME).exists()
+    assert "ok in" in out  # doctor's ping
 
-    server = subprocess.Popen(
-        [sys.executable, "-m", "unidomain.llm.fakeserver",
-         "--reply", "Hello from the fake server."],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        assert server.stdout is not None
-        url = server.stdout.readline().strip()
-        assert url.startswith("http://127.0.0.1:") and url.endswith("/v1")
-        env = {"OPENAI_BASE_URL": url, "UNIDOMAIN_CACHE_DIR": str(tmp_path)}
-        assert call_main(["llm", "ask", "hi"], env, monkeypatch, capsys)[:2] == (
-            0, "Hello from the fake server.\n")
-    finally:
-        server.terminate()
-        server.wait(timeout=10)
-    replay = ["llm", "ask", "hi", "--llm", f"replay:{tmp_path / CACHE_FILENAME}"]
-    assert call_main(replay, {}, monkeypatch, capsys)[:2] == (0, "Hello from the fake server.\n")
