@@ -332,3 +332,40 @@ def test_async_json_repair(fake_server: FakeOpenAIServer, make_client: MakeClien
     result = asyncio.run(make_client().acomplete_json("Plan.", Plan))
     assert result.attempts == 2 and result.value.done
     assert "Expecting value" in fake_server.chat_requests[1].messages[-1]["content"]
+
+
+def test_async_faults_are_retried(fake_server: FakeOpenAIServer, make_client: MakeClient) -> None:
+    fake_server.add(Reply.error(429, retry_after=0.2), Reply.dropped(), Reply.error(502),
+                    "async answer")
+    resp = asyncio.run(make_client().acomplete("async please", stage="baselines.saycan"))
+    assert (resp.text, resp.requests) == ("async answer", 4)
+    assert [r.status for r in fake_server.chat_requests] == [429, 0, 502, 200]
+    assert fake_server.chat_requests[0].stage == "baselines.saycan"
+
+
+def test_async_client_error_is_not_retried(
+    fake_server: FakeOpenAIServer, make_client: MakeClient
+) -> None:
+    fake_server.add(Reply.error(401, "Invalid authentication."), "unreachable")
+    with pytest.raises(LLMAuthError):
+        asyncio.run(make_client().acomplete("hello"))
+    assert len(fake_server.chat_requests) == 1
+
+
+def test_backoff_grows_is_capped_and_jittered() -> None:
+    import random
+
+    from unidomain.llm.errors import TransportError
+    from unidomain.llm.retry import RetryPolicy
+
+    policy = RetryPolicy(max_attempts=10, base=1.0, max_delay=8.0, jitter=0.5)
+    rng = random.Random(0)
+    transient = TransportError("HTTP 500", retryable=True, status=500)
+    for attempt, nominal in [(1, 1.0), (2, 2.0), (3, 4.0), (4, 8.0), (6, 8.0)]:
+        delays = [policy.delay(attempt, transient, rng) for _ in range(200)]
+        assert all(nominal * 0.5 <= d <= nominal for d in delays)
+        assert max(delays) - min(delays) > nominal * 0.3  # really jittered
+    told = TransportError("HTTP 429", retryable=True, status=429, retry_after=2.5)
+    assert policy.delay(1, told, rng) == 2.5
+    assert policy.should_retry(9, transient) and not policy.should_retry(10, transient)
+    assert not policy.should_retry(1, TransportError("HTTP 400", retryable=False, status=400))
