@@ -5,7 +5,6 @@ from __future__ import annotations
 import asyncio
 import base64
 import io
-import itertools
 import time
 from collections.abc import Callable
 
@@ -184,14 +183,14 @@ def test_rejected_response_format_falls_back_to_prompt(
         (Reply.error(429), "429 without Retry-After"),
         (Reply.dropped(), "dropped connection"),
         (Reply.broken_body(), "truncated body"),
-        (Reply.answer("too late", delay_s=0.6), "latency past the timeout"),
+        (Reply.answer("too late", delay_s=1.3), "latency past the timeout"),
     ],
 )
 def test_transient_faults_are_survived(
     fake_server: FakeOpenAIServer, make_client: MakeClient, fault: Reply, name: str
 ) -> None:
     fake_server.add(fault, fault, "Recovered answer.")
-    resp = make_client(timeout=0.3).complete(f"fault: {name}")
+    resp = make_client(timeout=1.0).complete(f"fault: {name}")
     assert resp.text == "Recovered answer."
     assert resp.requests == 3
     assert len(fake_server.chat_requests) == 3
@@ -313,18 +312,29 @@ def test_requests_per_minute_spaces_request_starts(
     fake_server: FakeOpenAIServer, make_client: MakeClient
 ) -> None:
     fake_server.add("ok", repeat_last=True)
-    client = make_client(requests_per_minute=600, max_concurrency=4)  # one per 0.1 s
+    client = make_client(requests_per_minute=300, max_concurrency=4)  # one per 0.2 s
 
     async def batch() -> None:
-        await asyncio.gather(*[client.acomplete(f"q{i}") for i in range(5)])
+        await asyncio.gather(*[client.acomplete(f"q{i}") for i in range(4)])
 
+    started = time.monotonic()
     asyncio.run(batch())
+    assert time.monotonic() - started >= 0.6
     starts = sorted(r.at for r in fake_server.chat_requests)
-    gaps = [b - a for a, b in itertools.pairwise(starts)]
-    # Without the limit all five arrive within milliseconds; with it, one every 0.1 s (the
-    # first gap can be shorter: the first request also waited for its connection).
-    assert len(starts) == 5 and sorted(gaps)[1] >= 0.08
-    assert starts[-1] - starts[0] >= 0.33
+    # Without the limit all four arrive within milliseconds; with it, 0.2 s apart (less the
+    # jitter of a loaded machine on when each one reaches the server).
+    assert len(starts) == 4 and starts[-1] - starts[0] >= 0.45
+
+
+def test_rate_schedule_is_shared_and_exact() -> None:
+    from unidomain.llm.limits import RequestLimiter
+
+    limiter = RequestLimiter(max_concurrency=2, rpm=120)  # one start per 0.5 s
+    waits = [limiter._reserve() for _ in range(4)]
+    assert waits[0] == 0.0
+    for i, wait in enumerate(waits[1:], start=1):
+        assert 0.5 * i - 0.05 <= wait <= 0.5 * i
+    assert RequestLimiter(max_concurrency=2)._reserve() == 0.0  # no rate limit
 
 
 def test_async_json_repair(fake_server: FakeOpenAIServer, make_client: MakeClient) -> None:
