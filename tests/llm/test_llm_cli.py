@@ -51,7 +51,8 @@ def test_must_show_429_then_500_then_success_then_cache_hit(
 
 
 def test_image_answer_json_and_replay_byte_for_byte(
-    fake_server: FakeOpenAIServer, tmp_path: Path
+    fake_server: FakeOpenAIServer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
     image = tmp_path / "scene.png"
     pixels = np.zeros((600, 800, 3), np.uint8)
@@ -81,20 +82,23 @@ def test_image_answer_json_and_replay_byte_for_byte(
     assert json.loads((run / "summary.json").read_text())["llm"]["calls"] == 1
 
     cache = tmp_path / "cache" / CACHE_FILENAME
-    # Same settings (the image size is part of the request), but the cache alone answers.
-    replay_env = clean_env(UNIDOMAIN_LLM_BASE_URL=fake_server.base_url,
-                           UNIDOMAIN_LLM_IMAGE_MAX_SIDE="256")
-    replayed = [run_cli([*describe[:-2], "--llm", f"replay:{cache}"], replay_env),
-                run_cli([*objects, "--llm", f"replay:{cache.parent}"], replay_env)]
-    for got, want in zip(replayed, recorded, strict=True):
-        assert got.returncode == 0, got.stderr.decode()
-        assert got.stdout == want.stdout
+    # Same settings (the image size is part of the request), but the cache alone answers
+    # (replayed in this process, compared with the recording processes' bytes).
+    replay_env = {"UNIDOMAIN_LLM_BASE_URL": fake_server.base_url,
+                  "UNIDOMAIN_LLM_IMAGE_MAX_SIDE": "256"}
+    replayed = [call_main([*describe[:-2], "--llm", f"replay:{cache}"], replay_env,
+                          monkeypatch, capsys),
+                call_main([*objects, "--llm", f"replay:{cache.parent}"], replay_env,
+                          monkeypatch, capsys)]
+    for (code, out, err), want in zip(replayed, recorded, strict=True):
+        assert code == 0, err
+        assert out.encode() == want.stdout
     assert len(fake_server.requests) == 2  # replay made no HTTP request
 
-    miss = run_cli(["llm", "ask", "Something new.", "--stage", "revision",
-                    "--llm", f"replay:{cache}"], replay_env)
-    assert miss.returncode == 2
-    err = miss.stderr.decode().strip()
+    code, _, err = call_main(["llm", "ask", "Something new.", "--stage", "revision",
+                              "--llm", f"replay:{cache}"], replay_env, monkeypatch, capsys)
+    assert code == 2
+    err = err.strip()
     assert err.startswith("error: ") and len(err.splitlines()) == 1
     assert "stage 'revision'" in err and "prompt '" in err
 
@@ -129,14 +133,16 @@ def test_clear_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     assert code == 2 and "--cache-mode: cache_mode: expected one of read-write" in err
 
 
-def test_endpoint_down_is_reported_with_attempts(tmp_path: Path) -> None:
+def test_endpoint_down_is_reported_with_attempts(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     with fake_openai_server() as server:
         url = server.base_url  # a port that is free again once the server stops
-    env = clean_env(UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_MAX_ATTEMPTS="3",
-                    UNIDOMAIN_LLM_BACKOFF_BASE="0.01")
-    proc = run_cli(["llm", "ask", "hi", "--base-url", url], env)
-    assert proc.returncode == 1
-    last = proc.stderr.decode().strip().splitlines()[-1]
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_MAX_ATTEMPTS": "3",
+           "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01"}
+    code, _, err = call_main(["llm", "ask", "hi", "--base-url", url], env, monkeypatch, capsys)
+    assert code == 1
+    last = err.strip().splitlines()[-1]
     assert last.startswith("error: LLM call failed for stage 'ask'")
     assert "after 3 attempt(s): connection error" in last
 
@@ -162,22 +168,23 @@ def test_scripted_backend_from_file(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     assert code == 2 and err.strip() == f'error: {script}: rule 1: needs a "replies" list'
 
 
-def test_doctor_shows_config_without_key_and_pings(fake_server: FakeOpenAIServer,
-                                                   tmp_path: Path) -> None:
+def test_doctor_shows_config_without_key_and_pings(
+    fake_server: FakeOpenAIServer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     key = "sk-doctor-secret-4242424242"
-    env = clean_env(OPENAI_BASE_URL=fake_server.base_url, OPENAI_API_KEY=key,
-                    UNIDOMAIN_CACHE_DIR=str(tmp_path), UNIDOMAIN_LLM_MODEL="fake-model")
-    proc = run_cli(["doctor", "--json", "--ping"], env)
-    assert proc.returncode == 0, proc.stderr.decode()
-    assert key.encode() not in proc.stdout
-    llm = json.loads(proc.stdout)["llm"]
+    env = {"OPENAI_BASE_URL": fake_server.base_url, "OPENAI_API_KEY": key,
+           "UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_MODEL": "fake-model"}
+    code, out, err = call_main(["doctor", "--json", "--ping"], env, monkeypatch, capsys)
+    assert code == 0, err
+    assert key not in out
+    llm = json.loads(out)["llm"]
     assert llm["ok"] is True and llm["api_key_set"] is True
     assert llm["base_url"] == fake_server.base_url and llm["model"] == "fake-model"
     assert llm["ping"].startswith("ok in ") and llm["model_listed"] is True
     assert [r.path for r in fake_server.requests] == ["/v1/models"]
-    plain = run_cli(["doctor"], env)
-    assert plain.returncode == 0 and b"api_key_set" in plain.stdout and key.encode() not in (
-        plain.stdout)
+    code, out, _ = call_main(["doctor"], env, monkeypatch, capsys)
+    assert code == 0 and "api_key_set" in out and key not in out
 
 
 def test_readme_llm_section_runs(tmp_path: Path) -> None:
