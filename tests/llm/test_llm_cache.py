@@ -224,3 +224,17 @@ def test_request_key_is_canonical() -> None:
     assert request_key(a) != request_key(a, sample=1)
     assert request_key(a) != request_key({**a, "temperature": 0.5})
     assert json.dumps(a) != json.dumps(b)
+
+
+def test_a_failed_cache_write_does_not_lose_the_answer(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    cache = ResponseCache(tmp_path / "c.sqlite")
+    blocker = sqlite3.connect(tmp_path / "c.sqlite", timeout=0.1, isolation_level=None)
+    blocker.execute("BEGIN EXCLUSIVE")  # another process holds the write lock
+    cache._conn.execute("PRAGMA busy_timeout=100")  # type: ignore[union-attr]
+    cache.put("k", CachedAnswer("text", "stop", "m", 1, 1, 0.1), stage="s", prompt_id="p",
+              request_summary={})
+    assert "could not store an LLM answer" in caplog.text
+    blocker.execute("ROLLBACK")
+    assert cache.get("k") is None

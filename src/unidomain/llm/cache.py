@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import sqlite3
 import threading
 import time
@@ -16,6 +17,7 @@ from unidomain.llm.config import CacheMode
 
 __all__ = ["CacheMode", "CachedAnswer", "ResponseCache", "request_key"]
 
+log = logging.getLogger("unidomain.llm")
 SCHEMA_VERSION = 1
 # An entry records either an answer or the fact that the server refused `response_format`,
 # so a replay takes the same fallback path as the recorded run.
@@ -104,10 +106,13 @@ class ResponseCache:
         """The stored answer for `key`, or None."""
         if self._conn is None:
             return None
-        with self._lock:
-            row = self._conn.execute(
-                "SELECT kind, answer FROM answers WHERE key = ?", (key,)
-            ).fetchone()
+        try:
+            with self._lock:
+                row = self._conn.execute(
+                    "SELECT kind, answer FROM answers WHERE key = ?", (key,)
+                ).fetchone()
+        except sqlite3.DatabaseError as exc:
+            raise InputError(f"{self.path}: cannot read the LLM cache ({exc})") from None
         if row is None:
             return None
         data = json.loads(row[1])
@@ -128,14 +133,18 @@ class ResponseCache:
         assert self._conn is not None
         data = asdict(answer)
         kind = data.pop("kind")
-        with self._lock:
-            self._conn.execute(
-                "INSERT OR IGNORE INTO answers"
-                " (key, kind, model, stage, prompt_id, request, answer, created_at)"
-                " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                (key, kind, answer.model, stage, prompt_id, canonical_json(request_summary),
-                 canonical_json(data), time.time()),
-            )
+        try:
+            with self._lock:
+                self._conn.execute(
+                    "INSERT OR IGNORE INTO answers"
+                    " (key, kind, model, stage, prompt_id, request, answer, created_at)"
+                    " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                    (key, kind, answer.model, stage, prompt_id, canonical_json(request_summary),
+                     canonical_json(data), time.time()),
+                )
+        except sqlite3.Error as exc:
+            # The answer is still returned to the caller; only its reuse is lost.
+            log.warning("%s: could not store an LLM answer in the cache (%s)", self.path, exc)
 
     def __len__(self) -> int:
         if self._conn is None:
