@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
@@ -13,11 +12,6 @@ from typing import Any
 from urllib.parse import urlparse
 
 from unidomain.errors import ConfigError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 # Stages that may carry their own model settings. A dotted stage name ("baselines.saycan")
 # inherits from its prefix ("baselines"), so each baseline can be tuned on its own.
@@ -377,6 +371,14 @@ def parse_spec(spec: str, origin: str = "--llm") -> dict[str, Any]:
 
 
 def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], dict[str, Price]]:
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
+        try:
+            import tomli as tomllib
+        except ModuleNotFoundError:
+            raise ConfigError(f"{path}: reading TOML needs Python 3.11+ or the tomli "
+                              "package") from None
     try:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
