@@ -1,0 +1,67 @@
+"""Ablations of fusion: no fusion (closest atomic domain), naive union, one-shot LLM merge."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+from unidomain.errors import InputError
+from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.fusion.embeddings import Embedder, similarity
+from unidomain.fusion.judges import prompt_template
+from unidomain.fusion.merge import FusedDomain
+from unidomain.fusion.meta import DomainMeta
+from unidomain.fusion.normalize import humanize
+from unidomain.fusion.unify import unify
+from unidomain.pddl.checks import check_domain
+from unidomain.pddl.diagnostics import has_errors
+from unidomain.pddl.model import Domain
+from unidomain.pddl.reader import parse_domain
+from unidomain.pddl.writer import write_domain
+
+MODES = ("tree", "none", "union", "oneshot")
+
+
+class TextLLM(Protocol):
+    """What the one-shot merge needs from a client: one text completion."""
+
+    def complete(self, prompt: Any, *, stage: str = ..., prompt_id: str | None = ...) -> Any:
+        """An object whose `.text` is the answer."""
+        ...
+
+
+def no_fusion(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder
+              ) -> AtomicDomain:
+    """The single atomic domain whose instruction is closest to the task class."""
+    ordered = sorted(atomics, key=lambda a: a.id)
+    texts = [a.instruction or humanize(a.id) for a in ordered]
+    scores = similarity(embedder.embed([task_class]), embedder.embed(texts))[0]
+    best = min(range(len(ordered)), key=lambda i: (-round(float(scores[i]), 6), ordered[i].id))
+    return ordered[best]
+
+
+def naive_union(atomics: Sequence[AtomicDomain], name: str = "union") -> FusedDomain:
+    """All atomic domains side by side; only identical nodes merged, clashing names suffixed."""
+    return unify(list(atomics), name)
+
+
+def one_shot(atomics: Sequence[AtomicDomain], client: TextLLM, name: str = "oneshot"
+             ) -> tuple[Domain, DomainMeta]:
+    """Ask the LLM to merge every atomic domain in one answer (the baseline the tree beats)."""
+    from unidomain.llm.structured import extract_pddl
+
+    ordered = sorted(atomics, key=lambda a: a.id)
+    body = "\n\n".join(f"; {a.id}\n{write_domain(a.domain)}" for a in ordered)
+    prompt = prompt_template("fusion_oneshot.txt").format(count=len(ordered), domains=body)
+    answer = client.complete(prompt, stage="fusion_judge", prompt_id="fusion_oneshot")
+    text = extract_pddl(answer.text, "domain")
+    res = parse_domain(text, "<one-shot answer>", lenient=True)
+    diags = list(res.diagnostics)
+    if isinstance(res.model, Domain) and not has_errors(diags):
+        diags += check_domain(res.model)
+    if not isinstance(res.model, Domain) or has_errors(diags):
+        first = next((d for d in diags if d.is_error), None)
+        raise InputError(f"the one-shot merge answer is not a usable domain: {first}")
+    domain = res.model
+    domain.name = name
+    return domain, default_meta(name, domain)

@@ -1,0 +1,158 @@
+"""Atomic domain folders: `domain.pddl`, `domain.meta.json`, `instruction.txt`, `tests/*.pddl`."""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from unidomain.errors import InputError
+from unidomain.fusion.grouping import HeuristicGrouper
+from unidomain.fusion.meta import (
+    META_FILENAME,
+    DomainMeta,
+    OperatorInfo,
+    PredicateInfo,
+    Skill,
+    read_meta,
+    source_ref,
+)
+from unidomain.fusion.skills import annotate
+from unidomain.pddl.checks import check_domain
+from unidomain.pddl.diagnostics import has_errors
+from unidomain.pddl.model import Domain, Problem
+from unidomain.pddl.reader import parse_domain, parse_problem, read_text
+
+DOMAIN_FILENAME = "domain.pddl"
+INSTRUCTION_FILENAME = "instruction.txt"
+TESTS_DIRNAME = "tests"
+
+
+@dataclass
+class AtomicDomain:
+    """One atomic domain as pretraining writes it; `id` is its folder name."""
+
+    id: str
+    path: Path
+    domain: Domain
+    meta: DomainMeta
+    instruction: str = ""
+    tests: list[tuple[str, Problem]] = field(default_factory=list)
+    digest: str = ""
+
+
+def default_meta(domain_id: str, domain: Domain) -> DomainMeta:
+    """Metadata for a domain that has none: itself as source, heuristic groups and skills."""
+    groups = HeuristicGrouper().groups(domain)
+    meta = DomainMeta()
+    for name in sorted(domain.predicates):
+        meta.predicates[name] = PredicateInfo(groups.get(name), [source_ref(domain_id, name)])
+    for name in sorted(domain.operators):
+        meta.operators[name] = OperatorInfo(annotate(domain.operators[name], domain),
+                                            [source_ref(domain_id, name)])
+    return meta
+
+
+def _complete_meta(domain_id: str, domain: Domain, meta: DomainMeta, path: Path) -> DomainMeta:
+    """Check that `meta` describes `domain` and fill what it leaves out from the heuristics.
+
+    PDDL names are case-insensitive and the reader lowercases them, so the metadata's names
+    (and skill parameters) are matched in lowercase too.
+    """
+    meta = DomainMeta(
+        {k.lower(): v for k, v in meta.predicates.items()},
+        {k.lower(): OperatorInfo(v.skill and Skill(v.skill.verb, _low(v.skill.object),
+                                                   _low(v.skill.target)), v.sources)
+         for k, v in meta.operators.items()},
+    )
+    extra_p = sorted(set(meta.predicates) - set(domain.predicates))
+    extra_o = sorted(set(meta.operators) - set(domain.operators))
+    if extra_p or extra_o:
+        names = ", ".join(extra_p + extra_o)
+        raise InputError(f"{path}: describes names the domain does not declare: {names}")
+    filled = default_meta(domain_id, domain)
+    for name, info in meta.predicates.items():
+        filled.predicates[name] = PredicateInfo(
+            info.group or filled.predicates[name].group,
+            info.sources or [source_ref(domain_id, name)])
+    for name, oinfo in meta.operators.items():
+        filled.operators[name] = OperatorInfo(
+            oinfo.skill or filled.operators[name].skill,
+            oinfo.sources or [source_ref(domain_id, name)])
+    return filled
+
+
+def _low(name: str | None) -> str | None:
+    return name.lower() if name else name
+
+
+def _read_domain_file(path: Path) -> Domain:
+    res = parse_domain(read_text(path), str(path), lenient=True)
+    diags = list(res.diagnostics)
+    if isinstance(res.model, Domain) and not has_errors(diags):
+        diags += check_domain(res.model)
+    if not isinstance(res.model, Domain) or has_errors(diags):
+        first = next((d for d in diags if d.is_error), None)
+        raise InputError(str(first) if first else f"{path}: not a PDDL domain")
+    return res.model
+
+
+def load_atomic(folder: str | Path) -> AtomicDomain:
+    """Read one atomic domain folder; errors name the file and the problem."""
+    root = Path(folder)
+    dom_path = root / DOMAIN_FILENAME
+    if not dom_path.is_file():
+        raise InputError(f"{root}: not an atomic domain folder (no {DOMAIN_FILENAME})")
+    domain = _read_domain_file(dom_path)
+    digest = hashlib.sha256()
+    digest.update(dom_path.read_bytes())
+    meta_path = root / META_FILENAME
+    if meta_path.is_file():
+        meta = _complete_meta(root.name, domain, read_meta(meta_path), meta_path)
+        digest.update(meta_path.read_bytes())
+    else:
+        meta = default_meta(root.name, domain)
+    instruction = ""
+    instr_path = root / INSTRUCTION_FILENAME
+    if instr_path.is_file():
+        instruction = instr_path.read_text(encoding="utf-8").strip()
+        digest.update(instruction.encode())
+    tests: list[tuple[str, Problem]] = []
+    for test in sorted((root / TESTS_DIRNAME).glob("*.pddl")):
+        res = parse_problem(read_text(test), str(test), lenient=True)
+        if not isinstance(res.model, Problem) or has_errors(res.diagnostics):
+            first = next((d for d in res.diagnostics if d.is_error), None)
+            raise InputError(str(first) if first else f"{test}: not a PDDL problem")
+        tests.append((test.name, res.model))
+        digest.update(test.name.encode() + b"\0" + test.read_bytes())
+    return AtomicDomain(root.name, root, domain, meta, instruction, tests,
+                        digest.hexdigest())
+
+
+def discover(paths: list[str | Path]) -> list[Path]:
+    """Atomic domain folders among `paths` (each a folder, or a folder of folders), sorted by id."""
+    found: dict[str, Path] = {}
+    for raw in paths:
+        path = Path(raw)
+        if not path.exists():
+            raise InputError(f"{path}: no such file or folder")
+        if path.is_file():
+            raise InputError(f"{path}: expected an atomic domain folder, not a file")
+        if (path / DOMAIN_FILENAME).is_file():
+            folders = [path]
+        else:
+            folders = sorted(p for p in path.iterdir() if (p / DOMAIN_FILENAME).is_file())
+            if not folders:
+                raise InputError(f"{path}: holds no atomic domain folder (none has "
+                                 f"{DOMAIN_FILENAME})")
+        for folder in folders:
+            prev = found.get(folder.name)
+            if prev is not None and prev.resolve() != folder.resolve():
+                raise InputError(f"{folder}: atomic domain id '{folder.name}' is also {prev}")
+            found[folder.name] = folder
+    return [found[k] for k in sorted(found)]
+
+
+def load_all(paths: list[str | Path]) -> list[AtomicDomain]:
+    """Load every atomic domain among `paths`, sorted by id (input order does not matter)."""
+    return [load_atomic(p) for p in discover(paths)]

@@ -1,0 +1,390 @@
+"""Merge judges: the Judge protocol, the offline structural judge, the LLM judge and a cascade.
+
+Embedding similarity only proposes candidates (antonyms often score higher than synonyms);
+the structural judge decides from arity and types, the predicates' roles in operators,
+negation words and antonyms, and normalized names. Decisions it is certain of never reach the
+LLM judge, which otherwise answers one question per candidate pair, as in the paper.
+"""
+
+from __future__ import annotations
+
+import enum
+import hashlib
+import itertools
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+from pydantic import BaseModel, Field
+
+from unidomain.fusion.normalize import NameKey, Relation, relation
+from unidomain.fusion.operators import Alignment
+from unidomain.fusion.roles import PredicateRoles, position_similarity, role_agreement
+from unidomain.fusion.skills import verb_class
+from unidomain.pddl.model import Operator, Predicate
+from unidomain.pddl.writer import operator_text, predicate_text
+
+# Above this arity only the identity argument order is considered.
+_MAX_PERMUTED_ARITY = 4
+
+
+class Verdict(str, enum.Enum):
+    """A judge's answer about a candidate pair."""
+
+    MERGE = "merge"
+    SEPARATE = "separate"
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One decision: merge or not, how sure, by which judge, why, and the merged name."""
+
+    verdict: Verdict
+    certain: bool
+    judge: str
+    reason: str
+    name: str | None = None
+    order: tuple[int, ...] | None = None  # predicates: merged argument i = right argument order[i]
+
+    @property
+    def merge(self) -> bool:
+        """Whether the pair is merged."""
+        return self.verdict is Verdict.MERGE
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON form for tree.json."""
+        out: dict[str, Any] = {"verdict": self.verdict.value, "certain": self.certain,
+                               "judge": self.judge, "reason": self.reason}
+        if self.name is not None:
+            out["name"] = self.name
+        if self.order is not None:
+            out["order"] = list(self.order)
+        return out
+
+
+@dataclass(frozen=True)
+class PredicateQuestion:
+    """Everything a judge may use to decide whether two predicates are one."""
+
+    left: Predicate
+    right: Predicate
+    left_key: NameKey
+    right_key: NameKey
+    left_roles: PredicateRoles
+    right_roles: PredicateRoles
+    left_opposites: frozenset[NameKey]
+    right_opposites: frozenset[NameKey]
+    orders: tuple[tuple[int, ...], ...]  # type-compatible argument orders, identity first
+    similarity: float
+    left_weight: int = 1
+    right_weight: int = 1
+
+
+@dataclass(frozen=True)
+class OperatorQuestion:
+    """Two operators (right already rewritten and aligned to left), their union and its flaws."""
+
+    left: Operator
+    right: Operator
+    right_aligned: Operator
+    alignment: Alignment
+    merged: Operator
+    contradictions: tuple[str, ...]
+    similarity: float
+    left_weight: int = 1
+    right_weight: int = 1
+
+
+class Judge(Protocol):
+    """Decides candidate pairs of predicates and of operators."""
+
+    name: str
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Merge two predicates or keep them apart."""
+        ...
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Merge two operators or keep them apart."""
+        ...
+
+
+def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tuple[int, ...], ...]:
+    """Argument orders of `right` whose types are compatible with `left`'s, identity first."""
+    n = left.arity
+    if n != right.arity:
+        return ()
+    perms = list(itertools.permutations(range(n))) if n <= _MAX_PERMUTED_ARITY else \
+        [tuple(range(n))]
+    return tuple(
+        p for p in perms
+        if all(compatible(left.params[i].type, right.params[p[i]].type) for i in range(n))
+    )
+
+
+def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
+    """The merged name: the one backed by more original nodes; left on a tie."""
+    return right if rw > lw else left
+
+
+class StructuralJudge:
+    """Offline, deterministic judge from arity, types, roles, negation, antonyms and names."""
+
+    name = "structural"
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Merge two predicates or keep them apart."""
+        left, right = q.left, q.right
+
+        def no(reason: str, certain: bool = True) -> Decision:
+            return Decision(Verdict.SEPARATE, certain, self.name, reason)
+
+        if left.arity != right.arity:
+            return no(f"arity {left.arity} vs {right.arity}")
+        if not q.orders:
+            return no(f"argument types {left.types} and {right.types} are incompatible")
+        rel = relation(q.left_key, q.right_key)
+        if rel is Relation.NEGATED:
+            return no(f"one name negates the other ({q.left_key} vs {q.right_key})")
+        if rel is Relation.ANTONYM:
+            return no(f"antonyms ({q.left_key} vs {q.right_key})")
+        if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
+            return no("an operator adds one and deletes the other: opposites")
+        agree, conflicts = role_agreement(q.left_roles, q.right_roles)
+        if conflicts and not agree:
+            return no(f"opposite roles under the same skills ({conflicts} conflicts)")
+        identity = tuple(range(left.arity))
+        orders = q.orders
+        if rel is Relation.CONVERSE:
+            # A converse name means swapped arguments; keep it only if the roles say so.
+            orders = tuple(o for o in q.orders if o != identity)
+            if not orders:
+                return no(f"converse names ({q.left_key} vs {q.right_key}) but no other "
+                          "argument order fits the types")
+        order = max(orders, key=lambda o: (
+            round(position_similarity(q.left_roles, q.right_roles, o), 6), -orders.index(o)))
+        name = _pick_name(left.name, right.name, q.left_weight, q.right_weight)
+        note = f" (arguments reordered {list(order)})" if order != identity else ""
+        if rel is Relation.EQUAL:
+            certain = conflicts == 0
+            why = "same normalized name" + ("" if certain else
+                                             f" but {conflicts} role conflicts")
+            return Decision(Verdict.MERGE, certain, self.name, why + note, name, order)
+        if rel is Relation.CONVERSE:
+            if position_similarity(q.left_roles, q.right_roles, order) > \
+                    position_similarity(q.left_roles, q.right_roles, identity):
+                return Decision(Verdict.MERGE, False, self.name,
+                                f"converse names ({q.left_key} vs {q.right_key}) with swapped "
+                                "arguments, as their roles show" + note, name, order)
+            return no(f"converse names ({q.left_key} vs {q.right_key}) and the roles do not "
+                      "show swapped arguments", False)
+        if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
+            how = "one name refines the other" if rel is Relation.SUBSET else \
+                "one name negates the other's antonym"
+            return Decision(Verdict.MERGE, False, self.name,
+                            f"{how} ({q.left_key} vs {q.right_key}), roles agree ({agree})"
+                            + note, name, order)
+        return no(f"different concepts ({q.left_key} vs {q.right_key})", False)
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Merge two operators or keep them apart (the caller rejects contradictory unions)."""
+        left, right = q.left, q.right_aligned
+        vl, vr = verb_class(left.name), verb_class(q.right.name)
+        eff_l, eff_r = left.effect, right.effect
+        aligned_all = len(q.alignment.pairs) == len(q.right.parameters) == len(left.parameters)
+        ltypes = {p.name: p.type for p in left.parameters}
+        rtypes = {p.name: p.type for p in q.right.parameters}
+        narrowed = [f"{r}-{rtypes[r]}/{lname}-{ltypes[lname]}" for r, lname in q.alignment.pairs
+                    if rtypes[r] != ltypes[lname]]
+        if narrowed:
+            return Decision(Verdict.SEPARATE, False, self.name,
+                            "aligned parameters have different types (a union would narrow "
+                            f"them): {', '.join(narrowed)}")
+        name = _pick_name(left.name, q.right.name, q.left_weight, q.right_weight)
+        if eff_l == eff_r and aligned_all:
+            if vl == vr:
+                return Decision(Verdict.MERGE, True, self.name,
+                                f"same skill ({vl}) and identical effects", name)
+            return Decision(Verdict.MERGE, False, self.name,
+                            f"identical effects, skills {vl} vs {vr}", name)
+        shared = eff_l & eff_r
+        if vl == vr and shared and (eff_l <= eff_r or eff_r <= eff_l):
+            return Decision(Verdict.MERGE, False, self.name,
+                            f"same skill ({vl}), one's effects contain the other's", name)
+        if not shared:
+            return Decision(Verdict.SEPARATE, True, self.name, "no effect in common")
+        return Decision(Verdict.SEPARATE, False, self.name,
+                        f"effects differ ({len(shared)} shared of {len(eff_l | eff_r)})")
+
+
+# ---------------------------------------------------------------------------------------------
+# LLM judge
+
+
+class StructuredLLM(Protocol):
+    """What the LLM judge needs from a client: one validated JSON answer per prompt."""
+
+    def complete_json(self, prompt: Any, schema: Any, *, stage: str = ...,
+                      prompt_id: str | None = ...) -> Any:
+        """An object whose `.value` is an instance of `schema`."""
+        ...
+
+
+class PredicateAnswer(BaseModel):
+    """The LLM's answer about two predicates."""
+
+    merge: bool
+    name: str = Field(default="", description="merged predicate name when merge is true")
+    argument_order: list[int] | None = Field(
+        default=None, description="for each argument of the first predicate, the index of the "
+                                  "matching argument of the second")
+    comment: str = ""
+
+
+class OperatorAnswer(BaseModel):
+    """The LLM's answer about two operators."""
+
+    merge: bool
+    name: str = ""
+    comment: str = ""
+
+
+_IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
+
+
+PROMPTS_DIR = Path(__file__).resolve().parents[1] / "prompts"
+
+
+def prompt_template(name: str) -> str:
+    """A prompt template of the fusion stage (text files in `unidomain/prompts/`)."""
+    return (PROMPTS_DIR / name).read_text(encoding="utf-8")
+
+
+def _roles_text(roles: PredicateRoles) -> str:
+    if not roles.profile:
+        return "not used by any action"
+    return ", ".join(f"{role} by {verb}" for verb, role in sorted(roles.profile))
+
+
+@dataclass
+class JudgeStats:
+    """How many questions a judge answered and how many reached the model."""
+
+    predicate_questions: int = 0
+    operator_questions: int = 0
+    llm_calls: int = 0
+    memo_hits: int = 0
+    invalid_answers: int = 0
+
+    def to_json(self) -> dict[str, int]:
+        """Counts as JSON."""
+        return dict(sorted(self.__dict__.items()))
+
+
+@dataclass
+class LLMJudge:
+    """One LLM decision per candidate pair (merged name and comment), memoized and counted."""
+
+    client: StructuredLLM
+    name: str = "llm"
+    stage: str = "fusion_judge"
+    stats: JudgeStats = field(default_factory=JudgeStats)
+    _memo: dict[str, Decision] = field(default_factory=dict)
+
+    def _memo_key(self, prompt_id: str, prompt: str) -> str:
+        return hashlib.sha256((prompt_id + "\0" + prompt).encode()).hexdigest()
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Ask the model whether two predicates are one."""
+        self.stats.predicate_questions += 1
+        prompt = prompt_template("fusion_judge_predicates.txt").format(
+            left=predicate_text(q.left, True), right=predicate_text(q.right, True),
+            left_roles=_roles_text(q.left_roles), right_roles=_roles_text(q.right_roles),
+        )
+        key = self._memo_key("fusion_judge.predicates", prompt)
+        hit = self._memo.get(key)
+        if hit is not None:
+            self.stats.memo_hits += 1
+            return hit
+        self.stats.llm_calls += 1
+        answer: PredicateAnswer = self.client.complete_json(
+            prompt, PredicateAnswer, stage=self.stage, prompt_id="fusion_judge.predicates").value
+        decision = self._predicate_decision(q, answer)
+        self._memo[key] = decision
+        return decision
+
+    def _predicate_decision(self, q: PredicateQuestion, answer: PredicateAnswer) -> Decision:
+        comment = answer.comment.strip() or "(no comment)"
+        if not answer.merge:
+            return Decision(Verdict.SEPARATE, False, self.name, comment)
+        identity = tuple(range(q.left.arity))
+        order = tuple(answer.argument_order) if answer.argument_order is not None else identity
+        notes = []
+        if order not in q.orders:
+            self.stats.invalid_answers += 1
+            notes.append(f"argument order {list(order)} does not fit the types; "
+                         f"used {list(q.orders[0])}")
+            order = q.orders[0]
+        name = answer.name.strip()
+        if not _IDENT.match(name):
+            if name:
+                self.stats.invalid_answers += 1
+                notes.append(f"name {name!r} is not a PDDL name")
+            name = _pick_name(q.left.name, q.right.name, q.left_weight, q.right_weight)
+        reason = comment + (" [" + "; ".join(notes) + "]" if notes else "")
+        return Decision(Verdict.MERGE, False, self.name, reason, name, order)
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Ask the model whether two operators are one."""
+        self.stats.operator_questions += 1
+        prompt = prompt_template("fusion_judge_operators.txt").format(
+            left=operator_text(q.left, True), right=operator_text(q.right_aligned, True),
+        )
+        key = self._memo_key("fusion_judge.operators", prompt)
+        hit = self._memo.get(key)
+        if hit is not None:
+            self.stats.memo_hits += 1
+            return hit
+        self.stats.llm_calls += 1
+        answer: OperatorAnswer = self.client.complete_json(
+            prompt, OperatorAnswer, stage=self.stage, prompt_id="fusion_judge.operators").value
+        comment = answer.comment.strip() or "(no comment)"
+        if not answer.merge:
+            decision = Decision(Verdict.SEPARATE, False, self.name, comment)
+        else:
+            name = answer.name.strip()
+            if not _IDENT.match(name):
+                name = _pick_name(q.left.name, q.right.name, q.left_weight, q.right_weight)
+            decision = Decision(Verdict.MERGE, False, self.name, comment, name)
+        self._memo[key] = decision
+        return decision
+
+
+@dataclass
+class CascadeJudge:
+    """The structural judge first; only pairs it is not certain about go to the second judge."""
+
+    first: Judge
+    second: Judge
+    name: str = "cascade"
+    decided_first: int = 0
+    passed_on: int = 0
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Merge two predicates or keep them apart."""
+        d = self.first.judge_predicates(q)
+        if d.certain:
+            self.decided_first += 1
+            return d
+        self.passed_on += 1
+        return self.second.judge_predicates(q)
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Merge two operators or keep them apart (a contradictory union is never merged)."""
+        d = self.first.judge_operators(q)
+        if d.certain:
+            self.decided_first += 1
+            return d
+        self.passed_on += 1
+        return self.second.judge_operators(q)

@@ -1,0 +1,302 @@
+"""Name normalization: tokens, compound splitting, stems, synonyms, negation words and antonyms.
+
+Learned domains name one thing many ways (`on_table`, `ontable`, `on-table`, `OnTable`,
+`is_on_table`). A name becomes a `NameKey`: the set of its concepts plus a negation flag, so
+that `handempty`, `hand_free` and `gripper_empty` share a key and `is_open` / `is_closed`
+(or `locked` / `unlocked`) are recognised as opposites. The lexicon is deliberately general
+(robot and household vocabulary), not tuned to any one data set.
+"""
+
+from __future__ import annotations
+
+import enum
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+
+# Words that carry no meaning of their own in a predicate or action name.
+STOPWORDS = frozenset({
+    "is", "are", "be", "being", "been", "was", "the", "a", "an", "of", "currently", "now",
+    "state", "status", "has", "have", "does", "do", "can", "it", "its", "to", "that",
+    "with", "and", "by", "for",
+})
+# Words naming the subject rather than the relation (`robot_holding` = `holding`).
+WEAK = frozenset({"robot", "object", "obj", "item", "thing", "entity", "agent", "target"})
+NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt"})
+
+# Multi-word phrases that mean one concept; applied to token runs before synonyms.
+PHRASES: dict[tuple[str, ...], str] = {
+    ("on", "top", "of"): "on",
+    ("on", "top"): "on",
+    ("turned", "on"): "active",
+    ("turn", "on"): "active",
+    ("switched", "on"): "active",
+    ("switch", "on"): "active",
+    ("powered", "on"): "active",
+    ("turned", "off"): "inactive",
+    ("turn", "off"): "inactive",
+    ("switched", "off"): "inactive",
+    ("switch", "off"): "inactive",
+    ("powered", "off"): "inactive",
+    ("pick", "up"): "pick",
+    ("put", "down"): "place",
+    ("set", "down"): "place",
+    ("take", "out"): "take",
+    ("put", "in"): "place",
+    ("put", "on"): "place",
+    ("in", "hand"): "hold",
+    ("nothing", "on"): "clear",
+    ("nothing", "on", "top"): "clear",
+}
+
+# concept -> words that express it (base forms; inflections are handled by `stem`).
+_CONCEPTS: dict[str, tuple[str, ...]] = {
+    "hold": ("hold", "holding", "held", "grasp", "grasped", "grasping", "grip", "gripped",
+             "carry", "carrying", "carried", "clutch"),
+    "hand": ("hand", "gripper", "arm", "manipulator", "effector", "claw"),
+    "free": ("free", "empty", "vacant", "idle", "unoccupied"),
+    "full": ("full", "filled", "loaded"),
+    "occupied": ("occupied", "busy"),
+    "in": ("in", "inside", "within", "into", "contained", "inner", "contain", "contains"),
+    "on": ("on", "onto", "atop", "upon", "over"),
+    "under": ("under", "below", "beneath", "underneath"),
+    "at": ("at", "located", "location", "position", "positioned", "placed_at"),
+    "open": ("open", "opened", "ajar"),
+    "close": ("close", "closed", "shut"),
+    "clean": ("clean", "cleaned", "spotless", "wiped"),
+    "dirty": ("dirty", "stained", "soiled", "messy", "grimy"),
+    "slice": ("slice", "sliced", "cut", "chopped", "diced"),
+    "whole": ("whole", "intact", "uncut"),
+    "clear": ("clear", "uncovered", "unobstructed"),
+    "lock": ("lock", "locked"),
+    "fold": ("fold", "folded"),
+    "flat": ("flat", "spread", "unfolded_flat"),
+    "scrunch": ("scrunch", "scrunched", "crumpled", "crumple", "wrinkled"),
+    "stir": ("stir", "stirred", "mixed", "mix"),
+    "pour": ("pour", "poured"),
+    "lid": ("lid", "cover", "cap"),
+    "cup": ("cup", "mug"),
+    "table": ("table", "tabletop"),
+    "block": ("block", "cube", "brick"),
+    "cloth": ("cloth", "towel", "rag"),
+    "pick": ("pick", "grab", "lift", "take"),
+    "place": ("place", "put", "drop", "release", "deposit"),
+    "active": ("active", "running", "lit"),
+    "inactive": ("inactive", "unlit"),
+    "wet": ("wet", "damp", "soaked"),
+    "dry": ("dry", "dried"),
+    "hot": ("hot", "heated", "warm"),
+    "cold": ("cold", "cool", "chilled"),
+    "up": ("up", "upright", "raised"),
+    "down": ("down", "lowered"),
+    "inside": ("insert", "inserted"),
+    "near": ("near", "beside", "next", "adjacent", "close_to"),
+    "stack": ("stack", "stacked", "piled"),
+    "graspable": ("graspable", "pickable", "pickupable", "liftable", "grabbable"),
+    "openable": ("openable",),
+    "movable": ("movable", "moveable", "pushable"),
+}
+SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
+
+# Concepts that exclude each other: a predicate named with one is never the other.
+ANTONYMS = frozenset(frozenset(p) for p in [
+    ("open", "close"), ("free", "full"), ("free", "occupied"), ("free", "hold"),
+    ("clean", "dirty"), ("slice", "whole"), ("active", "inactive"), ("wet", "dry"),
+    ("hot", "cold"), ("up", "down"), ("in", "out"), ("on", "off"), ("on", "under"),
+    ("fold", "flat"), ("near", "far"), ("lock", "unlock"), ("clear", "covered"),
+    ("pick", "place"), ("inside", "outside"), ("stack", "unstack"),
+])
+# Antonyms that are converse relations: (on ?a ?b) is (under ?b ?a).
+CONVERSES = frozenset(frozenset(p) for p in [("on", "under"), ("in", "around")])
+
+# Base words used to split run-together compounds (`ontable`, `handempty`).
+_BASE_WORDS = frozenset(
+    set(SYNONYMS) | set(_CONCEPTS) | STOPWORDS | WEAK | NEGATIONS | {
+        "drawer", "bowl", "plate", "pot", "pan", "rack", "shelf", "sink", "counter", "box",
+        "basket", "bottle", "glass", "spoon", "fork", "knife", "sponge", "towel", "door",
+        "cabinet", "fridge", "oven", "stove", "microwave", "light", "lamp", "button", "switch",
+        "water", "food", "fruit", "apple", "banana", "top", "side", "surface", "floor",
+        "container", "receptacle", "tool", "robot", "at", "off", "out", "up", "down",
+        "wipe", "push", "slide", "press", "turn", "pull", "lean", "move", "go", "goto",
+        "unstack", "remove", "lift", "set", "stack", "drop", "grab",
+    }
+)
+
+
+class Relation(str, enum.Enum):
+    """How two names relate once normalized."""
+
+    EQUAL = "equal"          # same concepts, same polarity
+    NEGATED = "negated"      # same concepts, one negated
+    COMPLEMENT = "complement"  # one is the negation of the other's antonym (unfolded / flat)
+    CONVERSE = "converse"    # a converse pair separates them (on / under): swapped arguments
+    ANTONYM = "antonym"      # an antonym pair separates them
+    SUBSET = "subset"        # one's concepts strictly contain the other's
+    OVERLAP = "overlap"      # share concepts, both have extra ones
+    DISJOINT = "disjoint"    # nothing in common
+
+
+@dataclass(frozen=True)
+class NameKey:
+    """A normalized name: its concepts (order-free) and whether it is negated."""
+
+    concepts: frozenset[str]
+    negated: bool = False
+
+    def __str__(self) -> str:
+        body = "+".join(sorted(self.concepts))
+        return f"not:{body}" if self.negated else body
+
+
+_CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])")
+_SPLIT = re.compile(r"[^A-Za-z]+")
+
+
+def raw_tokens(name: str) -> list[str]:
+    """Split a name at separators, digits and camelCase humps; lowercase."""
+    name = name.lstrip("?")
+    parts: list[str] = []
+    for chunk in _SPLIT.split(name):
+        if chunk:
+            parts.extend(p.lower() for p in _CAMEL.split(chunk) if p)
+    return parts
+
+
+def segment(token: str, vocab: Iterable[str] = ()) -> list[str]:
+    """Split a run-together compound (`ontable` -> on, table) into known words, if possible.
+
+    Dynamic programming over the fewest pieces; every piece must be a known word of two or
+    more letters. A token that is itself known, or cannot be split, is returned whole.
+    """
+    words = _BASE_WORDS | frozenset(vocab)
+    if token in words or len(token) < 4:
+        return [token]
+    return list(_segment_cached(token, frozenset(w for w in vocab if w not in _BASE_WORDS)))
+
+
+@lru_cache(maxsize=65536)
+def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
+    words = _BASE_WORDS | extra
+    n = len(token)
+    best: list[tuple[str, ...] | None] = [None] * (n + 1)
+    best[0] = ()
+    for end in range(1, n + 1):
+        for start in range(max(0, end - 16), end - 1):
+            prev = best[start]
+            piece = token[start:end]
+            if prev is None or piece not in words:
+                continue
+            cand = (*prev, piece)
+            cur = best[end]
+            if cur is None or len(cand) < len(cur):
+                best[end] = cand
+    found = best[n]
+    return found if found is not None and len(found) > 1 else (token,)
+
+
+def stem(word: str) -> str:
+    """A light stemmer: known words map directly, else strip -ing, -ed, -s (restoring an -e)."""
+    if word in SYNONYMS or word in _BASE_WORDS:
+        return word
+    candidates: list[str] = []
+    if word.endswith("ing") and len(word) > 5:
+        base = word[:-3]
+        candidates += [base, base + "e"]
+        if len(base) > 2 and base[-1] == base[-2]:
+            candidates.append(base[:-1])
+    if word.endswith("ied") and len(word) > 4:
+        candidates.append(word[:-3] + "y")
+    if word.endswith("ed") and len(word) > 4:
+        base = word[:-2]
+        candidates += [base, word[:-1]]
+        if len(base) > 2 and base[-1] == base[-2]:
+            candidates.append(base[:-1])
+    if word.endswith("es") and len(word) > 4:
+        candidates.append(word[:-2])
+    if word.endswith("s") and not word.endswith("ss") and len(word) > 3:
+        candidates.append(word[:-1])
+    for cand in candidates:
+        if cand in SYNONYMS or cand in _BASE_WORDS:
+            return cand
+    return candidates[0] if candidates else word
+
+
+def _apply_phrases(tokens: list[str]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        for length in (3, 2):
+            run = tuple(tokens[i:i + length])
+            if len(run) == length and run in PHRASES:
+                out.append(PHRASES[run])
+                i += length
+                break
+        else:
+            out.append(tokens[i])
+            i += 1
+    return out
+
+
+def tokens(name: str, vocab: Iterable[str] = ()) -> list[str]:
+    """Lowercase word tokens of a name, compounds split (`OnTable`, `on-table`, `ontable`)."""
+    vocab = tuple(vocab)
+    out: list[str] = []
+    for tok in raw_tokens(name):
+        out.extend(segment(tok, vocab))
+    return out
+
+
+def name_key(name: str, vocab: Iterable[str] = ()) -> NameKey:
+    """The normalized key of a name: concepts after phrases, stems and synonyms, plus negation."""
+    toks = _apply_phrases(tokens(name, vocab))
+    negated = False
+    concepts: set[str] = set()
+    for tok in toks:
+        if tok in NEGATIONS:
+            negated = not negated
+            continue
+        if tok.startswith("un") and len(tok) > 4 and tok not in SYNONYMS:
+            rest = stem(tok[2:])
+            if rest in SYNONYMS or rest in _BASE_WORDS:
+                negated = not negated
+                tok = rest
+        word = stem(tok)
+        if word in STOPWORDS or word in WEAK:
+            continue
+        concepts.add(SYNONYMS.get(word, word))
+    if not concepts:  # a name of only weak words (`robot`) keeps them
+        concepts = {SYNONYMS.get(stem(t), stem(t)) for t in toks if t not in NEGATIONS}
+    return NameKey(frozenset(concepts), negated)
+
+
+def relation(a: NameKey, b: NameKey) -> Relation:
+    """How two normalized names relate."""
+    if a.concepts == b.concepts:
+        return Relation.EQUAL if a.negated == b.negated else Relation.NEGATED
+    only_a, only_b = a.concepts - b.concepts, b.concepts - a.concepts
+    pairs = [frozenset((x, y)) for x in only_a for y in only_b]
+    if a.negated != b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in ANTONYMS:
+        return Relation.COMPLEMENT
+    if a.negated == b.negated and len(only_a) == 1 and len(only_b) == 1 and \
+            pairs[0] in CONVERSES:
+        return Relation.CONVERSE
+    if any(p in ANTONYMS for p in pairs):
+        return Relation.ANTONYM
+    if a.negated != b.negated and (a.concepts & b.concepts):
+        return Relation.NEGATED
+    if not only_a or not only_b:
+        return Relation.SUBSET
+    if a.concepts & b.concepts:
+        return Relation.OVERLAP
+    return Relation.DISJOINT
+
+
+def humanize(name: str) -> str:
+    """A name as words for embedding: `robotHandEmpty` -> `robot hand empty`."""
+    return " ".join(raw_tokens(name)) or name
+
+
+def canonical_spelling(name: str) -> str:
+    """snake_case spelling of a name (`OnTable` -> `on_table`)."""
+    return "_".join(raw_tokens(name)) or name

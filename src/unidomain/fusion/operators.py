@@ -1,0 +1,157 @@
+"""Operator merging: parameter alignment, union of preconditions and effects, contradictions.
+
+After the predicates of two domains are merged, operators are rewritten to the shared names;
+two operators judged the same become one whose precondition and effect are the unions of
+theirs, after the right operator's parameters are renamed to the left's. A union that requires
+or makes both `p` and `(not p)` is rejected and reported, never written.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from unidomain.pddl.model import Atom, Literal, Operator, TypedName
+
+TypeRel = Callable[[str, str], str | None]  # more specific common type, or None if unrelated
+
+# Exhaustive alignment above this many parameters is too slow; a greedy one is used instead.
+_EXHAUSTIVE_LIMIT = 4
+
+
+@dataclass(frozen=True)
+class Alignment:
+    """Which left parameter each right parameter stands for (unaligned ones get fresh names)."""
+
+    pairs: tuple[tuple[str, str], ...]  # (right param, left param), in right-parameter order
+    shared: int  # literals the two operators have in common under this alignment
+
+    def mapping(self) -> dict[str, str]:
+        """right parameter -> left parameter."""
+        return dict(self.pairs)
+
+    def to_json(self) -> dict[str, str]:
+        """`{right param: left param}`."""
+        return dict(self.pairs)
+
+
+def _map_literal(lit: Literal, mapping: dict[str, str]) -> Literal:
+    return Literal(Atom(lit.predicate, tuple(mapping.get(a, a) for a in lit.args), lit.atom.pos),
+                   lit.positive)
+
+
+def _literal_set(op: Operator) -> set[tuple[str, Literal]]:
+    return {("pre", x) for x in op.precondition} | {("eff", x) for x in op.effect}
+
+
+def _score(left_lits: set[tuple[str, Literal]], right: Operator, mapping: dict[str, str]) -> int:
+    mapped = {("pre", _map_literal(x, mapping)) for x in right.precondition} | \
+             {("eff", _map_literal(x, mapping)) for x in right.effect}
+    return len(left_lits & mapped)
+
+
+def align(left: Operator, right: Operator, specific: TypeRel) -> Alignment:
+    """The parameter alignment that makes the most literals coincide.
+
+    Ties prefer more aligned parameters, then equal parameter names, then the first in
+    parameter order, so the result is deterministic.
+    """
+    lparams = [p for p in left.parameters]
+    rparams = [p for p in right.parameters]
+    options: list[list[str | None]] = []
+    for rp in rparams:
+        opts: list[str | None] = [lp.name for lp in lparams if specific(lp.type, rp.type)]
+        opts.sort(key=lambda n: (n != rp.name,))
+        options.append([*opts, None])
+    left_lits = _literal_set(left)
+    best: tuple[tuple[int, int, int], tuple[tuple[str, str], ...]] | None = None
+
+    def consider(choice: tuple[str | None, ...]) -> None:
+        nonlocal best
+        targets = [c for c in choice if c is not None]
+        if len(targets) != len(set(targets)):
+            return
+        pairs = tuple((rp.name, c) for rp, c in zip(rparams, choice) if c is not None)
+        mapping = dict(pairs)
+        score = (_score(left_lits, right, full_mapping(mapping, left, right)), len(pairs),
+                 sum(1 for r, lname in pairs if r == lname))
+        if best is None or score > best[0]:
+            best = (score, pairs)
+
+    if len(rparams) <= _EXHAUSTIVE_LIMIT and len(lparams) <= _EXHAUSTIVE_LIMIT:
+        for choice in itertools.product(*options):
+            consider(choice)
+    else:
+        chosen: list[str | None] = []
+        for opts in options:
+            pick = next((o for o in opts if o is not None and o not in chosen), None)
+            chosen.append(pick)
+        consider(tuple(chosen))
+    assert best is not None
+    pairs = best[1]
+    return Alignment(pairs, _score(left_lits, right, full_mapping(dict(pairs), left, right)))
+
+
+def full_mapping(mapping: dict[str, str], left: Operator, right: Operator) -> dict[str, str]:
+    """`mapping` plus fresh names for unaligned right parameters that clash with left names."""
+    out = dict(mapping)
+    used = set(left.parameter_names) | set(mapping.values())
+    for p in right.parameters:
+        if p.name in out:
+            continue
+        name = p.name
+        k = 2
+        while name in used:
+            name = f"{p.name}_{k}"
+            k += 1
+        used.add(name)
+        out[p.name] = name
+    return out
+
+
+def mapped(right: Operator, alignment: Alignment, left: Operator) -> Operator:
+    """The right operator with its parameters renamed to the left's (fresh names for the rest)."""
+    mapping = full_mapping(alignment.mapping(), left, right)
+    params = tuple(TypedName(mapping[p.name], p.type) for p in right.parameters)
+    cost = right.cost
+    if isinstance(cost, Atom):
+        cost = Atom(cost.predicate, tuple(mapping.get(a, a) for a in cost.args))
+    return Operator(right.name, params,
+                    frozenset(_map_literal(x, mapping) for x in right.precondition),
+                    frozenset(_map_literal(x, mapping) for x in right.effect), cost)
+
+
+def contradictions(op: Operator) -> list[str]:
+    """Why an operator contradicts itself: requires p and (not p), or adds and deletes p."""
+    out: list[str] = []
+    pos = {x.atom for x in op.precondition if x.positive}
+    neg = {x.atom for x in op.precondition if not x.positive}
+    for atom in sorted(pos & neg, key=Atom.sort_key):
+        out.append(f"precondition requires {atom} and (not {atom})")
+    for atom in sorted(op.add_effects & op.del_effects, key=Atom.sort_key):
+        out.append(f"effect adds and deletes {atom}")
+    return out
+
+
+def union(left: Operator, right_mapped: Operator, name: str, specific: TypeRel
+          ) -> tuple[Operator, list[str]]:
+    """The merged operator and the contradictions the union introduces (empty when it is sound).
+
+    Contradictions already present in one of the inputs are not blamed on the union.
+    """
+    types = {p.name: p.type for p in right_mapped.parameters}
+    params: list[TypedName] = []
+    for p in left.parameters:
+        other = types.get(p.name)
+        tp = p.type if other is None else (specific(p.type, other) or p.type)
+        params.append(TypedName(p.name, tp))
+    known = {p.name for p in params}
+    params += [p for p in right_mapped.parameters if p.name not in known]
+    cost = left.cost if left.cost is not None else right_mapped.cost
+    if isinstance(left.cost, int) and isinstance(right_mapped.cost, int):
+        cost = max(left.cost, right_mapped.cost)
+    merged = Operator(name, tuple(params), left.precondition | right_mapped.precondition,
+                      left.effect | right_mapped.effect, cost)
+    before = set(contradictions(left)) | set(contradictions(right_mapped))
+    return merged, [c for c in contradictions(merged) if c not in before]

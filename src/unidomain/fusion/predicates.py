@@ -1,0 +1,156 @@
+"""Predicate merging: candidate pairs, one-to-one decisions, and renaming by parsed structure.
+
+A rename acts on parsed atoms — `Atom.predicate` compared as a whole name — so renaming `on`
+can never touch `open_drawer`, and it can reorder arguments when two predicates list them
+differently (`(under ?b ?a)` as `(on ?a ?b)`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from unidomain.pddl.model import Atom, Literal, Operator, Predicate, Problem, TypedName
+
+
+@dataclass(frozen=True)
+class Rename:
+    """How an atom of an old predicate becomes an atom of a new one: new args[i] = old[order[i]]."""
+
+    name: str
+    order: tuple[int, ...] = ()
+
+    @classmethod
+    def identity(cls, name: str, arity: int) -> Rename:
+        """Keep the arguments in place."""
+        return cls(name, tuple(range(arity)))
+
+    def apply(self, atom: Atom) -> Atom:
+        """The renamed atom (position information kept)."""
+        if len(self.order) != len(atom.args):
+            raise ValueError(f"rename to '{self.name}' expects {len(self.order)} arguments, "
+                             f"{atom} has {len(atom.args)}")
+        return Atom(self.name, tuple(atom.args[i] for i in self.order), atom.pos)
+
+    def then(self, other: Rename) -> Rename:
+        """This rename followed by `other`."""
+        return Rename(other.name, tuple(self.order[j] for j in other.order))
+
+    def to_json(self) -> list[object]:
+        """`[name, [order...]]`."""
+        return [self.name, list(self.order)]
+
+    @classmethod
+    def from_json(cls, value: list[object]) -> Rename:
+        """Inverse of `to_json`."""
+        name, order = value
+        assert isinstance(name, str) and isinstance(order, list)
+        return cls(name, tuple(int(i) for i in order))
+
+
+Renames = Mapping[str, Rename]
+
+
+def rename_atom(atom: Atom, renames: Renames) -> Atom:
+    """`atom` under `renames` (unchanged when its predicate is not renamed)."""
+    r = renames.get(atom.predicate)
+    return r.apply(atom) if r is not None else atom
+
+
+def rename_literal(lit: Literal, renames: Renames) -> Literal:
+    """`lit` under `renames`."""
+    return Literal(rename_atom(lit.atom, renames), lit.positive)
+
+
+def rename_operator(op: Operator, renames: Renames) -> Operator:
+    """The operator with every predicate occurrence renamed by structure."""
+    return replace(
+        op,
+        precondition=frozenset(rename_literal(x, renames) for x in op.precondition),
+        effect=frozenset(rename_literal(x, renames) for x in op.effect),
+    )
+
+
+def rename_problem(problem: Problem, renames: Renames) -> Problem:
+    """A problem's initial state and goal under `renames`."""
+    return replace(
+        problem,
+        init=frozenset(rename_atom(a, renames) for a in problem.init),
+        goal=frozenset(rename_literal(x, renames) for x in problem.goal),
+    )
+
+
+def permuted(pred: Predicate, order: tuple[int, ...]) -> Predicate:
+    """A predicate declaration with its parameters reordered: new[i] = old[order[i]]."""
+    return Predicate(pred.name, tuple(pred.params[i] for i in order), pred.pos)
+
+
+def merged_declaration(name: str, left: Predicate, right: Predicate, order: tuple[int, ...],
+                       general: Callable[[str, str], str]) -> Predicate:
+    """The declaration of a merged predicate: left's parameter names, the more general types."""
+    params = tuple(
+        TypedName(lp.name, general(lp.type, right.params[order[i]].type))
+        for i, lp in enumerate(left.params)
+    )
+    return Predicate(name, params)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A candidate pair of names (left domain, right domain) and why it was proposed."""
+
+    left: str
+    right: str
+    similarity: float
+    same_name: bool
+    same_key: bool
+
+    def rank_key(self) -> tuple[int, int, float, str, str]:
+        """Exact names first, then equal normalized names, then similarity; names break ties."""
+        return (-int(self.same_name), -int(self.same_key), -round(self.similarity, 6),
+                self.left, self.right)
+
+
+def candidate_pairs(
+    left: list[str], right: list[str], sims: np.ndarray, tau: float,
+    keys_left: Mapping[str, object], keys_right: Mapping[str, object],
+) -> list[Candidate]:
+    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked."""
+    out: list[Candidate] = []
+    if not left or not right:
+        return out
+    rows, cols = np.nonzero(sims >= tau)
+    chosen = set(zip(rows.tolist(), cols.tolist()))
+    right_index = {n: j for j, n in enumerate(right)}
+    by_key: dict[object, list[int]] = {}
+    for j, n in enumerate(right):
+        by_key.setdefault(keys_right[n], []).append(j)
+    for i, n in enumerate(left):
+        same = right_index.get(n)
+        if same is not None:
+            chosen.add((i, same))
+        for j in by_key.get(keys_left[n], []):
+            chosen.add((i, j))
+    for i, j in chosen:
+        ln, rn = left[i], right[j]
+        out.append(Candidate(ln, rn, float(sims[i, j]), ln == rn, keys_left[ln] == keys_right[rn]))
+    out.sort(key=Candidate.rank_key)
+    return out
+
+
+def unique_names(wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
+                 ) -> dict[str, str]:
+    """Give each item (key, wanted name) a distinct final name: the wanted one, or `name_2`, ..."""
+    used = set(taken or ())
+    out: dict[str, str] = {}
+    for key, name in wanted:
+        final = name
+        k = 2
+        while final in used:
+            final = f"{name}_{k}"
+            k += 1
+        used.add(final)
+        out[key] = final
+    return out

@@ -1,0 +1,115 @@
+"""Predicate roles in operators: who requires, adds and deletes each predicate, and opposites.
+
+Two predicates that one operator adds and deletes against each other (same arguments) are
+opposites in that domain (`open` adds `is_open` and deletes `is_closed`). Across domains, a
+role profile — (operator verb, role) pairs — shows whether two predicates behave alike or
+oppositely under the same skills; argument-position features show how their arguments line up.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from unidomain.fusion.meta import Skill
+from unidomain.fusion.normalize import name_key
+from unidomain.fusion.skills import verb_class
+from unidomain.pddl.model import EQUALITY, Domain, Literal
+
+PRE, PRE_NOT, ADD, DEL = "pre", "pre_not", "add", "del"
+OPPOSITE_ROLE = {PRE: PRE_NOT, PRE_NOT: PRE, ADD: DEL, DEL: ADD}
+
+Feature = tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class PredicateRoles:
+    """How one predicate is used by the operators of its domain."""
+
+    profile: frozenset[tuple[str, str]] = frozenset()  # (verb class, role)
+    positions: tuple[frozenset[Feature], ...] = ()  # per argument: co-occurrence features
+    opposites: frozenset[str] = frozenset()  # predicates added/deleted against this one
+    used: bool = False
+
+
+def _role(lit: Literal, in_effect: bool) -> str:
+    if in_effect:
+        return ADD if lit.positive else DEL
+    return PRE if lit.positive else PRE_NOT
+
+
+def domain_roles(domain: Domain, skills: Mapping[str, Skill | None] | None = None
+                 ) -> dict[str, PredicateRoles]:
+    """The roles of every declared predicate of `domain`."""
+    skills = skills or {}
+    profile: dict[str, set[tuple[str, str]]] = {n: set() for n in domain.predicates}
+    positions: dict[str, list[set[Feature]]] = {
+        n: [set() for _ in p.params] for n, p in domain.predicates.items()}
+    opposites: dict[str, set[str]] = {n: set() for n in domain.predicates}
+    keys = {n: str(name_key(n)) for n in domain.predicates}
+    for op in domain.operators.values():
+        verb = verb_class(op.name)
+        skill = skills.get(op.name)
+        skill_role = {}
+        if skill is not None:
+            if skill.object:
+                skill_role[skill.object] = "object"
+            if skill.target:
+                skill_role[skill.target] = "target"
+        tagged = [(lit, _role(lit, False)) for lit in op.precondition] + \
+                 [(lit, _role(lit, True)) for lit in op.effect]
+        tagged = [(lit, r) for lit, r in tagged if lit.predicate != EQUALITY]
+        by_term: dict[str, list[tuple[str, int, str]]] = {}
+        for lit, role in tagged:
+            for i, term in enumerate(lit.args):
+                by_term.setdefault(term, []).append((lit.predicate, i, role))
+        for lit, role in tagged:
+            name = lit.predicate
+            if name not in profile:
+                continue
+            profile[name].add((verb, role))
+            slots = positions[name]
+            for i, term in enumerate(lit.args[:len(slots)]):
+                feats = slots[i]
+                feats.add(("skill", verb, skill_role.get(term, "other"), role))
+                for other, j, orole in by_term.get(term, []):
+                    if other == name and j == i:
+                        continue
+                    feats.add(("with", role, keys.get(other, other), str(j), orole))
+        adds = [lit for lit in op.effect if lit.positive]
+        dels = [lit for lit in op.effect if not lit.positive]
+        for a in adds:
+            for d in dels:
+                if a.predicate != d.predicate and a.args == d.args and \
+                        a.predicate in opposites and d.predicate in opposites:
+                    opposites[a.predicate].add(d.predicate)
+                    opposites[d.predicate].add(a.predicate)
+    return {
+        n: PredicateRoles(frozenset(profile[n]), tuple(frozenset(s) for s in positions[n]),
+                          frozenset(opposites[n]), bool(profile[n]))
+        for n in domain.predicates
+    }
+
+
+def role_agreement(a: PredicateRoles, b: PredicateRoles) -> tuple[int, int]:
+    """(agreements, conflicts) between two profiles.
+
+    A conflict is a verb under which one predicate plays a role and the other the opposite
+    role (one is added where the other is deleted), each role unique to its side.
+    """
+    agree = len(a.profile & b.profile)
+    only_a, only_b = a.profile - b.profile, b.profile - a.profile
+    conflicts = sum(1 for verb, role in only_a if (verb, OPPOSITE_ROLE[role]) in only_b)
+    return agree, conflicts
+
+
+def position_similarity(a: PredicateRoles, b: PredicateRoles, order: tuple[int, ...]) -> float:
+    """How well argument i of `a` matches argument order[i] of `b` (mean Jaccard)."""
+    if not a.positions or not b.positions:
+        return 0.0
+    total = 0.0
+    for i, j in enumerate(order):
+        fa, fb = a.positions[i], b.positions[j]
+        union = fa | fb
+        total += len(fa & fb) / len(union) if union else 0.0
+    return total / len(order)

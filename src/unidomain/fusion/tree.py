@@ -1,0 +1,317 @@
+"""Binary-tree fusion: pair domains level by level, write and check every node, resume.
+
+Leaves are sorted by atomic domain id and paired (0,1), (2,3), ... at every level; an odd one
+out moves up unchanged. A node's id is a hash of its children's ids and the fusion settings,
+so a rerun, a resumed run or a run with shuffled inputs builds the same tree and the same
+bytes. A node is complete once its `node.json` exists (written last, atomically).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from unidomain.errors import InputError, UnidomainError
+from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.fusion.atomic import AtomicDomain
+from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
+from unidomain.fusion.judges import Judge
+from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
+from unidomain.fusion.meta import META_FILENAME, read_meta, write_meta
+from unidomain.fusion.predicates import Rename
+from unidomain.fusion.verify import NodeCheck, TestSet, check_node, smoke_tests, used_predicates
+from unidomain.pddl.model import Problem
+from unidomain.pddl.reader import read_domain
+from unidomain.pddl.writer import write_domain
+
+NODE_FILE = "node.json"
+TREE_FILE = "tree.json"
+NODES_DIR = "nodes"
+SMOKE_AUTO_MAX_LEAVES = 64
+FORMAT_VERSION = 1
+
+
+class FusionError(UnidomainError):
+    """A node could not be fused into a consistent domain, even without merges."""
+
+
+@dataclass(frozen=True)
+class TreeConfig:
+    """Settings of a fusion run; everything here is part of every node id."""
+
+    fusion: FusionConfig = field(default_factory=FusionConfig)
+    judge: str = "structural"
+    embedder: str = "hash"
+    smoke_test: bool | None = None  # None: on for trees of at most SMOKE_AUTO_MAX_LEAVES leaves
+    planner: str = "lama-first"
+    name: str = "meta"
+
+    def smoke_for(self, leaves: int) -> bool:
+        """Whether the planner smoke test runs after every node."""
+        return self.smoke_test if self.smoke_test is not None else \
+            leaves <= SMOKE_AUTO_MAX_LEAVES
+
+    def fingerprint(self) -> dict[str, Any]:
+        """The settings that decide a node's content."""
+        return {"fusion": self.fusion.to_json(), "judge": self.judge,
+                "embedder": self.embedder, "format": FORMAT_VERSION}
+
+
+@dataclass
+class TreeNode:
+    """One node of the fusion tree."""
+
+    id: str
+    level: int
+    index: int
+    left: str | None = None
+    right: str | None = None
+    atomic: str | None = None  # leaves only
+
+    @property
+    def folder_name(self) -> str:
+        """`L01-00003-<id>`: position for reading, id for identity."""
+        return f"L{self.level:02d}-{self.index:05d}-{self.id}"
+
+
+@dataclass
+class TreeResult:
+    """The root domain and how the run went."""
+
+    root: FusedDomain
+    nodes: list[TreeNode]
+    computed: int
+    resumed: int
+    tree: dict[str, Any]
+
+
+def _hash(*parts: str) -> str:
+    return hashlib.sha256("\0".join(parts).encode()).hexdigest()[:16]
+
+
+def leaf_of(atomic: AtomicDomain) -> FusedDomain:
+    """An atomic domain as a tree leaf."""
+    dom = atomic.domain
+    used = used_predicates(dom)
+    renames = {atomic.id: {n: Rename.identity(n, p.arity) for n, p in dom.predicates.items()}}
+    used_sources = frozenset(s for n in used if n in atomic.meta.predicates
+                             for s in atomic.meta.predicates[n].sources)
+    return FusedDomain(dom, atomic.meta, (atomic.id,), renames, used_sources)
+
+
+def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[TreeNode]]:
+    """The levels of the tree: leaves sorted by id, then pairs of pairs up to one root."""
+    fp = json.dumps(config.fingerprint(), sort_keys=True)
+    ordered = sorted(atomics, key=lambda a: a.id)
+    level = [TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id)
+             for i, a in enumerate(ordered)]
+    levels = [level]
+    while len(level) > 1:
+        nxt: list[TreeNode] = []
+        for i in range(0, len(level) - 1, 2):
+            a, b = level[i], level[i + 1]
+            nxt.append(TreeNode(_hash("node", a.id, b.id, fp), len(levels), len(nxt),
+                                left=a.id, right=b.id))
+        if len(level) % 2:
+            nxt.append(level[-1])
+        level = nxt
+        levels.append(level)
+    return levels
+
+
+def _renames_json(fd: FusedDomain) -> dict[str, Any]:
+    return {leaf: {orig: r.to_json() for orig, r in sorted(table.items())}
+            for leaf, table in sorted(fd.renames.items())}
+
+
+def _save_node(folder: Path, node: TreeNode, fd: FusedDomain, record: dict[str, Any]) -> None:
+    atomic_write_text(folder / "domain.pddl", write_domain(fd.domain))
+    write_meta(folder / META_FILENAME, fd.meta)
+    atomic_write_json(folder / NODE_FILE, {
+        **record, "leaves": list(fd.leaves), "renames": _renames_json(fd),
+        "used_sources": sorted(fd.used_sources)})
+
+
+def _load_node(folder: Path, node: TreeNode) -> tuple[FusedDomain, dict[str, Any]] | None:
+    path = folder / NODE_FILE
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        if data.get("id") != node.id or data.get("status") != "ok":
+            return None
+        domain = read_domain(folder / "domain.pddl")
+        meta = read_meta(folder / META_FILENAME)
+        renames = {leaf: {o: Rename.from_json(r) for o, r in table.items()}
+                   for leaf, table in data["renames"].items()}
+        fd = FusedDomain(domain, meta, tuple(data["leaves"]), renames,
+                         frozenset(data["used_sources"]))
+    except (OSError, ValueError, KeyError, InputError):
+        return None  # a damaged node is recomputed
+    record = {k: v for k, v in data.items() if k not in ("leaves", "renames", "used_sources")}
+    return fd, record
+
+
+def _fuse_checked(node: TreeNode, left: FusedDomain, right: FusedDomain, judge: Judge,
+                  embedder: Embedder, config: TreeConfig, tests: TestSet | None
+                  ) -> tuple[FusedDomain, dict[str, Any]]:
+    """Fuse and check; on a failed check retry without operator merges, then without merges."""
+    attempts = [("full", config.fusion),
+                ("no_operator_merges", replace(config.fusion, merge_operators=False)),
+                ("no_merges", replace(config.fusion, merge_operators=False,
+                                      merge_predicates=False))]
+    failures: list[dict[str, Any]] = []
+    for label, fcfg in attempts:
+        fused, report = fuse_pair(left, right, judge, embedder, fcfg, f"node-{node.id}")
+        check: NodeCheck = check_node(fused, [left, right], tests, config.planner)
+        if check.ok:
+            record = {
+                "id": node.id, "level": node.level, "index": node.index,
+                "left": node.left, "right": node.right, "status": "ok", "mode": label,
+                "failed_attempts": failures, "report": report.to_json(),
+                "checks": check.to_json(),
+                "predicates": len(fused.domain.predicates),
+                "operators": len(fused.domain.operators),
+            }
+            return fused, record
+        failures.append({"mode": label, "problems": check.problems,
+                         "report": _brief(report)})
+    raise FusionError(f"node {node.folder_name}: cannot fuse {node.left} and {node.right} "
+                      f"consistently: {'; '.join(failures[-1]['problems'][:3])}")
+
+
+def _brief(report: NodeReport) -> dict[str, Any]:
+    return {"merged_predicates": report.merged_predicates,
+            "merged_operators": report.merged_operators}
+
+
+def leaf_tests(atomics: list[AtomicDomain]) -> tuple[dict[str, list[tuple[str, Problem]]],
+                                                     list[dict[str, Any]]]:
+    """The atomic domains' test problems that solve with their own domain, and the others."""
+    good: dict[str, list[tuple[str, Problem]]] = {}
+    bad: list[dict[str, Any]] = []
+    for a in atomics:
+        leaf = leaf_of(a)
+        ok = []
+        tests = {a.id: a.tests}
+        _, results = smoke_tests(leaf, tests)
+        failed = {r["test"] for r in results if r["status"] not in ("solved_satisficing",
+                                                                    "solved_optimally")}
+        for name, prob in a.tests:
+            if name in failed:
+                bad.append({"leaf": a.id, "test": name,
+                            "status": next(r["status"] for r in results if r["test"] == name)})
+            else:
+                ok.append((name, prob))
+        good[a.id] = ok
+    return good, bad
+
+
+def fuse_tree(
+    atomics: list[AtomicDomain], out_dir: Path, judge: Judge, embedder: Embedder,
+    config: TreeConfig, on_node: Callable[[TreeNode, bool], None] | None = None,
+) -> TreeResult:
+    """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes."""
+    if not atomics:
+        raise InputError("nothing to fuse: no atomic domain given")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    nodes_dir = out_dir / NODES_DIR
+    levels = plan_tree(atomics, config)
+    by_id = {a.id: a for a in atomics}
+    smoke = config.smoke_for(len(atomics))
+    tests: TestSet | None = None
+    excluded: list[dict[str, Any]] = []
+    if smoke:
+        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id))
+    # One batch for every name the tree will meet: a model call per node is mostly overhead.
+    embedder.embed(sorted({predicate_text(p) for a in atomics
+                           for p in a.domain.predicates.values()}
+                          | {operator_text(o) for a in atomics
+                             for o in a.domain.operators.values()}))
+    fused: dict[str, FusedDomain] = {}
+    records: list[dict[str, Any]] = []
+    computed = resumed = 0
+    wanted_folders: set[str] = set()
+    for node in levels[0]:
+        assert node.atomic is not None
+        fused[node.id] = leaf_of(by_id[node.atomic])
+    for level in levels[1:]:
+        for node in level:
+            if node.id in fused:
+                continue  # carried up from the level below
+            assert node.left is not None and node.right is not None
+            folder = nodes_dir / node.folder_name
+            wanted_folders.add(node.folder_name)
+            loaded = _load_node(folder, node)
+            if loaded is not None:
+                fd, record = loaded
+                resumed += 1
+            else:
+                fd, record = _fuse_checked(node, fused[node.left], fused[node.right], judge,
+                                           embedder, config, tests)
+                _save_node(folder, node, fd, record)
+                computed += 1
+            fused[node.id] = fd
+            records.append(record)
+            if on_node is not None:
+                on_node(node, loaded is not None)
+    if nodes_dir.is_dir():  # nodes of earlier runs with other inputs would mislead a reader
+        for stale in sorted(nodes_dir.iterdir()):
+            if stale.name not in wanted_folders and stale.is_dir():
+                shutil.rmtree(stale)
+    root_node = levels[-1][0]
+    root = fused[root_node.id]
+    final = replace(root.domain, name=config.name)
+    root = FusedDomain(final, root.meta, root.leaves, root.renames, root.used_sources)
+    atomic_write_text(out_dir / "domain.pddl", write_domain(final))
+    write_meta(out_dir / META_FILENAME, root.meta)
+    tree = _tree_json(levels, records, config, atomics, root, smoke, excluded)
+    atomic_write_json(out_dir / TREE_FILE, tree)
+    all_nodes = [n for level in levels for n in level]
+    return TreeResult(root, list({n.id: n for n in all_nodes}.values()), computed, resumed, tree)
+
+
+def _tree_json(levels: list[list[TreeNode]], records: list[dict[str, Any]], config: TreeConfig,
+               atomics: list[AtomicDomain], root: FusedDomain, smoke: bool,
+               excluded: list[dict[str, Any]]) -> dict[str, Any]:
+    judged_p = [d for r in records for d in r["report"]["predicate_decisions"]]
+    judged_o = [d for r in records for d in r["report"]["operator_decisions"]]
+
+    def by_judge(ds: list[dict[str, Any]]) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for d in ds:
+            out[d["judge"]] = out.get(d["judge"], 0) + 1
+        return dict(sorted(out.items()))
+
+    summary = {
+        "atomic_domains": len(atomics),
+        "input_predicates": sum(len(a.domain.predicates) for a in atomics),
+        "input_operators": sum(len(a.domain.operators) for a in atomics),
+        "predicates": len(root.domain.predicates),
+        "operators": len(root.domain.operators),
+        "predicate_questions": len(judged_p),
+        "predicate_merges": sum(r["report"]["merged_predicates"] for r in records),
+        "operator_questions": len(judged_o),
+        "operator_merges": sum(r["report"]["merged_operators"] for r in records),
+        "certain_decisions": sum(1 for d in judged_p + judged_o if d["certain"]),
+        "decisions_by_judge": by_judge(judged_p + judged_o),
+        "rejected_unions": sum(len(r["report"]["rejected_unions"]) for r in records),
+        "fallback_nodes": sum(1 for r in records if r["mode"] != "full"),
+        "smoke_test": smoke,
+        "tests_excluded": excluded,
+    }
+    leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
+    return {
+        "config": {**config.fingerprint(), "smoke_test": smoke, "planner": config.planner,
+                   "name": config.name},
+        "leaves": leaves,
+        "levels": [[n.id for n in level] for level in levels],
+        "nodes": records,
+        "root": levels[-1][0].id,
+        "summary": summary,
+    }
