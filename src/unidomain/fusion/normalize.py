@@ -118,7 +118,7 @@ _BASE_WORDS = frozenset(
         "cabinet", "fridge", "oven", "stove", "microwave", "light", "lamp", "button", "switch",
         "water", "food", "fruit", "apple", "banana", "top", "side", "surface", "floor",
         "container", "receptacle", "tool", "robot", "at", "off", "out", "up", "down",
-        "wipe", "push", "slide", "press", "turn", "pull", "lean", "move", "go", "goto",
+        "wipe", "push", "slide", "press", "turn", "pull", "lean", "move", "go", "goto", "nothing",
         "unstack", "remove", "lift", "set", "stack", "drop", "grab",
     }
 )

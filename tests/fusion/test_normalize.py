@@ -1,0 +1,44 @@
+"""Name normalization: one key for every spelling of a name, opposites told apart."""
+
+from __future__ import annotations
+
+import pytest
+
+from unidomain.fusion.normalize import Relation, name_key, relation, segment, tokens
+
+SAME = [
+    ("on_table", "ontable"), ("on_table", "on-table"), ("on_table", "is_on_table"),
+    ("on_table", "OnTable"), ("hand_free", "handempty"), ("hand_free", "gripper_empty"),
+    ("hand_free", "arm-empty"), ("holding", "grasping"), ("holding", "robot_holding"),
+    ("is_open", "opened"), ("is_closed", "shut"), ("clear", "nothing_on"),
+    ("on", "on_top_of"), ("scrunched", "crumpled"), ("dirty", "stained"),
+]
+APART = [
+    ("is_open", "is_closed", Relation.ANTONYM), ("locked", "unlocked", Relation.NEGATED),
+    ("open", "not_open", Relation.NEGATED), ("clean", "dirty", Relation.ANTONYM),
+    ("on_table", "on_rack", Relation.OVERLAP), ("turned_on", "turned_off", Relation.ANTONYM),
+    ("on", "below", Relation.CONVERSE), ("unfolded", "flat", Relation.COMPLEMENT),
+    ("in_drawer", "inside", Relation.SUBSET), ("holding", "on_table", Relation.DISJOINT),
+]
+
+
+@pytest.mark.parametrize(("a", "b"), SAME)
+def test_spellings_share_a_key(a: str, b: str) -> None:
+    assert name_key(a) == name_key(b)
+    assert relation(name_key(a), name_key(b)) is Relation.EQUAL
+
+
+@pytest.mark.parametrize(("a", "b", "rel"), APART)
+def test_relations(a: str, b: str, rel: Relation) -> None:
+    assert relation(name_key(a), name_key(b)) is rel
+    assert name_key(a) != name_key(b)
+
+
+def test_tokens_and_compounds() -> None:
+    assert tokens("robotHandEmpty") == ["robot", "hand", "empty"]
+    assert tokens("on-table_2") == ["on", "table"]
+    assert segment("ontable") == ["on", "table"]
+    assert segment("handempty") == ["hand", "empty"]
+    assert segment("xqzt") == ["xqzt"]
+    # A domain's own separated words help split its run-together names.
+    assert segment("sinkbasin", {"sink", "basin"}) == ["sink", "basin"]
