@@ -26,6 +26,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.planner.commands",
     "unidomain.doctor",
     "unidomain.llm.commands",
+    "unidomain.keyframes.commands",
     "unidomain.fusion.commands",
 ]
 

@@ -1,0 +1,1 @@
+"""Stage 1a: keyframes of demonstrations from frame-energy extrema with an adaptive window."""

@@ -1,0 +1,262 @@
+"""Extract the keyframes of one demonstration into its own output folder, in one streaming pass."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+import unidomain
+from unidomain.errors import InputError
+from unidomain.files import atomic_write_json
+from unidomain.keyframes.energy import GRAYSCALE
+from unidomain.keyframes.selection import EventKind, StreamingSelector, select_keyframes
+from unidomain.keyframes.sources import Frame, Source
+from unidomain.keyframes.window import adaptive_window, resolve_window
+
+IMAGE_FORMATS = {"png": "PNG", "jpg": "JPEG"}
+ENERGY_FILE = "energy.json"
+PLOT_FILE = "energy.png"
+KEYFRAME_DIR = "keyframes"
+METHOD_VERSION = 1  # bump when the energy or selection rule changes, so resume redoes items
+
+ProgressCallback = Callable[[int], None]
+
+
+@dataclass(frozen=True)
+class KeyframeConfig:
+    """Options of keyframe extraction; None window means the adaptive rule."""
+
+    window: int | None = None
+    min_spacing: int = 0
+    camera: str | None = None
+    image_format: str = "png"
+    plot: bool = True
+    decode_threads: int = 0  # 0: automatic; 1: single-threaded decoding (best with many workers)
+
+    def __post_init__(self) -> None:
+        if self.window is not None and self.window < 0:
+            raise InputError(f"--window must be >= 0, got {self.window}")
+        if self.min_spacing < 0:
+            raise InputError(f"--min-spacing must be >= 0, got {self.min_spacing}")
+        if self.image_format not in IMAGE_FORMATS:
+            choices = ", ".join(IMAGE_FORMATS)
+            raise InputError(f"--image-format must be one of {choices}, got {self.image_format!r}")
+
+    def fingerprint(self) -> str:
+        """Hash of every option that changes the outputs (decoder threads do not)."""
+        data = asdict(self)
+        data.pop("decode_threads")
+        data["method"] = METHOD_VERSION
+        return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+class ItemStatus(str, Enum):
+    """Outcome of one input of a batch."""
+
+    DONE = "done"
+    SKIPPED = "skipped"  # finished in an earlier run with the same input and options
+    FAILED = "failed"
+
+
+@dataclass
+class KeyframeResult:
+    """What happened to one input; `to_json` is the CLI contract of DESIGN.md §4 (plus status)."""
+
+    id: str
+    input: str
+    status: ItemStatus
+    frames: int | None = None
+    window: int | None = None
+    keyframes: list[int] = field(default_factory=list)
+    energy: str | None = None
+    output: str | None = None
+    error: str | None = None
+    seconds: float = 0.0
+    second_pass: bool = False
+
+    def to_json(self) -> dict[str, Any]:
+        """The per-input object printed by `unidomain keyframes --json`."""
+        return {
+            "id": self.id,
+            "input": self.input,
+            "status": self.status.value,
+            "frames": self.frames,
+            "window": self.window,
+            "keyframes": list(self.keyframes),
+            "energy": self.energy,
+            "output": self.output,
+            "error": self.error,
+        }
+
+
+def keyframe_name(index: int, image_format: str) -> str:
+    """File name of the keyframe image for frame `index`."""
+    return f"{index:06d}.{image_format}"
+
+
+def output_dir(out_root: Path, source_id: str) -> Path:
+    """Folder holding the outputs of one input."""
+    return out_root / source_id
+
+
+class _KeyframeWriter:
+    """Saves and withdraws keyframe images inside the temporary output folder."""
+
+    def __init__(self, folder: Path, image_format: str) -> None:
+        self.folder = folder
+        self.image_format = image_format
+        self.written: set[int] = set()
+        self.size: tuple[int, int] | None = None
+
+    def save(self, frame: Frame) -> None:
+        image = frame.image()
+        path = self.folder / keyframe_name(frame.index, self.image_format)
+        # PNG level 1: lossless like level 6 but several times faster on noisy camera frames.
+        options: dict[str, Any] = (
+            {"quality": 95} if self.image_format == "jpg" else {"compress_level": 1}
+        )
+        image.save(path, IMAGE_FORMATS[self.image_format], **options)
+        self.written.add(frame.index)
+
+    def drop(self, index: int) -> None:
+        (self.folder / keyframe_name(index, self.image_format)).unlink(missing_ok=True)
+        self.written.discard(index)
+
+
+def _replace_dir(tmp: Path, dest: Path) -> None:
+    """Move the finished temporary folder into place, replacing an older result."""
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    if dest.exists():
+        old = dest.with_name(f".{dest.name}.old")
+        if old.exists():
+            shutil.rmtree(old)
+        os.replace(dest, old)
+        os.replace(tmp, dest)
+        shutil.rmtree(old)
+    else:
+        os.replace(tmp, dest)
+
+
+def extract(
+    source: Source,
+    out_root: Path,
+    config: KeyframeConfig,
+    progress: ProgressCallback | None = None,
+) -> KeyframeResult:
+    """Decode `source` once, select keyframes, write images, energy.json and the plot."""
+    started = time.perf_counter()
+    source.open()
+    dest = output_dir(out_root, source.id)
+    tmp = dest.with_name(f".{dest.name}.partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)  # left by a crashed run
+    (tmp / KEYFRAME_DIR).mkdir(parents=True)
+    try:
+        result = _extract_into(source, tmp, config, progress)
+        _replace_dir(tmp, dest)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    result.output = str(dest)
+    result.energy = str(dest / ENERGY_FILE)
+    result.seconds = time.perf_counter() - started
+    return result
+
+
+def _extract_into(
+    source: Source, tmp: Path, config: KeyframeConfig, progress: ProgressCallback | None
+) -> KeyframeResult:
+    hint = source.length_hint
+    if config.window is not None:
+        predicted = config.window
+    else:
+        predicted = adaptive_window(hint) if hint else adaptive_window(500)
+    selector: StreamingSelector[Frame] = StreamingSelector(predicted, config.min_spacing)
+    writer = _KeyframeWriter(tmp / KEYFRAME_DIR, config.image_format)
+
+    def handle(events: list[Any]) -> None:
+        for event in events:
+            if event.kind is EventKind.KEEP:
+                writer.save(event.payload)
+            else:
+                writer.drop(event.index)
+
+    pending = 0
+    for frame in source.frames():
+        if writer.size is None:
+            payload = frame.payload
+            writer.size = (int(payload.width), int(payload.height))
+        handle(selector.push(frame.energy, frame))
+        pending += 1
+        if progress is not None and pending >= 32:
+            progress(pending)
+            pending = 0
+    handle(selector.finish())
+    if progress is not None and pending:
+        progress(pending)
+
+    energies = selector.energies
+    n = len(energies)
+    window = resolve_window(n, config.window)
+    keyframes = select_keyframes(energies, window, config.min_spacing)
+    second_pass = False
+    if keyframes != selector.kept:
+        # The frame-count hint was wrong, so K changed: fix the saved set with a second pass.
+        wanted = set(keyframes)
+        for index in sorted(writer.written - wanted):
+            writer.drop(index)
+        missing = wanted - writer.written
+        if missing:
+            second_pass = True
+            last = max(missing)
+            for frame in source.frames():
+                if frame.index in missing:
+                    writer.save(frame)
+                if frame.index >= last:
+                    break
+    images = [f"{KEYFRAME_DIR}/{keyframe_name(i, config.image_format)}" for i in keyframes]
+    record: dict[str, Any] = source.describe()
+    record.update(
+        {
+            "id": source.id,
+            "frames": n,
+            "expected_frames": hint,
+            "width": writer.size[0] if writer.size else None,
+            "height": writer.size[1] if writer.size else None,
+            "window": window,
+            "window_rule": "override" if config.window is not None else "adaptive",
+            "min_spacing": config.min_spacing,
+            "grayscale": GRAYSCALE,
+            "energy_definition": "E_t = sum over all pixels of L_t(i, j)^2",
+            "energies": energies,
+            "keyframes": keyframes,
+            "keyframe_images": images,
+            "unidomain": unidomain.__version__,
+        }
+    )
+    atomic_write_json(tmp / ENERGY_FILE, record)
+    if config.plot:
+        from unidomain.keyframes.plot import plot_energy
+
+        plot_energy(
+            energies, keyframes, window, tmp / PLOT_FILE,
+            title=f"{source.id}  (n={n}, K={window})",
+            thumbnails=[tmp / p for p in images],
+        )
+    return KeyframeResult(
+        id=source.id,
+        input=str(source.path),
+        status=ItemStatus.DONE,
+        frames=n,
+        window=window,
+        keyframes=keyframes,
+        second_pass=second_pass,
+    )

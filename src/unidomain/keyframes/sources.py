@@ -1,0 +1,620 @@
+"""Demonstration inputs (videos, frame folders, GIFs, LeRobot datasets) as streams of frames."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from collections import deque
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+import av
+from av.video.reformatter import Interpolation
+from PIL import Image, ImageSequence
+
+from unidomain.errors import InputError
+from unidomain.keyframes.energy import image_energy, video_frame_energy
+
+IMAGE_SUFFIXES = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm"})
+VIDEO_SUFFIXES = frozenset(
+    {".mp4", ".m4v", ".mov", ".mkv", ".avi", ".webm", ".mpg", ".mpeg", ".ts", ".flv", ".wmv",
+     ".ogv"}
+)
+GIF_SUFFIXES = frozenset({".gif"})
+MANIFEST_SUFFIXES = frozenset({".json", ".jsonl"})
+
+# Accurate YUV → RGB for saved keyframe images; swscale's default fast path is off by ~1.4 levels.
+_ACCURATE = (
+    Interpolation.BILINEAR
+    | Interpolation.ACCURATE_RND
+    | Interpolation.FULL_CHR_H_INT
+    | Interpolation.BITEXACT
+)
+
+
+_LOOKAHEAD = 3  # decoded frames waiting for their energy
+
+
+class SourceError(InputError):
+    """An input that cannot be read: the message names the file and the problem."""
+
+
+class SourceKind(str, Enum):
+    """What an input is."""
+
+    VIDEO = "video"
+    FRAMES = "frames"
+    GIF = "gif"
+    LEROBOT = "lerobot"
+
+
+@dataclass
+class Frame:
+    """One decoded frame: its index, its energy and what is needed to save it as an image."""
+
+    index: int
+    energy: int
+    payload: Any  # av.VideoFrame or PIL.Image.Image
+
+    def image(self) -> Image.Image:
+        """The frame as an RGB image."""
+        if isinstance(self.payload, Image.Image):
+            return self.payload if self.payload.mode == "RGB" else self.payload.convert("RGB")
+        rgb = self.payload.reformat(format="rgb24", interpolation=_ACCURATE)
+        image: Image.Image = rgb.to_image()
+        return image
+
+
+def natural_key(name: str) -> tuple[tuple[Any, ...], str]:
+    """Sort key putting `2.jpg` before `10.jpg` (digit runs compare as numbers).
+
+    Five lines do not justify a dependency on natsort. re.split with a capture group alternates
+    text and digit runs, so tuples compare str with str and int with int; the name breaks ties.
+    """
+    parts = re.split(r"(\d+)", name)
+    key = tuple(int(p) if i % 2 else p.lower() for i, p in enumerate(parts))
+    return key, name
+
+
+def _signature(path: Path) -> str:
+    try:
+        st = path.stat()
+    except OSError:
+        return f"{path}:missing"
+    return f"{path.resolve()}:{st.st_size}:{st.st_mtime_ns}"
+
+
+@dataclass
+class Source:
+    """A demonstration to extract keyframes from; subclasses decode their frames."""
+
+    id: str
+    path: Path
+    kind: SourceKind
+    fps: float | None = None
+    length_hint: int | None = None  # expected frame count, exact where the format says so
+    instruction: str | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def frames(self) -> Iterator[Frame]:
+        """Decode frames in order, computing energies on the way."""
+        raise NotImplementedError
+
+    def open(self) -> None:
+        """Read headers (frame count, fps); raise SourceError when unusable."""
+
+    def signature(self) -> str:
+        """Changes when the input's content may have changed (for resume)."""
+        return _signature(self.path)
+
+    def describe(self) -> dict[str, Any]:
+        """Metadata recorded in energy.json."""
+        out: dict[str, Any] = {"source": str(self.path), "kind": self.kind.value, "fps": self.fps}
+        if self.instruction is not None:
+            out["instruction"] = self.instruction
+        out.update(self.extra)
+        return out
+
+
+@dataclass
+class VideoSource(Source):
+    """Any file FFmpeg can read, decoded with PyAV; optionally a time range of it (LeRobot v3)."""
+
+    start_s: float | None = None
+    end_s: float | None = None
+    decode_threads: int = 0  # 0: FFmpeg's automatic frame/slice threading; 1: single thread
+
+    def open(self) -> None:
+        """Probe the container for fps and an expected frame count."""
+        container = _open_container(self.path)
+        with container:
+            stream = container.streams.video[0]
+            rate = stream.average_rate or stream.guessed_rate
+            if rate:
+                self.fps = float(rate)
+            if self.start_s is not None and self.end_s is not None and self.fps:
+                self.length_hint = self.length_hint or round((self.end_s - self.start_s) * self.fps)
+            elif not self.length_hint:
+                if stream.frames:
+                    self.length_hint = int(stream.frames)
+                elif stream.duration and stream.time_base and self.fps:
+                    self.length_hint = round(float(stream.duration * stream.time_base) * self.fps)
+                elif container.duration and self.fps:
+                    self.length_hint = round(container.duration / 1_000_000 * self.fps)
+
+    def frames(self) -> Iterator[Frame]:
+        """Decode the video stream (or the selected time range) frame by frame."""
+        container = _open_container(self.path)
+        with container:
+            stream = container.streams.video[0]
+            if self.decode_threads == 1:
+                stream.thread_type = "NONE"
+            else:
+                stream.thread_type = "AUTO"
+                if self.decode_threads > 1:
+                    stream.thread_count = self.decode_threads
+            half = 0.5 / self.fps if self.fps else 1e-6
+            if self.start_s and stream.time_base:
+                # Seek to the keyframe before the range, then skip to its first frame.
+                container.seek(int(self.start_s / stream.time_base), stream=stream, backward=True)
+            index = 0
+            # Energies run on a helper thread while the decoder works on the next frames
+            # (Pillow and PyAV release the GIL); a short queue keeps memory flat.
+            pending: deque[tuple[av.VideoFrame, Future[int]]] = deque()
+            with ThreadPoolExecutor(max_workers=1, thread_name_prefix="energy") as pool:
+                try:
+                    for frame in container.decode(stream):
+                        if self.start_s is not None or self.end_s is not None:
+                            t = frame.time if frame.time is not None else 0.0
+                            if self.start_s is not None and t < self.start_s - half:
+                                continue
+                            if self.end_s is not None and t >= self.end_s - half:
+                                break
+                        pending.append((frame, pool.submit(video_frame_energy, frame)))
+                        if len(pending) > _LOOKAHEAD:
+                            done, energy = pending.popleft()
+                            yield Frame(index, energy.result(), done)
+                            index += 1
+                    while pending:
+                        done, energy = pending.popleft()
+                        yield Frame(index, energy.result(), done)
+                        index += 1
+                except av.FFmpegError as exc:
+                    raise SourceError(
+                        f"{self.path}: video decoding failed after {index} frames: {exc}"
+                    ) from exc
+            if index == 0:
+                raise SourceError(f"{self.path}: no decodable video frames")
+
+
+def _open_container(path: Path) -> Any:
+    if not path.is_file():
+        raise SourceError(f"{path}: file not found")
+    try:
+        container = av.open(str(path))
+    except (av.FFmpegError, OSError) as exc:
+        raise SourceError(f"{path}: not a readable video: {exc}") from exc
+    if not container.streams.video:
+        container.close()
+        raise SourceError(f"{path}: contains no video stream")
+    return container
+
+
+@dataclass
+class FrameFolderSource(Source):
+    """A folder of frame images in natural order."""
+
+    files: list[Path] = field(default_factory=list)
+
+    def open(self) -> None:
+        """List the frame images."""
+        if not self.files:
+            self.files = list_frame_files(self.path)
+        if not self.files:
+            raise SourceError(f"{self.path}: no frame images ({', '.join(sorted(IMAGE_SUFFIXES))})")
+        self.length_hint = len(self.files)
+
+    def signature(self) -> str:
+        """Folder signature over every frame file."""
+        files = self.files or list_frame_files(self.path)
+        return f"{self.path.resolve()}:" + ";".join(_signature(f).rsplit(":", 2)[-2] for f in files)
+
+    def frames(self) -> Iterator[Frame]:
+        """Open each image with Pillow."""
+        for index, file in enumerate(self.files):
+            try:
+                with Image.open(file) as img:
+                    img.load()
+                    image = img.copy()
+            except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
+                raise SourceError(f"{file}: cannot read frame image: {exc}") from exc
+            yield Frame(index, image_energy(image), image)
+
+
+def list_frame_files(folder: Path) -> list[Path]:
+    """Image files directly inside `folder`, naturally sorted (hidden files skipped)."""
+    try:
+        entries = list(os.scandir(folder))
+    except OSError as exc:
+        raise SourceError(f"{folder}: cannot list folder: {exc}") from exc
+    files = [
+        Path(e.path)
+        for e in entries
+        if e.is_file()
+        and not e.name.startswith(".")
+        and Path(e.name).suffix.lower() in IMAGE_SUFFIXES
+    ]
+    return sorted(files, key=lambda p: natural_key(p.name))
+
+
+@dataclass
+class GifSource(Source):
+    """An animated GIF, composited frame by frame by Pillow."""
+
+    def open(self) -> None:
+        """Read the frame count and the frame duration."""
+        if not self.path.is_file():
+            raise SourceError(f"{self.path}: file not found")
+        try:
+            with Image.open(self.path) as img:
+                self.length_hint = int(getattr(img, "n_frames", 1))
+                duration = img.info.get("duration")
+                if duration:
+                    self.fps = 1000.0 / float(duration)
+        except (OSError, SyntaxError, ValueError) as exc:
+            raise SourceError(f"{self.path}: not a readable GIF: {exc}") from exc
+
+    def frames(self) -> Iterator[Frame]:
+        """Iterate the composited frames as RGB images."""
+        index = 0
+        try:
+            with Image.open(self.path) as img:
+                for frame in ImageSequence.Iterator(img):
+                    rgb = frame.convert("RGB")
+                    yield Frame(index, image_energy(rgb), rgb)
+                    index += 1
+        except (OSError, SyntaxError, ValueError, EOFError) as exc:
+            raise SourceError(
+                f"{self.path}: GIF decoding failed after {index} frames: {exc}"
+            ) from exc
+        if index == 0:
+            raise SourceError(f"{self.path}: GIF has no frames")
+
+
+@dataclass
+class ParquetImageSource(Source):
+    """A LeRobot image feature stored in parquet (struct of PNG/JPEG bytes) for one episode."""
+
+    column: str = ""
+    episode: int = 0
+    data_file: Path = Path()
+
+    def signature(self) -> str:
+        """Signature of the parquet file holding the episode."""
+        return _signature(self.data_file) + f":{self.column}:{self.episode}"
+
+    def frames(self) -> Iterator[Frame]:
+        """Stream the episode's rows in record batches and decode each image."""
+        import io
+
+        import pyarrow.parquet as pq
+
+        try:
+            parquet = pq.ParquetFile(self.data_file)
+            columns = [self.column]
+            has_episode = "episode_index" in parquet.schema_arrow.names
+            if has_episode:
+                columns.append("episode_index")
+            index = 0
+            for batch in parquet.iter_batches(columns=columns, batch_size=64):
+                cells = batch.column(0).to_pylist()
+                episodes = (
+                    batch.column(1).to_pylist() if has_episode else [self.episode] * len(cells)
+                )
+                for cell, episode in zip(cells, episodes, strict=True):
+                    if episode != self.episode:
+                        continue
+                    data = cell.get("bytes") if isinstance(cell, dict) else cell
+                    if not data:
+                        raise SourceError(
+                            f"{self.data_file}: row {index} of {self.column} has no image bytes"
+                        )
+                    with Image.open(io.BytesIO(data)) as img:
+                        image = img.convert("RGB")
+                    yield Frame(index, image_energy(image), image)
+                    index += 1
+        except SourceError:
+            raise
+        except Exception as exc:  # pyarrow and Pillow raise many types for broken files
+            raise SourceError(f"{self.data_file}: cannot read {self.column}: {exc}") from exc
+        if index == 0:
+            raise SourceError(f"{self.data_file}: episode {self.episode} has no rows")
+
+
+# ----------------------------------------------------------------------------- LeRobot datasets
+
+
+def is_lerobot_dataset(folder: Path) -> bool:
+    """A LeRobot-format dataset has meta/info.json."""
+    return (folder / "meta" / "info.json").is_file()
+
+
+def _read_json(path: Path) -> Any:
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise SourceError(f"{path}: cannot read JSON: {exc}") from exc
+
+
+def _read_jsonl(path: Path) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError as exc:
+        raise SourceError(f"{path}: cannot read: {exc}") from exc
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError as exc:
+            raise SourceError(f"{path}:{number}: invalid JSON line: {exc.msg}") from exc
+    return rows
+
+
+def choose_camera(available: Sequence[str], wanted: str | None, where: Path) -> str:
+    """The camera feature key: exact match, else the unique key containing `wanted`."""
+    if not available:
+        raise SourceError(f"{where}: dataset has no video or image features")
+    if wanted is None:
+        return available[0]
+    if wanted in available:
+        return wanted
+    matches = [k for k in available if wanted in k]
+    if len(matches) == 1:
+        return matches[0]
+    what = "matches several cameras" if matches else "is not a camera"
+    raise SourceError(f"{where}: --camera {wanted!r} {what}; available: {', '.join(available)}")
+
+
+def _format_path(template: str, **values: Any) -> str:
+    try:
+        return template.format(**values)
+    except (KeyError, IndexError, ValueError) as exc:
+        raise SourceError(f"path template {template!r} cannot be filled: {exc}") from exc
+
+
+def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> list[Source]:
+    """One source per episode of a LeRobot dataset (v2.x or v3.0) for the chosen camera."""
+    info_path = root / "meta" / "info.json"
+    info = _read_json(info_path)
+    if not isinstance(info, dict) or not isinstance(info.get("features"), dict):
+        raise SourceError(f"{info_path}: missing 'features'")
+    features: dict[str, Any] = info["features"]
+    cameras = [
+        k for k, f in features.items()
+        if isinstance(f, dict) and f.get("dtype") in ("video", "image")
+    ]
+    key = choose_camera(cameras, camera, root)
+    dtype = features[key]["dtype"]
+    fps = float(info["fps"]) if info.get("fps") else None
+    version = str(info.get("codebase_version", "v2.0"))
+    name = root.resolve().name
+    episodes = _lerobot_episodes(root, info, version)
+    sources: list[Source] = []
+    chunks_size = int(info.get("chunks_size") or 1000)
+    for ep in episodes:
+        index = int(ep["episode_index"])
+        tasks = ep.get("tasks")
+        instruction = "; ".join(map(str, tasks)) if isinstance(tasks, list) and tasks else None
+        extra = {
+            "camera": key, "episode": index, "dataset": str(root), "format": f"lerobot {version}"
+        }
+        length = int(ep["length"]) if ep.get("length") is not None else None
+        sid = f"{name}/episode_{index:06d}"
+        if version.startswith("v3"):
+            data_file = root / _format_path(
+                info["data_path"],
+                chunk_index=int(ep.get("data/chunk_index", 0)),
+                file_index=int(ep.get("data/file_index", 0)),
+            )
+        else:
+            data_file = root / _format_path(
+                info["data_path"], episode_chunk=index // chunks_size, episode_index=index
+            )
+        if dtype == "image":
+            sources.append(
+                ParquetImageSource(
+                    sid, data_file, SourceKind.LEROBOT, fps, length, instruction, extra,
+                    column=key, episode=index, data_file=data_file,
+                )
+            )
+            continue
+        if version.startswith("v3"):
+            prefix = f"videos/{key}/"
+            video = root / _format_path(
+                info["video_path"],
+                video_key=key,
+                chunk_index=int(ep.get(prefix + "chunk_index", 0)),
+                file_index=int(ep.get(prefix + "file_index", 0)),
+            )
+            start = ep.get(prefix + "from_timestamp")
+            end = ep.get(prefix + "to_timestamp")
+            sources.append(
+                VideoSource(
+                    sid, video, SourceKind.LEROBOT, fps, length, instruction, extra,
+                    start_s=float(start) if start is not None else None,
+                    end_s=float(end) if end is not None else None,
+                    decode_threads=decode_threads,
+                )
+            )
+        else:
+            video = root / _format_path(
+                info["video_path"],
+                episode_chunk=index // chunks_size,
+                video_key=key,
+                episode_index=index,
+            )
+            sources.append(
+                VideoSource(
+                    sid, video, SourceKind.LEROBOT, fps, length, instruction, extra,
+                    decode_threads=decode_threads,
+                )
+            )
+    return sources
+
+
+def _lerobot_episodes(root: Path, info: dict[str, Any], version: str) -> list[dict[str, Any]]:
+    meta = root / "meta"
+    if version.startswith("v3"):
+        import pyarrow.parquet as pq
+
+        files = sorted((meta / "episodes").rglob("*.parquet"), key=lambda p: natural_key(str(p)))
+        if not files:
+            raise SourceError(f"{meta / 'episodes'}: no episode metadata parquet files")
+        rows: list[dict[str, Any]] = []
+        for file in files:
+            try:
+                rows.extend(pq.read_table(file).to_pylist())
+            except Exception as exc:  # pyarrow raises several types for broken files
+                raise SourceError(f"{file}: cannot read episode metadata: {exc}") from exc
+        return sorted(rows, key=lambda r: int(r["episode_index"]))
+    episodes_file = meta / "episodes.jsonl"
+    if episodes_file.is_file():
+        return sorted(_read_jsonl(episodes_file), key=lambda r: int(r["episode_index"]))
+    # No episode list: fall back to the episode parquet files themselves.
+    import pyarrow.parquet as pq
+
+    rows = []
+    data_files = sorted(
+        (root / "data").rglob("episode_*.parquet"), key=lambda p: natural_key(p.name)
+    )
+    for file in data_files:
+        match = re.search(r"episode_(\d+)", file.name)
+        if match:
+            try:
+                length = pq.ParquetFile(file).metadata.num_rows
+            except Exception as exc:
+                raise SourceError(f"{file}: cannot read parquet footer: {exc}") from exc
+            rows.append({"episode_index": int(match.group(1)), "length": length})
+    if not rows:
+        raise SourceError(f"{root}: LeRobot dataset without meta/episodes.jsonl or episode files")
+    return rows
+
+
+# ----------------------------------------------------------------------------- discovery
+
+
+@dataclass
+class BadInput:
+    """An input that could not even be turned into a source; reported, never fatal to a batch."""
+
+    id: str
+    path: Path
+    error: str
+
+
+def _source_for_file(path: Path, sid: str, decode_threads: int) -> Source:
+    suffix = path.suffix.lower()
+    if suffix in GIF_SUFFIXES:
+        return GifSource(sid, path, SourceKind.GIF)
+    if suffix in IMAGE_SUFFIXES:
+        raise SourceError(f"{path}: a single image is not a demonstration; pass its folder")
+    return VideoSource(sid, path, SourceKind.VIDEO, decode_threads=decode_threads)
+
+
+def _is_media_file(path: Path) -> bool:
+    suffix = path.suffix.lower()
+    return suffix in VIDEO_SUFFIXES or suffix in GIF_SUFFIXES
+
+
+def expand_input(
+    path: Path, camera: str | None = None, decode_threads: int = 0, sid: str | None = None
+) -> list[Source]:
+    """The sources one command-line input stands for (raise SourceError when none)."""
+    if not path.exists():
+        raise SourceError(f"{path}: no such file or folder")
+    base = sid or (path.name if path.is_dir() else path.stem)
+    if path.is_file():
+        if path.suffix.lower() in MANIFEST_SUFFIXES:
+            return read_manifest(path, camera, decode_threads)
+        return [_source_for_file(path, base, decode_threads)]
+    if is_lerobot_dataset(path):
+        episodes = lerobot_sources(path, camera, decode_threads)
+        if sid:
+            for s in episodes:
+                s.id = f"{sid}/{s.id.split('/', 1)[1]}"
+        return episodes
+    if list_frame_files(path):
+        return [FrameFolderSource(base, path, SourceKind.FRAMES)]
+    sources: list[Source] = []
+    children = sorted(os.scandir(path), key=lambda e: natural_key(e.name))
+    for entry in children:
+        child = Path(entry.path)
+        if entry.name.startswith("."):
+            continue
+        if entry.is_file() and _is_media_file(child):
+            sources.append(_source_for_file(child, f"{base}/{child.stem}", decode_threads))
+        elif entry.is_dir():
+            if is_lerobot_dataset(child):
+                for s in lerobot_sources(child, camera, decode_threads):
+                    s.id = f"{base}/{s.id}"
+                    sources.append(s)
+            elif list_frame_files(child):
+                sources.append(FrameFolderSource(f"{base}/{child.name}", child, SourceKind.FRAMES))
+    if not sources:
+        raise SourceError(
+            f"{path}: no frame images, videos, GIFs, frame folders or LeRobot datasets found"
+        )
+    return sources
+
+
+def read_manifest(path: Path, camera: str | None, decode_threads: int) -> list[Source]:
+    """Sources of a manifest: a JSON list or JSONL of {id, instruction, path}, paths relative."""
+    if path.suffix.lower() == ".jsonl":
+        rows = _read_jsonl(path)
+    else:
+        data = _read_json(path)
+        rows = data.get("items", data) if isinstance(data, dict) else data
+    if not isinstance(rows, list):
+        raise SourceError(f"{path}: a manifest is a list of {{id, instruction, path}} objects")
+    sources: list[Source] = []
+    for number, row in enumerate(rows, start=1):
+        if not isinstance(row, dict) or not row.get("path"):
+            raise SourceError(f"{path}: item {number} has no 'path'")
+        item_path = (path.parent / str(row["path"])).resolve()
+        item_id = str(row.get("id") or item_path.stem)
+        for source in expand_input(item_path, camera, decode_threads, sid=item_id):
+            if row.get("instruction") and source.instruction is None:
+                source.instruction = str(row["instruction"])
+            sources.append(source)
+    return sources
+
+
+def _safe_id(sid: str) -> str:
+    parts = [re.sub(r"[^A-Za-z0-9._+-]+", "_", p).strip("._") or "input" for p in sid.split("/")]
+    return "/".join(parts)
+
+
+def discover(
+    inputs: Sequence[Path], camera: str | None = None, decode_threads: int = 0
+) -> list[Source | BadInput]:
+    """Expand command-line inputs into sources with unique, filesystem-safe ids."""
+    found: list[Source | BadInput] = []
+    for path in inputs:
+        try:
+            found.extend(expand_input(path, camera, decode_threads))
+        except SourceError as exc:
+            found.append(BadInput(path.stem or path.name, path, str(exc)))
+    seen: dict[str, int] = {}
+    for item in found:
+        base = _safe_id(item.id)
+        count = seen.get(base, 0) + 1
+        seen[base] = count
+        item.id = base if count == 1 else f"{base}-{count}"
+    return found
