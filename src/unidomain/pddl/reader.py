@@ -156,7 +156,7 @@ class _Builder:
         return out
 
     def _split_dash_types(self, items: list[SExpr], what: str) -> list[SExpr]:
-        """`?x -ball` written for `?x - ball`: split in lenient mode, error in strict mode."""
+        """`?x -ball` written for `?x - ball`: split; warning when lenient, error when strict."""
         out: list[SExpr] = []
         for item in items:
             if isinstance(item, Symbol) and len(item.text) > 1 and item.text[0] == "-" \
@@ -167,10 +167,11 @@ class _Builder:
                     f"read as '- {item.raw[1:]}'",
                     item.pos,
                 )
-                if self.lenient:
-                    out.append(Symbol("-", "-", item.pos))
-                    out.append(Symbol(item.text[1:], item.raw[1:], item.pos))
-                    continue
+                # Split in strict mode too (the error is recorded): otherwise the one defect
+                # is reported a second time as "expected a ?variable, got '-ball'".
+                out.append(Symbol("-", "-", item.pos))
+                out.append(Symbol(item.text[1:], item.raw[1:], item.pos))
+                continue
             out.append(item)
         return out
 
