@@ -318,6 +318,10 @@ class LLMJudge:
         comment = answer.comment.strip() or "(no comment)"
         if not answer.merge:
             return Decision(Verdict.SEPARATE, False, self.name, comment)
+        if not q.orders:
+            self.stats.invalid_answers += 1
+            return Decision(Verdict.SEPARATE, False, self.name,
+                            f"{comment} [merge refused: arities or argument types differ]")
         identity = tuple(range(q.left.arity))
         order = tuple(answer.argument_order) if answer.argument_order is not None else identity
         notes = []

@@ -74,6 +74,7 @@ class NodeReport:
     notes: list[str] = field(default_factory=list)
     merged_predicates: int = 0
     merged_operators: int = 0
+    candidate_pairs: int = 0  # pairs proposed (what a judge asked about every pair would see)
 
     def to_json(self) -> dict[str, Any]:
         """JSON form."""
@@ -84,6 +85,7 @@ class NodeReport:
             "notes": self.notes,
             "merged_predicates": self.merged_predicates,
             "merged_operators": self.merged_operators,
+            "candidate_pairs": self.candidate_pairs,
         }
 
 
@@ -180,7 +182,9 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
     pairs: list[tuple[str, str, Decision]] = []
     taken_l: set[str] = set()
     taken_r: set[str] = set()
-    for c in candidate_pairs(lnames, rnames, sims, config.tau_predicates, lkeys, rkeys):
+    pcands = candidate_pairs(lnames, rnames, sims, config.tau_predicates, lkeys, rkeys)
+    report.candidate_pairs += len(pcands)
+    for c in pcands:
         if c.left in taken_l or c.right in taken_r:
             continue
         lp, rp = ld.predicates[c.left], rd.predicates[c.right]
@@ -240,7 +244,9 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
     opairs: list[tuple[str, str, Decision, Operator, dict[str, str]]] = []
     otaken_l: set[str] = set()
     otaken_r: set[str] = set()
-    for c in candidate_pairs(lonames, ronames, osims, config.tau_operators, okeys_l, okeys_r):
+    ocands = candidate_pairs(lonames, ronames, osims, config.tau_operators, okeys_l, okeys_r)
+    report.candidate_pairs += len(ocands)
+    for c in ocands:
         if c.left in otaken_l or c.right in otaken_r:
             continue
         lop, rop = lops[c.left], rops[c.right]

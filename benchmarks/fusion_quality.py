@@ -1,0 +1,340 @@
+"""Labelled fusion benchmark from real, externally written domains in ../shared/data.
+
+Each domain is split into atomic domains (atomic domain k holds operators k and k+1, so every
+operator is seen twice); every atomic domain renames its predicates, operators and variables
+in its own style (synonyms, snake/kebab/run-together spellings, is_/has_ prefixes). Fusing
+them back, we know which original node every renamed node came from, so merge precision and
+recall are exact (pairwise over original nodes). The original problems, translated into the
+fused vocabulary, must still solve with the same optimal cost.
+
+With --llm, the LLM judge runs against the fake OpenAI-compatible server, whose scripted
+answers follow the ground truth, and we count its calls: structural-first cascade against one
+call per candidate pair (the official approach).
+
+    python benchmarks/fusion_quality.py [--llm] [--problems N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import random
+import re
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.fusion.embeddings import Embedder, make_embedder
+from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
+from unidomain.fusion.merge import FusedDomain, FusionConfig
+from unidomain.fusion.tree import TreeConfig, fuse_tree
+from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
+from unidomain.pddl.reader import parse_domain, parse_problem, read_text
+from unidomain.planner import Limits, solve
+
+DATA = (Path(__file__).resolve().parents[1] / ".." / "shared" / "data").resolve()
+SOURCES = [
+    ("llmp-blocksworld", "llm-plus-p/domains/blocksworld/domain.pddl",
+     "llm-plus-p/domains/blocksworld/p0[1-3].pddl"),
+    ("llmp-grippers", "llm-plus-p/domains/grippers/domain.pddl",
+     "llm-plus-p/domains/grippers/p0[1-3].pddl"),
+    ("llmp-manipulation", "llm-plus-p/domains/manipulation/domain.pddl",
+     "llm-plus-p/domains/manipulation/p0[1-3].pddl"),
+    ("llmp-tyreworld", "llm-plus-p/domains/tyreworld/domain.pddl",
+     "llm-plus-p/domains/tyreworld/p01.pddl"),
+    ("pddlgym-rearrangement", "pddlgym/pddlgym/pddl/rearrangement.pddl",
+     "pddlgym/pddlgym/pddl/rearrangement/problem[0-2].pddl"),
+    ("pddlgym-baking", "pddlgym/pddlgym/pddl/baking.pddl",
+     "pddlgym/pddlgym/pddl/baking/problem[0-2].pddl"),
+    ("pddlgym-doors", "pddlgym/pddlgym/pddl/doors.pddl",
+     "pddlgym/pddlgym/pddl/doors/problem[0-2].pddl"),
+    ("vilain-cooking", "vilain-prodg/data/cooking/domain.pddl",
+     "vilain-prodg/data/cooking/problems/problem[1-3].pddl"),
+]
+HOUSEHOLD = "llm-world-models-household/results/household/model_blocksworld/corrected"
+
+# Renaming styles of the benchmark. The synonyms are what a VLM plausibly writes; the judge's
+# lexicon was written independently of this table (overlap is unavoidable for common words).
+SYNONYMS = {
+    "holding": ["grasping", "carrying", "holds"], "hand": ["gripper", "arm"],
+    "empty": ["free"], "at": ["located_at", "location"], "clear": ["free_top"],
+    "on": ["on_top_of"], "in": ["inside"], "open": ["opened"], "opened": ["open"],
+    "closed": ["shut"], "clean": ["cleaned"], "dirty": ["soiled"], "pick": ["grab", "take"],
+    "put": ["place"], "place": ["put"], "move": ["go"], "robot": ["bot"],
+    "ontable": ["on_table"], "handempty": ["hand_empty", "arm_free"],
+}
+
+
+def _words(name: str) -> list[str]:
+    return [w for w in re.split(r"[-_]", name) if w]
+
+
+def restyle(name: str, rng: random.Random) -> str:
+    """A realistic respelling: synonyms for some words, then one spelling style."""
+    words = []
+    for w in _words(name):
+        if w in SYNONYMS and rng.random() < 0.5:
+            words.extend(_words(rng.choice(SYNONYMS[w])))
+        else:
+            words.append(w)
+    style = rng.choice(["snake", "kebab", "is", "keep", "concat" if len(words) <= 2 else "snake"])
+    if style == "snake":
+        return "_".join(words)
+    if style == "kebab":
+        return "-".join(words)
+    if style == "is" and len(words) <= 2:
+        return "is_" + "_".join(words)
+    if style == "concat":
+        return "".join(words)
+    return name
+
+
+def _household() -> tuple[Domain, list[Problem]] | None:
+    folder = DATA / HOUSEHOLD
+    if not folder.is_dir():
+        return None
+    actions = json.loads((folder / "pddl.json").read_text())
+    preds = [line.split(":")[0].strip() for line in (folder / "predicates.txt").read_text()
+             .splitlines() if line.strip().startswith("(")]
+    parts = []
+    for title, body in actions.items():
+        text = body["preconditions"] + body["effects"]
+        if "(or" in text or "forall" in text or "when" in text:
+            continue  # outside our STRIPS subset
+        name = "-".join(re.findall(r"[a-z]+", title.lower())[:4])
+        params = " ".join(p.split(":")[0].strip() for p in body["parameters"])
+        parts.append(f"(:action {name} :parameters ({params}) :precondition "
+                     f"{body['preconditions']} :effect {body['effects']})")
+    text = ("(define (domain household) (:requirements :strips :typing :negative-preconditions "
+            ":equality) (:types householdObject furnitureAppliance smallReceptacle) "
+            f"(:predicates {' '.join(preds)}) {' '.join(parts)})")
+    res = parse_domain(text, "household(pddl.json)")
+    return (res.model, []) if isinstance(res.model, Domain) and res.ok else None
+
+
+def load_sources(max_problems: int) -> list[tuple[str, Domain, list[Problem]]]:
+    """The external domains that parse in our subset, with up to `max_problems` problems."""
+    out = []
+    for name, dpath, pglob in SOURCES:
+        path = DATA / dpath
+        if not path.is_file():
+            continue
+        res = parse_domain(read_text(path), str(path))
+        if not isinstance(res.model, Domain) or not res.ok:
+            print(f"skip {name}: {next(d for d in res.diagnostics if d.is_error)}")
+            continue
+        probs = []
+        for p in sorted(DATA.glob(pglob))[:max_problems]:
+            pres = parse_problem(read_text(p), str(p))
+            if isinstance(pres.model, Problem) and pres.ok:
+                probs.append(pres.model)
+        out.append((name, res.model, probs))
+    hh = _household()
+    if hh is not None:
+        out.append(("guan-household", hh[0], hh[1]))
+    return out
+
+
+def split(name: str, dom: Domain, seed: int) -> tuple[list[AtomicDomain],
+                                                     dict[str, tuple[str, str]]]:
+    """Atomic domains of one source and the truth: source ref -> (kind, original name)."""
+    rng = random.Random(f"{seed}:{name}")
+    ops = sorted(dom.operators)
+    truth: dict[str, tuple[str, str]] = {}
+    atomics = []
+    groups = [[ops[k], ops[(k + 1) % len(ops)]] if len(ops) > 1 else [ops[k]]
+              for k in range(len(ops))]
+    for k, group in enumerate(groups):
+        aid = f"{name}-{k:02d}"
+        used = sorted({lit.predicate for o in group for lit in dom.operators[o].literals()
+                       if lit.predicate != "="})
+        pmap = {p: restyle(p, rng) for p in used}
+        # Distinct originals must stay distinct inside one atomic domain.
+        if len(set(pmap.values())) < len(pmap):
+            pmap = {p: p for p in used}
+        preds = {pmap[p]: Predicate(pmap[p], dom.predicates[p].params) for p in used}
+        new_ops = {}
+        for o in group:
+            op = dom.operators[o]
+            vmap = {p.name: f"?{restyle(p.name[1:], rng)}{k}" for p in op.parameters}
+            oname = restyle(o, rng)
+            lits = [(Literal(Atom(pmap.get(lit.predicate, lit.predicate),
+                                  tuple(vmap.get(a, a) for a in lit.args)), lit.positive))
+                    for lit in op.literals()]
+            pre = frozenset(lits[:len(op.precondition)])
+            eff = frozenset(lits[len(op.precondition):])
+            cost = op.cost
+            if isinstance(cost, Atom):
+                cost = Atom(cost.predicate, tuple(vmap.get(a, a) for a in cost.args))
+            new_ops[oname] = Operator(oname, tuple(TypedName(vmap[p.name], p.type)
+                                                   for p in op.parameters), pre, eff, cost)
+            truth[f"{aid}/{oname}"] = ("o", o)
+        for p in used:
+            truth[f"{aid}/{pmap[p]}"] = ("p", p)
+        adom = Domain(aid, dom.requirements, dict(dom.types), dict(dom.constants), preds,
+                      dict(dom.functions), new_ops)
+        atomics.append(AtomicDomain(aid, Path(aid), adom, default_meta(aid, adom), "", [],
+                                    f"{seed}:{aid}:{sorted(pmap.items())}"))
+    return atomics, truth
+
+
+def pair_scores(root: FusedDomain, truth: dict[str, tuple[str, str]], kind: str
+                ) -> tuple[int, int, int]:
+    """(true positive, predicted, actual) merged pairs of original nodes of one kind."""
+    table = root.meta.predicates if kind == "p" else root.meta.operators
+    predicted = set()
+    for info in table.values():
+        srcs = sorted(s for s in info.sources if truth.get(s, ("", ""))[0] == kind)
+        predicted.update(itertools.combinations(srcs, 2))
+    by_orig: dict[tuple[str, str], list[str]] = defaultdict(list)
+    for src, (k, orig) in truth.items():
+        if k == kind:
+            by_orig[(src.split("/", 1)[0].rsplit("-", 1)[0], orig)].append(src)
+    actual = {pair for srcs in by_orig.values() for pair in itertools.combinations(sorted(srcs), 2)}
+    return len(predicted & actual), len(predicted), len(actual)
+
+
+def translate(problem: Problem, name: str, root: FusedDomain, atomics: list[AtomicDomain],
+              truth: dict[str, tuple[str, str]]) -> Problem:
+    """The original problem in the fused vocabulary: every fused variant of each predicate."""
+    variants: dict[str, set[tuple[str, tuple[int, ...]]]] = defaultdict(set)
+    for a in atomics:
+        for pname in a.domain.predicates:
+            orig = truth[f"{a.id}/{pname}"][1]
+            r = root.renames[a.id][pname]
+            variants[orig].add((r.name, r.order))
+
+    def atoms(atom: Atom) -> list[Atom]:
+        return [Atom(n, tuple(atom.args[i] for i in order))
+                for n, order in sorted(variants.get(atom.predicate, set()))] or [atom]
+
+    # Facts of predicates no operator mentions are in no atomic domain: irrelevant, dropped.
+    init = frozenset(x for a in problem.init if a.predicate in variants for x in atoms(a))
+    goal = frozenset(Literal(x, lit.positive) for lit in problem.goal for x in atoms(lit.atom))
+    return replace(problem, domain_name=root.domain.name, init=init, goal=goal)
+
+
+def run(judge: Any, embedder: Embedder, sources: list[tuple[str, Domain, list[Problem]]],
+        seed: int, solve_problems: bool) -> dict[str, Any]:
+    """Fuse every source with `judge`; precision/recall and problem outcomes per source."""
+    rows = []
+    totals = defaultdict(int)
+    for name, dom, probs in sources:
+        atomics, truth = split(name, dom, seed)
+        with tempfile.TemporaryDirectory() as tmp:
+            cfg = TreeConfig(FusionConfig(), judge=getattr(judge, "name", "?"),
+                             embedder=embedder.model_id, smoke_test=False, name=name)
+            res = fuse_tree(atomics, Path(tmp), judge, embedder, cfg)
+        root = res.root
+        row: dict[str, Any] = {
+            "source": name, "atomic": len(atomics),
+            "predicates": f"{len(dom.predicates)}->{len(root.domain.predicates)}",
+            "operators": f"{len(dom.operators)}->{len(root.domain.operators)}"}
+        for kind in ("p", "o"):
+            tp, pred, act = pair_scores(root, truth, kind)
+            totals[f"{kind}_tp"] += tp
+            totals[f"{kind}_pred"] += pred
+            totals[f"{kind}_act"] += act
+            row[f"{kind}_precision"] = round(tp / pred, 3) if pred else 1.0
+            row[f"{kind}_recall"] = round(tp / act, 3) if act else 1.0
+        row["candidate_pairs"] = sum(n["report"].get("candidate_pairs", 0)
+                                     for n in res.tree["nodes"])
+        same = solved = counted = 0
+        if solve_problems:
+            for prob in probs:
+                ref = solve(dom, prob, "astar-lmcut", Limits(60, 2048))
+                if not ref.status.solved:
+                    continue  # e.g. tyreworld uses undeclared constants: FD rejects the original
+                counted += 1
+                got = solve(root.domain, translate(prob, name, root, atomics, truth),
+                            "astar-lmcut", Limits(60, 2048))
+                solved += got.status.solved
+                same += got.status.solved and ref.status.solved and got.cost == ref.cost
+        row["problems"] = f"{same}/{counted} same optimal cost ({solved} solved)"
+        totals["problems"] += counted
+        totals["same_cost"] += same
+        rows.append(row)
+    summary = {
+        "predicate_precision": round(totals["p_tp"] / max(1, totals["p_pred"]), 4),
+        "predicate_recall": round(totals["p_tp"] / max(1, totals["p_act"]), 4),
+        "operator_precision": round(totals["o_tp"] / max(1, totals["o_pred"]), 4),
+        "operator_recall": round(totals["o_tp"] / max(1, totals["o_act"]), 4),
+        "problems_same_optimal_cost": f"{totals['same_cost']}/{totals['problems']}",
+    }
+    return {"rows": rows, "summary": summary}
+
+
+def _truth_script(sources: list[tuple[str, Domain, list[Problem]]], seed: int) -> Any:
+    """Fake-server rules: 'merge' for pairs of renamings of one original node, else 'no'."""
+    from unidomain.llm.scripted import Script
+
+    script = Script()
+    for name, dom, _ in sources:
+        _, truth = split(name, dom, seed)
+        by_orig: dict[tuple[str, str], set[str]] = defaultdict(set)
+        for src, (kind, orig) in truth.items():
+            by_orig[(kind, orig)].add(src.split("/", 1)[1].lower())
+            by_orig[(kind, orig)].add(orig.lower())  # the name this oracle gives merged nodes
+        for (kind, orig), names in sorted(by_orig.items()):
+            alts = "|".join(sorted(re.escape(n) for n in names))
+            head = "First predicate \\(model A\\): \\(" if kind == "p" else \
+                "Action from model A:\\s*\\(:action "
+            nxt = "Second predicate \\(model B\\): \\(" if kind == "p" else \
+                "Action from model B:\\s*\\(:action "
+            answer = json.dumps({"merge": True, "name": orig, "comment": "same node"})
+            script.add(answer, match=f"(?s){head}({alts})[ )\\n].*{nxt}({alts})[ )\\n]",
+                       repeat_last=True)
+    script.add(json.dumps({"merge": False, "name": "", "comment": "different"}),
+               repeat_last=True)
+    return script
+
+
+def main() -> int:
+    """Run the benchmark and print the tables."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--llm", action="store_true", help="also count LLM judge calls (fake server)")
+    ap.add_argument("--problems", type=int, default=3, help="problems per source")
+    ap.add_argument("--embedder", default="auto")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    if not DATA.is_dir():
+        print(f"{DATA} not found: nothing to measure")
+        return 0
+    sources = load_sources(args.problems)
+    emb = make_embedder(args.embedder)
+    t0 = time.perf_counter()
+    result = run(StructuralJudge(), emb, sources, args.seed, True)
+    print(f"structural judge ({emb.model_id}), {time.perf_counter() - t0:.1f} s")
+    for row in result["rows"]:
+        print("  " + json.dumps(row))
+    print("summary:", json.dumps(result["summary"]))
+    if args.llm:
+        from unidomain.llm.fakeserver import client_for, fake_openai_server
+
+        for label, make in (("structural first, LLM for the uncertain", "cascade"),
+                            ("LLM for every candidate pair", "llm-only")):
+            with fake_openai_server(_truth_script(sources, args.seed)) as server, \
+                    tempfile.TemporaryDirectory() as cache:
+                client = client_for(server, Path(cache))
+                llm = LLMJudge(client)
+                judge = CascadeJudge(StructuralJudge(), llm) if make == "cascade" else llm
+                res = run(judge, emb, sources, args.seed, False)
+                client.close()
+                print(f"{label}: {llm.stats.llm_calls} LLM calls "
+                      f"({len(server.chat_requests)} requests seen by the fake server), "
+                      f"questions: {llm.stats.predicate_questions} predicate / "
+                      f"{llm.stats.operator_questions} operator; "
+                      f"candidate pairs above tau: "
+                      f"{sum(r['candidate_pairs'] for r in res['rows'])}")
+                print("  summary:", json.dumps(res["summary"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

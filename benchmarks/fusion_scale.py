@@ -1,0 +1,184 @@
+"""Fusion at scale: 1,000 and 10,000 generated atomic domains, tree fusion vs naive all-pairs.
+
+Atomic domains are generated from a vocabulary of household concepts, each spelled several
+ways, two or three operators per domain. Ours: binary-tree fusion with the structural judge,
+embeddings computed once per distinct text, similarities by matrix product. Naive: every pair
+of predicate occurrences across all domains compared, embeddings recomputed per comparison
+(as the official code does), each pair above tau judged. Every measurement runs in its own
+subprocess (time and peak RSS); the naive run stops at a time cap and its total is then
+extrapolated from the pairs it finished (marked as such).
+
+    python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, TypedName
+
+CONCEPTS = {  # concept -> (spellings, argument types)
+    "hand_free": (["hand_free", "handempty", "gripper_empty", "arm-empty"], ()),
+    "holding": (["holding", "grasping", "in_hand", "robot_holding"], ("item",)),
+}
+PLACES = ["table", "rack", "shelf", "counter", "tray", "basket", "stove", "sink", "box", "plate"]
+for place in PLACES:
+    CONCEPTS[f"on_{place}"] = ([f"on_{place}", f"on{place}", f"is_on_{place}", f"on-{place}"],
+                               ("item",))
+STATES = [("open", "closed"), ("clean", "dirty"), ("hot", "cold"), ("wet", "dry"),
+          ("folded", "flat")]
+for good, bad in STATES:
+    CONCEPTS[good] = ([good, f"is_{good}", f"{good}-state"], ("thing",))
+    CONCEPTS[bad] = ([bad, f"is_{bad}", f"{bad}-state"], ("thing",))
+
+
+def _ops() -> list[tuple[str, list[str], list[tuple[str, str]], list[tuple[bool, str, str]]]]:
+    """Operator templates: name spellings, params, precondition, effect."""
+    out = []
+    for place in PLACES:
+        on = f"on_{place}"
+        out.append((f"pick_{place}", [f"pick_from_{place}", f"take_from_{place}",
+                                      f"grasp_from_{place}"], [("?o", "item")],
+                    [(True, "hand_free", ""), (True, on, "?o")],
+                    [(True, "holding", "?o"), (False, "hand_free", ""), (False, on, "?o")]))
+        out.append((f"place_{place}", [f"place_on_{place}", f"put_on_{place}",
+                                       f"set_on_{place}"], [("?o", "item")],
+                    [(True, "holding", "?o")],
+                    [(True, on, "?o"), (True, "hand_free", ""), (False, "holding", "?o")]))
+    for good, bad in STATES:
+        out.append((f"make_{good}", [f"make_{good}", f"do_{good}", f"to_{good}"],
+                    [("?t", "thing")], [(True, "hand_free", ""), (True, bad, "?t")],
+                    [(True, good, "?t"), (False, bad, "?t")]))
+    return out  # type: ignore[return-value]
+
+
+OPS = _ops()
+
+
+def _lit(spell: dict[str, str], preds: dict[str, Predicate], positive: bool, c: str,
+         arg: str) -> Literal:
+    """A literal of concept `c` in this domain's spelling (declaring the predicate)."""
+    types = CONCEPTS[c][1]
+    preds[spell[c]] = Predicate(spell[c], tuple(TypedName(f"?a{i}", t)
+                                                for i, t in enumerate(types)))
+    return Literal(Atom(spell[c], (arg,) if arg else ()), positive)
+
+
+def generate(n: int, seed: int = 0) -> list[AtomicDomain]:
+    """`n` atomic domains with random spellings."""
+    rng = random.Random(seed)
+    out = []
+    for k in range(n):
+        aid = f"gen_{k:05d}"
+        chosen = rng.sample(OPS, rng.choice([2, 3]))
+        spell = {c: rng.choice(CONCEPTS[c][0]) for c in CONCEPTS}
+        preds: dict[str, Predicate] = {}
+        ops: dict[str, Operator] = {}
+        for _, names, params, pre, eff in chosen:
+            name = rng.choice(names)
+            while name in ops:
+                name += "_x"
+
+            ops[name] = Operator(name, tuple(TypedName(p, t) for p, t in params),
+                                 frozenset(_lit(spell, preds, *x) for x in pre),
+                                 frozenset(_lit(spell, preds, *x) for x in eff))
+        dom = Domain(aid, frozenset({":strips", ":typing"}), {"item": "thing", "thing": "object"},
+                     {}, preds, {}, ops)
+        out.append(AtomicDomain(aid, Path(aid), dom, default_meta(aid, dom), "", [],
+                                f"{seed}:{k}"))
+    return out
+
+
+def run_ours(n: int) -> dict[str, object]:
+    """Tree fusion of n generated domains (structural judge, hashing embedder)."""
+    from unidomain.fusion.embeddings import HashEmbedder
+    from unidomain.fusion.judges import StructuralJudge
+    from unidomain.fusion.tree import TreeConfig, fuse_tree
+
+    atomics = generate(n)
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        emb = HashEmbedder()
+        res = fuse_tree(atomics, Path(tmp), StructuralJudge(), emb,
+                        TreeConfig(embedder=emb.model_id, smoke_test=False))
+    return {"time_s": round(time.perf_counter() - t0, 2),
+            "predicates": len(res.root.domain.predicates),
+            "operators": len(res.root.domain.operators), "nodes": res.computed}
+
+
+def run_naive(n: int, cap_s: float) -> dict[str, object]:
+    """All pairs of predicate occurrences, embeddings recomputed per pair, until the cap."""
+    from unidomain.fusion.embeddings import HashEmbedder, predicate_text
+
+    atomics = generate(n)
+    nodes = [(a.id, p) for a in atomics for p in a.domain.predicates.values()]
+    total = len(nodes) * (len(nodes) - 1) // 2
+    done = candidates = 0
+    t0 = time.perf_counter()
+    stopped = False
+    for i in range(len(nodes)):
+        for j in range(i + 1, len(nodes)):
+            if nodes[i][0] == nodes[j][0]:
+                done += 1
+                continue
+            emb = HashEmbedder()  # no cache: a fresh embedding for every comparison
+            va, vb = emb.embed([predicate_text(nodes[i][1]), predicate_text(nodes[j][1])])
+            if float(va @ vb) >= 0.3:
+                candidates += 1
+            done += 1
+        if time.perf_counter() - t0 > cap_s:
+            stopped = True
+            break
+    elapsed = time.perf_counter() - t0
+    est = elapsed * total / max(1, done)
+    return {"time_s": round(est if stopped else elapsed, 2), "extrapolated": stopped,
+            "pairs_done": done, "pairs_total": total, "candidates_seen": candidates}
+
+
+def _child(kind: str, n: int, cap: float) -> dict[str, object]:
+    out = run_ours(n) if kind == "ours" else run_naive(n, cap)
+    out["peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
+    return out
+
+
+def main() -> int:
+    """Measure both implementations side by side and print ratios."""
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000])
+    ap.add_argument("--naive-cap", type=float, default=120.0,
+                    help="seconds before the naive run stops and is extrapolated")
+    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        print(json.dumps(_child(args.child[0], int(args.child[1]), float(args.child[2]))))
+        return 0
+    for n in args.sizes:
+        results = {}
+        for kind in ("ours", "naive"):
+            p = subprocess.run([sys.executable, __file__, "--child", kind, str(n),
+                                str(args.naive_cap)], capture_output=True, text=True)
+            if p.returncode != 0:
+                print(p.stderr)
+                return 1
+            results[kind] = json.loads(p.stdout.strip().splitlines()[-1])
+        ours, naive = results["ours"], results["naive"]
+        print(f"n={n}: ours {json.dumps(ours)}")
+        print(f"n={n}: naive {json.dumps(naive)}")
+        print(f"n={n}: time naive/ours = {float(naive['time_s']) / float(ours['time_s']):.1f}x"
+              f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
+              f"peak RSS naive/ours = "
+              f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
