@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Protocol
 
 from unidomain.errors import InputError, PDDLError
 from unidomain.pddl.checks import check_domain, check_problem
 from unidomain.pddl.diagnostics import Diagnostic, has_errors, sort_diagnostics
-from unidomain.pddl.model import Domain, Problem
+from unidomain.pddl.model import Atom, Domain, Problem
 from unidomain.pddl.reader import parse_domain, parse_problem, read_text
 from unidomain.pddl.simulate import parse_plan, validate_plan
 from unidomain.pddl.writer import write_domain, write_problem
@@ -69,12 +70,32 @@ def solve(
     return _run(domain, problem, cfg, limits, backend, info, diags)
 
 
+def _planner_task(domain: Domain, problem: Problem) -> tuple[Domain, Problem]:
+    """The task as the planner must see it: objects of the problem that actions name are
+    declared as domain constants (Fast Downward rejects action terms that are not
+    :constants; check_domain only warns, since every problem may declare them)."""
+    named = {
+        arg
+        for op in domain.operators.values()
+        for atom in [*(lit.atom for lit in op.literals()),
+                     *([op.cost] if isinstance(op.cost, Atom) else [])]
+        for arg in atom.args
+        if not arg.startswith("?") and arg not in domain.constants and arg in problem.objects
+    }
+    if not named:
+        return domain, problem
+    constants = {**domain.constants, **{n: problem.objects[n] for n in named}}
+    objects = {n: t for n, t in problem.objects.items() if n not in named}
+    return domain.copy(constants=constants), replace(problem, objects=objects)
+
+
 def _run(
     domain: Domain, problem: Problem, cfg: PlannerConfig, limits: Limits, backend: Planner,
     info: dict[str, str], diags: list[Diagnostic],
 ) -> PlanResult:
     start = time.perf_counter()
-    raw = backend.run_text(write_domain(domain), write_problem(problem), cfg, limits)
+    pdom, pprob = _planner_task(domain, problem)
+    raw = backend.run_text(write_domain(pdom), write_problem(pprob), cfg, limits)
     elapsed = time.perf_counter() - start
     result = PlanResult(
         PlanStatus.ERROR, planner=info, time_s=elapsed, diagnostics=diags,
