@@ -212,9 +212,9 @@ def main() -> None:
         scratch = Path(tmp)
         low, high, long = scratch / "low.mp4", scratch / "high.mp4", scratch / "low_long.mp4"
         t = time.perf_counter()
-        generate(low, args.frames, crf=26, noise=2.0)
-        generate(high, args.frames, crf=12, noise=6.0)
-        generate(long, 3 * args.frames, crf=26, noise=2.0)
+        generate(low, args.frames, crf=18, noise=3.0)  # about 1.5 Mbit/s
+        generate(high, args.frames, crf=12, noise=6.0)  # about 20 Mbit/s
+        generate(long, 3 * args.frames, crf=18, noise=3.0)
         print(f"generated videos in {time.perf_counter() - t:.0f} s")
         modes = ("jpeg", "decode", "ours", "ours+io")
         bench_file("low bitrate", low, scratch, args.repeats, modes)

@@ -248,3 +248,30 @@ def test_shipped_example_data(tmp_path: Path) -> None:
     for item, key in zip(data, ("pick_place.mp4", "pick_place_frames"), strict=True):
         assert item["frames"] == truth[key]["frames"]
         assert item["keyframes"][0] == 0 and item["keyframes"][-1] == item["frames"] - 1
+
+
+def test_many_equal_extrema_spill_to_disk(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Hundreds of exactly equal window maxima: held frames go to disk, results stay exact."""
+    from unidomain.keyframes import extract as extract_module
+
+    monkeypatch.setattr(extract_module, "HOLD_LIMIT", 4)
+    rng = np.random.default_rng(0)
+    folder = tmp_path / "f"
+    folder.mkdir()
+    frames = []
+    for i in range(120):  # three gray levels: energies tie all the time
+        level = int(rng.integers(0, 3)) * 60 + 40
+        rgb = np.full((6, 8, 3), level, np.uint8)
+        frames.append(rgb)
+        Image.fromarray(rgb).save(folder / f"{i}.png")
+    result = extract(FrameFolderSource("f", folder, SourceKind.FRAMES), tmp_path / "out",
+                     KeyframeConfig(window=30, plot=False))
+    record = json.loads(Path(result.energy or "").read_text())
+    assert result.keyframes == naive_keyframes(record["energies"], 30)
+    assert result.spilled > 0 and len(result.keyframes) > 20
+    out = tmp_path / "out" / "f"
+    assert sorted(p.name for p in (out / "keyframes").iterdir()) == [
+        f"{i:06d}.png" for i in result.keyframes]
+    for i in result.keyframes:
+        assert np.array_equal(np.asarray(Image.open(out / "keyframes" / f"{i:06d}.png")), frames[i])
+    assert not (out / ".spill").exists()

@@ -112,6 +112,33 @@ def test_streaming_memory_stays_flat() -> None:
     assert peak <= 4, peak  # window max, window min, newest frame (+ frame 0 at the start)
 
 
+@pytest.mark.parametrize("pattern", ["constant", "steps", "steps-with-noise"])
+def test_plateaus_of_identical_frames_hold_one_payload(pattern: str) -> None:
+    """Static stretches (duplicated frames) must not make memory grow with K or the length."""
+    rng = random.Random(5)
+    selector: StreamingSelector[int] = StreamingSelector(500)
+    peak = 0
+    energies = []
+    for i in range(20_000):
+        if pattern == "constant":
+            e = 7
+        elif pattern == "steps":
+            e = (i // 3000) % 3
+        else:
+            e = (i // 700) % 4 * 10 + (rng.randint(0, 3) if i % 1400 < 700 else 0)
+        energies.append(e)
+        selector.push(e, i)
+        peak = max(peak, selector.held)
+    selector.finish()
+    assert selector.kept == naive_keyframes(energies, 500)
+    if pattern == "steps-with-noise":
+        # Hundreds of equal, non-adjacent window maxima: each is a keyframe by the rule and is
+        # held until decided; extract() spills such payloads to disk (tested there).
+        assert peak > 50
+    else:
+        assert peak <= 4, peak
+
+
 def test_negative_window_rejected() -> None:
     with pytest.raises(ValueError):
         select_keyframes([1, 2], -1)

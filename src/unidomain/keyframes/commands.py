@@ -6,16 +6,16 @@ from pathlib import Path
 
 import typer
 
-HELP = """Extract keyframes from demonstrations by the energy-extrema rule.
-
-INPUT is a video (anything FFmpeg reads), a folder of frame images (natural order), an
-animated GIF, a folder of videos or frame folders, a LeRobot-format dataset (v2.x or v3.0;
-choose the camera with --camera), or a JSON/JSONL manifest of {id, instruction, path} items.
-
-Per input, DIR/<id>/ gets keyframes/<frame index>.png, energy.json and energy.png.
-Finished inputs are skipped on rerun (DIR/status.jsonl); a bad input is reported and the
-others go on. Exit 0 when every input succeeded, 2 when any input could not be used.
-"""
+HELP = (
+    "Extract keyframes from demonstrations: frames whose energy (sum of squared BT.601 luma) "
+    "is the maximum or minimum within K frames on either side, K adaptive to the length.\n\n"
+    "INPUT is a video (anything FFmpeg reads), a folder of frame images (natural order), an "
+    "animated GIF, a folder of videos or frame folders, a LeRobot-format dataset (v2.x or v3.0; "
+    "pick the camera with --camera), or a JSON/JSONL manifest of {id, instruction, path}.\n\n"
+    "Per input, DIR/<id>/ gets keyframes/<frame index>.png, energy.json and energy.png. "
+    "Finished inputs are skipped on rerun (DIR/status.jsonl); a bad input is reported and the "
+    "others go on. Exit 0 when every input succeeded, 2 when any input could not be used."
+)
 
 
 def register(app: typer.Typer) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -26,6 +27,10 @@ ENERGY_FILE = "energy.json"
 PLOT_FILE = "energy.png"
 KEYFRAME_DIR = "keyframes"
 METHOD_VERSION = 1  # bump when the energy or selection rule changes, so resume redoes items
+SPILL_DIR = ".spill"
+# Decoded frames held in memory while undecided. Normally 2-4 are; only sequences with many
+# exactly equal window extrema hold more, and those are written to disk instead.
+HOLD_LIMIT = 16
 
 ProgressCallback = Callable[[int], None]
 
@@ -80,7 +85,8 @@ class KeyframeResult:
     output: str | None = None
     error: str | None = None
     seconds: float = 0.0
-    second_pass: bool = False
+    second_pass: bool = False  # the frame-count hint was wrong and missing keyframes were re-read
+    spilled: int = 0  # held frames written to disk to bound memory
 
     def to_json(self) -> dict[str, Any]:
         """The per-input object printed by `unidomain keyframes --json`."""
@@ -112,19 +118,34 @@ class _KeyframeWriter:
 
     def __init__(self, folder: Path, image_format: str) -> None:
         self.folder = folder
+        self.spill_folder = folder.parent / SPILL_DIR
         self.image_format = image_format
         self.written: set[int] = set()
+        self.spilled = 0
         self.size: tuple[int, int] | None = None
 
-    def save(self, frame: Frame) -> None:
-        image = frame.image()
-        path = self.folder / keyframe_name(frame.index, self.image_format)
+    def _write(self, frame: Frame, path: Path) -> None:
         # PNG level 1: lossless like level 6 but several times faster on noisy camera frames.
         options: dict[str, Any] = (
             {"quality": 95} if self.image_format == "jpg" else {"compress_level": 1}
         )
-        image.save(path, IMAGE_FORMATS[self.image_format], **options)
+        frame.image().save(path, IMAGE_FORMATS[self.image_format], **options)
+
+    def save(self, frame: Frame) -> None:
+        path = self.folder / keyframe_name(frame.index, self.image_format)
+        if isinstance(frame.payload, Path):
+            os.replace(frame.payload, path)
+        else:
+            self._write(frame, path)
         self.written.add(frame.index)
+
+    def spill(self, frame: Frame) -> None:
+        """Write a held frame to disk and let go of its decoded pixels."""
+        self.spill_folder.mkdir(exist_ok=True)
+        path = self.spill_folder / keyframe_name(frame.index, self.image_format)
+        self._write(frame, path)
+        frame.payload = path
+        self.spilled += 1
 
     def drop(self, index: int) -> None:
         (self.folder / keyframe_name(index, self.image_format)).unlink(missing_ok=True)
@@ -195,6 +216,10 @@ def _extract_into(
             payload = frame.payload
             writer.size = (int(payload.width), int(payload.height))
         handle(selector.push(frame.energy, frame))
+        if selector.held > HOLD_LIMIT:
+            for held in selector.held_payloads():
+                if held is not frame and not isinstance(held.payload, Path):
+                    writer.spill(held)
         pending += 1
         if progress is not None and pending >= 32:
             progress(pending)
@@ -217,11 +242,13 @@ def _extract_into(
         if missing:
             second_pass = True
             last = max(missing)
-            for frame in source.frames():
-                if frame.index in missing:
-                    writer.save(frame)
-                if frame.index >= last:
-                    break
+            with contextlib.closing(source.frames()) as again:
+                for frame in again:
+                    if frame.index in missing:
+                        writer.save(frame)
+                    if frame.index >= last:
+                        break
+    shutil.rmtree(writer.spill_folder, ignore_errors=True)
     images = [f"{KEYFRAME_DIR}/{keyframe_name(i, config.image_format)}" for i in keyframes]
     record: dict[str, Any] = source.describe()
     record.update(
@@ -248,7 +275,7 @@ def _extract_into(
 
         plot_energy(
             energies, keyframes, window, tmp / PLOT_FILE,
-            title=f"{source.id}  (n={n}, K={window})",
+            title=source.id,
             thumbnails=[tmp / p for p in images],
         )
     return KeyframeResult(
@@ -259,4 +286,5 @@ def _extract_into(
         window=window,
         keyframes=keyframes,
         second_pass=second_pass,
+        spilled=writer.spilled,
     )

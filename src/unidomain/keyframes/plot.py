@@ -50,7 +50,8 @@ def plot_energy(
     ax.set_xlabel("frame")
     ax.set_ylabel(f"energy (×{scale:.0e})" if scale != 1 else "energy")
     ax.set_xlim(-0.5, max(e.size - 0.5, 0.5))
-    ax.set_title(f"{title}  keyframes={k.size}, window K={window}".strip(), fontsize=10)
+    summary = f"{e.size} frames, window K={window}, {k.size} keyframes"
+    ax.set_title(f"{title}: {summary}" if title else summary, fontsize=10)
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.25)
     for column, thumb in enumerate(shown):

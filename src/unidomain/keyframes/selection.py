@@ -130,13 +130,6 @@ class Event(Generic[T]):
     payload: T | None = None
 
 
-@dataclass
-class _Held(Generic[T]):
-    payload: T
-    max_alive: bool
-    min_alive: bool
-
-
 class _Extremes:
     """Sliding max and min over a window of recent indices (monotonic deques)."""
 
@@ -165,13 +158,47 @@ class _Extremes:
         return self._e[self._min[0]], self._e[self._max[0]]
 
 
+class _Alive:
+    """Undecided frames that are still possible window maxima (or minima).
+
+    Every member has the same energy: for members t1 < t2, E_t2 is at least everything in
+    [t2−K, now] ∋ t1 and E_t1 is at least everything after it, t2 included. So a newer, larger
+    (smaller) value rules out all members at once and updates are O(1) amortized.
+    """
+
+    def __init__(self, energies: list[int], sign: int) -> None:
+        self._e = energies
+        self._sign = sign  # +1 for maxima, −1 for minima
+        self.members: set[int] = set()
+        self._order: deque[int] = deque()
+        self.value: int | None = None
+
+    def observe(self, index: int, is_window_extreme: bool) -> None:
+        value = self._e[index]
+        if self.value is not None and self._sign * (value - self.value) > 0:
+            self.members.clear()
+            self._order.clear()
+            self.value = None
+        if is_window_extreme:
+            self.members.add(index)
+            self._order.append(index)
+            self.value = value
+
+    def forget_before(self, start: int) -> None:
+        while self._order and self._order[0] < start:
+            self.members.discard(self._order.popleft())
+        if not self._order:
+            self.value = None
+
+
 @dataclass
 class StreamingSelector(Generic[T]):
     """The same rule applied online: frame t is decided once frame t+K has been pushed.
 
-    Only frames that can still become keyframes are held (their payloads, e.g. decoded images);
-    outside exact-equality plateaus that is at most the current window maximum, minimum and the
-    newest frame, so memory does not grow with the video length.
+    Only payloads (e.g. decoded images) of frames that can still become keyframes are held: the
+    newest frame, frame 0 until decided, and the undecided window maxima and minima that do not
+    merely repeat their predecessor's energy. Plateaus of identical frames therefore hold one
+    payload, not K, and memory does not grow with the video length.
     """
 
     window: int
@@ -184,7 +211,9 @@ class StreamingSelector(Generic[T]):
             raise ValueError(f"window must be non-negative, got {self.window}")
         self._decide = _Extremes(self.energies)  # window [t−K, t+K] of the frame being decided
         self._trail = _Extremes(self.energies)  # window [s−K, s] of the newest frame s
-        self._held: dict[int, _Held[T]] = {}
+        self._max = _Alive(self.energies, +1)
+        self._min = _Alive(self.energies, -1)
+        self._held: dict[int, T] = {}
         self._next = 0  # next frame to decide
         self._prev_candidate = False
         self._run_start: int | None = None
@@ -195,21 +224,22 @@ class StreamingSelector(Generic[T]):
         """Number of payloads currently held in memory."""
         return len(self._held)
 
+    def held_payloads(self) -> list[T]:
+        """The payloads currently held, oldest first."""
+        return list(self._held.values())
+
     def push(self, energy: int, payload: T) -> list[Event[T]]:
         """Add the next frame; return the decisions that became final."""
         if self._finished:
             raise RuntimeError("push() after finish()")
         s = len(self.energies)
         self.energies.append(int(energy))
-        value = self.energies[s]
-        for held_index, held in list(self._held.items()):
-            if held_index >= self._next:  # undecided: a newer frame may rule it out
-                held.max_alive = held.max_alive and value <= self.energies[held_index]
-                held.min_alive = held.min_alive and value >= self.energies[held_index]
         self._trail.push(s)
         self._trail.evict_before(s - self.window)
         low, high = self._trail.bounds()
-        self._held[s] = _Held(payload, max_alive=value == high, min_alive=value == low)
+        self._max.observe(s, self.energies[s] == high)
+        self._min.observe(s, self.energies[s] == low)
+        self._held[s] = payload
         self._release(s)
         self._decide.push(s)
         events: list[Event[T]] = []
@@ -231,15 +261,25 @@ class StreamingSelector(Generic[T]):
         self._held.clear()
         return events
 
+    def _types(self, t: int) -> tuple[bool, bool]:
+        return t in self._max.members, t in self._min.members
+
     def _release(self, newest: int) -> None:
-        """Forget payloads that can no longer be kept."""
-        for index in list(self._held):
-            if index == newest or (index == 0 and self._next == 0):
+        """Forget payloads of frames that can no longer be kept."""
+        e = self.energies
+        for t in list(self._held):
+            if t == newest or t == 0 or t < self._next:
                 continue
-            held = self._held[index]
-            if index >= self._next and (held.max_alive or held.min_alive):
+            is_max, is_min = self._types(t)
+            if not (is_max or is_min):
+                del self._held[t]
                 continue
-            del self._held[index]
+            # Same energy as t−1 and alive in no way t−1 is not: whenever t turns out to be a
+            # candidate, so does t−1, and t is folded into t−1's plateau.
+            if e[t - 1] == e[t] and t - 1 >= self._next:
+                prev_max, prev_min = self._types(t - 1)
+                if (prev_max or not is_max) and (prev_min or not is_min):
+                    del self._held[t]
 
     def _decide_frame(self, t: int, is_last: bool) -> list[Event[T]]:
         e = self.energies
@@ -250,6 +290,8 @@ class StreamingSelector(Generic[T]):
             low, high = self._decide.bounds()
             candidate = t == 0 or is_last or e[t] in (low, high)
         self._next = t + 1
+        self._max.forget_before(t + 1)
+        self._min.forget_before(t + 1)
         events: list[Event[T]] = []
         held = self._held.pop(t, None)
         in_run = candidate and self._prev_candidate and e[t - 1] == e[t]
@@ -275,7 +317,7 @@ class StreamingSelector(Generic[T]):
             events.append(Event(EventKind.KEEP, t, self._require(held, t)))
         return events
 
-    def _keep_last(self, t: int, held: _Held[T] | None) -> list[Event[T]]:
+    def _keep_last(self, t: int, held: T | None) -> list[Event[T]]:
         events: list[Event[T]] = []
         spacing = self.min_spacing
         too_close = spacing > 1 and bool(self.kept) and t - self.kept[-1] < spacing
@@ -287,10 +329,10 @@ class StreamingSelector(Generic[T]):
         return events
 
     @staticmethod
-    def _require(held: _Held[T] | None, t: int) -> T:
+    def _require(held: T | None, t: int) -> T:
         if held is None:  # would be a bug in the holding logic, not a user error
             raise RuntimeError(f"frame {t} was selected but its payload was not held")
-        return held.payload
+        return held
 
 
 def run_streaming(

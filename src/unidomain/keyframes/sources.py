@@ -6,7 +6,7 @@ import json
 import os
 import re
 from collections import deque
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from enum import Enum
@@ -59,10 +59,13 @@ class Frame:
 
     index: int
     energy: int
-    payload: Any  # av.VideoFrame or PIL.Image.Image
+    payload: Any  # av.VideoFrame, PIL.Image.Image, or the Path of an image spilled to disk
 
     def image(self) -> Image.Image:
         """The frame as an RGB image."""
+        if isinstance(self.payload, Path):
+            with Image.open(self.payload) as img:
+                return img.convert("RGB")
         if isinstance(self.payload, Image.Image):
             return self.payload if self.payload.mode == "RGB" else self.payload.convert("RGB")
         rgb = self.payload.reformat(format="rgb24", interpolation=_ACCURATE)
@@ -101,7 +104,7 @@ class Source:
     instruction: str | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Generator[Frame, None, None]:
         """Decode frames in order, computing energies on the way."""
         raise NotImplementedError
 
@@ -147,7 +150,7 @@ class VideoSource(Source):
                 elif container.duration and self.fps:
                     self.length_hint = round(container.duration / 1_000_000 * self.fps)
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Generator[Frame, None, None]:
         """Decode the video stream (or the selected time range) frame by frame."""
         container = _open_container(self.path)
         with container:
@@ -224,7 +227,7 @@ class FrameFolderSource(Source):
         files = self.files or list_frame_files(self.path)
         return f"{self.path.resolve()}:" + ";".join(_signature(f).rsplit(":", 2)[-2] for f in files)
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Generator[Frame, None, None]:
         """Open each image with Pillow."""
         for index, file in enumerate(self.files):
             try:
@@ -269,7 +272,7 @@ class GifSource(Source):
         except (OSError, SyntaxError, ValueError) as exc:
             raise SourceError(f"{self.path}: not a readable GIF: {exc}") from exc
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Generator[Frame, None, None]:
         """Iterate the composited frames as RGB images."""
         index = 0
         try:
@@ -298,7 +301,7 @@ class ParquetImageSource(Source):
         """Signature of the parquet file holding the episode."""
         return _signature(self.data_file) + f":{self.column}:{self.episode}"
 
-    def frames(self) -> Iterator[Frame]:
+    def frames(self) -> Generator[Frame, None, None]:
         """Stream the episode's rows in record batches and decode each image."""
         import io
 

@@ -100,9 +100,8 @@ def poses(cfg: SceneConfig) -> Iterator[_Pose]:
     for phase, (duration, key) in enumerate(zip(cfg.durations, keys, strict=True)):
         for i in range(duration):
             u = _ease((i + 1) / duration)
-            x = state[0] + (key[0] - state[0]) * u
-            y = state[1] + (key[1] - state[1]) * u
-            gap = state[2] + (key[2] - state[2]) * u
+            x, y, gap = (key if i == duration - 1 else
+                         tuple(s + (k - s) * u for s, k in zip(state, key, strict=True)))
             carried = 2 <= phase <= 4 or (phase == 5 and i == 0)
             if phase < 2:
                 bx, by = cfg.object_x, 0.0
@@ -131,13 +130,9 @@ class _Renderer:
         self.light = (1.1 - 0.35 * xx / w) * vignette
         self.background = (bg * self.light[..., None]).astype(np.float32)
         self.rng = np.random.default_rng(cfg.seed)
-        # Sensor noise: random crops of a small bank of noise images (drawing fresh Gaussian
-        # noise for every 640×480 frame would dominate the rendering time).
-        self.pad = 24
-        self.noise_bank = (
-            self.rng.normal(0.0, cfg.noise, (8, h + self.pad, w + self.pad, 3)).astype(np.float32)
-            if cfg.noise > 0 else None
-        )
+        # Sensor noise, fresh every frame: uniform with standard deviation `noise` (random bytes
+        # are ten times cheaper than Gaussian draws at 640×480, and the shape does not matter).
+        self.noise_scale = np.float32(cfg.noise * np.sqrt(12.0) / 256.0)
 
     def _project(self, x: float, y: float) -> tuple[float, float, float]:
         """Screen position and scale of a world point (higher is nearer the camera)."""
@@ -198,10 +193,9 @@ class _Renderer:
         for side in (-1, 1):
             c = gu + side * spread
             self._rect(img, c - fw, palm_v, c + fw, gv, (230, 230, 235), lamp)
-        if self.noise_bank is not None:
-            k = self.rng.integers(len(self.noise_bank))
-            dy, dx = self.rng.integers(self.pad, size=2)
-            img += self.noise_bank[k, dy : dy + h, dx : dx + w]
+        if cfg.noise > 0:
+            raw = np.frombuffer(self.rng.bytes(img.size), np.uint8).reshape(img.shape)
+            img += (raw.astype(np.float32) - np.float32(127.5)) * self.noise_scale
         out: np.ndarray = np.clip(img + 0.5, 0, 255).astype(np.uint8)
         return out
 
