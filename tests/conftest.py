@@ -412,7 +412,7 @@ class Translator:
     accepted (grounding large tasks takes minutes; accept/reject is decided by parsing).
     """
 
-    def __init__(self, time_limit_s: float = 20.0) -> None:
+    def __init__(self, time_limit_s: float = 5.0) -> None:
         from unidomain.planner.fast_downward import driver_path
 
         self.time_limit_s = time_limit_s
