@@ -29,7 +29,7 @@ from unidomain.keyframes.window import adaptive_window
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / ".." / "shared" / "data"
 FIXTURE = ROOT / "tests" / "fixtures" / "keyframes" / "franka_boundaries.json"
-TOLERANCES = (1, 2, 3, 5)
+TOLERANCES = (1, 2, 3, 5, 10)
 
 
 @dataclass

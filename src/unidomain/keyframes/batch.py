@@ -32,7 +32,7 @@ from unidomain.keyframes.extract import (
     extract,
     output_dir,
 )
-from unidomain.keyframes.sources import BadInput, Source
+from unidomain.keyframes.sources import BadInput, Source, SourceKind
 
 STATUS_FILE = "status.jsonl"
 
@@ -41,7 +41,8 @@ _progress_queue: Any = None  # set in each worker process by _init_worker
 
 def job_key(source: Source, config: KeyframeConfig) -> str:
     """Identity of a unit of work: the input's signature and the options that shape outputs."""
-    text = f"{source.id}\n{source.signature()}\n{config.fingerprint()}"
+    options = config.fingerprint(uses_camera=source.kind is SourceKind.LEROBOT)
+    text = f"{source.id}\n{source.signature()}\n{options}"
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -202,10 +203,11 @@ def _run_pool(
             except queue_module.Empty:
                 return
 
-    with ProcessPoolExecutor(
+    pool = ProcessPoolExecutor(
         max_workers=min(workers, len(todo)), mp_context=ctx,
         initializer=_init_worker, initargs=(progress_queue,),
-    ) as pool:
+    )
+    try:
         futures: dict[Future[KeyframeResult], Source] = {
             pool.submit(_work, source, out_root, config): source for source in todo
         }
@@ -223,4 +225,9 @@ def _run_pool(
                     )
                 record(result)
                 advance_item()
+    except BaseException:
+        # Ctrl-C or a failure here: do not start the queued inputs; resume picks them up.
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
     drain()

@@ -55,10 +55,12 @@ class KeyframeConfig:
             choices = ", ".join(IMAGE_FORMATS)
             raise InputError(f"--image-format must be one of {choices}, got {self.image_format!r}")
 
-    def fingerprint(self) -> str:
+    def fingerprint(self, uses_camera: bool = True) -> str:
         """Hash of every option that changes the outputs (decoder threads do not)."""
         data = asdict(self)
         data.pop("decode_threads")
+        if not uses_camera:
+            data.pop("camera")
         data["method"] = METHOD_VERSION
         return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
