@@ -10,7 +10,8 @@ parametrization of these argument names (see `pytest_generate_tests`):
 - `corpus_file`: every PDDL file (and every domain assembled from JSON), one test each;
 - `corpus_pair`: every problem with its domain, plus every domain that has no problem;
   a representative sample unless the test is marked `slow`;
-- `small_task`: the first problem of each domain folder (the first two under `slow`).
+- `small_task`: the first problem of each domain folder (the first two under `slow`), leaving
+  out the GPT-4-written, the buggy IPC and the unsolvable problems (tested on their own).
 """
 
 from __future__ import annotations
@@ -356,8 +357,9 @@ def _small_tasks(corpus: Corpus, per_domain: int) -> list[CorpusPair]:
     for dom in corpus.domains():
         by_folder: dict[str, list[CorpusFile]] = {}
         for p in corpus.problems_of(dom):
-            if p.rel.startswith(_LLM_IC) or "additional-notes" in p.rel:
-                continue  # noisy or deliberately buggy problems: not expected to solve
+            if p.rel.startswith(_LLM_IC) or "additional-notes" in p.rel \
+                    or p.source == "ipc2016-unsolvability":
+                continue  # noisy, deliberately buggy or unsolvable: tested on their own
             by_folder.setdefault(p.folder, []).append(p)
         for probs in by_folder.values():
             out += [CorpusPair(dom, p) for p in probs[:per_domain]]
