@@ -53,13 +53,15 @@ def assert_solved(result: PlanResult, dom: Domain, prob: Problem, status: PlanSt
     return result.plan
 
 
-# Small tasks that do not solve, and why: pair id -> (status, reason).
-NOT_SOLVED = {
-    # The key of room-4 (goal) lies in room-3, and no key opens room-3: the translator proves
-    # it ("No relaxed solution") on the original files too.
-    "pddlgym/pddlgym/pddl/doors/problem01.pddl+pddlgym/pddlgym/pddl/doors.pddl":
-        (PlanStatus.UNSOLVABLE, "goal room unreachable"),
-}
+def _goal_room_has_no_key(text: str) -> bool:
+    """PDDLGym doors: the goal location lies in a locked room that no key opens."""
+    rooms = dict(re.findall(r"\(locinroom\s+(\S+)\s+(\S+)\)", text))
+    opened = set(re.findall(r"\(keyforroom\s+\S+\s+(\S+)\)", text))
+    opened |= set(re.findall(r"\(unlocked\s+(\S+)\)", text))
+    goal = re.search(r"\(:goal\s*\(and\s*\(at\s+(\S+)\)", text)
+    return goal is not None and rooms.get(goal.group(1)) not in opened
+
+
 # Footwear tasks ground to so many actions that translation alone takes over 20 s.
 TOO_BIG = "pddlgym/pddlgym/pddl/footwear_test/"
 
@@ -81,9 +83,9 @@ def _solve_small(pair: Any, slow: bool) -> None:
     if pair.problem.rel.startswith(TOO_BIG):
         assert result.status is PlanStatus.TIMEOUT and result.plan is None, result.reason
         return
-    if pair.id in NOT_SOLVED:
-        assert result.status is NOT_SOLVED[pair.id][0], result.reason
-        assert result.plan is None
+    if pair.domain.name == "doors.pddl" and _goal_room_has_no_key(pair.problem.text):
+        # Unsolvable as written (the translator proves it on the original files too).
+        assert result.status is PlanStatus.UNSOLVABLE and result.plan is None, result.reason
         return
     plan = assert_solved(result, dom, prob, PlanStatus.SOLVED_SATISFICING)
     if prob.goal:
