@@ -103,7 +103,11 @@ def _run(
     )
     if raw.killed_by_us:
         result.status = PlanStatus.TIMEOUT
-        result.reason = "the planner ignored its time limit and was killed"
+        # The driver limits CPU time; on a busy machine wall-clock time runs ahead of it.
+        result.reason = (
+            f"the planner ran {elapsed:.0f} s wall-clock, over {limits.time_s:g} s + 60 s, "
+            "and was killed (Fast Downward limits CPU time, not wall-clock time)"
+        )
         return result
     status, reason = status_for_exit(raw.exit_code, bool(raw.plans), cfg.optimal)
     result.status, result.reason = status, reason
