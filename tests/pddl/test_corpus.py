@@ -288,6 +288,35 @@ def test_mystery_prime_version_two_lacks_the_fix(corpus: Any) -> None:
         assert all(lit.predicate != "=" for lit in drink.precondition)
 
 
+ALTERNATIVES = {
+    # pattern -> the constructs (as our diagnostics name them) that put the file outside
+    "schedule-adl-*/additional-notes/domain-not-equal.pddl": {"(forall)", "(when)"},
+    "satellite-strips-*/additional-notes/domain-adl.pddl": {"(when)"},
+    "satellite-numeric-*/additional-notes/domain-adl.pddl": {"(>=)", "(decrease)", "(increase)",
+                                                             "(when)"},
+    "satellite-time-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
+    "satellite-complex-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
+    "assembly-round-1-adl/additional-notes/domain-source-2.pddl": {
+        "'either'", "(forall)", "(or)", "(when)", "(:vars)"},
+}
+
+
+@pytest.mark.parametrize("pattern", sorted(ALTERNATIVES))
+def test_alternative_ipc_domains_are_unsupported(corpus: Any, pattern: str) -> None:
+    """The ADL, numeric and temporal alternatives are refused for exactly their constructs,
+    each named in an `unsupported` error with its line, in both reading modes."""
+    files = _notes_file(corpus, pattern)
+    assert files
+    for f in files:
+        for lenient in (False, True):
+            res = parse_domain(f.text, f.rel, lenient=lenient)
+            errors = _errors(res)
+            assert errors and all(d.code == "unsupported" and d.line for d in errors)
+            named = {m.group(0) for d in errors
+                     for m in [re.search(r"\((:?[a-z<>=-]+)\)|'either'", d.message)] if m}
+            assert named == ALTERNATIVES[pattern], f.rel
+
+
 # --- GPT-4-written problems of LLM+P ---------------------------------------------------------
 
 # Problems that fail, with the first error (code, line, a word of the message); every other
