@@ -25,6 +25,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -410,14 +411,15 @@ class Translator:
 
     It is invoked exactly as the `up_fast_downward` driver's `--translate` does it: the same
     interpreter, `-m fast_downward.translate` from the driver's build folder, in a temporary
-    working directory. A run that is cut off by the time limit after parsing counts as
-    accepted (grounding large tasks takes minutes; accept/reject is decided by parsing).
+    working directory. After `time_limit_s` a run is cut off as soon as parsing is done, and
+    then counts as accepted (grounding large tasks takes minutes; parsing decides).
     """
 
-    def __init__(self, time_limit_s: float = 5.0) -> None:
+    def __init__(self, time_limit_s: float = 5.0, parse_limit_s: float = 120.0) -> None:
         from unidomain.planner.fast_downward import driver_path
 
         self.time_limit_s = time_limit_s
+        self.parse_limit_s = parse_limit_s
         self.build = driver_path().parent / "builds" / "release" / "bin"
         self._cache: dict[str, TranslatorVerdict] = {}
 
@@ -436,16 +438,24 @@ class Translator:
             (work / "problem.pddl").write_text(problem_text, encoding="utf-8")
             cmd = [sys.executable, "-m", "fast_downward.translate", "domain.pddl",
                    "problem.pddl", "--sas-file", "output.sas"]
-            proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE,
-                                    stderr=subprocess.STDOUT, text=True,
-                                    start_new_session=True)
-            timed_out = False
-            try:
-                out, _ = proc.communicate(timeout=self.time_limit_s)
-            except subprocess.TimeoutExpired:
-                timed_out = True
-                os.killpg(proc.pid, signal.SIGKILL)
-                out, _ = proc.communicate()
+            log = work / "translate.log"
+            with log.open("w", encoding="utf-8") as fh:
+                proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=fh,
+                                        stderr=subprocess.STDOUT, start_new_session=True)
+                timed_out = False
+                try:
+                    proc.wait(timeout=self.time_limit_s)
+                except subprocess.TimeoutExpired:
+                    # Cut it off only once parsing is done (a busy machine may need longer).
+                    deadline = time.monotonic() + self.parse_limit_s
+                    while proc.poll() is None and "Normalizing task" not in log.read_text() \
+                            and time.monotonic() < deadline:
+                        time.sleep(0.05)
+                    if proc.poll() is None:
+                        timed_out = True
+                        os.killpg(proc.pid, signal.SIGKILL)
+                        proc.wait()
+            out = log.read_text(encoding="utf-8", errors="replace")
         parsed = "Normalizing task" in out
         accepted = proc.returncode == 0 or (timed_out and parsed)
         return TranslatorVerdict(accepted, None if timed_out else proc.returncode, parsed,
