@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -53,6 +54,7 @@ def child(mode: str, video: str, work: str) -> dict[str, Any]:
 
     energies: list[int] = []
     started = time.perf_counter()
+    cpu_started = time.process_time()
     if mode == "decode":
         with av.open(video) as container:
             stream = container.streams.video[0]
@@ -82,8 +84,9 @@ def child(mode: str, video: str, work: str) -> dict[str, Any]:
     else:
         raise SystemExit(f"unknown mode {mode}")
     seconds = time.perf_counter() - started
+    cpu = time.process_time() - cpu_started
     peak = peak_rss(os.getpid())
-    return {"frames": frames, "seconds": seconds, "energies": energies, "peak": peak}
+    return {"frames": frames, "seconds": seconds, "cpu": cpu, "energies": energies, "peak": peak}
 
 
 def peak_rss(pid: int) -> int:
@@ -101,8 +104,9 @@ def peak_rss(pid: int) -> int:
     return 0
 
 
-def measured(cmd: list[str]) -> tuple[float, int, bytes]:
-    """Run `cmd`; return wall seconds, peak RSS (polled VmHWM) and stdout."""
+def measured(cmd: list[str]) -> tuple[float, int, bytes, float]:
+    """Run `cmd`; return wall seconds, peak RSS (polled VmHWM), stdout and CPU seconds."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     peak = [0]
@@ -121,7 +125,9 @@ def measured(cmd: list[str]) -> tuple[float, int, bytes]:
     watcher.join()
     if proc.returncode:
         raise RuntimeError(f"{' '.join(cmd[:3])} failed: {err.decode(errors='replace')[-800:]}")
-    return elapsed, peak[0], out
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return elapsed, peak[0], out, cpu
 
 
 def run_pipeline(mode: str, video: Path, scratch: Path) -> dict[str, Any]:
@@ -131,49 +137,59 @@ def run_pipeline(mode: str, video: Path, scratch: Path) -> dict[str, Any]:
         jpg = scratch / "jpg"
         shutil.rmtree(jpg, ignore_errors=True)
         jpg.mkdir(parents=True)
-        t_ff, peak_ff, _ = measured(
+        t_ff, peak_ff, _, cpu_ff = measured(
             ["ffmpeg", "-v", "error", "-i", str(video), "-q:v", "2", str(jpg / "%06d.jpg")]
         )
-        _, peak_py, out = measured([*me, "jpeg-pil", str(video), str(jpg)])
+        _, peak_py, out, _ = measured([*me, "jpeg-pil", str(video), str(jpg)])
         data = json.loads(out)
         peak_py = max(peak_py, data["peak"])
         disk = sum(f.stat().st_size for f in jpg.iterdir())
         shutil.rmtree(jpg)
-        return {"seconds": t_ff + data["seconds"], "peak": max(peak_ff, peak_py),
+        return {"seconds": t_ff + data["seconds"], "cpu": cpu_ff + data["cpu"],
+                "peak": max(peak_ff, peak_py),
                 "frames": data["frames"], "energies": data["energies"], "disk": disk,
                 "ffmpeg_s": t_ff}
     work = scratch / "out"
     shutil.rmtree(work, ignore_errors=True)
-    _, peak, out = measured([*me, mode, str(video), str(work)])
+    _, peak, out, _ = measured([*me, mode, str(video), str(work)])
     data = json.loads(out)
-    return {"seconds": data["seconds"], "peak": max(peak, data["peak"]), "frames": data["frames"],
-            "energies": data["energies"]}
+    return {"seconds": data["seconds"], "cpu": data["cpu"], "peak": max(peak, data["peak"]),
+            "frames": data["frames"], "energies": data["energies"]}
 
 
 def bench_file(label: str, video: Path, scratch: Path, repeats: int,
                modes: tuple[str, ...]) -> dict[str, dict[str, Any]]:
-    """Run every pipeline `repeats` times interleaved; keep the fastest run of each."""
+    """Run every pipeline `repeats` times interleaved; keep the fastest wall and CPU times."""
     best: dict[str, dict[str, Any]] = {}
     for _ in range(repeats):
         for mode in modes:
             run = run_pipeline(mode, video, scratch)
-            if mode not in best or run["seconds"] < best[mode]["seconds"]:
+            if mode not in best:
                 best[mode] = run
+            else:
+                cpu = min(best[mode]["cpu"], run["cpu"])
+                if run["seconds"] < best[mode]["seconds"]:
+                    best[mode] = run
+                best[mode]["cpu"] = cpu
     size = video.stat().st_size
     frames = best[modes[0]]["frames"]
     mbps = size * 8 / (frames / 30) / 1e6
     print(f"\n== {label}: {video.name}, 640x480, {frames} frames, {mbps:.2f} Mbit/s, "
           f"{size / 1e6:.1f} MB")
-    print(f"  {'pipeline':<9} {'seconds':>8} {'frames/s':>9} {'vs jpeg':>8} {'vs decode':>10}"
-          f" {'peak RSS':>9}")
+    print(f"  {'pipeline':<9} {'wall s':>7} {'frames/s':>9} {'vs jpeg':>8} {'vs decode':>10}"
+          f" {'CPU s':>7} {'vs jpeg':>8} {'vs decode':>10} {'peak RSS':>9}")
+    nan = float("nan")
     for mode in modes:
         run = best[mode]
         fps = run["frames"] / run["seconds"]
-        vs_jpeg = best["jpeg"]["seconds"] / run["seconds"] if "jpeg" in best else float("nan")
-        vs_dec = run["seconds"] / best["decode"]["seconds"] if "decode" in best else float("nan")
+        vs_jpeg = best["jpeg"]["seconds"] / run["seconds"] if "jpeg" in best else nan
+        vs_dec = run["seconds"] / best["decode"]["seconds"] if "decode" in best else nan
+        cpu_jpeg = best["jpeg"]["cpu"] / run["cpu"] if "jpeg" in best else nan
+        cpu_dec = run["cpu"] / best["decode"]["cpu"] if "decode" in best else nan
         extra = f"  (ffmpeg {run['ffmpeg_s']:.2f} s, JPEGs {run['disk'] / 1e6:.0f} MB on disk)" \
             if mode == "jpeg" else ""
-        print(f"  {mode:<9} {run['seconds']:8.2f} {fps:9.0f} {vs_jpeg:7.1f}x {vs_dec:9.2f}x"
+        print(f"  {mode:<9} {run['seconds']:7.2f} {fps:9.0f} {vs_jpeg:7.1f}x {vs_dec:9.2f}x"
+              f" {run['cpu']:7.2f} {cpu_jpeg:7.1f}x {cpu_dec:9.2f}x"
               f" {run['peak'] / 2**20:7.0f}MB{extra}")
     if "jpeg" in best and "ours" in best:
         ours = np.array(best["ours"]["energies"], dtype=np.float64)
@@ -185,10 +201,17 @@ def bench_file(label: str, video: Path, scratch: Path, repeats: int,
         floor = best["jpeg"]["seconds"] / best["decode"]["seconds"]
         ours_vs_jpeg = best["jpeg"]["seconds"] / best["ours"]["seconds"]
         ours_vs_dec = best["ours"]["seconds"] / best["decode"]["seconds"]
-        print(f"  targets: ours >= {TARGET_VS_JPEG:.0f}x jpeg: {ours_vs_jpeg:.1f}x "
-              f"({'met' if ours_vs_jpeg >= TARGET_VS_JPEG else 'NOT met'}; pure decode itself is "
-              f"{floor:.1f}x jpeg, the ceiling here); ours within {TARGET_VS_DECODE}x of decode: "
-              f"{ours_vs_dec:.2f}x ({'met' if ours_vs_dec <= TARGET_VS_DECODE else 'NOT met'})")
+        cpu_vs_jpeg = best["jpeg"]["cpu"] / best["ours"]["cpu"]
+        cpu_vs_dec = best["ours"]["cpu"] / best["decode"]["cpu"]
+
+        def verdict(ok: bool) -> str:
+            return "met" if ok else "NOT met"
+
+        print(f"  target ours >= {TARGET_VS_JPEG:.0f}x jpeg: wall {ours_vs_jpeg:.1f}x, CPU "
+              f"{cpu_vs_jpeg:.1f}x ({verdict(ours_vs_jpeg >= TARGET_VS_JPEG)}; pure decode alone "
+              f"is {floor:.1f}x jpeg, the ceiling for any extractor that reads every frame)")
+        print(f"  target ours within {TARGET_VS_DECODE}x of decode: wall {ours_vs_dec:.2f}x, CPU "
+              f"{cpu_vs_dec:.2f}x ({verdict(ours_vs_dec <= TARGET_VS_DECODE)})")
     return best
 
 
@@ -207,7 +230,10 @@ def main() -> None:
     if shutil.which("ffmpeg") is None:
         raise SystemExit("the JPEG pipeline needs the ffmpeg CLI (apt-get install -y ffmpeg)")
     version = subprocess.run(["ffmpeg", "-version"], capture_output=True, text=True).stdout
-    print(f"cores: {os.cpu_count()}, {version.splitlines()[0]}")
+    print(f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.1f}, "
+          f"{version.splitlines()[0]}")
+    print("wall = elapsed time of the work (best of the repeats); CPU = user+system time of all "
+          "its threads (less sensitive to other load on the machine)")
     with tempfile.TemporaryDirectory() as tmp:
         scratch = Path(tmp)
         low, high, long = scratch / "low.mp4", scratch / "high.mp4", scratch / "low_long.mp4"
@@ -222,6 +248,7 @@ def main() -> None:
         best_long = bench_file("low bitrate, 3x longer", long, scratch, 1, ("decode", "ours"))
         print(f"\nours peak RSS on the 3x longer video: {best_long['ours']['peak'] / 2**20:.0f} MB "
               "(compare with the low-bitrate row above)")
+        print(f"load average at the end: {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -167,6 +167,15 @@ def test_resume_skips_finished_inputs(tmp_path: Path, monkeypatch: pytest.Monkey
     assert calls == ["b"] and [d["status"] for d in third] == ["skipped", "done"]
     assert third[1]["frames"] == 31
 
+    calls.clear()  # a frame folder notices a rewritten frame of the same size
+    make_frame_folder(tmp_path / "frames", count=6)
+    run_cli(str(tmp_path / "frames"), "-o", str(out), "--no-plot")
+    assert calls == ["frames"]
+    Image.fromarray(moving_frames(6, seed=99)[3]).save(tmp_path / "frames" / "img3.png")
+    run_cli(str(tmp_path / "frames"), "-o", str(out), "--no-plot")
+    run_cli(str(tmp_path / "frames"), "-o", str(out), "--no-plot", "--camera", "x")
+    assert calls == ["frames", "frames"]  # --camera does not concern a frame folder
+
     calls.clear()  # different options: redo everything
     run_cli(str(a), str(b), "-o", str(out), "--json", "--no-plot", "--window", "2")
     assert calls == ["a", "b"]

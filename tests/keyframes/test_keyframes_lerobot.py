@@ -221,3 +221,12 @@ def test_broken_dataset_metadata(tmp_path: Path) -> None:
     (root / "meta" / "info.json").write_text(json.dumps({"fps": 10}))
     with pytest.raises(SourceError, match="missing 'features'"):
         expand_input(root)
+    build_v21(tmp_path / "ok")
+    info = json.loads((tmp_path / "ok" / "meta" / "info.json").read_text())
+    del info["video_path"]
+    (tmp_path / "ok" / "meta" / "info.json").write_text(json.dumps(info))
+    with pytest.raises(SourceError, match="no usable path template"):
+        expand_input(tmp_path / "ok")
+    (tmp_path / "ok" / "meta" / "episodes.jsonl").write_text('{"length": 3}\n')
+    with pytest.raises(SourceError, match="malformed LeRobot metadata"):
+        expand_input(tmp_path / "ok")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
@@ -132,6 +133,10 @@ class VideoSource(Source):
     end_s: float | None = None
     decode_threads: int = 0  # 0: FFmpeg's automatic frame/slice threading; 1: single thread
 
+    def signature(self) -> str:
+        """The file's signature plus the time range, if any."""
+        return f"{_signature(self.path)}:{self.start_s}:{self.end_s}"
+
     def open(self) -> None:
         """Probe the container for fps and an expected frame count."""
         container = _open_container(self.path)
@@ -225,7 +230,8 @@ class FrameFolderSource(Source):
     def signature(self) -> str:
         """Folder signature over every frame file."""
         files = self.files or list_frame_files(self.path)
-        return f"{self.path.resolve()}:" + ";".join(_signature(f).rsplit(":", 2)[-2] for f in files)
+        digest = hashlib.sha256("\n".join(_signature(f) for f in files).encode()).hexdigest()
+        return f"{self.path.resolve()}:{len(files)}:{digest}"
 
     def frames(self) -> Generator[Frame, None, None]:
         """Open each image with Pillow."""
@@ -385,7 +391,9 @@ def choose_camera(available: Sequence[str], wanted: str | None, where: Path) -> 
     raise SourceError(f"{where}: --camera {wanted!r} {what}; available: {', '.join(available)}")
 
 
-def _format_path(template: str, **values: Any) -> str:
+def _format_path(template: Any, **values: Any) -> str:
+    if not isinstance(template, str):
+        raise SourceError(f"meta/info.json has no usable path template (got {template!r})")
     try:
         return template.format(**values)
     except (KeyError, IndexError, ValueError) as exc:
@@ -394,6 +402,14 @@ def _format_path(template: str, **values: Any) -> str:
 
 def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> list[Source]:
     """One source per episode of a LeRobot dataset (v2.x or v3.0) for the chosen camera."""
+    try:
+        return _lerobot_sources(root, camera, decode_threads)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        problem = f"{type(exc).__name__}: {exc}"
+        raise SourceError(f"{root}: malformed LeRobot metadata ({problem})") from exc
+
+
+def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> list[Source]:
     info_path = root / "meta" / "info.json"
     info = _read_json(info_path)
     if not isinstance(info, dict) or not isinstance(info.get("features"), dict):
@@ -422,13 +438,13 @@ def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> 
         sid = f"{name}/episode_{index:06d}"
         if version.startswith("v3"):
             data_file = root / _format_path(
-                info["data_path"],
+                info.get("data_path"),
                 chunk_index=int(ep.get("data/chunk_index", 0)),
                 file_index=int(ep.get("data/file_index", 0)),
             )
         else:
             data_file = root / _format_path(
-                info["data_path"], episode_chunk=index // chunks_size, episode_index=index
+                info.get("data_path"), episode_chunk=index // chunks_size, episode_index=index
             )
         if dtype == "image":
             sources.append(
@@ -441,7 +457,7 @@ def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> 
         if version.startswith("v3"):
             prefix = f"videos/{key}/"
             video = root / _format_path(
-                info["video_path"],
+                info.get("video_path"),
                 video_key=key,
                 chunk_index=int(ep.get(prefix + "chunk_index", 0)),
                 file_index=int(ep.get(prefix + "file_index", 0)),
@@ -458,7 +474,7 @@ def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> 
             )
         else:
             video = root / _format_path(
-                info["video_path"],
+                info.get("video_path"),
                 episode_chunk=index // chunks_size,
                 video_key=key,
                 episode_index=index,

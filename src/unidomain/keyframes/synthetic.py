@@ -25,8 +25,8 @@ PHASES = ("approach", "grasp", "lift", "move", "place", "release", "retreat")
 class SceneConfig:
     """One demonstration: image size, phase durations and where things are."""
 
-    width: int = 320
-    height: int = 240
+    width: int = 384
+    height: int = 288
     durations: tuple[int, ...] = (30, 10, 18, 30, 18, 10, 24)
     object_x: float = -0.35
     target_x: float = 0.4
@@ -52,7 +52,7 @@ class SceneConfig:
         return dict(zip(PHASES, starts.tolist(), strict=True))
 
 
-def random_scene(rng: np.random.Generator, length: int, width: int = 320, height: int = 240,
+def random_scene(rng: np.random.Generator, length: int, width: int = 384, height: int = 288,
                  noise: float = 2.0) -> SceneConfig:
     """A scene of about `length` frames with random phase durations and positions."""
     weights = np.array([3.0, 1.0, 1.8, 3.0, 1.8, 1.0, 2.4]) * rng.uniform(0.6, 1.5, size=7)
@@ -210,7 +210,12 @@ def render_frames(cfg: SceneConfig) -> Iterator[np.ndarray]:
 def write_video(
     cfg: SceneConfig, path: Path, fps: int = 30, crf: int = 23, preset: str = "medium"
 ) -> None:
-    """Encode the demonstration as H.264 (yuv420p) with PyAV."""
+    """Encode the demonstration as H.264 (yuv420p) with PyAV.
+
+    Files are byte-identical run after run only when the chroma width (width / 2) is a multiple
+    of 64: otherwise the frames' row padding is uninitialized memory and libx264 output varies
+    with it. Hence the 384-pixel default width.
+    """
     import av
 
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -263,7 +268,7 @@ def annotation(cfg: SceneConfig, name: str, step: int = 1) -> Annotation:
 
 def write_examples(out: Path) -> None:
     """Render the shipped example: an mp4 and a PNG-frame folder with their boundaries."""
-    video_cfg = SceneConfig(width=320, height=240, noise=1.5, seed=7)
+    video_cfg = SceneConfig(noise=1.5, seed=7)
     write_video(video_cfg, out / "pick_place.mp4", crf=30)
     frames_cfg = SceneConfig(width=96, height=72, durations=(7, 3, 5, 7, 5, 3, 6), noise=0.0)
     write_frames(frames_cfg, out / "pick_place_frames")
