@@ -325,7 +325,7 @@ LLM_IC_FAILURES: dict[str, tuple[str, int, str]] = {
     "blocksworld/p08.pddl": ("undefined-object", 7, "'table'"),
     "storage/p01.pddl": ("undefined-object", 13, "'container-0-0'"),
     "storage/p12.pddl": ("undefined-object", 13, "'container-0-0'"),
-    "tyreworld/p20.pddl": ("syntax", 34, ":init"),  # GPT-4 wrote '...' for the rest
+    "tyreworld/p20.pddl": ("syntax", 34, "in :init, got '...'"),  # GPT-4 elided the rest
 }
 
 

@@ -676,7 +676,7 @@ class _Builder:
     def init(self, sec: SList, out: list[Atom], prob: Problem) -> None:
         for item in sec.items[1:]:
             if not isinstance(item, SList):
-                self.error("syntax", "expected a fact in :init", item.pos)
+                self.error("syntax", f"expected a fact in :init, got '{item.raw}'", item.pos)
                 continue
             if item.head == EQUALITY and len(item.items) == 3 and isinstance(item.items[1], SList):
                 fn = self.atom(item.items[1], ":init")
