@@ -30,6 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -274,17 +275,15 @@ def _world_model_domains(root: Path) -> list[CorpusFile]:
 
 
 def world_model_domain_text(
-    name: str, actions: dict[str, dict[str, object]], predicates: str,
-    hierarchy: dict[str, object],
+    name: str, actions: dict[str, dict[str, Any]], predicates: str, hierarchy: dict[str, Any],
 ) -> str:
     """PDDL domain text from an action-model JSON, a predicate list and a type hierarchy."""
-    tree = hierarchy.get("hierarchy", {})
-    assert isinstance(tree, dict)
+    tree: dict[str, list[str]] = hierarchy.get("hierarchy", {})
     types: list[str] = []
     for parent, children in tree.items():
         types.append(f"{parent} - object")
         types.extend(f"{child} - {parent}" for child in children)
-    reqs = " ".join(":" + r for r in hierarchy.get("requirements", []))  # type: ignore[attr-defined]
+    reqs = " ".join(":" + r for r in hierarchy.get("requirements", []))
     preds = []
     for line in predicates.splitlines():
         line = line.strip()
@@ -296,7 +295,8 @@ def world_model_domain_text(
              "  )"]
     for title, action in actions.items():
         op = re.sub(r"[^a-z0-9]+", "_", title.lower()).strip("_")
-        params = " ".join(str(p).split(":", 1)[0] for p in action["parameters"])  # type: ignore[attr-defined]
+        # "?x - furnitureAppliance: the furniture ..." -> "?x - furnitureAppliance"
+        params = " ".join(str(p).split(":", 1)[0] for p in action["parameters"])
         lines += [f"  (:action {op}", f"    :parameters ({params})",
                   f"    :precondition {action['preconditions']}",
                   f"    :effect {action['effects']})"]

@@ -169,7 +169,9 @@ def test_planbench_gold_plans_validate() -> None:
     assert isinstance(dom, Domain)
     checked = 0
     for row in ROWS:
-        instance = int(re.search(r"instance-(\d+)", row["problem"]).group(1))  # type: ignore[union-attr]
+        number = re.search(r"instance-(\d+)", row["problem"])
+        assert number is not None
+        instance = int(number.group(1))
         text = re.sub(r"\b(\w+)\b", lambda m: colours.get(m.group(1), m.group(1)),
                       gold[instance])
         plan = parse_plan(text)
