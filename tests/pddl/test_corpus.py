@@ -35,7 +35,7 @@ ADDITIONAL_NOTES = "/additional-notes/"
 KNOWN_DEFECTS: dict[str, tuple[str, int, str]] = {
     # `(aircraft?a)` in the precondition of refuel.
     "ipc-downward-benchmarks/zenotravel/domain.pddl": (
-        "syntax", 35, "missing whitespace before '?' in 'aircraft?a'"),
+        "whitespace", 35, "missing whitespace before '?' in 'aircraft?a'"),
     # `(?obj -ball ?room -room ...)` in the parameters of drop.
     "pddlgym/pddlgym/pddl/easygripper.pddl": ("whitespace", 27, "missing whitespace in '-ball'"),
 }

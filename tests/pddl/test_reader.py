@@ -45,7 +45,7 @@ def test_glued_variables_are_errors_in_strict_mode() -> None:
     assert not res.ok
     errs = [d for d in res.diagnostics if d.is_error]
     assert {d.line for d in errs} == {8}
-    assert all(d.code == "syntax" for d in errs)
+    assert all(d.code == "whitespace" for d in errs)
 
 
 def test_llm_answer_with_prose_and_fences_reads_with_warnings_only() -> None:

@@ -123,7 +123,7 @@ class _Scanner:
         if not self.lenient:
             self.diags.append(
                 Diagnostic.at(
-                    Severity.ERROR, "syntax",
+                    Severity.ERROR, "whitespace",
                     f"missing whitespace before '?' in '{token}'", pos,
                 )
             )
