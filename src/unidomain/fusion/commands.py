@@ -12,6 +12,10 @@ from unidomain.fusion.embeddings import AUTO
 JUDGES = ("structural", "llm", "llm-only")
 EMBEDDER_HELP = ("Embedding model: auto (offline MiniLM when installed, else hash), minilm, "
                  "hash, or a sentence-transformers model name or path.")
+ANNOTATE_HELP = ("Predicate groups and skill annotations of the result: heuristic (offline, "
+                 "from the inputs' metadata) or llm (one call per kind; items the model gets "
+                 "wrong keep the heuristic value; reasons in annotation.json).")
+ANNOTATION_FILE = "annotation.json"
 LLM_HELP = "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH); see `llm ask`."
 
 
@@ -48,6 +52,20 @@ def _write_flat(out: Path, domain: Any, meta: Any, info: dict[str, Any]) -> None
     atomic_write_json(out / "tree.json", info)
 
 
+def annotate_output(out: Path, domain: Any, meta: Any, client: Any) -> dict[str, Any]:
+    """Re-annotate the written meta-domain by LLM; write its metadata and annotation.json."""
+    from unidomain.files import atomic_write_json
+    from unidomain.fusion.annotations import llm_annotate
+    from unidomain.fusion.meta import META_FILENAME, write_meta
+
+    new, reports = llm_annotate(domain, meta, client)
+    write_meta(out / META_FILENAME, new)
+    atomic_write_json(out / ANNOTATION_FILE, {"annotate": "llm",
+                                              "reports": [r.to_json() for r in reports]})
+    return {r.kind: {"status": r.status.value, "from_llm": len(r.items) - len(r.fallbacks),
+                     "fallbacks": len(r.fallbacks)} for r in reports}
+
+
 def register(app: typer.Typer) -> None:
     """Add `fuse` and `retrieve` to the CLI."""
 
@@ -73,6 +91,7 @@ def register(app: typer.Typer) -> None:
                                       "(one LLM merge)."),
         task: str | None = typer.Option(None, "--task", help="Task class, for --mode none."),
         png: bool = typer.Option(True, "--png/--no-png", help="Draw tree.png."),
+        annotate: str = typer.Option("heuristic", "--annotate", help=ANNOTATE_HELP),
         llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
         cache: Path | None = typer.Option(None, "--embedding-cache",
                                           help="SQLite file caching embeddings."),
@@ -88,6 +107,7 @@ def register(app: typer.Typer) -> None:
 
         from unidomain.cli import fail, print_json
         from unidomain.fusion.ablations import MODES, naive_union, no_fusion, one_shot
+        from unidomain.fusion.annotations import ANNOTATORS
         from unidomain.fusion.atomic import load_all
         from unidomain.fusion.embeddings import make_embedder
         from unidomain.fusion.merge import FusionConfig
@@ -96,22 +116,27 @@ def register(app: typer.Typer) -> None:
 
         if mode not in MODES:
             fail(f"--mode: unknown mode '{mode}' (use {', '.join(MODES)})")
+        if annotate not in ANNOTATORS:
+            fail(f"--annotate: unknown annotator '{annotate}' (use {', '.join(ANNOTATORS)})")
         if not 0.0 <= tau_p <= 1.0 or not 0.0 <= tau_o <= 1.0:
             fail("--tau-p and --tau-o must be between 0 and 1")
         atomics = load_all(list(domain_dirs))
         emb = make_embedder(embedder, cache)
+        client: Any = None
         if mode == "none":
             if not task:
                 fail("--mode none needs --task (the task class to pick a domain for)")
             best = no_fusion(atomics, task, emb)
             _write_flat(out, best.domain, best.meta, {"mode": "none", "chosen": best.id})
             summary: dict[str, Any] = {"mode": "none", "chosen": best.id}
+            written = best.domain, best.meta
         elif mode == "union":
             fd = naive_union(atomics, name)
             _write_flat(out, fd.domain, fd.meta, {"mode": "union",
                                                  "atomic_domains": sorted(a.id for a in atomics)})
             summary = {"mode": "union", "predicates": len(fd.domain.predicates),
                        "operators": len(fd.domain.operators)}
+            written = fd.domain, fd.meta
         elif mode == "oneshot":
             client = _client(llm, out)
             dom, meta = one_shot(atomics, client, name)
@@ -119,6 +144,7 @@ def register(app: typer.Typer) -> None:
                                          "atomic_domains": sorted(a.id for a in atomics)})
             summary = {"mode": "oneshot", "predicates": len(dom.predicates),
                        "operators": len(dom.operators)}
+            written = dom, meta
         else:
             the_judge, client = make_judge(judge, llm, out)
             cfg = TreeConfig(FusionConfig(tau_p, tau_o), judge=judge,
@@ -137,8 +163,15 @@ def register(app: typer.Typer) -> None:
             stats = getattr(getattr(the_judge, "second", the_judge), "stats", None)
             if stats is not None:
                 summary["llm"] = stats.to_json()
-            if client is not None:
-                client.close()
+            written = result.root.domain, result.root.meta
+        if annotate == "llm":
+            if client is None:
+                client = _client(llm, out)
+            summary["annotation"] = annotate_output(out, *written, client)
+        else:  # a report of an earlier LLM run would describe metadata no longer there
+            (out / ANNOTATION_FILE).unlink(missing_ok=True)
+        if client is not None:
+            client.close()
         if json_out:
             print_json(summary)
         else:

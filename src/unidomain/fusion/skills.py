@@ -7,6 +7,8 @@ the object of put_down the one that stops being held, and so on.
 
 from __future__ import annotations
 
+from typing import Protocol
+
 from unidomain.fusion.meta import Skill
 from unidomain.fusion.normalize import name_key, raw_tokens, stem
 from unidomain.pddl.model import Domain, Operator
@@ -95,3 +97,19 @@ def annotate(op: Operator, domain: Domain) -> Skill | None:
     rest = [a for a in params if a != obj]
     target = rest_changed[0] if rest_changed else (rest[0] if rest else None)
     return Skill(verb, obj, target)
+
+
+class SkillAnnotator(Protocol):
+    """Assigns each operator of a domain its skill annotation (None: none of the 16)."""
+
+    def skills(self, domain: Domain) -> dict[str, Skill | None]:
+        """operator name -> skill annotation."""
+        ...
+
+
+class HeuristicAnnotator:
+    """The offline annotation: the operator's name and its structure."""
+
+    def skills(self, domain: Domain) -> dict[str, Skill | None]:
+        """operator name -> skill annotation."""
+        return {n: annotate(op, domain) for n, op in sorted(domain.operators.items())}
