@@ -58,8 +58,7 @@ def solve(
     cfg = get_config(config) if isinstance(config, str) else config
     limits = limits or Limits()
     backend = planner or _default_planner()
-    info = {"name": backend.name, "version": backend.version, "search": cfg.label,
-            "config": cfg.name}
+    info = _planner_info(backend, cfg)
     diags = list(diagnostics or [])
     diags += check_domain(domain) + check_problem(domain, problem)
     diags = sort_diagnostics(diags)
@@ -68,6 +67,11 @@ def solve(
         return PlanResult(PlanStatus.INPUT_ERROR, planner=info, diagnostics=diags,
                           reason=str(first))
     return _run(domain, problem, cfg, limits, backend, info, diags)
+
+
+def _planner_info(backend: Planner, cfg: PlannerConfig) -> dict[str, str]:
+    return {"name": backend.name, "version": backend.version, "search": cfg.label,
+            "config": cfg.name}
 
 
 def _planner_task(domain: Domain, problem: Problem) -> tuple[Domain, Problem]:
@@ -158,13 +162,12 @@ def solve_files(
         dom, prob, diags = load_task(domain_path, problem_path, lenient)
     except (InputError, PDDLError) as exc:
         return PlanResult(PlanStatus.INPUT_ERROR, reason=str(exc),
-                          planner={"name": "fast-downward", "search": cfg.label})
+                          planner=_planner_info(planner or _default_planner(), cfg))
     if dom is None or prob is None:
         first = next(d for d in diags if d.is_error)
         backend = planner or _default_planner()
         return PlanResult(
             PlanStatus.INPUT_ERROR, diagnostics=diags, reason=str(first),
-            planner={"name": backend.name, "version": backend.version, "search": cfg.label,
-                     "config": cfg.name},
+            planner=_planner_info(backend, cfg),
         )
     return solve(dom, prob, cfg, limits, planner, diags)
