@@ -162,3 +162,12 @@ def test_no_usable_answer_falls_back_everywhere(tmp_path: Path) -> None:
     assert report.status is ReportStatus.FAILED and len(report.fallbacks) == 2
     assert all(r.reason == "no usable answer" for r in report.fallbacks)
     assert json.dumps(report.to_json(), sort_keys=True)  # serializable for annotation.json
+
+
+def test_heuristic_groups_table_words_are_not_affordances() -> None:
+    dom = atomic("t", """(define (domain t) (:requirements :strips :typing) (:types cup)
+      (:predicates (on_table ?c - cup) (ontable ?c - cup) (graspable ?c - cup) (is_cup ?c - cup))
+      (:action put :parameters (?c - cup) :precondition (graspable ?c)
+        :effect (and (on_table ?c) (ontable ?c))))""").domain
+    assert HeuristicGrouper().groups(dom) == {"on_table": "spatial", "ontable": "spatial",
+                                              "graspable": "affordance", "is_cup": "category"}
