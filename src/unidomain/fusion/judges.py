@@ -128,6 +128,11 @@ def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
     return right if rw > lw else left
 
 
+MIN_SHARED_ROLES = 3
+MIN_POSITION_SIMILARITY = 0.3
+SPATIAL_CONCEPTS = frozenset({"in", "on", "under", "at", "near", "inside"})
+
+
 class StructuralJudge:
     """Offline, deterministic judge from arity, types, roles, negation, antonyms and names."""
 
@@ -185,7 +190,33 @@ class StructuralJudge:
             return Decision(Verdict.MERGE, False, self.name,
                             f"{how} ({q.left_key} vs {q.right_key}), roles agree ({agree})"
                             + note, name, order)
+        if self._same_roles(q, order, conflicts):
+            return Decision(Verdict.MERGE, False, self.name,
+                            f"unrelated names ({q.left_key} vs {q.right_key}) but the same "
+                            f"roles under the same skills ({agree})" + note, name, order)
         return no(f"different concepts ({q.left_key} vs {q.right_key})", False)
+
+    @staticmethod
+    def _same_roles(q: PredicateQuestion, order: tuple[int, ...], conflicts: int) -> bool:
+        """Structural evidence that two differently named predicates are one concept.
+
+        One's (skill, role) profile must lie inside the other's, with at least
+        MIN_SHARED_ROLES roles and no conflict, and their arguments must keep similar
+        company (position similarity at least MIN_POSITION_SIMILARITY). Names like `clear`
+        and `free_top` share no word; their roles give them away.
+        """
+        a, b = q.left_roles.profile, q.right_roles.profile
+        small, large = (a, b) if len(a) <= len(b) else (b, a)
+        if conflicts or len(small) < MIN_SHARED_ROLES or not small <= large:
+            return False
+        # Relations the names state outright (in a pot vs on a pot) are not overruled by roles:
+        # putting a lid on and putting food in play the same roles.
+        lrel = q.left_key.concepts & SPATIAL_CONCEPTS
+        rrel = q.right_key.concepts & SPATIAL_CONCEPTS
+        if lrel and rrel and lrel != rrel:
+            return False
+        similarity = position_similarity(q.left_roles, q.right_roles, order)
+        return similarity >= MIN_POSITION_SIMILARITY
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Merge two operators or keep them apart (the caller rejects contradictory unions)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Protocol
 
 from unidomain.fusion.meta import Skill
-from unidomain.fusion.normalize import name_key, raw_tokens, stem
+from unidomain.fusion.normalize import name_key, raw_tokens, segment, stem
 from unidomain.pddl.model import Domain, Operator
 
 # Checked in order: the first verb whose words appear in the operator name wins, so the
@@ -42,8 +42,18 @@ _ROBOT_WORDS = frozenset({"robot", "arm", "gripper", "hand", "agent", "manipulat
 
 def verb_of(name: str) -> str | None:
     """The primitive skill an operator name means, or None (navigation, slicing, ...)."""
-    words = [stem(t) for t in raw_tokens(name)]
     raw = raw_tokens(name)
+    found = _match_verb(raw)
+    if found is None:
+        # Run-together names (`pickup`, `putdown`, `turnon`): retry on their segmented words.
+        pieces = [w for t in raw for w in segment(t)]
+        if pieces != raw:
+            found = _match_verb(pieces)
+    return found
+
+
+def _match_verb(raw: list[str]) -> str | None:
+    words = [stem(t) for t in raw]
     for verb, patterns in _VERB_WORDS:
         for pattern in patterns:
             n = len(pattern)
