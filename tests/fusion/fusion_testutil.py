@@ -6,6 +6,10 @@ import hashlib
 from pathlib import Path
 
 from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.fusion.judges import Decision, PredicateQuestion, StructuralJudge, type_orders
+from unidomain.fusion.merge import TypeSystem
+from unidomain.fusion.normalize import name_key
+from unidomain.fusion.roles import domain_roles
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_domain, parse_problem
 
@@ -19,6 +23,19 @@ def domain(text: str) -> Domain:
     res = parse_domain(text)
     assert isinstance(res.model, Domain) and res.ok, res.diagnostics
     return res.model
+
+
+def judge_pair(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
+    """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`."""
+    ts = TypeSystem({**left.types, **right.types})
+    lr, rr = domain_roles(left), domain_roles(right)
+    lp, rp = left.predicates[lname], right.predicates[rname]
+    q = PredicateQuestion(
+        lp, rp, name_key(lname), name_key(rname), lr[lname], rr[rname],
+        frozenset(name_key(o) for o in lr[lname].opposites),
+        frozenset(name_key(o) for o in rr[rname].opposites),
+        type_orders(lp, rp, ts.compatible), 0.5)
+    return StructuralJudge().judge_predicates(q)
 
 
 def problem(text: str) -> Problem:

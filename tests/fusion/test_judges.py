@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-from fusion_testutil import domain
+from fusion_testutil import domain, judge_pair
 
-from unidomain.fusion.judges import PredicateQuestion, StructuralJudge, Verdict, type_orders
-from unidomain.fusion.merge import TypeSystem
-from unidomain.fusion.normalize import name_key
-from unidomain.fusion.roles import domain_roles
+from unidomain.fusion.judges import Decision, Verdict
 
 LEFT = domain("""(define (domain a) (:requirements :strips :typing)
   (:types item drawer)
@@ -31,16 +28,8 @@ RIGHT = domain("""(define (domain b) (:requirements :strips :typing)
     :effect (and (below ?b ?a) (handempty) (not (grasped ?a)))))""")
 
 
-def _ask(lname: str, rname: str):  # type: ignore[no-untyped-def]
-    ts = TypeSystem({"item": "object", "drawer": "object"})
-    lr, rr = domain_roles(LEFT), domain_roles(RIGHT)
-    lp, rp = LEFT.predicates[lname], RIGHT.predicates[rname]
-    q = PredicateQuestion(
-        lp, rp, name_key(lname), name_key(rname), lr[lname], rr[rname],
-        frozenset(name_key(o) for o in lr[lname].opposites),
-        frozenset(name_key(o) for o in rr[rname].opposites),
-        type_orders(lp, rp, ts.compatible), 0.5)
-    return StructuralJudge().judge_predicates(q)
+def _ask(lname: str, rname: str) -> Decision:
+    return judge_pair(LEFT, RIGHT, lname, rname)
 
 
 def test_synonyms_merge_with_certainty() -> None:

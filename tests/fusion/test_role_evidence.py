@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-from fusion_testutil import domain
+from fusion_testutil import domain, judge_pair
 
-from unidomain.fusion.judges import PredicateQuestion, StructuralJudge, Verdict, type_orders
-from unidomain.fusion.merge import TypeSystem
-from unidomain.fusion.normalize import name_key
-from unidomain.fusion.roles import domain_roles
+from unidomain.fusion.judges import Decision, Verdict
 from unidomain.fusion.skills import verb_class, verb_of
 from unidomain.pddl.model import Domain
 
@@ -47,16 +44,8 @@ POT_B = domain("""(define (domain pb) (:requirements :strips :typing) (:types li
     :effect (and (holding ?l) (not (inside_pot ?l ?p)) (not (hand_free)))))""")
 
 
-def _ask(left: Domain, right: Domain, lname: str, rname: str):  # type: ignore[no-untyped-def]
-    ts = TypeSystem({**left.types, **right.types})
-    lr, rr = domain_roles(left), domain_roles(right)
-    lp, rp = left.predicates[lname], right.predicates[rname]
-    q = PredicateQuestion(
-        lp, rp, name_key(lname), name_key(rname), lr[lname], rr[rname],
-        frozenset(name_key(o) for o in lr[lname].opposites),
-        frozenset(name_key(o) for o in rr[rname].opposites),
-        type_orders(lp, rp, ts.compatible), 0.5)
-    return StructuralJudge().judge_predicates(q)
+def _ask(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
+    return judge_pair(left, right, lname, rname)
 
 
 def test_unrelated_names_with_the_same_roles_merge_uncertainly() -> None:
