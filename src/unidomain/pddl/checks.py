@@ -10,6 +10,7 @@ from unidomain.pddl.model import (
     Domain,
     Literal,
     Operator,
+    Predicate,
     Problem,
     SourcePos,
 )
@@ -167,21 +168,8 @@ def _check_atom_terms(
         if len(atom.args) != 2:
             rep.error("arity-mismatch", f"'=' takes 2 arguments in '{op.name}'", pos)
         return
-    pred = domain.predicates.get(atom.predicate)
+    pred = _declared(domain, atom, f"used in '{op.name}'", f"{atom} in '{op.name}'", pos, rep)
     if pred is None:
-        rep.error(
-            "undefined-predicate",
-            f"predicate '{atom.predicate}' used in '{op.name}' is not declared",
-            pos,
-        )
-        return
-    if pred.arity != len(atom.args):
-        rep.error(
-            "arity-mismatch",
-            f"predicate '{pred.name}' takes {pred.arity} arguments, {atom} in '{op.name}' "
-            f"gives {len(atom.args)}",
-            pos,
-        )
         return
     for arg, want in zip(atom.args, pred.types):
         have = params.get(arg) if arg.startswith("?") else domain.constants.get(arg)
@@ -194,6 +182,29 @@ def _check_atom_terms(
                 f"(in {atom} of '{op.name}')",
                 pos,
             )
+
+
+def _declared(
+    domain: Domain, atom: Atom, used: str, subject: str, pos: SourcePos | None, rep: _Report
+) -> Predicate | None:
+    """The declaration of `atom`'s predicate if it exists with the atom's arity; else report."""
+    pred = domain.predicates.get(atom.predicate)
+    if pred is None:
+        rep.error(
+            "undefined-predicate",
+            f"predicate '{atom.predicate}' {used} is not declared in the domain",
+            pos,
+        )
+        return None
+    if pred.arity != len(atom.args):
+        rep.error(
+            "arity-mismatch",
+            f"predicate '{pred.name}' takes {pred.arity} arguments, {subject} gives "
+            f"{len(atom.args)}",
+            pos,
+        )
+        return None
+    return pred
 
 
 def _never_fires(domain: Domain, op: Operator, params: dict[str, str]) -> str | None:
@@ -292,21 +303,8 @@ def _check_ground(
             )
     if atom.predicate == EQUALITY:
         return
-    pred = domain.predicates.get(atom.predicate)
+    pred = _declared(domain, atom, f"in {where}", f"{where} fact {atom}", atom.pos, rep)
     if pred is None:
-        rep.error(
-            "undefined-predicate",
-            f"predicate '{atom.predicate}' in {where} is not declared in the domain",
-            atom.pos,
-        )
-        return
-    if pred.arity != len(atom.args):
-        rep.error(
-            "arity-mismatch",
-            f"predicate '{pred.name}' takes {pred.arity} arguments, {where} fact {atom} gives "
-            f"{len(atom.args)}",
-            atom.pos,
-        )
         return
     for arg, want in zip(atom.args, pred.types):
         have = objects.get(arg)
