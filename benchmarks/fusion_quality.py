@@ -40,34 +40,71 @@ from unidomain.planner import Limits, solve
 
 DATA = (Path(__file__).resolve().parents[1] / ".." / "shared" / "data").resolve()
 SOURCES = [
-    ("llmp-blocksworld", "llm-plus-p/domains/blocksworld/domain.pddl",
-     "llm-plus-p/domains/blocksworld/p0[1-3].pddl"),
-    ("llmp-grippers", "llm-plus-p/domains/grippers/domain.pddl",
-     "llm-plus-p/domains/grippers/p0[1-3].pddl"),
-    ("llmp-manipulation", "llm-plus-p/domains/manipulation/domain.pddl",
-     "llm-plus-p/domains/manipulation/p0[1-3].pddl"),
-    ("llmp-tyreworld", "llm-plus-p/domains/tyreworld/domain.pddl",
-     "llm-plus-p/domains/tyreworld/p01.pddl"),
-    ("pddlgym-rearrangement", "pddlgym/pddlgym/pddl/rearrangement.pddl",
-     "pddlgym/pddlgym/pddl/rearrangement/problem[0-2].pddl"),
-    ("pddlgym-baking", "pddlgym/pddlgym/pddl/baking.pddl",
-     "pddlgym/pddlgym/pddl/baking/problem[0-2].pddl"),
-    ("pddlgym-doors", "pddlgym/pddlgym/pddl/doors.pddl",
-     "pddlgym/pddlgym/pddl/doors/problem[0-2].pddl"),
-    ("vilain-cooking", "vilain-prodg/data/cooking/domain.pddl",
-     "vilain-prodg/data/cooking/problems/problem[1-3].pddl"),
+    (
+        "llmp-blocksworld",
+        "llm-plus-p/domains/blocksworld/domain.pddl",
+        "llm-plus-p/domains/blocksworld/p0[1-3].pddl",
+    ),
+    (
+        "llmp-grippers",
+        "llm-plus-p/domains/grippers/domain.pddl",
+        "llm-plus-p/domains/grippers/p0[1-3].pddl",
+    ),
+    (
+        "llmp-manipulation",
+        "llm-plus-p/domains/manipulation/domain.pddl",
+        "llm-plus-p/domains/manipulation/p0[1-3].pddl",
+    ),
+    (
+        "llmp-tyreworld",
+        "llm-plus-p/domains/tyreworld/domain.pddl",
+        "llm-plus-p/domains/tyreworld/p01.pddl",
+    ),
+    (
+        "pddlgym-rearrangement",
+        "pddlgym/pddlgym/pddl/rearrangement.pddl",
+        "pddlgym/pddlgym/pddl/rearrangement/problem[0-2].pddl",
+    ),
+    (
+        "pddlgym-baking",
+        "pddlgym/pddlgym/pddl/baking.pddl",
+        "pddlgym/pddlgym/pddl/baking/problem[0-2].pddl",
+    ),
+    (
+        "pddlgym-doors",
+        "pddlgym/pddlgym/pddl/doors.pddl",
+        "pddlgym/pddlgym/pddl/doors/problem[0-2].pddl",
+    ),
+    (
+        "vilain-cooking",
+        "vilain-prodg/data/cooking/domain.pddl",
+        "vilain-prodg/data/cooking/problems/problem[1-3].pddl",
+    ),
 ]
 HOUSEHOLD = "llm-world-models-household/results/household/model_blocksworld/corrected"
 
 # Renaming styles of the benchmark. The synonyms are what a VLM plausibly writes; the judge's
 # lexicon was written independently of this table (overlap is unavoidable for common words).
 SYNONYMS = {
-    "holding": ["grasping", "carrying", "holds"], "hand": ["gripper", "arm"],
-    "empty": ["free"], "at": ["located_at", "location"], "clear": ["free_top"],
-    "on": ["on_top_of"], "in": ["inside"], "open": ["opened"], "opened": ["open"],
-    "closed": ["shut"], "clean": ["cleaned"], "dirty": ["soiled"], "pick": ["grab", "take"],
-    "put": ["place"], "place": ["put"], "move": ["go"], "robot": ["bot"],
-    "ontable": ["on_table"], "handempty": ["hand_empty", "arm_free"],
+    "holding": ["grasping", "carrying", "holds"],
+    "hand": ["gripper", "arm"],
+    "empty": ["free"],
+    "at": ["located_at", "location"],
+    "clear": ["free_top"],
+    "on": ["on_top_of"],
+    "in": ["inside"],
+    "open": ["opened"],
+    "opened": ["open"],
+    "closed": ["shut"],
+    "clean": ["cleaned"],
+    "dirty": ["soiled"],
+    "pick": ["grab", "take"],
+    "put": ["place"],
+    "place": ["put"],
+    "move": ["go"],
+    "robot": ["bot"],
+    "ontable": ["on_table"],
+    "handempty": ["hand_empty", "arm_free"],
 }
 
 
@@ -100,8 +137,11 @@ def _household() -> tuple[Domain, list[Problem]] | None:
     if not folder.is_dir():
         return None
     actions = json.loads((folder / "pddl.json").read_text())
-    preds = [line.split(":")[0].strip() for line in (folder / "predicates.txt").read_text()
-             .splitlines() if line.strip().startswith("(")]
+    preds = [
+        line.split(":")[0].strip()
+        for line in (folder / "predicates.txt").read_text().splitlines()
+        if line.strip().startswith("(")
+    ]
     parts = []
     for title, body in actions.items():
         text = body["preconditions"] + body["effects"]
@@ -109,11 +149,15 @@ def _household() -> tuple[Domain, list[Problem]] | None:
             continue  # outside our STRIPS subset
         name = "-".join(re.findall(r"[a-z]+", title.lower())[:4])
         params = " ".join(p.split(":")[0].strip() for p in body["parameters"])
-        parts.append(f"(:action {name} :parameters ({params}) :precondition "
-                     f"{body['preconditions']} :effect {body['effects']})")
-    text = ("(define (domain household) (:requirements :strips :typing :negative-preconditions "
-            ":equality) (:types householdObject furnitureAppliance smallReceptacle) "
-            f"(:predicates {' '.join(preds)}) {' '.join(parts)})")
+        parts.append(
+            f"(:action {name} :parameters ({params}) :precondition "
+            f"{body['preconditions']} :effect {body['effects']})"
+        )
+    text = (
+        "(define (domain household) (:requirements :strips :typing :negative-preconditions "
+        ":equality) (:types householdObject furnitureAppliance smallReceptacle) "
+        f"(:predicates {' '.join(preds)}) {' '.join(parts)})"
+    )
     res = parse_domain(text, "household(pddl.json)")
     return (res.model, []) if isinstance(res.model, Domain) and res.ok else None
 
@@ -141,19 +185,27 @@ def load_sources(max_problems: int) -> list[tuple[str, Domain, list[Problem]]]:
     return out
 
 
-def split(name: str, dom: Domain, seed: int) -> tuple[list[AtomicDomain],
-                                                     dict[str, tuple[str, str]]]:
+def split(
+    name: str, dom: Domain, seed: int
+) -> tuple[list[AtomicDomain], dict[str, tuple[str, str]]]:
     """Atomic domains of one source and the truth: source ref -> (kind, original name)."""
     rng = random.Random(f"{seed}:{name}")
     ops = sorted(dom.operators)
     truth: dict[str, tuple[str, str]] = {}
     atomics = []
-    groups = [[ops[k], ops[(k + 1) % len(ops)]] if len(ops) > 1 else [ops[k]]
-              for k in range(len(ops))]
+    groups = [
+        [ops[k], ops[(k + 1) % len(ops)]] if len(ops) > 1 else [ops[k]] for k in range(len(ops))
+    ]
     for k, group in enumerate(groups):
         aid = f"{name}-{k:02d}"
-        used = sorted({lit.predicate for o in group for lit in dom.operators[o].literals()
-                       if lit.predicate != "="})
+        used = sorted(
+            {
+                lit.predicate
+                for o in group
+                for lit in dom.operators[o].literals()
+                if lit.predicate != "="
+            }
+        )
         pmap = {p: restyle(p, rng) for p in used}
         # Distinct originals must stay distinct inside one atomic domain.
         if len(set(pmap.values())) < len(pmap):
@@ -164,28 +216,55 @@ def split(name: str, dom: Domain, seed: int) -> tuple[list[AtomicDomain],
             op = dom.operators[o]
             vmap = {p.name: f"?{restyle(p.name[1:], rng)}{k}" for p in op.parameters}
             oname = restyle(o, rng)
-            lits = [(Literal(Atom(pmap.get(lit.predicate, lit.predicate),
-                                  tuple(vmap.get(a, a) for a in lit.args)), lit.positive))
-                    for lit in op.literals()]
-            pre = frozenset(lits[:len(op.precondition)])
-            eff = frozenset(lits[len(op.precondition):])
+            lits = [
+                (
+                    Literal(
+                        Atom(
+                            pmap.get(lit.predicate, lit.predicate),
+                            tuple(vmap.get(a, a) for a in lit.args),
+                        ),
+                        lit.positive,
+                    )
+                )
+                for lit in op.literals()
+            ]
+            pre = frozenset(lits[: len(op.precondition)])
+            eff = frozenset(lits[len(op.precondition) :])
             cost = op.cost
             if isinstance(cost, Atom):
                 cost = Atom(cost.predicate, tuple(vmap.get(a, a) for a in cost.args))
-            new_ops[oname] = Operator(oname, tuple(TypedName(vmap[p.name], p.type)
-                                                   for p in op.parameters), pre, eff, cost)
+            new_ops[oname] = Operator(
+                oname, tuple(TypedName(vmap[p.name], p.type) for p in op.parameters), pre, eff, cost
+            )
             truth[f"{aid}/{oname}"] = ("o", o)
         for p in used:
             truth[f"{aid}/{pmap[p]}"] = ("p", p)
-        adom = Domain(aid, dom.requirements, dict(dom.types), dict(dom.constants), preds,
-                      dict(dom.functions), new_ops)
-        atomics.append(AtomicDomain(aid, Path(aid), adom, default_meta(aid, adom), "", [],
-                                    f"{seed}:{aid}:{sorted(pmap.items())}"))
+        adom = Domain(
+            aid,
+            dom.requirements,
+            dict(dom.types),
+            dict(dom.constants),
+            preds,
+            dict(dom.functions),
+            new_ops,
+        )
+        atomics.append(
+            AtomicDomain(
+                aid,
+                Path(aid),
+                adom,
+                default_meta(aid, adom),
+                "",
+                [],
+                f"{seed}:{aid}:{sorted(pmap.items())}",
+            )
+        )
     return atomics, truth
 
 
-def pair_scores(root: FusedDomain, truth: dict[str, tuple[str, str]], kind: str
-                ) -> tuple[int, int, int]:
+def pair_scores(
+    root: FusedDomain, truth: dict[str, tuple[str, str]], kind: str
+) -> tuple[int, int, int]:
     """(true positive, predicted, actual) merged pairs of original nodes of one kind."""
     table = root.meta.predicates if kind == "p" else root.meta.operators
     predicted = set()
@@ -200,8 +279,13 @@ def pair_scores(root: FusedDomain, truth: dict[str, tuple[str, str]], kind: str
     return len(predicted & actual), len(predicted), len(actual)
 
 
-def translate(problem: Problem, name: str, root: FusedDomain, atomics: list[AtomicDomain],
-              truth: dict[str, tuple[str, str]]) -> Problem:
+def translate(
+    problem: Problem,
+    name: str,
+    root: FusedDomain,
+    atomics: list[AtomicDomain],
+    truth: dict[str, tuple[str, str]],
+) -> Problem:
     """The original problem in the fused vocabulary: every fused variant of each predicate."""
     variants: dict[str, set[tuple[str, tuple[int, ...]]]] = defaultdict(set)
     for a in atomics:
@@ -211,8 +295,10 @@ def translate(problem: Problem, name: str, root: FusedDomain, atomics: list[Atom
             variants[orig].add((r.name, r.order))
 
     def atoms(atom: Atom) -> list[Atom]:
-        return [Atom(n, tuple(atom.args[i] for i in order))
-                for n, order in sorted(variants.get(atom.predicate, set()))] or [atom]
+        return [
+            Atom(n, tuple(atom.args[i] for i in order))
+            for n, order in sorted(variants.get(atom.predicate, set()))
+        ] or [atom]
 
     # Facts of predicates no operator mentions are in no atomic domain: irrelevant, dropped.
     init = frozenset(x for a in problem.init if a.predicate in variants for x in atoms(a))
@@ -220,22 +306,34 @@ def translate(problem: Problem, name: str, root: FusedDomain, atomics: list[Atom
     return replace(problem, domain_name=root.domain.name, init=init, goal=goal)
 
 
-def run(judge: Any, embedder: Embedder, sources: list[tuple[str, Domain, list[Problem]]],
-        seed: int, solve_problems: bool) -> dict[str, Any]:
+def run(
+    judge: Any,
+    embedder: Embedder,
+    sources: list[tuple[str, Domain, list[Problem]]],
+    seed: int,
+    solve_problems: bool,
+) -> dict[str, Any]:
     """Fuse every source with `judge`; precision/recall and problem outcomes per source."""
     rows = []
     totals = defaultdict(int)
     for name, dom, probs in sources:
         atomics, truth = split(name, dom, seed)
         with tempfile.TemporaryDirectory() as tmp:
-            cfg = TreeConfig(FusionConfig(), judge=getattr(judge, "name", "?"),
-                             embedder=embedder.model_id, smoke_test=False, name=name)
+            cfg = TreeConfig(
+                FusionConfig(),
+                judge=getattr(judge, "name", "?"),
+                embedder=embedder.model_id,
+                smoke_test=False,
+                name=name,
+            )
             res = fuse_tree(atomics, Path(tmp), judge, embedder, cfg)
         root = res.root
         row: dict[str, Any] = {
-            "source": name, "atomic": len(atomics),
+            "source": name,
+            "atomic": len(atomics),
             "predicates": f"{len(dom.predicates)}->{len(root.domain.predicates)}",
-            "operators": f"{len(dom.operators)}->{len(root.domain.operators)}"}
+            "operators": f"{len(dom.operators)}->{len(root.domain.operators)}",
+        }
         for kind in ("p", "o"):
             tp, pred, act = pair_scores(root, truth, kind)
             totals[f"{kind}_tp"] += tp
@@ -243,8 +341,9 @@ def run(judge: Any, embedder: Embedder, sources: list[tuple[str, Domain, list[Pr
             totals[f"{kind}_act"] += act
             row[f"{kind}_precision"] = round(tp / pred, 3) if pred else 1.0
             row[f"{kind}_recall"] = round(tp / act, 3) if act else 1.0
-        row["candidate_pairs"] = sum(n["report"].get("candidate_pairs", 0)
-                                     for n in res.tree["nodes"])
+        row["candidate_pairs"] = sum(
+            n["report"].get("candidate_pairs", 0) for n in res.tree["nodes"]
+        )
         same = solved = counted = 0
         if solve_problems:
             for prob in probs:
@@ -252,8 +351,12 @@ def run(judge: Any, embedder: Embedder, sources: list[tuple[str, Domain, list[Pr
                 if not ref.status.solved:
                     continue  # e.g. tyreworld uses undeclared constants: FD rejects the original
                 counted += 1
-                got = solve(root.domain, translate(prob, name, root, atomics, truth),
-                            "astar-lmcut", Limits(60, 2048))
+                got = solve(
+                    root.domain,
+                    translate(prob, name, root, atomics, truth),
+                    "astar-lmcut",
+                    Limits(60, 2048),
+                )
                 solved += got.status.solved
                 same += got.status.solved and ref.status.solved and got.cost == ref.cost
         row["problems"] = f"{same}/{counted} same optimal cost ({solved} solved)"
@@ -283,15 +386,21 @@ def _truth_script(sources: list[tuple[str, Domain, list[Problem]]], seed: int) -
             by_orig[(kind, orig)].add(orig.lower())  # the name this oracle gives merged nodes
         for (kind, orig), names in sorted(by_orig.items()):
             alts = "|".join(sorted(re.escape(n) for n in names))
-            head = "First predicate \\(model A\\): \\(" if kind == "p" else \
-                "Action from model A:\\s*\\(:action "
-            nxt = "Second predicate \\(model B\\): \\(" if kind == "p" else \
-                "Action from model B:\\s*\\(:action "
+            head = (
+                "First predicate \\(model A\\): \\("
+                if kind == "p"
+                else "Action from model A:\\s*\\(:action "
+            )
+            nxt = (
+                "Second predicate \\(model B\\): \\("
+                if kind == "p"
+                else "Action from model B:\\s*\\(:action "
+            )
             answer = json.dumps({"merge": True, "name": orig, "comment": "same node"})
-            script.add(answer, match=f"(?s){head}({alts})[ )\\n].*{nxt}({alts})[ )\\n]",
-                       repeat_last=True)
-    script.add(json.dumps({"merge": False, "name": "", "comment": "different"}),
-               repeat_last=True)
+            script.add(
+                answer, match=f"(?s){head}({alts})[ )\\n].*{nxt}({alts})[ )\\n]", repeat_last=True
+            )
+    script.add(json.dumps({"merge": False, "name": "", "comment": "different"}), repeat_last=True)
     return script
 
 
@@ -317,21 +426,27 @@ def main() -> int:
     if args.llm:
         from unidomain.llm.fakeserver import client_for, fake_openai_server
 
-        for label, make in (("structural first, LLM for the uncertain", "cascade"),
-                            ("LLM for every candidate pair", "llm-only")):
-            with fake_openai_server(_truth_script(sources, args.seed)) as server, \
-                    tempfile.TemporaryDirectory() as cache:
+        for label, make in (
+            ("structural first, LLM for the uncertain", "cascade"),
+            ("LLM for every candidate pair", "llm-only"),
+        ):
+            with (
+                fake_openai_server(_truth_script(sources, args.seed)) as server,
+                tempfile.TemporaryDirectory() as cache,
+            ):
                 client = client_for(server, Path(cache))
                 llm = LLMJudge(client)
                 judge = CascadeJudge(StructuralJudge(), llm) if make == "cascade" else llm
                 res = run(judge, emb, sources, args.seed, False)
                 client.close()
-                print(f"{label}: {llm.stats.llm_calls} LLM calls "
-                      f"({len(server.chat_requests)} requests seen by the fake server), "
-                      f"questions: {llm.stats.predicate_questions} predicate / "
-                      f"{llm.stats.operator_questions} operator; "
-                      f"candidate pairs above tau: "
-                      f"{sum(r['candidate_pairs'] for r in res['rows'])}")
+                print(
+                    f"{label}: {llm.stats.llm_calls} LLM calls "
+                    f"({len(server.chat_requests)} requests seen by the fake server), "
+                    f"questions: {llm.stats.predicate_questions} predicate / "
+                    f"{llm.stats.operator_questions} operator; "
+                    f"candidate pairs above tau: "
+                    f"{sum(r['candidate_pairs'] for r in res['rows'])}"
+                )
                 print("  summary:", json.dumps(res["summary"]))
     return 0
 

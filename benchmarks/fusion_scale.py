@@ -32,10 +32,17 @@ CONCEPTS = {  # concept -> (spellings, argument types)
 }
 PLACES = ["table", "rack", "shelf", "counter", "tray", "basket", "stove", "sink", "box", "plate"]
 for place in PLACES:
-    CONCEPTS[f"on_{place}"] = ([f"on_{place}", f"on{place}", f"is_on_{place}", f"on-{place}"],
-                               ("item",))
-STATES = [("open", "closed"), ("clean", "dirty"), ("hot", "cold"), ("wet", "dry"),
-          ("folded", "flat")]
+    CONCEPTS[f"on_{place}"] = (
+        [f"on_{place}", f"on{place}", f"is_on_{place}", f"on-{place}"],
+        ("item",),
+    )
+STATES = [
+    ("open", "closed"),
+    ("clean", "dirty"),
+    ("hot", "cold"),
+    ("wet", "dry"),
+    ("folded", "flat"),
+]
 for good, bad in STATES:
     CONCEPTS[good] = ([good, f"is_{good}", f"{good}-state"], ("thing",))
     CONCEPTS[bad] = ([bad, f"is_{bad}", f"{bad}-state"], ("thing",))
@@ -46,30 +53,48 @@ def _ops() -> list[tuple[str, list[str], list[tuple[str, str]], list[tuple[bool,
     out = []
     for place in PLACES:
         on = f"on_{place}"
-        out.append((f"pick_{place}", [f"pick_from_{place}", f"take_from_{place}",
-                                      f"grasp_from_{place}"], [("?o", "item")],
-                    [(True, "hand_free", ""), (True, on, "?o")],
-                    [(True, "holding", "?o"), (False, "hand_free", ""), (False, on, "?o")]))
-        out.append((f"place_{place}", [f"place_on_{place}", f"put_on_{place}",
-                                       f"set_on_{place}"], [("?o", "item")],
-                    [(True, "holding", "?o")],
-                    [(True, on, "?o"), (True, "hand_free", ""), (False, "holding", "?o")]))
+        out.append(
+            (
+                f"pick_{place}",
+                [f"pick_from_{place}", f"take_from_{place}", f"grasp_from_{place}"],
+                [("?o", "item")],
+                [(True, "hand_free", ""), (True, on, "?o")],
+                [(True, "holding", "?o"), (False, "hand_free", ""), (False, on, "?o")],
+            )
+        )
+        out.append(
+            (
+                f"place_{place}",
+                [f"place_on_{place}", f"put_on_{place}", f"set_on_{place}"],
+                [("?o", "item")],
+                [(True, "holding", "?o")],
+                [(True, on, "?o"), (True, "hand_free", ""), (False, "holding", "?o")],
+            )
+        )
     for good, bad in STATES:
-        out.append((f"make_{good}", [f"make_{good}", f"do_{good}", f"to_{good}"],
-                    [("?t", "thing")], [(True, "hand_free", ""), (True, bad, "?t")],
-                    [(True, good, "?t"), (False, bad, "?t")]))
+        out.append(
+            (
+                f"make_{good}",
+                [f"make_{good}", f"do_{good}", f"to_{good}"],
+                [("?t", "thing")],
+                [(True, "hand_free", ""), (True, bad, "?t")],
+                [(True, good, "?t"), (False, bad, "?t")],
+            )
+        )
     return out  # type: ignore[return-value]
 
 
 OPS = _ops()
 
 
-def _lit(spell: dict[str, str], preds: dict[str, Predicate], positive: bool, c: str,
-         arg: str) -> Literal:
+def _lit(
+    spell: dict[str, str], preds: dict[str, Predicate], positive: bool, c: str, arg: str
+) -> Literal:
     """A literal of concept `c` in this domain's spelling (declaring the predicate)."""
     types = CONCEPTS[c][1]
-    preds[spell[c]] = Predicate(spell[c], tuple(TypedName(f"?a{i}", t)
-                                                for i, t in enumerate(types)))
+    preds[spell[c]] = Predicate(
+        spell[c], tuple(TypedName(f"?a{i}", t) for i, t in enumerate(types))
+    )
     return Literal(Atom(spell[c], (arg,) if arg else ()), positive)
 
 
@@ -88,13 +113,22 @@ def generate(n: int, seed: int = 0) -> list[AtomicDomain]:
             while name in ops:
                 name += "_x"
 
-            ops[name] = Operator(name, tuple(TypedName(p, t) for p, t in params),
-                                 frozenset(_lit(spell, preds, *x) for x in pre),
-                                 frozenset(_lit(spell, preds, *x) for x in eff))
-        dom = Domain(aid, frozenset({":strips", ":typing"}), {"item": "thing", "thing": "object"},
-                     {}, preds, {}, ops)
-        out.append(AtomicDomain(aid, Path(aid), dom, default_meta(aid, dom), "", [],
-                                f"{seed}:{k}"))
+            ops[name] = Operator(
+                name,
+                tuple(TypedName(p, t) for p, t in params),
+                frozenset(_lit(spell, preds, *x) for x in pre),
+                frozenset(_lit(spell, preds, *x) for x in eff),
+            )
+        dom = Domain(
+            aid,
+            frozenset({":strips", ":typing"}),
+            {"item": "thing", "thing": "object"},
+            {},
+            preds,
+            {},
+            ops,
+        )
+        out.append(AtomicDomain(aid, Path(aid), dom, default_meta(aid, dom), "", [], f"{seed}:{k}"))
     return out
 
 
@@ -108,11 +142,19 @@ def run_ours(n: int) -> dict[str, object]:
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         emb = HashEmbedder()
-        res = fuse_tree(atomics, Path(tmp), StructuralJudge(), emb,
-                        TreeConfig(embedder=emb.model_id, smoke_test=False))
-    return {"time_s": round(time.perf_counter() - t0, 2),
-            "predicates": len(res.root.domain.predicates),
-            "operators": len(res.root.domain.operators), "nodes": res.computed}
+        res = fuse_tree(
+            atomics,
+            Path(tmp),
+            StructuralJudge(),
+            emb,
+            TreeConfig(embedder=emb.model_id, smoke_test=False),
+        )
+    return {
+        "time_s": round(time.perf_counter() - t0, 2),
+        "predicates": len(res.root.domain.predicates),
+        "operators": len(res.root.domain.operators),
+        "nodes": res.computed,
+    }
 
 
 def run_naive(n: int, cap_s: float) -> dict[str, object]:
@@ -140,8 +182,13 @@ def run_naive(n: int, cap_s: float) -> dict[str, object]:
             break
     elapsed = time.perf_counter() - t0
     est = elapsed * total / max(1, done)
-    return {"time_s": round(est if stopped else elapsed, 2), "extrapolated": stopped,
-            "pairs_done": done, "pairs_total": total, "candidates_seen": candidates}
+    return {
+        "time_s": round(est if stopped else elapsed, 2),
+        "extrapolated": stopped,
+        "pairs_done": done,
+        "pairs_total": total,
+        "candidates_seen": candidates,
+    }
 
 
 def _child(kind: str, n: int, cap: float) -> dict[str, object]:
@@ -154,8 +201,12 @@ def main() -> int:
     """Measure both implementations side by side and print ratios."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000])
-    ap.add_argument("--naive-cap", type=float, default=120.0,
-                    help="seconds before the naive run stops and is extrapolated")
+    ap.add_argument(
+        "--naive-cap",
+        type=float,
+        default=120.0,
+        help="seconds before the naive run stops and is extrapolated",
+    )
     ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -164,8 +215,11 @@ def main() -> int:
     for n in args.sizes:
         results = {}
         for kind in ("ours", "naive"):
-            p = subprocess.run([sys.executable, __file__, "--child", kind, str(n),
-                                str(args.naive_cap)], capture_output=True, text=True)
+            p = subprocess.run(
+                [sys.executable, __file__, "--child", kind, str(n), str(args.naive_cap)],
+                capture_output=True,
+                text=True,
+            )
             if p.returncode != 0:
                 print(p.stderr)
                 return 1
@@ -173,10 +227,12 @@ def main() -> int:
         ours, naive = results["ours"], results["naive"]
         print(f"n={n}: ours {json.dumps(ours)}")
         print(f"n={n}: naive {json.dumps(naive)}")
-        print(f"n={n}: time naive/ours = {float(naive['time_s']) / float(ours['time_s']):.1f}x"
-              f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
-              f"peak RSS naive/ours = "
-              f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x")
+        print(
+            f"n={n}: time naive/ours = {float(naive['time_s']) / float(ours['time_s']):.1f}x"
+            f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
+            f"peak RSS naive/ours = "
+            f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x"
+        )
     return 0
 
 

@@ -145,20 +145,31 @@ def run_pipeline(mode: str, video: Path, scratch: Path) -> dict[str, Any]:
         peak_py = max(peak_py, data["peak"])
         disk = sum(f.stat().st_size for f in jpg.iterdir())
         shutil.rmtree(jpg)
-        return {"seconds": t_ff + data["seconds"], "cpu": cpu_ff + data["cpu"],
-                "peak": max(peak_ff, peak_py),
-                "frames": data["frames"], "energies": data["energies"], "disk": disk,
-                "ffmpeg_s": t_ff}
+        return {
+            "seconds": t_ff + data["seconds"],
+            "cpu": cpu_ff + data["cpu"],
+            "peak": max(peak_ff, peak_py),
+            "frames": data["frames"],
+            "energies": data["energies"],
+            "disk": disk,
+            "ffmpeg_s": t_ff,
+        }
     work = scratch / "out"
     shutil.rmtree(work, ignore_errors=True)
     _, peak, out, _ = measured([*me, mode, str(video), str(work)])
     data = json.loads(out)
-    return {"seconds": data["seconds"], "cpu": data["cpu"], "peak": max(peak, data["peak"]),
-            "frames": data["frames"], "energies": data["energies"]}
+    return {
+        "seconds": data["seconds"],
+        "cpu": data["cpu"],
+        "peak": max(peak, data["peak"]),
+        "frames": data["frames"],
+        "energies": data["energies"],
+    }
 
 
-def bench_file(label: str, video: Path, scratch: Path, repeats: int,
-               modes: tuple[str, ...]) -> dict[str, dict[str, Any]]:
+def bench_file(
+    label: str, video: Path, scratch: Path, repeats: int, modes: tuple[str, ...]
+) -> dict[str, dict[str, Any]]:
     """Run every pipeline `repeats` times interleaved; keep the fastest wall and CPU times."""
     best: dict[str, dict[str, Any]] = {}
     for _ in range(repeats):
@@ -174,10 +185,14 @@ def bench_file(label: str, video: Path, scratch: Path, repeats: int,
     size = video.stat().st_size
     frames = best[modes[0]]["frames"]
     mbps = size * 8 / (frames / 30) / 1e6
-    print(f"\n== {label}: {video.name}, 640x480, {frames} frames, {mbps:.2f} Mbit/s, "
-          f"{size / 1e6:.1f} MB")
-    print(f"  {'pipeline':<9} {'wall s':>7} {'frames/s':>9} {'vs jpeg':>8} {'vs decode':>10}"
-          f" {'CPU s':>7} {'vs jpeg':>8} {'vs decode':>10} {'peak RSS':>9}")
+    print(
+        f"\n== {label}: {video.name}, 640x480, {frames} frames, {mbps:.2f} Mbit/s, "
+        f"{size / 1e6:.1f} MB"
+    )
+    print(
+        f"  {'pipeline':<9} {'wall s':>7} {'frames/s':>9} {'vs jpeg':>8} {'vs decode':>10}"
+        f" {'CPU s':>7} {'vs jpeg':>8} {'vs decode':>10} {'peak RSS':>9}"
+    )
     nan = float("nan")
     for mode in modes:
         run = best[mode]
@@ -186,18 +201,25 @@ def bench_file(label: str, video: Path, scratch: Path, repeats: int,
         vs_dec = run["seconds"] / best["decode"]["seconds"] if "decode" in best else nan
         cpu_jpeg = best["jpeg"]["cpu"] / run["cpu"] if "jpeg" in best else nan
         cpu_dec = run["cpu"] / best["decode"]["cpu"] if "decode" in best else nan
-        extra = f"  (ffmpeg {run['ffmpeg_s']:.2f} s, JPEGs {run['disk'] / 1e6:.0f} MB on disk)" \
-            if mode == "jpeg" else ""
-        print(f"  {mode:<9} {run['seconds']:7.2f} {fps:9.0f} {vs_jpeg:7.1f}x {vs_dec:9.2f}x"
-              f" {run['cpu']:7.2f} {cpu_jpeg:7.1f}x {cpu_dec:9.2f}x"
-              f" {run['peak'] / 2**20:7.0f}MB{extra}")
+        extra = (
+            f"  (ffmpeg {run['ffmpeg_s']:.2f} s, JPEGs {run['disk'] / 1e6:.0f} MB on disk)"
+            if mode == "jpeg"
+            else ""
+        )
+        print(
+            f"  {mode:<9} {run['seconds']:7.2f} {fps:9.0f} {vs_jpeg:7.1f}x {vs_dec:9.2f}x"
+            f" {run['cpu']:7.2f} {cpu_jpeg:7.1f}x {cpu_dec:9.2f}x"
+            f" {run['peak'] / 2**20:7.0f}MB{extra}"
+        )
     if "jpeg" in best and "ours" in best:
         ours = np.array(best["ours"]["energies"], dtype=np.float64)
         jpeg = np.array(best["jpeg"]["energies"], dtype=np.float64)
         if ours.shape == jpeg.shape:
             rel = np.abs(ours - jpeg) / jpeg
-            print(f"  energy agreement ours vs jpeg: max rel diff {rel.max():.2e}, "
-                  f"mean {rel.mean():.2e} (JPEG is lossy)")
+            print(
+                f"  energy agreement ours vs jpeg: max rel diff {rel.max():.2e}, "
+                f"mean {rel.mean():.2e} (JPEG is lossy)"
+            )
         floor = best["jpeg"]["seconds"] / best["decode"]["seconds"]
         ours_vs_jpeg = best["jpeg"]["seconds"] / best["ours"]["seconds"]
         ours_vs_dec = best["ours"]["seconds"] / best["decode"]["seconds"]
@@ -207,11 +229,15 @@ def bench_file(label: str, video: Path, scratch: Path, repeats: int,
         def verdict(ok: bool) -> str:
             return "met" if ok else "NOT met"
 
-        print(f"  target ours >= {TARGET_VS_JPEG:.0f}x jpeg: wall {ours_vs_jpeg:.1f}x, CPU "
-              f"{cpu_vs_jpeg:.1f}x ({verdict(ours_vs_jpeg >= TARGET_VS_JPEG)}; pure decode alone "
-              f"is {floor:.1f}x jpeg, the ceiling for any extractor that reads every frame)")
-        print(f"  target ours within {TARGET_VS_DECODE}x of decode: wall {ours_vs_dec:.2f}x, CPU "
-              f"{cpu_vs_dec:.2f}x ({verdict(ours_vs_dec <= TARGET_VS_DECODE)})")
+        print(
+            f"  target ours >= {TARGET_VS_JPEG:.0f}x jpeg: wall {ours_vs_jpeg:.1f}x, CPU "
+            f"{cpu_vs_jpeg:.1f}x ({verdict(ours_vs_jpeg >= TARGET_VS_JPEG)}; pure decode alone "
+            f"is {floor:.1f}x jpeg, the ceiling for any extractor that reads every frame)"
+        )
+        print(
+            f"  target ours within {TARGET_VS_DECODE}x of decode: wall {ours_vs_dec:.2f}x, CPU "
+            f"{cpu_vs_dec:.2f}x ({verdict(ours_vs_dec <= TARGET_VS_DECODE)})"
+        )
     return best
 
 
@@ -230,10 +256,13 @@ def main() -> None:
     if shutil.which("ffmpeg") is None:
         raise SystemExit("the JPEG pipeline needs the ffmpeg CLI (apt-get install -y ffmpeg)")
     version = subprocess.run(["ffmpeg", "-version"], capture_output=True, text=True).stdout
-    print(f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.1f}, "
-          f"{version.splitlines()[0]}")
-    print("wall = elapsed time of the work (best of the repeats); CPU = user+system time of all "
-          "its threads (less sensitive to other load on the machine)")
+    print(
+        f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.1f}, {version.splitlines()[0]}"
+    )
+    print(
+        "wall = elapsed time of the work (best of the repeats); CPU = user+system time of all "
+        "its threads (less sensitive to other load on the machine)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         scratch = Path(tmp)
         low, high, long = scratch / "low.mp4", scratch / "high.mp4", scratch / "low_long.mp4"
@@ -246,8 +275,10 @@ def main() -> None:
         bench_file("low bitrate", low, scratch, args.repeats, modes)
         bench_file("high bitrate", high, scratch, args.repeats, modes)
         best_long = bench_file("low bitrate, 3x longer", long, scratch, 1, ("decode", "ours"))
-        print(f"\nours peak RSS on the 3x longer video: {best_long['ours']['peak'] / 2**20:.0f} MB "
-              "(compare with the low-bitrate row above)")
+        print(
+            f"\nours peak RSS on the 3x longer video: {best_long['ours']['peak'] / 2**20:.0f} MB "
+            "(compare with the low-bitrate row above)"
+        )
         print(f"load average at the end: {os.getloadavg()[0]:.1f}")
 
 

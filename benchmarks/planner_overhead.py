@@ -48,24 +48,47 @@ class Task:
 def tasks() -> list[Task]:
     """The shipped examples, plus corpus tasks from ../shared/data when it is there."""
     out = [
-        Task("examples/three-blocks", EXAMPLES / "blocks/domain.pddl",
-             EXAMPLES / "blocks/three-blocks.pddl", "astar-lmcut"),
-        Task("examples/eight-blocks", EXAMPLES / "blocks/domain.pddl",
-             EXAMPLES / "blocks/eight-blocks.pddl", "astar-lmcut"),
+        Task(
+            "examples/three-blocks",
+            EXAMPLES / "blocks/domain.pddl",
+            EXAMPLES / "blocks/three-blocks.pddl",
+            "astar-lmcut",
+        ),
+        Task(
+            "examples/eight-blocks",
+            EXAMPLES / "blocks/domain.pddl",
+            EXAMPLES / "blocks/eight-blocks.pddl",
+            "astar-lmcut",
+        ),
     ]
     corpus = [
-        ("ipc/blocks-6-0", "ipc-downward-benchmarks/blocks", "probBLOCKS-6-0.pddl",
-         "astar-lmcut"),
+        ("ipc/blocks-6-0", "ipc-downward-benchmarks/blocks", "probBLOCKS-6-0.pddl", "astar-lmcut"),
         ("ipc/gripper-01", "ipc-downward-benchmarks/gripper", "prob01.pddl", "astar-lmcut"),
-        ("ipc/logistics-5-0", "ipc-downward-benchmarks/logistics00", "probLOGISTICS-5-0.pddl",
-         "astar-lmcut"),
+        (
+            "ipc/logistics-5-0",
+            "ipc-downward-benchmarks/logistics00",
+            "probLOGISTICS-5-0.pddl",
+            "astar-lmcut",
+        ),
         ("ipc/depot-01", "ipc-downward-benchmarks/depot", "p01.pddl", "astar-lmcut"),
-        ("ipc/sokoban-01", "ipc-downward-benchmarks/sokoban-opt08-strips", "p01.pddl",
-         "astar-lmcut"),
-        ("ipc/barman-01", "ipc-downward-benchmarks/barman-opt11-strips", "pfile01-001.pddl",
-         "lama-first"),
-        ("ipc/parking-03", "ipc-downward-benchmarks/parking-opt11-strips", "pfile03-011.pddl",
-         "lama-first"),
+        (
+            "ipc/sokoban-01",
+            "ipc-downward-benchmarks/sokoban-opt08-strips",
+            "p01.pddl",
+            "astar-lmcut",
+        ),
+        (
+            "ipc/barman-01",
+            "ipc-downward-benchmarks/barman-opt11-strips",
+            "pfile01-001.pddl",
+            "lama-first",
+        ),
+        (
+            "ipc/parking-03",
+            "ipc-downward-benchmarks/parking-opt11-strips",
+            "pfile03-011.pddl",
+            "lama-first",
+        ),
         # LLM+P tyreworld is left out: the driver rejects its original files (an action names
         # an object that is no :constant), which solve_files handles.
     ]
@@ -76,16 +99,18 @@ def tasks() -> list[Task]:
     return out
 
 
-def run_direct(task: Task, cfg: PlannerConfig, limits: Limits, planner: FastDownward) -> tuple[
-        float, int | None]:
+def run_direct(
+    task: Task, cfg: PlannerConfig, limits: Limits, planner: FastDownward
+) -> tuple[float, int | None]:
     """Wall time of one direct driver call, and the cost of its plan."""
     with tempfile.TemporaryDirectory(prefix="bench-fd-") as tmp:
         work = Path(tmp)
         cmd = planner.command(task.domain, task.problem, cfg, limits, work)
         start = time.perf_counter()
         proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, check=False)
-        plan_text = (work / "sas_plan").read_text(encoding="utf-8") \
-            if (work / "sas_plan").is_file() else ""
+        plan_text = (
+            (work / "sas_plan").read_text(encoding="utf-8") if (work / "sas_plan").is_file() else ""
+        )
         elapsed = time.perf_counter() - start
     if proc.returncode != 0 or not plan_text:
         raise SystemExit(f"{task.name}: the driver exited {proc.returncode} without a plan")
@@ -113,8 +138,9 @@ def main() -> int:
     planner = FastDownward()
     rows: list[dict[str, Any]] = []
     print(f"Fast Downward {planner.version}, {args.repeats} timed runs per task and side\n")
-    print(f"{'task':22} {'config':12} {'direct s':>9} {'ours s':>9} {'ratio':>7} "
-          f"{'our own ms':>11}")
+    print(
+        f"{'task':22} {'config':12} {'direct s':>9} {'ours s':>9} {'ratio':>7} {'our own ms':>11}"
+    )
     for task in tasks():
         cfg = get_config(task.config)
         _, direct_cost = run_direct(task, cfg, limits, planner)  # warm-up, untimed
@@ -126,7 +152,7 @@ def main() -> int:
         own: list[float] = []
         for k in range(args.repeats):
             # Alternate the order so that drift (caches, CPU frequency) hits both sides.
-            for side in (("direct", "ours") if k % 2 == 0 else ("ours", "direct")):
+            for side in ("direct", "ours") if k % 2 == 0 else ("ours", "direct"):
                 if side == "direct":
                     direct.append(run_direct(task, cfg, limits, planner)[0])
                 else:
@@ -134,23 +160,41 @@ def main() -> int:
                     ours.append(t)
                     own.append(o)
         d, o = statistics.median(direct), statistics.median(ours)
-        row = {"task": task.name, "config": task.config, "cost": our_cost,
-               "direct_s": d, "ours_s": o, "ratio": o / d, "own_ms": 1000 * statistics.median(own)}
+        row = {
+            "task": task.name,
+            "config": task.config,
+            "cost": our_cost,
+            "direct_s": d,
+            "ours_s": o,
+            "ratio": o / d,
+            "own_ms": 1000 * statistics.median(own),
+        }
         rows.append(row)
-        print(f"{task.name:22} {task.config:12} {d:9.3f} {o:9.3f} {o / d:7.3f} "
-              f"{row['own_ms']:11.1f}")
+        print(
+            f"{task.name:22} {task.config:12} {d:9.3f} {o:9.3f} {o / d:7.3f} {row['own_ms']:11.1f}"
+        )
     total_direct = sum(r["direct_s"] for r in rows)
     total_ours = sum(r["ours_s"] for r in rows)
     ratio = total_ours / total_direct
     geo = statistics.geometric_mean([r["ratio"] for r in rows])
     print(f"\ntotal (sum of medians): direct {total_direct:.3f} s, ours {total_ours:.3f} s")
-    print(f"ratio ours/direct: {ratio:.3f} (geometric mean per task {geo:.3f}); "
-          f"target <= {TARGET:.2f}: {'met' if ratio <= TARGET else 'MISSED'}")
+    print(
+        f"ratio ours/direct: {ratio:.3f} (geometric mean per task {geo:.3f}); "
+        f"target <= {TARGET:.2f}: {'met' if ratio <= TARGET else 'MISSED'}"
+    )
     if args.json:
         from unidomain.files import atomic_write_json
 
-        atomic_write_json(args.json, {"rows": rows, "ratio": ratio, "geometric_mean": geo,
-                                      "target": TARGET, "repeats": args.repeats})
+        atomic_write_json(
+            args.json,
+            {
+                "rows": rows,
+                "ratio": ratio,
+                "geometric_mean": geo,
+                "target": TARGET,
+                "repeats": args.repeats,
+            },
+        )
     return 0 if ratio <= TARGET else 1
 
 

@@ -54,11 +54,30 @@ class Construct:
 
 
 # Heads of lists that are always outside the subset, wherever they occur.
-_OUTSIDE_HEADS = frozenset({
-    "forall", "exists", "when", "or", "imply", "either", "assign", "scale-up", "scale-down",
-    "decrease", "<", ">", "<=", ">=", ":derived", ":durative-action", ":constraints",
-    "preference", "probabilistic", "oneof",
-})
+_OUTSIDE_HEADS = frozenset(
+    {
+        "forall",
+        "exists",
+        "when",
+        "or",
+        "imply",
+        "either",
+        "assign",
+        "scale-up",
+        "scale-down",
+        "decrease",
+        "<",
+        ">",
+        "<=",
+        ">=",
+        ":derived",
+        ":durative-action",
+        ":constraints",
+        "preference",
+        "probabilistic",
+        "oneof",
+    }
+)
 _TOKEN = re.compile(r"[()]|[^\s()]+")
 
 
@@ -94,8 +113,12 @@ def outside_subset_constructs(text: str) -> list[Construct]:
                     hit = "increase"
                 elif head == "=" and nxt == "(" and section != ":init":
                     hit = "="  # numeric comparison
-                elif head == ":metric" and [t for t, _, _ in tokens[k + 2:k + 6]] != [
-                        "minimize", "(", "total-cost", ")"]:
+                elif head == ":metric" and [t for t, _, _ in tokens[k + 2 : k + 6]] != [
+                    "minimize",
+                    "(",
+                    "total-cost",
+                    ")",
+                ]:
                     hit = ":metric"
             if hit:
                 found.append(Construct(hit, line, col))
@@ -198,8 +221,9 @@ class Corpus:
 
     def pairs(self) -> list[CorpusPair]:
         """Every problem with its domain, then every domain without a problem."""
-        out = [CorpusPair(self.domain_of[p.rel], p) for p in self.problems() if p.rel in
-               self.domain_of]
+        out = [
+            CorpusPair(self.domain_of[p.rel], p) for p in self.problems() if p.rel in self.domain_of
+        ]
         used = {pair.domain.rel for pair in out}
         out += [CorpusPair(d, None) for d in self.domains() if d.rel not in used]
         return out
@@ -275,7 +299,10 @@ def _world_model_domains(root: Path) -> list[CorpusFile]:
 
 
 def world_model_domain_text(
-    name: str, actions: dict[str, dict[str, Any]], predicates: str, hierarchy: dict[str, Any],
+    name: str,
+    actions: dict[str, dict[str, Any]],
+    predicates: str,
+    hierarchy: dict[str, Any],
 ) -> str:
     """PDDL domain text from an action-model JSON, a predicate list and a type hierarchy."""
     tree: dict[str, list[str]] = hierarchy.get("hierarchy", {})
@@ -290,16 +317,24 @@ def world_model_domain_text(
         if line.startswith("("):
             # "(robot-at ?x - furnitureAppliance): true if ..." -> the declaration only
             preds.append(line[: line.index(")") + 1])
-    lines = [f"(define (domain {name})", f"  (:requirements {reqs})",
-             "  (:types " + " ".join(types) + ")", "  (:predicates", *("    " + p for p in preds),
-             "  )"]
+    lines = [
+        f"(define (domain {name})",
+        f"  (:requirements {reqs})",
+        "  (:types " + " ".join(types) + ")",
+        "  (:predicates",
+        *("    " + p for p in preds),
+        "  )",
+    ]
     for title, action in actions.items():
         op = re.sub(r"[^a-z0-9]+", "_", title.lower()).strip("_")
         # "?x - furnitureAppliance: the furniture ..." -> "?x - furnitureAppliance"
         params = " ".join(str(p).split(":", 1)[0] for p in action["parameters"])
-        lines += [f"  (:action {op}", f"    :parameters ({params})",
-                  f"    :precondition {action['preconditions']}",
-                  f"    :effect {action['effects']})"]
+        lines += [
+            f"  (:action {op}",
+            f"    :parameters ({params})",
+            f"    :precondition {action['preconditions']}",
+            f"    :effect {action['effects']})",
+        ]
     return "\n".join(lines) + "\n)\n"
 
 
@@ -358,8 +393,11 @@ def _small_tasks(corpus: Corpus, per_domain: int) -> list[CorpusPair]:
     for dom in corpus.domains():
         by_folder: dict[str, list[CorpusFile]] = {}
         for p in corpus.problems_of(dom):
-            if p.rel.startswith(_LLM_IC) or "additional-notes" in p.rel \
-                    or p.source == "ipc2016-unsolvability":
+            if (
+                p.rel.startswith(_LLM_IC)
+                or "additional-notes" in p.rel
+                or p.source == "ipc2016-unsolvability"
+            ):
                 continue  # noisy, deliberately buggy or unsolvable: tested on their own
             by_folder.setdefault(p.folder, []).append(p)
         for probs in by_folder.values():
@@ -376,8 +414,14 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
     corpus = load_corpus() if DATA_DIR.is_dir() else None
     for name in sorted(wanted):
         if corpus is None:
-            metafunc.parametrize(name, [pytest.param(None, marks=pytest.mark.skip(
-                reason=f"test corpus not found at {DATA_DIR}"))])
+            metafunc.parametrize(
+                name,
+                [
+                    pytest.param(
+                        None, marks=pytest.mark.skip(reason=f"test corpus not found at {DATA_DIR}")
+                    )
+                ],
+            )
             continue
         if name == "corpus_file":
             metafunc.parametrize(name, corpus.files, ids=[f.rel for f in corpus.files])
@@ -436,20 +480,36 @@ class Translator:
             work = Path(tmp)
             (work / "domain.pddl").write_text(domain_text, encoding="utf-8")
             (work / "problem.pddl").write_text(problem_text, encoding="utf-8")
-            cmd = [sys.executable, "-m", "fast_downward.translate", "domain.pddl",
-                   "problem.pddl", "--sas-file", "output.sas"]
+            cmd = [
+                sys.executable,
+                "-m",
+                "fast_downward.translate",
+                "domain.pddl",
+                "problem.pddl",
+                "--sas-file",
+                "output.sas",
+            ]
             log = work / "translate.log"
             with log.open("w", encoding="utf-8") as fh:
-                proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=fh,
-                                        stderr=subprocess.STDOUT, start_new_session=True)
+                proc = subprocess.Popen(
+                    cmd,
+                    cwd=work,
+                    env=env,
+                    stdout=fh,
+                    stderr=subprocess.STDOUT,
+                    start_new_session=True,
+                )
                 timed_out = False
                 try:
                     proc.wait(timeout=self.time_limit_s)
                 except subprocess.TimeoutExpired:
                     # Cut it off only once parsing is done (a busy machine may need longer).
                     deadline = time.monotonic() + self.parse_limit_s
-                    while proc.poll() is None and "Normalizing task" not in log.read_text() \
-                            and time.monotonic() < deadline:
+                    while (
+                        proc.poll() is None
+                        and "Normalizing task" not in log.read_text()
+                        and time.monotonic() < deadline
+                    ):
                         time.sleep(0.05)
                     if proc.poll() is None:
                         timed_out = True
@@ -458,8 +518,9 @@ class Translator:
             out = log.read_text(encoding="utf-8", errors="replace")
         parsed = "Normalizing task" in out
         accepted = proc.returncode == 0 or (timed_out and parsed)
-        return TranslatorVerdict(accepted, None if timed_out else proc.returncode, parsed,
-                                 timed_out, out)
+        return TranslatorVerdict(
+            accepted, None if timed_out else proc.returncode, parsed, timed_out, out
+        )
 
 
 @pytest.fixture(scope="session")

@@ -14,13 +14,23 @@ EX = ROOT / "data" / "examples"
 
 
 def run(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "unidomain", *args], cwd=cwd,
-                          capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "unidomain", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 def test_solve_eight_blocks_json() -> None:
-    p = run("solve", "--optimal", "--json", str(EX / "blocks" / "domain.pddl"),
-            str(EX / "blocks" / "eight-blocks.pddl"))
+    p = run(
+        "solve",
+        "--optimal",
+        "--json",
+        str(EX / "blocks" / "domain.pddl"),
+        str(EX / "blocks" / "eight-blocks.pddl"),
+    )
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert out["status"] == "solved_optimally"
@@ -63,15 +73,21 @@ def test_unbalanced_file_exits_1_and_names_the_precondition_line() -> None:
 
 def test_check_plan_failure_says_which_step_and_why() -> None:
     b = EX / "blocks"
-    p = run("check", "--json", str(b / "domain.pddl"), str(b / "three-blocks.pddl"),
-            str(b / "three-blocks-bad.plan"))
+    p = run(
+        "check",
+        "--json",
+        str(b / "domain.pddl"),
+        str(b / "three-blocks.pddl"),
+        str(b / "three-blocks-bad.plan"),
+    )
     assert p.returncode == 1
     plan = json.loads(p.stdout)["plan"]
     assert plan["failure"]["step"] == 2 and plan["failure"]["false_preconditions"] == [
         "(handempty)"
     ]
-    ok = run("check", str(b / "domain.pddl"), str(b / "three-blocks.pddl"),
-             str(b / "three-blocks.plan"))
+    ok = run(
+        "check", str(b / "domain.pddl"), str(b / "three-blocks.pddl"), str(b / "three-blocks.plan")
+    )
     assert ok.returncode == 0 and "plan valid" in ok.stdout
 
 
@@ -81,8 +97,13 @@ def test_check_plan_failure_says_which_step_and_why() -> None:
         ("check", "missing.pddl"),
         ("solve", "missing.pddl", "also-missing.pddl"),
         ("graph", "missing.pddl"),
-        ("solve", "--config", "nope", "data/examples/blocks/domain.pddl",
-         "data/examples/blocks/three-blocks.pddl"),
+        (
+            "solve",
+            "--config",
+            "nope",
+            "data/examples/blocks/domain.pddl",
+            "data/examples/blocks/three-blocks.pddl",
+        ),
     ],
 )
 def test_bad_input_is_one_line_exit_2(args: tuple[str, ...]) -> None:
@@ -94,9 +115,11 @@ def test_bad_input_is_one_line_exit_2(args: tuple[str, ...]) -> None:
 
 def test_unsolvable_exit_1(tmp_path: Path) -> None:
     prob = tmp_path / "p.pddl"
-    prob.write_text("(define (problem p) (:domain blocks) (:objects a b - block)"
-                    " (:init (ontable a) (ontable b) (clear a) (clear b) (handempty))"
-                    " (:goal (and (on a b) (on b a))))")
+    prob.write_text(
+        "(define (problem p) (:domain blocks) (:objects a b - block)"
+        " (:init (ontable a) (ontable b) (clear a) (clear b) (handempty))"
+        " (:goal (and (on a b) (on b a))))"
+    )
     p = run("solve", "--json", str(EX / "blocks" / "domain.pddl"), str(prob))
     assert p.returncode == 1
     assert json.loads(p.stdout)["status"] == "unsolvable"

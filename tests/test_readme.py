@@ -47,8 +47,13 @@ def test_install_and_test_commands_are_documented() -> None:
 @pytest.mark.parametrize(("command", "code"), _commands(), ids=lambda x: str(x)[:60])
 def test_quick_start_command(command: str, code: int) -> None:
     args = shlex.split(command)[1:]
-    p = subprocess.run([sys.executable, "-m", "unidomain", *args], cwd=ROOT,
-                       capture_output=True, text=True, timeout=300)
+    p = subprocess.run(
+        [sys.executable, "-m", "unidomain", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert p.returncode == code, (command, p.stdout[-2000:], p.stderr[-2000:])
     assert "Traceback" not in p.stderr
 

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import importlib
-import json
+import os
 import sys
-from typing import Any, NoReturn
 
+import click
 import typer
 
+from unidomain.console import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE
 from unidomain.errors import UnidomainError
 
 app = typer.Typer(
@@ -31,17 +32,6 @@ COMMAND_MODULES: list[str] = [
 ]
 
 
-def fail(message: str, code: int = 2) -> NoReturn:
-    """Print a one-line error to stderr and exit with `code` (2: input error)."""
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code)
-
-
-def print_json(obj: Any) -> None:
-    """Print `obj` as indented, key-sorted JSON on stdout."""
-    typer.echo(json.dumps(obj, indent=2, sort_keys=True, ensure_ascii=False))
-
-
 def _register_all() -> None:
     for name in COMMAND_MODULES:
         module = importlib.import_module(name)
@@ -51,26 +41,32 @@ def _register_all() -> None:
 _register_all()
 
 
-def main() -> None:
-    """Entry point: run the app and turn any UnidomainError into a one-line message."""
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the app; usage errors, our errors and bugs each end in one clear message."""
     try:
-        code = app(standalone_mode=False)
+        code = app(args=argv, standalone_mode=False)
+    except click.exceptions.ClickException as exc:  # usage errors: usage line and one sentence
+        exc.show()
+        sys.exit(EXIT_USAGE)
     except UnidomainError as exc:
         typer.echo(f"error: {exc}", err=True)
         sys.exit(exc.exit_code)
-    except typer.Exit as exc:
+    except (typer.Exit, click.exceptions.Exit) as exc:
         sys.exit(exc.exit_code)
-    except typer.Abort:
-        typer.echo("aborted", err=True)
-        sys.exit(130)
-    except KeyboardInterrupt:
+    except (typer.Abort, click.exceptions.Abort, KeyboardInterrupt):
         typer.echo("interrupted", err=True)
-        sys.exit(130)
-    except Exception as exc:  # click usage errors and the like
-        import click
-
-        if isinstance(exc, click.exceptions.ClickException):
-            exc.show()
-            sys.exit(2)
-        raise
+        sys.exit(EXIT_INTERRUPTED)
+    except BrokenPipeError:
+        # `unidomain ... | head`: the reader went away; nothing more to say.
+        sys.stderr.close()
+        sys.exit(0)
+    except Exception as exc:
+        if os.environ.get("UNIDOMAIN_DEBUG"):
+            raise
+        typer.echo(
+            f"internal error: {type(exc).__name__}: {exc} (a bug in unidomain; rerun with "
+            "UNIDOMAIN_DEBUG=1 for the traceback)",
+            err=True,
+        )
+        sys.exit(EXIT_INTERNAL)
     sys.exit(code if isinstance(code, int) else 0)

@@ -31,10 +31,17 @@ def judge_pair(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
     lr, rr = domain_roles(left), domain_roles(right)
     lp, rp = left.predicates[lname], right.predicates[rname]
     q = PredicateQuestion(
-        lp, rp, name_key(lname), name_key(rname), lr[lname], rr[rname],
+        lp,
+        rp,
+        name_key(lname),
+        name_key(rname),
+        lr[lname],
+        rr[rname],
         frozenset(name_key(o) for o in lr[lname].opposites),
         frozenset(name_key(o) for o in rr[rname].opposites),
-        type_orders(lp, rp, ts.compatible), 0.5)
+        type_orders(lp, rp, ts.compatible),
+        0.5,
+    )
     return StructuralJudge().judge_predicates(q)
 
 

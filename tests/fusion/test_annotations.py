@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
+from unidomain.domains.meta import Skill
 from unidomain.fusion.annotations import (
     LLMGrouper,
     LLMSkillAnnotator,
@@ -18,7 +19,6 @@ from unidomain.fusion.annotations import (
     skills_prompt,
 )
 from unidomain.fusion.grouping import HeuristicGrouper
-from unidomain.fusion.meta import Skill
 from unidomain.fusion.skills import HeuristicAnnotator
 
 fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
@@ -64,18 +64,30 @@ RACK_SKILLS = """I looked at each action in turn.
 ```"""
 DRAWER_GROUPS_BROKEN = "The predicate opened is a state and closed is a state too."
 DRAWER_GROUPS = '{"groups": {"opened": "state", "closed": "state or attribute"}}'
-DRAWER_SKILLS = ('Answer: {"operators": {"PULL_OPEN": {"skill": "open", "object": "?d", '
-                 '"target": null, "why": "it opens the drawer"}}}')
+DRAWER_SKILLS = (
+    'Answer: {"operators": {"PULL_OPEN": {"skill": "open", "object": "?d", '
+    '"target": null, "why": "it opens the drawer"}}}'
+)
 
 
 def _script(server: object) -> None:
     server.add(RACK_GROUPS, stage="grouping", match=r'domain "rack"')  # type: ignore[attr-defined]
-    server.add(RACK_SKILLS, stage="grouping.skills",  # type: ignore[attr-defined]
-               match=r'domain "rack"')
-    server.add(DRAWER_GROUPS_BROKEN, DRAWER_GROUPS,  # type: ignore[attr-defined]
-               stage="grouping", match=r'domain "drawer"')
-    server.add(DRAWER_SKILLS, stage="grouping.skills",  # type: ignore[attr-defined]
-               match=r'domain "drawer"')
+    server.add(
+        RACK_SKILLS,
+        stage="grouping.skills",  # type: ignore[attr-defined]
+        match=r'domain "rack"',
+    )
+    server.add(
+        DRAWER_GROUPS_BROKEN,
+        DRAWER_GROUPS,  # type: ignore[attr-defined]
+        stage="grouping",
+        match=r'domain "drawer"',
+    )
+    server.add(
+        DRAWER_SKILLS,
+        stage="grouping.skills",  # type: ignore[attr-defined]
+        match=r'domain "drawer"',
+    )
 
 
 def _annotate(client: object) -> tuple[LLMGrouper, LLMSkillAnnotator, dict[str, object]]:
@@ -117,8 +129,7 @@ def test_batched_answers_are_checked_item_by_item(tmp_path: Path) -> None:
     assert set(why) == {"hang", "tidy"}
     assert "'hang_up' is not one of the 16" in why["hang"].reason
     assert "'?cup' is not a parameter of tidy" in why["tidy"].reason
-    assert rack_meta["operators"]["hang"]["skill"] == \
-        Skill.to_json(heuristic_skills["hang"])  # type: ignore[arg-type,index]
+    assert rack_meta["operators"]["hang"]["skill"] == Skill.to_json(heuristic_skills["hang"])  # type: ignore[arg-type,index]
     assert skills["rack"].status is ReportStatus.PARTIAL
 
     # The repaired grouping answer: a group outside the four falls back, the rest is taken.
@@ -129,7 +140,10 @@ def test_batched_answers_are_checked_item_by_item(tmp_path: Path) -> None:
     assert "'state or attribute' is not one of" in closed.reason
     assert skills["drawer"].status is ReportStatus.OK  # upper-case name matched, extra key ok
     assert first["drawer"]["operators"]["pull_open"]["skill"] == {  # type: ignore[index]
-        "verb": "open", "object": "?d", "target": None}
+        "verb": "open",
+        "object": "?d",
+        "target": None,
+    }
 
     # A replayed run asks the server nothing and gives the same metadata.
     with fakeserver.fake_openai_server() as replay_server:
@@ -165,9 +179,16 @@ def test_no_usable_answer_falls_back_everywhere(tmp_path: Path) -> None:
 
 
 def test_heuristic_groups_table_words_are_not_affordances() -> None:
-    dom = atomic("t", """(define (domain t) (:requirements :strips :typing) (:types cup)
+    dom = atomic(
+        "t",
+        """(define (domain t) (:requirements :strips :typing) (:types cup)
       (:predicates (on_table ?c - cup) (ontable ?c - cup) (graspable ?c - cup) (is_cup ?c - cup))
       (:action put :parameters (?c - cup) :precondition (graspable ?c)
-        :effect (and (on_table ?c) (ontable ?c))))""").domain
-    assert HeuristicGrouper().groups(dom) == {"on_table": "spatial", "ontable": "spatial",
-                                              "graspable": "affordance", "is_cup": "category"}
+        :effect (and (on_table ?c) (ontable ?c))))""",
+    ).domain
+    assert HeuristicGrouper().groups(dom) == {
+        "on_table": "spatial",
+        "ontable": "spatial",
+        "graspable": "affordance",
+        "is_cup": "category",
+    }

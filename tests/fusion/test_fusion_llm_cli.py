@@ -39,12 +39,15 @@ MERGED = """(define (domain merged)
   (:action put_down :parameters (?c - cup)
     :precondition (holding ?c)
     :effect (and (on_table ?c) (hand_free) (not (holding ?c)))))"""
-ONESHOT_ANSWER = ("Both models describe the same table-top world: handempty is hand_free, "
-                  "grasping is holding and ontable is on_table.\n\n"
-                  f"```pddl\n{MERGED}\n```\n\nI kept the names of the first model.")
+ONESHOT_ANSWER = (
+    "Both models describe the same table-top world: handempty is hand_free, "
+    "grasping is holding and ontable is on_table.\n\n"
+    f"```pddl\n{MERGED}\n```\n\nI kept the names of the first model."
+)
 # The second action uses a variable it never declares.
-BROKEN_ANSWER = "Here it is:\n```pddl\n" + MERGED.replace("(holding ?c)\n", "(holding ?z)\n", 1) \
-    + "\n```"
+BROKEN_ANSWER = (
+    "Here it is:\n```pddl\n" + MERGED.replace("(holding ?c)\n", "(holding ?z)\n", 1) + "\n```"
+)
 
 
 def test_one_shot_answer_in_prose_and_fence_is_checked(tmp_path: Path) -> None:
@@ -55,8 +58,10 @@ def test_one_shot_answer_in_prose_and_fence_is_checked(tmp_path: Path) -> None:
         with fakeserver.client_for(server, tmp_path / "cache") as client:
             domain, meta = one_shot(atomics, client, "oneshot")
         # A fresh cache, so that the same prompt reaches the server again.
-        with fakeserver.client_for(server, tmp_path / "cache2") as client, \
-                pytest.raises(InputError, match=r"not a usable domain.*'\?z'.*put_down"):
+        with (
+            fakeserver.client_for(server, tmp_path / "cache2") as client,
+            pytest.raises(InputError, match=r"not a usable domain.*'\?z'.*put_down"),
+        ):
             one_shot(atomics, client, "other")
     (request, _) = server.chat_requests
     # Both domains went into one prompt, sorted by id.
@@ -80,14 +85,38 @@ def _write_atomics(tmp_path: Path) -> list[str]:
 
 
 def _fuse(server: object, tmp_path: Path, *args: str) -> subprocess.CompletedProcess[str]:
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith("UNIDOMAIN_") and k != "OPENAI_API_KEY"}
-    env.update({"UNIDOMAIN_LLM_BASE_URL": server.base_url,  # type: ignore[attr-defined]
-                "UNIDOMAIN_CACHE_DIR": str(tmp_path / "llm-cache"),
-                "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01", "UNIDOMAIN_LLM_MAX_ATTEMPTS": "2"})
-    return subprocess.run([sys.executable, "-m", "unidomain", "fuse", *args, "--embedder",
-                           "hash", "--no-png", "--no-smoke-test", "--json"],
-                          cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if not k.startswith("UNIDOMAIN_") and k != "OPENAI_API_KEY"
+    }
+    env.update(
+        {
+            "UNIDOMAIN_LLM_BASE_URL": server.base_url,  # type: ignore[attr-defined]
+            "UNIDOMAIN_CACHE_DIR": str(tmp_path / "llm-cache"),
+            "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01",
+            "UNIDOMAIN_LLM_MAX_ATTEMPTS": "2",
+        }
+    )
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "unidomain",
+            "fuse",
+            *args,
+            "--embedder",
+            "hash",
+            "--no-png",
+            "--no-smoke-test",
+            "--json",
+        ],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 def test_cli_oneshot_broken_answer_writes_nothing(tmp_path: Path) -> None:
@@ -105,10 +134,14 @@ def test_cli_oneshot_broken_answer_writes_nothing(tmp_path: Path) -> None:
 def test_cli_fuse_annotate_llm(tmp_path: Path) -> None:
     folders = _write_atomics(tmp_path)
     out = tmp_path / "out"
-    groups = ('```json\n{"groups": {"hand_free": "state", "holding": "state", '
-              '"on_table": "affordance",}}\n```')
-    skills = ('Sure.\n{"operators": {"pick_up": {"skill": "pick_up", "object": "?c", '
-              '"target": null}, "put_down": {"skill": "drop", "object": "?c", "target": null}}}')
+    groups = (
+        '```json\n{"groups": {"hand_free": "state", "holding": "state", '
+        '"on_table": "affordance",}}\n```'
+    )
+    skills = (
+        'Sure.\n{"operators": {"pick_up": {"skill": "pick_up", "object": "?c", '
+        '"target": null}, "put_down": {"skill": "drop", "object": "?c", "target": null}}}'
+    )
     with fakeserver.fake_openai_server() as server:
         server.add(groups, stage="grouping")
         server.add(skills, stage="grouping.skills")
@@ -116,8 +149,7 @@ def test_cli_fuse_annotate_llm(tmp_path: Path) -> None:
         assert p.returncode == 0, p.stderr
         assert len(server.chat_requests) == 2  # one meta-domain: one call per kind
         summary = json.loads(p.stdout)
-        assert summary["annotation"]["groups"] == {"status": "ok", "from_llm": 3,
-                                                   "fallbacks": 0}
+        assert summary["annotation"]["groups"] == {"status": "ok", "from_llm": 3, "fallbacks": 0}
         assert summary["annotation"]["skills"]["fallbacks"] == 1
         meta = json.loads((out / "domain.meta.json").read_text())
         # The (odd) valid group is the model's; the invalid skill kept the heuristic value.

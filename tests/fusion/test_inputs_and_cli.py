@@ -55,8 +55,13 @@ def test_broken_domain_names_file_and_line(tmp_path: Path) -> None:
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "unidomain", *args], cwd=ROOT,
-                          capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "unidomain", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def test_cli_fuse_errors_are_one_line_exit_2(tmp_path: Path) -> None:
@@ -69,8 +74,10 @@ def test_cli_fuse_errors_are_one_line_exit_2(tmp_path: Path) -> None:
 
 
 def test_cli_fuse_and_graph_on_shipped_data(tmp_path: Path) -> None:
-    demos = [str(SHIPPED_ATOMIC / n) for n in ("demo_08_open_drawer", "demo_09_close_drawer",
-                                               "demo_28_drawer_open_closed")]
+    demos = [
+        str(SHIPPED_ATOMIC / n)
+        for n in ("demo_08_open_drawer", "demo_09_close_drawer", "demo_28_drawer_open_closed")
+    ]
     p = _cli("fuse", *demos, "-o", str(tmp_path / "o"), "--embedder", "hash", "--json")
     assert p.returncode == 0, p.stderr
     summary = json.loads(p.stdout)

@@ -28,8 +28,14 @@ B = """(define (domain b) (:requirements :strips :typing) (:types cup rack)
 
 
 def test_only_uncertain_pairs_reach_the_llm(tmp_path: Path) -> None:
-    yes = json.dumps({"merge": True, "name": "on_rack", "argument_order": [1, 0],
-                      "comment": "a rack supporting a cup is the cup on the rack"})
+    yes = json.dumps(
+        {
+            "merge": True,
+            "name": "on_rack",
+            "argument_order": [1, 0],
+            "comment": "a rack supporting a cup is the cup on the rack",
+        }
+    )
     with fakeserver.fake_openai_server() as server:
         server.add(yes, match=r"rack_supports", stage="fusion_judge")
         server.add(json.dumps({"merge": False, "comment": "different"}), repeat_last=True)

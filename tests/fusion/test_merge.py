@@ -75,14 +75,19 @@ class _MergeThese:
 
 def test_argument_permutation_through_the_whole_merge() -> None:
     left, right = leaf_of(atomic("sa", STACK_A)), leaf_of(atomic("sb", STACK_B))
-    judge = _MergeThese({("holding", "grasping"): (0,), ("hand_free", "handempty"): (),
-                         ("on", "supports"): (1, 0)}, {("stack", "put_on")})
+    judge = _MergeThese(
+        {("holding", "grasping"): (0,), ("hand_free", "handempty"): (), ("on", "supports"): (1, 0)},
+        {("stack", "put_on")},
+    )
     fused, _ = fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(), "m")
     assert set(fused.domain.predicates) == {"holding", "hand_free", "on"}
     op = fused.domain.operators["stack"]
     # (supports ?l ?u) became (on ?u ?l), and ?u/?l were aligned to ?top/?bottom.
-    assert {str(lit) for lit in op.effect} == {"(on ?top ?bottom)", "(hand_free)",
-                                               "(not (holding ?top))"}
+    assert {str(lit) for lit in op.effect} == {
+        "(on ?top ?bottom)",
+        "(hand_free)",
+        "(not (holding ?top))",
+    }
     assert len(op.parameters) == 2 and "put_on" not in fused.domain.operators
     assert fused.renames["sb"]["supports"] == Rename("on", (1, 0))
     assert not structural_problems(fused, [left, right])
@@ -133,12 +138,12 @@ def test_self_contradictory_union_is_rejected_and_reported() -> None:
     left, right = leaf_of(atomic("ca", CONTRA_A)), leaf_of(atomic("cb", CONTRA_B))
     # The structural judge keeps `locked` apart (required negated on one side, positive on the
     # other under the same skill), so no contradiction arises:
-    fused, report = fuse_pair(left, right, StructuralJudge(), HashEmbedder(), FusionConfig(),
-                              "m")
+    fused, report = fuse_pair(left, right, StructuralJudge(), HashEmbedder(), FusionConfig(), "m")
     assert "locked_2" in fused.domain.predicates and not report.rejected_unions
     # A judge that merges everything (as an LLM might) makes the union contradictory:
-    judge = _MergeThese({("door_open", "door_open"): (0,), ("locked", "locked"): (0,)},
-                        {("open_door", "open_door")})
+    judge = _MergeThese(
+        {("door_open", "door_open"): (0,), ("locked", "locked"): (0,)}, {("open_door", "open_door")}
+    )
     fused, report = fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(), "m")
     assert report.rejected_unions and report.merged_operators == 0
     rej = report.rejected_unions[0]

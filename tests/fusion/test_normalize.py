@@ -7,18 +7,33 @@ import pytest
 from unidomain.fusion.normalize import Relation, name_key, relation, segment, tokens
 
 SAME = [
-    ("on_table", "ontable"), ("on_table", "on-table"), ("on_table", "is_on_table"),
-    ("on_table", "OnTable"), ("hand_free", "handempty"), ("hand_free", "gripper_empty"),
-    ("hand_free", "arm-empty"), ("holding", "grasping"), ("holding", "robot_holding"),
-    ("is_open", "opened"), ("is_closed", "shut"), ("clear", "nothing_on"),
-    ("on", "on_top_of"), ("scrunched", "crumpled"), ("dirty", "stained"),
+    ("on_table", "ontable"),
+    ("on_table", "on-table"),
+    ("on_table", "is_on_table"),
+    ("on_table", "OnTable"),
+    ("hand_free", "handempty"),
+    ("hand_free", "gripper_empty"),
+    ("hand_free", "arm-empty"),
+    ("holding", "grasping"),
+    ("holding", "robot_holding"),
+    ("is_open", "opened"),
+    ("is_closed", "shut"),
+    ("clear", "nothing_on"),
+    ("on", "on_top_of"),
+    ("scrunched", "crumpled"),
+    ("dirty", "stained"),
 ]
 APART = [
-    ("is_open", "is_closed", Relation.ANTONYM), ("locked", "unlocked", Relation.NEGATED),
-    ("open", "not_open", Relation.NEGATED), ("clean", "dirty", Relation.ANTONYM),
-    ("on_table", "on_rack", Relation.OVERLAP), ("turned_on", "turned_off", Relation.ANTONYM),
-    ("on", "below", Relation.CONVERSE), ("unfolded", "flat", Relation.COMPLEMENT),
-    ("in_drawer", "inside", Relation.SUBSET), ("holding", "on_table", Relation.DISJOINT),
+    ("is_open", "is_closed", Relation.ANTONYM),
+    ("locked", "unlocked", Relation.NEGATED),
+    ("open", "not_open", Relation.NEGATED),
+    ("clean", "dirty", Relation.ANTONYM),
+    ("on_table", "on_rack", Relation.OVERLAP),
+    ("turned_on", "turned_off", Relation.ANTONYM),
+    ("on", "below", Relation.CONVERSE),
+    ("unfolded", "flat", Relation.COMPLEMENT),
+    ("in_drawer", "inside", Relation.SUBSET),
+    ("holding", "on_table", Relation.DISJOINT),
 ]
 
 

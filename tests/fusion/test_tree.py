@@ -10,11 +10,11 @@ from pathlib import Path
 import pytest
 from fusion_testutil import SHIPPED_ATOMIC, SHIPPED_META
 
+from unidomain.domains.meta import GROUPS, SKILLS, meta_from_json
 from unidomain.fusion.atomic import load_all
 from unidomain.fusion.embeddings import Embedder, HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig
-from unidomain.fusion.meta import GROUPS, SKILLS, meta_from_json
 from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.reader import read_domain
@@ -23,12 +23,14 @@ SUBSET = sorted(p for p in SHIPPED_ATOMIC.iterdir() if p.is_dir())[:9]  # odd: o
 
 
 def _files(root: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
-            if p.is_file()}
+    return {
+        str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()
+    }
 
 
-def _fuse(paths: list[Path], out: Path, embedder: Embedder | None = None,
-          smoke: bool = False) -> dict[str, bytes]:
+def _fuse(
+    paths: list[Path], out: Path, embedder: Embedder | None = None, smoke: bool = False
+) -> dict[str, bytes]:
     emb = embedder or HashEmbedder()
     cfg = TreeConfig(FusionConfig(), embedder=emb.model_id, smoke_test=smoke)
     fuse_tree(load_all(list(paths)), out, StructuralJudge(), emb, cfg)
@@ -59,8 +61,15 @@ def test_node_ids_come_from_content_not_order(tmp_path: Path) -> None:
 
 
 def test_every_node_is_checked_and_tests_still_solve(tmp_path: Path) -> None:
-    small = [SHIPPED_ATOMIC / n for n in ("demo_01_pick_place_table", "demo_02_table_to_rack",
-                                          "demo_10_store_in_drawer", "demo_27_drawer_shut")]
+    small = [
+        SHIPPED_ATOMIC / n
+        for n in (
+            "demo_01_pick_place_table",
+            "demo_02_table_to_rack",
+            "demo_10_store_in_drawer",
+            "demo_27_drawer_shut",
+        )
+    ]
     _fuse(small, tmp_path, smoke=True)
     tree = json.loads((tmp_path / "tree.json").read_text())
     assert tree["summary"]["smoke_test"] is True
@@ -100,8 +109,9 @@ def test_provenance_shape(tmp_path: Path) -> None:
         assert entry["skill"]["verb"] in SKILLS
 
 
-def test_shipped_meta_domain_is_reproduced_and_passes_checks(tmp_path: Path,
-                                                             minilm: Embedder) -> None:
+def test_shipped_meta_domain_is_reproduced_and_passes_checks(
+    tmp_path: Path, minilm: Embedder
+) -> None:
     tree = json.loads((SHIPPED_META / "tree.json").read_text())
     assert tree["summary"]["fallback_nodes"] == 0 and tree["config"]["smoke_test"] is True
     assert tree["config"]["embedder"] == minilm.model_id
@@ -121,9 +131,15 @@ def test_readme_command_reproduces_shipped_data_byte_for_byte(tmp_path: Path) ->
     import sys
 
     root = SHIPPED_ATOMIC.parents[1]
-    args = [sys.executable, "-m", "unidomain", "fuse",
-            *[str(p.relative_to(root)) for p in sorted(SHIPPED_ATOMIC.iterdir())],
-            "-o", str(tmp_path / "out")]
+    args = [
+        sys.executable,
+        "-m",
+        "unidomain",
+        "fuse",
+        *[str(p.relative_to(root)) for p in sorted(SHIPPED_ATOMIC.iterdir())],
+        "-o",
+        str(tmp_path / "out"),
+    ]
     p = subprocess.run(args, cwd=root, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     assert _files(tmp_path / "out") == _files(SHIPPED_META)

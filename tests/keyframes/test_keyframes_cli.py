@@ -75,9 +75,19 @@ def test_png_folder_energies_keyframes_and_images(tmp_path: Path) -> None:
 
 def test_overrides_window_and_spacing(tmp_path: Path) -> None:
     make_frame_folder(tmp_path / "frames")
-    code, data, _ = run_cli(str(tmp_path / "frames"), "-o", str(tmp_path / "out"), "--json",
-                            "--window", "3", "--min-spacing", "4", "--no-plot",
-                            "--image-format", "jpg")
+    code, data, _ = run_cli(
+        str(tmp_path / "frames"),
+        "-o",
+        str(tmp_path / "out"),
+        "--json",
+        "--window",
+        "3",
+        "--min-spacing",
+        "4",
+        "--no-plot",
+        "--image-format",
+        "jpg",
+    )
     assert code == 0
     record = json.loads(Path(data[0]["energy"]).read_text())
     assert record["window"] == 3 and record["window_rule"] == "override"
@@ -86,7 +96,8 @@ def test_overrides_window_and_spacing(tmp_path: Path) -> None:
     out = Path(data[0]["output"])
     assert not (out / "energy.png").exists()
     assert sorted(p.suffix for p in (out / "keyframes").iterdir()) == [".jpg"] * len(
-        record["keyframes"])
+        record["keyframes"]
+    )
 
 
 def test_franka_gifs_and_mp4_through_the_real_entry_point(tmp_path: Path) -> None:
@@ -96,9 +107,21 @@ def test_franka_gifs_and_mp4_through_the_real_entry_point(tmp_path: Path) -> Non
     mp4 = encode_video(tmp_path / "demo.mp4", moving_frames(130, seed=2), fps=30)
     out = tmp_path / "out"
     proc = subprocess.run(
-        [sys.executable, "-m", "unidomain", "keyframes", *map(str, gifs), str(mp4),
-         "-o", str(out), "--json"],
-        capture_output=True, text=True, timeout=120, cwd=ROOT,
+        [
+            sys.executable,
+            "-m",
+            "unidomain",
+            "keyframes",
+            *map(str, gifs),
+            str(mp4),
+            "-o",
+            str(out),
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
     )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
@@ -107,10 +130,14 @@ def test_franka_gifs_and_mp4_through_the_real_entry_point(tmp_path: Path) -> Non
         assert set(item) >= CONTRACT_KEYS
         folder = Path(item["output"])
         record = json.loads((folder / "energy.json").read_text())
-        assert record["keyframes"] == item["keyframes"] == naive_keyframes(
-            record["energies"], record["window"])
+        assert (
+            record["keyframes"]
+            == item["keyframes"]
+            == naive_keyframes(record["energies"], record["window"])
+        )
         assert sorted(p.name for p in (folder / "keyframes").iterdir()) == [
-            f"{i:06d}.png" for i in item["keyframes"]]
+            f"{i:06d}.png" for i in item["keyframes"]
+        ]
         assert (folder / "energy.png").stat().st_size > 10_000
         assert item["keyframes"][0] == 0 and item["keyframes"][-1] == item["frames"] - 1
     assert data[-1]["frames"] == 130 and data[-1]["window"] == 20
@@ -123,8 +150,9 @@ def test_corrupt_input_is_reported_and_the_batch_goes_on(tmp_path: Path) -> None
     junk = tmp_path / "junk.mp4"
     junk.write_bytes(os.urandom(5000))
     out = tmp_path / "out"
-    code, data, stderr = run_cli(str(junk), str(tmp_path / "missing_dir"), str(good),
-                                 "-o", str(out), "--json")
+    code, data, stderr = run_cli(
+        str(junk), str(tmp_path / "missing_dir"), str(good), "-o", str(out), "--json"
+    )
     assert code == 2
     assert [d["status"] for d in data] == ["failed", "failed", "done"]
     assert "junk.mp4" in data[0]["error"] and "missing_dir" in data[1]["error"]
@@ -197,14 +225,18 @@ def test_failed_inputs_are_retried_on_rerun(tmp_path: Path) -> None:
 
 
 def test_two_workers_give_the_same_results(tmp_path: Path) -> None:
-    inputs = [str(encode_video(tmp_path / f"v{i}.mp4", moving_frames(20 + 5 * i, seed=i)))
-              for i in range(3)]
+    inputs = [
+        str(encode_video(tmp_path / f"v{i}.mp4", moving_frames(20 + 5 * i, seed=i)))
+        for i in range(3)
+    ]
     _, serial, _ = run_cli(*inputs, "-o", str(tmp_path / "one"), "--json", "--no-plot")
-    code, parallel, _ = run_cli(*inputs, "-o", str(tmp_path / "two"), "--json", "--no-plot",
-                                "-j", "2")
+    code, parallel, _ = run_cli(
+        *inputs, "-o", str(tmp_path / "two"), "--json", "--no-plot", "-j", "2"
+    )
     assert code == 0
     assert [(d["id"], d["keyframes"], d["frames"]) for d in parallel] == [
-        (d["id"], d["keyframes"], d["frames"]) for d in serial]
+        (d["id"], d["keyframes"], d["frames"]) for d in serial
+    ]
 
 
 def test_wrong_frame_count_hint_is_repaired(tmp_path: Path) -> None:
@@ -216,8 +248,9 @@ def test_wrong_frame_count_hint_is_repaired(tmp_path: Path) -> None:
             super().open()
             self.length_hint = 40  # predicts K=10, the true length gives K=30
 
-    result = extract(LyingSource("v", video, SourceKind.VIDEO), tmp_path / "out",
-                     KeyframeConfig(plot=False))
+    result = extract(
+        LyingSource("v", video, SourceKind.VIDEO), tmp_path / "out", KeyframeConfig(plot=False)
+    )
     record = json.loads(Path(result.energy or "").read_text())
     assert record["window"] == 30 and record["expected_frames"] == 40
     assert result.keyframes == naive_keyframes(record["energies"], 30)
@@ -227,18 +260,25 @@ def test_wrong_frame_count_hint_is_repaired(tmp_path: Path) -> None:
 
 def test_frame_folder_extract_api(tmp_path: Path) -> None:
     make_frame_folder(tmp_path / "f", count=12)
-    result = extract(FrameFolderSource("f", tmp_path / "f", SourceKind.FRAMES), tmp_path / "o",
-                     KeyframeConfig(plot=False))
-    again = extract(FrameFolderSource("f", tmp_path / "f", SourceKind.FRAMES), tmp_path / "o",
-                    KeyframeConfig(plot=False))
+    result = extract(
+        FrameFolderSource("f", tmp_path / "f", SourceKind.FRAMES),
+        tmp_path / "o",
+        KeyframeConfig(plot=False),
+    )
+    again = extract(
+        FrameFolderSource("f", tmp_path / "f", SourceKind.FRAMES),
+        tmp_path / "o",
+        KeyframeConfig(plot=False),
+    )
     assert result.keyframes == again.keyframes  # replacing an existing result works
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["f"]
 
 
 def test_usage_errors(tmp_path: Path) -> None:
     make_frame_folder(tmp_path / "f", count=5)
-    code, _, stderr = run_cli(str(tmp_path / "f"), "-o", str(tmp_path / "o"),
-                              "--image-format", "bmp")
+    code, _, stderr = run_cli(
+        str(tmp_path / "f"), "-o", str(tmp_path / "o"), "--image-format", "bmp"
+    )
     assert code == 2 and "--image-format" in stderr
     (tmp_path / "file").write_text("x")
     code, _, stderr = run_cli(str(tmp_path / "f"), "-o", str(tmp_path / "file"))
@@ -273,14 +313,18 @@ def test_many_equal_extrema_spill_to_disk(tmp_path: Path, monkeypatch: pytest.Mo
         rgb = np.full((6, 8, 3), level, np.uint8)
         frames.append(rgb)
         Image.fromarray(rgb).save(folder / f"{i}.png")
-    result = extract(FrameFolderSource("f", folder, SourceKind.FRAMES), tmp_path / "out",
-                     KeyframeConfig(window=30, plot=False))
+    result = extract(
+        FrameFolderSource("f", folder, SourceKind.FRAMES),
+        tmp_path / "out",
+        KeyframeConfig(window=30, plot=False),
+    )
     record = json.loads(Path(result.energy or "").read_text())
     assert result.keyframes == naive_keyframes(record["energies"], 30)
     assert result.spilled > 0 and len(result.keyframes) > 20
     out = tmp_path / "out" / "f"
     assert sorted(p.name for p in (out / "keyframes").iterdir()) == [
-        f"{i:06d}.png" for i in result.keyframes]
+        f"{i:06d}.png" for i in result.keyframes
+    ]
     for i in result.keyframes:
         assert np.array_equal(np.asarray(Image.open(out / "keyframes" / f"{i:06d}.png")), frames[i])
     assert not (out / ".spill").exists()

@@ -30,20 +30,27 @@ FPS = 10
 
 
 def _video_feature() -> dict[str, object]:
-    return {"dtype": "video", "shape": [48, 64, 3], "names": ["height", "width", "channels"],
-            "info": {"video.fps": FPS, "video.codec": "h264", "video.pix_fmt": "yuv420p"}}
+    return {
+        "dtype": "video",
+        "shape": [48, 64, 3],
+        "names": ["height", "width", "channels"],
+        "info": {"video.fps": FPS, "video.codec": "h264", "video.pix_fmt": "yuv420p"},
+    }
 
 
 def _episode_table(episode: int, length: int, start_index: int) -> pa.Table:
-    return pa.table({
-        "timestamp": pa.array([i / FPS for i in range(length)], pa.float32()),
-        "frame_index": pa.array(range(length), pa.int64()),
-        "episode_index": pa.array([episode] * length, pa.int64()),
-        "index": pa.array(range(start_index, start_index + length), pa.int64()),
-        "task_index": pa.array([0] * length, pa.int64()),
-        "observation.state": pa.array([[0.1 * i, 0.2] for i in range(length)],
-                                      pa.list_(pa.float32())),
-    })
+    return pa.table(
+        {
+            "timestamp": pa.array([i / FPS for i in range(length)], pa.float32()),
+            "frame_index": pa.array(range(length), pa.int64()),
+            "episode_index": pa.array([episode] * length, pa.int64()),
+            "index": pa.array(range(start_index, start_index + length), pa.int64()),
+            "task_index": pa.array([0] * length, pa.int64()),
+            "observation.state": pa.array(
+                [[0.1 * i, 0.2] for i in range(length)], pa.list_(pa.float32())
+            ),
+        }
+    )
 
 
 def _frames(camera: int, episode: int, length: int) -> list[np.ndarray]:
@@ -59,22 +66,34 @@ def build_v21(root: Path) -> dict[tuple[int, int], Path]:
     """Two episodes, two cameras, one mp4 per episode and camera."""
     (root / "meta").mkdir(parents=True)
     info = {
-        "codebase_version": "v2.1", "robot_type": "franka", "fps": FPS, "chunks_size": 1000,
-        "total_episodes": 2, "total_frames": sum(LENGTHS),
+        "codebase_version": "v2.1",
+        "robot_type": "franka",
+        "fps": FPS,
+        "chunks_size": 1000,
+        "total_episodes": 2,
+        "total_frames": sum(LENGTHS),
         "data_path": "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet",
         "video_path": (
             "videos/chunk-{episode_chunk:03d}/{video_key}/episode_{episode_index:06d}.mp4"
         ),
-        "features": {CAMERAS[0]: _video_feature(), "observation.state": {"dtype": "float32"},
-                     CAMERAS[1]: _video_feature(), "timestamp": {"dtype": "float32"}},
+        "features": {
+            CAMERAS[0]: _video_feature(),
+            "observation.state": {"dtype": "float32"},
+            CAMERAS[1]: _video_feature(),
+            "timestamp": {"dtype": "float32"},
+        },
     }
     (root / "meta" / "info.json").write_text(json.dumps(info))
     tasks = ["pick up the cube", "put the cube in the bowl"]
-    (root / "meta" / "episodes.jsonl").write_text("".join(
-        json.dumps({"episode_index": e, "tasks": [tasks[e]], "length": n}) + "\n"
-        for e, n in enumerate(LENGTHS)))
-    (root / "meta" / "tasks.jsonl").write_text("".join(
-        json.dumps({"task_index": i, "task": t}) + "\n" for i, t in enumerate(tasks)))
+    (root / "meta" / "episodes.jsonl").write_text(
+        "".join(
+            json.dumps({"episode_index": e, "tasks": [tasks[e]], "length": n}) + "\n"
+            for e, n in enumerate(LENGTHS)
+        )
+    )
+    (root / "meta" / "tasks.jsonl").write_text(
+        "".join(json.dumps({"task_index": i, "task": t}) + "\n" for i, t in enumerate(tasks))
+    )
     videos = {}
     start = 0
     for e, n in enumerate(LENGTHS):
@@ -93,7 +112,9 @@ def build_v30(root: Path) -> dict[int, Path]:
     """Two episodes concatenated in one mp4 per camera, located by from/to timestamps."""
     (root / "meta" / "episodes" / "chunk-000").mkdir(parents=True)
     info = {
-        "codebase_version": "v3.0", "fps": FPS, "chunks_size": 1000,
+        "codebase_version": "v3.0",
+        "fps": FPS,
+        "chunks_size": 1000,
         "data_path": "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet",
         "video_path": "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4",
         "features": {CAMERAS[0]: _video_feature(), CAMERAS[1]: _video_feature()},
@@ -101,8 +122,12 @@ def build_v30(root: Path) -> dict[int, Path]:
     (root / "meta" / "info.json").write_text(json.dumps(info))
     data = root / "data" / "chunk-000" / "file-000.parquet"
     data.parent.mkdir(parents=True)
-    pq.write_table(pa.concat_tables([_episode_table(0, LENGTHS[0], 0),
-                                     _episode_table(1, LENGTHS[1], LENGTHS[0])]), data)
+    pq.write_table(
+        pa.concat_tables(
+            [_episode_table(0, LENGTHS[0], 0), _episode_table(1, LENGTHS[1], LENGTHS[0])]
+        ),
+        data,
+    )
     videos = {}
     for c, cam in enumerate(CAMERAS):
         path = root / "videos" / cam / "chunk-000" / "file-000.mp4"
@@ -114,8 +139,10 @@ def build_v30(root: Path) -> dict[int, Path]:
         "episode_index": [0, 1],
         "tasks": [["stack the blocks"], ["unstack the blocks"]],
         "length": list(LENGTHS),
-        "data/chunk_index": [0, 0], "data/file_index": [0, 0],
-        "dataset_from_index": [0, LENGTHS[0]], "dataset_to_index": [LENGTHS[0], sum(LENGTHS)],
+        "data/chunk_index": [0, 0],
+        "data/file_index": [0, 0],
+        "dataset_from_index": [0, LENGTHS[0]],
+        "dataset_to_index": [LENGTHS[0], sum(LENGTHS)],
     }
     for cam in CAMERAS:
         rows[f"videos/{cam}/chunk_index"] = [0, 0]
@@ -185,7 +212,9 @@ def test_image_features_in_parquet(tmp_path: Path) -> None:
     root = tmp_path / "imgds"
     (root / "meta").mkdir(parents=True)
     info = {
-        "codebase_version": "v2.0", "fps": FPS, "chunks_size": 1000,
+        "codebase_version": "v2.0",
+        "fps": FPS,
+        "chunks_size": 1000,
         "data_path": "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet",
         "video_path": None,
         "features": {"observation.image": {"dtype": "image", "shape": [48, 64, 3]}},

@@ -28,8 +28,13 @@ def test_readme_keyframes_commands_run(tmp_path: Path) -> None:
         args = shlex.split(command)[1:]
         if "-o" in args:  # write into the test's folder, not where the README says
             args[args.index("-o") + 1] = str(tmp_path / f"out{number}")
-        proc = subprocess.run([sys.executable, "-m", "unidomain", *args, "--quiet"], cwd=ROOT,
-                              capture_output=True, text=True, timeout=120)
+        proc = subprocess.run(
+            [sys.executable, "-m", "unidomain", *args, "--quiet"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         assert proc.returncode == 0, (command, proc.stderr[-2000:])
         assert "Traceback" not in proc.stderr
         if "--json" in args:

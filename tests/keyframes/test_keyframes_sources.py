@@ -34,11 +34,31 @@ def energies(source: FrameFolderSource | GifSource | VideoSource) -> list[int]:
 
 
 def test_natural_sort() -> None:
-    names = ["10.jpg", "2.jpg", "1.jpg", "frame_11.png", "frame_2.png", "frame_02.png", "b.png",
-             "A.png", "x10y2", "x10y10", "x9y99"]
+    names = [
+        "10.jpg",
+        "2.jpg",
+        "1.jpg",
+        "frame_11.png",
+        "frame_2.png",
+        "frame_02.png",
+        "b.png",
+        "A.png",
+        "x10y2",
+        "x10y10",
+        "x9y99",
+    ]
     assert sorted(names, key=natural_key) == [
-        "1.jpg", "2.jpg", "10.jpg", "A.png", "b.png", "frame_02.png", "frame_2.png",
-        "frame_11.png", "x9y99", "x10y2", "x10y10",
+        "1.jpg",
+        "2.jpg",
+        "10.jpg",
+        "A.png",
+        "b.png",
+        "frame_02.png",
+        "frame_2.png",
+        "frame_11.png",
+        "x9y99",
+        "x10y2",
+        "x10y10",
     ]
 
 
@@ -152,11 +172,14 @@ def test_manifest(tmp_path: Path) -> None:
     (tmp_path / "m.jsonl").write_text(
         json.dumps({"id": "demo_1", "instruction": "put the block on the plate", "path": "v.mp4"})
         + "\n\n"
-        + json.dumps({"path": "v.mp4"}) + "\n"
+        + json.dumps({"path": "v.mp4"})
+        + "\n"
     )
     sources = expand_input(tmp_path / "m.jsonl")
     assert [(s.id, s.instruction) for s in sources] == [
-        ("demo_1", "put the block on the plate"), ("v", None)]
+        ("demo_1", "put the block on the plate"),
+        ("v", None),
+    ]
     (tmp_path / "bad.jsonl").write_text('{"path": "v.mp4"}\n{oops\n')
     with pytest.raises(SourceError, match=r"bad\.jsonl:2"):
         expand_input(tmp_path / "bad.jsonl")

@@ -9,8 +9,11 @@ import sys
 
 def clean_env(**extra: str) -> dict[str, str]:
     """This process's environment without any LLM settings, plus `extra`."""
-    env = {k: v for k, v in os.environ.items()
-           if not k.startswith(("OPENAI_", "UNIDOMAIN_")) and k != "XDG_CACHE_HOME"}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if not k.startswith(("OPENAI_", "UNIDOMAIN_")) and k != "XDG_CACHE_HOME"
+    }
     env.update(extra)
     return env
 
@@ -21,12 +24,16 @@ def run_cli(
     """Run the real `unidomain` entry point in a subprocess."""
     return subprocess.run(
         [sys.executable, "-c", "from unidomain.cli import main; main()", *args],
-        env=env, capture_output=True, timeout=timeout, check=False,
+        env=env,
+        capture_output=True,
+        timeout=timeout,
+        check=False,
     )
 
 
-def call_main(args: list[str], env: dict[str, str], monkeypatch: object,
-              capsys: object) -> tuple[int, str, str]:
+def call_main(
+    args: list[str], env: dict[str, str], monkeypatch: object, capsys: object
+) -> tuple[int, str, str]:
     """Run the real entry point `unidomain.cli.main` in this process (faster than a subprocess).
 
     `env` replaces every OPENAI_* and UNIDOMAIN_* variable. Returns (exit code, stdout, stderr).

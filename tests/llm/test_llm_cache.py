@@ -118,10 +118,14 @@ def _session(client: LLMClient) -> list[str]:
     outputs = [client.complete("Name the objects.", stage="proposal", prompt_id="p/1").text]
     frame = np.zeros((24, 32, 3), np.uint8)
     frame[4:10, 4:10] = 200
-    outputs.append(client.complete([user("Describe.", image_from_array(frame))],
-                                   stage="proposal", prompt_id="p/2").text)
-    result = client.complete_json("List objects as JSON.", Objects, stage="grounding",
-                                  prompt_id="g/1")
+    outputs.append(
+        client.complete(
+            [user("Describe.", image_from_array(frame))], stage="proposal", prompt_id="p/2"
+        ).text
+    )
+    result = client.complete_json(
+        "List objects as JSON.", Objects, stage="grounding", prompt_id="g/1"
+    )
     outputs.append(result.value.model_dump_json())
     outputs.append(client.complete("Is the plan valid?", stage="verification").text)
     return outputs
@@ -130,14 +134,19 @@ def _session(client: LLMClient) -> list[str]:
 def _script(server: FakeOpenAIServer) -> None:
     server.add("Objects: a red block, a bowl and a drawer.\n", match="Name the objects")
     server.add("A grey square on black — maybe a box?  ", match="Describe")
-    server.add('Sure:\n```json\n{"objects": ["block", "bowl",]\n```',  # missing brace
-               '```json\n{"objects": ["block", "bowl", "drawer",],}\n```', match="List objects")
+    server.add(
+        'Sure:\n```json\n{"objects": ["block", "bowl",]\n```',  # missing brace
+        '```json\n{"objects": ["block", "bowl", "drawer",],}\n```',
+        match="List objects",
+    )
     server.add("Yes.\n\nThe plan is valid ✓", match="plan valid")
 
 
 @pytest.mark.parametrize("accept_response_format", [True, False])
 def test_replay_reproduces_outputs_without_http(
-    fake_server: FakeOpenAIServer, make_client: MakeClient, tmp_path: Path,
+    fake_server: FakeOpenAIServer,
+    make_client: MakeClient,
+    tmp_path: Path,
     accept_response_format: bool,
 ) -> None:
     fake_server.accept_response_format = accept_response_format
@@ -147,8 +156,9 @@ def test_replay_reproduces_outputs_without_http(
     assert seen == 5 + (0 if accept_response_format else 1)
     cache_file = tmp_path / "cache" / CACHE_FILENAME
     # Replay: same base URL (so any HTTP would be seen), the cache alone answers.
-    config = LLMConfig(backend="replay", cache_path=cache_file, base_url=fake_server.base_url,
-                       model="fake-model")
+    config = LLMConfig(
+        backend="replay", cache_path=cache_file, base_url=fake_server.base_url, model="fake-model"
+    )
     with LLMClient(config) as replay:
         replayed = _session(replay)
         assert replayed == recorded  # byte for byte
@@ -204,8 +214,10 @@ for i in range(60):
 
 def test_several_processes_share_one_cache(tmp_path: Path) -> None:
     path = tmp_path / "shared.sqlite"
-    procs = [subprocess.Popen([sys.executable, "-c", WRITER, str(path), tag],
-                              stderr=subprocess.PIPE) for tag in ("a", "b", "c")]
+    procs = [
+        subprocess.Popen([sys.executable, "-c", WRITER, str(path), tag], stderr=subprocess.PIPE)
+        for tag in ("a", "b", "c")
+    ]
     for proc in procs:
         _, err = proc.communicate(timeout=60)
         assert proc.returncode == 0, err.decode()
@@ -233,8 +245,13 @@ def test_a_failed_cache_write_does_not_lose_the_answer(
     blocker = sqlite3.connect(tmp_path / "c.sqlite", timeout=0.1, isolation_level=None)
     blocker.execute("BEGIN EXCLUSIVE")  # another process holds the write lock
     cache._conn.execute("PRAGMA busy_timeout=100")  # type: ignore[union-attr]
-    cache.put("k", CachedAnswer("text", "stop", "m", 1, 1, 0.1), stage="s", prompt_id="p",
-              request_summary={})
+    cache.put(
+        "k",
+        CachedAnswer("text", "stop", "m", 1, 1, 0.1),
+        stage="s",
+        prompt_id="p",
+        request_summary={},
+    )
     assert "could not store an LLM answer" in caplog.text
     blocker.execute("ROLLBACK")
     assert cache.get("k") is None

@@ -24,10 +24,14 @@ from unidomain.llm.scripted import Reply
 def test_must_show_429_then_500_then_success_then_cache_hit(
     fake_server: FakeOpenAIServer, tmp_path: Path
 ) -> None:
-    fake_server.add(Reply.error(429, retry_after=1), Reply.error(500),
-                    "Hi! How can I help you today?")
-    env = clean_env(OPENAI_BASE_URL=fake_server.base_url, UNIDOMAIN_CACHE_DIR=str(tmp_path),
-                    UNIDOMAIN_LLM_BACKOFF_BASE="0.05")
+    fake_server.add(
+        Reply.error(429, retry_after=1), Reply.error(500), "Hi! How can I help you today?"
+    )
+    env = clean_env(
+        OPENAI_BASE_URL=fake_server.base_url,
+        UNIDOMAIN_CACHE_DIR=str(tmp_path),
+        UNIDOMAIN_LLM_BACKOFF_BASE="0.05",
+    )
     started = time.monotonic()
     first = run_cli(["llm", "ask", "hi", "--json"], env)
     assert first.returncode == 0, first.stderr.decode()
@@ -51,22 +55,40 @@ def test_must_show_429_then_500_then_success_then_cache_hit(
 
 
 def test_image_answer_json_and_replay_byte_for_byte(
-    fake_server: FakeOpenAIServer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    fake_server: FakeOpenAIServer,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     image = tmp_path / "scene.png"
     pixels = np.zeros((600, 800, 3), np.uint8)
     pixels[:, 400:] = (30, 160, 60)
     Image.fromarray(pixels).save(image)
-    fake_server.add("The left half is black; the right half looks like a green table.  ",
-                    match="Describe")
-    fake_server.add('Here are the objects:\n```json\n{"objects": ["table", "cloth",],\n'
-                    '"count": 2}\n```\nAnything else?', match="objects")
+    fake_server.add(
+        "The left half is black; the right half looks like a green table.  ", match="Describe"
+    )
+    fake_server.add(
+        'Here are the objects:\n```json\n{"objects": ["table", "cloth",],\n'
+        '"count": 2}\n```\nAnything else?',
+        match="objects",
+    )
     run = tmp_path / "run"
-    env = clean_env(UNIDOMAIN_LLM_BASE_URL=fake_server.base_url,
-                    UNIDOMAIN_CACHE_DIR=str(tmp_path / "cache"), UNIDOMAIN_LLM_IMAGE_MAX_SIDE="256")
-    describe = ["llm", "ask", "Describe this scene.", "--image", str(image), "--stage", "proposal",
-                "--run-dir", str(run)]
+    env = clean_env(
+        UNIDOMAIN_LLM_BASE_URL=fake_server.base_url,
+        UNIDOMAIN_CACHE_DIR=str(tmp_path / "cache"),
+        UNIDOMAIN_LLM_IMAGE_MAX_SIDE="256",
+    )
+    describe = [
+        "llm",
+        "ask",
+        "Describe this scene.",
+        "--image",
+        str(image),
+        "--stage",
+        "proposal",
+        "--run-dir",
+        str(run),
+    ]
     objects = ["llm", "ask", "List the objects.", "--answer-json", "--stage", "grounding"]
     recorded = [run_cli(describe, env), run_cli(objects, env)]
     for proc in recorded:
@@ -84,27 +106,34 @@ def test_image_answer_json_and_replay_byte_for_byte(
     cache = tmp_path / "cache" / CACHE_FILENAME
     # Same settings (the image size is part of the request), but the cache alone answers
     # (replayed in this process, compared with the recording processes' bytes).
-    replay_env = {"UNIDOMAIN_LLM_BASE_URL": fake_server.base_url,
-                  "UNIDOMAIN_LLM_IMAGE_MAX_SIDE": "256"}
-    replayed = [call_main([*describe[:-2], "--llm", f"replay:{cache}"], replay_env,
-                          monkeypatch, capsys),
-                call_main([*objects, "--llm", f"replay:{cache.parent}"], replay_env,
-                          monkeypatch, capsys)]
+    replay_env = {
+        "UNIDOMAIN_LLM_BASE_URL": fake_server.base_url,
+        "UNIDOMAIN_LLM_IMAGE_MAX_SIDE": "256",
+    }
+    replayed = [
+        call_main([*describe[:-2], "--llm", f"replay:{cache}"], replay_env, monkeypatch, capsys),
+        call_main([*objects, "--llm", f"replay:{cache.parent}"], replay_env, monkeypatch, capsys),
+    ]
     for (code, out, err), want in zip(replayed, recorded, strict=True):
         assert code == 0, err
         assert out.encode() == want.stdout
     assert len(fake_server.requests) == 2  # replay made no HTTP request
 
-    code, _, err = call_main(["llm", "ask", "Something new.", "--stage", "revision",
-                              "--llm", f"replay:{cache}"], replay_env, monkeypatch, capsys)
+    code, _, err = call_main(
+        ["llm", "ask", "Something new.", "--stage", "revision", "--llm", f"replay:{cache}"],
+        replay_env,
+        monkeypatch,
+        capsys,
+    )
     assert code == 2
     err = err.strip()
     assert err.startswith("error: ") and len(err.splitlines()) == 1
     assert "stage 'revision'" in err and "prompt '" in err
 
 
-def test_clear_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                      capsys: pytest.CaptureFixture[str]) -> None:
+def test_clear_errors(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path)}
 
     def cli(*args: str) -> tuple[int, str]:
@@ -114,21 +143,33 @@ def test_clear_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
 
     code, err = cli("llm", "ask", "hi", "--llm", "off")
     assert code == 2 and err.startswith("error: stage 'ask' (prompt '")
-    assert err.endswith("') needs a model, but the LLM layer is off (--llm off); choose a "
-                        "backend with --llm")
+    assert err.endswith(
+        "') needs a model, but the LLM layer is off (--llm off); choose a backend with --llm"
+    )
     bad = tmp_path / "bad.toml"
     bad.write_text("[llm]\ntemperature = 'warm'\n")
     assert cli("llm", "ask", "hi", "--config", str(bad)) == (
-        2, f"error: {bad}: [llm]: temperature: expected a number, got 'warm'")
+        2,
+        f"error: {bad}: [llm]: temperature: expected a number, got 'warm'",
+    )
     code, err = cli("llm", "ask", "hi", "--llm", f"replay:{tmp_path}/none.sqlite")
     assert code == 2 and "none.sqlite: replay cache not found" in err
-    code, err = cli("llm", "ask", "hi", "--image", str(tmp_path / "nope.png"),
-                    "--base-url", "http://127.0.0.1:9/v1")
+    code, err = cli(
+        "llm",
+        "ask",
+        "hi",
+        "--image",
+        str(tmp_path / "nope.png"),
+        "--base-url",
+        "http://127.0.0.1:9/v1",
+    )
     assert code == 2 and "nope.png: image file not found" in err
     code, err = cli("llm", "ask", "hi", "--base-url", "https://api.example.com/v1")
     assert code == 2
-    assert err == ("error: no API key for https://api.example.com/v1: set $OPENAI_API_KEY"
-                   " (or point api_key_env at the variable that holds it)")
+    assert err == (
+        "error: no API key for https://api.example.com/v1: set $OPENAI_API_KEY"
+        " (or point api_key_env at the variable that holds it)"
+    )
     code, err = cli("llm", "ask", "hi", "--cache-mode", "sometimes")
     assert code == 2 and "--cache-mode: cache_mode: expected one of read-write" in err
 
@@ -138,8 +179,11 @@ def test_endpoint_down_is_reported_with_attempts(
 ) -> None:
     with fake_openai_server() as server:
         url = server.base_url  # a port that is free again once the server stops
-    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_MAX_ATTEMPTS": "3",
-           "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01"}
+    env = {
+        "UNIDOMAIN_CACHE_DIR": str(tmp_path),
+        "UNIDOMAIN_LLM_MAX_ATTEMPTS": "3",
+        "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01",
+    }
     code, _, err = call_main(["llm", "ask", "hi", "--base-url", url], env, monkeypatch, capsys)
     assert code == 1
     last = err.strip().splitlines()[-1]
@@ -147,20 +191,35 @@ def test_endpoint_down_is_reported_with_attempts(
     assert "after 3 attempt(s): connection error" in last
 
 
-def test_scripted_backend_from_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                    capsys: pytest.CaptureFixture[str]) -> None:
+def test_scripted_backend_from_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     script = tmp_path / "script.json"
-    script.write_text(json.dumps({"rules": [
-        {"stage": "ask", "match": "capital", "replies": ["Paris, of course."]},
-        {"replies": [{"status": 500}, "fallback answer"]},
-    ]}))
+    script.write_text(
+        json.dumps(
+            {
+                "rules": [
+                    {"stage": "ask", "match": "capital", "replies": ["Paris, of course."]},
+                    {"replies": [{"status": 500}, "fallback answer"]},
+                ]
+            }
+        )
+    )
     env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01"}
     spec = f"scripted:{script}"
-    code, out, _ = call_main(["llm", "ask", "What is the capital of France?", "--llm", spec,
-                              "--cache-mode", "off"], env, monkeypatch, capsys)
+    code, out, _ = call_main(
+        ["llm", "ask", "What is the capital of France?", "--llm", spec, "--cache-mode", "off"],
+        env,
+        monkeypatch,
+        capsys,
+    )
     assert (code, out) == (0, "Paris, of course.\n")
-    code, out, _ = call_main(["llm", "ask", "Anything?", "--llm", spec, "--json",
-                              "--cache-mode", "off"], env, monkeypatch, capsys)
+    code, out, _ = call_main(
+        ["llm", "ask", "Anything?", "--llm", spec, "--json", "--cache-mode", "off"],
+        env,
+        monkeypatch,
+        capsys,
+    )
     answer = json.loads(out)
     assert (code, answer["answer"], answer["requests"]) == (0, "fallback answer", 2)
     script.write_text('{"rules": [{"replies": "not a list"}]}')
@@ -169,12 +228,18 @@ def test_scripted_backend_from_file(tmp_path: Path, monkeypatch: pytest.MonkeyPa
 
 
 def test_doctor_shows_config_without_key_and_pings(
-    fake_server: FakeOpenAIServer, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    fake_server: FakeOpenAIServer,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     key = "sk-doctor-secret-4242424242"
-    env = {"OPENAI_BASE_URL": fake_server.base_url, "OPENAI_API_KEY": key,
-           "UNIDOMAIN_CACHE_DIR": str(tmp_path), "UNIDOMAIN_LLM_MODEL": "fake-model"}
+    env = {
+        "OPENAI_BASE_URL": fake_server.base_url,
+        "OPENAI_API_KEY": key,
+        "UNIDOMAIN_CACHE_DIR": str(tmp_path),
+        "UNIDOMAIN_LLM_MODEL": "fake-model",
+    }
     code, out, err = call_main(["doctor", "--json", "--ping"], env, monkeypatch, capsys)
     assert code == 0, err
     assert key not in out
@@ -196,12 +261,20 @@ def test_readme_llm_section_runs(tmp_path: Path) -> None:
         sock.bind(("127.0.0.1", 0))
         port = sock.getsockname()[1]
     Image.new("RGB", (640, 480), (90, 60, 30)).save(tmp_path / "scene.png")
-    script = ("set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n"
-              + block.replace("8765", str(port)))
+    script = "set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n" + block.replace(
+        "8765", str(port)
+    )
     path = f"{Path(sys.executable).parent}:{os.environ.get('PATH', '/usr/bin:/bin')}"
     env = clean_env(HOME=str(tmp_path), PATH=path)
-    proc = subprocess.run(["bash", "-c", script], cwd=tmp_path, env=env, capture_output=True,
-                          text=True, timeout=120, check=False)
+    proc = subprocess.run(
+        ["bash", "-c", script],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     url, out = proc.stdout.split("\n", 1)  # the fake server prints its URL first
     assert url == f"http://127.0.0.1:{port}/v1"
@@ -212,4 +285,3 @@ def test_readme_llm_section_runs(tmp_path: Path) -> None:
     assert (tmp_path / "out" / "ask" / "trace.jsonl").exists()
     assert (tmp_path / ".cache" / "unidomain" / CACHE_FILENAME).exists()
     assert "ok in" in out  # doctor's ping
-

@@ -50,8 +50,11 @@ GOOD_PLAN = """Here's the plan as JSON:
 def test_text_call(fake_server: FakeOpenAIServer, make_client: MakeClient) -> None:
     fake_server.add("The red block is on the blue block.", match="What is stacked")
     client = make_client(temperature=0.4, max_tokens=77)
-    resp = client.complete([system("You describe scenes."), user("What is stacked?")],
-                           stage="verification", prompt_id="verify/1")
+    resp = client.complete(
+        [system("You describe scenes."), user("What is stacked?")],
+        stage="verification",
+        prompt_id="verify/1",
+    )
     assert resp.text == "The red block is on the blue block."
     assert (resp.requests, resp.cached, resp.finish_reason) == (1, False, "stop")
     assert resp.tokens_out == 9 and resp.tokens_in > 0
@@ -88,8 +91,9 @@ def test_json_call_uses_response_format(
     fake_server: FakeOpenAIServer, make_client: MakeClient
 ) -> None:
     fake_server.add(GOOD_PLAN)
-    result = make_client().complete_json("Plan: take the spoon out of the drawer.", Plan,
-                                         stage="grounding", prompt_id="plan/spoon")
+    result = make_client().complete_json(
+        "Plan: take the spoon out of the drawer.", Plan, stage="grounding", prompt_id="plan/spoon"
+    )
     assert result.value.steps[1] == Step(action="pick_up", objects=["spoon", "drawer"])
     assert (result.status, result.attempts, result.problems) == (StructuredStatus.OK, 1, ())
     [seen] = fake_server.chat_requests
@@ -110,8 +114,10 @@ def test_json_schema_mode(fake_server: FakeOpenAIServer, make_client: MakeClient
 def test_malformed_json_then_valid_quotes_the_parse_error(
     fake_server: FakeOpenAIServer, make_client: MakeClient
 ) -> None:
-    malformed = ('Sure, here you go:\n```json\n{"steps": [{"action": "open" "objects": '
-                 '["drawer"]}], "done": false}\n```')
+    malformed = (
+        'Sure, here you go:\n```json\n{"steps": [{"action": "open" "objects": '
+        '["drawer"]}], "done": false}\n```'
+    )
     fake_server.add(malformed, GOOD_PLAN)
     result = make_client().complete_json("Plan: open the drawer.", Plan, prompt_id="plan/open")
     assert result.value.done is True and len(result.value.steps) == 2
@@ -228,8 +234,9 @@ def test_retry_after_beyond_the_cap_fails_at_once(
 def test_retries_are_bounded(fake_server: FakeOpenAIServer, make_client: MakeClient) -> None:
     fake_server.add(Reply.error(500), repeat_last=True)
     with pytest.raises(LLMCallError, match="after 4 attempt") as info:
-        make_client(max_attempts=4).complete("always broken", stage="fusion_judge",
-                                             prompt_id="judge/7")
+        make_client(max_attempts=4).complete(
+            "always broken", stage="fusion_judge", prompt_id="judge/7"
+        )
     assert info.value.attempts == 4 and info.value.status == 500
     assert "stage 'fusion_judge', prompt 'judge/7'" in str(info.value)
     assert len(fake_server.chat_requests) == 4
@@ -345,8 +352,9 @@ def test_async_json_repair(fake_server: FakeOpenAIServer, make_client: MakeClien
 
 
 def test_async_faults_are_retried(fake_server: FakeOpenAIServer, make_client: MakeClient) -> None:
-    fake_server.add(Reply.error(429, retry_after=0.2), Reply.dropped(), Reply.error(502),
-                    "async answer")
+    fake_server.add(
+        Reply.error(429, retry_after=0.2), Reply.dropped(), Reply.error(502), "async answer"
+    )
     resp = asyncio.run(make_client().acomplete("async please", stage="baselines.saycan"))
     assert (resp.text, resp.requests) == ("async answer", 4)
     assert [r.status for r in fake_server.chat_requests] == [429, 0, 502, 200]

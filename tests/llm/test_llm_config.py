@@ -68,8 +68,11 @@ def test_file_then_env_then_flags(tmp_path: Path) -> None:
     both = load_config(path, env={**env, "UNIDOMAIN_LLM_BASE_URL": "http://ours.example/v1"})
     assert both.base_url == "http://ours.example/v1"
 
-    flags = load_config(path, env=env, overrides={"temperature": 1.0, "model": None,
-                                                  "base_url": "http://flag.example/v1"})
+    flags = load_config(
+        path,
+        env=env,
+        overrides={"temperature": 1.0, "model": None, "base_url": "http://flag.example/v1"},
+    )
     assert flags.temperature == 1.0
     assert flags.model == "file-model"  # a None flag keeps the lower layer
     assert flags.base_url == "http://flag.example/v1"
@@ -150,8 +153,13 @@ def test_replay_spec_forces_replay_cache_mode(tmp_path: Path) -> None:
 
 
 def test_env_spec_and_cache_dir(tmp_path: Path) -> None:
-    config = load_config(env={"UNIDOMAIN_LLM": "off", "UNIDOMAIN_CACHE_DIR": str(tmp_path),
-                              "UNIDOMAIN_LLM_JSON_MODE": "json_schema"})
+    config = load_config(
+        env={
+            "UNIDOMAIN_LLM": "off",
+            "UNIDOMAIN_CACHE_DIR": str(tmp_path),
+            "UNIDOMAIN_LLM_JSON_MODE": "json_schema",
+        }
+    )
     assert config.backend is BackendKind.OFF
     assert config.resolved_cache_path == tmp_path / CACHE_FILENAME
     assert config.json_mode is JSONMode.SCHEMA
@@ -167,5 +175,6 @@ def test_key_is_read_at_use_and_never_described(monkeypatch: pytest.MonkeyPatch)
     monkeypatch.delenv("MY_KEY")
     assert config.api_key() is None  # hosted endpoint: no dummy
     assert LLMConfig(api_key_env="MY_KEY", base_url="http://127.0.0.1:9/v1").api_key() == (
-        LOCAL_DUMMY_KEY)
+        LOCAL_DUMMY_KEY
+    )
     assert config.describe()["api_key_set"] is False

@@ -13,13 +13,18 @@ from unidomain.llm.errors import TransportError
 from unidomain.llm.fakeserver import FakeOpenAIServer, check_chat_request
 from unidomain.llm.scripted import Reply, Script, ScriptedBackend
 
-PNG_1PX = ("iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAAAAAA6fptVAAAACklEQVR4nGNgAAAAAgABSK+kcQAAAABJRU5E"
-           "rkJggg==")
+PNG_1PX = (
+    "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAAAAAA6fptVAAAACklEQVR4nGNgAAAAAgABSK+kcQAAAABJRU5ErkJggg=="
+)
 
 
 def post(server: FakeOpenAIServer, body: object, key: str = "k") -> httpx.Response:
-    return httpx.post(f"{server.base_url}/chat/completions", json=body,
-                      headers={"Authorization": f"Bearer {key}"}, timeout=5)
+    return httpx.post(
+        f"{server.base_url}/chat/completions",
+        json=body,
+        headers={"Authorization": f"Bearer {key}"},
+        timeout=5,
+    )
 
 
 @pytest.mark.parametrize(
@@ -28,23 +33,80 @@ def post(server: FakeOpenAIServer, body: object, key: str = "k") -> httpx.Respon
         ({"messages": [{"role": "user", "content": "hi"}]}, "model: missing"),
         ({"model": "m", "messages": []}, "messages: missing or empty"),
         ({"model": "m", "messages": [{"role": "robot", "content": "hi"}]}, "is not a chat role"),
-        ({"model": "m", "messages": [{"role": "user", "content": [
-            {"type": "image_url", "image_url": {"url": "http://example.com/x.png"}}]}]},
-         "not a base64 image data URL"),
-        ({"model": "m", "messages": [{"role": "user", "content": [
-            {"type": "image_url", "image_url": {"url": "data:image/png;base64,@@@"}}]}]},
-         "invalid base64"),
-        ({"model": "m", "messages": [{"role": "user", "content": [
-            {"type": "image_url", "image_url": {"url": "data:image/jpeg;base64," + PNG_1PX}}]}]},
-         "bytes are not image/jpeg"),
-        ({"model": "m", "messages": [{"role": "system", "content": [
-            {"type": "image_url", "image_url": {"url": "data:image/png;base64," + PNG_1PX}}]}]},
-         "images are only allowed in user messages"),
-        ({"model": "m", "messages": [{"role": "user", "content": "x"}],
-          "response_format": {"type": "json_schema", "json_schema": {"name": "a"}}},
-         "json_schema.schema: missing"),
-        ({"model": "m", "messages": [{"role": "user", "content": "x"}], "max_tokens": "10"},
-         "max_tokens: wrong type str"),
+        (
+            {
+                "model": "m",
+                "messages": [
+                    {
+                        "role": "user",
+                        "content": [
+                            {"type": "image_url", "image_url": {"url": "http://example.com/x.png"}}
+                        ],
+                    }
+                ],
+            },
+            "not a base64 image data URL",
+        ),
+        (
+            {
+                "model": "m",
+                "messages": [
+                    {
+                        "role": "user",
+                        "content": [
+                            {"type": "image_url", "image_url": {"url": "data:image/png;base64,@@@"}}
+                        ],
+                    }
+                ],
+            },
+            "invalid base64",
+        ),
+        (
+            {
+                "model": "m",
+                "messages": [
+                    {
+                        "role": "user",
+                        "content": [
+                            {
+                                "type": "image_url",
+                                "image_url": {"url": "data:image/jpeg;base64," + PNG_1PX},
+                            }
+                        ],
+                    }
+                ],
+            },
+            "bytes are not image/jpeg",
+        ),
+        (
+            {
+                "model": "m",
+                "messages": [
+                    {
+                        "role": "system",
+                        "content": [
+                            {
+                                "type": "image_url",
+                                "image_url": {"url": "data:image/png;base64," + PNG_1PX},
+                            }
+                        ],
+                    }
+                ],
+            },
+            "images are only allowed in user messages",
+        ),
+        (
+            {
+                "model": "m",
+                "messages": [{"role": "user", "content": "x"}],
+                "response_format": {"type": "json_schema", "json_schema": {"name": "a"}},
+            },
+            "json_schema.schema: missing",
+        ),
+        (
+            {"model": "m", "messages": [{"role": "user", "content": "x"}], "max_tokens": "10"},
+            "max_tokens: wrong type str",
+        ),
     ],
 )
 def test_shape_problems(body: object, problem: str) -> None:
@@ -53,11 +115,22 @@ def test_shape_problems(body: object, problem: str) -> None:
 
 
 def test_well_formed_request_passes() -> None:
-    body = {"model": "m", "temperature": 0, "max_tokens": 5,
-            "response_format": {"type": "json_object"},
-            "messages": [{"role": "system", "content": "s"}, {"role": "user", "content": [
-                {"type": "text", "text": "what?"},
-                {"type": "image_url", "image_url": {"url": "data:image/png;base64," + PNG_1PX}}]}]}
+    body = {
+        "model": "m",
+        "temperature": 0,
+        "max_tokens": 5,
+        "response_format": {"type": "json_object"},
+        "messages": [
+            {"role": "system", "content": "s"},
+            {
+                "role": "user",
+                "content": [
+                    {"type": "text", "text": "what?"},
+                    {"type": "image_url", "image_url": {"url": "data:image/png;base64," + PNG_1PX}},
+                ],
+            },
+        ],
+    }
     assert check_chat_request(body) == []
 
 
@@ -76,10 +149,12 @@ def test_server_rejects_bad_shapes_and_records_them(fake_server: FakeOpenAIServe
 
 
 def test_rules_by_stage_pattern_and_order() -> None:
-    script = (Script()
-              .add("for proposals", stage="proposal")
-              .add("first drawer", "second drawer", match=r"drawer")
-              .add("default", repeat_last=True))
+    script = (
+        Script()
+        .add("for proposals", stage="proposal")
+        .add("first drawer", "second drawer", match=r"drawer")
+        .add("default", repeat_last=True)
+    )
     assert script.next_reply("proposal", "open the drawer") == Reply.answer("for proposals")
     assert script.next_reply("proposal", "open the drawer").text == "first drawer"
     assert script.next_reply(None, "close the DRAWER").text == "default"  # case matters
@@ -90,13 +165,31 @@ def test_rules_by_stage_pattern_and_order() -> None:
 
 def test_script_files(tmp_path: Path) -> None:
     path = tmp_path / "s.json"
-    path.write_text(json.dumps([{"match": "hi", "replies": [
-        "hello", {"status": 429, "retry_after": 2}, {"text": "cut", "finish_reason": "length"},
-        {"drop": True}, {"delay": 0.5, "text": "slow"}]}]))
+    path.write_text(
+        json.dumps(
+            [
+                {
+                    "match": "hi",
+                    "replies": [
+                        "hello",
+                        {"status": 429, "retry_after": 2},
+                        {"text": "cut", "finish_reason": "length"},
+                        {"drop": True},
+                        {"delay": 0.5, "text": "slow"},
+                    ],
+                }
+            ]
+        )
+    )
     script = Script.load(path)
     replies = [script.next_reply(None, "hi") for _ in range(5)]
-    assert replies == [Reply.answer("hello"), Reply.error(429, retry_after=2),
-                       Reply.truncated("cut"), Reply.dropped(), Reply.answer("slow", delay_s=0.5)]
+    assert replies == [
+        Reply.answer("hello"),
+        Reply.error(429, retry_after=2),
+        Reply.truncated("cut"),
+        Reply.dropped(),
+        Reply.answer("slow", delay_s=0.5),
+    ]
     for text, message in [
         ("{not json", "line 1: invalid JSON"),
         ('{"rules": {}}', "expected a list of rules"),
@@ -111,8 +204,10 @@ def test_script_files(tmp_path: Path) -> None:
 
 
 def test_scripted_backend_faults_and_records() -> None:
-    backend = ScriptedBackend([Reply.error(429, retry_after=1.5), Reply.answer("late", delay_s=1.0),
-                               "fine"], accept_response_format=True)
+    backend = ScriptedBackend(
+        [Reply.error(429, retry_after=1.5), Reply.answer("late", delay_s=1.0), "fine"],
+        accept_response_format=True,
+    )
     payload = {"model": "m", "messages": [{"role": "user", "content": "q"}]}
     with pytest.raises(TransportError) as info:
         backend.send(payload, stage="s", prompt_id="p", timeout=1)
@@ -123,6 +218,10 @@ def test_scripted_backend_faults_and_records() -> None:
     assert len(backend.requests) == 3
     picky = ScriptedBackend(["x"], accept_response_format=False)
     with pytest.raises(TransportError) as info:
-        picky.send({**payload, "response_format": {"type": "json_object"}}, stage="s",
-                   prompt_id="p", timeout=1)
+        picky.send(
+            {**payload, "response_format": {"type": "json_object"}},
+            stage="s",
+            prompt_id="p",
+            timeout=1,
+        )
     assert (info.value.status, info.value.retryable) == (400, False)

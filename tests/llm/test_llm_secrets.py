@@ -65,8 +65,9 @@ def test_key_is_nowhere_through_the_cli(tmp_path: Path) -> None:
     run, cache = tmp_path / "run", tmp_path / "cache"
     with fake_openai_server(api_key="sk-expected-by-server-111111") as server:
         server.add("unreachable")
-        env = clean_env(OPENAI_API_KEY=SECRET, OPENAI_BASE_URL=server.base_url,
-                        UNIDOMAIN_CACHE_DIR=str(cache))
+        env = clean_env(
+            OPENAI_API_KEY=SECRET, OPENAI_BASE_URL=server.base_url, UNIDOMAIN_CACHE_DIR=str(cache)
+        )
         proc = run_cli(["llm", "ask", "hi", "--run-dir", str(run), "--json"], env)
     assert proc.returncode == 2
     assert b"Incorrect API key provided: ***" in proc.stderr

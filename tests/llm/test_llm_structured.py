@@ -35,15 +35,20 @@ Let me know if you'd like me to describe the spatial relations as well!"""
 
 def test_fenced_json_with_chatter_comments_and_trailing_commas() -> None:
     data = extract_json(CHATTY)
-    assert data == {"objects": ["red_block", "blue_bowl", "drawer"], "holding": None,
-                    "confidence": 0.82}
+    assert data == {
+        "objects": ["red_block", "blue_bowl", "drawer"],
+        "holding": None,
+        "confidence": 0.82,
+    }
     scene = parse_structured(CHATTY, TypeAdapter(Scene))
     assert scene.objects[1] == "blue_bowl"
 
 
 def test_bare_json_in_prose_skips_brace_prose() -> None:
-    text = ('I will use the format {like this} you asked for. Here it is: {"objects": ["cup"], '
-            '"holding": "cup", "confidence": 1} -- hope this helps.')
+    text = (
+        'I will use the format {like this} you asked for. Here it is: {"objects": ["cup"], '
+        '"holding": "cup", "confidence": 1} -- hope this helps.'
+    )
     assert extract_json(text)["holding"] == "cup"
 
 
@@ -53,14 +58,17 @@ def test_string_with_brackets_and_escapes() -> None:
 
 
 def test_prefers_json_labelled_fence() -> None:
-    text = ("Here is the PDDL fragment:\n```lisp\n(on a b)\n```\nand the answer:\n"
-            "```json\n[\"pick\", \"place\"]\n```")
+    text = (
+        "Here is the PDDL fragment:\n```lisp\n(on a b)\n```\nand the answer:\n"
+        '```json\n["pick", "place"]\n```'
+    )
     assert extract_json(text) == ["pick", "place"]
 
 
 def test_invalid_json_names_line_column_and_quotes_model_text() -> None:
-    text = ('```json\n{\n  "objects": ["cup", "plate"]\n  "holding": null,\n'
-            '  "confidence": 0.5\n}\n```')
+    text = (
+        '```json\n{\n  "objects": ["cup", "plate"]\n  "holding": null,\n  "confidence": 0.5\n}\n```'
+    )
     with pytest.raises(ExtractionError) as info:
         extract_json(text)
     message = str(info.value)

@@ -29,26 +29,71 @@ def by_code(diags: list[Diagnostic], code: str) -> list[Diagnostic]:
 @pytest.mark.parametrize(
     ("body", "code", "severity", "line"),
     [
-        ("(:action a :parameters (?r - robot) :precondition (busy ?r) :effect (free ?r))",
-         "undefined-predicate", "error", 5),
-        ("(:action a :parameters (?r - robot) :precondition (free ?r ?r) :effect (free ?r))",
-         "arity-mismatch", "error", 5),
-        ("(:action a :parameters (?r - robot) :precondition (free ?q) :effect (free ?r))",
-         "undeclared-parameter", "error", 5),
-        ("(:action a :parameters (?r - robot ?x - thing) :precondition (free ?r) "
-         ":effect (not (free ?r)))", "unused-parameter", "warning", 5),
-        ("(:action a :parameters (?r - robot) :precondition (and (free ?r) (not (free ?r))) "
-         ":effect (free ?r))", "contradictory-precondition", "warning", 5),
-        ("(:action a :parameters (?r - robot) :precondition (free ?r) "
-         ":effect (and (free ?r) (not (free ?r))))", "add-delete-conflict", "warning", 5),
-        ("(:action a :parameters (?r - robot) :precondition (and (free ?r) (not (= ?r ?r))) "
-         ":effect (not (free ?r)))", "never-applicable", "warning", 5),
-        ("(:action a :parameters (?r - gadget) :precondition (free ?r) :effect (free ?r))",
-         "undefined-type", "error", 5),
-        ("(:action a :parameters (?r - room) :precondition (free ?r) :effect (free ?r))",
-         "type-mismatch", "warning", 5),
-        ("(:action a :parameters (?r - robot) :precondition (free ?r)\n"
-         " :effect (holding ?r cup))", "undefined-constant", "warning", 6),
+        (
+            "(:action a :parameters (?r - robot) :precondition (busy ?r) :effect (free ?r))",
+            "undefined-predicate",
+            "error",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (free ?r ?r) :effect (free ?r))",
+            "arity-mismatch",
+            "error",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (free ?q) :effect (free ?r))",
+            "undeclared-parameter",
+            "error",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot ?x - thing) :precondition (free ?r) "
+            ":effect (not (free ?r)))",
+            "unused-parameter",
+            "warning",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (and (free ?r) (not (free ?r))) "
+            ":effect (free ?r))",
+            "contradictory-precondition",
+            "warning",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (free ?r) "
+            ":effect (and (free ?r) (not (free ?r))))",
+            "add-delete-conflict",
+            "warning",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (and (free ?r) (not (= ?r ?r))) "
+            ":effect (not (free ?r)))",
+            "never-applicable",
+            "warning",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - gadget) :precondition (free ?r) :effect (free ?r))",
+            "undefined-type",
+            "error",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - room) :precondition (free ?r) :effect (free ?r))",
+            "type-mismatch",
+            "warning",
+            5,
+        ),
+        (
+            "(:action a :parameters (?r - robot) :precondition (free ?r)\n"
+            " :effect (holding ?r cup))",
+            "undefined-constant",
+            "warning",
+            6,
+        ),
     ],
 )
 def test_domain_check_codes(body: str, code: str, severity: str, line: int) -> None:
@@ -67,8 +112,11 @@ def test_clean_domain_has_no_diagnostics() -> None:
 
 
 def test_problem_checks() -> None:
-    dres = parse_domain(HEAD + "(:action pick :parameters (?r - robot) :precondition (free ?r)"
-                        " :effect (not (free ?r))))", "k.pddl")
+    dres = parse_domain(
+        HEAD + "(:action pick :parameters (?r - robot) :precondition (free ?r)"
+        " :effect (not (free ?r))))",
+        "k.pddl",
+    )
     assert isinstance(dres.model, Domain)
     text = """(define (problem p) (:domain other)
   (:objects arm - robot cup - thing kitchen - place)
@@ -86,13 +134,20 @@ def test_problem_checks() -> None:
 
 
 def test_constants_used_by_actions_must_exist_in_problem() -> None:
-    dres = parse_domain(HEAD + "(:action pick :parameters (?r - robot) :precondition (free ?r)"
-                        " :effect (holding ?r cup)))", "k.pddl")
+    dres = parse_domain(
+        HEAD + "(:action pick :parameters (?r - robot) :precondition (free ?r)"
+        " :effect (holding ?r cup)))",
+        "k.pddl",
+    )
     assert isinstance(dres.model, Domain)
-    ok = parse_problem("(define (problem p) (:domain k) (:objects arm - robot cup - thing)"
-                       " (:init (free arm)) (:goal (holding arm cup)))").model
-    bad = parse_problem("(define (problem p) (:domain k) (:objects arm - robot)"
-                        " (:init (free arm)) (:goal (free arm)))").model
+    ok = parse_problem(
+        "(define (problem p) (:domain k) (:objects arm - robot cup - thing)"
+        " (:init (free arm)) (:goal (holding arm cup)))"
+    ).model
+    bad = parse_problem(
+        "(define (problem p) (:domain k) (:objects arm - robot)"
+        " (:init (free arm)) (:goal (free arm)))"
+    ).model
     assert isinstance(ok, Problem) and isinstance(bad, Problem)
     assert not [d for d in check_problem(dres.model, ok) if d.is_error]
     errs = [d for d in check_problem(dres.model, bad) if d.is_error]

@@ -35,7 +35,10 @@ ADDITIONAL_NOTES = "/additional-notes/"
 KNOWN_DEFECTS: dict[str, tuple[str, int, str]] = {
     # `(aircraft?a)` in the precondition of refuel.
     "ipc-downward-benchmarks/zenotravel/domain.pddl": (
-        "whitespace", 35, "missing whitespace before '?' in 'aircraft?a'"),
+        "whitespace",
+        35,
+        "missing whitespace before '?' in 'aircraft?a'",
+    ),
     # `(?obj -ball ?room -room ...)` in the parameters of drop.
     "pddlgym/pddlgym/pddl/easygripper.pddl": ("whitespace", 27, "missing whitespace in '-ball'"),
 }
@@ -64,9 +67,17 @@ def test_corpus_is_discovered(corpus: Any) -> None:
     """Every collection is found, and every problem is paired with a domain."""
     sources = {f.source for f in corpus.files}
     assert sources >= {
-        "ipc-downward-benchmarks", "ipc-potassco", "pddlgym", "alfworld", "llm-plus-p",
-        "llm-world-models-household", "planbench", "ipc2016-unsolvability", "planetarium",
-        "vilain-prodg", "llm-as-pddl-formalizer",
+        "ipc-downward-benchmarks",
+        "ipc-potassco",
+        "pddlgym",
+        "alfworld",
+        "llm-plus-p",
+        "llm-world-models-household",
+        "planbench",
+        "ipc2016-unsolvability",
+        "planetarium",
+        "vilain-prodg",
+        "llm-as-pddl-formalizer",
     }
     assert corpus.orphans == []
     assert len(corpus.domains()) >= 100 and len(corpus.problems()) >= 2000
@@ -75,10 +86,13 @@ def test_corpus_is_discovered(corpus: Any) -> None:
     # The pairing rules: per-problem domains, sibling folders, the GPT-4 problems.
     pairs = {p.problem.rel: p.domain.rel for p in corpus.pairs() if p.problem}
     assert pairs["ipc-downward-benchmarks/psr-small/p02-s5-n1-l3-f30.pddl"].endswith(
-        "p02-domain.pddl")
+        "p02-domain.pddl"
+    )
     assert pairs["ipc-downward-benchmarks/pathways/p03.pddl"].endswith("domain_p03.pddl")
-    assert pairs["pddlgym/pddlgym/pddl/blocks_test/problem10.pddl"] == \
-        "pddlgym/pddlgym/pddl/blocks.pddl"
+    assert (
+        pairs["pddlgym/pddlgym/pddl/blocks_test/problem10.pddl"]
+        == "pddlgym/pddlgym/pddl/blocks.pddl"
+    )
     assert pairs[LLM_IC + "termes/p01.pddl"] == "llm-plus-p/domains/termes/domain.pddl"
 
 
@@ -109,10 +123,11 @@ def test_file_reads_as_expected(corpus_file: Any) -> None:
         expected = sorted((c.line, c.column) for c in outside)
         for result in (strict, lenient):
             unsupported = [d for d in result.diagnostics if d.code == "unsupported"]
-            assert sorted((d.line, d.column) for d in unsupported) == expected, \
-                _show(unsupported)
-            for c, d in zip(sorted(outside, key=lambda c: (c.line, c.column)),
-                            sorted(unsupported, key=lambda d: (d.line, d.column))):
+            assert sorted((d.line, d.column) for d in unsupported) == expected, _show(unsupported)
+            for c, d in zip(
+                sorted(outside, key=lambda c: (c.line, c.column)),
+                sorted(unsupported, key=lambda d: (d.line, d.column)),
+            ):
                 assert c.keyword.lstrip(":") in d.message, (c, str(d))
         return
     if f.rel.startswith(LLM_IC):
@@ -154,12 +169,14 @@ def test_round_trip_keeps_what_equality_ignores(corpus: Any) -> None:
     assert again == dom
     assert isinstance(again, Domain)
     op = again.operators["stack"]
-    again.operators["stack"] = type(op)(op.name, op.parameters, op.precondition,
-                                        op.effect - {next(iter(op.effect))}, op.cost)
+    again.operators["stack"] = type(op)(
+        op.name, op.parameters, op.precondition, op.effect - {next(iter(op.effect))}, op.cost
+    )
     assert again != dom
 
 
 # --- the official buggy / alternative IPC files ----------------------------------------------
+
 
 def _undeclared_init_names(text: str) -> dict[str, int]:
     """Names used in :init that :objects does not declare, with their first line.
@@ -173,7 +190,7 @@ def _undeclared_init_names(text: str) -> dict[str, int]:
     init_start = body.lower().index("(:init")
     goal_start = body.lower().index("(:goal")
     missing: dict[str, int] = {}
-    for m in re.finditer(r"\(([^()]+)\)", body[init_start + 6:goal_start]):
+    for m in re.finditer(r"\(([^()]+)\)", body[init_start + 6 : goal_start]):
         words = m.group(1).split()
         line = body[: init_start + 6 + m.start()].count("\n") + 1
         for w in words[1:]:
@@ -184,20 +201,13 @@ def _undeclared_init_names(text: str) -> dict[str, int]:
 
 BUGGY_IPC: dict[str, str] = {
     # file pattern -> what is wrong with it (README of the domain, and reading the files)
-    "assembly-round-1-adl/additional-notes/instance-*-bug.pddl":
-        "init facts name parts that :objects never declares (fixed in the revised archive)",
-    "assembly-round-1-adl/additional-notes/domain-source-2.pddl":
-        "older ADL version 2 of the domain: action variables (:vars), either-types, quantifiers",
-    "logistics-round-1-adl/additional-notes/domain-incorrect.pddl":
-        "load/unload never update (at ?obj ?loc), and ':domain-axioms' is not a requirement",
-    "movie-round-1-strips/additional-notes/domain-source-2.pddl":
-        "version 2 has an empty conjunction '(and)' as a precondition (legal PDDL)",
-    "mystery-prime-round-*-strips/additional-notes/domain-source-2.pddl":
-        "version 2 lacks the bug fix of version 1: 'drink' allows ?n1 = ?n2",
-    "schedule-adl-*/additional-notes/domain-not-equal.pddl":
-        "alternative with negated equality inside conditional effects (ADL)",
-    "satellite-*/additional-notes/domain-adl.pddl":
-        "the ADL/numeric/temporal alternative the competition omitted",
+    "assembly-round-1-adl/additional-notes/instance-*-bug.pddl": "init facts name parts that :objects never declares (fixed in the revised archive)",
+    "assembly-round-1-adl/additional-notes/domain-source-2.pddl": "older ADL version 2 of the domain: action variables (:vars), either-types, quantifiers",
+    "logistics-round-1-adl/additional-notes/domain-incorrect.pddl": "load/unload never update (at ?obj ?loc), and ':domain-axioms' is not a requirement",
+    "movie-round-1-strips/additional-notes/domain-source-2.pddl": "version 2 has an empty conjunction '(and)' as a precondition (legal PDDL)",
+    "mystery-prime-round-*-strips/additional-notes/domain-source-2.pddl": "version 2 lacks the bug fix of version 1: 'drink' allows ?n1 = ?n2",
+    "schedule-adl-*/additional-notes/domain-not-equal.pddl": "alternative with negated equality inside conditional effects (ADL)",
+    "satellite-*/additional-notes/domain-adl.pddl": "the ADL/numeric/temporal alternative the competition omitted",
 }
 
 
@@ -292,12 +302,21 @@ ALTERNATIVES = {
     # pattern -> the constructs (as our diagnostics name them) that put the file outside
     "schedule-adl-*/additional-notes/domain-not-equal.pddl": {"(forall)", "(when)"},
     "satellite-strips-*/additional-notes/domain-adl.pddl": {"(when)"},
-    "satellite-numeric-*/additional-notes/domain-adl.pddl": {"(>=)", "(decrease)", "(increase)",
-                                                             "(when)"},
+    "satellite-numeric-*/additional-notes/domain-adl.pddl": {
+        "(>=)",
+        "(decrease)",
+        "(increase)",
+        "(when)",
+    },
     "satellite-time-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
     "satellite-complex-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
     "assembly-round-1-adl/additional-notes/domain-source-2.pddl": {
-        "'either'", "(forall)", "(or)", "(when)", "(:vars)"},
+        "'either'",
+        "(forall)",
+        "(or)",
+        "(when)",
+        "(:vars)",
+    },
 }
 
 
@@ -312,8 +331,12 @@ def test_alternative_ipc_domains_are_unsupported(corpus: Any, pattern: str) -> N
             res = parse_domain(f.text, f.rel, lenient=lenient)
             errors = _errors(res)
             assert errors and all(d.code == "unsupported" and d.line for d in errors)
-            named = {m.group(0) for d in errors
-                     for m in [re.search(r"\((:?[a-z<>=-]+)\)|'either'", d.message)] if m}
+            named = {
+                m.group(0)
+                for d in errors
+                for m in [re.search(r"\((:?[a-z<>=-]+)\)|'either'", d.message)]
+                if m
+            }
             assert named == ALTERNATIVES[pattern], f.rel
 
 

@@ -94,6 +94,7 @@ def _names_in(output: str) -> list[str]:
 
 # --- named reasons for disagreements -----------------------------------------------------------
 
+
 def lenient_repair(pair: Any, ours: Ours, fd: Any) -> str | None:
     """LENIENT_REPAIR: we accept only because lenient reading repaired the text (the translator
     has no repairs). Evidence: strict reading rejects, exactly at lines that were repaired."""
@@ -116,11 +117,20 @@ def problem_object_in_action(pair: Any, ours: Ours, fd: Any) -> str | None:
     problem declares it."""
     if ours.verdict is not Verdict.ACCEPT or fd.accepted or ours.problem is None:
         return None
-    warned = {m.group(1) for d in ours.diagnostics if d.code == "undefined-constant"
-              for m in [re.match(r"'([^']+)'", d.message)] if m}
+    warned = {
+        m.group(1)
+        for d in ours.diagnostics
+        if d.code == "undefined-constant"
+        for m in [re.match(r"'([^']+)'", d.message)]
+        if m
+    }
     got = _names_in(fd.output)
-    if "Undefined object" in fd.output and got and got[0] in warned \
-            and got[0] in ours.problem.objects:
+    if (
+        "Undefined object" in fd.output
+        and got
+        and got[0] in warned
+        and got[0] in ours.problem.objects
+    ):
         return "PROBLEM_OBJECT_IN_ACTION"
     return None
 
@@ -132,8 +142,11 @@ def fd_splits_glued_variables(pair: Any, ours: Ours, fd: Any) -> str | None:
     splits the same way) accepts."""
     if ours.verdict is not Verdict.REJECT or not fd.accepted:
         return None
-    if ours.errors and all("missing whitespace before '?'" in d.message for d in ours.errors) \
-            and our_verdict(pair, lenient=True).verdict is Verdict.ACCEPT:
+    if (
+        ours.errors
+        and all("missing whitespace before '?'" in d.message for d in ours.errors)
+        and our_verdict(pair, lenient=True).verdict is Verdict.ACCEPT
+    ):
         return "FD_SPLITS_GLUED_VARIABLES"
     return None
 
@@ -152,16 +165,20 @@ def compare(pair: Any, translator: Any, lenient: bool) -> str:
     assert fd.exit_code in (0, 31, None), f"translator exit {fd.exit_code}:\n{fd.error}"
     if ours.verdict is Verdict.UNSUPPORTED:
         scanned = pair.domain.outside_subset() + (
-            pair.problem.outside_subset() if pair.problem is not None else [])
-        assert scanned, "'unsupported' but the scan finds nothing outside the subset:\n" \
+            pair.problem.outside_subset() if pair.problem is not None else []
+        )
+        assert scanned, (
+            "'unsupported' but the scan finds nothing outside the subset:\n"
             + "\n".join(str(d) for d in ours.errors)
+        )
         return "unsupported"
     if (ours.verdict is Verdict.ACCEPT) == fd.accepted:
         if not fd.accepted:
             # Both reject: the name the translator complains about is one we name too (in an
             # error, or in the warning of PROBLEM_OBJECT_IN_ACTION, where it stops earlier).
-            text = " ".join(d.message for d in ours.diagnostics
-                            if d.is_error or d.code == "undefined-constant")
+            text = " ".join(
+                d.message for d in ours.diagnostics if d.is_error or d.code == "undefined-constant"
+            )
             for name in _names_in(fd.output):
                 assert name in text, f"translator: {fd.error}\nours: {text}"
         return "agree"
@@ -170,9 +187,11 @@ def compare(pair: Any, translator: Any, lenient: bool) -> str:
         if named:
             return named
     ours_text = "\n".join(str(d) for d in ours.errors) or "(no errors)"
-    pytest.fail(f"{mode}: we say {ours.verdict.value}, the translator says "
-                f"{'accept' if fd.accepted else 'reject'}\nours:\n{ours_text}\n"
-                f"translator:\n{fd.error}")
+    pytest.fail(
+        f"{mode}: we say {ours.verdict.value}, the translator says "
+        f"{'accept' if fd.accepted else 'reject'}\nours:\n{ours_text}\n"
+        f"translator:\n{fd.error}"
+    )
 
 
 def test_reader_agrees_with_translator(corpus_pair: Any, translator: Any) -> None:
@@ -190,18 +209,20 @@ def test_reader_agrees_with_translator_full_sweep(corpus_pair: Any, translator: 
 
 # The disagreements we know of, by pair: (lenient reason, strict reason); None means agreement.
 EXPECTED_DISAGREEMENTS = {
-    "ipc-downward-benchmarks/zenotravel/p01.pddl+domain.pddl":
-        (None, "FD_SPLITS_GLUED_VARIABLES"),
-    "pddlgym/pddlgym/pddl/easygripper/prob00.pddl+pddlgym/pddlgym/pddl/easygripper.pddl":
-        ("LENIENT_REPAIR", None),
-    "llm-plus-p/domains/tyreworld/p01.pddl+domain.pddl":
-        ("PROBLEM_OBJECT_IN_ACTION", "PROBLEM_OBJECT_IN_ACTION"),
+    "ipc-downward-benchmarks/zenotravel/p01.pddl+domain.pddl": (None, "FD_SPLITS_GLUED_VARIABLES"),
+    "pddlgym/pddlgym/pddl/easygripper/prob00.pddl+pddlgym/pddlgym/pddl/easygripper.pddl": (
+        "LENIENT_REPAIR",
+        None,
+    ),
+    "llm-plus-p/domains/tyreworld/p01.pddl+domain.pddl": (
+        "PROBLEM_OBJECT_IN_ACTION",
+        "PROBLEM_OBJECT_IN_ACTION",
+    ),
 }
 
 
 @pytest.mark.parametrize("pair_id", sorted(EXPECTED_DISAGREEMENTS))
-def test_known_disagreements_are_what_they_are(corpus: Any, translator: Any,
-                                               pair_id: str) -> None:
+def test_known_disagreements_are_what_they_are(corpus: Any, translator: Any, pair_id: str) -> None:
     """Each kind of disagreement occurs where we know it does, for the reason we say."""
     (pair,) = [p for p in corpus.pairs() if p.id == pair_id]
     got = tuple(compare(pair, translator, lenient) for lenient in (True, False))
@@ -210,6 +231,7 @@ def test_known_disagreements_are_what_they_are(corpus: Any, translator: Any,
 
 
 # --- content: our model against the translator's own parse -----------------------------------
+
 
 def _fd_literals(cond: Any) -> set[tuple[str, tuple[str, ...], bool]]:
     from fast_downward.translate import pddl
@@ -250,22 +272,33 @@ def translator_model(domain_text: str, problem_text: str) -> dict[str, Any]:
     return {
         "types": {t.name: t.basetype_name for t in task.types if t.name != "object"},
         "objects": {o.name: o.type_name for o in task.objects},
-        "predicates": {p.name: tuple(a.type_name for a in p.arguments)
-                       for p in task.predicates if p.name != "="},
+        "predicates": {
+            p.name: tuple(a.type_name for a in p.arguments)
+            for p in task.predicates
+            if p.name != "="
+        },
         "actions": {
             a.name: (
                 tuple((p.name, p.type_name) for p in a.parameters),
                 _fd_literals(a.precondition),
-                {(e.literal.predicate, tuple(e.literal.args), not e.literal.negated)
-                 for e in a.effects},
+                {
+                    (e.literal.predicate, tuple(e.literal.args), not e.literal.negated)
+                    for e in a.effects
+                },
                 _fd_cost(a),
             )
             for a in task.actions
         },
-        "init": {(a.predicate, tuple(a.args)) for a in task.init
-                 if isinstance(a, pddl.Atom) and a.predicate != "="},
-        "function_values": {(a.fluent.symbol, tuple(a.fluent.args)): a.expression.value
-                            for a in task.init if isinstance(a, pddl.Assign)},
+        "init": {
+            (a.predicate, tuple(a.args))
+            for a in task.init
+            if isinstance(a, pddl.Atom) and a.predicate != "="
+        },
+        "function_values": {
+            (a.fluent.symbol, tuple(a.fluent.args)): a.expression.value
+            for a in task.init
+            if isinstance(a, pddl.Assign)
+        },
         "goal": _fd_literals(task.goal),
     }
 
@@ -277,12 +310,18 @@ def our_model(dom: Domain, prob: Problem) -> dict[str, Any]:
         adds = {lit.atom for lit in op.effect if lit.positive}
         # The translator keeps the add of an atom that is both added and deleted
         # (add-after-delete), and drops actions without effects.
-        effect = {(lit.predicate, lit.args, lit.positive) for lit in op.effect
-                  if lit.positive or lit.atom not in adds}
+        effect = {
+            (lit.predicate, lit.args, lit.positive)
+            for lit in op.effect
+            if lit.positive or lit.atom not in adds
+        }
         if not effect:
             continue
-        cost = op.cost if isinstance(op.cost, int) or op.cost is None else (
-            op.cost.predicate, op.cost.args)
+        cost = (
+            op.cost
+            if isinstance(op.cost, int) or op.cost is None
+            else (op.cost.predicate, op.cost.args)
+        )
         actions[op.name] = (
             tuple((p.name, p.type) for p in op.parameters),
             {(lit.predicate, lit.args, lit.positive) for lit in op.precondition},

@@ -53,8 +53,15 @@ def test_llm_answer_with_prose_and_fences_reads_with_warnings_only() -> None:
     res = parse_domain(text, "answer.txt")
     assert res.ok, [str(d) for d in res.diagnostics]
     got = set(codes(res))
-    assert {"repair-prose", "repair-fence", "repair-whitespace", "undeclared-predicate",
-            "missing-requirements", "repair-typed-atom", "untyped-parameter"} <= got
+    assert {
+        "repair-prose",
+        "repair-fence",
+        "repair-whitespace",
+        "undeclared-predicate",
+        "missing-requirements",
+        "repair-typed-atom",
+        "untyped-parameter",
+    } <= got
     assert isinstance(res.model, Domain)
     dom = res.model
     # undeclared predicates are declared with the arity they are used with
@@ -139,7 +146,8 @@ def test_duplicate_actions_and_sections() -> None:
     assert {"repair-duplicate-section", "repair-duplicate-action"} <= set(codes(res))
     strict = parse_domain(text, lenient=False)
     assert {d.code for d in strict.diagnostics if d.is_error} == {
-        "duplicate-section", "duplicate-action"
+        "duplicate-section",
+        "duplicate-action",
     }
 
 

@@ -49,8 +49,12 @@ def test_output_does_not_depend_on_declaration_order() -> None:
 def test_untyped_group_in_the_middle_keeps_its_type() -> None:
     params = (TypedName("?a"), TypedName("?b", "block"), TypedName("?c"))
     assert typed_names(params) == "?a - object ?b - block ?c"
-    dom = Domain("d", frozenset({":strips", ":typing"}), {"block": "object"},
-                 predicates={"p": Predicate("p", params)})
+    dom = Domain(
+        "d",
+        frozenset({":strips", ":typing"}),
+        {"block": "object"},
+        predicates={"p": Predicate("p", params)},
+    )
     again = parse_domain(write_domain(dom)).model
     assert isinstance(again, Domain)
     assert again.predicates["p"].types == ("object", "block", "object")
@@ -70,24 +74,36 @@ def test_problem_round_trip_with_costs() -> None:
     assert out.index("(= (total-cost) 0)") < out.index("(clear a)")
 
 
-atoms = st.builds(lambda p, xs: Atom(p, tuple(xs)), st.sampled_from(["p", "q"]),
-                  st.lists(st.sampled_from(["?x", "?y"]), min_size=2, max_size=2))
+atoms = st.builds(
+    lambda p, xs: Atom(p, tuple(xs)),
+    st.sampled_from(["p", "q"]),
+    st.lists(st.sampled_from(["?x", "?y"]), min_size=2, max_size=2),
+)
 literals = st.builds(Literal, atoms, st.booleans())
 
 
 @settings(max_examples=60, deadline=None)
-@given(pre=st.frozensets(literals, max_size=5), eff=st.frozensets(literals, max_size=5),
-       cost=st.one_of(st.none(), st.integers(0, 9)))
-def test_random_operators_round_trip(pre: frozenset[Literal], eff: frozenset[Literal],
-                                     cost: int | None) -> None:
+@given(
+    pre=st.frozensets(literals, max_size=5),
+    eff=st.frozensets(literals, max_size=5),
+    cost=st.one_of(st.none(), st.integers(0, 9)),
+)
+def test_random_operators_round_trip(
+    pre: frozenset[Literal], eff: frozenset[Literal], cost: int | None
+) -> None:
     params = (TypedName("?x", "t"), TypedName("?y"))
     preds = {n: Predicate(n, (TypedName("?a"), TypedName("?b"))) for n in ("p", "q")}
     reqs = {":strips", ":typing", ":negative-preconditions"}
     if cost is not None:
         reqs.add(":action-costs")
-    dom = Domain("r", frozenset(reqs), {"t": "object"}, predicates=preds,
-                 functions={"total-cost": Predicate("total-cost")} if cost is not None else {},
-                 operators={"o": Operator("o", params, pre, eff, cost)})
+    dom = Domain(
+        "r",
+        frozenset(reqs),
+        {"t": "object"},
+        predicates=preds,
+        functions={"total-cost": Predicate("total-cost")} if cost is not None else {},
+        operators={"o": Operator("o", params, pre, eff, cost)},
+    )
     text = write_domain(dom)
     back = parse_domain(text, lenient=False)
     assert back.ok, [str(d) for d in back.diagnostics]

@@ -106,6 +106,7 @@ def test_small_tasks_solve_full_sweep(small_task: Any) -> None:
 
 # --- PlanBench blocksworld: optimal plan lengths ---------------------------------------------
 
+
 def _cost_rows() -> list[dict[str, str]]:
     if not COSTS_CSV.is_file():
         return []
@@ -115,8 +116,9 @@ def _cost_rows() -> list[dict[str, str]]:
 
 ROWS = _cost_rows()
 # Every 33rd task, plus the two longest plans: 17 tasks across the cost range.
-SAMPLE = sorted({*range(0, len(ROWS), 33),
-                 *sorted(range(len(ROWS)), key=lambda i: -int(ROWS[i]["cost"]))[:2]})
+SAMPLE = sorted(
+    {*range(0, len(ROWS), 33), *sorted(range(len(ROWS)), key=lambda i: -int(ROWS[i]["cost"]))[:2]}
+)
 
 
 def _row_id(row: dict[str, str]) -> str:
@@ -142,8 +144,11 @@ def _check_optimal(row: dict[str, str]) -> None:
     assert len(result.plan) == int(row["cost"]) == result.cost
 
 
-@pytest.mark.parametrize("index", SAMPLE if ROWS else [-1],
-                         ids=[_row_id(ROWS[i]) for i in SAMPLE] if ROWS else ["missing"])
+@pytest.mark.parametrize(
+    "index",
+    SAMPLE if ROWS else [-1],
+    ids=[_row_id(ROWS[i]) for i in SAMPLE] if ROWS else ["missing"],
+)
 def test_planbench_optimal_lengths_sample(index: int) -> None:
     """A* with LM-cut finds plans of exactly the optimal length in the index."""
     if index < 0:
@@ -172,8 +177,7 @@ def test_planbench_gold_plans_validate() -> None:
         number = re.search(r"instance-(\d+)", row["problem"])
         assert number is not None
         instance = int(number.group(1))
-        text = re.sub(r"\b(\w+)\b", lambda m: colours.get(m.group(1), m.group(1)),
-                      gold[instance])
+        text = re.sub(r"\b(\w+)\b", lambda m: colours.get(m.group(1), m.group(1)), gold[instance])
         plan = parse_plan(text)
         prob = parse_problem((DATA_DIR / row["problem"]).read_text(), lenient=False).model
         assert isinstance(prob, Problem)
@@ -202,14 +206,16 @@ UNSOLVABLE_TASKS = [
 ]
 
 
-@pytest.mark.parametrize(("domain", "problem"), UNSOLVABLE_TASKS,
-                         ids=[p for _, p in UNSOLVABLE_TASKS])
+@pytest.mark.parametrize(
+    ("domain", "problem"), UNSOLVABLE_TASKS, ids=[p for _, p in UNSOLVABLE_TASKS]
+)
 def test_ipc2016_unsolvable_tasks_are_unsolvable(domain: str, problem: str) -> None:
     """The unsolvability-track tasks come back `unsolvable` (exit 1 in the CLI), with no plan."""
     if not UNSOLVABLE.is_dir():
         pytest.skip(f"{UNSOLVABLE} not found")
-    result = solve_files(UNSOLVABLE / domain, UNSOLVABLE / problem, "astar-blind",
-                         Limits(time_s=60, memory_mb=2048))
+    result = solve_files(
+        UNSOLVABLE / domain, UNSOLVABLE / problem, "astar-blind", Limits(time_s=60, memory_mb=2048)
+    )
     assert result.status is PlanStatus.UNSOLVABLE, result.reason
     assert result.plan is None and result.cost is None
     assert result.exit_code in (10, 11, 12)
@@ -219,9 +225,12 @@ def test_ipc2016_unsolvable_tasks_are_unsolvable(domain: str, problem: str) -> N
 @pytest.mark.slow
 def test_out_of_reach_unsolvable_task_is_never_solved() -> None:
     """bag-gripper/prob03 within 20 s: a limit is reported, not a plan."""
-    result = solve_files(UNSOLVABLE / "bag-gripper/domain.pddl",
-                         UNSOLVABLE / "bag-gripper/prob03.pddl", "astar-blind",
-                         Limits(time_s=20, memory_mb=2048))
+    result = solve_files(
+        UNSOLVABLE / "bag-gripper/domain.pddl",
+        UNSOLVABLE / "bag-gripper/prob03.pddl",
+        "astar-blind",
+        Limits(time_s=20, memory_mb=2048),
+    )
     assert result.status in (PlanStatus.TIMEOUT, PlanStatus.MEMOUT), result.reason
     assert not result.status.solved and result.plan is None
 

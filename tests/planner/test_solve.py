@@ -47,8 +47,9 @@ def test_exit_code_mapping(code: int, has_plan: bool, optimal: bool, status: Pla
 
 
 def test_paper_eight_block_task_is_24_steps_optimal() -> None:
-    res = solve_files(BLOCKS / "domain.pddl", BLOCKS / "eight-blocks.pddl", "astar-lmcut",
-                      Limits(time_s=60))
+    res = solve_files(
+        BLOCKS / "domain.pddl", BLOCKS / "eight-blocks.pddl", "astar-lmcut", Limits(time_s=60)
+    )
     assert res.status is PlanStatus.SOLVED_OPTIMALLY
     assert res.plan is not None and len(res.plan) == 24 and res.cost == 24
     assert res.planner["name"] == "fast-downward" and res.planner["search"] == "astar(lmcut())"
@@ -97,8 +98,10 @@ def test_timeout_with_no_plan_is_timeout() -> None:
 
 def test_input_errors_do_not_reach_the_planner(tmp_path: Path) -> None:
     prob = tmp_path / "p.pddl"
-    prob.write_text("(define (problem p) (:domain blocks) (:objects a - block)"
-                    " (:init (ontable a) (clear a) (handempty)) (:goal (on a zz)))")
+    prob.write_text(
+        "(define (problem p) (:domain blocks) (:objects a - block)"
+        " (:init (ontable a) (clear a) (handempty)) (:goal (on a zz)))"
+    )
     res = solve_files(BLOCKS / "domain.pddl", prob, planner=_LyingPlanner("(x)"))
     assert res.status is PlanStatus.INPUT_ERROR
     assert any(d.code == "undefined-object" for d in res.diagnostics)
@@ -108,9 +111,11 @@ def _tower_problem(n: int) -> str:
     blocks = [f"b{i}" for i in range(n)]
     on = " ".join(f"(on {a} {b})" for a, b in itertools.pairwise(blocks))
     goal = " ".join(f"(on {b} {a})" for a, b in itertools.pairwise(blocks))
-    return (f"(define (problem tower) (:domain blocks) (:objects {' '.join(blocks)} - block)"
-            f" (:init (handempty) (clear b0) (ontable {blocks[-1]}) {on})"
-            f" (:goal (and {goal})))")
+    return (
+        f"(define (problem tower) (:domain blocks) (:objects {' '.join(blocks)} - block)"
+        f" (:init (handempty) (clear b0) (ontable {blocks[-1]}) {on})"
+        f" (:goal (and {goal})))"
+    )
 
 
 @pytest.mark.parametrize("limit", [1.0, 2.0])

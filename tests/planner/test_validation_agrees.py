@@ -78,8 +78,10 @@ def replay(domain: Domain, problem: Problem, steps: tuple[PlanStep, ...]) -> Out
         op = domain.operators.get(step.operator)
         if op is None or len(step.args) != len(op.parameters):
             return Outcome("step", i)
-        if any(a not in objects or p.type not in _ancestors(domain, objects[a])
-               for a, p in zip(step.args, op.parameters)):
+        if any(
+            a not in objects or p.type not in _ancestors(domain, objects[a])
+            for a, p in zip(step.args, op.parameters)
+        ):
             return Outcome("step", i)
         bind = dict(zip(op.parameter_names, step.args))
 
@@ -102,13 +104,18 @@ def replay(domain: Domain, problem: Problem, steps: tuple[PlanStep, ...]) -> Out
         elif isinstance(op.cost, int):
             cost += op.cost
         elif op.cost is not None:
-            key = next(a for a in problem.function_values
-                       if a.predicate == op.cost.predicate and a.args == ground(op.cost.args))
+            key = next(
+                a
+                for a in problem.function_values
+                if a.predicate == op.cost.predicate and a.args == ground(op.cost.args)
+            )
             cost += problem.function_values[key]
     unmet = frozenset(
-        (g.predicate, g.args, g.positive) for g in problem.goal
-        if ((g.args[0] == g.args[1]) if g.predicate == "=" else
-            (g.predicate, g.args) in state) != g.positive)
+        (g.predicate, g.args, g.positive)
+        for g in problem.goal
+        if ((g.args[0] == g.args[1]) if g.predicate == "=" else (g.predicate, g.args) in state)
+        != g.positive
+    )
     if unmet:
         return Outcome("goal", len(steps), unmet=unmet)
     return Outcome("valid", len(steps), cost=cost)
@@ -116,24 +123,31 @@ def replay(domain: Domain, problem: Problem, steps: tuple[PlanStep, ...]) -> Out
 
 def _as_outcome(result: ValidationResult, steps: int) -> Outcome:
     if result.failure is not None:
-        false = frozenset((x.predicate, x.args, x.positive)
-                          for x in result.failure.false_preconditions)
+        false = frozenset(
+            (x.predicate, x.args, x.positive) for x in result.failure.false_preconditions
+        )
         return Outcome("step", result.failure.index, false or None)
     if not result.valid:
-        return Outcome("goal", steps,
-                       unmet=frozenset((g.predicate, g.args, g.positive)
-                                       for g in result.unmet_goals))
+        return Outcome(
+            "goal",
+            steps,
+            unmet=frozenset((g.predicate, g.args, g.positive) for g in result.unmet_goals),
+        )
     return Outcome("valid", steps, cost=result.cost)
 
 
-def mutations(domain: Domain, problem: Problem, plan: Plan,
-              rng: random.Random) -> list[tuple[str, tuple[PlanStep, ...]]]:
+def mutations(
+    domain: Domain, problem: Problem, plan: Plan, rng: random.Random
+) -> list[tuple[str, tuple[PlanStep, ...]]]:
     """Every single-step drop, every adjacent swap, per step one changed argument, and per step
     two arguments made equal (in place, and inserted as an extra step)."""
     steps = plan.steps
-    out = [(f"drop {k + 1}", steps[:k] + steps[k + 1:]) for k in range(len(steps))]
-    out += [(f"swap {k + 1},{k + 2}", (*steps[:k], steps[k + 1], steps[k], *steps[k + 2:]))
-            for k in range(len(steps) - 1) if steps[k] != steps[k + 1]]
+    out = [(f"drop {k + 1}", steps[:k] + steps[k + 1 :]) for k in range(len(steps))]
+    out += [
+        (f"swap {k + 1},{k + 2}", (*steps[:k], steps[k + 1], steps[k], *steps[k + 2 :]))
+        for k in range(len(steps) - 1)
+        if steps[k] != steps[k + 1]
+    ]
     objects = {**domain.constants, **problem.objects}
     for k, step in enumerate(steps):
         op = domain.operators[step.operator]
@@ -141,20 +155,33 @@ def mutations(domain: Domain, problem: Problem, plan: Plan,
         if j is None:
             continue
         want = op.parameters[j].type
-        others = sorted(o for o, t in objects.items()
-                        if o != step.args[j] and want in _ancestors(domain, t))
+        others = sorted(
+            o for o, t in objects.items() if o != step.args[j] and want in _ancestors(domain, t)
+        )
         if others:
-            args = (*step.args[:j], rng.choice(others), *step.args[j + 1:])
-            out.append((f"change step {k + 1} arg {j + 1}",
-                        (*steps[:k], PlanStep(step.operator, args), *steps[k + 1:])))
+            args = (*step.args[:j], rng.choice(others), *step.args[j + 1 :])
+            out.append(
+                (
+                    f"change step {k + 1} arg {j + 1}",
+                    (*steps[:k], PlanStep(step.operator, args), *steps[k + 1 :]),
+                )
+            )
         # Two parameters bound to the same object (e.g. move from a room to itself): an atom
         # is then both deleted and added, where only delete-then-add semantics keeps it.
-        for i, j in ((i, j) for i in range(len(step.args)) for j in range(len(step.args))
-                     if i != j and step.args[i] != step.args[j]):
+        for i, j in (
+            (i, j)
+            for i in range(len(step.args))
+            for j in range(len(step.args))
+            if i != j and step.args[i] != step.args[j]
+        ):
             if op.parameters[j].type in _ancestors(domain, objects[step.args[i]]):
-                same = PlanStep(step.operator, (*step.args[:j], step.args[i], *step.args[j + 1:]))
-                out.append((f"step {k + 1} arg {j + 1} := arg {i + 1}",
-                            (*steps[:k], same, *steps[k + 1:])))
+                same = PlanStep(step.operator, (*step.args[:j], step.args[i], *step.args[j + 1 :]))
+                out.append(
+                    (
+                        f"step {k + 1} arg {j + 1} := arg {i + 1}",
+                        (*steps[:k], same, *steps[k + 1 :]),
+                    )
+                )
                 # ... and inserted before step k, where it is often an applicable no-op.
                 out.append((f"insert {same} before step {k + 1}", (*steps[:k], same, *steps[k:])))
                 break
@@ -184,8 +211,9 @@ def test_plans_validate_and_mutations_fail_where_replay_says(
     assert result.plan is not None
     check = validate_plan(dom, prob, result.plan)
     assert check.valid, check.message
-    assert replay(dom, prob, result.plan.steps) == Outcome("valid", len(result.plan),
-                                                            cost=check.cost)
+    assert replay(dom, prob, result.plan.steps) == Outcome(
+        "valid", len(result.plan), cost=check.cost
+    )
     reported = re.search(r"Plan cost: (\d+)", result.search_log)
     assert reported is not None and int(reported.group(1)) == result.cost == check.cost
     if result.status is PlanStatus.SOLVED_OPTIMALLY:

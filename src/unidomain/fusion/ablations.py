@@ -5,12 +5,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, Protocol
 
+from unidomain.domains.meta import DomainMeta
 from unidomain.errors import InputError
 from unidomain.fusion.atomic import AtomicDomain, default_meta
 from unidomain.fusion.embeddings import Embedder, similarity
-from unidomain.fusion.judges import prompt_template
 from unidomain.fusion.merge import FusedDomain
-from unidomain.fusion.meta import DomainMeta
 from unidomain.fusion.normalize import humanize
 from unidomain.fusion.unify import unify
 from unidomain.pddl.checks import check_domain
@@ -18,6 +17,7 @@ from unidomain.pddl.diagnostics import has_errors
 from unidomain.pddl.model import Domain
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain
+from unidomain.prompts import load_prompt
 
 MODES = ("tree", "none", "union", "oneshot")
 
@@ -30,8 +30,7 @@ class TextLLM(Protocol):
         ...
 
 
-def no_fusion(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder
-              ) -> AtomicDomain:
+def no_fusion(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder) -> AtomicDomain:
     """The single atomic domain whose instruction is closest to the task class."""
     ordered = sorted(atomics, key=lambda a: a.id)
     texts = [a.instruction or humanize(a.id) for a in ordered]
@@ -45,14 +44,15 @@ def naive_union(atomics: Sequence[AtomicDomain], name: str = "union") -> FusedDo
     return unify(list(atomics), name)
 
 
-def one_shot(atomics: Sequence[AtomicDomain], client: TextLLM, name: str = "oneshot"
-             ) -> tuple[Domain, DomainMeta]:
+def one_shot(
+    atomics: Sequence[AtomicDomain], client: TextLLM, name: str = "oneshot"
+) -> tuple[Domain, DomainMeta]:
     """Ask the LLM to merge every atomic domain in one answer (the baseline the tree beats)."""
     from unidomain.llm.structured import extract_pddl
 
     ordered = sorted(atomics, key=lambda a: a.id)
     body = "\n\n".join(f"; {a.id}\n{write_domain(a.domain)}" for a in ordered)
-    prompt = prompt_template("fusion_oneshot.txt").format(count=len(ordered), domains=body)
+    prompt = load_prompt("fusion_oneshot.txt").format(count=len(ordered), domains=body)
     answer = client.complete(prompt, stage="fusion_judge", prompt_id="fusion_oneshot")
     text = extract_pddl(answer.text, "domain")
     res = parse_domain(text, "<one-shot answer>", lenient=True)

@@ -14,13 +14,14 @@ from typing import Any
 
 from pydantic import BaseModel
 
+from unidomain.domains.meta import GROUPS, SKILLS, DomainMeta, OperatorInfo, PredicateInfo, Skill
 from unidomain.fusion.grouping import Grouper, HeuristicGrouper
-from unidomain.fusion.judges import StructuredLLM, prompt_template
-from unidomain.fusion.meta import GROUPS, SKILLS, DomainMeta, OperatorInfo, PredicateInfo, Skill
+from unidomain.fusion.judges import StructuredLLM
 from unidomain.fusion.skills import HeuristicAnnotator, SkillAnnotator
 from unidomain.llm.errors import StructuredOutputError
 from unidomain.pddl.model import Domain, Operator
 from unidomain.pddl.writer import operator_text, predicate_text
+from unidomain.prompts import load_prompt
 
 ANNOTATORS = ("heuristic", "llm")
 
@@ -52,8 +53,7 @@ class ItemRecord:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form (the reason only for fallbacks)."""
-        out: dict[str, Any] = {"name": self.name, "source": self.source.value,
-                               "value": self.value}
+        out: dict[str, Any] = {"name": self.name, "source": self.source.value, "value": self.value}
         if self.reason:
             out["reason"] = self.reason
         return out
@@ -84,11 +84,16 @@ class AnnotationReport:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form, items sorted by name."""
-        return {"kind": self.kind, "domain": self.domain, "status": self.status.value,
-                "attempts": self.attempts, "from_llm": len(self.items) - len(self.fallbacks),
-                "fallbacks": len(self.fallbacks),
-                "items": [r.to_json() for r in sorted(self.items, key=lambda r: r.name)],
-                "ignored": sorted(self.ignored)}
+        return {
+            "kind": self.kind,
+            "domain": self.domain,
+            "status": self.status.value,
+            "attempts": self.attempts,
+            "from_llm": len(self.items) - len(self.fallbacks),
+            "fallbacks": len(self.fallbacks),
+            "items": [r.to_json() for r in sorted(self.items, key=lambda r: r.name)],
+            "ignored": sorted(self.ignored),
+        }
 
 
 class GroupingAnswer(BaseModel):
@@ -113,8 +118,7 @@ class SkillAnswer(BaseModel):
 
 def _usage_text(domain: Domain, name: str) -> str:
     """Which actions need, make true and make false a predicate (what the model groups by)."""
-    uses: dict[str, set[str]] = {"needed by": set(), "made true by": set(),
-                                 "made false by": set()}
+    uses: dict[str, set[str]] = {"needed by": set(), "made true by": set(), "made false by": set()}
     for op in domain.operators.values():
         if any(lit.predicate == name for lit in op.precondition):
             uses["needed by"].add(op.name)
@@ -127,17 +131,21 @@ def _usage_text(domain: Domain, name: str) -> str:
 
 def grouping_prompt(domain: Domain) -> str:
     """The grouping prompt for all predicates of a domain."""
-    lines = [f"- {predicate_text(p, True)}: {_usage_text(domain, n)}"
-             for n, p in sorted(domain.predicates.items())]
-    return prompt_template("fusion_grouping.txt").format(domain=domain.name,
-                                                         predicates="\n".join(lines))
+    lines = [
+        f"- {predicate_text(p, True)}: {_usage_text(domain, n)}"
+        for n, p in sorted(domain.predicates.items())
+    ]
+    return load_prompt("fusion_grouping.txt").format(
+        domain=domain.name, predicates="\n".join(lines)
+    )
 
 
 def skills_prompt(domain: Domain) -> str:
     """The skill annotation prompt for all operators of a domain."""
     ops = "\n\n".join(operator_text(op, True) for _, op in sorted(domain.operators.items()))
-    return prompt_template("fusion_skills.txt").format(
-        domain=domain.name, skills=", ".join(SKILLS), operators=ops)
+    return load_prompt("fusion_skills.txt").format(
+        domain=domain.name, skills=", ".join(SKILLS), operators=ops
+    )
 
 
 def _keyed(answer: dict[str, Any], known: set[str], report: AnnotationReport) -> dict[str, Any]:
@@ -153,8 +161,14 @@ def _keyed(answer: dict[str, Any], known: set[str], report: AnnotationReport) ->
     return out
 
 
-def _ask(client: StructuredLLM, prompt: str, schema: type[BaseModel], stage: str,
-         prompt_id: str, report: AnnotationReport) -> Any | None:
+def _ask(
+    client: StructuredLLM,
+    prompt: str,
+    schema: type[BaseModel],
+    stage: str,
+    prompt_id: str,
+    report: AnnotationReport,
+) -> Any | None:
     """The validated answer, or None (report marked failed) when the model gave none usable."""
     try:
         result = client.complete_json(prompt, schema, stage=stage, prompt_id=prompt_id)
@@ -221,8 +235,14 @@ class LLMGrouper:
             report.finish()
             return {}
         fallback = self.fallback.groups(domain)
-        answer = _ask(self.client, grouping_prompt(domain), GroupingAnswer, self.stage,
-                      "fusion_grouping", report)
+        answer = _ask(
+            self.client,
+            grouping_prompt(domain),
+            GroupingAnswer,
+            self.stage,
+            "fusion_grouping",
+            report,
+        )
         given = _keyed(answer.groups, set(domain.predicates), report) if answer else {}
         out: dict[str, str] = {}
         for name in sorted(domain.predicates):
@@ -259,8 +279,9 @@ class LLMSkillAnnotator:
             report.finish()
             return {}
         fallback = self.fallback.skills(domain)
-        answer = _ask(self.client, skills_prompt(domain), SkillAnswer, self.stage,
-                      "fusion_skills", report)
+        answer = _ask(
+            self.client, skills_prompt(domain), SkillAnswer, self.stage, "fusion_skills", report
+        )
         given = _keyed(answer.operators, set(domain.operators), report) if answer else {}
         out: dict[str, Skill | None] = {}
         for name, op in sorted(domain.operators.items()):
@@ -275,8 +296,7 @@ class LLMSkillAnnotator:
                 report.items.append(ItemRecord(name, Source.LLM, _skill_json(skill)))
             else:
                 out[name] = fallback.get(name)
-                report.items.append(ItemRecord(name, Source.FALLBACK,
-                                               _skill_json(out[name]), why))
+                report.items.append(ItemRecord(name, Source.FALLBACK, _skill_json(out[name]), why))
         report.finish()
         return out
 
@@ -319,8 +339,9 @@ class KnownSkills:
         return out
 
 
-def annotate_meta(domain: Domain, meta: DomainMeta, grouper: Grouper,
-                  annotator: SkillAnnotator) -> DomainMeta:
+def annotate_meta(
+    domain: Domain, meta: DomainMeta, grouper: Grouper, annotator: SkillAnnotator
+) -> DomainMeta:
     """`meta` with every group and skill replaced by the annotators' (sources kept)."""
     groups = grouper.groups(domain)
     skills = annotator.skills(domain)
@@ -334,8 +355,9 @@ def annotate_meta(domain: Domain, meta: DomainMeta, grouper: Grouper,
     return out
 
 
-def llm_annotate(domain: Domain, meta: DomainMeta, client: StructuredLLM
-                 ) -> tuple[DomainMeta, list[AnnotationReport]]:
+def llm_annotate(
+    domain: Domain, meta: DomainMeta, client: StructuredLLM
+) -> tuple[DomainMeta, list[AnnotationReport]]:
     """Re-annotate a domain's metadata by LLM; items the model gets wrong keep `meta`'s value."""
     grouper = LLMGrouper(client, KnownGroups(meta))
     annotator = LLMSkillAnnotator(client, KnownSkills(meta))

@@ -2,30 +2,26 @@
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from unidomain.errors import InputError
-from unidomain.fusion.grouping import HeuristicGrouper
-from unidomain.fusion.meta import (
+from unidomain.domains.folder import (
+    DOMAIN_FILENAME,
+    is_domain_folder,
+    read_domain_folder,
+)
+from unidomain.domains.meta import (
     META_FILENAME,
     DomainMeta,
     OperatorInfo,
     PredicateInfo,
     Skill,
-    read_meta,
     source_ref,
 )
+from unidomain.errors import InputError
+from unidomain.fusion.grouping import HeuristicGrouper
 from unidomain.fusion.skills import annotate
-from unidomain.pddl.checks import check_domain
-from unidomain.pddl.diagnostics import has_errors
 from unidomain.pddl.model import Domain, Problem
-from unidomain.pddl.reader import parse_domain, parse_problem, read_text
-
-DOMAIN_FILENAME = "domain.pddl"
-INSTRUCTION_FILENAME = "instruction.txt"
-TESTS_DIRNAME = "tests"
 
 
 @dataclass
@@ -48,8 +44,9 @@ def default_meta(domain_id: str, domain: Domain) -> DomainMeta:
     for name in sorted(domain.predicates):
         meta.predicates[name] = PredicateInfo(groups.get(name), [source_ref(domain_id, name)])
     for name in sorted(domain.operators):
-        meta.operators[name] = OperatorInfo(annotate(domain.operators[name], domain),
-                                            [source_ref(domain_id, name)])
+        meta.operators[name] = OperatorInfo(
+            annotate(domain.operators[name], domain), [source_ref(domain_id, name)]
+        )
     return meta
 
 
@@ -61,9 +58,13 @@ def _complete_meta(domain_id: str, domain: Domain, meta: DomainMeta, path: Path)
     """
     meta = DomainMeta(
         {k.lower(): v for k, v in meta.predicates.items()},
-        {k.lower(): OperatorInfo(v.skill and Skill(v.skill.verb, _low(v.skill.object),
-                                                   _low(v.skill.target)), v.sources)
-         for k, v in meta.operators.items()},
+        {
+            k.lower(): OperatorInfo(
+                v.skill and Skill(v.skill.verb, _low(v.skill.object), _low(v.skill.target)),
+                v.sources,
+            )
+            for k, v in meta.operators.items()
+        },
     )
     extra_p = sorted(set(meta.predicates) - set(domain.predicates))
     extra_o = sorted(set(meta.operators) - set(domain.operators))
@@ -74,11 +75,13 @@ def _complete_meta(domain_id: str, domain: Domain, meta: DomainMeta, path: Path)
     for name, info in meta.predicates.items():
         filled.predicates[name] = PredicateInfo(
             info.group or filled.predicates[name].group,
-            info.sources or [source_ref(domain_id, name)])
+            info.sources or [source_ref(domain_id, name)],
+        )
     for name, oinfo in meta.operators.items():
         filled.operators[name] = OperatorInfo(
             oinfo.skill or filled.operators[name].skill,
-            oinfo.sources or [source_ref(domain_id, name)])
+            oinfo.sources or [source_ref(domain_id, name)],
+        )
     return filled
 
 
@@ -86,47 +89,19 @@ def _low(name: str | None) -> str | None:
     return name.lower() if name else name
 
 
-def _read_domain_file(path: Path) -> Domain:
-    res = parse_domain(read_text(path), str(path), lenient=True)
-    diags = list(res.diagnostics)
-    if isinstance(res.model, Domain) and not has_errors(diags):
-        diags += check_domain(res.model)
-    if not isinstance(res.model, Domain) or has_errors(diags):
-        first = next((d for d in diags if d.is_error), None)
-        raise InputError(str(first) if first else f"{path}: not a PDDL domain")
-    return res.model
-
-
 def load_atomic(folder: str | Path) -> AtomicDomain:
     """Read one atomic domain folder; errors name the file and the problem."""
     root = Path(folder)
-    dom_path = root / DOMAIN_FILENAME
-    if not dom_path.is_file():
+    if not is_domain_folder(root):
         raise InputError(f"{root}: not an atomic domain folder (no {DOMAIN_FILENAME})")
-    domain = _read_domain_file(dom_path)
-    digest = hashlib.sha256()
-    digest.update(dom_path.read_bytes())
-    meta_path = root / META_FILENAME
-    if meta_path.is_file():
-        meta = _complete_meta(root.name, domain, read_meta(meta_path), meta_path)
-        digest.update(meta_path.read_bytes())
+    found = read_domain_folder(root)
+    if found.meta is not None:
+        meta = _complete_meta(root.name, found.domain, found.meta, root / META_FILENAME)
     else:
-        meta = default_meta(root.name, domain)
-    instruction = ""
-    instr_path = root / INSTRUCTION_FILENAME
-    if instr_path.is_file():
-        instruction = instr_path.read_text(encoding="utf-8").strip()
-        digest.update(instruction.encode())
-    tests: list[tuple[str, Problem]] = []
-    for test in sorted((root / TESTS_DIRNAME).glob("*.pddl")):
-        res = parse_problem(read_text(test), str(test), lenient=True)
-        if not isinstance(res.model, Problem) or has_errors(res.diagnostics):
-            first = next((d for d in res.diagnostics if d.is_error), None)
-            raise InputError(str(first) if first else f"{test}: not a PDDL problem")
-        tests.append((test.name, res.model))
-        digest.update(test.name.encode() + b"\0" + test.read_bytes())
-    return AtomicDomain(root.name, root, domain, meta, instruction, tests,
-                        digest.hexdigest())
+        meta = default_meta(root.name, found.domain)
+    return AtomicDomain(
+        root.name, root, found.domain, meta, found.instruction, found.tests, found.digest
+    )
 
 
 def discover(paths: list[str | Path]) -> list[Path]:
@@ -143,8 +118,9 @@ def discover(paths: list[str | Path]) -> list[Path]:
         else:
             folders = sorted(p for p in path.iterdir() if (p / DOMAIN_FILENAME).is_file())
             if not folders:
-                raise InputError(f"{path}: holds no atomic domain folder (none has "
-                                 f"{DOMAIN_FILENAME})")
+                raise InputError(
+                    f"{path}: holds no atomic domain folder (none has {DOMAIN_FILENAME})"
+                )
         for folder in folders:
             prev = found.get(folder.name)
             if prev is not None and prev.resolve() != folder.resolve():

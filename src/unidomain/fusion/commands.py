@@ -10,11 +10,15 @@ import typer
 from unidomain.fusion.embeddings import AUTO
 
 JUDGES = ("structural", "llm", "llm-only")
-EMBEDDER_HELP = ("Embedding model: auto (offline MiniLM when installed, else hash), minilm, "
-                 "hash, or a sentence-transformers model name or path.")
-ANNOTATE_HELP = ("Predicate groups and skill annotations of the result: heuristic (offline, "
-                 "from the inputs' metadata) or llm (one call per kind; items the model gets "
-                 "wrong keep the heuristic value; reasons in annotation.json).")
+EMBEDDER_HELP = (
+    "Embedding model: auto (offline MiniLM when installed, else hash), minilm, "
+    "hash, or a sentence-transformers model name or path."
+)
+ANNOTATE_HELP = (
+    "Predicate groups and skill annotations of the result: heuristic (offline, "
+    "from the inputs' metadata) or llm (one call per kind; items the model gets "
+    "wrong keep the heuristic value; reasons in annotation.json)."
+)
 ANNOTATION_FILE = "annotation.json"
 LLM_HELP = "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH); see `llm ask`."
 
@@ -42,8 +46,8 @@ def make_judge(kind: str, llm: str | None, run_dir: Path | None) -> tuple[Any, A
 
 
 def _write_flat(out: Path, domain: Any, meta: Any, info: dict[str, Any]) -> None:
+    from unidomain.domains.meta import META_FILENAME, write_meta
     from unidomain.files import atomic_write_json, atomic_write_text
-    from unidomain.fusion.meta import META_FILENAME, write_meta
     from unidomain.pddl.writer import write_domain
 
     out.mkdir(parents=True, exist_ok=True)
@@ -54,16 +58,23 @@ def _write_flat(out: Path, domain: Any, meta: Any, info: dict[str, Any]) -> None
 
 def annotate_output(out: Path, domain: Any, meta: Any, client: Any) -> dict[str, Any]:
     """Re-annotate the written meta-domain by LLM; write its metadata and annotation.json."""
+    from unidomain.domains.meta import META_FILENAME, write_meta
     from unidomain.files import atomic_write_json
     from unidomain.fusion.annotations import llm_annotate
-    from unidomain.fusion.meta import META_FILENAME, write_meta
 
     new, reports = llm_annotate(domain, meta, client)
     write_meta(out / META_FILENAME, new)
-    atomic_write_json(out / ANNOTATION_FILE, {"annotate": "llm",
-                                              "reports": [r.to_json() for r in reports]})
-    return {r.kind: {"status": r.status.value, "from_llm": len(r.items) - len(r.fallbacks),
-                     "fallbacks": len(r.fallbacks)} for r in reports}
+    atomic_write_json(
+        out / ANNOTATION_FILE, {"annotate": "llm", "reports": [r.to_json() for r in reports]}
+    )
+    return {
+        r.kind: {
+            "status": r.status.value,
+            "from_llm": len(r.items) - len(r.fallbacks),
+            "fallbacks": len(r.fallbacks),
+        }
+        for r in reports
+    }
 
 
 def register(app: typer.Typer) -> None:
@@ -72,29 +83,39 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def fuse(
         domain_dirs: list[Path] = typer.Argument(
-            ..., help="Atomic domain folders (domain.pddl + domain.meta.json) or folders of them."),
+            ..., help="Atomic domain folders (domain.pddl + domain.meta.json) or folders of them."
+        ),
         out: Path = typer.Option(..., "-o", "--out", help="Output meta-domain folder."),
-        judge: str = typer.Option("structural", "--judge",
-                                  help="structural (offline), llm (structural first, the LLM "
-                                       "for uncertain pairs) or llm-only (one call per pair)."),
+        judge: str = typer.Option(
+            "structural",
+            "--judge",
+            help="structural (offline), llm (structural first, the LLM "
+            "for uncertain pairs) or llm-only (one call per pair).",
+        ),
         embedder: str = typer.Option(AUTO, "--embedder", help=EMBEDDER_HELP),
         tau_p: float = typer.Option(0.3, "--tau-p", help="Predicate similarity threshold."),
         tau_o: float = typer.Option(0.3, "--tau-o", help="Operator similarity threshold."),
         smoke_test: bool | None = typer.Option(
-            None, "--smoke-test/--no-smoke-test",
+            None,
+            "--smoke-test/--no-smoke-test",
             help="Solve the atomic domains' test problems after every node (default: on for "
-                 "at most 64 domains)."),
+            "at most 64 domains).",
+        ),
         name: str = typer.Option("meta", "--name", help="Name of the fused domain."),
-        mode: str = typer.Option("tree", "--mode",
-                                 help="tree (binary-tree fusion), none (closest atomic "
-                                      "domain; needs --task), union (naive union) or oneshot "
-                                      "(one LLM merge)."),
+        mode: str = typer.Option(
+            "tree",
+            "--mode",
+            help="tree (binary-tree fusion), none (closest atomic "
+            "domain; needs --task), union (naive union) or oneshot "
+            "(one LLM merge).",
+        ),
         task: str | None = typer.Option(None, "--task", help="Task class, for --mode none."),
         png: bool = typer.Option(True, "--png/--no-png", help="Draw tree.png."),
         annotate: str = typer.Option("heuristic", "--annotate", help=ANNOTATE_HELP),
         llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-        cache: Path | None = typer.Option(None, "--embedding-cache",
-                                          help="SQLite file caching embeddings."),
+        cache: Path | None = typer.Option(
+            None, "--embedding-cache", help="SQLite file caching embeddings."
+        ),
         json_out: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     ) -> None:
         """Fuse atomic domains into one meta-domain by binary-tree merging.
@@ -105,7 +126,7 @@ def register(app: typer.Typer) -> None:
         """
         from rich.progress import Progress
 
-        from unidomain.cli import fail, print_json
+        from unidomain.console import fail, print_json
         from unidomain.fusion.ablations import MODES, naive_union, no_fusion, one_shot
         from unidomain.fusion.annotations import ANNOTATORS
         from unidomain.fusion.atomic import load_all
@@ -132,23 +153,39 @@ def register(app: typer.Typer) -> None:
             written = best.domain, best.meta
         elif mode == "union":
             fd = naive_union(atomics, name)
-            _write_flat(out, fd.domain, fd.meta, {"mode": "union",
-                                                 "atomic_domains": sorted(a.id for a in atomics)})
-            summary = {"mode": "union", "predicates": len(fd.domain.predicates),
-                       "operators": len(fd.domain.operators)}
+            _write_flat(
+                out,
+                fd.domain,
+                fd.meta,
+                {"mode": "union", "atomic_domains": sorted(a.id for a in atomics)},
+            )
+            summary = {
+                "mode": "union",
+                "predicates": len(fd.domain.predicates),
+                "operators": len(fd.domain.operators),
+            }
             written = fd.domain, fd.meta
         elif mode == "oneshot":
             client = _client(llm, out)
             dom, meta = one_shot(atomics, client, name)
-            _write_flat(out, dom, meta, {"mode": "oneshot",
-                                         "atomic_domains": sorted(a.id for a in atomics)})
-            summary = {"mode": "oneshot", "predicates": len(dom.predicates),
-                       "operators": len(dom.operators)}
+            _write_flat(
+                out, dom, meta, {"mode": "oneshot", "atomic_domains": sorted(a.id for a in atomics)}
+            )
+            summary = {
+                "mode": "oneshot",
+                "predicates": len(dom.predicates),
+                "operators": len(dom.operators),
+            }
             written = dom, meta
         else:
             the_judge, client = make_judge(judge, llm, out)
-            cfg = TreeConfig(FusionConfig(tau_p, tau_o), judge=judge,
-                             embedder=emb.model_id, smoke_test=smoke_test, name=name)
+            cfg = TreeConfig(
+                FusionConfig(tau_p, tau_o),
+                judge=judge,
+                embedder=emb.model_id,
+                smoke_test=smoke_test,
+                name=name,
+            )
             with Progress(transient=True) as progress:
                 task_id = progress.add_task("fusing", total=max(0, len(atomics) - 1))
 
@@ -158,8 +195,12 @@ def register(app: typer.Typer) -> None:
                 result = fuse_tree(atomics, out, the_judge, emb, cfg, step)
             if png:
                 tree_png(result.tree, out / "tree.png")
-            summary = {"mode": "tree", **result.tree["summary"], "nodes_computed":
-                       result.computed, "nodes_resumed": result.resumed}
+            summary = {
+                "mode": "tree",
+                **result.tree["summary"],
+                "nodes_computed": result.computed,
+                "nodes_resumed": result.resumed,
+            }
             stats = getattr(getattr(the_judge, "second", the_judge), "stats", None)
             if stats is not None:
                 summary["llm"] = stats.to_json()
@@ -180,25 +221,33 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def retrieve(
-        domain_dirs: list[Path] = typer.Argument(..., help="Atomic domain folders (the unified "
-                                                           "domain's sources)."),
+        domain_dirs: list[Path] = typer.Argument(
+            ..., help="Atomic domain folders (the unified domain's sources)."
+        ),
         task: str = typer.Option(..., "--task", help="Task class description."),
-        method: str = typer.Option("manual", "--method",
-                                   help="manual (match instructions) or auto (actions -> "
-                                        "top-K operators -> their domains)."),
+        method: str = typer.Option(
+            "manual",
+            "--method",
+            help="manual (match instructions) or auto (actions -> "
+            "top-K operators -> their domains).",
+        ),
         action: list[str] = typer.Option(
-            [], "--action", help="An action the class needs (auto; repeat). Without any, the "
-                                 "LLM lists them."),
-        k: int = typer.Option(3, "-k", help="Operators per action (auto) / at most k domains "
-                                            "(manual)."),
-        threshold: float = typer.Option(0.5, "--threshold",
-                                        help="Instruction similarity threshold (manual)."),
+            [],
+            "--action",
+            help="An action the class needs (auto; repeat). Without any, the LLM lists them.",
+        ),
+        k: int = typer.Option(
+            3, "-k", help="Operators per action (auto) / at most k domains (manual)."
+        ),
+        threshold: float = typer.Option(
+            0.5, "--threshold", help="Instruction similarity threshold (manual)."
+        ),
         embedder: str = typer.Option(AUTO, "--embedder", help=EMBEDDER_HELP),
         llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
         json_out: bool = typer.Option(False, "--json", help="Print the retrieval as JSON."),
     ) -> None:
         """Choose the atomic domains a task class needs; prints their folders (one a line)."""
-        from unidomain.cli import fail, print_json
+        from unidomain.console import fail, print_json
         from unidomain.fusion.atomic import discover, load_all
         from unidomain.fusion.embeddings import make_embedder
         from unidomain.fusion.retrieval import automatic, manual

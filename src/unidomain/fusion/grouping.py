@@ -8,8 +8,24 @@ from typing import Protocol
 from unidomain.fusion.normalize import name_key, raw_tokens
 from unidomain.pddl.model import Domain, Predicate
 
-SPATIAL_CONCEPTS = frozenset({"on", "in", "at", "under", "near", "inside", "stack", "top",
-                              "left", "right", "behind", "front", "above", "beside"})
+SPATIAL_CONCEPTS = frozenset(
+    {
+        "on",
+        "in",
+        "at",
+        "under",
+        "near",
+        "inside",
+        "stack",
+        "top",
+        "left",
+        "right",
+        "behind",
+        "front",
+        "above",
+        "beside",
+    }
+)
 _AFFORDANCE_SUFFIXES = ("able", "ible")
 # Words that merely end like an affordance (`on_table`, `ontable` are spatial relations).
 _NOT_AFFORDANCES = ("table", "tables", "cable", "cables", "vegetable", "vegetables", "stable")
@@ -32,8 +48,9 @@ def heuristic_group(pred: Predicate, fluent: bool) -> str:
     """The group of a predicate from its name, arity and whether any operator changes it."""
     words = raw_tokens(pred.name)
     key = name_key(pred.name)
-    if any(w.endswith(_AFFORDANCE_SUFFIXES) and not w.endswith(_NOT_AFFORDANCES)
-           for w in words) or (words and words[0] == "can"):
+    if any(
+        w.endswith(_AFFORDANCE_SUFFIXES) and not w.endswith(_NOT_AFFORDANCES) for w in words
+    ) or (words and words[0] == "can"):
         return "affordance"
     if key.concepts & SPATIAL_CONCEPTS and (pred.arity >= 2 or fluent):
         return "spatial"

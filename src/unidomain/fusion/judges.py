@@ -13,7 +13,6 @@ import hashlib
 import itertools
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, Protocol
 
 from pydantic import BaseModel, Field
@@ -24,6 +23,7 @@ from unidomain.fusion.roles import PredicateRoles, position_similarity, role_agr
 from unidomain.fusion.skills import verb_class
 from unidomain.pddl.model import Operator, Predicate
 from unidomain.pddl.writer import operator_text, predicate_text
+from unidomain.prompts import load_prompt
 
 # Above this arity only the identity argument order is considered.
 _MAX_PERMUTED_ARITY = 4
@@ -54,8 +54,12 @@ class Decision:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form for tree.json."""
-        out: dict[str, Any] = {"verdict": self.verdict.value, "certain": self.certain,
-                               "judge": self.judge, "reason": self.reason}
+        out: dict[str, Any] = {
+            "verdict": self.verdict.value,
+            "certain": self.certain,
+            "judge": self.judge,
+            "reason": self.reason,
+        }
         if self.name is not None:
             out["name"] = self.name
         if self.order is not None:
@@ -115,10 +119,12 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
     n = left.arity
     if n != right.arity:
         return ()
-    perms = list(itertools.permutations(range(n))) if n <= _MAX_PERMUTED_ARITY else \
-        [tuple(range(n))]
+    perms = (
+        list(itertools.permutations(range(n))) if n <= _MAX_PERMUTED_ARITY else [tuple(range(n))]
+    )
     return tuple(
-        p for p in perms
+        p
+        for p in perms
         if all(compatible(left.params[i].type, right.params[p[i]].type) for i in range(n))
     )
 
@@ -165,35 +171,65 @@ class StructuralJudge:
             # A converse name means swapped arguments; keep it only if the roles say so.
             orders = tuple(o for o in q.orders if o != identity)
             if not orders:
-                return no(f"converse names ({q.left_key} vs {q.right_key}) but no other "
-                          "argument order fits the types")
-        order = max(orders, key=lambda o: (
-            round(position_similarity(q.left_roles, q.right_roles, o), 6), -orders.index(o)))
+                return no(
+                    f"converse names ({q.left_key} vs {q.right_key}) but no other "
+                    "argument order fits the types"
+                )
+        order = max(
+            orders,
+            key=lambda o: (
+                round(position_similarity(q.left_roles, q.right_roles, o), 6),
+                -orders.index(o),
+            ),
+        )
         name = _pick_name(left.name, right.name, q.left_weight, q.right_weight)
         note = f" (arguments reordered {list(order)})" if order != identity else ""
         if rel is Relation.EQUAL:
             certain = conflicts == 0
-            why = "same normalized name" + ("" if certain else
-                                             f" but {conflicts} role conflicts")
+            why = "same normalized name" + ("" if certain else f" but {conflicts} role conflicts")
             return Decision(Verdict.MERGE, certain, self.name, why + note, name, order)
         if rel is Relation.CONVERSE:
-            if position_similarity(q.left_roles, q.right_roles, order) > \
-                    position_similarity(q.left_roles, q.right_roles, identity):
-                return Decision(Verdict.MERGE, False, self.name,
-                                f"converse names ({q.left_key} vs {q.right_key}) with swapped "
-                                "arguments, as their roles show" + note, name, order)
-            return no(f"converse names ({q.left_key} vs {q.right_key}) and the roles do not "
-                      "show swapped arguments", False)
+            if position_similarity(q.left_roles, q.right_roles, order) > position_similarity(
+                q.left_roles, q.right_roles, identity
+            ):
+                return Decision(
+                    Verdict.MERGE,
+                    False,
+                    self.name,
+                    f"converse names ({q.left_key} vs {q.right_key}) with swapped "
+                    "arguments, as their roles show" + note,
+                    name,
+                    order,
+                )
+            return no(
+                f"converse names ({q.left_key} vs {q.right_key}) and the roles do not "
+                "show swapped arguments",
+                False,
+            )
         if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
-            how = "one name refines the other" if rel is Relation.SUBSET else \
-                "one name negates the other's antonym"
-            return Decision(Verdict.MERGE, False, self.name,
-                            f"{how} ({q.left_key} vs {q.right_key}), roles agree ({agree})"
-                            + note, name, order)
+            how = (
+                "one name refines the other"
+                if rel is Relation.SUBSET
+                else "one name negates the other's antonym"
+            )
+            return Decision(
+                Verdict.MERGE,
+                False,
+                self.name,
+                f"{how} ({q.left_key} vs {q.right_key}), roles agree ({agree})" + note,
+                name,
+                order,
+            )
         if self._same_roles(q, order, conflicts):
-            return Decision(Verdict.MERGE, False, self.name,
-                            f"unrelated names ({q.left_key} vs {q.right_key}) but the same "
-                            f"roles under the same skills ({agree})" + note, name, order)
+            return Decision(
+                Verdict.MERGE,
+                False,
+                self.name,
+                f"unrelated names ({q.left_key} vs {q.right_key}) but the same "
+                f"roles under the same skills ({agree})" + note,
+                name,
+                order,
+            )
         return no(f"different concepts ({q.left_key} vs {q.right_key})", False)
 
     @staticmethod
@@ -226,27 +262,45 @@ class StructuralJudge:
         aligned_all = len(q.alignment.pairs) == len(q.right.parameters) == len(left.parameters)
         ltypes = {p.name: p.type for p in left.parameters}
         rtypes = {p.name: p.type for p in q.right.parameters}
-        narrowed = [f"{r}-{rtypes[r]}/{lname}-{ltypes[lname]}" for r, lname in q.alignment.pairs
-                    if rtypes[r] != ltypes[lname]]
+        narrowed = [
+            f"{r}-{rtypes[r]}/{lname}-{ltypes[lname]}"
+            for r, lname in q.alignment.pairs
+            if rtypes[r] != ltypes[lname]
+        ]
         if narrowed:
-            return Decision(Verdict.SEPARATE, False, self.name,
-                            "aligned parameters have different types (a union would narrow "
-                            f"them): {', '.join(narrowed)}")
+            return Decision(
+                Verdict.SEPARATE,
+                False,
+                self.name,
+                "aligned parameters have different types (a union would narrow "
+                f"them): {', '.join(narrowed)}",
+            )
         name = _pick_name(left.name, q.right.name, q.left_weight, q.right_weight)
         if eff_l == eff_r and aligned_all:
             if vl == vr:
-                return Decision(Verdict.MERGE, True, self.name,
-                                f"same skill ({vl}) and identical effects", name)
-            return Decision(Verdict.MERGE, False, self.name,
-                            f"identical effects, skills {vl} vs {vr}", name)
+                return Decision(
+                    Verdict.MERGE, True, self.name, f"same skill ({vl}) and identical effects", name
+                )
+            return Decision(
+                Verdict.MERGE, False, self.name, f"identical effects, skills {vl} vs {vr}", name
+            )
         shared = eff_l & eff_r
         if vl == vr and shared and (eff_l <= eff_r or eff_r <= eff_l):
-            return Decision(Verdict.MERGE, False, self.name,
-                            f"same skill ({vl}), one's effects contain the other's", name)
+            return Decision(
+                Verdict.MERGE,
+                False,
+                self.name,
+                f"same skill ({vl}), one's effects contain the other's",
+                name,
+            )
         if not shared:
             return Decision(Verdict.SEPARATE, True, self.name, "no effect in common")
-        return Decision(Verdict.SEPARATE, False, self.name,
-                        f"effects differ ({len(shared)} shared of {len(eff_l | eff_r)})")
+        return Decision(
+            Verdict.SEPARATE,
+            False,
+            self.name,
+            f"effects differ ({len(shared)} shared of {len(eff_l | eff_r)})",
+        )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -256,8 +310,9 @@ class StructuralJudge:
 class StructuredLLM(Protocol):
     """What the LLM judge needs from a client: one validated JSON answer per prompt."""
 
-    def complete_json(self, prompt: Any, schema: Any, *, stage: str = ...,
-                      prompt_id: str | None = ...) -> Any:
+    def complete_json(
+        self, prompt: Any, schema: Any, *, stage: str = ..., prompt_id: str | None = ...
+    ) -> Any:
         """An object whose `.value` is an instance of `schema`."""
         ...
 
@@ -268,8 +323,10 @@ class PredicateAnswer(BaseModel):
     merge: bool
     name: str = Field(default="", description="merged predicate name when merge is true")
     argument_order: list[int] | None = Field(
-        default=None, description="for each argument of the first predicate, the index of the "
-                                  "matching argument of the second")
+        default=None,
+        description="for each argument of the first predicate, the index of the "
+        "matching argument of the second",
+    )
     comment: str = ""
 
 
@@ -282,14 +339,6 @@ class OperatorAnswer(BaseModel):
 
 
 _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
-
-
-PROMPTS_DIR = Path(__file__).resolve().parents[1] / "prompts"
-
-
-def prompt_template(name: str) -> str:
-    """A prompt template of the fusion stage (text files in `unidomain/prompts/`)."""
-    return (PROMPTS_DIR / name).read_text(encoding="utf-8")
 
 
 def _roles_text(roles: PredicateRoles) -> str:
@@ -329,9 +378,11 @@ class LLMJudge:
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Ask the model whether two predicates are one."""
         self.stats.predicate_questions += 1
-        prompt = prompt_template("fusion_judge_predicates.txt").format(
-            left=predicate_text(q.left, True), right=predicate_text(q.right, True),
-            left_roles=_roles_text(q.left_roles), right_roles=_roles_text(q.right_roles),
+        prompt = load_prompt("fusion_judge_predicates.txt").format(
+            left=predicate_text(q.left, True),
+            right=predicate_text(q.right, True),
+            left_roles=_roles_text(q.left_roles),
+            right_roles=_roles_text(q.right_roles),
         )
         key = self._memo_key("fusion_judge.predicates", prompt)
         hit = self._memo.get(key)
@@ -340,7 +391,8 @@ class LLMJudge:
             return hit
         self.stats.llm_calls += 1
         answer: PredicateAnswer = self.client.complete_json(
-            prompt, PredicateAnswer, stage=self.stage, prompt_id="fusion_judge.predicates").value
+            prompt, PredicateAnswer, stage=self.stage, prompt_id="fusion_judge.predicates"
+        ).value
         decision = self._predicate_decision(q, answer)
         self._memo[key] = decision
         return decision
@@ -351,15 +403,20 @@ class LLMJudge:
             return Decision(Verdict.SEPARATE, False, self.name, comment)
         if not q.orders:
             self.stats.invalid_answers += 1
-            return Decision(Verdict.SEPARATE, False, self.name,
-                            f"{comment} [merge refused: arities or argument types differ]")
+            return Decision(
+                Verdict.SEPARATE,
+                False,
+                self.name,
+                f"{comment} [merge refused: arities or argument types differ]",
+            )
         identity = tuple(range(q.left.arity))
         order = tuple(answer.argument_order) if answer.argument_order is not None else identity
         notes = []
         if order not in q.orders:
             self.stats.invalid_answers += 1
-            notes.append(f"argument order {list(order)} does not fit the types; "
-                         f"used {list(q.orders[0])}")
+            notes.append(
+                f"argument order {list(order)} does not fit the types; used {list(q.orders[0])}"
+            )
             order = q.orders[0]
         name = answer.name.strip()
         if not _IDENT.match(name):
@@ -373,8 +430,9 @@ class LLMJudge:
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Ask the model whether two operators are one."""
         self.stats.operator_questions += 1
-        prompt = prompt_template("fusion_judge_operators.txt").format(
-            left=operator_text(q.left, True), right=operator_text(q.right_aligned, True),
+        prompt = load_prompt("fusion_judge_operators.txt").format(
+            left=operator_text(q.left, True),
+            right=operator_text(q.right_aligned, True),
         )
         key = self._memo_key("fusion_judge.operators", prompt)
         hit = self._memo.get(key)
@@ -383,7 +441,8 @@ class LLMJudge:
             return hit
         self.stats.llm_calls += 1
         answer: OperatorAnswer = self.client.complete_json(
-            prompt, OperatorAnswer, stage=self.stage, prompt_id="fusion_judge.operators").value
+            prompt, OperatorAnswer, stage=self.stage, prompt_id="fusion_judge.operators"
+        ).value
         comment = answer.comment.strip() or "(no comment)"
         if not answer.merge:
             decision = Decision(Verdict.SEPARATE, False, self.name, comment)

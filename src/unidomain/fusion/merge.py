@@ -6,6 +6,7 @@ from collections import Counter
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
@@ -16,7 +17,6 @@ from unidomain.fusion.judges import (
     Verdict,
     type_orders,
 )
-from unidomain.fusion.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
 from unidomain.fusion.normalize import NameKey, name_key, raw_tokens
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
@@ -41,9 +41,12 @@ class FusionConfig:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form (part of every node id)."""
-        return {"tau_predicates": self.tau_predicates, "tau_operators": self.tau_operators,
-                "merge_predicates": self.merge_predicates,
-                "merge_operators": self.merge_operators}
+        return {
+            "tau_predicates": self.tau_predicates,
+            "tau_operators": self.tau_operators,
+            "merge_predicates": self.merge_predicates,
+            "merge_operators": self.merge_operators,
+        }
 
 
 @dataclass
@@ -128,8 +131,10 @@ def merge_types(left: dict[str, str], right: dict[str, str]) -> tuple[dict[str, 
         if out[tp] == OBJECT:
             out[tp] = parent
         elif parent != OBJECT:
-            notes.append(f"type '{tp}' has parent '{out[tp]}' on the left and '{parent}' on the "
-                         f"right; kept '{out[tp]}'")
+            notes.append(
+                f"type '{tp}' has parent '{out[tp]}' on the left and '{parent}' on the "
+                f"right; kept '{out[tp]}'"
+            )
     for tp in sorted(out):
         seen, cur = {tp}, out[tp]
         while cur in out:
@@ -161,8 +166,14 @@ def _decision_json(kind: str, left: str, right: str, sim: float, d: Decision) ->
     return {"left": left, "right": right, "similarity": round(sim, 4), **d.to_json()}
 
 
-def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Embedder,
-              config: FusionConfig, name: str) -> tuple[FusedDomain, NodeReport]:
+def fuse_pair(
+    left: FusedDomain,
+    right: FusedDomain,
+    judge: Judge,
+    embedder: Embedder,
+    config: FusionConfig,
+    name: str,
+) -> tuple[FusedDomain, NodeReport]:
     """Fuse two domains into one named `name`; deterministic for the same inputs."""
     report = NodeReport()
     ld, rd = left.domain, right.domain
@@ -177,8 +188,10 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
     lnames, rnames = sorted(ld.predicates), sorted(rd.predicates)
     lkeys: dict[str, NameKey] = {n: name_key(n, vocab) for n in lnames}
     rkeys: dict[str, NameKey] = {n: name_key(n, vocab) for n in rnames}
-    sims = similarity(embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
-                      embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]))
+    sims = similarity(
+        embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
+        embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
+    )
     pairs: list[tuple[str, str, Decision]] = []
     taken_l: set[str] = set()
     taken_r: set[str] = set()
@@ -189,11 +202,19 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
             continue
         lp, rp = ld.predicates[c.left], rd.predicates[c.right]
         q = PredicateQuestion(
-            lp, rp, lkeys[c.left], rkeys[c.right], lroles[c.left], rroles[c.right],
+            lp,
+            rp,
+            lkeys[c.left],
+            rkeys[c.right],
+            lroles[c.left],
+            rroles[c.right],
             frozenset(lkeys[o] for o in lroles[c.left].opposites),
             frozenset(rkeys[o] for o in rroles[c.right].opposites),
-            type_orders(lp, rp, ts.compatible), c.similarity,
-            left.weight("p", c.left), right.weight("p", c.right))
+            type_orders(lp, rp, ts.compatible),
+            c.similarity,
+            left.weight("p", c.left),
+            right.weight("p", c.right),
+        )
         d = judge.judge_predicates(q)
         report.predicate_decisions.append(_decision_json("p", c.left, c.right, c.similarity, d))
         if d.merge and config.merge_predicates:
@@ -218,8 +239,7 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
         lren[ln] = Rename.identity(fname, lp.arity)
         rren[rn] = Rename(fname, order)
         preds[fname] = merged_declaration(fname, lp, rp, order, ts.general)
-        pmeta[fname] = _merge_pred_info(left.meta.predicates.get(ln),
-                                        right.meta.predicates.get(rn))
+        pmeta[fname] = _merge_pred_info(left.meta.predicates.get(ln), right.meta.predicates.get(rn))
     for side, dom, ren, meta in (("l", ld, lren, left.meta), ("r", rd, rren, right.meta)):
         for n in sorted(dom.predicates):
             key = f"{side}:{n}"
@@ -230,8 +250,9 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
             ren[n] = Rename.identity(fname, p.arity)
             preds[fname] = Predicate(fname, p.params)
             info = meta.predicates.get(n)
-            pmeta[fname] = PredicateInfo(info.group if info else None,
-                                         list(info.sources) if info else [])
+            pmeta[fname] = PredicateInfo(
+                info.group if info else None, list(info.sources) if info else []
+            )
     lops = {n: rename_operator(op, lren) for n, op in ld.operators.items()}
     rops = {n: rename_operator(op, rren) for n, op in rd.operators.items()}
 
@@ -239,8 +260,10 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
     lonames, ronames = sorted(lops), sorted(rops)
     okeys_l = {n: name_key(n, vocab) for n in lonames}
     okeys_r = {n: name_key(n, vocab) for n in ronames}
-    osims = similarity(embedder.embed([operator_text(lops[n]) for n in lonames]),
-                       embedder.embed([operator_text(rops[n]) for n in ronames]))
+    osims = similarity(
+        embedder.embed([operator_text(lops[n]) for n in lonames]),
+        embedder.embed([operator_text(rops[n]) for n in ronames]),
+    )
     opairs: list[tuple[str, str, Decision, Operator, dict[str, str]]] = []
     otaken_l: set[str] = set()
     otaken_r: set[str] = set()
@@ -253,16 +276,31 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
         al = align(lop, rop, ts.specific)
         raligned = mapped(rop, al, lop)
         merged, contra = union(lop, raligned, lop.name, ts.specific)
-        oq = OperatorQuestion(lop, rop, raligned, al, merged, tuple(contra), c.similarity,
-                              left.weight("o", c.left), right.weight("o", c.right))
+        oq = OperatorQuestion(
+            lop,
+            rop,
+            raligned,
+            al,
+            merged,
+            tuple(contra),
+            c.similarity,
+            left.weight("o", c.left),
+            right.weight("o", c.right),
+        )
         d = judge.judge_operators(oq)
         entry = _decision_json("o", c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         if contra and d.merge:
             # The judge would merge, but the union requires or makes p and (not p).
-            report.rejected_unions.append({
-                "left": c.left, "right": c.right, "contradictions": contra,
-                "judge": d.judge, "judge_reason": d.reason})
+            report.rejected_unions.append(
+                {
+                    "left": c.left,
+                    "right": c.right,
+                    "contradictions": contra,
+                    "judge": d.judge,
+                    "judge_reason": d.reason,
+                }
+            )
             d = Decision(Verdict.SEPARATE, True, d.judge, "union rejected: " + "; ".join(contra))
             entry.update(d.to_json())
         report.operator_decisions.append(entry)
@@ -284,10 +322,14 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
         merged, _ = union(lops[ln], raligned, fname, ts.specific)
         ops[fname] = merged
         oli, ori = left.meta.operators.get(ln), right.meta.operators.get(rn)
-        skill = oli.skill if oli and oli.skill else (
-            ori.skill.renamed(pmap) if ori and ori.skill else None)
-        ometa[fname] = OperatorInfo(skill, sorted({*(oli.sources if oli else []),
-                                                   *(ori.sources if ori else [])}))
+        skill = (
+            oli.skill
+            if oli and oli.skill
+            else (ori.skill.renamed(pmap) if ori and ori.skill else None)
+        )
+        ometa[fname] = OperatorInfo(
+            skill, sorted({*(oli.sources if oli else []), *(ori.sources if ori else [])})
+        )
     for side, table, meta in (("l", lops, left.meta), ("r", rops, right.meta)):
         for n in sorted(table):
             key = f"{side}:{n}"
@@ -296,31 +338,39 @@ def fuse_pair(left: FusedDomain, right: FusedDomain, judge: Judge, embedder: Emb
             fname = ofinal[key]
             ops[fname] = replace(table[n], name=fname)
             oinfo = meta.operators.get(n)
-            ometa[fname] = OperatorInfo(oinfo.skill if oinfo else None,
-                                        list(oinfo.sources) if oinfo else [])
+            ometa[fname] = OperatorInfo(
+                oinfo.skill if oinfo else None, list(oinfo.sources) if oinfo else []
+            )
 
     constants = dict(ld.constants)
     for cname, ctype in sorted(rd.constants.items()):
         if cname in constants and constants[cname] != ctype:
             spec = ts.specific(constants[cname], ctype)
             if spec is None:
-                report.notes.append(f"constant '{cname}' is a '{constants[cname]}' on the left "
-                                    f"and a '{ctype}' on the right; kept '{constants[cname]}'")
+                report.notes.append(
+                    f"constant '{cname}' is a '{constants[cname]}' on the left "
+                    f"and a '{ctype}' on the right; kept '{constants[cname]}'"
+                )
             else:
                 constants[cname] = spec
         else:
             constants[cname] = ctype
     functions = dict(rd.functions)
     functions.update(ld.functions)
-    domain = Domain(name, ld.requirements | rd.requirements, types, constants, preds, functions,
-                    ops)
+    domain = Domain(
+        name, ld.requirements | rd.requirements, types, constants, preds, functions, ops
+    )
     renames: dict[str, dict[str, Rename]] = {}
     for fd, ren in ((left, lren), (right, rren)):
         for leaf in fd.leaves:
             renames[leaf] = {orig: r.then(ren[r.name]) for orig, r in fd.renames[leaf].items()}
-    fused = FusedDomain(domain, DomainMeta(pmeta, ometa), tuple(sorted(left.leaves +
-                                                                       right.leaves)),
-                        renames, left.used_sources | right.used_sources)
+    fused = FusedDomain(
+        domain,
+        DomainMeta(pmeta, ometa),
+        tuple(sorted(left.leaves + right.leaves)),
+        renames,
+        left.used_sources | right.used_sources,
+    )
     return fused, report
 
 

@@ -16,11 +16,37 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 # Words that carry no meaning of their own in a predicate or action name.
-STOPWORDS = frozenset({
-    "is", "are", "be", "being", "been", "was", "the", "a", "an", "of", "currently", "now",
-    "state", "status", "has", "have", "does", "do", "can", "it", "its", "to", "that",
-    "with", "and", "by", "for",
-})
+STOPWORDS = frozenset(
+    {
+        "is",
+        "are",
+        "be",
+        "being",
+        "been",
+        "was",
+        "the",
+        "a",
+        "an",
+        "of",
+        "currently",
+        "now",
+        "state",
+        "status",
+        "has",
+        "have",
+        "does",
+        "do",
+        "can",
+        "it",
+        "its",
+        "to",
+        "that",
+        "with",
+        "and",
+        "by",
+        "for",
+    }
+)
 # Words naming the subject rather than the relation (`robot_holding` = `holding`).
 WEAK = frozenset({"robot", "object", "obj", "item", "thing", "entity", "agent", "target"})
 NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt"})
@@ -52,8 +78,20 @@ PHRASES: dict[tuple[str, ...], str] = {
 
 # concept -> words that express it (base forms; inflections are handled by `stem`).
 _CONCEPTS: dict[str, tuple[str, ...]] = {
-    "hold": ("hold", "holding", "held", "grasp", "grasped", "grasping", "grip", "gripped",
-             "carry", "carrying", "carried", "clutch"),
+    "hold": (
+        "hold",
+        "holding",
+        "held",
+        "grasp",
+        "grasped",
+        "grasping",
+        "grip",
+        "gripped",
+        "carry",
+        "carrying",
+        "carried",
+        "clutch",
+    ),
     "hand": ("hand", "gripper", "arm", "manipulator", "effector", "claw"),
     "free": ("free", "empty", "vacant", "idle", "unoccupied"),
     "full": ("full", "filled", "loaded"),
@@ -100,26 +138,106 @@ _CONCEPTS: dict[str, tuple[str, ...]] = {
 SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
 
 # Concepts that exclude each other: a predicate named with one is never the other.
-ANTONYMS = frozenset(frozenset(p) for p in [
-    ("open", "close"), ("free", "full"), ("free", "occupied"), ("free", "hold"),
-    ("clean", "dirty"), ("slice", "whole"), ("active", "inactive"), ("wet", "dry"),
-    ("hot", "cold"), ("up", "down"), ("in", "out"), ("on", "off"), ("on", "under"),
-    ("fold", "flat"), ("near", "far"), ("lock", "unlock"), ("clear", "covered"),
-    ("pick", "place"), ("inside", "outside"), ("stack", "unstack"),
-])
+ANTONYMS = frozenset(
+    frozenset(p)
+    for p in [
+        ("open", "close"),
+        ("free", "full"),
+        ("free", "occupied"),
+        ("free", "hold"),
+        ("clean", "dirty"),
+        ("slice", "whole"),
+        ("active", "inactive"),
+        ("wet", "dry"),
+        ("hot", "cold"),
+        ("up", "down"),
+        ("in", "out"),
+        ("on", "off"),
+        ("on", "under"),
+        ("fold", "flat"),
+        ("near", "far"),
+        ("lock", "unlock"),
+        ("clear", "covered"),
+        ("pick", "place"),
+        ("inside", "outside"),
+        ("stack", "unstack"),
+    ]
+)
 # Antonyms that are converse relations: (on ?a ?b) is (under ?b ?a).
 CONVERSES = frozenset(frozenset(p) for p in [("on", "under"), ("in", "around")])
 
 # Base words used to split run-together compounds (`ontable`, `handempty`).
 _BASE_WORDS = frozenset(
-    set(SYNONYMS) | set(_CONCEPTS) | STOPWORDS | WEAK | NEGATIONS | {
-        "drawer", "bowl", "plate", "pot", "pan", "rack", "shelf", "sink", "counter", "box",
-        "basket", "bottle", "glass", "spoon", "fork", "knife", "sponge", "towel", "door",
-        "cabinet", "fridge", "oven", "stove", "microwave", "light", "lamp", "button", "switch",
-        "water", "food", "fruit", "apple", "banana", "top", "side", "surface", "floor",
-        "container", "receptacle", "tool", "robot", "at", "off", "out", "up", "down",
-        "wipe", "push", "slide", "press", "turn", "pull", "lean", "move", "go", "goto", "nothing",
-        "unstack", "remove", "lift", "set", "stack", "drop", "grab",
+    set(SYNONYMS)
+    | set(_CONCEPTS)
+    | STOPWORDS
+    | WEAK
+    | NEGATIONS
+    | {
+        "drawer",
+        "bowl",
+        "plate",
+        "pot",
+        "pan",
+        "rack",
+        "shelf",
+        "sink",
+        "counter",
+        "box",
+        "basket",
+        "bottle",
+        "glass",
+        "spoon",
+        "fork",
+        "knife",
+        "sponge",
+        "towel",
+        "door",
+        "cabinet",
+        "fridge",
+        "oven",
+        "stove",
+        "microwave",
+        "light",
+        "lamp",
+        "button",
+        "switch",
+        "water",
+        "food",
+        "fruit",
+        "apple",
+        "banana",
+        "top",
+        "side",
+        "surface",
+        "floor",
+        "container",
+        "receptacle",
+        "tool",
+        "robot",
+        "at",
+        "off",
+        "out",
+        "up",
+        "down",
+        "wipe",
+        "push",
+        "slide",
+        "press",
+        "turn",
+        "pull",
+        "lean",
+        "move",
+        "go",
+        "goto",
+        "nothing",
+        "unstack",
+        "remove",
+        "lift",
+        "set",
+        "stack",
+        "drop",
+        "grab",
     }
 )
 
@@ -127,14 +245,14 @@ _BASE_WORDS = frozenset(
 class Relation(str, enum.Enum):
     """How two names relate once normalized."""
 
-    EQUAL = "equal"          # same concepts, same polarity
-    NEGATED = "negated"      # same concepts, one negated
+    EQUAL = "equal"  # same concepts, same polarity
+    NEGATED = "negated"  # same concepts, one negated
     COMPLEMENT = "complement"  # one is the negation of the other's antonym (unfolded / flat)
-    CONVERSE = "converse"    # a converse pair separates them (on / under): swapped arguments
-    ANTONYM = "antonym"      # an antonym pair separates them
-    SUBSET = "subset"        # one's concepts strictly contain the other's
-    OVERLAP = "overlap"      # share concepts, both have extra ones
-    DISJOINT = "disjoint"    # nothing in common
+    CONVERSE = "converse"  # a converse pair separates them (on / under): swapped arguments
+    ANTONYM = "antonym"  # an antonym pair separates them
+    SUBSET = "subset"  # one's concepts strictly contain the other's
+    OVERLAP = "overlap"  # share concepts, both have extra ones
+    DISJOINT = "disjoint"  # nothing in common
 
 
 @dataclass(frozen=True)
@@ -227,7 +345,7 @@ def _apply_phrases(tokens: list[str]) -> list[str]:
     i = 0
     while i < len(tokens):
         for length in (3, 2):
-            run = tuple(tokens[i:i + length])
+            run = tuple(tokens[i : i + length])
             if len(run) == length and run in PHRASES:
                 out.append(PHRASES[run])
                 i += length
@@ -278,8 +396,7 @@ def relation(a: NameKey, b: NameKey) -> Relation:
     pairs = [frozenset((x, y)) for x in only_a for y in only_b]
     if a.negated != b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in ANTONYMS:
         return Relation.COMPLEMENT
-    if a.negated == b.negated and len(only_a) == 1 and len(only_b) == 1 and \
-            pairs[0] in CONVERSES:
+    if a.negated == b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in CONVERSES:
         return Relation.CONVERSE
     if any(p in ANTONYMS for p in pairs):
         return Relation.ANTONYM

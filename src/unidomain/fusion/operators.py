@@ -37,8 +37,9 @@ class Alignment:
 
 
 def _map_literal(lit: Literal, mapping: dict[str, str]) -> Literal:
-    return Literal(Atom(lit.predicate, tuple(mapping.get(a, a) for a in lit.args), lit.atom.pos),
-                   lit.positive)
+    return Literal(
+        Atom(lit.predicate, tuple(mapping.get(a, a) for a in lit.args), lit.atom.pos), lit.positive
+    )
 
 
 def _literal_set(op: Operator) -> set[tuple[str, Literal]]:
@@ -46,8 +47,9 @@ def _literal_set(op: Operator) -> set[tuple[str, Literal]]:
 
 
 def _score(left_lits: set[tuple[str, Literal]], right: Operator, mapping: dict[str, str]) -> int:
-    mapped = {("pre", _map_literal(x, mapping)) for x in right.precondition} | \
-             {("eff", _map_literal(x, mapping)) for x in right.effect}
+    mapped = {("pre", _map_literal(x, mapping)) for x in right.precondition} | {
+        ("eff", _map_literal(x, mapping)) for x in right.effect
+    }
     return len(left_lits & mapped)
 
 
@@ -74,8 +76,11 @@ def align(left: Operator, right: Operator, specific: TypeRel) -> Alignment:
             return
         pairs = tuple((rp.name, c) for rp, c in zip(rparams, choice) if c is not None)
         mapping = dict(pairs)
-        score = (_score(left_lits, right, full_mapping(mapping, left, right)), len(pairs),
-                 sum(1 for r, lname in pairs if r == lname))
+        score = (
+            _score(left_lits, right, full_mapping(mapping, left, right)),
+            len(pairs),
+            sum(1 for r, lname in pairs if r == lname),
+        )
         if best is None or score > best[0]:
             best = (score, pairs)
 
@@ -117,9 +122,13 @@ def mapped(right: Operator, alignment: Alignment, left: Operator) -> Operator:
     cost = right.cost
     if isinstance(cost, Atom):
         cost = Atom(cost.predicate, tuple(mapping.get(a, a) for a in cost.args))
-    return Operator(right.name, params,
-                    frozenset(_map_literal(x, mapping) for x in right.precondition),
-                    frozenset(_map_literal(x, mapping) for x in right.effect), cost)
+    return Operator(
+        right.name,
+        params,
+        frozenset(_map_literal(x, mapping) for x in right.precondition),
+        frozenset(_map_literal(x, mapping) for x in right.effect),
+        cost,
+    )
 
 
 def contradictions(op: Operator) -> list[str]:
@@ -134,8 +143,9 @@ def contradictions(op: Operator) -> list[str]:
     return out
 
 
-def union(left: Operator, right_mapped: Operator, name: str, specific: TypeRel
-          ) -> tuple[Operator, list[str]]:
+def union(
+    left: Operator, right_mapped: Operator, name: str, specific: TypeRel
+) -> tuple[Operator, list[str]]:
     """The merged operator and the contradictions the union introduces (empty when it is sound).
 
     Contradictions already present in one of the inputs are not blamed on the union.
@@ -151,7 +161,12 @@ def union(left: Operator, right_mapped: Operator, name: str, specific: TypeRel
     cost = left.cost if left.cost is not None else right_mapped.cost
     if isinstance(left.cost, int) and isinstance(right_mapped.cost, int):
         cost = max(left.cost, right_mapped.cost)
-    merged = Operator(name, tuple(params), left.precondition | right_mapped.precondition,
-                      left.effect | right_mapped.effect, cost)
+    merged = Operator(
+        name,
+        tuple(params),
+        left.precondition | right_mapped.precondition,
+        left.effect | right_mapped.effect,
+        cost,
+    )
     before = set(contradictions(left)) | set(contradictions(right_mapped))
     return merged, [c for c in contradictions(merged) if c not in before]

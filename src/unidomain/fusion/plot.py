@@ -35,23 +35,27 @@ def tree_png(tree: dict[str, Any], path: str | Path) -> None:
     fig, ax = plt.subplots(figsize=(fig_w, 2.0 + 0.9 * len(levels)), dpi=80)
     for nid, rec in sorted(records.items()):
         for child in (rec["left"], rec["right"]):
-            ax.plot([xs[nid], xs[child]], [ys[nid], ys[child]], color="#888888", lw=0.8,
-                    zorder=1)
+            ax.plot([xs[nid], xs[child]], [ys[nid], ys[child]], color="#888888", lw=0.8, zorder=1)
     for nid in sorted(xs):
         if nid in leaves:
             ax.scatter([xs[nid]], [ys[nid]], s=18, color="#4a7bd0", zorder=2)
-            ax.text(xs[nid], ys[nid] - 0.08, leaves[nid], rotation=90, ha="center", va="top",
-                    fontsize=6)
+            ax.text(
+                xs[nid], ys[nid] - 0.08, leaves[nid], rotation=90, ha="center", va="top", fontsize=6
+            )
         else:
             rec = records[nid]
             color = "#2e9e4f" if rec["mode"] == "full" else "#d0443a"
             ax.scatter([xs[nid]], [ys[nid]], s=30, color=color, zorder=2)
             rep = rec["report"]
-            ax.text(xs[nid], ys[nid] + 0.1,
-                    f"p{rep['merged_predicates']} o{rep['merged_operators']}",
-                    ha="center", va="bottom", fontsize=6)
-    ax.set_title("fusion tree (label: merged predicates / operators; red: fell back)",
-                 fontsize=9)
+            ax.text(
+                xs[nid],
+                ys[nid] + 0.1,
+                f"p{rep['merged_predicates']} o{rep['merged_operators']}",
+                ha="center",
+                va="bottom",
+                fontsize=6,
+            )
+    ax.set_title("fusion tree (label: merged predicates / operators; red: fell back)", fontsize=9)
     ax.set_ylim(-3.2, len(levels) - 0.4)
     ax.set_xlim(-1, width)
     ax.axis("off")

@@ -30,8 +30,10 @@ class Rename:
     def apply(self, atom: Atom) -> Atom:
         """The renamed atom (position information kept)."""
         if len(self.order) != len(atom.args):
-            raise ValueError(f"rename to '{self.name}' expects {len(self.order)} arguments, "
-                             f"{atom} has {len(atom.args)}")
+            raise ValueError(
+                f"rename to '{self.name}' expects {len(self.order)} arguments, "
+                f"{atom} has {len(atom.args)}"
+            )
         return Atom(self.name, tuple(atom.args[i] for i in self.order), atom.pos)
 
     def then(self, other: Rename) -> Rename:
@@ -87,8 +89,13 @@ def permuted(pred: Predicate, order: tuple[int, ...]) -> Predicate:
     return Predicate(pred.name, tuple(pred.params[i] for i in order), pred.pos)
 
 
-def merged_declaration(name: str, left: Predicate, right: Predicate, order: tuple[int, ...],
-                       general: Callable[[str, str], str]) -> Predicate:
+def merged_declaration(
+    name: str,
+    left: Predicate,
+    right: Predicate,
+    order: tuple[int, ...],
+    general: Callable[[str, str], str],
+) -> Predicate:
     """The declaration of a merged predicate: left's parameter names, the more general types."""
     params = tuple(
         TypedName(lp.name, general(lp.type, right.params[order[i]].type))
@@ -109,13 +116,22 @@ class Candidate:
 
     def rank_key(self) -> tuple[int, int, float, str, str]:
         """Exact names first, then equal normalized names, then similarity; names break ties."""
-        return (-int(self.same_name), -int(self.same_key), -round(self.similarity, 6),
-                self.left, self.right)
+        return (
+            -int(self.same_name),
+            -int(self.same_key),
+            -round(self.similarity, 6),
+            self.left,
+            self.right,
+        )
 
 
 def candidate_pairs(
-    left: list[str], right: list[str], sims: np.ndarray, tau: float,
-    keys_left: Mapping[str, object], keys_right: Mapping[str, object],
+    left: list[str],
+    right: list[str],
+    sims: np.ndarray,
+    tau: float,
+    keys_left: Mapping[str, object],
+    keys_right: Mapping[str, object],
 ) -> list[Candidate]:
     """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked."""
     out: list[Candidate] = []
@@ -140,8 +156,9 @@ def candidate_pairs(
     return out
 
 
-def unique_names(wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
-                 ) -> dict[str, str]:
+def unique_names(
+    wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
+) -> dict[str, str]:
     """Give each item (key, wanted name) a distinct final name: the wanted one, or `name_2`, ..."""
     used = set(taken or ())
     out: dict[str, str] = {}

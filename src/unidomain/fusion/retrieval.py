@@ -12,8 +12,9 @@ from pydantic import BaseModel
 
 from unidomain.fusion.atomic import AtomicDomain
 from unidomain.fusion.embeddings import Embedder, operator_text, similarity
-from unidomain.fusion.judges import StructuredLLM, prompt_template
+from unidomain.fusion.judges import StructuredLLM
 from unidomain.fusion.normalize import humanize
+from unidomain.prompts import load_prompt
 
 
 def top_k(scores: np.ndarray, k: int) -> np.ndarray:
@@ -51,15 +52,18 @@ class OperatorIndex:
                 texts.append(operator_text(a.domain.operators[name]))
         return cls(rows, texts, embedder.embed(texts))
 
-    def search(self, queries: Sequence[str], embedder: Embedder, k: int
-               ) -> list[list[tuple[str, str, float]]]:
+    def search(
+        self, queries: Sequence[str], embedder: Embedder, k: int
+    ) -> list[list[tuple[str, str, float]]]:
         """For each query, the k most similar operators as (atomic id, operator, score)."""
         if not queries:
             return []
         scores = similarity(embedder.embed(list(queries)), self.matrix)
         best = top_k(scores, k)
-        return [[(*self.rows[j], round(float(scores[i, j]), 4)) for j in best[i]]
-                for i in range(len(queries))]
+        return [
+            [(*self.rows[j], round(float(scores[i, j]), 4)) for j in best[i]]
+            for i in range(len(queries))
+        ]
 
 
 @dataclass
@@ -74,23 +78,34 @@ class Retrieval:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form."""
-        return {"task_class": self.task_class, "method": self.method, "domains": self.domains,
-                "actions": self.actions, "evidence": self.evidence}
+        return {
+            "task_class": self.task_class,
+            "method": self.method,
+            "domains": self.domains,
+            "actions": self.actions,
+            "evidence": self.evidence,
+        }
 
 
-def manual(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder,
-           threshold: float = 0.5, k: int | None = None) -> Retrieval:
+def manual(
+    atomics: Sequence[AtomicDomain],
+    task_class: str,
+    embedder: Embedder,
+    threshold: float = 0.5,
+    k: int | None = None,
+) -> Retrieval:
     """Atomic domains whose instructions match the task-class description."""
     ordered = sorted(atomics, key=lambda x: x.id)
     texts = [a.instruction or humanize(a.id) for a in ordered]
     scores = similarity(embedder.embed([task_class]), embedder.embed(texts))[0]
-    ranked = sorted(range(len(ordered)), key=lambda i: (-round(float(scores[i]), 6),
-                                                        ordered[i].id))
+    ranked = sorted(range(len(ordered)), key=lambda i: (-round(float(scores[i]), 6), ordered[i].id))
     chosen = [i for i in ranked if scores[i] >= threshold]
     if k is not None:
         chosen = ranked[:k] if not chosen else chosen[:k]
-    evidence = [{"domain": ordered[i].id, "instruction": texts[i],
-                 "score": round(float(scores[i]), 4)} for i in chosen]
+    evidence = [
+        {"domain": ordered[i].id, "instruction": texts[i], "score": round(float(scores[i]), 4)}
+        for i in chosen
+    ]
     return Retrieval(task_class, "manual", sorted(ordered[i].id for i in chosen), evidence)
 
 
@@ -102,15 +117,22 @@ class ActionList(BaseModel):
 
 def llm_actions(client: StructuredLLM, task_class: str) -> list[str]:
     """Ask the LLM which actions a task class needs."""
-    prompt = prompt_template("fusion_retrieve.txt").format(task_class=task_class)
-    result = client.complete_json(prompt, ActionList, stage="fusion_judge",
-                                  prompt_id="fusion_retrieve")
+    prompt = load_prompt("fusion_retrieve.txt").format(task_class=task_class)
+    result = client.complete_json(
+        prompt, ActionList, stage="fusion_judge", prompt_id="fusion_retrieve"
+    )
     return [a.strip() for a in result.value.actions if a.strip()]
 
 
-def automatic(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder,
-              actions: Sequence[str] | None = None, client: StructuredLLM | None = None,
-              k: int = 3, index: OperatorIndex | None = None) -> Retrieval:
+def automatic(
+    atomics: Sequence[AtomicDomain],
+    task_class: str,
+    embedder: Embedder,
+    actions: Sequence[str] | None = None,
+    client: StructuredLLM | None = None,
+    k: int = 3,
+    index: OperatorIndex | None = None,
+) -> Retrieval:
     """Actions (given, or listed by the LLM) -> top-K operators -> the domains holding them."""
     if actions is None:
         if client is None:
@@ -122,6 +144,10 @@ def automatic(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedd
     evidence = []
     for action, found in zip(actions, hits):
         chosen.update(dom for dom, _, _ in found)
-        evidence.append({"action": action, "operators": [
-            {"domain": d, "operator": o, "score": s} for d, o, s in found]})
+        evidence.append(
+            {
+                "action": action,
+                "operators": [{"domain": d, "operator": o, "score": s} for d, o, s in found],
+            }
+        )
     return Retrieval(task_class, "automatic", sorted(chosen), evidence, list(actions))

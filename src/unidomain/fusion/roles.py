@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from unidomain.fusion.meta import Skill
+from unidomain.domains.meta import Skill
 from unidomain.fusion.normalize import name_key
 from unidomain.fusion.skills import verb_class
 from unidomain.pddl.model import EQUALITY, Domain, Literal
@@ -38,13 +38,15 @@ def _role(lit: Literal, in_effect: bool) -> str:
     return PRE if lit.positive else PRE_NOT
 
 
-def domain_roles(domain: Domain, skills: Mapping[str, Skill | None] | None = None
-                 ) -> dict[str, PredicateRoles]:
+def domain_roles(
+    domain: Domain, skills: Mapping[str, Skill | None] | None = None
+) -> dict[str, PredicateRoles]:
     """The roles of every declared predicate of `domain`."""
     skills = skills or {}
     profile: dict[str, set[tuple[str, str]]] = {n: set() for n in domain.predicates}
     positions: dict[str, list[set[Feature]]] = {
-        n: [set() for _ in p.params] for n, p in domain.predicates.items()}
+        n: [set() for _ in p.params] for n, p in domain.predicates.items()
+    }
     opposites: dict[str, set[str]] = {n: set() for n in domain.predicates}
     keys = {n: str(name_key(n)) for n in domain.predicates}
     for op in domain.operators.values():
@@ -56,8 +58,9 @@ def domain_roles(domain: Domain, skills: Mapping[str, Skill | None] | None = Non
                 skill_role[skill.object] = "object"
             if skill.target:
                 skill_role[skill.target] = "target"
-        tagged = [(lit, _role(lit, False)) for lit in op.precondition] + \
-                 [(lit, _role(lit, True)) for lit in op.effect]
+        tagged = [(lit, _role(lit, False)) for lit in op.precondition] + [
+            (lit, _role(lit, True)) for lit in op.effect
+        ]
         tagged = [(lit, r) for lit, r in tagged if lit.predicate != EQUALITY]
         by_term: dict[str, list[tuple[str, int, str]]] = {}
         for lit, role in tagged:
@@ -69,7 +72,7 @@ def domain_roles(domain: Domain, skills: Mapping[str, Skill | None] | None = Non
                 continue
             profile[name].add((verb, role))
             slots = positions[name]
-            for i, term in enumerate(lit.args[:len(slots)]):
+            for i, term in enumerate(lit.args[: len(slots)]):
                 feats = slots[i]
                 feats.add(("skill", verb, skill_role.get(term, "other"), role))
                 for other, j, orole in by_term.get(term, []):
@@ -80,13 +83,21 @@ def domain_roles(domain: Domain, skills: Mapping[str, Skill | None] | None = Non
         dels = [lit for lit in op.effect if not lit.positive]
         for a in adds:
             for d in dels:
-                if a.predicate != d.predicate and a.args == d.args and \
-                        a.predicate in opposites and d.predicate in opposites:
+                if (
+                    a.predicate != d.predicate
+                    and a.args == d.args
+                    and a.predicate in opposites
+                    and d.predicate in opposites
+                ):
                     opposites[a.predicate].add(d.predicate)
                     opposites[d.predicate].add(a.predicate)
     return {
-        n: PredicateRoles(frozenset(profile[n]), tuple(frozenset(s) for s in positions[n]),
-                          frozenset(opposites[n]), bool(profile[n]))
+        n: PredicateRoles(
+            frozenset(profile[n]),
+            tuple(frozenset(s) for s in positions[n]),
+            frozenset(opposites[n]),
+            bool(profile[n]),
+        )
         for n in domain.predicates
     }
 

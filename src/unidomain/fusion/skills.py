@@ -9,21 +9,61 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from unidomain.fusion.meta import Skill
+from unidomain.domains.meta import Skill
 from unidomain.fusion.normalize import name_key, raw_tokens, segment, stem
 from unidomain.pddl.model import Domain, Operator
 
 # Checked in order: the first verb whose words appear in the operator name wins, so the
 # two-word skills come before the one-word verbs they contain.
 _VERB_WORDS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = (
-    ("turn_on", (("turn", "on"), ("switch", "on"), ("power", "on"), ("activate",),
-                 ("start",), ("ignite",))),
-    ("turn_off", (("turn", "off"), ("switch", "off"), ("power", "off"), ("deactivate",),
-                  ("stop",), ("extinguish",))),
-    ("pick_up", (("pick",), ("grab",), ("grasp",), ("lift",), ("take",), ("unstack",),
-                 ("remove",), ("fetch",), ("get",), ("retrieve",), ("unload",))),
-    ("put_down", (("put",), ("place",), ("drop",), ("release",), ("stack",), ("set",),
-                  ("insert",), ("deposit",), ("load",), ("return",), ("hang",), ("store",))),
+    (
+        "turn_on",
+        (("turn", "on"), ("switch", "on"), ("power", "on"), ("activate",), ("start",), ("ignite",)),
+    ),
+    (
+        "turn_off",
+        (
+            ("turn", "off"),
+            ("switch", "off"),
+            ("power", "off"),
+            ("deactivate",),
+            ("stop",),
+            ("extinguish",),
+        ),
+    ),
+    (
+        "pick_up",
+        (
+            ("pick",),
+            ("grab",),
+            ("grasp",),
+            ("lift",),
+            ("take",),
+            ("unstack",),
+            ("remove",),
+            ("fetch",),
+            ("get",),
+            ("retrieve",),
+            ("unload",),
+        ),
+    ),
+    (
+        "put_down",
+        (
+            ("put",),
+            ("place",),
+            ("drop",),
+            ("release",),
+            ("stack",),
+            ("set",),
+            ("insert",),
+            ("deposit",),
+            ("load",),
+            ("return",),
+            ("hang",),
+            ("store",),
+        ),
+    ),
     ("open", (("open",), ("unlock",), ("uncover",))),
     ("close", (("close",), ("shut",), ("lock",), ("cover",))),
     ("fold", (("fold",),)),
@@ -58,8 +98,8 @@ def _match_verb(raw: list[str]) -> str | None:
         for pattern in patterns:
             n = len(pattern)
             for i in range(len(words) - n + 1):
-                window = tuple(words[i:i + n])
-                if window == pattern or tuple(raw[i:i + n]) == pattern:
+                window = tuple(words[i : i + n])
+                if window == pattern or tuple(raw[i : i + n]) == pattern:
                     return verb
     return None
 
@@ -89,12 +129,26 @@ def annotate(op: Operator, domain: Domain) -> Skill | None:
     params = [p.name for p in op.parameters if not _is_robot(domain, p.type)]
     if not params:
         return Skill(verb)
-    held_pre = [a for lit in op.precondition if lit.positive and _holds(lit.predicate)
-                for a in lit.args if a in params]
-    held_add = [a for lit in op.effect if lit.positive and _holds(lit.predicate)
-                for a in lit.args if a in params]
-    changed = [a for lit in sorted(op.effect, key=lambda x: x.sort_key()) for a in lit.args
-               if a in params and not _holds(lit.predicate)]
+    held_pre = [
+        a
+        for lit in op.precondition
+        if lit.positive and _holds(lit.predicate)
+        for a in lit.args
+        if a in params
+    ]
+    held_add = [
+        a
+        for lit in op.effect
+        if lit.positive and _holds(lit.predicate)
+        for a in lit.args
+        if a in params
+    ]
+    changed = [
+        a
+        for lit in sorted(op.effect, key=lambda x: x.sort_key())
+        for a in lit.args
+        if a in params and not _holds(lit.predicate)
+    ]
     if verb == "pick_up" and held_add:
         obj = held_add[0]
     elif held_pre:

@@ -16,13 +16,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.atomic import AtomicDomain
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
-from unidomain.fusion.meta import META_FILENAME, read_meta, write_meta
 from unidomain.fusion.predicates import Rename
 from unidomain.fusion.verify import NodeCheck, TestSet, check_node, smoke_tests, used_predicates
 from unidomain.pddl.model import Problem
@@ -53,13 +53,16 @@ class TreeConfig:
 
     def smoke_for(self, leaves: int) -> bool:
         """Whether the planner smoke test runs after every node."""
-        return self.smoke_test if self.smoke_test is not None else \
-            leaves <= SMOKE_AUTO_MAX_LEAVES
+        return self.smoke_test if self.smoke_test is not None else leaves <= SMOKE_AUTO_MAX_LEAVES
 
     def fingerprint(self) -> dict[str, Any]:
         """The settings that decide a node's content."""
-        return {"fusion": self.fusion.to_json(), "judge": self.judge,
-                "embedder": self.embedder, "format": FORMAT_VERSION}
+        return {
+            "fusion": self.fusion.to_json(),
+            "judge": self.judge,
+            "embedder": self.embedder,
+            "format": FORMAT_VERSION,
+        }
 
 
 @dataclass
@@ -99,8 +102,9 @@ def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     dom = atomic.domain
     used = used_predicates(dom)
     renames = {atomic.id: {n: Rename.identity(n, p.arity) for n, p in dom.predicates.items()}}
-    used_sources = frozenset(s for n in used if n in atomic.meta.predicates
-                             for s in atomic.meta.predicates[n].sources)
+    used_sources = frozenset(
+        s for n in used if n in atomic.meta.predicates for s in atomic.meta.predicates[n].sources
+    )
     return FusedDomain(dom, atomic.meta, (atomic.id,), renames, used_sources)
 
 
@@ -108,15 +112,19 @@ def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[Tree
     """The levels of the tree: leaves sorted by id, then pairs of pairs up to one root."""
     fp = json.dumps(config.fingerprint(), sort_keys=True)
     ordered = sorted(atomics, key=lambda a: a.id)
-    level = [TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id)
-             for i, a in enumerate(ordered)]
+    level = [
+        TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id) for i, a in enumerate(ordered)
+    ]
     levels = [level]
     while len(level) > 1:
         nxt: list[TreeNode] = []
         for i in range(0, len(level) - 1, 2):
             a, b = level[i], level[i + 1]
-            nxt.append(TreeNode(_hash("node", a.id, b.id, fp), len(levels), len(nxt),
-                                left=a.id, right=b.id))
+            nxt.append(
+                TreeNode(
+                    _hash("node", a.id, b.id, fp), len(levels), len(nxt), left=a.id, right=b.id
+                )
+            )
         if len(level) % 2:
             nxt.append(level[-1])
         level = nxt
@@ -125,16 +133,24 @@ def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[Tree
 
 
 def _renames_json(fd: FusedDomain) -> dict[str, Any]:
-    return {leaf: {orig: r.to_json() for orig, r in sorted(table.items())}
-            for leaf, table in sorted(fd.renames.items())}
+    return {
+        leaf: {orig: r.to_json() for orig, r in sorted(table.items())}
+        for leaf, table in sorted(fd.renames.items())
+    }
 
 
 def _save_node(folder: Path, node: TreeNode, fd: FusedDomain, record: dict[str, Any]) -> None:
     atomic_write_text(folder / "domain.pddl", write_domain(fd.domain))
     write_meta(folder / META_FILENAME, fd.meta)
-    atomic_write_json(folder / NODE_FILE, {
-        **record, "leaves": list(fd.leaves), "renames": _renames_json(fd),
-        "used_sources": sorted(fd.used_sources)})
+    atomic_write_json(
+        folder / NODE_FILE,
+        {
+            **record,
+            "leaves": list(fd.leaves),
+            "renames": _renames_json(fd),
+            "used_sources": sorted(fd.used_sources),
+        },
+    )
 
 
 def _load_node(folder: Path, node: TreeNode) -> tuple[FusedDomain, dict[str, Any]] | None:
@@ -147,51 +163,71 @@ def _load_node(folder: Path, node: TreeNode) -> tuple[FusedDomain, dict[str, Any
             return None
         domain = read_domain(folder / "domain.pddl")
         meta = read_meta(folder / META_FILENAME)
-        renames = {leaf: {o: Rename.from_json(r) for o, r in table.items()}
-                   for leaf, table in data["renames"].items()}
-        fd = FusedDomain(domain, meta, tuple(data["leaves"]), renames,
-                         frozenset(data["used_sources"]))
+        renames = {
+            leaf: {o: Rename.from_json(r) for o, r in table.items()}
+            for leaf, table in data["renames"].items()
+        }
+        fd = FusedDomain(
+            domain, meta, tuple(data["leaves"]), renames, frozenset(data["used_sources"])
+        )
     except (OSError, ValueError, KeyError, InputError):
         return None  # a damaged node is recomputed
     record = {k: v for k, v in data.items() if k not in ("leaves", "renames", "used_sources")}
     return fd, record
 
 
-def _fuse_checked(node: TreeNode, left: FusedDomain, right: FusedDomain, judge: Judge,
-                  embedder: Embedder, config: TreeConfig, tests: TestSet | None
-                  ) -> tuple[FusedDomain, dict[str, Any]]:
+def _fuse_checked(
+    node: TreeNode,
+    left: FusedDomain,
+    right: FusedDomain,
+    judge: Judge,
+    embedder: Embedder,
+    config: TreeConfig,
+    tests: TestSet | None,
+) -> tuple[FusedDomain, dict[str, Any]]:
     """Fuse and check; on a failed check retry without operator merges, then without merges."""
-    attempts = [("full", config.fusion),
-                ("no_operator_merges", replace(config.fusion, merge_operators=False)),
-                ("no_merges", replace(config.fusion, merge_operators=False,
-                                      merge_predicates=False))]
+    attempts = [
+        ("full", config.fusion),
+        ("no_operator_merges", replace(config.fusion, merge_operators=False)),
+        ("no_merges", replace(config.fusion, merge_operators=False, merge_predicates=False)),
+    ]
     failures: list[dict[str, Any]] = []
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, f"node-{node.id}")
         check: NodeCheck = check_node(fused, [left, right], tests, config.planner)
         if check.ok:
             record = {
-                "id": node.id, "level": node.level, "index": node.index,
-                "left": node.left, "right": node.right, "status": "ok", "mode": label,
-                "failed_attempts": failures, "report": report.to_json(),
+                "id": node.id,
+                "level": node.level,
+                "index": node.index,
+                "left": node.left,
+                "right": node.right,
+                "status": "ok",
+                "mode": label,
+                "failed_attempts": failures,
+                "report": report.to_json(),
                 "checks": check.to_json(),
                 "predicates": len(fused.domain.predicates),
                 "operators": len(fused.domain.operators),
             }
             return fused, record
-        failures.append({"mode": label, "problems": check.problems,
-                         "report": _brief(report)})
-    raise FusionError(f"node {node.folder_name}: cannot fuse {node.left} and {node.right} "
-                      f"consistently: {'; '.join(failures[-1]['problems'][:3])}")
+        failures.append({"mode": label, "problems": check.problems, "report": _brief(report)})
+    raise FusionError(
+        f"node {node.folder_name}: cannot fuse {node.left} and {node.right} "
+        f"consistently: {'; '.join(failures[-1]['problems'][:3])}"
+    )
 
 
 def _brief(report: NodeReport) -> dict[str, Any]:
-    return {"merged_predicates": report.merged_predicates,
-            "merged_operators": report.merged_operators}
+    return {
+        "merged_predicates": report.merged_predicates,
+        "merged_operators": report.merged_operators,
+    }
 
 
-def leaf_tests(atomics: list[AtomicDomain]) -> tuple[dict[str, list[tuple[str, Problem]]],
-                                                     list[dict[str, Any]]]:
+def leaf_tests(
+    atomics: list[AtomicDomain],
+) -> tuple[dict[str, list[tuple[str, Problem]]], list[dict[str, Any]]]:
     """The atomic domains' test problems that solve with their own domain, and the others."""
     good: dict[str, list[tuple[str, Problem]]] = {}
     bad: list[dict[str, Any]] = []
@@ -200,12 +236,20 @@ def leaf_tests(atomics: list[AtomicDomain]) -> tuple[dict[str, list[tuple[str, P
         ok = []
         tests = {a.id: a.tests}
         _, results = smoke_tests(leaf, tests)
-        failed = {r["test"] for r in results if r["status"] not in ("solved_satisficing",
-                                                                    "solved_optimally")}
+        failed = {
+            r["test"]
+            for r in results
+            if r["status"] not in ("solved_satisficing", "solved_optimally")
+        }
         for name, prob in a.tests:
             if name in failed:
-                bad.append({"leaf": a.id, "test": name,
-                            "status": next(r["status"] for r in results if r["test"] == name)})
+                bad.append(
+                    {
+                        "leaf": a.id,
+                        "test": name,
+                        "status": next(r["status"] for r in results if r["test"] == name),
+                    }
+                )
             else:
                 ok.append((name, prob))
         good[a.id] = ok
@@ -213,8 +257,12 @@ def leaf_tests(atomics: list[AtomicDomain]) -> tuple[dict[str, list[tuple[str, P
 
 
 def fuse_tree(
-    atomics: list[AtomicDomain], out_dir: Path, judge: Judge, embedder: Embedder,
-    config: TreeConfig, on_node: Callable[[TreeNode, bool], None] | None = None,
+    atomics: list[AtomicDomain],
+    out_dir: Path,
+    judge: Judge,
+    embedder: Embedder,
+    config: TreeConfig,
+    on_node: Callable[[TreeNode, bool], None] | None = None,
 ) -> TreeResult:
     """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes."""
     if not atomics:
@@ -229,10 +277,12 @@ def fuse_tree(
     if smoke:
         tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id))
     # One batch for every name the tree will meet: a model call per node is mostly overhead.
-    embedder.embed(sorted({predicate_text(p) for a in atomics
-                           for p in a.domain.predicates.values()}
-                          | {operator_text(o) for a in atomics
-                             for o in a.domain.operators.values()}))
+    embedder.embed(
+        sorted(
+            {predicate_text(p) for a in atomics for p in a.domain.predicates.values()}
+            | {operator_text(o) for a in atomics for o in a.domain.operators.values()}
+        )
+    )
     fused: dict[str, FusedDomain] = {}
     records: list[dict[str, Any]] = []
     computed = resumed = 0
@@ -252,8 +302,9 @@ def fuse_tree(
                 fd, record = loaded
                 resumed += 1
             else:
-                fd, record = _fuse_checked(node, fused[node.left], fused[node.right], judge,
-                                           embedder, config, tests)
+                fd, record = _fuse_checked(
+                    node, fused[node.left], fused[node.right], judge, embedder, config, tests
+                )
                 _save_node(folder, node, fd, record)
                 computed += 1
             fused[node.id] = fd
@@ -276,9 +327,15 @@ def fuse_tree(
     return TreeResult(root, list({n.id: n for n in all_nodes}.values()), computed, resumed, tree)
 
 
-def _tree_json(levels: list[list[TreeNode]], records: list[dict[str, Any]], config: TreeConfig,
-               atomics: list[AtomicDomain], root: FusedDomain, smoke: bool,
-               excluded: list[dict[str, Any]]) -> dict[str, Any]:
+def _tree_json(
+    levels: list[list[TreeNode]],
+    records: list[dict[str, Any]],
+    config: TreeConfig,
+    atomics: list[AtomicDomain],
+    root: FusedDomain,
+    smoke: bool,
+    excluded: list[dict[str, Any]],
+) -> dict[str, Any]:
     judged_p = [d for r in records for d in r["report"]["predicate_decisions"]]
     judged_o = [d for r in records for d in r["report"]["operator_decisions"]]
 
@@ -307,8 +364,12 @@ def _tree_json(levels: list[list[TreeNode]], records: list[dict[str, Any]], conf
     }
     leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
     return {
-        "config": {**config.fingerprint(), "smoke_test": smoke, "planner": config.planner,
-                   "name": config.name},
+        "config": {
+            **config.fingerprint(),
+            "smoke_test": smoke,
+            "planner": config.planner,
+            "name": config.name,
+        },
         "leaves": leaves,
         "levels": [[n.id for n in level] for level in levels],
         "nodes": records,

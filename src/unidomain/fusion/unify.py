@@ -22,15 +22,19 @@ class IdentityJudge:
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates only when name and argument types are the same."""
         if q.left.name == q.right.name and q.left.types == q.right.types:
-            return Decision(Verdict.MERGE, True, self.name, "identical", q.left.name,
-                            tuple(range(q.left.arity)))
+            return Decision(
+                Verdict.MERGE, True, self.name, "identical", q.left.name, tuple(range(q.left.arity))
+            )
         return Decision(Verdict.SEPARATE, True, self.name, "not identical")
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Merge two operators only when they are the same action schema."""
-        same = (q.left.name == q.right.name and q.left.parameters == q.right.parameters
-                and q.left.precondition == q.right.precondition
-                and q.left.effect == q.right.effect)
+        same = (
+            q.left.name == q.right.name
+            and q.left.parameters == q.right.parameters
+            and q.left.precondition == q.right.precondition
+            and q.left.effect == q.right.effect
+        )
         if same:
             return Decision(Verdict.MERGE, True, self.name, "identical", q.left.name)
         return Decision(Verdict.SEPARATE, True, self.name, "not identical")

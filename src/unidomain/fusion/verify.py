@@ -38,8 +38,12 @@ class NodeCheck:
 
 def used_predicates(domain: Domain) -> set[str]:
     """Predicates some operator mentions."""
-    return {lit.predicate for op in domain.operators.values() for lit in op.literals()
-            if lit.predicate != EQUALITY}
+    return {
+        lit.predicate
+        for op in domain.operators.values()
+        for lit in op.literals()
+        if lit.predicate != EQUALITY
+    }
 
 
 def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list[str]:
@@ -53,13 +57,21 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
     for name in sorted(set(dom.predicates) - used):
         info = fused.meta.predicates.get(name)
         if info and set(info.sources) & fused.used_sources:
-            out.append(f"dangling predicate: '{name}' is no longer used by any operator, "
-                       "though its sources were")
+            out.append(
+                f"dangling predicate: '{name}' is no longer used by any operator, "
+                "though its sources were"
+            )
     sources: list[tuple[str, list[list[str]], list[list[str]]]] = [
-        ("predicate", [i.sources for i in fused.meta.predicates.values()],
-         [i.sources for c in children for i in c.meta.predicates.values()]),
-        ("operator", [i.sources for i in fused.meta.operators.values()],
-         [i.sources for c in children for i in c.meta.operators.values()]),
+        (
+            "predicate",
+            [i.sources for i in fused.meta.predicates.values()],
+            [i.sources for c in children for i in c.meta.predicates.values()],
+        ),
+        (
+            "operator",
+            [i.sources for i in fused.meta.operators.values()],
+            [i.sources for c in children for i in c.meta.operators.values()],
+        ),
     ]
     for kind, table, child_tables in sources:
         have: Counter[str] = Counter(s for srcs in table for s in set(srcs))
@@ -72,41 +84,63 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
     n_children = sum(len(c.domain.operators) for c in children)
     if len(dom.operators) > n_children:
         out.append(f"{len(dom.operators)} operators from {n_children}: operators were invented")
-    if set(dom.operators) != set(fused.meta.operators) or \
-            set(dom.predicates) != set(fused.meta.predicates):
+    if set(dom.operators) != set(fused.meta.operators) or set(dom.predicates) != set(
+        fused.meta.predicates
+    ):
         out.append("metadata and domain name different predicates or operators")
     for leaf, renames in sorted(fused.renames.items()):
         for orig, r in sorted(renames.items()):
             pred = dom.predicates.get(r.name)
             if pred is None or pred.arity != len(r.order):
-                out.append(f"rename of {leaf}/{orig} points at '{r.name}', which is not a "
-                           f"predicate of that arity")
+                out.append(
+                    f"rename of {leaf}/{orig} points at '{r.name}', which is not a "
+                    f"predicate of that arity"
+                )
     return out
 
 
-def smoke_tests(fused: FusedDomain, tests: TestSet, config: str = "lama-first",
-                limits: Limits | None = None) -> tuple[list[str], list[dict[str, Any]]]:
+def smoke_tests(
+    fused: FusedDomain, tests: TestSet, config: str = "lama-first", limits: Limits | None = None
+) -> tuple[list[str], list[dict[str, Any]]]:
     """Solve every stored test problem of the atomic domains below `fused`, renamed."""
     limits = limits or Limits(time_s=30.0, memory_mb=2048)
-    jobs = [(leaf, name, replace(rename_problem(problem, fused.renames[leaf]),
-                                 domain_name=fused.domain.name))
-            for leaf in fused.leaves for name, problem in tests.get(leaf, [])]
+    jobs = [
+        (
+            leaf,
+            name,
+            replace(rename_problem(problem, fused.renames[leaf]), domain_name=fused.domain.name),
+        )
+        for leaf in fused.leaves
+        for name, problem in tests.get(leaf, [])
+    ]
     # Each solve is a planner subprocess, so threads give real parallelism.
     with ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1))) as pool:
         outcomes = list(pool.map(lambda job: solve(fused.domain, job[2], config, limits), jobs))
     problems: list[str] = []
     results: list[dict[str, Any]] = []
     for (leaf, test_name, _), res in zip(jobs, outcomes):
-        results.append({"leaf": leaf, "test": test_name, "status": res.status.value,
-                        "plan_length": len(res.plan) if res.plan else None})
+        results.append(
+            {
+                "leaf": leaf,
+                "test": test_name,
+                "status": res.status.value,
+                "plan_length": len(res.plan) if res.plan else None,
+            }
+        )
         if not res.status.solved:
-            problems.append(f"test {leaf}/tests/{test_name} no longer solves: "
-                            f"{res.status.value} {res.reason}".rstrip())
+            problems.append(
+                f"test {leaf}/tests/{test_name} no longer solves: "
+                f"{res.status.value} {res.reason}".rstrip()
+            )
     return problems, results
 
 
-def check_node(fused: FusedDomain, children: list[FusedDomain], tests: TestSet | None,
-               planner_config: str = "lama-first") -> NodeCheck:
+def check_node(
+    fused: FusedDomain,
+    children: list[FusedDomain],
+    tests: TestSet | None,
+    planner_config: str = "lama-first",
+) -> NodeCheck:
     """Every check of one node; `tests` None skips the planner smoke test."""
     check = NodeCheck(structural_problems(fused, children))
     if tests is not None and check.ok:

@@ -73,7 +73,9 @@ def _failed(source: Source | BadInput, message: str) -> KeyframeResult:
 
 
 def run_one(
-    source: Source, out_root: Path, config: KeyframeConfig,
+    source: Source,
+    out_root: Path,
+    config: KeyframeConfig,
     progress: Callable[[int], None] | None = None,
 ) -> KeyframeResult:
     """Extract one input; any failure becomes a FAILED result naming the file."""
@@ -97,10 +99,14 @@ def _work(source: Source, out_root: Path, config: KeyframeConfig) -> KeyframeRes
 
 def _skipped(source: Source, record: dict[str, Any]) -> KeyframeResult:
     return KeyframeResult(
-        source.id, str(source.path), ItemStatus.SKIPPED,
-        frames=record.get("frames"), window=record.get("window"),
+        source.id,
+        str(source.path),
+        ItemStatus.SKIPPED,
+        frames=record.get("frames"),
+        window=record.get("window"),
         keyframes=list(record.get("keyframes") or []),
-        energy=record.get("energy"), output=record.get("output"),
+        energy=record.get("energy"),
+        output=record.get("output"),
     )
 
 
@@ -176,8 +182,15 @@ def run_batch(
                 record(run_one(source, out_root, config, advance_frames))
                 progress.advance(task)
         else:
-            _run_pool(todo, out_root, config, workers, record, advance_frames,
-                      lambda: progress.advance(task))
+            _run_pool(
+                todo,
+                out_root,
+                config,
+                workers,
+                record,
+                advance_frames,
+                lambda: progress.advance(task),
+            )
         progress.update(task, description="")
     return [results[item.id] for item in items]
 
@@ -204,8 +217,10 @@ def _run_pool(
                 return
 
     pool = ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)), mp_context=ctx,
-        initializer=_init_worker, initargs=(progress_queue,),
+        max_workers=min(workers, len(todo)),
+        mp_context=ctx,
+        initializer=_init_worker,
+        initargs=(progress_queue,),
     )
     try:
         futures: dict[Future[KeyframeResult], Source] = {

@@ -44,7 +44,7 @@ def register(app: typer.Typer) -> None:
         from rich.console import Console
         from rich.table import Table
 
-        from unidomain.cli import fail, print_json
+        from unidomain.console import fail, print_json
         from unidomain.errors import InputError
         from unidomain.keyframes.batch import run_batch
         from unidomain.keyframes.extract import ItemStatus, KeyframeConfig, KeyframeResult
@@ -53,8 +53,11 @@ def register(app: typer.Typer) -> None:
         err = Console(stderr=True)
         try:
             config = KeyframeConfig(
-                window=window, min_spacing=min_spacing, camera=camera,
-                image_format=image_format.lower(), plot=not no_plot,
+                window=window,
+                min_spacing=min_spacing,
+                camera=camera,
+                image_format=image_format.lower(),
+                plot=not no_plot,
                 decode_threads=0 if workers == 1 else 1,
             )
         except InputError as exc:
@@ -68,8 +71,14 @@ def register(app: typer.Typer) -> None:
 
         items = discover(inputs, camera=camera, decode_threads=config.decode_threads)
         results = run_batch(
-            items, output, config, workers=workers, force=force,
-            show_progress=not quiet, console=err, on_result=report,
+            items,
+            output,
+            config,
+            workers=workers,
+            force=force,
+            show_progress=not quiet,
+            console=err,
+            on_result=report,
         )
         if json_out:
             print_json([r.to_json() for r in results])
@@ -77,9 +86,12 @@ def register(app: typer.Typer) -> None:
             table = Table("id", "frames", "K", "keyframes", "status", "output")
             for r in results:
                 table.add_row(
-                    r.id, str(r.frames if r.frames is not None else "-"),
-                    str(r.window if r.window is not None else "-"), str(len(r.keyframes)),
-                    r.status.value, r.output or (r.error or ""),
+                    r.id,
+                    str(r.frames if r.frames is not None else "-"),
+                    str(r.window if r.window is not None else "-"),
+                    str(len(r.keyframes)),
+                    r.status.value,
+                    r.output or (r.error or ""),
                 )
             Console().print(table)
         if any(r.status is ItemStatus.FAILED for r in results):

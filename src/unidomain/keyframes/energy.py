@@ -31,9 +31,25 @@ _LIMITED_SQUARES: np.ndarray = LIMITED_TO_FULL.astype(np.int64) ** 2
 # 8-bit pixel formats whose first plane is the luma plane, one byte per pixel.
 Y8_FORMATS = frozenset(
     {
-        "yuv420p", "yuv422p", "yuv444p", "yuv411p", "yuv410p", "yuv440p",
-        "yuvj420p", "yuvj422p", "yuvj444p", "yuvj411p", "yuvj440p",
-        "yuva420p", "yuva422p", "yuva444p", "nv12", "nv21", "nv16", "nv24", "nv42",
+        "yuv420p",
+        "yuv422p",
+        "yuv444p",
+        "yuv411p",
+        "yuv410p",
+        "yuv440p",
+        "yuvj420p",
+        "yuvj422p",
+        "yuvj444p",
+        "yuvj411p",
+        "yuvj440p",
+        "yuva420p",
+        "yuva422p",
+        "yuva444p",
+        "nv12",
+        "nv21",
+        "nv16",
+        "nv24",
+        "nv42",
     }
 )
 _AVCOL_RANGE_JPEG = 2  # FFmpeg's AVColorRange for full-range ("pc", "jpeg") content

@@ -276,7 +276,10 @@ def _extract_into(
         from unidomain.keyframes.plot import plot_energy
 
         plot_energy(
-            energies, keyframes, window, tmp / PLOT_FILE,
+            energies,
+            keyframes,
+            window,
+            tmp / PLOT_FILE,
             title=source.id,
             thumbnails=[tmp / p for p in images],
         )

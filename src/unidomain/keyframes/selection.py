@@ -336,7 +336,9 @@ class StreamingSelector(Generic[T]):
 
 
 def run_streaming(
-    energies: Sequence[int], window: int, min_spacing: int = 0,
+    energies: Sequence[int],
+    window: int,
+    min_spacing: int = 0,
     on_event: Callable[[Event[int]], None] | None = None,
 ) -> list[int]:
     """Feed a whole sequence through StreamingSelector (payload = index); return its keyframes."""

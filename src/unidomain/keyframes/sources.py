@@ -23,8 +23,20 @@ from unidomain.keyframes.energy import image_energy, video_frame_energy
 
 IMAGE_SUFFIXES = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm"})
 VIDEO_SUFFIXES = frozenset(
-    {".mp4", ".m4v", ".mov", ".mkv", ".avi", ".webm", ".mpg", ".mpeg", ".ts", ".flv", ".wmv",
-     ".ogv"}
+    {
+        ".mp4",
+        ".m4v",
+        ".mov",
+        ".mkv",
+        ".avi",
+        ".webm",
+        ".mpg",
+        ".mpeg",
+        ".ts",
+        ".flv",
+        ".wmv",
+        ".ogv",
+    }
 )
 GIF_SUFFIXES = frozenset({".gif"})
 MANIFEST_SUFFIXES = frozenset({".json", ".jsonl"})
@@ -416,7 +428,8 @@ def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> lis
         raise SourceError(f"{info_path}: missing 'features'")
     features: dict[str, Any] = info["features"]
     cameras = [
-        k for k, f in features.items()
+        k
+        for k, f in features.items()
         if isinstance(f, dict) and f.get("dtype") in ("video", "image")
     ]
     key = choose_camera(cameras, camera, root)
@@ -432,7 +445,10 @@ def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> lis
         tasks = ep.get("tasks")
         instruction = "; ".join(map(str, tasks)) if isinstance(tasks, list) and tasks else None
         extra = {
-            "camera": key, "episode": index, "dataset": str(root), "format": f"lerobot {version}"
+            "camera": key,
+            "episode": index,
+            "dataset": str(root),
+            "format": f"lerobot {version}",
         }
         length = int(ep["length"]) if ep.get("length") is not None else None
         sid = f"{name}/episode_{index:06d}"
@@ -449,8 +465,16 @@ def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> lis
         if dtype == "image":
             sources.append(
                 ParquetImageSource(
-                    sid, data_file, SourceKind.LEROBOT, fps, length, instruction, extra,
-                    column=key, episode=index, data_file=data_file,
+                    sid,
+                    data_file,
+                    SourceKind.LEROBOT,
+                    fps,
+                    length,
+                    instruction,
+                    extra,
+                    column=key,
+                    episode=index,
+                    data_file=data_file,
                 )
             )
             continue
@@ -466,7 +490,13 @@ def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> lis
             end = ep.get(prefix + "to_timestamp")
             sources.append(
                 VideoSource(
-                    sid, video, SourceKind.LEROBOT, fps, length, instruction, extra,
+                    sid,
+                    video,
+                    SourceKind.LEROBOT,
+                    fps,
+                    length,
+                    instruction,
+                    extra,
                     start_s=float(start) if start is not None else None,
                     end_s=float(end) if end is not None else None,
                     decode_threads=decode_threads,
@@ -481,7 +511,13 @@ def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> lis
             )
             sources.append(
                 VideoSource(
-                    sid, video, SourceKind.LEROBOT, fps, length, instruction, extra,
+                    sid,
+                    video,
+                    SourceKind.LEROBOT,
+                    fps,
+                    length,
+                    instruction,
+                    extra,
                     decode_threads=decode_threads,
                 )
             )

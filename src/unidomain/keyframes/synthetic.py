@@ -52,8 +52,9 @@ class SceneConfig:
         return dict(zip(PHASES, starts.tolist(), strict=True))
 
 
-def random_scene(rng: np.random.Generator, length: int, width: int = 384, height: int = 288,
-                 noise: float = 2.0) -> SceneConfig:
+def random_scene(
+    rng: np.random.Generator, length: int, width: int = 384, height: int = 288, noise: float = 2.0
+) -> SceneConfig:
     """A scene of about `length` frames with random phase durations and positions."""
     weights = np.array([3.0, 1.0, 1.8, 3.0, 1.8, 1.0, 2.4]) * rng.uniform(0.6, 1.5, size=7)
     durations = np.maximum(3, np.round(weights / weights.sum() * length)).astype(int)
@@ -62,10 +63,16 @@ def random_scene(rng: np.random.Generator, length: int, width: int = 384, height
     if rng.random() < 0.5:  # mirror: left-to-right or right-to-left transfers
         object_x, target_x = -object_x, -target_x
     return SceneConfig(
-        width=width, height=height, durations=tuple(int(d) for d in durations),
-        object_x=object_x, target_x=target_x,
-        start_x=float(rng.uniform(-0.8, 0.8)), end_x=float(rng.uniform(-0.8, 0.8)),
-        high=float(rng.uniform(0.55, 0.85)), noise=noise, seed=int(rng.integers(1 << 31)),
+        width=width,
+        height=height,
+        durations=tuple(int(d) for d in durations),
+        object_x=object_x,
+        target_x=target_x,
+        start_x=float(rng.uniform(-0.8, 0.8)),
+        end_x=float(rng.uniform(-0.8, 0.8)),
+        high=float(rng.uniform(0.55, 0.85)),
+        noise=noise,
+        seed=int(rng.integers(1 << 31)),
     )
 
 
@@ -100,8 +107,11 @@ def poses(cfg: SceneConfig) -> Iterator[_Pose]:
     for phase, (duration, key) in enumerate(zip(cfg.durations, keys, strict=True)):
         for i in range(duration):
             u = _ease((i + 1) / duration)
-            x, y, gap = (key if i == duration - 1 else
-                         tuple(s + (k - s) * u for s, k in zip(state, key, strict=True)))
+            x, y, gap = (
+                key
+                if i == duration - 1
+                else tuple(s + (k - s) * u for s, k in zip(state, key, strict=True))
+            )
             carried = 2 <= phase <= 4 or (phase == 5 and i == 0)
             if phase < 2:
                 bx, by = cfg.object_x, 0.0
@@ -142,8 +152,16 @@ class _Renderer:
         v = self.table_v - y * cfg.height * 0.4 * scale
         return u, v, scale
 
-    def _rect(self, img: np.ndarray, u0: float, v0: float, u1: float, v1: float,
-              color: tuple[float, float, float], light: float) -> None:
+    def _rect(
+        self,
+        img: np.ndarray,
+        u0: float,
+        v0: float,
+        u1: float,
+        v1: float,
+        color: tuple[float, float, float],
+        light: float,
+    ) -> None:
         h, w = img.shape[:2]
         a, b = max(0, round(u0)), min(w, round(u1))
         c, d = max(0, round(v0)), min(h, round(v1))
@@ -170,8 +188,9 @@ class _Renderer:
         img = self.background.copy()
         # Plate (target) on the table.
         pu, pv, _ = self._project(cfg.target_x, 0.0)
-        self._rect(img, pu - 0.1 * w, pv - 0.012 * h, pu + 0.1 * w, pv + 0.02 * h,
-                   (60, 90, 200), 1.0)
+        self._rect(
+            img, pu - 0.1 * w, pv - 0.012 * h, pu + 0.1 * w, pv + 0.02 * h, (60, 90, 200), 1.0
+        )
         self._shadow(img, pose.x, pose.y, 0.07)
         if not pose.carried:
             self._shadow(img, pose.block_x, 0.0, 0.05)
@@ -186,8 +205,15 @@ class _Renderer:
         finger_h = 0.09 * h * gs
         palm_v = gv - finger_h
         self._rect(img, gu - 0.025 * w * gs, 0, gu + 0.025 * w * gs, palm_v, (150, 150, 155), lamp)
-        self._rect(img, gu - 0.09 * w * gs, palm_v - 0.03 * h * gs, gu + 0.09 * w * gs, palm_v,
-                   (70, 70, 78), lamp)
+        self._rect(
+            img,
+            gu - 0.09 * w * gs,
+            palm_v - 0.03 * h * gs,
+            gu + 0.09 * w * gs,
+            palm_v,
+            (70, 70, 78),
+            lamp,
+        )
         spread = (0.05 + 0.03 * pose.gap) * w * gs
         fw = 0.014 * w * gs
         for side in (-1, 1):

@@ -100,16 +100,19 @@ def translate_error(exc: Exception) -> TransportError:
         status = exc.status_code
         message = f"HTTP {status}: {_status_message(exc)}"
         if status == 429:
-            return TransportError(message, retryable=True, status=status,
-                                  retry_after=_retry_after(exc))
+            return TransportError(
+                message, retryable=True, status=status, retry_after=_retry_after(exc)
+            )
         if status >= 500:
-            return TransportError(message, retryable=True, status=status,
-                                  retry_after=_retry_after(exc))
+            return TransportError(
+                message, retryable=True, status=status, retry_after=_retry_after(exc)
+            )
         # 408 is the server reporting a timeout; every other 4xx is the request's fault.
         return TransportError(message, retryable=status == 408, status=status)
     if isinstance(exc, openai.APIResponseValidationError):
-        return TransportError("the server's answer did not have the chat completion shape",
-                              retryable=True)
+        return TransportError(
+            "the server's answer did not have the chat completion shape", retryable=True
+        )
     if isinstance(exc, ValueError):  # a body that is not JSON at all
         return TransportError(f"unreadable response body ({type(exc).__name__})", retryable=True)
     raise exc
@@ -138,8 +141,9 @@ class OpenAIBackend:
     def __init__(self, base_url: str, api_key: str, timeout: float) -> None:
         self.base_url = base_url
         # max_retries=0: our retry policy is the only one, so every attempt is counted.
-        self._sync = openai.OpenAI(base_url=base_url, api_key=api_key, timeout=timeout,
-                                   max_retries=0)
+        self._sync = openai.OpenAI(
+            base_url=base_url, api_key=api_key, timeout=timeout, max_retries=0
+        )
         self._api_key = api_key
         self._timeout = timeout
         self._async: weakref.WeakKeyDictionary[asyncio.AbstractEventLoop, openai.AsyncOpenAI] = (
@@ -166,8 +170,9 @@ class OpenAIBackend:
         loop = asyncio.get_running_loop()
         client = self._async.get(loop)
         if client is None:
-            client = openai.AsyncOpenAI(base_url=self.base_url, api_key=self._api_key,
-                                        timeout=self._timeout, max_retries=0)
+            client = openai.AsyncOpenAI(
+                base_url=self.base_url, api_key=self._api_key, timeout=self._timeout, max_retries=0
+            )
             self._async[loop] = client
         return client
 

@@ -72,8 +72,9 @@ class ResponseCache:
         try:
             if self.mode is CacheMode.READ_WRITE:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
-                conn = sqlite3.connect(self.path, timeout=60.0, isolation_level=None,
-                                       check_same_thread=False)
+                conn = sqlite3.connect(
+                    self.path, timeout=60.0, isolation_level=None, check_same_thread=False
+                )
                 conn.execute("PRAGMA journal_mode=WAL")
                 conn.execute("PRAGMA synchronous=NORMAL")
                 conn.execute(
@@ -85,8 +86,9 @@ class ResponseCache:
                 conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
             else:
                 uri = f"{self.path.resolve().as_uri()}?mode=ro"
-                conn = sqlite3.connect(uri, uri=True, timeout=60.0, isolation_level=None,
-                                       check_same_thread=False)
+                conn = sqlite3.connect(
+                    uri, uri=True, timeout=60.0, isolation_level=None, check_same_thread=False
+                )
                 conn.execute("SELECT count(*) FROM answers")
         except sqlite3.DatabaseError as exc:
             raise InputError(f"{self.path}: not a usable LLM cache ({exc})") from None
@@ -139,8 +141,16 @@ class ResponseCache:
                     "INSERT OR IGNORE INTO answers"
                     " (key, kind, model, stage, prompt_id, request, answer, created_at)"
                     " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                    (key, kind, answer.model, stage, prompt_id, canonical_json(request_summary),
-                     canonical_json(data), time.time()),
+                    (
+                        key,
+                        kind,
+                        answer.model,
+                        stage,
+                        prompt_id,
+                        canonical_json(request_summary),
+                        canonical_json(data),
+                        time.time(),
+                    ),
                 )
         except sqlite3.Error as exc:
             # The answer is still returned to the caller; only its reuse is lost.
@@ -160,8 +170,9 @@ class ResponseCache:
             rows = self._conn.execute(
                 "SELECT key, kind, stage, prompt_id, model FROM answers ORDER BY key"
             ).fetchall()
-        return [dict(zip(("key", "kind", "stage", "prompt_id", "model"), r, strict=True))
-                for r in rows]
+        return [
+            dict(zip(("key", "kind", "stage", "prompt_id", "model"), r, strict=True)) for r in rows
+        ]
 
     def close(self) -> None:
         """Close the database."""

@@ -118,11 +118,13 @@ class LLMClient:
     ) -> None:
         self.config = config if config is not None else load_config()
         cfg = self.config
-        self.cache = cache if cache is not None else ResponseCache(cfg.resolved_cache_path,
-                                                                   cfg.cache_mode)
+        self.cache = (
+            cache if cache is not None else ResponseCache(cfg.resolved_cache_path, cfg.cache_mode)
+        )
         self.ledger = ledger if ledger is not None else Ledger(run_dir, cfg.prices)
-        self.policy = RetryPolicy(cfg.max_attempts, cfg.backoff_base, cfg.backoff_max,
-                                  retry_after_max=cfg.retry_after_max)
+        self.policy = RetryPolicy(
+            cfg.max_attempts, cfg.backoff_base, cfg.backoff_max, retry_after_max=cfg.retry_after_max
+        )
         self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
         self._rng = random.Random(seed)
         self._lock = threading.Lock()
@@ -211,28 +213,48 @@ class LLMClient:
         return ReplayMissError(
             f"{self.cache.path}: replay has no recorded answer for stage '{call.stage}', "
             f"prompt '{call.prompt_id}' (key {call.key[:16]})",
-            stage=call.stage, prompt_id=call.prompt_id, key=call.key,
+            stage=call.stage,
+            prompt_id=call.prompt_id,
+            key=call.key,
         )
 
-    def _record(self, call: _Call, outcome: Outcome, cache: CacheUse, *, requests: int,
-                latency: float, answer: CachedAnswer | None = None,
-                error: str | None = None) -> None:
+    def _record(
+        self,
+        call: _Call,
+        outcome: Outcome,
+        cache: CacheUse,
+        *,
+        requests: int,
+        latency: float,
+        answer: CachedAnswer | None = None,
+        error: str | None = None,
+    ) -> None:
         tokens_in = answer.tokens_in if answer else 0
         tokens_out = answer.tokens_out if answer else 0
-        model = (answer.model if answer and answer.model else call.settings.model)
+        model = answer.model if answer and answer.model else call.settings.model
         cost: float | None
         if cache is CacheUse.HIT:
             cost = 0.0  # nothing was paid for this call
         else:
             cost = self.ledger.cost(call.settings.model, tokens_in, tokens_out)
-        self.ledger.record(CallRecord(
-            stage=call.stage, prompt_id=call.prompt_id, cache_key=call.key, model=model,
-            tokens_in=tokens_in, tokens_out=tokens_out, latency_s=round(latency, 4),
-            recorded_latency_s=round(answer.latency_s if answer else latency, 4),
-            cost_usd=cost, cache=cache, outcome=outcome, requests=requests,
-            finish_reason=answer.finish_reason if answer else None,
-            error=redact(error, self._secrets) if error else None,
-        ))
+        self.ledger.record(
+            CallRecord(
+                stage=call.stage,
+                prompt_id=call.prompt_id,
+                cache_key=call.key,
+                model=model,
+                tokens_in=tokens_in,
+                tokens_out=tokens_out,
+                latency_s=round(latency, 4),
+                recorded_latency_s=round(answer.latency_s if answer else latency, 4),
+                cost_usd=cost,
+                cache=cache,
+                outcome=outcome,
+                requests=requests,
+                finish_reason=answer.finish_reason if answer else None,
+                error=redact(error, self._secrets) if error else None,
+            )
+        )
 
     def _lookup(self, call: _Call, started: float) -> LLMResponse | None:
         """A cached answer, or None; raises on a replay miss or a recorded rejection."""
@@ -247,67 +269,129 @@ class LLMClient:
                     # The recording may have skipped response_format after the server refused
                     # it for an earlier call; follow that path.
                     raise _RejectedFormat
-                self._record(call, Outcome.REPLAY_MISS, CacheUse.MISS, requests=0,
-                             latency=time.monotonic() - started, error="not in replay cache")
+                self._record(
+                    call,
+                    Outcome.REPLAY_MISS,
+                    CacheUse.MISS,
+                    requests=0,
+                    latency=time.monotonic() - started,
+                    error="not in replay cache",
+                )
                 raise self._replay_miss(call)
             return None
         if hit.kind == KIND_REJECTED:
             with self._lock:
                 self._rejects_format.add((call.settings.base_url, call.settings.model))
-            self._record(call, Outcome.REJECTED_RESPONSE_FORMAT, CacheUse.HIT, requests=0,
-                         latency=time.monotonic() - started)
+            self._record(
+                call,
+                Outcome.REJECTED_RESPONSE_FORMAT,
+                CacheUse.HIT,
+                requests=0,
+                latency=time.monotonic() - started,
+            )
             raise _RejectedFormat
         latency = time.monotonic() - started
         self._record(call, Outcome.OK, CacheUse.HIT, requests=0, latency=latency, answer=hit)
         return self._response(call, hit, latency, cached=True, requests=0)
 
-    def _response(self, call: _Call, answer: CachedAnswer, latency: float, *, cached: bool,
-                  requests: int) -> LLMResponse:
+    def _response(
+        self, call: _Call, answer: CachedAnswer, latency: float, *, cached: bool, requests: int
+    ) -> LLMResponse:
         return LLMResponse(
-            text=answer.text, finish_reason=answer.finish_reason, model=answer.model,
-            stage=call.stage, prompt_id=call.prompt_id, cache_key=call.key,
-            tokens_in=answer.tokens_in, tokens_out=answer.tokens_out, latency_s=latency,
-            recorded_latency_s=answer.latency_s, cached=cached, requests=requests,
+            text=answer.text,
+            finish_reason=answer.finish_reason,
+            model=answer.model,
+            stage=call.stage,
+            prompt_id=call.prompt_id,
+            cache_key=call.key,
+            tokens_in=answer.tokens_in,
+            tokens_out=answer.tokens_out,
+            latency_s=latency,
+            recorded_latency_s=answer.latency_s,
+            cached=cached,
+            requests=requests,
         )
 
     def _cache_use(self) -> CacheUse:
         return CacheUse.MISS if self.cache.readable else CacheUse.OFF
 
-    def _store(self, call: _Call, raw: RawCompletion, attempts: Attempts,
-               started: float) -> LLMResponse:
+    def _store(
+        self, call: _Call, raw: RawCompletion, attempts: Attempts, started: float
+    ) -> LLMResponse:
         latency = time.monotonic() - started
-        answer = CachedAnswer(raw.text, raw.finish_reason, raw.model or call.settings.model,
-                              raw.tokens_in, raw.tokens_out, round(latency, 4))
-        self.cache.put(call.key, answer, stage=call.stage, prompt_id=call.prompt_id,
-                       request_summary=summarize_payload(call.payload))
-        self._record(call, Outcome.OK, self._cache_use(), requests=attempts.count,
-                     latency=latency, answer=answer)
+        answer = CachedAnswer(
+            raw.text,
+            raw.finish_reason,
+            raw.model or call.settings.model,
+            raw.tokens_in,
+            raw.tokens_out,
+            round(latency, 4),
+        )
+        self.cache.put(
+            call.key,
+            answer,
+            stage=call.stage,
+            prompt_id=call.prompt_id,
+            request_summary=summarize_payload(call.payload),
+        )
+        self._record(
+            call,
+            Outcome.OK,
+            self._cache_use(),
+            requests=attempts.count,
+            latency=latency,
+            answer=answer,
+        )
         return self._response(call, answer, latency, cached=False, requests=attempts.count)
 
-    def _failed(self, call: _Call, error: TransportError, attempts: Attempts,
-                started: float) -> Exception:
+    def _failed(
+        self, call: _Call, error: TransportError, attempts: Attempts, started: float
+    ) -> Exception:
         latency = time.monotonic() - started
         if "response_format" in call.payload and error.status in (400, 422):
             with self._lock:
                 self._rejects_format.add((call.settings.base_url, call.settings.model))
-            log.info("server refused response_format (%s); asking via the prompt only",
-                     redact(error.reason, self._secrets))
-            self.cache.put(call.key, CachedAnswer("", "rejected", call.settings.model, 0, 0, 0.0,
-                                                  kind=KIND_REJECTED),
-                           stage=call.stage, prompt_id=call.prompt_id,
-                           request_summary=summarize_payload(call.payload))
-            self._record(call, Outcome.REJECTED_RESPONSE_FORMAT, self._cache_use(),
-                         requests=attempts.count, latency=latency, error=error.reason)
+            log.info(
+                "server refused response_format (%s); asking via the prompt only",
+                redact(error.reason, self._secrets),
+            )
+            self.cache.put(
+                call.key,
+                CachedAnswer("", "rejected", call.settings.model, 0, 0, 0.0, kind=KIND_REJECTED),
+                stage=call.stage,
+                prompt_id=call.prompt_id,
+                request_summary=summarize_payload(call.payload),
+            )
+            self._record(
+                call,
+                Outcome.REJECTED_RESPONSE_FORMAT,
+                self._cache_use(),
+                requests=attempts.count,
+                latency=latency,
+                error=error.reason,
+            )
             return _RejectedFormat()
         reason = redact(error.reason, self._secrets)
-        self._record(call, Outcome.ERROR, self._cache_use(), requests=attempts.count,
-                     latency=latency, error=reason)
+        self._record(
+            call,
+            Outcome.ERROR,
+            self._cache_use(),
+            requests=attempts.count,
+            latency=latency,
+            error=reason,
+        )
         tried = f"after {attempts.count} attempt(s)" if error.retryable else "(not retried)"
-        message = (f"LLM call failed for stage '{call.stage}', prompt '{call.prompt_id}' "
-                   f"{tried}: {reason}")
+        message = (
+            f"LLM call failed for stage '{call.stage}', prompt '{call.prompt_id}' {tried}: {reason}"
+        )
         kind = LLMAuthError if error.status in (401, 403) else LLMCallError
-        return kind(message, stage=call.stage, prompt_id=call.prompt_id,
-                    attempts=attempts.count, status=error.status)
+        return kind(
+            message,
+            stage=call.stage,
+            prompt_id=call.prompt_id,
+            attempts=attempts.count,
+            status=error.status,
+        )
 
     def _skip_format(self, call: _Call) -> _Call:
         if "response_format" in call.payload:
@@ -328,8 +412,12 @@ class LLMClient:
 
         def send() -> RawCompletion:
             with self.limiter.slot():
-                return backend.send(call.payload, stage=call.stage, prompt_id=call.prompt_id,
-                                    timeout=call.settings.timeout)
+                return backend.send(
+                    call.payload,
+                    stage=call.stage,
+                    prompt_id=call.prompt_id,
+                    timeout=call.settings.timeout,
+                )
 
         try:
             raw = call_with_retry(send, self.policy, attempts, rng=self._rng)
@@ -347,9 +435,12 @@ class LLMClient:
 
         async def send() -> RawCompletion:
             async with self.limiter.aslot():
-                return await backend.asend(call.payload, stage=call.stage,
-                                           prompt_id=call.prompt_id,
-                                           timeout=call.settings.timeout)
+                return await backend.asend(
+                    call.payload,
+                    stage=call.stage,
+                    prompt_id=call.prompt_id,
+                    timeout=call.settings.timeout,
+                )
 
         try:
             raw = await acall_with_retry(send, self.policy, attempts, rng=self._rng)
@@ -370,8 +461,11 @@ class LLMClient:
         max_tokens: int | None = None,
     ) -> LLMResponse:
         """One chat completion (blocking). `sample` > 0 asks for a distinct repeat."""
-        call = self._skip_format(self._prepare(prompt, stage, prompt_id, response_format, sample,
-                                               model, temperature, max_tokens))
+        call = self._skip_format(
+            self._prepare(
+                prompt, stage, prompt_id, response_format, sample, model, temperature, max_tokens
+            )
+        )
         try:
             return self._run(call)
         except _RejectedFormat:
@@ -390,8 +484,11 @@ class LLMClient:
         max_tokens: int | None = None,
     ) -> LLMResponse:
         """One chat completion (async); concurrent calls share the client's limits."""
-        call = self._skip_format(self._prepare(prompt, stage, prompt_id, response_format, sample,
-                                               model, temperature, max_tokens))
+        call = self._skip_format(
+            self._prepare(
+                prompt, stage, prompt_id, response_format, sample, model, temperature, max_tokens
+            )
+        )
         try:
             return await self._arun(call)
         except _RejectedFormat:
@@ -413,12 +510,21 @@ class LLMClient:
         Raises StructuredOutputError when `max_attempts` (config json_attempts) answers in a
         row could not be used. `options` are passed to `complete` (sample, model, ...).
         """
-        conv = JSONConversation(as_messages(prompt), schema, stage=stage,
-                                max_attempts=max_attempts or self.config.json_attempts)
+        conv = JSONConversation(
+            as_messages(prompt),
+            schema,
+            stage=stage,
+            max_attempts=max_attempts or self.config.json_attempts,
+        )
         fmt = conv.response_format(self.config.for_stage(stage).json_mode)
         while True:
-            resp = self.complete(conv.messages, stage=stage, prompt_id=conv.prompt_id(prompt_id),
-                                 response_format=fmt, **options)
+            resp = self.complete(
+                conv.messages,
+                stage=stage,
+                prompt_id=conv.prompt_id(prompt_id),
+                response_format=fmt,
+                **options,
+            )
             result = conv.feed(resp.text, resp.finish_reason, resp.prompt_id)
             if result is not None:
                 return result
@@ -434,13 +540,21 @@ class LLMClient:
         **options: Any,
     ) -> StructuredResult[T]:
         """Async `complete_json`."""
-        conv = JSONConversation(as_messages(prompt), schema, stage=stage,
-                                max_attempts=max_attempts or self.config.json_attempts)
+        conv = JSONConversation(
+            as_messages(prompt),
+            schema,
+            stage=stage,
+            max_attempts=max_attempts or self.config.json_attempts,
+        )
         fmt = conv.response_format(self.config.for_stage(stage).json_mode)
         while True:
-            resp = await self.acomplete(conv.messages, stage=stage,
-                                        prompt_id=conv.prompt_id(prompt_id),
-                                        response_format=fmt, **options)
+            resp = await self.acomplete(
+                conv.messages,
+                stage=stage,
+                prompt_id=conv.prompt_id(prompt_id),
+                response_format=fmt,
+                **options,
+            )
             result = conv.feed(resp.text, resp.finish_reason, resp.prompt_id)
             if result is not None:
                 return result

@@ -24,7 +24,8 @@ def ask(
         False, "--json", help="Print one JSON object: the answer plus model, tokens and cache use."
     ),
     answer_json: bool = typer.Option(
-        False, "--answer-json",
+        False,
+        "--answer-json",
         help="Ask for a JSON answer (response_format, lenient parsing, repair turns) and print it.",
     ),
     stage: str = typer.Option("ask", "--stage", help="Stage name: selects per-stage settings."),
@@ -47,7 +48,7 @@ def ask(
     ),
 ) -> None:
     """Send PROMPT (and images) to the model and print the answer."""
-    from unidomain.cli import print_json
+    from unidomain.console import print_json
     from unidomain.llm.client import LLMClient
     from unidomain.llm.config import load_config
     from unidomain.llm.messages import image_from_file, system, user
@@ -55,8 +56,13 @@ def ask(
     config = load_config(
         config_file,
         spec=llm,
-        overrides={"model": model, "base_url": base_url, "cache_mode": cache_mode,
-                   "temperature": temperature, "max_tokens": max_tokens},
+        overrides={
+            "model": model,
+            "base_url": base_url,
+            "cache_mode": cache_mode,
+            "temperature": temperature,
+            "max_tokens": max_tokens,
+        },
     )
     parts: list[Any] = [prompt]
     parts += [image_from_file(p, config.image_max_side) for p in image]
@@ -68,22 +74,38 @@ def ask(
                 result = client.complete_json(messages, cast(Any, Any), stage=stage)
                 answer = result.value
                 record = client.ledger.records[-1]
-                info = {"cached": record.cache.value == "hit", "attempts": result.attempts,
-                        "prompt_id": result.prompt_id, "model": record.model}
+                info = {
+                    "cached": record.cache.value == "hit",
+                    "attempts": result.attempts,
+                    "prompt_id": result.prompt_id,
+                    "model": record.model,
+                }
             else:
                 resp = client.complete(messages, stage=stage)
                 answer = resp.text
-                info = {"cached": resp.cached, "requests": resp.requests,
-                        "prompt_id": resp.prompt_id, "model": resp.model,
-                        "finish_reason": resp.finish_reason}
+                info = {
+                    "cached": resp.cached,
+                    "requests": resp.requests,
+                    "prompt_id": resp.prompt_id,
+                    "model": resp.model,
+                    "finish_reason": resp.finish_reason,
+                }
         finally:
             if run_dir is not None:
                 client.write_summary()
         totals = client.ledger.totals()
     if json_out:
-        print_json({"answer": answer, "stage": stage, **info,
-                    "tokens_in": totals["tokens_in"], "tokens_out": totals["tokens_out"],
-                    "requests_total": totals["requests"], "calls": totals["calls"]})
+        print_json(
+            {
+                "answer": answer,
+                "stage": stage,
+                **info,
+                "tokens_in": totals["tokens_in"],
+                "tokens_out": totals["tokens_out"],
+                "requests_total": totals["requests"],
+                "calls": totals["calls"],
+            }
+        )
     elif answer_json:
         print_json(answer)
     else:

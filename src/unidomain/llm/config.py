@@ -149,8 +149,11 @@ class LLMConfig:
 
     def __post_init__(self) -> None:
         # Accept plain strings from Python callers for the enum fields.
-        for name, kind in (("backend", BackendKind), ("cache_mode", CacheMode),
-                           ("json_mode", JSONMode)):
+        for name, kind in (
+            ("backend", BackendKind),
+            ("cache_mode", CacheMode),
+            ("json_mode", JSONMode),
+        ):
             value = getattr(self, name)
             if not isinstance(value, kind):
                 object.__setattr__(self, name, kind(value))
@@ -231,8 +234,11 @@ class LLMConfig:
         }
         stages = {}
         for name in sorted(self.stages):
-            override = {k: (v.value if isinstance(v, Enum) else v)
-                        for k, v in dataclasses.asdict(self.stages[name]).items() if v is not None}
+            override = {
+                k: (v.value if isinstance(v, Enum) else v)
+                for k, v in dataclasses.asdict(self.stages[name]).items()
+                if v is not None
+            }
             stages[name] = override
         out["stages"] = stages
         return out
@@ -285,8 +291,11 @@ def _to_path(value: Any) -> Path:
 def _enum(kind: type[Enum]) -> Callable[[Any], Any]:
     def convert(value: Any) -> Any:
         try:
-            return kind(str(value).strip().lower().replace("_", "-") if kind is CacheMode
-                        else str(value).strip().lower())
+            return kind(
+                str(value).strip().lower().replace("_", "-")
+                if kind is CacheMode
+                else str(value).strip().lower()
+            )
         except ValueError:
             choices = ", ".join(m.value for m in kind)
             raise ValueError(f"expected one of {choices}") from None
@@ -324,8 +333,15 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "cache_dir": (_to_path, lambda v: True, ""),
     "cache_path": (_to_path, lambda v: True, ""),
 }
-_STAGE_FIELDS = ("model", "base_url", "api_key_env", "temperature", "max_tokens", "timeout",
-                 "json_mode")
+_STAGE_FIELDS = (
+    "model",
+    "base_url",
+    "api_key_env",
+    "temperature",
+    "max_tokens",
+    "timeout",
+    "json_mode",
+)
 # Environment variables besides UNIDOMAIN_LLM_<FIELD>; later entries win.
 _ENV_ALIASES: tuple[tuple[str, str], ...] = (
     ("OPENAI_BASE_URL", "base_url"),
@@ -377,8 +393,9 @@ def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], di
         try:
             import tomli as tomllib
         except ModuleNotFoundError:
-            raise ConfigError(f"{path}: reading TOML needs Python 3.11+ or the tomli "
-                              "package") from None
+            raise ConfigError(
+                f"{path}: reading TOML needs Python 3.11+ or the tomli package"
+            ) from None
     try:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
@@ -437,7 +454,7 @@ def _read_prices(path: Path, table: Any) -> dict[str, Price]:
         raise ConfigError(f"{path}: [llm.prices] must be a table")
     prices = {}
     for model, body in table.items():
-        origin = f"{path}: [llm.prices.\"{model}\"]"
+        origin = f'{path}: [llm.prices."{model}"]'
         if not isinstance(body, dict) or set(body) != {"input", "output"}:
             raise ConfigError(f"{origin}: expected {{input = USD/Mtok, output = USD/Mtok}}")
         try:

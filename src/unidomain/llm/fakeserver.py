@@ -55,8 +55,12 @@ def check_chat_request(body: Any) -> list[str]:
         for j, part in enumerate(content):
             problems.extend(_check_part(part, f"{where}.content[{j}]", message.get("role")))
     problems.extend(_check_response_format(body.get("response_format")))
-    for name, kind in (("temperature", (int, float)), ("max_tokens", int),
-                       ("max_completion_tokens", int), ("seed", int)):
+    for name, kind in (
+        ("temperature", (int, float)),
+        ("max_tokens", int),
+        ("max_completion_tokens", int),
+        ("seed", int),
+    ):
         if name in body and (not isinstance(body[name], kind) or isinstance(body[name], bool)):
             problems.append(f"{name}: wrong type {type(body[name]).__name__}")
     return problems
@@ -81,9 +85,9 @@ def _check_part(part: Any, where: str, role: Any) -> list[str]:
         raw = base64.b64decode(data, validate=True)
     except (binascii.Error, ValueError):
         return [f"{where}.image_url.url: invalid base64"]
-    magic = _IMAGE_MAGIC.get(head[len("data:"):])
+    magic = _IMAGE_MAGIC.get(head[len("data:") :])
     if magic is not None and not raw.startswith(magic):
-        return [f"{where}.image_url.url: bytes are not {head[len('data:'):]}"]
+        return [f"{where}.image_url.url: bytes are not {head[len('data:') :]}"]
     return []
 
 
@@ -160,19 +164,37 @@ class _Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.wfile.write(data)
 
-    def _error(self, status: int, message: str, headers: dict[str, str] | None = None,
-               param: str | None = None) -> None:
+    def _error(
+        self,
+        status: int,
+        message: str,
+        headers: dict[str, str] | None = None,
+        param: str | None = None,
+    ) -> None:
         kind = {401: "authentication_error", 429: "rate_limit_error"}.get(
-            status, "server_error" if status >= 500 else "invalid_request_error")
-        self._send_json(status, {"error": {"message": message, "type": kind, "param": param,
-                                           "code": None}}, headers)
+            status, "server_error" if status >= 500 else "invalid_request_error"
+        )
+        self._send_json(
+            status,
+            {"error": {"message": message, "type": kind, "param": param, "code": None}},
+            headers,
+        )
 
     def _record(self, body: Any, auth_ok: bool, status: int) -> None:
         state = self.server.state
         with state.lock:
-            state.requests.append(SeenRequest(
-                self.command, self.path, body, self.headers.get(STAGE_HEADER),
-                self.headers.get(PROMPT_HEADER), auth_ok, status, time.monotonic()))
+            state.requests.append(
+                SeenRequest(
+                    self.command,
+                    self.path,
+                    body,
+                    self.headers.get(STAGE_HEADER),
+                    self.headers.get(PROMPT_HEADER),
+                    auth_ok,
+                    status,
+                    time.monotonic(),
+                )
+            )
 
     def _auth_ok(self) -> bool:
         expected = self.server.state.api_key
@@ -193,8 +215,13 @@ class _Handler(BaseHTTPRequestHandler):
             self._error(401, "Invalid API key.")
             return
         self._record(None, auth_ok, 200)
-        self._send_json(200, {"object": "list", "data": [
-            {"id": state.model, "object": "model", "created": 0, "owned_by": "fake"}]})
+        self._send_json(
+            200,
+            {
+                "object": "list",
+                "data": [{"id": state.model, "object": "model", "created": 0, "owned_by": "fake"}],
+            },
+        )
 
     def do_POST(self) -> None:
         state = self.server.state
@@ -238,8 +265,9 @@ class _Handler(BaseHTTPRequestHandler):
             return
         if "response_format" in body and not state.accept_response_format:
             self._record(body, auth_ok, 400)
-            self._error(400, "response_format is not supported by this model",
-                        param="response_format")
+            self._error(
+                400, "response_format is not supported by this model", param="response_format"
+            )
             return
         stage = self.headers.get(STAGE_HEADER)
         reply = state.script.next_reply(stage, payload_text(body))
@@ -270,11 +298,18 @@ class _Handler(BaseHTTPRequestHandler):
             "object": "chat.completion",
             "created": 0,
             "model": state.model,
-            "choices": [{"index": 0, "finish_reason": reply.finish_reason,
-                         "message": {"role": "assistant", "content": reply.text}}],
-            "usage": {"prompt_tokens": payload_tokens(body),
-                      "completion_tokens": count_tokens(reply.text),
-                      "total_tokens": payload_tokens(body) + count_tokens(reply.text)},
+            "choices": [
+                {
+                    "index": 0,
+                    "finish_reason": reply.finish_reason,
+                    "message": {"role": "assistant", "content": reply.text},
+                }
+            ],
+            "usage": {
+                "prompt_tokens": payload_tokens(body),
+                "completion_tokens": count_tokens(reply.text),
+                "total_tokens": payload_tokens(body) + count_tokens(reply.text),
+            },
         }
         data = json.dumps(completion).encode()
         if reply.bad_body:
@@ -298,8 +333,14 @@ class FakeOpenAIServer:
     `accept_response_format=False` any request carrying `response_format` gets HTTP 400.
     """
 
-    def __init__(self, script: Script | None = None, *, model: str = "fake-model",
-                 api_key: str | None = None, accept_response_format: bool = True) -> None:
+    def __init__(
+        self,
+        script: Script | None = None,
+        *,
+        model: str = "fake-model",
+        api_key: str | None = None,
+        accept_response_format: bool = True,
+    ) -> None:
         self._state = _State(script or Script(), model, api_key, accept_response_format)
         self._server: _Server | None = None
         self._thread: threading.Thread | None = None
@@ -310,8 +351,12 @@ class FakeOpenAIServer:
         server = _Server(("127.0.0.1", 0), _Handler)
         server.state = self._state
         self._server = server
-        self._thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05},
-                                        name="fake-openai-server", daemon=True)
+        self._thread = threading.Thread(
+            target=server.serve_forever,
+            kwargs={"poll_interval": 0.05},
+            name="fake-openai-server",
+            daemon=True,
+        )
         self._thread.start()
         return self
 
@@ -334,8 +379,13 @@ class FakeOpenAIServer:
         """The reply script (add rules at any time)."""
         return self._state.script
 
-    def add(self, *replies: Reply | str, stage: str | None = None, match: str | None = None,
-            repeat_last: bool = False) -> FakeOpenAIServer:
+    def add(
+        self,
+        *replies: Reply | str,
+        stage: str | None = None,
+        match: str | None = None,
+        repeat_last: bool = False,
+    ) -> FakeOpenAIServer:
         """Append a rule of replies; strings are answers."""
         self._state.script.add(*replies, stage=stage, match=match, repeat_last=repeat_last)
         return self
@@ -391,8 +441,9 @@ def fake_openai_server(script: Script | None = None, **kwargs: Any) -> Iterator[
         server.stop()
 
 
-def client_for(server: FakeOpenAIServer, cache_dir: Path, *, run_dir: Path | None = None,
-               **settings: Any) -> LLMClient:
+def client_for(
+    server: FakeOpenAIServer, cache_dir: Path, *, run_dir: Path | None = None, **settings: Any
+) -> LLMClient:
     """An LLMClient pointed at `server` with a cache in `cache_dir` and fast retries.
 
     `settings` override any LLMConfig field (e.g. cache_mode, json_mode, timeout).
@@ -400,9 +451,14 @@ def client_for(server: FakeOpenAIServer, cache_dir: Path, *, run_dir: Path | Non
     from unidomain.llm.client import LLMClient
     from unidomain.llm.config import LLMConfig
 
-    values: dict[str, Any] = {"base_url": server.base_url, "model": server._state.model,
-                              "cache_dir": Path(cache_dir), "backoff_base": 0.01,
-                              "backoff_max": 0.05, "timeout": 5.0}
+    values: dict[str, Any] = {
+        "base_url": server.base_url,
+        "model": server._state.model,
+        "cache_dir": Path(cache_dir),
+        "backoff_base": 0.01,
+        "backoff_max": 0.05,
+        "timeout": 5.0,
+    }
     values.update(settings)
     return LLMClient(LLMConfig(**values), run_dir=run_dir)
 
@@ -416,11 +472,15 @@ def main(argv: list[str] | None = None) -> None:
 
     parser = argparse.ArgumentParser(
         prog="python -m unidomain.llm.fakeserver",
-        description="A fake OpenAI-compatible server on 127.0.0.1 with scripted replies.")
+        description="A fake OpenAI-compatible server on 127.0.0.1 with scripted replies.",
+    )
     parser.add_argument("--port", type=int, default=0, help="port (default: any free one)")
     parser.add_argument("--script", type=Path, help="JSON script file of rules and replies")
-    parser.add_argument("--reply", default=None,
-                        help="answer every request not covered by the script with this text")
+    parser.add_argument(
+        "--reply",
+        default=None,
+        help="answer every request not covered by the script with this text",
+    )
     parser.add_argument("--model", default="fake-model", help="model id to report")
     args = parser.parse_args(argv)
     try:

@@ -61,9 +61,19 @@ class CallRecord:
 
 
 def _empty_totals() -> dict[str, Any]:
-    return {"calls": 0, "cache_hits": 0, "cache_misses": 0, "errors": 0, "requests": 0,
-            "tokens_in": 0, "tokens_out": 0, "cost_usd": 0.0, "unpriced_calls": 0,
-            "latency_s": 0.0, "recorded_latency_s": 0.0}
+    return {
+        "calls": 0,
+        "cache_hits": 0,
+        "cache_misses": 0,
+        "errors": 0,
+        "requests": 0,
+        "tokens_in": 0,
+        "tokens_out": 0,
+        "cost_usd": 0.0,
+        "unpriced_calls": 0,
+        "latency_s": 0.0,
+        "recorded_latency_s": 0.0,
+    }
 
 
 def _add(totals: dict[str, Any], rec: CallRecord) -> None:
@@ -117,8 +127,11 @@ class Ledger:
 
     def record(self, rec: CallRecord) -> None:
         """Keep `rec` and append it to the trace as one line."""
-        line = json.dumps({"kind": "llm_call", "time": round(time.time(), 3), **rec.to_json()},
-                          sort_keys=True, ensure_ascii=False)
+        line = json.dumps(
+            {"kind": "llm_call", "time": round(time.time(), 3), **rec.to_json()},
+            sort_keys=True,
+            ensure_ascii=False,
+        )
         with self._lock:
             self.records.append(rec)
             if self.trace_path is not None:

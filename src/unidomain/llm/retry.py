@@ -54,8 +54,12 @@ class Attempts:
 
 def _note(attempts: Attempts, error: TransportError, delay: float) -> None:
     attempts.waited_s += delay
-    log.warning("LLM request failed (%s); attempt %d, retrying in %.2f s",
-                error.reason, attempts.count, delay)
+    log.warning(
+        "LLM request failed (%s); attempt %d, retrying in %.2f s",
+        error.reason,
+        attempts.count,
+        delay,
+    )
 
 
 def call_with_retry(

@@ -71,8 +71,9 @@ class Reply:
         return cls(text=text, finish_reason="length")
 
     @classmethod
-    def error(cls, status: int, message: str | None = None, *,
-              retry_after: float | None = None) -> Reply:
+    def error(
+        cls, status: int, message: str | None = None, *, retry_after: float | None = None
+    ) -> Reply:
         """An HTTP error status (429 with Retry-After, 500, 400, 401, ...)."""
         return cls(status=status, error_message=message, retry_after=retry_after)
 
@@ -93,9 +94,16 @@ class Reply:
             return cls.answer(value)
         if not isinstance(value, dict):
             raise InputError(f"{origin}: a reply must be a string or an object")
-        names = {"text": "text", "finish_reason": "finish_reason", "status": "status",
-                 "retry_after": "retry_after", "message": "error_message", "delay": "delay_s",
-                 "drop": "drop", "bad_body": "bad_body"}
+        names = {
+            "text": "text",
+            "finish_reason": "finish_reason",
+            "status": "status",
+            "retry_after": "retry_after",
+            "message": "error_message",
+            "delay": "delay_s",
+            "drop": "drop",
+            "bad_body": "bad_body",
+        }
         unknown = sorted(set(value) - set(names))
         if unknown:
             raise InputError(f"{origin}: unknown reply field(s) {', '.join(unknown)}")
@@ -108,9 +116,13 @@ class Reply:
         """The error message sent with a non-200 status."""
         if self.error_message:
             return self.error_message
-        return {429: "Rate limit reached, slow down.", 500: "The server had an error.",
-                400: "Bad request.", 401: "Invalid authentication.",
-                503: "The server is overloaded."}.get(self.status, f"HTTP {self.status}")
+        return {
+            429: "Rate limit reached, slow down.",
+            500: "The server had an error.",
+            400: "Bad request.",
+            401: "Invalid authentication.",
+            503: "The server is overloaded.",
+        }.get(self.status, f"HTTP {self.status}")
 
 
 @dataclass
@@ -147,8 +159,13 @@ class Script:
     rules: list[Rule] = field(default_factory=list)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
-    def add(self, *replies: Reply | str, stage: str | None = None, match: str | None = None,
-            repeat_last: bool = False) -> Script:
+    def add(
+        self,
+        *replies: Reply | str,
+        stage: str | None = None,
+        match: str | None = None,
+        repeat_last: bool = False,
+    ) -> Script:
         """Append a rule; strings are answers. Returns self for chaining."""
         built = [Reply.answer(r) if isinstance(r, str) else r for r in replies]
         with self._lock:
@@ -184,12 +201,12 @@ class Script:
             raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
         rules = data.get("rules") if isinstance(data, dict) else data
         if not isinstance(rules, list):
-            raise InputError(f"{path}: expected a list of rules or {{\"rules\": [...]}}")
+            raise InputError(f'{path}: expected a list of rules or {{"rules": [...]}}')
         script = cls()
         for i, rule in enumerate(rules):
             origin = f"{path}: rule {i + 1}"
             if not isinstance(rule, dict) or not isinstance(rule.get("replies"), list):
-                raise InputError(f"{origin}: needs a \"replies\" list")
+                raise InputError(f'{origin}: needs a "replies" list')
             unknown = sorted(set(rule) - {"stage", "match", "replies", "repeat_last"})
             if unknown:
                 raise InputError(f"{origin}: unknown field(s) {', '.join(unknown)}")
@@ -199,10 +216,15 @@ class Script:
                     re.compile(pattern)
                 except (re.error, TypeError) as exc:
                     raise InputError(f"{origin}: bad match pattern: {exc}") from None
-            replies = [Reply.from_json(r, f"{origin} reply {j + 1}")
-                       for j, r in enumerate(rule["replies"])]
-            script.add(*replies, stage=rule.get("stage"), match=pattern,
-                       repeat_last=bool(rule.get("repeat_last", False)))
+            replies = [
+                Reply.from_json(r, f"{origin} reply {j + 1}") for j, r in enumerate(rule["replies"])
+            ]
+            script.add(
+                *replies,
+                stage=rule.get("stage"),
+                match=pattern,
+                repeat_last=bool(rule.get("repeat_last", False)),
+            )
         return script
 
 
@@ -214,9 +236,12 @@ def fault_error(reply: Reply) -> TransportError | None:
         return TransportError("unreadable response body (JSONDecodeError)", retryable=True)
     if reply.status != 200:
         retryable = reply.status in (408, 429) or reply.status >= 500
-        return TransportError(f"HTTP {reply.status}: {reply.status_message()}",
-                              retryable=retryable, status=reply.status,
-                              retry_after=reply.retry_after)
+        return TransportError(
+            f"HTTP {reply.status}: {reply.status_message()}",
+            retryable=retryable,
+            status=reply.status,
+            retry_after=reply.retry_after,
+        )
     return None
 
 
@@ -225,8 +250,13 @@ class ScriptedBackend:
 
     name = "scripted"
 
-    def __init__(self, script: Script | Iterable[Reply | str] | None = None, *,
-                 model: str = "scripted-model", accept_response_format: bool = True) -> None:
+    def __init__(
+        self,
+        script: Script | Iterable[Reply | str] | None = None,
+        *,
+        model: str = "scripted-model",
+        accept_response_format: bool = True,
+    ) -> None:
         if script is None:
             script = Script()
         elif not isinstance(script, Script):
@@ -241,12 +271,16 @@ class ScriptedBackend:
         with self._lock:
             self.requests.append(payload)
         if "response_format" in payload and not self.accept_response_format:
-            raise TransportError("HTTP 400: response_format is not supported by this server",
-                                 retryable=False, status=400)
+            raise TransportError(
+                "HTTP 400: response_format is not supported by this server",
+                retryable=False,
+                status=400,
+            )
         reply = self.script.next_reply(stage, payload_text(payload))
         if reply is None:
-            raise TransportError(f"HTTP 400: no scripted reply for stage '{stage}'",
-                                 retryable=False, status=400)
+            raise TransportError(
+                f"HTTP 400: no scripted reply for stage '{stage}'", retryable=False, status=400
+            )
         return reply, min(reply.delay_s, timeout)
 
     def _finish(self, reply: Reply, payload: dict[str, Any], timeout: float) -> RawCompletion:
@@ -255,19 +289,26 @@ class ScriptedBackend:
         error = fault_error(reply)
         if error is not None:
             raise error
-        return RawCompletion(reply.text, reply.finish_reason, self.model,
-                             payload_tokens(payload), count_tokens(reply.text))
+        return RawCompletion(
+            reply.text,
+            reply.finish_reason,
+            self.model,
+            payload_tokens(payload),
+            count_tokens(reply.text),
+        )
 
-    def send(self, payload: dict[str, Any], *, stage: str, prompt_id: str,
-             timeout: float) -> RawCompletion:
+    def send(
+        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+    ) -> RawCompletion:
         """Blocking scripted answer."""
         reply, wait = self._answer(payload, stage, timeout)
         if wait:
             time.sleep(wait)
         return self._finish(reply, payload, timeout)
 
-    async def asend(self, payload: dict[str, Any], *, stage: str, prompt_id: str,
-                    timeout: float) -> RawCompletion:
+    async def asend(
+        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+    ) -> RawCompletion:
         """Async scripted answer."""
         reply, wait = self._answer(payload, stage, timeout)
         if wait:

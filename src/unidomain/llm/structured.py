@@ -17,9 +17,7 @@ from unidomain.llm.messages import Message, TextPart, assistant, system, user
 
 T = TypeVar("T")
 
-JSON_INSTRUCTION = (
-    "Reply with one JSON value and nothing else: no explanation before or after it."
-)
+JSON_INSTRUCTION = "Reply with one JSON value and nothing else: no explanation before or after it."
 SCHEMA_INSTRUCTION = "The JSON must conform to this JSON Schema:"
 REPAIR_PREFIX = "Your previous answer could not be used."
 REPAIR_SUFFIX = "Send the complete corrected JSON again, with no other text."
@@ -157,13 +155,13 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
         while (match := _BRACKET.search(candidate, pos)) is not None:
             seg = _json_segment(candidate, match.start())
             pos = seg.end  # never look inside a value that was tried as a whole
-            body = candidate[seg.start:seg.end]
+            body = candidate[seg.start : seg.end]
             if not seg.closed:
                 line, col = _line_col(text, offset + seg.start)
                 reason = (
-                    "the answer was cut off by the output token limit before the JSON was "
-                    "complete" if cut_off else
-                    f"the JSON that starts at line {line}, column {col} is incomplete: the "
+                    "the answer was cut off by the output token limit before the JSON was complete"
+                    if cut_off
+                    else f"the JSON that starts at line {line}, column {col} is incomplete: the "
                     f"answer ends with {seg.unclosed} bracket(s) or string(s) still open"
                 )
                 first_problem = first_problem or ExtractionError(reason, truncated=True)
@@ -183,8 +181,10 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
     if first_problem is not None:
         raise first_problem
     if cut_off:
-        raise ExtractionError("the answer was cut off by the output token limit before any "
-                              "JSON appeared", truncated=True)
+        raise ExtractionError(
+            "the answer was cut off by the output token limit before any JSON appeared",
+            truncated=True,
+        )
     raise ExtractionError("the answer contains no JSON object or array")
 
 
@@ -282,8 +282,9 @@ def repair_message(problem: str) -> Message:
 class JSONConversation(Generic[T]):
     """State of one structured request: the messages to send next and the problems so far."""
 
-    def __init__(self, messages: Sequence[Message], schema: type[T], *, max_attempts: int,
-                 stage: str) -> None:
+    def __init__(
+        self, messages: Sequence[Message], schema: type[T], *, max_attempts: int, stage: str
+    ) -> None:
         self.adapter: TypeAdapter[T] = TypeAdapter(schema)
         self.schema = json_schema_of(self.adapter)
         self.name = schema_name(schema)
@@ -299,8 +300,10 @@ class JSONConversation(Generic[T]):
         if mode is JSONMode.PROMPT:
             return None
         if mode is JSONMode.SCHEMA and self.schema:
-            return {"type": "json_schema",
-                    "json_schema": {"name": self.name, "schema": self.schema, "strict": False}}
+            return {
+                "type": "json_schema",
+                "json_schema": {"name": self.name, "schema": self.schema, "strict": False},
+            }
         return {"type": "json_object"}
 
     def prompt_id(self, given: str | None) -> str | None:
@@ -328,13 +331,16 @@ class JSONConversation(Generic[T]):
                 raise StructuredOutputError(
                     f"stage '{self.stage}', prompt '{self.base_prompt_id}': no usable JSON "
                     f"after {self.attempts} attempt(s); last problem: {problem}",
-                    stage=self.stage, prompt_id=self.base_prompt_id or "", problems=self.problems,
+                    stage=self.stage,
+                    prompt_id=self.base_prompt_id or "",
+                    problems=self.problems,
                 ) from None
             self.messages = [*self.messages, assistant(text), repair_message(problem)]
             return None
         status = StructuredStatus.REPAIRED if self.problems else StructuredStatus.OK
-        return StructuredResult(value, text, status, self.attempts, tuple(self.problems),
-                                self.base_prompt_id)
+        return StructuredResult(
+            value, text, status, self.attempts, tuple(self.problems), self.base_prompt_id
+        )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -387,17 +393,23 @@ def extract_pddl_blocks(text: str, finish_reason: str | None = "stop") -> list[s
         end, unclosed = _sexpr_end(text, match.start())
         if unclosed:
             line, _ = _line_col(text, match.start())
-            why = ("the answer was cut off by the output token limit"
-                   if finish_reason == "length" else "the answer ends")
+            why = (
+                "the answer was cut off by the output token limit"
+                if finish_reason == "length"
+                else "the answer ends"
+            )
             raise ExtractionError(
                 f"the PDDL (define ...) form that starts at line {line} is not closed: {why} "
-                f"with {unclosed} parenthesis(es) still open", truncated=True)
-        blocks.append(text[match.start():end])
+                f"with {unclosed} parenthesis(es) still open",
+                truncated=True,
+            )
+        blocks.append(text[match.start() : end])
         pos = end
 
 
-def extract_pddl(text: str, kind: Literal["domain", "problem"] | None = None,
-                 finish_reason: str | None = "stop") -> str:
+def extract_pddl(
+    text: str, kind: Literal["domain", "problem"] | None = None, finish_reason: str | None = "stop"
+) -> str:
     """The first `(define (domain ...))` or `(define (problem ...))` in an answer."""
     blocks = extract_pddl_blocks(text, finish_reason)
     for block in blocks:

@@ -55,7 +55,8 @@ def check_domain(domain: Domain) -> list[Diagnostic]:
     for name, tp in sorted(domain.constants.items()):
         if tp not in declared:
             rep.error(
-                "undefined-type", f"constant '{name}' has undeclared type '{tp}'",
+                "undefined-type",
+                f"constant '{name}' has undeclared type '{tp}'",
                 domain.constant_pos.get(name),
             )
     for pred in domain.predicates.values():
@@ -115,7 +116,8 @@ def _check_operator(domain: Domain, op: Operator, rep: _Report, declared: set[st
     for p in op.parameters:
         if p.name not in used:
             rep.warn(
-                "unused-parameter", f"parameter '{p.name}' of '{op.name}' is never used",
+                "unused-parameter",
+                f"parameter '{p.name}' of '{op.name}' is never used",
                 p.pos or op.pos,
             )
     pre_pos = {lit.atom for lit in op.precondition if lit.positive}
@@ -244,7 +246,8 @@ def check_problem(domain: Domain, problem: Problem) -> list[Diagnostic]:
     for name, tp in sorted(problem.objects.items()):
         if tp not in declared:
             rep.error(
-                "undefined-type", f"object '{name}' has unknown type '{tp}'",
+                "undefined-type",
+                f"object '{name}' has unknown type '{tp}'",
                 problem.object_pos.get(name),
             )
         if name in domain.constants:

@@ -44,7 +44,7 @@ def register(app: typer.Typer) -> None:
 
         Exit 0 when there is no error, 1 when there are errors (including a failing plan).
         """
-        from unidomain.cli import print_json
+        from unidomain.console import print_json
         from unidomain.pddl.simulate import parse_plan, validate_plan
 
         lenient = not strict
@@ -76,13 +76,15 @@ def register(app: typer.Typer) -> None:
                 plan_failed = not res.valid
         errors = has_errors(diags) or plan_failed
         if json_out:
-            print_json({
-                "ok": not errors,
-                "errors": sum(1 for d in diags if d.is_error),
-                "warnings": sum(1 for d in diags if not d.is_error),
-                "diagnostics": [d.to_dict() for d in diags],
-                "plan": validation,
-            })
+            print_json(
+                {
+                    "ok": not errors,
+                    "errors": sum(1 for d in diags if d.is_error),
+                    "warnings": sum(1 for d in diags if not d.is_error),
+                    "diagnostics": [d.to_dict() for d in diags],
+                    "plan": validation,
+                }
+            )
         else:
             _print_diagnostics(diags)
             if validation is not None:
@@ -102,7 +104,7 @@ def register(app: typer.Typer) -> None:
         strict: bool = typer.Option(False, "--strict", help=STRICT_HELP),
     ) -> None:
         """Print PDDL in canonical form (sorted, stable indentation), or rewrite it in place."""
-        from unidomain.cli import fail
+        from unidomain.console import fail
         from unidomain.files import atomic_write_text
         from unidomain.pddl.writer import write_domain, write_problem
 
@@ -118,7 +120,8 @@ def register(app: typer.Typer) -> None:
                 fail(str(first), 1)
             assert res.model is not None
             out = (
-                write_domain(res.model) if isinstance(res.model, Domain)
+                write_domain(res.model)
+                if isinstance(res.model, Domain)
                 else write_problem(res.model)
             )
             if out != text:
@@ -147,7 +150,7 @@ def register(app: typer.Typer) -> None:
         strict: bool = typer.Option(False, "--strict", help=STRICT_HELP),
     ) -> None:
         """Knowledge-graph counts: predicates, operators, causal edges, components."""
-        from unidomain.cli import print_json
+        from unidomain.console import print_json
         from unidomain.pddl.graph import (
             build_graph,
             graph_stats,

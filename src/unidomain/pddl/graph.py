@@ -37,8 +37,9 @@ def build_graph(domains: Domain | Iterable[Domain]) -> nx.DiGraph:
         for op in dom.operators.values():
             node = operator_node(op.name)
             if node not in g:
-                g.add_node(node, kind=OP, name=op.name, negated=False,
-                           arity=len(op.parameters), domains="")
+                g.add_node(
+                    node, kind=OP, name=op.name, negated=False, arity=len(op.parameters), domains=""
+                )
             _note_domain(g, node, dom.name)
             for lit in op.precondition:
                 if lit.predicate == EQUALITY:
@@ -147,7 +148,8 @@ def write_html(g: nx.DiGraph, path: str | Path, title: str = "knowledge graph") 
     stats = graph_stats(g)
     rows = "".join(
         f"<tr><td>{html.escape(k)}</td><td>{html.escape(str(v))}</td></tr>"
-        for k, v in stats.items() if not isinstance(v, list)
+        for k, v in stats.items()
+        if not isinstance(v, list)
     )
     page = (
         f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"

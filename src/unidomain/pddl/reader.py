@@ -31,10 +31,21 @@ SUPPORTED_REQUIREMENTS = frozenset(
     {":strips", ":typing", ":negative-preconditions", ":equality", ":action-costs"}
 )
 KNOWN_REQUIREMENTS = SUPPORTED_REQUIREMENTS | {
-    ":disjunctive-preconditions", ":existential-preconditions", ":universal-preconditions",
-    ":quantified-preconditions", ":conditional-effects", ":fluents", ":numeric-fluents",
-    ":object-fluents", ":adl", ":durative-actions", ":duration-inequalities",
-    ":continuous-effects", ":derived-predicates", ":timed-initial-literals", ":preferences",
+    ":disjunctive-preconditions",
+    ":existential-preconditions",
+    ":universal-preconditions",
+    ":quantified-preconditions",
+    ":conditional-effects",
+    ":fluents",
+    ":numeric-fluents",
+    ":object-fluents",
+    ":adl",
+    ":durative-actions",
+    ":duration-inequalities",
+    ":continuous-effects",
+    ":derived-predicates",
+    ":timed-initial-literals",
+    ":preferences",
     ":constraints",
 }
 _UNSUPPORTED_GD = {
@@ -108,9 +119,7 @@ class _Builder:
         )
 
     # -- shared pieces -------------------------------------------------------------------
-    def typed_list(
-        self, items: list[SExpr], what: str, variables: bool | None
-    ) -> list[TypedName]:
+    def typed_list(self, items: list[SExpr], what: str, variables: bool | None) -> list[TypedName]:
         """Parse `a b - t c` into typed names; `variables` True/False demands ?-names."""
         out: list[TypedName] = []
         pending: list[Symbol] = []
@@ -159,8 +168,12 @@ class _Builder:
         """`?x -ball` written for `?x - ball`: split; warning when lenient, error when strict."""
         out: list[SExpr] = []
         for item in items:
-            if isinstance(item, Symbol) and len(item.text) > 1 and item.text[0] == "-" \
-                    and item.text[1].isalpha():
+            if (
+                isinstance(item, Symbol)
+                and len(item.text) > 1
+                and item.text[0] == "-"
+                and item.text[1].isalpha()
+            ):
                 self.repair(
                     "repair-whitespace",
                     f"missing whitespace in '{item.raw}' in {what}",
@@ -190,9 +203,7 @@ class _Builder:
         while i < len(items):
             item = items[i]
             if isinstance(item, SList):
-                self.error(
-                    "syntax", f"nested list inside atom '{head.raw}' in {context}", item.pos
-                )
+                self.error("syntax", f"nested list inside atom '{head.raw}' in {context}", item.pos)
                 return None
             if item.text == "-" and args:
                 tp = items[i + 1] if i + 1 < len(items) else None
@@ -400,8 +411,7 @@ class _Builder:
             if head not in repeatable and head in seen_sections:
                 self.repair(
                     "repair-duplicate-section",
-                    f"section '{head}' appears again (first at line "
-                    f"{seen_sections[head].line})",
+                    f"section '{head}' appears again (first at line {seen_sections[head].line})",
                     "merged",
                     sec.pos,
                 )
@@ -459,8 +469,7 @@ class _Builder:
                 if old.arity != pred.arity:
                     self.error(
                         "duplicate-predicate",
-                        f"predicate '{pred.name}' declared with arity {old.arity} and "
-                        f"{pred.arity}",
+                        f"predicate '{pred.name}' declared with arity {old.arity} and {pred.arity}",
                         pred.pos,
                     )
                 else:
@@ -490,8 +499,10 @@ class _Builder:
                     f"read as '?{p.name}'",
                     p.pos,
                 )
-        params = [TypedName(p.name if p.name.startswith("?") else "?" + p.name, p.type, p.pos)
-                  for p in params]
+        params = [
+            TypedName(p.name if p.name.startswith("?") else "?" + p.name, p.type, p.pos)
+            for p in params
+        ]
         return Predicate(item.head, tuple(params), item.pos)
 
     def functions(self, sec: SList, dom: Domain) -> None:
@@ -522,7 +533,8 @@ class _Builder:
             key = items[i]
             if not isinstance(key, Symbol) or not key.text.startswith(":"):
                 self.error(
-                    "syntax", f"expected :parameters, :precondition or :effect in action '{name}'",
+                    "syntax",
+                    f"expected :parameters, :precondition or :effect in action '{name}'",
                     key.pos,
                 )
                 i += 1
@@ -568,7 +580,7 @@ class _Builder:
         """Lenient: declare predicates used but never declared, with the used arity."""
         for op in dom.operators.values():
             types = {p.name: p.type for p in op.parameters}
-            for lit in sorted(op.literals(), key=lambda x: (x.pos.line if x.pos else 0)):
+            for lit in sorted(op.literals(), key=lambda x: x.pos.line if x.pos else 0):
                 pred = lit.predicate
                 if pred == EQUALITY or pred in dom.predicates:
                     continue
@@ -731,9 +743,11 @@ def _case_diagnostics(
             second = sorted(spellings.values(), key=lambda p: (p.line, p.column))[1]
             out.append(
                 Diagnostic.at(
-                    Severity.INFO, "case-normalized",
+                    Severity.INFO,
+                    "case-normalized",
                     f"'{low}' is written as {names}; PDDL names are case-insensitive",
-                    second, file,
+                    second,
+                    file,
                 )
             )
     return out

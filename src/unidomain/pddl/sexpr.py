@@ -14,8 +14,19 @@ from unidomain.pddl.model import SourcePos
 # Keywords that only make sense directly inside a top-level section list.
 SECTION_HEADS = frozenset(
     {
-        ":requirements", ":types", ":constants", ":predicates", ":functions", ":action",
-        ":durative-action", ":derived", ":domain", ":objects", ":init", ":goal", ":metric",
+        ":requirements",
+        ":types",
+        ":constants",
+        ":predicates",
+        ":functions",
+        ":action",
+        ":durative-action",
+        ":derived",
+        ":domain",
+        ":objects",
+        ":init",
+        ":goal",
+        ":metric",
         ":constraints",
     }
 )
@@ -123,8 +134,10 @@ class _Scanner:
         if not self.lenient:
             self.diags.append(
                 Diagnostic.at(
-                    Severity.ERROR, "whitespace",
-                    f"missing whitespace before '?' in '{token}'", pos,
+                    Severity.ERROR,
+                    "whitespace",
+                    f"missing whitespace before '?' in '{token}'",
+                    pos,
                 )
             )
             return [(token, offset)]
@@ -134,8 +147,10 @@ class _Scanner:
             pieces.append((token[a:b], offset + a))
         self.diags.append(
             Diagnostic.at(
-                Severity.WARNING, "repair-whitespace",
-                f"split '{token}' into {' '.join(p for p, _ in pieces)} (missing whitespace)", pos,
+                Severity.WARNING,
+                "repair-whitespace",
+                f"split '{token}' into {' '.join(p for p, _ in pieces)} (missing whitespace)",
+                pos,
             )
         )
         return pieces
@@ -148,13 +163,13 @@ class _Scanner:
         return Symbol(low, raw, pos)
 
 
-def _blank_fences(
-    text: str, diags: list[Diagnostic], position: Callable[[int], SourcePos]
-) -> str:
+def _blank_fences(text: str, diags: list[Diagnostic], position: Callable[[int], SourcePos]) -> str:
     def repl(m: re.Match[str]) -> str:
         diags.append(
             Diagnostic.at(
-                Severity.WARNING, "repair-fence", "ignored a markdown code fence",
+                Severity.WARNING,
+                "repair-fence",
+                "ignored a markdown code fence",
                 position(m.start(1)),
             )
         )
@@ -187,9 +202,7 @@ def parse_define(
         scanner.text = text
     starts = find_defines(text)
     if not starts:
-        diags.append(
-            Diagnostic(Severity.ERROR, "syntax", "no '(define' form found", file, 1, 1)
-        )
+        diags.append(Diagnostic(Severity.ERROR, "syntax", "no '(define' form found", file, 1, 1))
         return ParsedText(None, diags)
     start = starts[0]
     if kind is not None and len(starts) > 1:
@@ -203,11 +216,7 @@ def parse_define(
         sev = Severity.WARNING if lenient else Severity.ERROR
         code = "repair-prose" if lenient else "syntax"
         first = len(before) - len(before.lstrip())
-        msg = (
-            "ignored text before '(define'"
-            if lenient
-            else "unexpected text before '(define'"
-        )
+        msg = "ignored text before '(define'" if lenient else "unexpected text before '(define'"
         diags.append(Diagnostic.at(sev, code, msg, scanner.position(first)))
     form, end = _parse_form(scanner, start, diags)
     if form is None or end is None:
@@ -221,7 +230,8 @@ def parse_define(
         sev = Severity.WARNING if lenient else Severity.ERROR
         diags.append(
             Diagnostic.at(
-                sev, "repair-prose" if lenient else "syntax",
+                sev,
+                "repair-prose" if lenient else "syntax",
                 f"ignored another (define ...) form; only the {kind or 'first'} form is read",
                 scanner.position(later[0]),
             )
@@ -237,15 +247,14 @@ def _report_tail(
     scanner: _Scanner, end: int, text: str, lenient: bool, diags: list[Diagnostic]
 ) -> None:
     tokens = [(t, off) for t, off in scanner.tokens(end) if off < len(text)]
-    tail_keywords = [
-        (t, off) for t, off in tokens if t.lower() in SECTION_HEADS | ACTION_KEYS
-    ]
+    tail_keywords = [(t, off) for t, off in tokens if t.lower() in SECTION_HEADS | ACTION_KEYS]
     close_pos = scanner.position(end - 1)
     if tail_keywords:
         kw, off = tail_keywords[0]
         diags.append(
             Diagnostic.at(
-                Severity.ERROR, "unbalanced-parens",
+                Severity.ERROR,
+                "unbalanced-parens",
                 f"'{kw}' at line {scanner.position(off).line} is outside the (define ...) "
                 f"form, which a ')' at line {close_pos.line} already closed: "
                 "there is an extra ')' before that point",
@@ -257,14 +266,18 @@ def _report_tail(
     if lenient:
         diags.append(
             Diagnostic.at(
-                Severity.WARNING, "repair-prose", "ignored text after the (define ...) form",
+                Severity.WARNING,
+                "repair-prose",
+                "ignored text after the (define ...) form",
                 scanner.position(first_off),
             )
         )
     else:
         diags.append(
             Diagnostic.at(
-                Severity.ERROR, "syntax", "unexpected text after the (define ...) form",
+                Severity.ERROR,
+                "syntax",
+                "unexpected text after the (define ...) form",
                 scanner.position(first_off),
             )
         )
@@ -303,7 +316,9 @@ def _parse_form(
             if not stack:
                 diags.append(
                     Diagnostic.at(
-                        Severity.ERROR, "unbalanced-parens", "unexpected ')'",
+                        Severity.ERROR,
+                        "unbalanced-parens",
+                        "unexpected ')'",
                         scanner.position(off),
                     )
                 )
@@ -319,9 +334,8 @@ def _parse_form(
             continue
         low = sym.text
         is_head = not stack[-1].items
-        misplaced = (
-            (low in SECTION_HEADS and is_head and len(stack) > 2)
-            or (low in ACTION_KEYS and len(stack) > 2)
+        misplaced = (low in SECTION_HEADS and is_head and len(stack) > 2) or (
+            low in ACTION_KEYS and len(stack) > 2
         )
         if misplaced and not reported_unbalanced:
             reported_unbalanced = True
@@ -342,7 +356,8 @@ def _parse_form(
                 )
             diags.append(
                 Diagnostic.at(
-                    Severity.ERROR, "unbalanced-parens",
+                    Severity.ERROR,
+                    "unbalanced-parens",
                     f"'(' opened at line {culprit.pos.line}, column {culprit.pos.column} is "
                     f"never closed{context}: '{sym.raw}' at line {sym.pos.line} ends up "
                     "inside it; a ')' is missing before that line",
@@ -358,7 +373,8 @@ def _parse_form(
             what = f"action '{name}'" if len(stack) == 2 else f"{what} in action '{name}'"
         diags.append(
             Diagnostic.at(
-                Severity.ERROR, "unbalanced-parens",
+                Severity.ERROR,
+                "unbalanced-parens",
                 f"'(' of {what} opened at line {innermost.pos.line}, column "
                 f"{innermost.pos.column} is never closed (end of file reached)",
                 innermost.pos,

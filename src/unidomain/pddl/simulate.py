@@ -189,7 +189,10 @@ def validate_plan(domain: Domain, problem: Problem, plan: Plan) -> ValidationRes
         reason, false = sim.check(step)
         if reason is not None:
             return ValidationResult(
-                False, index, sim.cost, StepFailure(index, step, reason, tuple(false)),
+                False,
+                index,
+                sim.cost,
+                StepFailure(index, step, reason, tuple(false)),
                 final_state=frozenset(sim.state),
             )
         sim.apply(step)

@@ -17,7 +17,8 @@ def register(app: typer.Typer) -> None:
         domain: Path = typer.Argument(..., help="Domain file."),
         problem: Path = typer.Argument(..., help="Problem file."),
         optimal: bool = typer.Option(
-            True, "--optimal/--satisficing",
+            True,
+            "--optimal/--satisficing",
             help=f"Optimal search ({DEFAULT_OPTIMAL}) or satisficing ({DEFAULT_SATISFICING}).",
         ),
         config: str | None = typer.Option(
@@ -33,7 +34,7 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Solve a task; exit 0 with a validated plan, 1 unsolvable/no plan, 2 input error."""
-        from unidomain.cli import print_json
+        from unidomain.console import print_json
         from unidomain.files import atomic_write_text
         from unidomain.pddl.writer import write_plan
         from unidomain.planner.configs import get_config

@@ -44,16 +44,34 @@ _MS = (
 CONFIGS: dict[str, PlannerConfig] = {
     c.name: c
     for c in [
-        PlannerConfig("astar-lmcut", True, "astar(lmcut())",
-                      description="A* with the LM-cut heuristic (optimal; default)"),
-        PlannerConfig("astar-ms", True, _MS,
-                      description="A* with a merge-and-shrink heuristic (optimal)"),
-        PlannerConfig("astar-blind", True, "astar(blind())",
-                      description="A* without a heuristic (optimal; small tasks)"),
-        PlannerConfig("lama-first", False, alias="lama-first",
-                      description="LAMA, first plan only (satisficing; default satisficing)"),
-        PlannerConfig("lama", False, alias="seq-sat-lama-2011", anytime=True,
-                      description="LAMA 2011 anytime: improves plans until the time limit"),
+        PlannerConfig(
+            "astar-lmcut",
+            True,
+            "astar(lmcut())",
+            description="A* with the LM-cut heuristic (optimal; default)",
+        ),
+        PlannerConfig(
+            "astar-ms", True, _MS, description="A* with a merge-and-shrink heuristic (optimal)"
+        ),
+        PlannerConfig(
+            "astar-blind",
+            True,
+            "astar(blind())",
+            description="A* without a heuristic (optimal; small tasks)",
+        ),
+        PlannerConfig(
+            "lama-first",
+            False,
+            alias="lama-first",
+            description="LAMA, first plan only (satisficing; default satisficing)",
+        ),
+        PlannerConfig(
+            "lama",
+            False,
+            alias="seq-sat-lama-2011",
+            anytime=True,
+            description="LAMA 2011 anytime: improves plans until the time limit",
+        ),
     ]
 }
 DEFAULT_OPTIMAL = "astar-lmcut"

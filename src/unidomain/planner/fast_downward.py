@@ -127,20 +127,30 @@ class FastDownward:
         return planner_version()
 
     def command(
-        self, domain_file: Path, problem_file: Path, config: PlannerConfig, limits: Limits,
+        self,
+        domain_file: Path,
+        problem_file: Path,
+        config: PlannerConfig,
+        limits: Limits,
         workdir: Path,
     ) -> list[str]:
         """The driver command line: driver options first, then the PDDL files, then search."""
         before, after = config.driver_args()
         time_limit = max(1, math.ceil(limits.time_s))
         return [
-            self.python, str(self.driver),
-            "--overall-time-limit", f"{time_limit}s",
-            "--overall-memory-limit", f"{int(limits.memory_mb)}M",
-            "--plan-file", str(workdir / "sas_plan"),
-            "--sas-file", str(workdir / "output.sas"),
+            self.python,
+            str(self.driver),
+            "--overall-time-limit",
+            f"{time_limit}s",
+            "--overall-memory-limit",
+            f"{int(limits.memory_mb)}M",
+            "--plan-file",
+            str(workdir / "sas_plan"),
+            "--sas-file",
+            str(workdir / "output.sas"),
             *before,
-            str(domain_file), str(problem_file),
+            str(domain_file),
+            str(problem_file),
             *after,
         ]
 
@@ -156,7 +166,11 @@ class FastDownward:
             return self.run_files(dom, prob, config, limits, work)
 
     def run_files(
-        self, domain_file: Path, problem_file: Path, config: PlannerConfig, limits: Limits,
+        self,
+        domain_file: Path,
+        problem_file: Path,
+        config: PlannerConfig,
+        limits: Limits,
         workdir: Path,
     ) -> RawRun:
         """Run the driver with `workdir` as working directory; read its plan files."""
@@ -168,8 +182,13 @@ class FastDownward:
         env.pop("PYTHONPATH", None)
         try:
             proc = subprocess.Popen(
-                cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                text=True, env=env, start_new_session=True,
+                cmd,
+                cwd=workdir,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                env=env,
+                start_new_session=True,
             )
         except OSError as exc:
             raise PlannerError(f"cannot start Fast Downward ({exc})") from None
@@ -190,8 +209,11 @@ def _plan_index(path: Path) -> int:
 
 
 def _read_plans(workdir: Path) -> list[str]:
-    files = [p for p in workdir.iterdir() if p.name == "sas_plan" or re.fullmatch(
-        r"sas_plan\.\d+", p.name)]
+    files = [
+        p
+        for p in workdir.iterdir()
+        if p.name == "sas_plan" or re.fullmatch(r"sas_plan\.\d+", p.name)
+    ]
     files.sort(key=_plan_index)
     return [p.read_text(encoding="utf-8") for p in files]
 

@@ -64,14 +64,19 @@ def solve(
     diags = sort_diagnostics(diags)
     if has_errors(diags):
         first = next(d for d in diags if d.is_error)
-        return PlanResult(PlanStatus.INPUT_ERROR, planner=info, diagnostics=diags,
-                          reason=str(first))
+        return PlanResult(
+            PlanStatus.INPUT_ERROR, planner=info, diagnostics=diags, reason=str(first)
+        )
     return _run(domain, problem, cfg, limits, backend, info, diags)
 
 
 def _planner_info(backend: Planner, cfg: PlannerConfig) -> dict[str, str]:
-    return {"name": backend.name, "version": backend.version, "search": cfg.label,
-            "config": cfg.name}
+    return {
+        "name": backend.name,
+        "version": backend.version,
+        "search": cfg.label,
+        "config": cfg.name,
+    }
 
 
 def _planner_task(domain: Domain, problem: Problem) -> tuple[Domain, Problem]:
@@ -81,8 +86,10 @@ def _planner_task(domain: Domain, problem: Problem) -> tuple[Domain, Problem]:
     named = {
         arg
         for op in domain.operators.values()
-        for atom in [*(lit.atom for lit in op.literals()),
-                     *([op.cost] if isinstance(op.cost, Atom) else [])]
+        for atom in [
+            *(lit.atom for lit in op.literals()),
+            *([op.cost] if isinstance(op.cost, Atom) else []),
+        ]
         for arg in atom.args
         if not arg.startswith("?") and arg not in domain.constants and arg in problem.objects
     }
@@ -94,16 +101,26 @@ def _planner_task(domain: Domain, problem: Problem) -> tuple[Domain, Problem]:
 
 
 def _run(
-    domain: Domain, problem: Problem, cfg: PlannerConfig, limits: Limits, backend: Planner,
-    info: dict[str, str], diags: list[Diagnostic],
+    domain: Domain,
+    problem: Problem,
+    cfg: PlannerConfig,
+    limits: Limits,
+    backend: Planner,
+    info: dict[str, str],
+    diags: list[Diagnostic],
 ) -> PlanResult:
     start = time.perf_counter()
     pdom, pprob = _planner_task(domain, problem)
     raw = backend.run_text(write_domain(pdom), write_problem(pprob), cfg, limits)
     elapsed = time.perf_counter() - start
     result = PlanResult(
-        PlanStatus.ERROR, planner=info, time_s=elapsed, diagnostics=diags,
-        exit_code=raw.exit_code, translator_log=raw.translator_log, search_log=raw.search_log,
+        PlanStatus.ERROR,
+        planner=info,
+        time_s=elapsed,
+        diagnostics=diags,
+        exit_code=raw.exit_code,
+        translator_log=raw.translator_log,
+        search_log=raw.search_log,
     )
     if raw.killed_by_us:
         result.status = PlanStatus.TIMEOUT
@@ -127,9 +144,7 @@ def _run(
     result.cost = check.cost
     if plan.cost is not None and plan.cost != check.cost:
         result.status = PlanStatus.ERROR
-        result.reason = (
-            f"the planner reported cost {plan.cost}, validation computed {check.cost}"
-        )
+        result.reason = f"the planner reported cost {plan.cost}, validation computed {check.cost}"
         result.plan = None
     return result
 
@@ -141,10 +156,12 @@ def load_task(
     dres = parse_domain(read_text(domain_path), str(domain_path), lenient)
     pres = parse_problem(read_text(problem_path), str(problem_path), lenient)
     diags = sort_diagnostics(dres.diagnostics + pres.diagnostics)
-    dom = dres.model if isinstance(dres.model, Domain) and not has_errors(dres.diagnostics) \
-        else None
-    prob = pres.model if isinstance(pres.model, Problem) and not has_errors(pres.diagnostics) \
-        else None
+    dom = (
+        dres.model if isinstance(dres.model, Domain) and not has_errors(dres.diagnostics) else None
+    )
+    prob = (
+        pres.model if isinstance(pres.model, Problem) and not has_errors(pres.diagnostics) else None
+    )
     return dom, prob, diags
 
 
@@ -161,13 +178,18 @@ def solve_files(
     try:
         dom, prob, diags = load_task(domain_path, problem_path, lenient)
     except (InputError, PDDLError) as exc:
-        return PlanResult(PlanStatus.INPUT_ERROR, reason=str(exc),
-                          planner=_planner_info(planner or _default_planner(), cfg))
+        return PlanResult(
+            PlanStatus.INPUT_ERROR,
+            reason=str(exc),
+            planner=_planner_info(planner or _default_planner(), cfg),
+        )
     if dom is None or prob is None:
         first = next(d for d in diags if d.is_error)
         backend = planner or _default_planner()
         return PlanResult(
-            PlanStatus.INPUT_ERROR, diagnostics=diags, reason=str(first),
+            PlanStatus.INPUT_ERROR,
+            diagnostics=diags,
+            reason=str(first),
             planner=_planner_info(backend, cfg),
         )
     return solve(dom, prob, cfg, limits, planner, diags)

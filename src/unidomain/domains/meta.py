@@ -14,8 +14,22 @@ META_FILENAME = "domain.meta.json"
 GROUPS = ("category", "state", "spatial", "affordance")
 # The 16 primitive robot skills every method is given (DESIGN §5), as annotation verbs.
 SKILLS = (
-    "pick_up", "put_down", "open", "close", "fold", "wipe", "scrunch", "stir", "push",
-    "slide", "press", "turn_on", "turn_off", "pull", "pour", "lean",
+    "pick_up",
+    "put_down",
+    "open",
+    "close",
+    "fold",
+    "wipe",
+    "scrunch",
+    "stir",
+    "push",
+    "slide",
+    "press",
+    "turn_on",
+    "turn_off",
+    "pull",
+    "pour",
+    "lean",
 )
 
 
@@ -59,8 +73,10 @@ class OperatorInfo:
 
     def to_json(self) -> dict[str, Any]:
         """`{"skill", "sources"}` with sorted sources."""
-        return {"skill": self.skill.to_json() if self.skill else None,
-                "sources": sorted(set(self.sources))}
+        return {
+            "skill": self.skill.to_json() if self.skill else None,
+            "sources": sorted(set(self.sources)),
+        }
 
 
 @dataclass
@@ -97,7 +113,7 @@ def _skill(value: Any, path: str, where: str) -> Skill | None:
     if value is None:
         return None
     if not isinstance(value, dict) or not isinstance(value.get("verb"), str):
-        raise _fail(path, where, "skill must be null or {\"verb\", \"object\", \"target\"}")
+        raise _fail(path, where, 'skill must be null or {"verb", "object", "target"}')
     verb = value["verb"]
     if verb not in SKILLS:
         raise _fail(path, where, f"unknown skill verb '{verb}' (known: {', '.join(SKILLS)})")
@@ -127,14 +143,16 @@ def meta_from_json(data: Any, path: str = "<meta>") -> DomainMeta:
         group = entry.get("group")
         if group is not None and group not in GROUPS:
             raise _fail(path, where, f"unknown group '{group}' (known: {', '.join(GROUPS)})")
-        meta.predicates[name] = PredicateInfo(group, _sources(entry.get("sources", []), path,
-                                                              where))
+        meta.predicates[name] = PredicateInfo(
+            group, _sources(entry.get("sources", []), path, where)
+        )
     for name, entry in ops.items():
         where = f"operators.{name}"
         if not isinstance(entry, dict):
             raise _fail(path, where, "expected an object")
-        meta.operators[name] = OperatorInfo(_skill(entry.get("skill"), path, where),
-                                            _sources(entry.get("sources", []), path, where))
+        meta.operators[name] = OperatorInfo(
+            _skill(entry.get("skill"), path, where), _sources(entry.get("sources", []), path, where)
+        )
     return meta
 
 
