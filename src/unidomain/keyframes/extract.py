@@ -273,7 +273,7 @@ def _extract_into(
     )
     atomic_write_json(tmp / ENERGY_FILE, record)
     if config.plot:
-        from unidomain.keyframes.plot import plot_energy
+        from unidomain.viz.energy import plot_energy
 
         plot_energy(
             energies,

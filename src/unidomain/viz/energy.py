@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-import os
+import io
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+
+from unidomain.files import atomic_write_bytes
 
 MAX_THUMBNAILS = 12
 
@@ -62,7 +64,7 @@ def plot_energy(
         sub.set_title(thumb.stem.lstrip("0") or "0", fontsize=7)
         sub.axis("off")
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp")
-    fig.savefig(tmp, format="png")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png")
     plt.close(fig)
-    os.replace(tmp, path)
+    atomic_write_bytes(path, buffer.getvalue())
