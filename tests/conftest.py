@@ -262,7 +262,9 @@ def _find_domain(problem: Path, root: Path, domains: dict[Path, list[Path]]) -> 
             if len(tagged) == 1:
                 return tagged[0]
         plain = [d for d in here if d.name == "domain.pddl"]
-        return plain[0] if plain else None
+        if plain:
+            return plain[0]
+        return _closest_domain(problem, here)
     parent = problem.parent
     if parent.name in _PROBLEM_FOLDERS:
         up = domains.get(parent.parent, [])
@@ -271,6 +273,42 @@ def _find_domain(problem: Path, root: Path, domains: dict[Path, list[Path]]) -> 
     stem = parent.name.removesuffix("_test")
     sibling = parent.parent / f"{stem}.pddl"
     return sibling if sibling in domains.get(parent.parent, []) else None
+
+
+_PROBLEM_DOMAIN = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.IGNORECASE)
+
+
+def _closest_domain(problem: Path, candidates: list[Path]) -> Path | None:
+    """Among several domains of a folder, the one the problem names in `(:domain NAME)` whose
+    file name shares the longest prefix, then the longest suffix, with the problem's (model
+    answers: `q15-qb_problem_guided.pddl` goes with `q15-qa_domain_guided.pddl`); ties go to
+    the shorter file name. None when no domain of the folder declares that name."""
+    m = _PROBLEM_DOMAIN.search(
+        _COMMENT.sub("", problem.read_text(encoding="utf-8", errors="replace"))
+    )
+    if m is None:
+        return None
+    wanted = m.group(1).lower()
+    named = []
+    for d in candidates:
+        found = _DOMAIN_NAME.search(
+            _COMMENT.sub("", d.read_text(encoding="utf-8", errors="replace"))
+        )
+        if found and found.group(1).lower() == wanted:
+            named.append(d)
+    if not named:
+        return None
+    stem = problem.stem
+
+    def shared(a: str, b: str) -> int:
+        return next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+
+    def score(d: Path) -> tuple[int, int, int, str]:
+        prefix = shared(stem, d.stem)
+        suffix = shared(stem[::-1], d.stem[::-1])
+        return (-prefix, -suffix, len(d.name), d.name)
+
+    return min(named, key=score)
 
 
 def _world_model_domains(root: Path) -> list[CorpusFile]:

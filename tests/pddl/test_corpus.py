@@ -28,6 +28,9 @@ from unidomain.pddl import (
 
 DATA_DIR = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
 LLM_IC = "llm-plus-p/experiments/run0/problems/llm_ic_pddl/"
+# Collections of model-written answers (not gold): broken text is expected there, so a file only
+# has to read without an exception, with every error at a line, and round-trip when it reads.
+LOCAL_MODEL_ANSWERS = "local-model-answers/"
 ADDITIONAL_NOTES = "/additional-notes/"
 
 # Gold files inside the subset that strict reading must reject, each for a real defect of the
@@ -94,6 +97,14 @@ def test_corpus_is_discovered(corpus: Any) -> None:
         == "pddlgym/pddlgym/pddl/blocks.pddl"
     )
     assert pairs[LLM_IC + "termes/p01.pddl"] == "llm-plus-p/domains/termes/domain.pddl"
+    # Several model-written domains in one folder: the one of the problem's (:domain NAME) with
+    # the closest file name (`_guided` with `_guided`).
+    answers = LOCAL_MODEL_ANSWERS
+    assert pairs[answers + "q15-qb_problem_guided.pddl"] == answers + "q15-qa_domain_guided.pddl"
+    assert (
+        pairs[answers + "q15-noamx-contended-qb_problem.pddl"]
+        == answers + "q15-noamx-contended-qa_domain.pddl"
+    )
 
 
 def test_independent_subset_scan_finds_constructs(subset_scan: Any) -> None:
@@ -132,6 +143,14 @@ def test_file_reads_as_expected(corpus_file: Any) -> None:
         return
     if f.rel.startswith(LLM_IC):
         return  # GPT-4-written, not gold: expectations in test_llm_written_problem
+    if f.rel.startswith(LOCAL_MODEL_ANSWERS):
+        # Small local models' answers, some broken on purpose: lenient reading either gives a
+        # usable model (which round-trips) or errors, each at its line (checked above).
+        if lenient.ok:
+            _assert_round_trip(f.kind, lenient)
+        else:
+            assert _errors(lenient), "no model and no error"
+        return
     if f.rel in KNOWN_DEFECTS:
         code, line, text = KNOWN_DEFECTS[f.rel]
         errors = _errors(strict)
@@ -201,13 +220,27 @@ def _undeclared_init_names(text: str) -> dict[str, int]:
 
 BUGGY_IPC: dict[str, str] = {
     # file pattern -> what is wrong with it (README of the domain, and reading the files)
-    "assembly-round-1-adl/additional-notes/instance-*-bug.pddl": "init facts name parts that :objects never declares (fixed in the revised archive)",
-    "assembly-round-1-adl/additional-notes/domain-source-2.pddl": "older ADL version 2 of the domain: action variables (:vars), either-types, quantifiers",
-    "logistics-round-1-adl/additional-notes/domain-incorrect.pddl": "load/unload never update (at ?obj ?loc), and ':domain-axioms' is not a requirement",
-    "movie-round-1-strips/additional-notes/domain-source-2.pddl": "version 2 has an empty conjunction '(and)' as a precondition (legal PDDL)",
-    "mystery-prime-round-*-strips/additional-notes/domain-source-2.pddl": "version 2 lacks the bug fix of version 1: 'drink' allows ?n1 = ?n2",
-    "schedule-adl-*/additional-notes/domain-not-equal.pddl": "alternative with negated equality inside conditional effects (ADL)",
-    "satellite-*/additional-notes/domain-adl.pddl": "the ADL/numeric/temporal alternative the competition omitted",
+    "assembly-round-1-adl/additional-notes/instance-*-bug.pddl": (
+        "init facts name parts that :objects never declares (fixed in the revised archive)"
+    ),
+    "assembly-round-1-adl/additional-notes/domain-source-2.pddl": (
+        "older ADL version 2 of the domain: action variables (:vars), either-types, quantifiers"
+    ),
+    "logistics-round-1-adl/additional-notes/domain-incorrect.pddl": (
+        "load/unload never update (at ?obj ?loc), and ':domain-axioms' is not a requirement"
+    ),
+    "movie-round-1-strips/additional-notes/domain-source-2.pddl": (
+        "version 2 has an empty conjunction '(and)' as a precondition (legal PDDL)"
+    ),
+    "mystery-prime-round-*-strips/additional-notes/domain-source-2.pddl": (
+        "version 2 lacks the bug fix of version 1: 'drink' allows ?n1 = ?n2"
+    ),
+    "schedule-adl-*/additional-notes/domain-not-equal.pddl": (
+        "alternative with negated equality inside conditional effects (ADL)"
+    ),
+    "satellite-*/additional-notes/domain-adl.pddl": (
+        "the ADL/numeric/temporal alternative the competition omitted"
+    ),
 }
 
 
