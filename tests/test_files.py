@@ -8,7 +8,16 @@ from pathlib import Path
 
 import pytest
 
-from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.errors import InputError
+from unidomain.files import (
+    DEFAULT_MAX_INPUT_MB,
+    MAX_INPUT_ENV,
+    atomic_write_json,
+    atomic_write_text,
+    max_input_bytes,
+    read_bytes_limited,
+    read_text_limited,
+)
 
 
 def test_atomic_write_replaces_and_leaves_nothing(tmp_path: Path) -> None:
@@ -26,7 +35,7 @@ def test_failed_write_keeps_old_file(tmp_path: Path, monkeypatch: pytest.MonkeyP
     target = tmp_path / "o.json"
     atomic_write_json(target, {"a": 1})
 
-    def crash(src: str, dst: str) -> None:
+    def crash(*_args: str) -> None:
         raise OSError("disk full")
 
     monkeypatch.setattr(os, "replace", crash)
@@ -34,3 +43,51 @@ def test_failed_write_keeps_old_file(tmp_path: Path, monkeypatch: pytest.MonkeyP
         atomic_write_json(target, {"a": 2})
     assert target.read_text() == '{\n  "a": 1\n}\n'
     assert [p.name for p in tmp_path.iterdir()] == ["o.json"]
+
+
+# --- size-limited reads (issue 9, item 4: `unidomain check /dev/zero` grew to 13 GB) ---------
+
+
+def test_read_limited_reads_regular_files(tmp_path: Path) -> None:
+    f = tmp_path / "a.pddl"
+    f.write_bytes("\ufeff(define (domain d))\n".encode())
+    assert read_text_limited(f) == "\ufeff(define (domain d))\n"
+    assert read_bytes_limited(f, limit=len(f.read_bytes())) == f.read_bytes()
+
+
+def test_read_limited_refuses_past_the_limit(tmp_path: Path) -> None:
+    f = tmp_path / "big.pddl"
+    f.write_bytes(b"x" * 101)
+    with pytest.raises(InputError, match=r"big\.pddl: larger than the input limit"):
+        read_text_limited(f, limit=100)
+
+
+def test_limit_from_the_environment(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    f = tmp_path / "f.txt"
+    f.write_bytes(b"y" * 2000)
+    monkeypatch.setenv(MAX_INPUT_ENV, "0.001")
+    assert max_input_bytes() == 1000
+    with pytest.raises(InputError, match="UNIDOMAIN_MAX_INPUT_MB"):
+        read_text_limited(f)
+    monkeypatch.setenv(MAX_INPUT_ENV, "0.002")
+    assert len(read_text_limited(f)) == 2000
+    monkeypatch.delenv(MAX_INPUT_ENV)
+    assert max_input_bytes() == DEFAULT_MAX_INPUT_MB * 10**6
+    for bad in ("zero", "0", "-3", "nan", "inf"):
+        monkeypatch.setenv(MAX_INPUT_ENV, bad)
+        with pytest.raises(InputError, match="positive number"):
+            max_input_bytes()
+
+
+def test_read_limited_refuses_what_never_ends(tmp_path: Path) -> None:
+    """A device (/dev/zero), a FIFO nobody writes to, a directory: refused at once, by name."""
+    with pytest.raises(InputError, match=r"/dev/zero: is a device"):
+        read_text_limited("/dev/zero")
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    with pytest.raises(InputError, match=r"pipe: is a pipe \(FIFO\)"):
+        read_text_limited(fifo)
+    with pytest.raises(InputError, match="is a directory"):
+        read_text_limited(tmp_path)
+    with pytest.raises(InputError, match="no such file"):
+        read_text_limited(tmp_path / "missing.pddl")

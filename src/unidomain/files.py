@@ -1,13 +1,27 @@
-"""Atomic file writes: write to a temporary file in the same folder, then rename."""
+"""File helpers: atomic writes (temp file + rename) and size-limited reads of user inputs.
+
+Reading user input: `read_text_limited(path)` / `read_bytes_limited(path)` read a regular file
+of at most `max_input_bytes()` bytes (16 MB unless the environment variable
+`UNIDOMAIN_MAX_INPUT_MB` says otherwise) and raise `InputError`, naming the file, for anything
+else: a missing file, a directory, a FIFO or device that never ends (`/dev/zero`), a file past
+the limit, or a read error.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
+
+from unidomain.errors import InputError
+
+DEFAULT_MAX_INPUT_MB = 16
+"""Largest input file read by default, in MB (10**6 bytes); see `max_input_bytes`."""
+MAX_INPUT_ENV = "UNIDOMAIN_MAX_INPUT_MB"
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:
@@ -43,3 +57,82 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 def atomic_write_json(path: str | Path, obj: Any) -> None:
     """Atomically write indented, key-sorted JSON with a trailing newline."""
     atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, ensure_ascii=False) + "\n")
+
+
+def max_input_bytes() -> int:
+    """The input size limit in bytes: `$UNIDOMAIN_MAX_INPUT_MB` (a positive number) or 16 MB."""
+    raw = os.environ.get(MAX_INPUT_ENV, "").strip()
+    if not raw:
+        return DEFAULT_MAX_INPUT_MB * 10**6
+    try:
+        value = float(raw)
+    except ValueError:
+        value = -1.0
+    if not 0 < value < float("inf"):
+        raise InputError(f"{MAX_INPUT_ENV}={raw!r}: expected a positive number of megabytes")
+    return max(1, int(value * 10**6))
+
+
+def _kind_of(mode: int) -> str | None:
+    """What a non-regular file is, in words (None for a regular file)."""
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISFIFO(mode):
+        return "a pipe (FIFO)"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def read_bytes_limited(path: str | Path, limit: int | None = None) -> bytes:
+    """The bytes of the regular file `path`, at most `limit` bytes (default `max_input_bytes()`).
+
+    Raises InputError naming the file when it is missing, unreadable, not a regular file
+    (directory, FIFO, device, socket) or larger than the limit. Never blocks on a FIFO and never
+    reads more than `limit + 1` bytes, whatever the file claims its size is.
+    """
+    p = Path(path)
+    cap = max_input_bytes() if limit is None else limit
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0))
+    except FileNotFoundError:
+        raise InputError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{p}: is a directory, expected a file") from None
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read ({exc.strerror})") from None
+    try:
+        kind = _kind_of(os.fstat(fd).st_mode)
+        if kind is not None:
+            raise InputError(f"{p}: is {kind}, expected a regular file")
+        chunks: list[bytes] = []
+        size = 0
+        while size <= cap:
+            chunk = os.read(fd, min(1 << 20, cap + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as exc:
+        raise InputError(f"{p}: cannot read ({exc.strerror})") from None
+    finally:
+        os.close(fd)
+    if size > cap:
+        raise InputError(
+            f"{p}: larger than the input limit of {_megabytes(cap)} "
+            f"(set {MAX_INPUT_ENV} to read bigger files)"
+        )
+    return b"".join(chunks)
+
+
+def _megabytes(n: int) -> str:
+    return f"{n / 10**6:g} MB"
+
+
+def read_text_limited(path: str | Path, limit: int | None = None) -> str:
+    """`read_bytes_limited` decoded as UTF-8 (invalid bytes replaced; a BOM is kept)."""
+    return read_bytes_limited(path, limit).decode("utf-8", errors="replace")

@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from unidomain.errors import InputError, PDDLError
+from unidomain.errors import PDDLError
+from unidomain.files import read_text_limited
 from unidomain.pddl.diagnostics import Diagnostic, Severity, has_errors, sort_diagnostics
 from unidomain.pddl.model import (
     EQUALITY,
@@ -775,16 +776,12 @@ def parse_problem(text: str, file: str | None = None, lenient: bool = True) -> R
 
 
 def read_text(path: str | Path) -> str:
-    """Read a text file, raising InputError with the file name when it cannot be read."""
-    p = Path(path)
-    try:
-        return p.read_text(encoding="utf-8", errors="replace")
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{p}: is a directory, expected a PDDL file") from None
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read ({exc.strerror})") from None
+    """Read a PDDL or plan file (size-limited, see `unidomain.files.read_text_limited`).
+
+    Raises InputError naming the file when it is missing, not a regular file (directory, FIFO,
+    device) or larger than the input limit (`UNIDOMAIN_MAX_INPUT_MB`, 16 MB by default).
+    """
+    return read_text_limited(path)
 
 
 def _raise_on_errors(result: ReadResult, what: str) -> None:
