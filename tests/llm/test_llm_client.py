@@ -268,9 +268,8 @@ def test_no_retry_on_bad_key(make_client: MakeClient, monkeypatch: pytest.Monkey
         assert len(server.chat_requests) == 1 and not server.chat_requests[0].auth_ok
 
 
-def test_no_reply_scripted_is_a_clear_error(
-    fake_server: FakeOpenAIServer, make_client: MakeClient
-) -> None:
+@pytest.mark.usefixtures("fake_server")
+def test_no_reply_scripted_is_a_clear_error(make_client: MakeClient) -> None:
     with pytest.raises(LLMCallError, match="no scripted reply for stage 'grouping'"):
         make_client().complete("unscripted", stage="grouping")
 

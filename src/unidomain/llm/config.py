@@ -310,17 +310,22 @@ def _token_param(value: Any) -> str:
     return text
 
 
+def _anything(_value: Any) -> bool:
+    """A check that accepts every converted value."""
+    return True
+
+
 # field -> (converter, check, what the check requires)
 _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "base_url": (_to_str, lambda v: v.startswith(("http://", "https://")), "an http(s) URL"),
-    "model": (_to_str, lambda v: True, ""),
+    "model": (_to_str, _anything, ""),
     "api_key_env": (_to_str, lambda v: v.replace("_", "").isalnum(), "a variable name"),
     "temperature": (_to_float, lambda v: 0.0 <= v <= 2.0, "between 0 and 2"),
     "max_tokens": (_to_int, lambda v: v > 0, "positive"),
-    "token_limit_param": (_token_param, lambda v: True, ""),
+    "token_limit_param": (_token_param, _anything, ""),
     "timeout": (_to_float, lambda v: v > 0, "positive"),
-    "seed": (_to_optional_int, lambda v: True, ""),
-    "json_mode": (_enum(JSONMode), lambda v: True, ""),
+    "seed": (_to_optional_int, _anything, ""),
+    "json_mode": (_enum(JSONMode), _anything, ""),
     "json_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
     "max_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
     "backoff_base": (_to_float, lambda v: v >= 0, "non-negative"),
@@ -329,9 +334,9 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "max_concurrency": (_to_int, lambda v: v >= 1, "at least 1"),
     "requests_per_minute": (_to_optional_float, lambda v: v is None or v > 0, "positive"),
     "image_max_side": (_to_int, lambda v: v >= 16, "at least 16"),
-    "cache_mode": (_enum(CacheMode), lambda v: True, ""),
-    "cache_dir": (_to_path, lambda v: True, ""),
-    "cache_path": (_to_path, lambda v: True, ""),
+    "cache_mode": (_enum(CacheMode), _anything, ""),
+    "cache_dir": (_to_path, _anything, ""),
+    "cache_path": (_to_path, _anything, ""),
 }
 _STAGE_FIELDS = (
     "model",
@@ -386,7 +391,8 @@ def parse_spec(spec: str, origin: str = "--llm") -> dict[str, Any]:
     )
 
 
-def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], dict[str, Price]]:
+def _load_toml(path: Path) -> dict[str, Any]:
+    """The parsed TOML file; ConfigError naming the file when it cannot be read."""
     try:
         import tomllib
     except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
@@ -397,13 +403,17 @@ def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], di
                 f"{path}: reading TOML needs Python 3.11+ or the tomli package"
             ) from None
     try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"{path}: config file not found") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read config file: {exc.strerror}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+
+
+def _read_file(path: Path) -> tuple[dict[str, Any], dict[str, StageOverride], dict[str, Price]]:
+    raw = _load_toml(path)
     table = raw.get("llm", {})
     if not isinstance(table, dict):
         raise ConfigError(f"{path}: [llm] must be a table")

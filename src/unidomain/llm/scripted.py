@@ -298,7 +298,12 @@ class ScriptedBackend:
         )
 
     def send(
-        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+        self,
+        payload: dict[str, Any],
+        *,
+        stage: str,
+        prompt_id: str,  # noqa: ARG002 - part of the Backend protocol; scripts match by stage
+        timeout: float,
     ) -> RawCompletion:
         """Blocking scripted answer."""
         reply, wait = self._answer(payload, stage, timeout)
@@ -307,7 +312,12 @@ class ScriptedBackend:
         return self._finish(reply, payload, timeout)
 
     async def asend(
-        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+        self,
+        payload: dict[str, Any],
+        *,
+        stage: str,
+        prompt_id: str,  # noqa: ARG002 - part of the Backend protocol; scripts match by stage
+        timeout: float,
     ) -> RawCompletion:
         """Async scripted answer."""
         reply, wait = self._answer(payload, stage, timeout)

@@ -81,6 +81,27 @@ def _json_segment(text: str, start: int) -> _Segment:
     return _Segment(start, len(text), False, len(stack) + (1 if in_string else 0))
 
 
+def _string_end(text: str, start: int) -> int:
+    """Index just past the JSON string that opens at `start` (the text's end if unclosed)."""
+    i, n = start + 1, len(text)
+    while i < n:
+        if text[i] == "\\":
+            i += 2
+        elif text[i] == '"':
+            return i + 1
+        else:
+            i += 1
+    return n
+
+
+def _closes_next(text: str, i: int) -> bool:
+    """Whether the next non-blank character from `i` closes an object or array."""
+    n = len(text)
+    while i < n and text[i] in " \t\r\n":
+        i += 1
+    return i < n and text[i] in "}]"
+
+
 def _clean_json(text: str) -> tuple[str, list[int]]:
     """Drop // and /* */ comments and trailing commas outside strings.
 
@@ -90,41 +111,21 @@ def _clean_json(text: str) -> tuple[str, list[int]]:
     out: list[str] = []
     origin: list[int] = []
     i, n = 0, len(text)
-    in_string = escaped = False
     while i < n:
         ch = text[i]
-        if in_string:
-            out.append(ch)
-            origin.append(i)
-            if escaped:
-                escaped = False
-            elif ch == "\\":
-                escaped = True
-            elif ch == '"':
-                in_string = False
-            i += 1
-            continue
         if ch == '"':
-            in_string = True
-            out.append(ch)
-            origin.append(i)
-            i += 1
+            end = _string_end(text, i)
+            out.extend(text[i:end])
+            origin.extend(range(i, end))
+            i = end
         elif text.startswith("//", i):
-            while i < n and text[i] != "\n":
-                i += 1
+            newline = text.find("\n", i)
+            i = n if newline < 0 else newline
         elif text.startswith("/*", i):
             close = text.find("*/", i + 2)
             i = n if close < 0 else close + 2
-        elif ch == ",":
-            j = i + 1
-            while j < n and text[j] in " \t\r\n":
-                j += 1
-            if j < n and text[j] in "}]":
-                i += 1  # trailing comma: drop it
-            else:
-                out.append(ch)
-                origin.append(i)
-                i += 1
+        elif ch == "," and _closes_next(text, i + 1):
+            i += 1  # trailing comma: drop it
         else:
             out.append(ch)
             origin.append(i)
