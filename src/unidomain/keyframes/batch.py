@@ -1,4 +1,4 @@
-"""Batch extraction: many inputs, a progress bar, worker processes, resume via status.jsonl."""
+"""Batch extraction: many inputs, worker processes, resume by status.jsonl, progress callback."""
 
 from __future__ import annotations
 
@@ -6,23 +6,14 @@ import hashlib
 import json
 import multiprocessing
 import os
-import queue as queue_module
+import tempfile
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-
+from unidomain.console import ProgressCallback
 from unidomain.errors import InputError
 from unidomain.keyframes.extract import (
     ENERGY_FILE,
@@ -32,11 +23,9 @@ from unidomain.keyframes.extract import (
     extract,
     output_dir,
 )
-from unidomain.keyframes.sources import BadInput, Source, SourceKind
+from unidomain.keyframes.sources import BadInput, Source, SourceKind, discover
 
 STATUS_FILE = "status.jsonl"
-
-_progress_queue: Any = None  # set in each worker process by _init_worker
 
 
 def job_key(source: Source, config: KeyframeConfig) -> str:
@@ -72,29 +61,14 @@ def _failed(source: Source | BadInput, message: str) -> KeyframeResult:
     return KeyframeResult(source.id, str(source.path), ItemStatus.FAILED, error=message)
 
 
-def run_one(
-    source: Source,
-    out_root: Path,
-    config: KeyframeConfig,
-    progress: Callable[[int], None] | None = None,
-) -> KeyframeResult:
+def run_one(source: Source, out_root: Path, config: KeyframeConfig) -> KeyframeResult:
     """Extract one input; any failure becomes a FAILED result naming the file."""
     try:
-        return extract(source, out_root, config, progress)
+        return extract(source, out_root, config)
     except InputError as exc:
         return _failed(source, str(exc))
     except Exception as exc:  # an unexpected failure on one input must not stop the batch
         return _failed(source, f"{source.path}: unexpected {type(exc).__name__}: {exc}")
-
-
-def _init_worker(progress_queue: Any) -> None:
-    global _progress_queue
-    _progress_queue = progress_queue
-
-
-def _work(source: Source, out_root: Path, config: KeyframeConfig) -> KeyframeResult:
-    q = _progress_queue
-    return run_one(source, out_root, config, q.put if q is not None else None)
 
 
 def _skipped(source: Source, record: dict[str, Any]) -> KeyframeResult:
@@ -110,17 +84,61 @@ def _skipped(source: Source, record: dict[str, Any]) -> KeyframeResult:
     )
 
 
+def prepare_output(out_root: Path) -> None:
+    """Make sure `out_root` is a folder we can write into, before any work (InputError if not)."""
+    if out_root.exists() and not out_root.is_dir():
+        raise InputError(f"{out_root}: output exists and is not a folder")
+    for parent in out_root.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InputError(f"{out_root}: cannot create the output folder: {parent} is a file")
+            break
+    try:
+        out_root.mkdir(parents=True, exist_ok=True)
+        # Write a real file: permissions, read-only mounts and full disks all show up here.
+        fd, probe = tempfile.mkstemp(prefix=".write-test.", dir=out_root)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise InputError(f"{out_root}: output folder is not writable: {reason}") from exc
+
+
+def extract_batch(
+    inputs: Sequence[Path],
+    out_root: Path,
+    config: KeyframeConfig,
+    workers: int = 1,
+    force: bool = False,
+    progress: ProgressCallback | None = None,
+    on_result: Callable[[KeyframeResult], None] | None = None,
+) -> list[KeyframeResult]:
+    """Keyframes of every input (videos, folders, datasets, manifests) into `out_root`.
+
+    The output folder is checked before any work; each input that cannot be used becomes one
+    FAILED result and the others go on. What the `unidomain keyframes` command runs.
+    """
+    if workers < 1:
+        raise InputError(f"--workers must be >= 1, got {workers}")
+    prepare_output(out_root)
+    items = discover(inputs, camera=config.camera, decode_threads=config.decode_threads)
+    return run_batch(items, out_root, config, workers, force, progress, on_result)
+
+
 def run_batch(
     items: Sequence[Source | BadInput],
     out_root: Path,
     config: KeyframeConfig,
     workers: int = 1,
     force: bool = False,
-    show_progress: bool = True,
-    console: Console | None = None,
+    progress: ProgressCallback | None = None,
     on_result: Callable[[KeyframeResult], None] | None = None,
 ) -> list[KeyframeResult]:
-    """Process `items` into `out_root`, skipping inputs finished by an earlier run."""
+    """Process `items` into `out_root`, skipping inputs finished by an earlier run.
+
+    `progress(label, done, total)` is called once per input as it finishes (label: its id and
+    status); `on_result` gets each result as it comes.
+    """
     if workers < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
     out_root.mkdir(parents=True, exist_ok=True)
@@ -139,6 +157,8 @@ def run_batch(
             _append_status(status_path, line)
         if on_result is not None:
             on_result(result)
+        if progress is not None:
+            progress(f"{result.id} {result.status.value}", len(results), len(items))
 
     for item in items:
         if isinstance(item, BadInput):
@@ -146,53 +166,25 @@ def run_batch(
             continue
         keys[item.id] = key = job_key(item, config)
         previous = status.get(item.id)
-        finished = (
-            previous is not None
-            and previous.get("status") == ItemStatus.DONE.value
-            and previous.get("key") == key
-            and (output_dir(out_root, item.id) / ENERGY_FILE).is_file()
-        )
-        if finished and not force and previous is not None:
+        if previous is not None and not force and _finished(previous, key, out_root, item.id):
             record(_skipped(item, previous))
         else:
             todo.append(item)
 
-    progress = Progress(
-        TextColumn("[bold]keyframes[/bold] {task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("{task.fields[frames]:,} frames"),
-        TimeElapsedColumn(),
-        TimeRemainingColumn(),
-        console=console or Console(stderr=True),
-        disable=not show_progress,
-        transient=False,
-    )
-    with progress:
-        task = progress.add_task("", total=len(items), completed=len(items) - len(todo), frames=0)
-        frames = [0]
-
-        def advance_frames(count: int) -> None:
-            frames[0] += count
-            progress.update(task, frames=frames[0])
-
-        if workers == 1 or len(todo) <= 1:
-            for source in todo:
-                progress.update(task, description=source.id)
-                record(run_one(source, out_root, config, advance_frames))
-                progress.advance(task)
-        else:
-            _run_pool(
-                todo,
-                out_root,
-                config,
-                workers,
-                record,
-                advance_frames,
-                lambda: progress.advance(task),
-            )
-        progress.update(task, description="")
+    if workers == 1 or len(todo) <= 1:
+        for source in todo:
+            record(run_one(source, out_root, config))
+    else:
+        _run_pool(todo, out_root, config, workers, record)
     return [results[item.id] for item in items]
+
+
+def _finished(previous: dict[str, Any], key: str, out_root: Path, source_id: str) -> bool:
+    return (
+        previous.get("status") == ItemStatus.DONE.value
+        and previous.get("key") == key
+        and (output_dir(out_root, source_id) / ENERGY_FILE).is_file()
+    )
 
 
 def _run_pool(
@@ -201,35 +193,18 @@ def _run_pool(
     config: KeyframeConfig,
     workers: int,
     record: Callable[[KeyframeResult], None],
-    advance_frames: Callable[[int], None],
-    advance_item: Callable[[], None],
 ) -> None:
-    # spawn, not fork: the rich progress bar runs a thread, and forking a threaded process is
-    # unsafe.
+    # spawn, not fork: the caller may run threads (a progress bar), and forking a threaded
+    # process is unsafe.
     ctx = multiprocessing.get_context("spawn")
-    progress_queue = ctx.Queue()
-
-    def drain() -> None:
-        while True:
-            try:
-                advance_frames(progress_queue.get_nowait())
-            except queue_module.Empty:
-                return
-
-    pool = ProcessPoolExecutor(
-        max_workers=min(workers, len(todo)),
-        mp_context=ctx,
-        initializer=_init_worker,
-        initargs=(progress_queue,),
-    )
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx)
     try:
         futures: dict[Future[KeyframeResult], Source] = {
-            pool.submit(_work, source, out_root, config): source for source in todo
+            pool.submit(run_one, source, out_root, config): source for source in todo
         }
         pending = set(futures)
         while pending:
-            done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-            drain()
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: futures[f].id):
                 source = futures[future]
                 try:
@@ -239,10 +214,8 @@ def _run_pool(
                         source, f"{source.path}: worker process died (the input may be corrupt)"
                     )
                 record(result)
-                advance_item()
     except BaseException:
         # Ctrl-C or a failure here: do not start the queued inputs; resume picks them up.
         pool.shutdown(wait=True, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
-    drain()

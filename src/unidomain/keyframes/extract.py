@@ -3,66 +3,33 @@
 from __future__ import annotations
 
 import contextlib
-import hashlib
-import json
 import os
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 from typing import Any
 
 import unidomain
-from unidomain.errors import InputError
 from unidomain.files import atomic_write_json
+from unidomain.keyframes.config import IMAGE_FORMATS, KeyframeConfig
 from unidomain.keyframes.energy import GRAYSCALE
 from unidomain.keyframes.selection import EventKind, StreamingSelector, select_keyframes
 from unidomain.keyframes.sources import Frame, Source
 from unidomain.keyframes.window import adaptive_window, resolve_window
 
-IMAGE_FORMATS = {"png": "PNG", "jpg": "JPEG"}
 ENERGY_FILE = "energy.json"
 PLOT_FILE = "energy.png"
 KEYFRAME_DIR = "keyframes"
-METHOD_VERSION = 1  # bump when the energy or selection rule changes, so resume redoes items
 SPILL_DIR = ".spill"
 # Decoded frames held in memory while undecided. Normally 2-4 are; only sequences with many
 # exactly equal window extrema hold more, and those are written to disk instead.
 HOLD_LIMIT = 16
 
-ProgressCallback = Callable[[int], None]
-
-
-@dataclass(frozen=True)
-class KeyframeConfig:
-    """Options of keyframe extraction; None window means the adaptive rule."""
-
-    window: int | None = None
-    min_spacing: int = 0
-    camera: str | None = None
-    image_format: str = "png"
-    plot: bool = True
-    decode_threads: int = 0  # 0: automatic; 1: single-threaded decoding (best with many workers)
-
-    def __post_init__(self) -> None:
-        if self.window is not None and self.window < 0:
-            raise InputError(f"--window must be >= 0, got {self.window}")
-        if self.min_spacing < 0:
-            raise InputError(f"--min-spacing must be >= 0, got {self.min_spacing}")
-        if self.image_format not in IMAGE_FORMATS:
-            choices = ", ".join(IMAGE_FORMATS)
-            raise InputError(f"--image-format must be one of {choices}, got {self.image_format!r}")
-
-    def fingerprint(self, uses_camera: bool = True) -> str:
-        """Hash of every option that changes the outputs (decoder threads do not)."""
-        data = asdict(self)
-        data.pop("decode_threads")
-        if not uses_camera:
-            data.pop("camera")
-        data["method"] = METHOD_VERSION
-        return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+FramesCallback = Callable[[int], None]
+"""`callback(count)`: called with the number of frames decoded since the last call."""
 
 
 class ItemStatus(str, Enum):
@@ -172,7 +139,7 @@ def extract(
     source: Source,
     out_root: Path,
     config: KeyframeConfig,
-    progress: ProgressCallback | None = None,
+    progress: FramesCallback | None = None,
 ) -> KeyframeResult:
     """Decode `source` once, select keyframes, write images, energy.json and the plot."""
     started = time.perf_counter()
@@ -195,7 +162,7 @@ def extract(
 
 
 def _extract_into(
-    source: Source, tmp: Path, config: KeyframeConfig, progress: ProgressCallback | None
+    source: Source, tmp: Path, config: KeyframeConfig, progress: FramesCallback | None
 ) -> KeyframeResult:
     hint = source.length_hint
     if config.window is not None:
