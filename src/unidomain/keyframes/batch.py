@@ -154,7 +154,12 @@ def run_batch(
             line = result.to_json()
             line["key"] = keys.get(result.id)
             line["seconds"] = round(result.seconds, 3)
-            _append_status(status_path, line)
+            try:
+                _append_status(status_path, line)
+            except OSError as exc:
+                raise InputError(
+                    f"{status_path}: cannot record the result of {result.id}: {exc.strerror or exc}"
+                ) from exc
         if on_result is not None:
             on_result(result)
         if progress is not None:
