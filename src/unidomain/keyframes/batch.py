@@ -79,6 +79,7 @@ def _skipped(source: Source, record: dict[str, Any]) -> KeyframeResult:
         frames=record.get("frames"),
         window=record.get("window"),
         keyframes=list(record.get("keyframes") or []),
+        warnings=list(record.get("warnings") or []),
         energy=record.get("energy"),
         output=record.get("output"),
     )

@@ -38,6 +38,12 @@ def keyframes(
         help=f"Keyframe image format, one of: {', '.join(IMAGE_FORMATS)}.",
     ),
     no_plot: bool = typer.Option(False, "--no-plot", help="Skip the energy-curve PNG."),
+    allow_truncated: bool = typer.Option(
+        False,
+        "--allow-truncated",
+        help="Keep a video that decodes fewer frames than its container announces, with a "
+        "warning in the JSON and energy.json (default: that input fails).",
+    ),
     force: bool = typer.Option(False, "--force", help="Redo inputs finished earlier."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
 ) -> None:
@@ -51,7 +57,8 @@ def keyframes(
 
     Per input, DIR/<id>/ gets keyframes/<frame index>.png, energy.json and energy.png.
     Finished inputs are skipped on rerun (DIR/status.jsonl); a bad input is reported on one
-    'error:' line and the others go on.
+    'error:' line and the others go on. A video that decodes fewer frames than its container
+    announces (a truncated file) is a bad input unless --allow-truncated is given.
 
     Exit codes: 0 every input succeeded; 2 any input failed, or bad arguments, or DIR cannot
     be written; 130 interrupted (finished inputs are kept and skipped on rerun).
@@ -69,6 +76,7 @@ def keyframes(
             image_format=image_format.lower(),
             plot=not no_plot,
             decode_threads=0 if workers == 1 else 1,
+            allow_truncated=allow_truncated,
         )
         with progress("keyframes", enabled=not quiet) as callback:
             results = extract_batch(
@@ -78,7 +86,7 @@ def keyframes(
                 workers=workers,
                 force=force,
                 progress=callback,
-                on_result=_report_failure,
+                on_result=_report,
             )
     except InputError as exc:
         fail(str(exc))
@@ -90,11 +98,13 @@ def keyframes(
         raise typer.Exit(EXIT_USAGE)
 
 
-def _report_failure(result: KeyframeResult) -> None:
+def _report(result: KeyframeResult) -> None:
     from unidomain.keyframes.extract import ItemStatus
 
     if result.status is ItemStatus.FAILED:
         typer.echo(f"error: {result.error}", err=True)
+    for warning in result.warnings:
+        typer.echo(f"warning: {warning}", err=True)
 
 
 def _print_table(results: list[KeyframeResult]) -> None:

@@ -23,6 +23,7 @@ class KeyframeConfig:
     image_format: str = "png"
     plot: bool = True
     decode_threads: int = 0  # 0: automatic; 1: single-threaded decoding (best with many workers)
+    allow_truncated: bool = False  # keep a video that decodes fewer frames than announced
 
     def __post_init__(self) -> None:
         if self.window is not None and self.window < 0:
@@ -39,5 +40,7 @@ class KeyframeConfig:
         data.pop("decode_threads")
         if not uses_camera:
             data.pop("camera")
+        if not self.allow_truncated:
+            data.pop("allow_truncated")  # fingerprints from before the option stay valid
         data["method"] = METHOD_VERSION
         return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]

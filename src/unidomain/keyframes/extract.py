@@ -17,7 +17,7 @@ from unidomain.files import atomic_write_json
 from unidomain.keyframes.config import IMAGE_FORMATS, KeyframeConfig
 from unidomain.keyframes.energy import GRAYSCALE
 from unidomain.keyframes.selection import EventKind, StreamingSelector, select_keyframes
-from unidomain.keyframes.sources import Frame, Source
+from unidomain.keyframes.sources import TRUNCATED_HINT, Frame, Source, SourceError
 from unidomain.keyframes.window import adaptive_window, resolve_window
 
 ENERGY_FILE = "energy.json"
@@ -53,6 +53,7 @@ class KeyframeResult:
     energy: str | None = None
     output: str | None = None
     error: str | None = None
+    warnings: list[str] = field(default_factory=list)  # e.g. a truncated video kept
     seconds: float = 0.0
     second_pass: bool = False  # the frame-count hint was wrong and missing keyframes were re-read
     spilled: int = 0  # held frames written to disk to bound memory
@@ -69,6 +70,7 @@ class KeyframeResult:
             "energy": self.energy,
             "output": self.output,
             "error": self.error,
+            "warnings": list(self.warnings),
         }
 
 
@@ -92,6 +94,18 @@ class _KeyframeWriter:
         self.written: set[int] = set()
         self.spilled = 0
         self.size: tuple[int, int] | None = None
+
+    def check_size(self, source: Source, frame: Frame) -> None:
+        """Remember the first frame's size; a frame of another size is an input error."""
+        size = (int(frame.payload.width), int(frame.payload.height))
+        if self.size is None:
+            self.size = size
+        elif size != self.size:
+            raise SourceError(
+                f"{source.path}: frame {frame.index} is {size[0]}x{size[1]} but the first frame "
+                f"is {self.size[0]}x{self.size[1]}; energies of frames of different sizes "
+                "cannot be compared"
+            )
 
     def _write(self, frame: Frame, path: Path) -> None:
         # PNG level 1: lossless like level 6 but several times faster on noisy camera frames.
@@ -171,52 +185,20 @@ def _extract_into(
         predicted = adaptive_window(hint) if hint else adaptive_window(500)
     selector: StreamingSelector[Frame] = StreamingSelector(predicted, config.min_spacing)
     writer = _KeyframeWriter(tmp / KEYFRAME_DIR, config.image_format)
-
-    def handle(events: list[Any]) -> None:
-        for event in events:
-            if event.kind is EventKind.KEEP:
-                writer.save(event.payload)
-            else:
-                writer.drop(event.index)
-
-    pending = 0
-    for frame in source.frames():
-        if writer.size is None:
-            payload = frame.payload
-            writer.size = (int(payload.width), int(payload.height))
-        handle(selector.push(frame.energy, frame))
-        if selector.held > HOLD_LIMIT:
-            for held in selector.held_payloads():
-                if held is not frame and not isinstance(held.payload, Path):
-                    writer.spill(held)
-        pending += 1
-        if progress is not None and pending >= 32:
-            progress(pending)
-            pending = 0
-    handle(selector.finish())
-    if progress is not None and pending:
-        progress(pending)
+    source.allow_truncated = config.allow_truncated
+    _stream(source, selector, writer, progress)
 
     energies = selector.energies
     n = len(energies)
+    warnings: list[str] = []
+    shortfall = source.truncation(n)
+    if shortfall is not None:
+        if not config.allow_truncated:
+            raise SourceError(shortfall + TRUNCATED_HINT)
+        warnings.append(f"{shortfall}; kept the {n} frames decoded (--allow-truncated)")
     window = resolve_window(n, config.window)
     keyframes = select_keyframes(energies, window, config.min_spacing)
-    second_pass = False
-    if keyframes != selector.kept:
-        # The frame-count hint was wrong, so K changed: fix the saved set with a second pass.
-        wanted = set(keyframes)
-        for index in sorted(writer.written - wanted):
-            writer.drop(index)
-        missing = wanted - writer.written
-        if missing:
-            second_pass = True
-            last = max(missing)
-            with contextlib.closing(source.frames()) as again:
-                for frame in again:
-                    if frame.index in missing:
-                        writer.save(frame)
-                    if frame.index >= last:
-                        break
+    second_pass = keyframes != selector.kept and _repair(source, writer, keyframes)
     shutil.rmtree(writer.spill_folder, ignore_errors=True)
     images = [f"{KEYFRAME_DIR}/{keyframe_name(i, config.image_format)}" for i in keyframes]
     record: dict[str, Any] = source.describe()
@@ -225,6 +207,7 @@ def _extract_into(
             "id": source.id,
             "frames": n,
             "expected_frames": hint,
+            "announced_frames": source.announced_frames,
             "width": writer.size[0] if writer.size else None,
             "height": writer.size[1] if writer.size else None,
             "window": window,
@@ -235,6 +218,7 @@ def _extract_into(
             "energies": energies,
             "keyframes": keyframes,
             "keyframe_images": images,
+            "warnings": warnings,
             "unidomain": unidomain.__version__,
         }
     )
@@ -257,6 +241,57 @@ def _extract_into(
         frames=n,
         window=window,
         keyframes=keyframes,
+        warnings=warnings,
         second_pass=second_pass,
         spilled=writer.spilled,
     )
+
+
+def _stream(
+    source: Source,
+    selector: StreamingSelector[Frame],
+    writer: _KeyframeWriter,
+    progress: FramesCallback | None,
+) -> None:
+    """Decode every frame once, feeding the selector; keep, drop and spill images as told."""
+
+    def handle(events: list[Any]) -> None:
+        for event in events:
+            if event.kind is EventKind.KEEP:
+                writer.save(event.payload)
+            else:
+                writer.drop(event.index)
+
+    pending = 0
+    for frame in source.frames():
+        writer.check_size(source, frame)
+        handle(selector.push(frame.energy, frame))
+        if selector.held > HOLD_LIMIT:
+            for held in selector.held_payloads():
+                if held is not frame and not isinstance(held.payload, Path):
+                    writer.spill(held)
+        pending += 1
+        if progress is not None and pending >= 32:
+            progress(pending)
+            pending = 0
+    handle(selector.finish())
+    if progress is not None and pending:
+        progress(pending)
+
+
+def _repair(source: Source, writer: _KeyframeWriter, keyframes: list[int]) -> bool:
+    """The frame-count hint was wrong, so K changed: fix the saved set (True: frames re-read)."""
+    wanted = set(keyframes)
+    for index in sorted(writer.written - wanted):
+        writer.drop(index)
+    missing = wanted - writer.written
+    if not missing:
+        return False
+    last = max(missing)
+    with contextlib.closing(source.frames()) as again:
+        for frame in again:
+            if frame.index in missing:
+                writer.save(frame)
+            if frame.index >= last:
+                break
+    return True

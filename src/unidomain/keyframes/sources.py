@@ -51,6 +51,7 @@ _ACCURATE = (
 
 
 _LOOKAHEAD = 3  # decoded frames waiting for their energy
+TRUNCATED_HINT = " (a truncated or damaged file; --allow-truncated keeps the frames decoded)"
 
 
 class SourceError(InputError):
@@ -116,10 +117,21 @@ class Source:
     length_hint: int | None = None  # expected frame count, exact where the format says so
     instruction: str | None = None
     extra: dict[str, Any] = field(default_factory=dict)
+    # Set by the caller: a decoding error ends the stream (kept as `stop_reason`) instead of
+    # failing it, and the shortfall is reported by `truncation()` as a warning.
+    allow_truncated: bool = False
+    announced_frames: int | None = field(default=None, init=False)  # as the container states
+    stop_reason: str | None = field(default=None, init=False)
 
     def frames(self) -> Generator[Frame, None, None]:
         """Decode frames in order, computing energies on the way."""
         raise NotImplementedError
+
+    def truncation(self, decoded: int) -> str | None:
+        """Why `decoded` frames are fewer than the input announces; None when they are not."""
+        if self.stop_reason is not None:
+            return f"{self.path}: decoding stopped after {decoded} frames: {self.stop_reason}"
+        return None
 
     def open(self) -> None:
         """Read headers (frame count, fps); raise SourceError when unusable."""
@@ -144,19 +156,29 @@ class VideoSource(Source):
     start_s: float | None = None
     end_s: float | None = None
     decode_threads: int = 0  # 0: FFmpeg's automatic frame/slice threading; 1: single thread
+    announced_end_s: float | None = field(default=None, init=False)  # end of the stream
+    last_time: float | None = field(default=None, init=False)  # of the last decoded frame
+    reached_end: bool = field(default=False, init=False)  # the time range's end was reached
 
     def signature(self) -> str:
         """The file's signature plus the time range, if any."""
         return f"{_signature(self.path)}:{self.start_s}:{self.end_s}"
 
     def open(self) -> None:
-        """Probe the container for fps and an expected frame count."""
+        """Probe the container for fps, the frame count and the duration it announces."""
         container = _open_container(self.path)
         with container:
             stream = container.streams.video[0]
             rate = stream.average_rate or stream.guessed_rate
             if rate:
                 self.fps = float(rate)
+            if stream.frames:
+                self.announced_frames = int(stream.frames)
+            if stream.duration and stream.time_base:
+                start = stream.start_time or 0
+                self.announced_end_s = float((start + stream.duration) * stream.time_base)
+            elif container.duration:
+                self.announced_end_s = container.duration / 1_000_000
             if self.start_s is not None and self.end_s is not None and self.fps:
                 self.length_hint = self.length_hint or round((self.end_s - self.start_s) * self.fps)
             elif not self.length_hint:
@@ -182,6 +204,7 @@ class VideoSource(Source):
             if self.start_s and stream.time_base:
                 # Seek to the keyframe before the range, then skip to its first frame.
                 container.seek(int(self.start_s / stream.time_base), stream=stream, backward=True)
+            self.stop_reason, self.last_time, self.reached_end = None, None, False
             index = 0
             # Energies run on a helper thread while the decoder works on the next frames
             # (Pillow and PyAV release the GIL); a short queue keeps memory flat.
@@ -189,27 +212,75 @@ class VideoSource(Source):
             with ThreadPoolExecutor(max_workers=1, thread_name_prefix="energy") as pool:
                 try:
                     for frame in container.decode(stream):
-                        if self.start_s is not None or self.end_s is not None:
-                            t = frame.time if frame.time is not None else 0.0
-                            if self.start_s is not None and t < self.start_s - half:
-                                continue
-                            if self.end_s is not None and t >= self.end_s - half:
+                        if not self._in_range(frame, half):
+                            if self.reached_end:
                                 break
+                            continue
                         pending.append((frame, pool.submit(video_frame_energy, frame)))
                         if len(pending) > _LOOKAHEAD:
                             done, energy = pending.popleft()
+                            self.last_time = done.time
                             yield Frame(index, energy.result(), done)
                             index += 1
-                    while pending:
-                        done, energy = pending.popleft()
-                        yield Frame(index, energy.result(), done)
-                        index += 1
                 except av.FFmpegError as exc:
-                    raise SourceError(
-                        f"{self.path}: video decoding failed after {index} frames: {exc}"
-                    ) from exc
+                    decoded = index + len(pending)
+                    if not self.allow_truncated or decoded == 0:
+                        raise SourceError(
+                            f"{self.path}: video decoding failed after {decoded}"
+                            f"{self._of_announced()} frames: {exc}{TRUNCATED_HINT}"
+                        ) from exc
+                    self.stop_reason = str(exc)
+                while pending:
+                    done, energy = pending.popleft()
+                    self.last_time = done.time
+                    yield Frame(index, energy.result(), done)
+                    index += 1
             if index == 0:
                 raise SourceError(f"{self.path}: no decodable video frames")
+
+    def _in_range(self, frame: av.VideoFrame, half: float) -> bool:
+        """Whether `frame` is inside the time range; sets `reached_end` past its end."""
+        if self.start_s is None and self.end_s is None:
+            return True
+        t = frame.time if frame.time is not None else 0.0
+        if self.end_s is not None and t >= self.end_s - half:
+            self.reached_end = True
+            return False
+        return self.start_s is None or t >= self.start_s - half
+
+    def _of_announced(self) -> str:
+        if self.start_s is None and self.end_s is None and self.announced_frames:
+            return f" of the {self.announced_frames}"
+        return ""
+
+    def truncation(self, decoded: int) -> str | None:
+        """A shortfall against the container's frame count, or a time range left unfinished.
+
+        Fewer frames than announced is not a shortfall when the last frame still reaches the
+        announced end of the stream (an edit list that hides leading frames).
+        """
+        if self.stop_reason is not None:
+            return (
+                f"{self.path}: decoding stopped after {decoded}{self._of_announced()} frames: "
+                f"{self.stop_reason}"
+            )
+        step = 1.5 / self.fps if self.fps else 0.0
+        if self.start_s is not None or self.end_s is not None:
+            if self.end_s is None or self.reached_end or self.last_time is None:
+                return None
+            if self.last_time + step >= self.end_s:
+                return None
+            return (
+                f"{self.path}: the video ends at {self.last_time:.3f} s after {decoded} frames of "
+                f"the episode, which runs to {self.end_s:.3f} s"
+            )
+        announced = self.announced_frames
+        if not announced or decoded >= announced:
+            return None
+        end = self.announced_end_s
+        if end is not None and self.last_time is not None and self.last_time + step >= end:
+            return None
+        return f"{self.path}: decoded {decoded} of the {announced} frames its container announces"
 
 
 def _open_container(path: Path) -> Any:
@@ -246,7 +317,8 @@ class FrameFolderSource(Source):
         return f"{self.path.resolve()}:{len(files)}:{digest}"
 
     def frames(self) -> Generator[Frame, None, None]:
-        """Open each image with Pillow."""
+        """Open each image with Pillow; every frame must have the first frame's size."""
+        first: tuple[Path, tuple[int, int]] | None = None
         for index, file in enumerate(self.files):
             try:
                 with Image.open(file) as img:
@@ -254,6 +326,15 @@ class FrameFolderSource(Source):
                     image = img.copy()
             except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
                 raise SourceError(f"{file}: cannot read frame image: {exc}") from exc
+            if first is None:
+                first = (file, image.size)
+            elif image.size != first[1]:
+                (w, h), (w0, h0) = image.size, first[1]
+                raise SourceError(
+                    f"{file}: frame is {w}x{h} but the first frame {first[0].name} is {w0}x{h0}; "
+                    "all frames of a folder must have one size (energies of different sizes "
+                    "cannot be compared)"
+                )
             yield Frame(index, image_energy(image), image)
 
 

@@ -234,19 +234,25 @@ def render_frames(cfg: SceneConfig) -> Iterator[np.ndarray]:
 
 
 def write_video(
-    cfg: SceneConfig, path: Path, fps: int = 30, crf: int = 23, preset: str = "medium"
+    cfg: SceneConfig,
+    path: Path,
+    fps: int = 30,
+    crf: int = 23,
+    preset: str = "medium",
+    container_options: dict[str, str] | None = None,
 ) -> None:
     """Encode the demonstration as H.264 (yuv420p) with PyAV.
 
     Files are byte-identical run after run only when the chroma width (width / 2) is a multiple
     of 64: otherwise the frames' row padding is uninitialized memory and libx264 output varies
-    with it. Hence the 384-pixel default width.
+    with it. Hence the 384-pixel default width. `container_options` go to the muxer (e.g.
+    `{"movflags": "faststart"}`: the mp4 index before the frames).
     """
     import av
 
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp{path.suffix}")
-    with av.open(str(tmp), "w") as container:
+    with av.open(str(tmp), "w", options=container_options or {}) as container:
         stream = container.add_stream("libx264", rate=fps)
         stream.width, stream.height, stream.pix_fmt = cfg.width, cfg.height, "yuv420p"
         stream.options = {"crf": str(crf), "preset": preset}
