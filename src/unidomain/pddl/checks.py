@@ -236,7 +236,7 @@ def check_problem(domain: Domain, problem: Problem) -> list[Diagnostic]:
     """Problems of a problem file with respect to its domain."""
     rep = _Report(_file_of(problem.pos))
     if problem.domain_name and problem.domain_name != domain.name:
-        rep.warn(
+        rep.error(
             "domain-name-mismatch",
             f"problem is for domain '{problem.domain_name}', the domain is '{domain.name}'",
             problem.pos,
@@ -250,10 +250,20 @@ def check_problem(domain: Domain, problem: Problem) -> list[Diagnostic]:
                 f"object '{name}' has unknown type '{tp}'",
                 problem.object_pos.get(name),
             )
+        elif tp != OBJECT and tp not in domain.types:
+            # The planner knows only declared types: a parent named in (:types a - p) alone
+            # is not one (lenient reading declares it).
+            rep.error(
+                "undefined-type",
+                f"object '{name}' has type '{tp}', which the domain names only as a parent "
+                "type and never declares",
+                problem.object_pos.get(name),
+            )
         if name in domain.constants:
-            rep.warn(
-                "object-shadows-constant",
-                f"object '{name}' is also a constant of the domain",
+            rep.error(
+                "duplicate-object",
+                f"object '{name}' is also a constant of the domain (the planner refuses "
+                "duplicate objects)",
                 problem.object_pos.get(name),
             )
         objects[name] = tp

@@ -69,6 +69,8 @@ _UNSUPPORTED_SECTIONS = {
 }
 
 
+RESERVED_TYPES = frozenset({"number"})
+"""Type names a domain may not declare (Fast Downward refuses them)."""
 _KEYWORDS = frozenset({"define", "domain", "problem", "and", "not", "either", "-", "number"})
 
 
@@ -421,6 +423,14 @@ class _Builder:
                 declared_reqs |= self.requirements(sec)
             elif head == ":types":
                 for t in self.typed_list(sec.items[1:], ":types", variables=False):
+                    if t.name in RESERVED_TYPES:
+                        self.error(
+                            "reserved-name",
+                            f"'{t.name}' is a reserved type (of numeric fluents) and cannot be "
+                            "declared",
+                            t.pos,
+                        )
+                        continue
                     if t.name in dom.types and dom.types[t.name] != t.type:
                         self.warn(
                             "duplicate-type",
@@ -435,6 +445,13 @@ class _Builder:
                 self.used_types = True
             elif head == ":constants":
                 for c in self.typed_list(sec.items[1:], ":constants", variables=False):
+                    if c.name in dom.constants:
+                        self.repair(
+                            "repair-duplicate-constant",
+                            f"constant '{c.name}' declared twice",
+                            "the last type is kept",
+                            c.pos,
+                        )
                     dom.constants[c.name] = c.type
                     if c.pos:
                         dom.constant_pos[c.name] = c.pos
@@ -481,11 +498,29 @@ class _Builder:
             dom.predicates[pred.name] = pred
         if ":typing" in declared_reqs:
             self.used_types = True
+        if self.lenient:
+            self.declare_parent_types(dom)
         dom.requirements = self.complete_requirements(declared_reqs, form.pos)
         if self.lenient:
             self.declare_used_predicates(dom)
             self.infer_parameter_types(dom)
         return dom
+
+    def declare_parent_types(self, dom: Domain) -> None:
+        """Lenient: a parent type that is never declared itself becomes a subtype of object."""
+        for name, parent in sorted(dom.types.items()):
+            if parent == OBJECT or parent in dom.types:
+                continue
+            dom.types[parent] = OBJECT
+            pos = dom.type_pos.get(name)
+            if pos is not None:
+                dom.type_pos.setdefault(parent, pos)
+            self.warn(
+                "undeclared-type",
+                f"type '{name}' has parent '{parent}', which is not declared itself; "
+                f"declared '{parent} - object'",
+                pos,
+            )
 
     def predicate_decl(self, item: SExpr, where: str) -> Predicate | None:
         if not isinstance(item, SList) or item.head is None:
@@ -662,7 +697,12 @@ class _Builder:
             elif head == ":objects":
                 for o in self.typed_list(sec.items[1:], ":objects", variables=False):
                     if o.name in prob.objects:
-                        self.warn("duplicate-object", f"object '{o.name}' declared twice", o.pos)
+                        self.repair(
+                            "repair-duplicate-object",
+                            f"object '{o.name}' declared twice",
+                            "the last type is kept",
+                            o.pos,
+                        )
                     prob.objects[o.name] = o.type
                     if o.pos:
                         prob.object_pos.setdefault(o.name, o.pos)
@@ -687,6 +727,15 @@ class _Builder:
         return prob
 
     def init(self, sec: SList, out: list[Atom], prob: Problem) -> None:
+        negated: list[SList] = []
+        self._init_facts(sec, out, prob, negated)
+        facts = set(out)
+        for lst in negated:
+            atom = self.atom(lst, ":init")
+            if atom is not None and atom in facts:
+                self.error("contradictory-init", f"{atom} is both true and false in :init", lst.pos)
+
+    def _init_facts(self, sec: SList, out: list[Atom], prob: Problem, negated: list[SList]) -> None:
         for item in sec.items[1:]:
             if not isinstance(item, SList):
                 self.error("syntax", f"expected a fact in :init, got '{item.raw}'", item.pos)
@@ -711,6 +760,8 @@ class _Builder:
                 self.warn(
                     "negative-init", "negative fact in :init ignored (closed world)", item.pos
                 )
+                if not self.lenient and len(item.items) == 2 and isinstance(item.items[1], SList):
+                    negated.append(item.items[1])
                 continue
             if item.head in ("and", "forall", "when"):
                 self.unsupported(f"'{item.head}' in :init", item.pos)

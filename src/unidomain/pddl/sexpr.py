@@ -33,6 +33,11 @@ SECTION_HEADS = frozenset(
 ACTION_KEYS = frozenset(
     {":parameters", ":precondition", ":effect", ":duration", ":condition", ":vars"}
 )
+BOM = "\ufeff"
+MAX_DEPTH = 200
+"""Deepest list nesting read (`(define` is level 1). Real PDDL needs fewer than 20 levels;
+deeper text is refused with a `nesting-too-deep` error at the list that goes past the limit,
+so no input can exhaust the stack of the recursive readers downstream."""
 _FENCE = re.compile(r"^[ \t]*(```|~~~)[^\n]*$", re.MULTILINE)
 _DEFINE = re.compile(r"\(\s*define\b", re.IGNORECASE)
 _NAME_CHARS = re.compile(r"[^\s();]+")
@@ -116,6 +121,16 @@ class _Scanner:
                 j = text.find("\n", i)
                 i = n if j < 0 else j
             elif c.isspace():
+                if not c.isascii() and not self.lenient:
+                    self.diags.append(
+                        Diagnostic.at(
+                            Severity.ERROR,
+                            "non-ascii",
+                            f"non-ASCII white space U+{ord(c):04X}; PDDL text must be ASCII "
+                            "outside comments",
+                            self.position(i),
+                        )
+                    )
                 i += 1
             else:
                 m = _NAME_CHARS.match(text, i)
@@ -159,6 +174,16 @@ class _Scanner:
         """A lower-cased symbol; remembers spellings so case differences can be reported."""
         low = raw.lower()
         pos = self.position(offset)
+        if not raw.isascii() and low not in self.case_variants:
+            self.diags.append(
+                Diagnostic.at(
+                    Severity.ERROR,
+                    "non-ascii",
+                    f"name '{raw}' has non-ASCII characters; PDDL names must be ASCII "
+                    "(Fast Downward refuses any non-ASCII character outside comments)",
+                    pos,
+                )
+            )
         self.case_variants.setdefault(low, {}).setdefault(raw, pos)
         return Symbol(low, raw, pos)
 
@@ -196,6 +221,7 @@ def parse_define(
     requested kind when the text holds several.
     """
     diags: list[Diagnostic] = []
+    text = _strip_bom(text, file, lenient, diags)
     scanner = _Scanner(text, file, lenient, diags)
     if lenient:
         text = _blank_fences(text, diags, scanner.position)
@@ -237,6 +263,32 @@ def parse_define(
             )
         )
     return ParsedText(form, diags, scanner.case_variants)
+
+
+def _strip_bom(text: str, file: str | None, lenient: bool, diags: list[Diagnostic]) -> str:
+    """A UTF-8 byte-order mark at the start: lenient reading ignores it with a warning
+    (`repair-bom`); strict reading reports an error (`bom`, line 1), since Fast Downward refuses
+    the file. It is replaced by a space, so columns stay as they are."""
+    if not text.startswith(BOM):
+        return text
+    if lenient:
+        diags.append(
+            Diagnostic(
+                Severity.WARNING, "repair-bom", "ignored a UTF-8 byte-order mark", file, 1, 1
+            )
+        )
+    else:
+        diags.append(
+            Diagnostic(
+                Severity.ERROR,
+                "bom",
+                "the file starts with a UTF-8 byte-order mark (not ASCII PDDL)",
+                file,
+                1,
+                1,
+            )
+        )
+    return " " + text[1:]
 
 
 def _strip_comments(text: str) -> str:
@@ -301,6 +353,17 @@ def _parse_form(
     reported_unbalanced = False
     for tok, off in scanner.tokens(start):
         if tok == "(":
+            if len(stack) >= MAX_DEPTH:
+                diags.append(
+                    Diagnostic.at(
+                        Severity.ERROR,
+                        "nesting-too-deep",
+                        f"lists nested more than {MAX_DEPTH} levels deep; the text is not read "
+                        f"past this '(' (the form starts at line {stack[0].pos.line})",
+                        scanner.position(off),
+                    )
+                )
+                return None, None
             role = None
             if stack and stack[-1].items and isinstance(stack[-1].items[-1], Symbol):
                 prev = stack[-1].items[-1].text
