@@ -99,7 +99,7 @@ def test_check_plan_failure_says_which_step_and_why() -> None:
         ("graph", "missing.pddl"),
         (
             "solve",
-            "--config",
+            "--search",
             "nope",
             "data/examples/blocks/domain.pddl",
             "data/examples/blocks/three-blocks.pddl",

@@ -9,8 +9,8 @@ import pytest
 
 from unidomain.pddl.model import Domain, Plan, PlanStep, Problem
 from unidomain.pddl.reader import read_domain, read_problem
-from unidomain.planner import Limits, PlanStatus, solve, solve_files
-from unidomain.planner.fast_downward import RawRun, status_for_exit
+from unidomain.planner import Limits, PlannerRun, PlanStatus, solve, solve_files
+from unidomain.planner.fast_downward import status_for_exit
 
 BLOCKS = Path(__file__).resolve().parents[2] / "data" / "examples" / "blocks"
 
@@ -63,16 +63,17 @@ def test_satisficing_mode() -> None:
 
 
 class _LyingPlanner:
-    """A backend that returns a fixed plan file and exit code, to test our re-validation."""
+    """A backend that returns a fixed plan and status, to test our re-validation."""
 
     name = "liar"
     version = "0"
 
-    def __init__(self, plan: str, code: int = 0):
-        self.plan, self.code = plan, code
+    def __init__(self, plan: str, status: PlanStatus = PlanStatus.SOLVED_OPTIMALLY):
+        self.plan, self.status = plan, status
 
-    def run_text(self, domain_text, problem_text, config, limits):  # type: ignore[no-untyped-def]
-        return RawRun(self.code, [self.plan] if self.plan else [], "log", 0.01)
+    def run(self, domain_text, problem_text, config, limits):  # type: ignore[no-untyped-def]
+        del domain_text, problem_text, config, limits
+        return PlannerRun(self.status, plans=[self.plan] if self.plan else [], time_s=0.01)
 
 
 def task() -> tuple[Domain, Problem]:
@@ -92,7 +93,7 @@ def test_wrong_reported_cost_is_an_error() -> None:
 
 
 def test_timeout_with_no_plan_is_timeout() -> None:
-    res = solve(*task(), planner=_LyingPlanner("", code=23))
+    res = solve(*task(), planner=_LyingPlanner("", PlanStatus.TIMEOUT))
     assert res.status is PlanStatus.TIMEOUT and not res.status.solved and res.plan is None
 
 

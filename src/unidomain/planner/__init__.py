@@ -1,19 +1,43 @@
-"""Planners: the Planner protocol, the Fast Downward backend, results and configurations."""
+"""Planners: the Planner protocol and its registry, the Fast Downward backend, results, limits."""
 
-from unidomain.planner.configs import CONFIGS, PlannerConfig, get_config
+from unidomain.planner.base import DEFAULT_PLANNER, PLANNERS, Planner, PlannerRun, get_planner
+from unidomain.planner.configs import (
+    CONFIGS,
+    DEFAULT_OPTIMAL,
+    DEFAULT_SATISFICING,
+    SEARCHES,
+    PlannerConfig,
+    get_config,
+)
 from unidomain.planner.fast_downward import FastDownward
-from unidomain.planner.result import Limits, PlanResult, PlanStatus
-from unidomain.planner.solve import Planner, solve, solve_files
+from unidomain.planner.result import (
+    DEFAULT_LIMITS,
+    MIN_TIME_S,
+    Limits,
+    PlanResult,
+    PlanStatus,
+)
+from unidomain.planner.solve import solve, solve_files, solve_many
 
 __all__ = [
     "CONFIGS",
+    "DEFAULT_LIMITS",
+    "DEFAULT_OPTIMAL",
+    "DEFAULT_PLANNER",
+    "DEFAULT_SATISFICING",
+    "MIN_TIME_S",
+    "PLANNERS",
+    "SEARCHES",
     "FastDownward",
     "Limits",
     "PlanResult",
     "PlanStatus",
     "Planner",
     "PlannerConfig",
+    "PlannerRun",
     "get_config",
+    "get_planner",
     "solve",
     "solve_files",
+    "solve_many",
 ]

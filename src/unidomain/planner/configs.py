@@ -1,4 +1,4 @@
-"""Named planner configurations: the registry behind the CLI's `--config` choices."""
+"""Named planner search configurations: the registry behind the CLI's `--search` choices."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ from unidomain.errors import InputError
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    """A Fast Downward configuration: an alias or a search string, and what it guarantees."""
+    """A named search configuration: a search string or a backend alias, and its guarantee.
+
+    The backend turns it into its own arguments (Fast Downward: `--search` or `--alias`).
+    """
 
     name: str
     optimal: bool
@@ -17,13 +20,6 @@ class PlannerConfig:
     alias: str | None = None
     anytime: bool = False
     description: str = ""
-
-    def driver_args(self) -> tuple[list[str], list[str]]:
-        """(options before the PDDL files, options after them)."""
-        if self.alias:
-            return ["--alias", self.alias], []
-        assert self.search is not None
-        return [], ["--search", self.search]
 
     @property
     def label(self) -> str:
@@ -41,14 +37,16 @@ _MS = (
     "max_states=50k,threshold_before_merge=1))"
 )
 
-CONFIGS: dict[str, PlannerConfig] = {
+_LAMA_FIRST = "lama-first"
+
+SEARCHES: dict[str, PlannerConfig] = {
     c.name: c
     for c in [
         PlannerConfig(
             "astar-lmcut",
             True,
             "astar(lmcut())",
-            description="A* with the LM-cut heuristic (optimal; default)",
+            description="A* with the LM-cut heuristic (optimal; the default)",
         ),
         PlannerConfig(
             "astar-ms", True, _MS, description="A* with a merge-and-shrink heuristic (optimal)"
@@ -60,10 +58,10 @@ CONFIGS: dict[str, PlannerConfig] = {
             description="A* without a heuristic (optimal; small tasks)",
         ),
         PlannerConfig(
-            "lama-first",
+            _LAMA_FIRST,
             False,
-            alias="lama-first",
-            description="LAMA, first plan only (satisficing; default satisficing)",
+            alias=_LAMA_FIRST,
+            description="LAMA, first plan only (satisficing; the satisficing default)",
         ),
         PlannerConfig(
             "lama",
@@ -74,15 +72,22 @@ CONFIGS: dict[str, PlannerConfig] = {
         ),
     ]
 }
+"""Search configurations by name: the CLI's `--search` choices and help come from here."""
+CONFIGS = SEARCHES  # the earlier name, kept for callers
 DEFAULT_OPTIMAL = "astar-lmcut"
-DEFAULT_SATISFICING = "lama-first"
+DEFAULT_SATISFICING = _LAMA_FIRST
 
 
 def get_config(name: str) -> PlannerConfig:
-    """Look a configuration up by name, with the valid names in the error."""
+    """Look a search configuration up by name, with the valid names in the error."""
     try:
-        return CONFIGS[name]
+        return SEARCHES[name]
     except KeyError:
         raise InputError(
-            f"unknown planner configuration '{name}'; choose one of: {', '.join(CONFIGS)}"
+            f"unknown planner search '{name}'; choose one of: {', '.join(SEARCHES)}"
         ) from None
+
+
+def search_help() -> str:
+    """One line per search configuration, for `--help`."""
+    return "; ".join(f"{c.name}: {c.description}" for c in SEARCHES.values())

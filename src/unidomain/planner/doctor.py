@@ -7,9 +7,9 @@ from typing import Any
 from unidomain.doctor import add_section
 
 
-def _planner(ping: bool) -> dict[str, Any]:
+def _planner(_ping: bool) -> dict[str, Any]:
     from unidomain.errors import PlannerError
-    from unidomain.planner.configs import CONFIGS
+    from unidomain.planner.configs import SEARCHES
     from unidomain.planner.fast_downward import driver_path, planner_version
 
     try:
@@ -20,7 +20,7 @@ def _planner(ping: bool) -> dict[str, Any]:
         "ok": True,
         "fast_downward": planner_version(),
         "driver": str(path),
-        "configs": ", ".join(CONFIGS),
+        "searches": ", ".join(SEARCHES),
     }
     return out
 

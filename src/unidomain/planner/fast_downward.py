@@ -1,4 +1,4 @@
-"""Fast Downward backend: runs the driver of the `up-fast-downward` wheel as a subprocess."""
+"""Fast Downward backend: runs the `up-fast-downward` driver and maps its exit codes."""
 
 from __future__ import annotations
 
@@ -7,17 +7,16 @@ import math
 import os
 import re
 import signal
-import subprocess
 import sys
-import tempfile
-import time
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
 from unidomain.errors import PlannerError
+from unidomain.planner.base import PlannerRun
 from unidomain.planner.configs import PlannerConfig
 from unidomain.planner.result import Limits, PlanStatus
+from unidomain.processes import run_child, temporary_folder
 
 # Fast Downward's documented exit codes (driver/returncodes.py).
 _EXIT_STATUS: dict[int, PlanStatus] = {
@@ -112,8 +111,32 @@ class RawRun:
         return _SEARCH_MARK + parts[1] if len(parts) == 2 else ""
 
 
+BACKSTOP_S = 60.0
+"""Wall-clock seconds past the time limit after which we kill a driver that did not stop."""
+DRIVER_SLACK_S = 1
+"""CPU seconds added to the driver's overall limit: the driver rounds each component's share
+down to whole seconds and counts its own start-up, which would leave the translator 0 s under
+a 1 s limit."""
+
+
+def time_limit_args(limits: Limits) -> list[str]:
+    """The driver's time options for `limits`: translator and search each get at most the
+    limit (rounded up to whole CPU seconds, at least one second each); the search gets what
+    the translator left, within one second of slack for the driver's rounding."""
+    budget = max(1, math.ceil(limits.time_s))
+    return [
+        "--overall-time-limit",
+        f"{budget + DRIVER_SLACK_S}s",
+        "--translate-time-limit",
+        f"{budget}s",
+        "--search-time-limit",
+        f"{budget}s",
+    ]
+
+
 class FastDownward:
-    """Runs Fast Downward on PDDL text, each call in a fresh temporary directory."""
+    """Runs Fast Downward on PDDL text, each call in a fresh temporary folder and its own
+    process group (see `unidomain.processes`)."""
 
     name = "fast-downward"
 
@@ -135,13 +158,11 @@ class FastDownward:
         workdir: Path,
     ) -> list[str]:
         """The driver command line: driver options first, then the PDDL files, then search."""
-        before, after = config.driver_args()
-        time_limit = max(1, math.ceil(limits.time_s))
+        before, after = driver_args(config)
         return [
             self.python,
             str(self.driver),
-            "--overall-time-limit",
-            f"{time_limit}s",
+            *time_limit_args(limits),
             "--overall-memory-limit",
             f"{int(limits.memory_mb)}M",
             "--plan-file",
@@ -154,53 +175,50 @@ class FastDownward:
             *after,
         ]
 
-    def run_text(
+    def run(
+        self, domain_text: str, problem_text: str, config: PlannerConfig, limits: Limits
+    ) -> PlannerRun:
+        """Write the texts to a temporary folder, run the driver there, map its outcome."""
+        raw = self.run_raw(domain_text, problem_text, config, limits)
+        status, reason = result_status(raw, config.optimal, limits)
+        return PlannerRun(
+            status,
+            reason,
+            raw.plans,
+            raw.exit_code,
+            raw.time_s,
+            raw.translator_log,
+            raw.search_log,
+        )
+
+    def run_raw(
         self, domain_text: str, problem_text: str, config: PlannerConfig, limits: Limits
     ) -> RawRun:
-        """Write the texts to a temporary directory and run the driver there."""
-        with tempfile.TemporaryDirectory(prefix="unidomain-fd-") as tmp:
-            work = Path(tmp)
+        """The driver's raw outcome on PDDL text (plan files, log, exit code)."""
+        with temporary_folder(prefix="unidomain-fd-") as work:
             dom, prob = work / "domain.pddl", work / "problem.pddl"
             dom.write_text(domain_text, encoding="utf-8")
             prob.write_text(problem_text, encoding="utf-8")
-            return self.run_files(dom, prob, config, limits, work)
-
-    def run_files(
-        self,
-        domain_file: Path,
-        problem_file: Path,
-        config: PlannerConfig,
-        limits: Limits,
-        workdir: Path,
-    ) -> RawRun:
-        """Run the driver with `workdir` as working directory; read its plan files."""
-        cmd = self.command(domain_file, problem_file, config, limits, workdir)
-        # The driver enforces the limits; ours is a backstop in case it hangs.
-        backstop = limits.time_s + 60.0
-        start = time.perf_counter()
-        env = dict(os.environ)
-        env.pop("PYTHONPATH", None)
-        try:
-            proc = subprocess.Popen(
-                cmd,
-                cwd=workdir,
-                stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT,
-                text=True,
-                env=env,
-                start_new_session=True,
+            cmd = self.command(dom, prob, config, limits, work)
+            env = dict(os.environ)
+            env.pop("PYTHONPATH", None)
+            try:
+                # The driver enforces the limits; ours is a backstop in case it hangs.
+                done = run_child(cmd, cwd=work, env=env, timeout_s=limits.time_s + BACKSTOP_S)
+            except OSError as exc:
+                raise PlannerError(f"cannot start Fast Downward ({exc})") from None
+            return RawRun(
+                done.returncode, _read_plans(work), done.output, done.elapsed_s, done.timed_out
             )
-        except OSError as exc:
-            raise PlannerError(f"cannot start Fast Downward ({exc})") from None
-        killed = False
-        try:
-            out, _ = proc.communicate(timeout=backstop)
-        except subprocess.TimeoutExpired:
-            killed = True
-            os.killpg(proc.pid, signal.SIGKILL)
-            out, _ = proc.communicate()
-        elapsed = time.perf_counter() - start
-        return RawRun(proc.returncode, _read_plans(workdir), out or "", elapsed, killed)
+
+
+def driver_args(config: PlannerConfig) -> tuple[list[str], list[str]]:
+    """(driver options before the PDDL files, options after them) for a configuration."""
+    if config.alias:
+        return ["--alias", config.alias], []
+    if config.search is None:
+        raise PlannerError(f"search configuration '{config.name}' names no search or alias")
+    return [], ["--search", config.search]
 
 
 def _plan_index(path: Path) -> int:
@@ -224,12 +242,13 @@ def status_for_exit(code: int | None, has_plan: bool, optimal: bool) -> tuple[Pl
         if not has_plan:
             return PlanStatus.ERROR, "the planner exited 0 but wrote no plan file"
         return (PlanStatus.SOLVED_OPTIMALLY if optimal else PlanStatus.SOLVED_SATISFICING), ""
-    if code in (1, 2, 3) or (code in (22, 23, 24) and has_plan):
+    if (code in (1, 2, 3) or code in (22, 23, 24)) and has_plan:
         # Anytime configurations stop on a limit after writing plans: the best one counts,
         # but it is not proven optimal.
-        reason = _EXIT_REASON.get(code, "")
-        if has_plan:
-            return PlanStatus.SOLVED_SATISFICING, reason + "; the best plan found is reported"
+        return (
+            PlanStatus.SOLVED_SATISFICING,
+            _EXIT_REASON.get(code, "") + "; the best plan found is reported",
+        )
     # A component killed by SIGXCPU hit the CPU-time limit the driver set; the driver passes
     # the signal on as a negative code or as 256 - signal.
     if code in (-signal.SIGXCPU, 256 - signal.SIGXCPU):
@@ -240,3 +259,46 @@ def status_for_exit(code: int | None, has_plan: bool, optimal: bool) -> tuple[Pl
     if code in _EXIT_STATUS:
         return _EXIT_STATUS[code], _EXIT_REASON[code]
     return PlanStatus.ERROR, f"unexpected planner exit code {code}"
+
+
+# How running out of memory shows in a log when the component could not say so by its exit
+# code (e.g. Python's MemoryError while the translator starts, std::bad_alloc in the search).
+_MEMORY_MARKS = re.compile(
+    r"MemoryError|std::bad_alloc|Memory limit has been reached|Cannot allocate memory"
+    r"|out of memory",
+    re.IGNORECASE,
+)
+
+
+def _memory_exhausted(log: str) -> str | None:
+    """Which component's log shows memory exhaustion, if any."""
+    translate, _, search = log.partition(_SEARCH_MARK)
+    if _MEMORY_MARKS.search(translate):
+        return "translator"
+    if _MEMORY_MARKS.search(search):
+        return "search"
+    return None
+
+
+def result_status(raw: RawRun, optimal: bool, limits: Limits) -> tuple[PlanStatus, str]:
+    """The neutral status of a driver run: exit code, backstop kill and memory exhaustion."""
+    if raw.killed_by_us:
+        if raw.plans:
+            return PlanStatus.SOLVED_SATISFICING, (
+                "the planner was killed on the wall-clock backstop; the best plan found is reported"
+            )
+        # The driver limits CPU time; on a busy machine wall-clock time runs ahead of it.
+        return PlanStatus.TIMEOUT, (
+            f"the planner ran {raw.time_s:.0f} s wall-clock, over {limits.time_s:g} s + "
+            f"{BACKSTOP_S:g} s, and was killed (Fast Downward limits CPU time, not wall-clock "
+            "time)"
+        )
+    status, reason = status_for_exit(raw.exit_code, bool(raw.plans), optimal)
+    if status in (PlanStatus.ERROR, PlanStatus.INPUT_ERROR, PlanStatus.MEMOUT):
+        where = _memory_exhausted(raw.log)
+        if where is not None:
+            return PlanStatus.MEMOUT, (
+                f"{where} out of memory (memory limit {limits.memory_mb} MB; exit code "
+                f"{raw.exit_code})"
+            )
+    return status, reason

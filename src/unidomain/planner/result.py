@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from unidomain.errors import InputError
 from unidomain.pddl.diagnostics import Diagnostic
 from unidomain.pddl.model import Plan
 
@@ -34,12 +36,41 @@ class PlanStatus(str, enum.Enum):
         return 2 if self is PlanStatus.INPUT_ERROR else 1
 
 
+MIN_TIME_S = 1.0
+"""Smallest time limit: the planner's CPU-time limits are whole seconds per component."""
+MIN_MEMORY_MB = 1
+"""Smallest memory limit; too little memory for the planner is reported as `memout`."""
+
+
 @dataclass(frozen=True)
 class Limits:
-    """Resource limits of one planner call."""
+    """Resource limits of one planner call (translator and search together).
+
+    `time_s` is CPU time, as Fast Downward counts it; a limit below `MIN_TIME_S` (or not a
+    finite number) is an `InputError`, raised when the limits are made.
+    """
 
     time_s: float = 300.0
     memory_mb: int = 4096
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.time_s, (int, float)) or not math.isfinite(self.time_s):
+            raise InputError(f"time limit {self.time_s!r}: expected a number of seconds")
+        if self.time_s < MIN_TIME_S:
+            raise InputError(
+                f"time limit {self.time_s:g} s is below the minimum of {MIN_TIME_S:g} s "
+                "(the planner limits CPU time in whole seconds)"
+            )
+        if isinstance(self.memory_mb, bool) or not isinstance(self.memory_mb, int):
+            raise InputError(f"memory limit {self.memory_mb!r}: expected a whole number of MB")
+        if self.memory_mb < MIN_MEMORY_MB:
+            raise InputError(
+                f"memory limit {self.memory_mb} MB is below the minimum of {MIN_MEMORY_MB} MB"
+            )
+
+
+DEFAULT_LIMITS = Limits()
+"""The limits used when none are given (the CLI's defaults come from here)."""
 
 
 @dataclass

@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import threading
 import time
+from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
-from typing import Protocol
 
+from unidomain import processes
 from unidomain.errors import InputError, PDDLError
 from unidomain.pddl.checks import check_domain, check_problem
 from unidomain.pddl.diagnostics import Diagnostic, has_errors, sort_diagnostics
@@ -14,36 +19,20 @@ from unidomain.pddl.model import Atom, Domain, Problem
 from unidomain.pddl.reader import parse_domain, parse_problem, read_text
 from unidomain.pddl.simulate import parse_plan, validate_plan
 from unidomain.pddl.writer import write_domain, write_problem
+from unidomain.planner.base import DEFAULT_PLANNER, Planner, get_planner
 from unidomain.planner.configs import DEFAULT_OPTIMAL, PlannerConfig, get_config
-from unidomain.planner.fast_downward import FastDownward, RawRun, status_for_exit
 from unidomain.planner.result import Limits, PlanResult, PlanStatus
 
-
-class Planner(Protocol):
-    """What a planner backend provides."""
-
-    name: str
-
-    @property
-    def version(self) -> str:
-        """Backend version."""
-        ...
-
-    def run_text(
-        self, domain_text: str, problem_text: str, config: PlannerConfig, limits: Limits
-    ) -> RawRun:
-        """Run on PDDL text and return the raw outcome."""
-        ...
+_DEFAULT_BACKENDS: dict[str, Planner] = {}
+_DEFAULT_LOCK = threading.Lock()
 
 
-_DEFAULT_PLANNER: FastDownward | None = None
-
-
-def _default_planner() -> FastDownward:
-    global _DEFAULT_PLANNER
-    if _DEFAULT_PLANNER is None:
-        _DEFAULT_PLANNER = FastDownward()
-    return _DEFAULT_PLANNER
+def _default_planner() -> Planner:
+    """The default backend, made once (it is stateless, so threads share it)."""
+    with _DEFAULT_LOCK:
+        if DEFAULT_PLANNER not in _DEFAULT_BACKENDS:
+            _DEFAULT_BACKENDS[DEFAULT_PLANNER] = get_planner(DEFAULT_PLANNER)
+        return _DEFAULT_BACKENDS[DEFAULT_PLANNER]
 
 
 def solve(
@@ -111,30 +100,25 @@ def _run(
 ) -> PlanResult:
     start = time.perf_counter()
     pdom, pprob = _planner_task(domain, problem)
-    raw = backend.run_text(write_domain(pdom), write_problem(pprob), cfg, limits)
+    run = backend.run(write_domain(pdom), write_problem(pprob), cfg, limits)
     elapsed = time.perf_counter() - start
     result = PlanResult(
-        PlanStatus.ERROR,
+        run.status,
         planner=info,
         time_s=elapsed,
         diagnostics=diags,
-        exit_code=raw.exit_code,
-        translator_log=raw.translator_log,
-        search_log=raw.search_log,
+        reason=run.reason,
+        exit_code=run.exit_code,
+        translator_log=run.translator_log,
+        search_log=run.search_log,
     )
-    if raw.killed_by_us:
-        result.status = PlanStatus.TIMEOUT
-        # The driver limits CPU time; on a busy machine wall-clock time runs ahead of it.
-        result.reason = (
-            f"the planner ran {elapsed:.0f} s wall-clock, over {limits.time_s:g} s + 60 s, "
-            "and was killed (Fast Downward limits CPU time, not wall-clock time)"
-        )
+    if not run.status.solved:
         return result
-    status, reason = status_for_exit(raw.exit_code, bool(raw.plans), cfg.optimal)
-    result.status, result.reason = status, reason
-    if not status.solved:
+    if not run.plans:
+        result.status = PlanStatus.ERROR
+        result.reason = f"the planner reported {run.status.value} but returned no plan"
         return result
-    plan = parse_plan(raw.plans[-1], "sas_plan")
+    plan = parse_plan(run.plans[-1], "sas_plan")
     check = validate_plan(domain, problem, plan)
     if not check.valid:
         result.status = PlanStatus.ERROR
@@ -193,3 +177,36 @@ def solve_files(
             planner=_planner_info(backend, cfg),
         )
     return solve(dom, prob, cfg, limits, planner, diags)
+
+
+def solve_many(
+    tasks: Iterable[tuple[Domain, Problem]],
+    config: PlannerConfig | str = DEFAULT_OPTIMAL,
+    limits: Limits | None = None,
+    workers: int | None = None,
+    planner: Planner | None = None,
+) -> list[PlanResult]:
+    """Solve several tasks in parallel threads (each solve is a planner subprocess with its
+    own temporary folder and process group); results come back in input order.
+
+    `workers` None means one per CPU. On an interrupt (KeyboardInterrupt, `Interrupted`)
+    every running planner is stopped, queued tasks are dropped, and the interrupt is raised
+    again once every child and temporary folder is gone.
+    """
+    jobs = list(tasks)
+    cfg = get_config(config) if isinstance(config, str) else config
+    backend = planner or _default_planner()
+    count = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
+    pool = ThreadPoolExecutor(max_workers=count, thread_name_prefix="unidomain-solve")
+    try:
+        futures = [pool.submit(solve, dom, prob, cfg, limits, backend) for dom, prob in jobs]
+        return [f.result() for f in futures]
+    except BaseException as exc:
+        if not isinstance(exc, Exception):  # an interrupt: stop every child now
+            processes.stop_all(getattr(exc, "signum", signal.SIGINT))
+        pool.shutdown(wait=True, cancel_futures=True)
+        if not isinstance(exc, Exception):
+            processes.clear_stop()
+        raise
+    finally:
+        pool.shutdown(wait=True)
