@@ -29,6 +29,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.llm.commands",
     "unidomain.keyframes.commands",
     "unidomain.fusion.commands",
+    "unidomain.online.commands",
 ]
 
 

@@ -1,0 +1,1 @@
+"""Online task planning: grounding passes, filtering, checks, solve, repair, plan to skills."""

@@ -1,0 +1,182 @@
+"""Batch planning over a manifest of tasks, resumable through `status.jsonl`."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from unidomain.console import ProgressCallback
+from unidomain.errors import InputError, UnidomainError
+from unidomain.files import atomic_write_json
+from unidomain.online.pipeline import PlanConfig, TaskInput, plan_task
+
+if TYPE_CHECKING:
+    from unidomain.llm.client import LLMClient
+
+STATUS_FILE = "status.jsonl"
+SUMMARY_FILE = "batch_summary.json"
+# Where a task folder keeps its scene and its gold problem (the benchmark layout, DESIGN §8).
+_IMAGES = ("scene.png", "scene.jpg")
+_SCENE_TEXT = "scene.txt"
+_GOLD = ("gold/problem.pddl", "problem.pddl")
+
+
+@dataclass(frozen=True)
+class ManifestItem:
+    """One task of a manifest: `{id, instruction, path}`, the path relative to the manifest."""
+
+    id: str
+    instruction: str
+    path: Path
+
+
+def _item(entry: Any, where: str, base: Path) -> ManifestItem:
+    if not isinstance(entry, dict):
+        raise InputError(f"{where}: expected an object with id, instruction and path")
+    missing = [k for k in ("id", "instruction", "path") if not isinstance(entry.get(k), str)]
+    if missing:
+        raise InputError(f"{where}: missing or non-string {', '.join(missing)}")
+    if "/" in entry["id"] or not entry["id"].strip():
+        raise InputError(f"{where}: id {entry['id']!r} must be a non-empty name without '/'")
+    return ManifestItem(entry["id"], entry["instruction"], (base / entry["path"]).resolve())
+
+
+def read_manifest(path: Path) -> list[ManifestItem]:
+    """Read a JSON (list) or JSONL manifest; errors name the file and the line or entry."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the manifest ({exc.strerror})") from None
+    base = path.parent
+    items: list[ManifestItem] = []
+    stripped = text.lstrip()
+    if stripped.startswith("["):
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+        items = [_item(e, f"{path}: entry {i + 1}", base) for i, e in enumerate(data)]
+    else:
+        for number, line in enumerate(text.splitlines(), start=1):
+            if not line.strip():
+                continue
+            try:
+                entry = json.loads(line)
+            except json.JSONDecodeError as exc:
+                raise InputError(f"{path}: line {number}: invalid JSON: {exc.msg}") from None
+            items.append(_item(entry, f"{path}: line {number}", base))
+    ids = [i.id for i in items]
+    dupes = sorted({i for i in ids if ids.count(i) > 1})
+    if dupes:
+        raise InputError(f"{path}: duplicate id(s) {', '.join(dupes)}")
+    return items
+
+
+def task_for(item: ManifestItem, meta_dir: Path, oracle: bool) -> TaskInput:
+    """A manifest item as a task: its scene image and text and (oracle) its gold problem."""
+    folder = item.path
+    image = folder if folder.is_file() else None
+    scene_text = None
+    problem = None
+    if folder.is_dir():
+        image = next((folder / n for n in _IMAGES if (folder / n).is_file()), None)
+        if (folder / _SCENE_TEXT).is_file():
+            scene_text = (folder / _SCENE_TEXT).read_text(encoding="utf-8")
+        problem = next((folder / n for n in _GOLD if (folder / n).is_file()), None)
+    if oracle and problem is None:
+        raise InputError(f"{folder}: no gold problem ({' or '.join(_GOLD)}) for oracle grounding")
+    return TaskInput(
+        meta_dir,
+        item.instruction,
+        image=image,
+        scene_text=scene_text,
+        problem=problem if oracle else None,
+        task_id=item.id,
+    )
+
+
+def _key(item: ManifestItem, meta_dir: Path, config: PlanConfig, oracle: bool) -> str:
+    text = json.dumps(
+        [
+            item.id,
+            item.instruction,
+            str(item.path),
+            str(meta_dir),
+            oracle,
+            dataclasses.asdict(config),
+        ],
+        sort_keys=True,
+    )
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def load_status(path: Path) -> dict[str, dict[str, Any]]:
+    """The latest status record per id (a torn last line is ignored)."""
+    records: dict[str, dict[str, Any]] = {}
+    if path.is_file():
+        for line in path.read_text(encoding="utf-8").splitlines():
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if isinstance(record, dict) and isinstance(record.get("id"), str):
+                records[record["id"]] = record
+    return records
+
+
+def _append(path: Path, record: dict[str, Any]) -> None:
+    with path.open("a", encoding="utf-8") as fh:
+        fh.write(json.dumps(record, sort_keys=True) + "\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def plan_batch(
+    manifest: Path,
+    meta_dir: Path,
+    out_root: Path,
+    config: PlanConfig | None = None,
+    *,
+    client: LLMClient | None = None,
+    progress: ProgressCallback | None = None,
+) -> list[dict[str, Any]]:
+    """Plan every task of `manifest` into `out_root/<id>/`; finished items are skipped on rerun.
+
+    Without a client every task uses oracle grounding (its gold problem).
+    """
+    config = config or PlanConfig()
+    items = read_manifest(manifest)
+    out_root.mkdir(parents=True, exist_ok=True)
+    status_path = out_root / STATUS_FILE
+    previous = load_status(status_path)
+    oracle = client is None
+    report = progress or (lambda _label, _done, _total: None)
+    records = []
+    for done, item in enumerate(items):
+        report(item.id, done, len(items))
+        key = _key(item, meta_dir, config, oracle)
+        old = previous.get(item.id)
+        if old and old.get("key") == key and old.get("finished"):
+            records.append({**old, "skipped": True})
+            continue
+        record: dict[str, Any] = {"id": item.id, "key": key, "finished": True}
+        try:
+            result = plan_task(
+                task_for(item, meta_dir, oracle), config, client=client, out_dir=out_root / item.id
+            )
+            record.update(result.to_json())
+        except UnidomainError as exc:
+            record.update({"status": "input_error", "error": str(exc)})
+        _append(status_path, record)
+        records.append({**record, "skipped": False})
+    report("done", len(items), len(items))
+    counts: dict[str, int] = {}
+    for r in records:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    atomic_write_json(out_root / SUMMARY_FILE, {"tasks": len(records), "status": counts})
+    return records

@@ -1,0 +1,251 @@
+"""CLI commands of online planning: `unidomain plan`, `unidomain plan-batch`, `unidomain demo`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from unidomain.online.pipeline import PlanConfig, planner_searches
+
+_DEFAULTS = PlanConfig()
+LLM_HELP = (
+    "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH, off); see `llm ask`."
+)
+CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
+
+
+def _config(
+    no_grouping: bool,
+    no_filtering: bool,
+    single_pass: bool,
+    search: str,
+    time_limit: float,
+    max_repairs: int,
+) -> PlanConfig:
+    return PlanConfig(
+        grouping=not no_grouping,
+        filtering=not no_filtering,
+        two_pass=not single_pass,
+        planner=search,
+        time_limit_s=time_limit,
+        max_repairs=max_repairs,
+    )
+
+
+def _client(llm: str | None, config_file: Path | None, run_dir: Path | None) -> Any:
+    from unidomain.llm.client import LLMClient
+    from unidomain.llm.config import load_config
+
+    return LLMClient(load_config(config_file, spec=llm), run_dir=run_dir)
+
+
+def _print_plan(result: Any) -> None:
+    typer.echo(f"status: {result.status.value} (grounding: {result.grounding})")
+    if result.reason:
+        typer.echo(f"note: {result.reason}")
+    typer.echo(
+        f"operators kept: {result.operators_kept} of {result.operators_total}; LLM calls: "
+        f"{result.llm_calls} ({len(result.repairs)} repair); planner {result.planner_time_s:.2f} s"
+    )
+    if not result.plan:
+        for line in [d for d in result.diagnostics if d.is_error][:10]:
+            typer.echo(f"  {line}")
+        return
+    typer.echo(f"plan (cost {result.cost}):")
+    for skill in result.skills:
+        verb = f"{skill.verb}({skill.object}{', ' + skill.target if skill.target else ''})"
+        typer.echo(f"  {skill.step:2d}. {skill.action:<45} {verb:<36} {skill.words}")
+
+
+def _exit_code(result: Any) -> int:
+    if result.status.solved:
+        return 0
+    # A gold problem with errors is bad input; a model's problem with errors is a failed run.
+    invalid = result.status.value == "invalid_problem"
+    return 2 if invalid and result.grounding == "oracle" else 1
+
+
+def plan(
+    meta_dir: Path = typer.Argument(
+        ..., help="Meta-domain folder (domain.pddl + domain.meta.json)."
+    ),
+    instruction: str = typer.Option(..., "--instruction", help="The task in words."),
+    image: Path | None = typer.Option(None, "--image", help="Scene image (PNG or JPEG)."),
+    scene_text: Path | None = typer.Option(
+        None, "--scene-text", help="Text file describing the scene (for text-only models)."
+    ),
+    problem: Path | None = typer.Option(
+        None, "--problem", help="Oracle grounding: plan from this problem file, no model call."
+    ),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder."),
+    json_out: bool = typer.Option(
+        False, "--json", help="Print one JSON object (status, plan, cost, skills, ...)."
+    ),
+    task_id: str = typer.Option("task", "--id", help="Task id: the prefix of every prompt id."),
+    no_grouping: bool = typer.Option(
+        False, "--no-grouping", help="Ablation: predicates not grouped in the prompts."
+    ),
+    no_filtering: bool = typer.Option(
+        False, "--no-filtering", help="Ablation: keep every operator."
+    ),
+    single_pass: bool = typer.Option(
+        False, "--single-pass", help="Ablation: no second grounding pass."
+    ),
+    max_repairs: int = typer.Option(
+        _DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task."
+    ),
+    search: str = typer.Option(
+        _DEFAULTS.planner,
+        "--search",
+        help=f"Planner search, one of: {', '.join(planner_searches())}.",
+    ),
+    time_limit: float = typer.Option(
+        _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
+    ),
+    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
+    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+) -> None:
+    """Plan a task on a meta-domain: grounding (LLM, or --problem), filtering, optimal plan, skills.
+
+    Exit codes: 0 plan found, 1 no plan (unsolvable, invalid problem, planner failed), 2 bad input.
+    """
+    from unidomain.console import print_json
+    from unidomain.online.pipeline import TaskInput, plan_task
+
+    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    if scene_text is not None and not scene_text.is_file():
+        raise typer.BadParameter(f"{scene_text}: not a file", param_hint="--scene-text")
+    text = scene_text.read_text(encoding="utf-8") if scene_text is not None else None
+    task = TaskInput(meta_dir, instruction, image, text, problem, task_id)
+    client = None if problem is not None else _client(llm, config_file, out)
+    try:
+        result = plan_task(task, config, client=client, out_dir=out)
+    finally:
+        if client is not None:
+            client.close()
+    if json_out:
+        print_json(result.to_json())
+    else:
+        _print_plan(result)
+        typer.echo(f"output: {out}")
+    raise typer.Exit(_exit_code(result))
+
+
+def plan_batch(
+    manifest: Path = typer.Argument(
+        ..., help="Manifest (JSON list or JSONL) of {id, instruction, path}."
+    ),
+    meta_dir: Path = typer.Argument(..., help="Meta-domain folder."),
+    out: Path = typer.Option(
+        ..., "-o", "--out", help="Output folder: one subfolder per task, status.jsonl."
+    ),
+    oracle: bool = typer.Option(
+        False, "--oracle", help="Oracle grounding: each task's gold problem, no model call."
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON list, a record per task."),
+    no_grouping: bool = typer.Option(
+        False, "--no-grouping", help="Ablation: predicates not grouped."
+    ),
+    no_filtering: bool = typer.Option(
+        False, "--no-filtering", help="Ablation: keep every operator."
+    ),
+    single_pass: bool = typer.Option(
+        False, "--single-pass", help="Ablation: no second grounding pass."
+    ),
+    max_repairs: int = typer.Option(
+        _DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task."
+    ),
+    search: str = typer.Option(
+        _DEFAULTS.planner,
+        "--search",
+        help=f"Planner search, one of: {', '.join(planner_searches())}.",
+    ),
+    time_limit: float = typer.Option(
+        _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
+    ),
+    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
+    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+) -> None:
+    """Plan every task of a manifest; rerunning skips the tasks already finished (status.jsonl).
+
+    Exit codes: 0 every task has a plan, 1 some task has none, 2 input error.
+    """
+    from unidomain.console import print_json, progress
+    from unidomain.online.batch import plan_batch as run_batch
+
+    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    client = None if oracle else _client(llm, config_file, out)
+    try:
+        with progress("planning", enabled=not json_out) as callback:
+            records = run_batch(manifest, meta_dir, out, config, client=client, progress=callback)
+    finally:
+        if client is not None:
+            client.write_summary(out / "summary.json")
+            client.close()
+    if json_out:
+        print_json(records)
+    else:
+        for r in records:
+            extra = " (finished before, skipped)" if r.get("skipped") else ""
+            typer.echo(f"{r['id']}: {r['status']} cost {r.get('cost')}{extra}")
+    solved = all(r["status"] in ("solved", "solved_full_domain") for r in records)
+    raise typer.Exit(0 if solved else 1)
+
+
+def demo(
+    out: Path = typer.Option(Path("out/demo"), "-o", "--out", help="Output folder (report.html)."),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    oracle: bool = typer.Option(
+        False, "--oracle", help="Oracle grounding even when an LLM is configured."
+    ),
+    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
+    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+) -> None:
+    """The paper's overview task on the shipped meta-domain: plan, skills, validation, report.
+
+    With an LLM configured the full pipeline runs; without one, oracle grounding (the gold problem).
+
+    Exit codes: 0 a valid plan, 1 no valid plan, 2 input error.
+    """
+    from unidomain.console import print_json
+    from unidomain.llm.config import load_config
+    from unidomain.online.demo import llm_configured, run_demo
+
+    client = None
+    if not oracle:
+        settings = load_config(config_file, spec=llm)
+        if llm_configured(settings):
+            from unidomain.llm.client import LLMClient
+
+            client = LLMClient(settings, run_dir=out)
+    try:
+        demo_result = run_demo(out, client=client)
+    finally:
+        if client is not None:
+            client.close()
+    result = demo_result.result
+    if json_out:
+        print_json(
+            {
+                **result.to_json(),
+                "mode": demo_result.mode,
+                "valid": demo_result.valid,
+                "report": str(demo_result.report),
+            }
+        )
+    else:
+        for note in demo_result.notes:
+            typer.echo(note)
+        _print_plan(result)
+        typer.echo(demo_result.validation)
+        typer.echo(f"report: {demo_result.report}")
+    raise typer.Exit(0 if demo_result.valid else 1)
+
+
+def register(app: typer.Typer) -> None:
+    """Add `plan`, `plan-batch` and `demo` to the CLI."""
+    app.command("plan")(plan)
+    app.command("plan-batch")(plan_batch)
+    app.command("demo")(demo)
