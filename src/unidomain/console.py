@@ -69,7 +69,15 @@ def progress(description: str, *, enabled: bool = True) -> Iterator[ProgressCall
             yield update
         return
 
+    last = [""]
+
     def line(label: str, done: int, total: int) -> None:
-        typer.echo(f"{description}: {label} ({done}/{total})", err=True)
+        # Not a terminal (a log, CI): one line per stage, not one per step.
+        if label != last[0] or (total and done == total):
+            last[0] = label
+            typer.echo(
+                f"{description}: {label} ({done}/{total})" if total else f"{description}: {label}",
+                err=True,
+            )
 
     yield line

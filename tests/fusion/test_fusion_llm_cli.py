@@ -127,7 +127,8 @@ def test_cli_oneshot_broken_answer_writes_nothing(tmp_path: Path) -> None:
         p = _fuse(server, tmp_path, *folders, "-o", str(out), "--mode", "oneshot")
     assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr
     assert "one-shot merge answer is not a usable domain" in p.stderr
-    assert len(p.stderr.strip().splitlines()) == 1
+    lines = p.stderr.strip().splitlines()
+    assert [ln for ln in lines if not ln.startswith("fuse: ")] == [lines[-1]]
     assert not (out / "domain.pddl").exists() and not (out / "domain.meta.json").exists()
 
 

@@ -12,6 +12,7 @@ import enum
 import hashlib
 import itertools
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -482,3 +483,36 @@ class CascadeJudge:
             return d
         self.passed_on += 1
         return self.second.judge_operators(q)
+
+
+class LLMSource(Protocol):
+    """Where a judge gets its LLM client from (built on first use, configuration checked then)."""
+
+    def client(self) -> Any:
+        """The LLM client of the run."""
+        ...
+
+
+def _structural(_llm: LLMSource) -> Judge:
+    """offline: arity, types, roles in operators, antonyms, name normalization"""
+    return StructuralJudge()
+
+
+def _cascade(llm: LLMSource) -> Judge:
+    """structural first, the LLM for the pairs it is not certain of"""
+    return CascadeJudge(StructuralJudge(), LLMJudge(llm.client()))
+
+
+def _llm_only(llm: LLMSource) -> Judge:
+    """one LLM call per candidate pair"""
+    return LLMJudge(llm.client())
+
+
+JudgeFactory = Callable[[LLMSource], Judge]
+
+# name -> factory; `fuse --judge` offers exactly these, in this order (help: the docstrings).
+JUDGES: dict[str, JudgeFactory] = {
+    "structural": _structural,
+    "llm": _cascade,
+    "llm-only": _llm_only,
+}

@@ -5,16 +5,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from pydantic import BaseModel
 
+from unidomain.console import ProgressCallback
+from unidomain.errors import InputError
 from unidomain.fusion.atomic import AtomicDomain
 from unidomain.fusion.embeddings import Embedder, operator_text, similarity
 from unidomain.fusion.judges import StructuredLLM
 from unidomain.fusion.normalize import humanize
 from unidomain.prompts import load_prompt
+from unidomain.registry import lookup
 
 
 def top_k(scores: np.ndarray, k: int) -> np.ndarray:
@@ -87,11 +91,15 @@ class Retrieval:
         }
 
 
+AUTO_TOP_K = 3  # operators per action in automatic retrieval
+MANUAL_THRESHOLD = 0.5  # instruction similarity in manual retrieval
+
+
 def manual(
     atomics: Sequence[AtomicDomain],
     task_class: str,
     embedder: Embedder,
-    threshold: float = 0.5,
+    threshold: float = MANUAL_THRESHOLD,
     k: int | None = None,
 ) -> Retrieval:
     """Atomic domains whose instructions match the task-class description."""
@@ -130,7 +138,7 @@ def automatic(
     embedder: Embedder,
     actions: Sequence[str] | None = None,
     client: StructuredLLM | None = None,
-    k: int = 3,
+    k: int = AUTO_TOP_K,
     index: OperatorIndex | None = None,
 ) -> Retrieval:
     """Actions (given, or listed by the LLM) -> top-K operators -> the domains holding them."""
@@ -151,3 +159,69 @@ def automatic(
             }
         )
     return Retrieval(task_class, "automatic", sorted(chosen), evidence, list(actions))
+
+
+RETRIEVERS: dict[str, str] = {
+    "manual": "match the task class against the atomic domains' instructions",
+    "auto": "actions (given or listed by the LLM) -> top-K operators -> their domains",
+}
+"""Retrieval methods by name (the values are their one-line descriptions)."""
+
+
+def run_retrieval(
+    inputs: Sequence[str | Path],
+    task_class: str,
+    method: str = "manual",
+    *,
+    actions: Sequence[str] = (),
+    k: int | None = None,
+    threshold: float = MANUAL_THRESHOLD,
+    embedder: str = "auto",
+    llm: str | None = None,
+    progress: ProgressCallback | None = None,
+) -> tuple[Retrieval, list[Path]]:
+    """Retrieve the atomic domains among `inputs` that `task_class` needs, and their folders.
+
+    `k` None means no limit (manual) or `AUTO_TOP_K` operators per action (auto). A needed
+    LLM client is built, and its configuration checked, before any domain is read.
+    """
+    from unidomain.fusion.atomic import discover, load_atomic
+    from unidomain.fusion.embeddings import make_embedder
+
+    lookup(RETRIEVERS, method, "--method")
+    if k is not None and k < 1:
+        raise InputError("-k must be at least 1")
+    client = None
+    if method == "auto" and not actions:
+        from unidomain.llm.client import LLMClient
+
+        client = LLMClient.from_config(spec=llm, run_dir=None)
+    emb = make_embedder(embedder)
+    warm = getattr(emb, "warm_up", None)
+    if callable(warm):
+        warm()
+    folders = discover(list(inputs))
+    atomics = []
+    for i, folder in enumerate(folders):
+        if progress is not None:
+            progress("reading atomic domains", i, len(folders))
+        atomics.append(load_atomic(folder))
+    if progress is not None:
+        progress("embedding", len(folders), len(folders))
+    try:
+        if method == "manual":
+            res = manual(atomics, task_class, emb, threshold, k)
+        else:
+            res = automatic(
+                atomics,
+                task_class,
+                emb,
+                list(actions) or None,
+                client,
+                k if k is not None else AUTO_TOP_K,
+            )
+    finally:
+        if client is not None:
+            client.close()
+    by_id = {p.name: p for p in folders}
+    return res, [by_id[d] for d in res.domains]

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from unidomain.console import ProgressCallback
 from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
@@ -24,8 +25,17 @@ from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
 from unidomain.fusion.predicates import Rename
-from unidomain.fusion.verify import NodeCheck, TestSet, check_node, smoke_tests, used_predicates
-from unidomain.pddl.model import Problem
+from unidomain.fusion.verify import (
+    SMOKE_LIMITS,
+    SMOKE_PLANNER,
+    NodeCheck,
+    PlanKey,
+    TestSet,
+    check_node,
+    solve_all,
+    used_predicates,
+)
+from unidomain.pddl.model import Plan, Problem
 from unidomain.pddl.reader import read_domain
 from unidomain.pddl.writer import write_domain
 
@@ -33,7 +43,7 @@ NODE_FILE = "node.json"
 TREE_FILE = "tree.json"
 NODES_DIR = "nodes"
 SMOKE_AUTO_MAX_LEAVES = 64
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: smoke-test setting and planner in node ids; reused plans recorded
 
 
 class FusionError(UnidomainError):
@@ -48,19 +58,21 @@ class TreeConfig:
     judge: str = "structural"
     embedder: str = "hash"
     smoke_test: bool | None = None  # None: on for trees of at most SMOKE_AUTO_MAX_LEAVES leaves
-    planner: str = "lama-first"
-    name: str = "meta"
+    planner: str = SMOKE_PLANNER
+    name: str = "meta"  # only the root's name: not part of node ids
 
     def smoke_for(self, leaves: int) -> bool:
         """Whether the planner smoke test runs after every node."""
         return self.smoke_test if self.smoke_test is not None else leaves <= SMOKE_AUTO_MAX_LEAVES
 
-    def fingerprint(self) -> dict[str, Any]:
-        """The settings that decide a node's content."""
+    def fingerprint(self, leaves: int) -> dict[str, Any]:
+        """The settings that decide a node's content (checks included) in a tree of `leaves`."""
         return {
             "fusion": self.fusion.to_json(),
             "judge": self.judge,
             "embedder": self.embedder,
+            "smoke_test": self.smoke_for(leaves),
+            "planner": self.planner,
             "format": FORMAT_VERSION,
         }
 
@@ -110,7 +122,7 @@ def leaf_of(atomic: AtomicDomain) -> FusedDomain:
 
 def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[TreeNode]]:
     """The levels of the tree: leaves sorted by id, then pairs of pairs up to one root."""
-    fp = json.dumps(config.fingerprint(), sort_keys=True)
+    fp = json.dumps(config.fingerprint(len(atomics)), sort_keys=True)
     ordered = sorted(atomics, key=lambda a: a.id)
     level = [
         TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id) for i, a in enumerate(ordered)
@@ -184,6 +196,7 @@ def _fuse_checked(
     embedder: Embedder,
     config: TreeConfig,
     tests: TestSet | None,
+    plans: dict[str, dict[PlanKey, Plan]],
 ) -> tuple[FusedDomain, dict[str, Any]]:
     """Fuse and check; on a failed check retry without operator merges, then without merges."""
     attempts = [
@@ -194,8 +207,11 @@ def _fuse_checked(
     failures: list[dict[str, Any]] = []
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, f"node-{node.id}")
-        check: NodeCheck = check_node(fused, [left, right], tests, config.planner)
+        known = {**plans.get(node.left or "", {}), **plans.get(node.right or "", {})}
+        found: dict[PlanKey, Plan] = {}
+        check: NodeCheck = check_node(fused, [left, right], tests, config.planner, known, found)
         if check.ok:
+            plans[node.id] = found
             record = {
                 "id": node.id,
                 "level": node.level,
@@ -227,32 +243,29 @@ def _brief(report: NodeReport) -> dict[str, Any]:
 
 def leaf_tests(
     atomics: list[AtomicDomain],
+    plans: dict[str, dict[PlanKey, Plan]] | None = None,
+    progress: ProgressCallback | None = None,
 ) -> tuple[dict[str, list[tuple[str, Problem]]], list[dict[str, Any]]]:
-    """The atomic domains' test problems that solve with their own domain, and the others."""
-    good: dict[str, list[tuple[str, Problem]]] = {}
+    """The atomic domains' test problems that solve with their own domain, and the others.
+
+    Every test of every leaf is solved in one parallel batch; the plans found go into `plans`
+    (by leaf id), for the nodes above to reuse.
+    """
+    jobs = [(a, name, prob) for a in atomics for name, prob in a.tests]
+    if progress is not None:
+        progress("solving the atomic domains' tests", 0, len(jobs))
+    results = solve_all([(a.domain, prob) for a, _, prob in jobs], SMOKE_PLANNER, SMOKE_LIMITS)
+    good: dict[str, list[tuple[str, Problem]]] = {a.id: [] for a in atomics}
     bad: list[dict[str, Any]] = []
-    for a in atomics:
-        leaf = leaf_of(a)
-        ok = []
-        tests = {a.id: a.tests}
-        _, results = smoke_tests(leaf, tests)
-        failed = {
-            r["test"]
-            for r in results
-            if r["status"] not in ("solved_satisficing", "solved_optimally")
-        }
-        for name, prob in a.tests:
-            if name in failed:
-                bad.append(
-                    {
-                        "leaf": a.id,
-                        "test": name,
-                        "status": next(r["status"] for r in results if r["test"] == name),
-                    }
-                )
-            else:
-                ok.append((name, prob))
-        good[a.id] = ok
+    for (a, name, prob), res in zip(jobs, results):
+        if res.status.solved:
+            good[a.id].append((name, prob))
+            if plans is not None and res.plan is not None:
+                plans.setdefault(a.id, {})[(a.id, name)] = res.plan
+        else:
+            bad.append({"leaf": a.id, "test": name, "status": res.status.value})
+    if progress is not None:
+        progress("solving the atomic domains' tests", len(jobs), len(jobs))
     return good, bad
 
 
@@ -263,6 +276,7 @@ def fuse_tree(
     embedder: Embedder,
     config: TreeConfig,
     on_node: Callable[[TreeNode, bool], None] | None = None,
+    progress: ProgressCallback | None = None,
 ) -> TreeResult:
     """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes."""
     if not atomics:
@@ -274,8 +288,9 @@ def fuse_tree(
     smoke = config.smoke_for(len(atomics))
     tests: TestSet | None = None
     excluded: list[dict[str, Any]] = []
+    plans: dict[str, dict[PlanKey, Plan]] = {}
     if smoke:
-        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id))
+        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id), plans, progress)
     # One batch for every name the tree will meet: a model call per node is mostly overhead.
     embedder.embed(
         sorted(
@@ -290,6 +305,7 @@ def fuse_tree(
     for node in levels[0]:
         assert node.atomic is not None
         fused[node.id] = leaf_of(by_id[node.atomic])
+        plans[node.id] = plans.pop(node.atomic, {})
     for level in levels[1:]:
         for node in level:
             if node.id in fused:
@@ -303,7 +319,14 @@ def fuse_tree(
                 resumed += 1
             else:
                 fd, record = _fuse_checked(
-                    node, fused[node.left], fused[node.right], judge, embedder, config, tests
+                    node,
+                    fused[node.left],
+                    fused[node.right],
+                    judge,
+                    embedder,
+                    config,
+                    tests,
+                    plans,
                 )
                 _save_node(folder, node, fd, record)
                 computed += 1
@@ -365,7 +388,7 @@ def _tree_json(
     leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
     return {
         "config": {
-            **config.fingerprint(),
+            **config.fingerprint(len(atomics)),
             "smoke_test": smoke,
             "planner": config.planner,
             "name": config.name,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 from collections import Counter
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -13,8 +13,9 @@ from typing import Any
 from unidomain.fusion.merge import FusedDomain
 from unidomain.fusion.predicates import rename_problem
 from unidomain.pddl.checks import check_domain
-from unidomain.pddl.model import EQUALITY, Domain, Problem
-from unidomain.planner import Limits, solve
+from unidomain.pddl.model import EQUALITY, Domain, Plan, Problem
+from unidomain.pddl.simulate import validate_plan
+from unidomain.planner import Limits, PlanResult, solve
 
 TestSet = Mapping[str, list[tuple[str, Problem]]]  # leaf id -> (test file name, problem)
 
@@ -99,11 +100,68 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
     return out
 
 
+PlanKey = tuple[str, str]  # (leaf id, test file name)
+SMOKE_PLANNER = "lama-first"
+SMOKE_LIMITS = Limits(time_s=30.0, memory_mb=2048)
+
+
+def solve_all(
+    tasks: list[tuple[Domain, Problem]], config: str = SMOKE_PLANNER, limits: Limits | None = None
+) -> list[PlanResult]:
+    """Solve every (domain, problem) in parallel; results in input order."""
+    limits = limits or SMOKE_LIMITS
+    # Each solve is a planner subprocess, so threads give real parallelism.
+    with ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1))) as pool:
+        return list(pool.map(lambda task: solve(task[0], task[1], config, limits), tasks))
+
+
+def _operator_map(child: FusedDomain, fused: FusedDomain) -> dict[str, str]:
+    """Each operator of `child` -> the operator of `fused` that holds all of its sources."""
+    out: dict[str, str] = {}
+    for name, info in child.meta.operators.items():
+        srcs = set(info.sources)
+        for fname, finfo in fused.meta.operators.items():
+            if srcs and srcs <= set(finfo.sources):
+                out[name] = fname
+                break
+    return out
+
+
+def _carried_plan(
+    plan: Plan | None, leaf: str, fused: FusedDomain, children: Sequence[FusedDomain]
+) -> Plan | None:
+    """A child's plan in the fused domain's operator names (merges may rename operators)."""
+    if plan is None:
+        return None
+    child = next((c for c in children if leaf in c.leaves), None)
+    if child is None:
+        return plan
+    names = _operator_map(child, fused)
+    steps = tuple(replace(st, operator=names.get(st.operator, st.operator)) for st in plan.steps)
+    return replace(plan, steps=steps)
+
+
+def _reusable(domain: Domain, problem: Problem, plan: Plan | None) -> bool:
+    return plan is not None and validate_plan(domain, problem, plan).valid
+
+
 def smoke_tests(
-    fused: FusedDomain, tests: TestSet, config: str = "lama-first", limits: Limits | None = None
+    fused: FusedDomain,
+    tests: TestSet,
+    config: str = SMOKE_PLANNER,
+    limits: Limits | None = None,
+    known: Mapping[PlanKey, Plan] | None = None,
+    plans: dict[PlanKey, Plan] | None = None,
+    children: Sequence[FusedDomain] = (),
 ) -> tuple[list[str], list[dict[str, Any]]]:
-    """Solve every stored test problem of the atomic domains below `fused`, renamed."""
-    limits = limits or Limits(time_s=30.0, memory_mb=2048)
+    """Solve every stored test problem of the atomic domains below `fused`, renamed.
+
+    A test whose plan from a child node (`known`) still validates in the fused domain is
+    solved without a planner call: merges that left its operators alone cannot break it, and
+    the validation says exactly when they did. Every plan found or kept goes into `plans`.
+    """
+    limits = limits or SMOKE_LIMITS
+    known = known or {}
     jobs = [
         (
             leaf,
@@ -113,20 +171,43 @@ def smoke_tests(
         for leaf in fused.leaves
         for name, problem in tests.get(leaf, [])
     ]
-    # Each solve is a planner subprocess, so threads give real parallelism.
-    with ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1))) as pool:
-        outcomes = list(pool.map(lambda job: solve(fused.domain, job[2], config, limits), jobs))
+    kept: dict[PlanKey, Plan] = {}
+    for leaf, name, problem in jobs:
+        carried = _carried_plan(known.get((leaf, name)), leaf, fused, children)
+        if carried is not None and _reusable(fused.domain, problem, carried):
+            kept[(leaf, name)] = carried
+    todo = [job for job in jobs if (job[0], job[1]) not in kept]
+    outcomes = solve_all([(fused.domain, problem) for _, _, problem in todo], config, limits)
+    solved = dict(zip([(leaf, name) for leaf, name, _ in todo], outcomes))
     problems: list[str] = []
     results: list[dict[str, Any]] = []
-    for (leaf, test_name, _), res in zip(jobs, outcomes):
+    for leaf, test_name, _ in jobs:
+        key = (leaf, test_name)
+        if key in kept:
+            results.append(
+                {
+                    "leaf": leaf,
+                    "test": test_name,
+                    "status": "solved_satisficing",
+                    "plan_length": len(kept[key].steps),
+                    "reused": True,
+                }
+            )
+            if plans is not None:
+                plans[key] = kept[key]
+            continue
+        res = solved[key]
         results.append(
             {
                 "leaf": leaf,
                 "test": test_name,
                 "status": res.status.value,
                 "plan_length": len(res.plan) if res.plan else None,
+                "reused": False,
             }
         )
+        if res.status.solved and res.plan is not None and plans is not None:
+            plans[key] = res.plan
         if not res.status.solved:
             problems.append(
                 f"test {leaf}/tests/{test_name} no longer solves: "
@@ -139,12 +220,16 @@ def check_node(
     fused: FusedDomain,
     children: list[FusedDomain],
     tests: TestSet | None,
-    planner_config: str = "lama-first",
+    planner_config: str = SMOKE_PLANNER,
+    known: Mapping[PlanKey, Plan] | None = None,
+    plans: dict[PlanKey, Plan] | None = None,
 ) -> NodeCheck:
     """Every check of one node; `tests` None skips the planner smoke test."""
     check = NodeCheck(structural_problems(fused, children))
     if tests is not None and check.ok:
-        problems, results = smoke_tests(fused, tests, planner_config)
+        problems, results = smoke_tests(
+            fused, tests, planner_config, known=known, plans=plans, children=children
+        )
         check.problems += problems
         check.tests = results
     return check

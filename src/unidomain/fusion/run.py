@@ -1,0 +1,286 @@
+"""`run_fusion`: one call from atomic domain folders to a written meta-domain folder.
+
+The CLI's `unidomain fuse` parses flags into a `FuseConfig` and calls `run_fusion`; Python users
+get the same behaviour. Every choice (mode, judge, annotator, embedder) is looked up by name in a
+registry, and every configuration error is raised before any domain is read or any model called.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from unidomain.console import ProgressCallback
+from unidomain.domains.meta import DomainMeta, write_meta
+from unidomain.errors import InputError
+from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.fusion.ablations import naive_union, no_fusion, one_shot
+from unidomain.fusion.atomic import AtomicDomain, load_all
+from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
+from unidomain.fusion.judges import JUDGES, Judge
+from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.tree import TreeConfig, TreeNode, fuse_tree
+from unidomain.pddl.model import Domain
+from unidomain.pddl.writer import write_domain
+from unidomain.registry import lookup
+
+ANNOTATION_FILE = "annotation.json"
+_PDDL_NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
+
+
+@dataclass(frozen=True)
+class FuseConfig:
+    """Every setting of a fusion run; the defaults are the CLI's."""
+
+    mode: str = "tree"
+    judge: str = "structural"
+    annotate: str = "heuristic"
+    embedder: str = AUTO
+    fusion: FusionConfig = field(default_factory=FusionConfig)
+    smoke_test: bool | None = None  # None: TreeConfig decides by the number of leaves
+    name: str = "meta"
+    task: str | None = None  # the task class of --mode none
+    png: bool = True
+    llm: str | None = None  # LLM backend spec; None: the configured one
+    embedding_cache: Path | None = None
+
+
+@dataclass
+class FuseOutcome:
+    """What `run_fusion` wrote: the summary the CLI prints, and the domain with its metadata."""
+
+    summary: dict[str, Any]
+    domain: Domain
+    meta: DomainMeta
+
+
+@dataclass
+class FusionRun:
+    """Shared state of one run: the output folder, the embedder, the LLM client (lazily)."""
+
+    out: Path
+    config: FuseConfig
+    progress: ProgressCallback | None = None
+    _client: Any = None
+    _embedder: Embedder | None = None
+
+    def client(self) -> Any:
+        """The LLM client, built (and its configuration checked) on first use."""
+        if self._client is None:
+            from unidomain.llm.client import LLMClient
+
+            self._client = LLMClient.from_config(spec=self.config.llm, run_dir=self.out)
+        return self._client
+
+    def embedder(self) -> Embedder:
+        """The embedder, built on first use."""
+        if self._embedder is None:
+            self._embedder = make_embedder(self.config.embedder, self.config.embedding_cache)
+        return self._embedder
+
+    def report(self, label: str, done: int, total: int) -> None:
+        """Pass progress on to the caller's callback, if any."""
+        if self.progress is not None:
+            self.progress(label, done, total)
+
+    def close(self) -> None:
+        """Release the LLM client."""
+        if self._client is not None:
+            self._client.close()
+
+
+ModeResult = tuple[dict[str, Any], Domain, DomainMeta]
+
+
+def _write_flat(out: Path, domain: Domain, meta: DomainMeta, info: dict[str, Any]) -> None:
+    atomic_write_text(out / "domain.pddl", write_domain(domain))
+    write_meta(out / "domain.meta.json", meta)
+    atomic_write_json(out / "tree.json", info)
+
+
+def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None) -> ModeResult:
+    """binary-tree fusion"""
+    assert judge is not None
+    cfg = run.config
+    emb = run.embedder()
+    tree_cfg = TreeConfig(
+        cfg.fusion,
+        judge=cfg.judge,
+        embedder=emb.model_id,
+        smoke_test=cfg.smoke_test,
+        name=cfg.name,
+    )
+    total = max(0, len(atomics) - 1)
+    done = 0
+
+    def step(node: TreeNode, _resumed: bool) -> None:
+        nonlocal done
+        done += 1
+        run.report(f"level {node.level}", done, total)
+
+    result = fuse_tree(atomics, run.out, judge, emb, tree_cfg, step, progress=run.report)
+    if cfg.png:
+        from unidomain.viz.fusion_tree import tree_png
+
+        tree_png(result.tree, run.out / "tree.png")
+    summary = {
+        "mode": "tree",
+        **result.tree["summary"],
+        "nodes_computed": result.computed,
+        "nodes_resumed": result.resumed,
+    }
+    stats = getattr(getattr(judge, "second", judge), "stats", None)
+    if stats is not None:
+        summary["llm"] = stats.to_json()
+    return summary, result.root.domain, result.root.meta
+
+
+def _union_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+    """naive union: identical nodes merged, clashing names suffixed"""
+    fd = naive_union(atomics, run.config.name)
+    ids = sorted(a.id for a in atomics)
+    _write_flat(run.out, fd.domain, fd.meta, {"mode": "union", "atomic_domains": ids})
+    summary = {
+        "mode": "union",
+        "predicates": len(fd.domain.predicates),
+        "operators": len(fd.domain.operators),
+    }
+    return summary, fd.domain, fd.meta
+
+
+def _none_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+    """the single atomic domain closest to --task"""
+    assert run.config.task is not None
+    best = no_fusion(atomics, run.config.task, run.embedder())
+    _write_flat(run.out, best.domain, best.meta, {"mode": "none", "chosen": best.id})
+    return {"mode": "none", "chosen": best.id}, best.domain, best.meta
+
+
+def _oneshot_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+    """one LLM merge of everything"""
+    dom, meta = one_shot(atomics, run.client(), run.config.name)
+    ids = sorted(a.id for a in atomics)
+    _write_flat(run.out, dom, meta, {"mode": "oneshot", "atomic_domains": ids})
+    summary = {
+        "mode": "oneshot",
+        "predicates": len(dom.predicates),
+        "operators": len(dom.operators),
+    }
+    return summary, dom, meta
+
+
+Mode = Callable[[FusionRun, list[AtomicDomain], "Judge | None"], ModeResult]
+
+# name -> mode; `fuse --mode` offers exactly these (help: the docstrings).
+MODES: dict[str, Mode] = {
+    "tree": _tree_mode,
+    "union": _union_mode,
+    "none": _none_mode,
+    "oneshot": _oneshot_mode,
+}
+
+
+def _heuristic_annotations(run: FusionRun, _domain: Domain, _meta: DomainMeta) -> Any:
+    """offline, from the inputs' metadata and name heuristics"""
+    # A report of an earlier LLM run would describe metadata that is no longer there.
+    (run.out / ANNOTATION_FILE).unlink(missing_ok=True)
+    return None
+
+
+def _llm_annotations(run: FusionRun, domain: Domain, meta: DomainMeta) -> Any:
+    """one LLM call per kind; items the model gets wrong keep the heuristic value"""
+    from unidomain.fusion.annotations import llm_annotate
+
+    new, reports = llm_annotate(domain, meta, run.client())
+    write_meta(run.out / "domain.meta.json", new)
+    atomic_write_json(
+        run.out / ANNOTATION_FILE, {"annotate": "llm", "reports": [r.to_json() for r in reports]}
+    )
+    return {
+        r.kind: {
+            "status": r.status.value,
+            "from_llm": len(r.items) - len(r.fallbacks),
+            "fallbacks": len(r.fallbacks),
+        }
+        for r in reports
+    }
+
+
+Annotator = Callable[[FusionRun, Domain, DomainMeta], Any]
+
+# name -> annotator of the written result; `fuse --annotate` offers exactly these.
+ANNOTATORS: dict[str, Annotator] = {"heuristic": _heuristic_annotations, "llm": _llm_annotations}
+
+# Which settings need a model; checked before any work so a missing key fails at once.
+_LLM_MODES = {"oneshot"}
+_LLM_ANNOTATORS = {"llm"}
+
+
+def _check_output_dir(out: Path) -> None:
+    """Fail before any work when `out` cannot become a writable folder."""
+    if out.exists() and not out.is_dir():
+        raise InputError(f"-o {out}: exists and is not a folder")
+    probe = out
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"-o {out}: cannot write into {probe}")
+
+
+def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
+    mode = lookup(MODES, config.mode, "--mode")
+    annotator = lookup(ANNOTATORS, config.annotate, "--annotate")
+    if config.mode == "tree":
+        lookup(JUDGES, config.judge, "--judge")
+    fc = config.fusion
+    if not (0.0 <= fc.tau_predicates <= 1.0 and 0.0 <= fc.tau_operators <= 1.0):
+        raise InputError("--tau-p and --tau-o must be between 0 and 1")
+    if not _PDDL_NAME.match(config.name):
+        raise InputError(
+            f"--name {config.name!r}: a domain name must be a PDDL name (a lowercase letter, "
+            "then letters, digits, '_' or '-')"
+        )
+    if config.mode == "none" and not config.task:
+        raise InputError("--mode none needs --task (the task class to pick a domain for)")
+    _check_output_dir(out)
+    return mode, annotator
+
+
+def run_fusion(
+    inputs: Sequence[str | Path],
+    out: str | Path,
+    config: FuseConfig | None = None,
+    progress: ProgressCallback | None = None,
+) -> FuseOutcome:
+    """Fuse the atomic domains among `inputs` into a meta-domain folder `out`.
+
+    Order of work: settings and output checked, LLM client built when a setting needs one
+    (a missing key fails here), then the domains are read and fused.
+    """
+    config = config or FuseConfig()
+    out = Path(out)
+    mode, annotator = _validate(config, out)
+    run = FusionRun(out, config, progress)
+    try:
+        judge = JUDGES[config.judge](run) if config.mode == "tree" else None
+        if config.mode in _LLM_MODES or config.annotate in _LLM_ANNOTATORS:
+            run.client()
+        if config.mode in ("tree", "none"):
+            emb = run.embedder()
+            warm = getattr(emb, "warm_up", None)
+            if callable(warm):
+                warm()  # the model loads while the domains are read and their tests solved
+        run.report("reading atomic domains", 0, 0)
+        atomics = load_all(list(inputs))
+        out.mkdir(parents=True, exist_ok=True)
+        summary, domain, meta = mode(run, atomics, judge)
+        annotation = annotator(run, domain, meta)
+        if annotation is not None:
+            summary["annotation"] = annotation
+        return FuseOutcome(summary, domain, meta)
+    finally:
+        run.close()
