@@ -14,6 +14,7 @@ from unidomain.pddl.model import (
     SourcePos,
     TypedName,
 )
+from unidomain.pddl.names import is_pddl_name, pddl_name
 from unidomain.pddl.reader import (
     ReadResult,
     parse_domain,
@@ -42,9 +43,11 @@ __all__ = [
     "check_domain",
     "check_problem",
     "has_errors",
+    "is_pddl_name",
     "parse_domain",
     "parse_plan",
     "parse_problem",
+    "pddl_name",
     "read_domain",
     "read_problem",
     "validate_plan",
