@@ -1,0 +1,1 @@
+"""Pretraining (stage 1b): one atomic domain per demonstration, learned in a closed loop; unify."""

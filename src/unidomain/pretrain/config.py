@@ -1,0 +1,60 @@
+"""Settings of pretraining: loop sizes (K, theta, L), ablation switches and planner limits."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass
+
+from unidomain.errors import InputError
+
+# Bump when the loop's behaviour changes, so that resumed batches redo their items.
+LOOP_VERSION = 1
+
+
+@dataclass(frozen=True)
+class PretrainConfig:
+    """How one atomic domain is learned; every default lives here and only here."""
+
+    rounds: int = 5  # L: most rounds of test -> refine per demonstration
+    tests: int = 5  # K: test problems asked for per round
+    theta: float = 0.6  # a round passes when solved / valid tests >= theta
+    min_valid_tests: int = 3  # fewer valid tests than this fails the round
+    vision: bool = True  # proposal calls carry the two keyframe images (else the step index)
+    revision: bool = True  # ablation --no-revision: D0 is used as it is
+    solvability: bool = True  # ablation --no-solvability: no test problems, no planner
+    verification: bool = True  # ablation --no-verification: no commonsense check of a plan
+    closed_loop: bool = True  # ablation --no-closed-loop: one round, no refinement
+    planner: str = "astar-lmcut"
+    planner_time_s: float = 10.0  # per test problem (the planner limits CPU time)
+    planner_memory_mb: int = 2048
+    log_excerpt_chars: int = 600  # planner log quoted to the refinement call, per test
+    max_keyframes: int = 12  # more keyframes than this are thinned evenly (first and last kept)
+
+    def __post_init__(self) -> None:
+        if self.rounds < 1:
+            raise InputError(f"--rounds must be at least 1, got {self.rounds}")
+        if self.tests < 1:
+            raise InputError(f"--tests must be at least 1, got {self.tests}")
+        if not 0.0 <= self.theta <= 1.0:
+            raise InputError(f"--theta must be between 0 and 1, got {self.theta}")
+        if self.min_valid_tests < 1:
+            raise InputError(f"min_valid_tests must be at least 1, got {self.min_valid_tests}")
+        if self.planner_time_s <= 0 or self.planner_memory_mb <= 0:
+            raise InputError("planner limits must be positive")
+        if self.max_keyframes < 2:
+            raise InputError(f"max_keyframes must be at least 2, got {self.max_keyframes}")
+
+    @property
+    def effective_rounds(self) -> int:
+        """Rounds the loop may run: one without the closed loop."""
+        return self.rounds if self.closed_loop else 1
+
+    def to_json(self) -> dict[str, object]:
+        """Every setting, for config.json and the resume key."""
+        return {**asdict(self), "loop_version": LOOP_VERSION}
+
+    def fingerprint(self) -> str:
+        """Hash of every setting that changes a result."""
+        data = json.dumps(self.to_json(), sort_keys=True)
+        return hashlib.sha256(data.encode()).hexdigest()[:16]
