@@ -50,7 +50,7 @@ def test_fuse_twice_resume_and_shuffle_give_the_same_bytes(tmp_path: Path) -> No
     assert _fuse(SUBSET, tmp_path / "a") == first
 
 
-def test_node_ids_come_from_content_not_order(tmp_path: Path) -> None:
+def test_node_ids_come_from_content_not_order() -> None:
     atomics = load_all(list(SUBSET))
     levels = plan_tree(atomics, TreeConfig())
     again = plan_tree(list(reversed(atomics)), TreeConfig())

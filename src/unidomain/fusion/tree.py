@@ -151,7 +151,7 @@ def _renames_json(fd: FusedDomain) -> dict[str, Any]:
     }
 
 
-def _save_node(folder: Path, node: TreeNode, fd: FusedDomain, record: dict[str, Any]) -> None:
+def _save_node(folder: Path, fd: FusedDomain, record: dict[str, Any]) -> None:
     atomic_write_text(folder / "domain.pddl", write_domain(fd.domain))
     write_meta(folder / META_FILENAME, fd.meta)
     atomic_write_json(
@@ -328,7 +328,7 @@ def fuse_tree(
                     tests,
                     plans,
                 )
-                _save_node(folder, node, fd, record)
+                _save_node(folder, fd, record)
                 computed += 1
             fused[node.id] = fd
             records.append(record)
