@@ -152,3 +152,192 @@ def test_fewer_frames_reaching_the_announced_end_are_not_a_shortfall(tmp_path: P
     assert "runs to 3.000 s" in (ranged.truncation(10) or "")
     ranged.last_time = 2.9
     assert ranged.truncation(20) is None
+
+
+# ----------------------------------------------------------------------------- LeRobot metadata
+
+
+def _dataset(root: Path, **info_changes: Any) -> Path:
+    from test_keyframes_lerobot import build_v21
+
+    build_v21(root)
+    info_path = root / "meta" / "info.json"
+    info = json.loads(info_path.read_text())
+    info.update(info_changes)
+    info_path.write_text(json.dumps(info))
+    return root
+
+
+def _errors(stderr: str) -> list[str]:
+    return [line for line in stderr.splitlines() if line.startswith("error:")]
+
+
+def test_fractional_chunks_size_is_one_bad_input_and_the_batch_goes_on(tmp_path: Path) -> None:
+    bad = _dataset(tmp_path / "bad", chunks_size=0.5)
+    good = _dataset(tmp_path / "good")
+    code, data, stderr = run_cli(str(bad), str(good), "-o", str(tmp_path / "o"))
+    assert code == 2
+    assert [d["status"] for d in data] == ["failed", "done", "done"]
+    info = bad / "meta" / "info.json"
+    assert data[0]["error"] == (f"{info}: chunks_size: Input should be a valid integer (got 0.5)")
+    assert _errors(stderr) == [f"error: {data[0]['error']}"]
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ({"chunks_size": 0}, "chunks_size: Input should be greater than or equal to 1 (got 0)"),
+        ({"fps": "fast"}, "fps: Input should be a valid number (got 'fast')"),
+        ({"fps": float("inf")}, "fps: Input should be a finite number"),
+        ({"features": ["front"]}, "features: Input should be a valid dictionary"),
+        ({"codebase_version": 3}, "codebase_version: Input should be a valid string (got 3)"),
+        (
+            {"features": {"cam": {"dtype": ["video"]}}},
+            "features.cam.dtype: Input should be a valid string",
+        ),
+    ],
+)
+def test_info_json_schema_names_file_and_field(
+    tmp_path: Path, change: dict[str, Any], expected: str
+) -> None:
+    from unidomain.keyframes.sources import SourceError, expand_input
+
+    root = _dataset(tmp_path / "ds", **change)
+    with pytest.raises(SourceError) as caught:
+        expand_input(root)
+    message = str(caught.value)
+    assert message.startswith(f"{root / 'meta' / 'info.json'}: ") and expected in message
+
+
+def test_bad_episode_rows_are_bad_inputs_and_the_other_episodes_go_on(tmp_path: Path) -> None:
+    root = _dataset(tmp_path / "ds")
+    episodes = root / "meta" / "episodes.jsonl"
+    lines = episodes.read_text().splitlines()
+    # JSON as Python writes it can say Infinity; and a row can lack keys or have wrong types.
+    lines[0] = lines[0].replace('"episode_index": 0', '"episode_index": Infinity')
+    lines.append('{"episode_index": 7, "tasks": "not a list", "length": 3}')
+    lines.append('{"tasks": ["no index"]}')
+    lines.append("[1, 2]")
+    episodes.write_text("\n".join(lines) + "\n")
+    code, data, stderr = run_cli(str(root), "-o", str(tmp_path / "o"))
+    assert code == 2
+    by_status = [(d["id"], d["status"]) for d in data]
+    assert ("ds/episode_000001", "done") in by_status
+    failed = [d for d in data if d["status"] == "failed"]
+    assert len(failed) == 4 and len(_errors(stderr)) == 4
+    messages = sorted(d["error"] for d in failed)
+    assert f"{episodes}:1: episode_index: Input should be a valid integer (got inf)" in messages
+    assert f"{episodes}:3: tasks: Input should be a valid list (got 'not a list')" in messages
+    assert f"{episodes}:4: episode_index: Field required" in messages
+    assert f"{episodes}:5: an episode is an object, got list" in messages
+
+
+@pytest.mark.parametrize(
+    "template",
+    [
+        "../{video_key}/episode_{episode_index:06d}.mp4",
+        "videos/../../outside/{episode_index}.mp4",
+        "/etc/{video_key}/{episode_index}.mp4",
+    ],
+)
+def test_video_path_templates_that_leave_the_dataset_are_refused(
+    tmp_path: Path, template: str
+) -> None:
+    root = _dataset(tmp_path / "ds", video_path=template)
+    code, data, stderr = run_cli(str(root), "-o", str(tmp_path / "o"))
+    assert code == 2 and len(data) == 1 and data[0]["status"] == "failed"
+    error = data[0]["error"]
+    assert error.startswith(f"{root / 'meta' / 'info.json'}: video_path: template ")
+    assert error.endswith("which leaves the dataset folder")
+    assert len(_errors(stderr)) == 1
+
+
+def test_a_camera_key_cannot_lead_out_of_the_dataset(tmp_path: Path) -> None:
+    from unidomain.keyframes.sources import SourceError, expand_input
+
+    feature = {"dtype": "video", "shape": [48, 64, 3]}
+    root = _dataset(tmp_path / "ds", features={"../../../x": feature})
+    with pytest.raises(SourceError, match="leaves the dataset folder"):
+        expand_input(root)
+
+
+def test_templates_use_only_their_fields(tmp_path: Path) -> None:
+    from unidomain.keyframes.sources import SourceError, expand_input
+
+    root = _dataset(tmp_path / "ds", video_path="videos/{episode_index.__class__}.mp4")
+    with pytest.raises(SourceError, match=r"uses \{episode_index.__class__\}; allowed: "):
+        expand_input(root)
+
+
+def test_v30_episode_with_a_bad_time_range(tmp_path: Path) -> None:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    from test_keyframes_lerobot import CAMERAS, build_v30
+
+    from unidomain.keyframes.sources import BadInput, VideoSource, expand_input
+
+    root = tmp_path / "v3"
+    build_v30(root)
+    meta = root / "meta" / "episodes" / "chunk-000" / "file-000.parquet"
+    table = pq.read_table(meta).to_pydict()
+    table[f"videos/{CAMERAS[0]}/to_timestamp"][0] = -1.0
+    pq.write_table(pa.table(table), meta)
+    found = expand_input(root)
+    assert isinstance(found[0], BadInput) and isinstance(found[1], VideoSource)
+    assert found[0].error.startswith(f"{meta}: row 1: videos/{CAMERAS[0]}/to_timestamp: ")
+
+
+def test_a_bad_dataset_in_a_folder_does_not_hide_its_neighbours(tmp_path: Path) -> None:
+    from unidomain.keyframes.sources import BadInput, Source, expand_input
+
+    _dataset(tmp_path / "all" / "a_bad", chunks_size=0.5)
+    _dataset(tmp_path / "all" / "b_good")
+    found = expand_input(tmp_path / "all")
+    assert [type(x).__name__ for x in found] == ["BadInput", "VideoSource", "VideoSource"]
+    assert isinstance(found[0], BadInput) and "chunks_size" in found[0].error
+    assert all(x.id.startswith("all/b_good/") for x in found[1:] if isinstance(x, Source))
+
+
+# ----------------------------------------------------------------------------- unbounded reads
+
+
+def test_fifos_and_huge_metadata_are_refused_at_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+
+    fifo = tmp_path / "stream.mp4"
+    os.mkfifo(fifo)
+    manifest = tmp_path / "m.jsonl"
+    manifest.write_text(json.dumps({"path": "stream.mp4"}) + "\n" + " " * 3000 + "\n")
+    root = _dataset(tmp_path / "ds")
+    info = root / "meta" / "info.json"
+    info.unlink()
+    os.mkfifo(info)
+    code, data, _ = run_cli(str(fifo), str(manifest), str(root), "-o", str(tmp_path / "o"))
+    assert code == 2 and [d["status"] for d in data] == ["failed"] * 3
+    assert data[0]["error"] == f"{fifo}: not a regular file or folder (a pipe, device or socket)"
+    assert data[1]["error"].startswith(f"{fifo}: not a regular file")
+    assert data[2]["error"] == f"{info}: is a pipe (FIFO), expected a regular file"
+    monkeypatch.setenv("UNIDOMAIN_MAX_INPUT_MB", "0.001")  # 1000 bytes
+    code, data, _ = run_cli(str(manifest), "-o", str(tmp_path / "o2"))
+    assert code == 2 and len(data) == 1
+    assert data[0]["error"].startswith(f"{manifest}: larger than the input limit of 0.001 MB")
+
+
+def test_metadata_reads_refuse_non_regular_files(tmp_path: Path) -> None:
+    import os
+
+    from unidomain.keyframes.sources import SourceError, read_json_limited, read_jsonl_limited
+
+    fifo = tmp_path / "info.json"
+    os.mkfifo(fifo)
+    with pytest.raises(SourceError, match=r"info\.json: is a pipe \(FIFO\), expected a regular"):
+        read_json_limited(fifo)
+    with pytest.raises(SourceError, match="is a device"):
+        read_jsonl_limited(Path("/dev/zero"))
+    big = tmp_path / "episodes.jsonl"
+    big.write_text('{"episode_index": 0}\n' * 100)
+    with pytest.raises(SourceError, match="larger than the input limit"):
+        read_jsonl_limited(big, limit=500)
+    assert len(read_jsonl_limited(big, limit=5000)) == 100

@@ -17,6 +17,7 @@ from PIL import Image
 from unidomain.keyframes.energy import image_energy, video_frame_energy
 from unidomain.keyframes.extract import KeyframeConfig, extract
 from unidomain.keyframes.sources import (
+    BadInput,
     ParquetImageSource,
     SourceError,
     VideoSource,
@@ -256,6 +257,12 @@ def test_broken_dataset_metadata(tmp_path: Path) -> None:
     (tmp_path / "ok" / "meta" / "info.json").write_text(json.dumps(info))
     with pytest.raises(SourceError, match="no usable path template"):
         expand_input(tmp_path / "ok")
+    info["video_path"] = "videos/{video_key}/episode_{episode_index:06d}.mp4"
+    (tmp_path / "ok" / "meta" / "info.json").write_text(json.dumps(info))
     (tmp_path / "ok" / "meta" / "episodes.jsonl").write_text('{"length": 3}\n')
-    with pytest.raises(SourceError, match="malformed LeRobot metadata"):
-        expand_input(tmp_path / "ok")
+    [bad] = expand_input(tmp_path / "ok")
+    assert isinstance(bad, BadInput)
+    assert (
+        bad.error
+        == f"{tmp_path / 'ok' / 'meta' / 'episodes.jsonl'}:1: episode_index: Field required"
+    )

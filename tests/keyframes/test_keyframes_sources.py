@@ -183,9 +183,14 @@ def test_manifest(tmp_path: Path) -> None:
     (tmp_path / "bad.jsonl").write_text('{"path": "v.mp4"}\n{oops\n')
     with pytest.raises(SourceError, match=r"bad\.jsonl:2"):
         expand_input(tmp_path / "bad.jsonl")
-    (tmp_path / "nopath.json").write_text(json.dumps([{"id": "x"}]))
-    with pytest.raises(SourceError, match="item 1 has no 'path'"):
-        expand_input(tmp_path / "nopath.json")
+    # One unusable item is one bad input; the manifest's other items go on.
+    (tmp_path / "nopath.json").write_text(
+        json.dumps([{"id": "x"}, {"id": "y", "path": "v.mp4"}, {"path": "gone.mp4"}])
+    )
+    found = expand_input(tmp_path / "nopath.json")
+    assert [type(x).__name__ for x in found] == ["BadInput", "VideoSource", "BadInput"]
+    assert isinstance(found[0], BadInput) and "item 1 has no 'path'" in found[0].error
+    assert isinstance(found[2], BadInput) and "gone.mp4: no such file" in found[2].error
 
 
 def test_discover_keeps_going_and_makes_unique_ids(tmp_path: Path) -> None:

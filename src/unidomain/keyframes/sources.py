@@ -19,6 +19,7 @@ from av.video.reformatter import Interpolation
 from PIL import Image, ImageSequence
 
 from unidomain.errors import InputError
+from unidomain.files import read_text_limited
 from unidomain.keyframes.energy import image_energy, video_frame_energy
 
 IMAGE_SUFFIXES = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm"})
@@ -285,7 +286,8 @@ class VideoSource(Source):
 
 def _open_container(path: Path) -> Any:
     if not path.is_file():
-        raise SourceError(f"{path}: file not found")
+        what = "not a regular file" if path.exists() else "file not found"
+        raise SourceError(f"{path}: {what}")
     try:
         container = av.open(str(path))
     except (av.FFmpegError, OSError) as exc:
@@ -438,208 +440,40 @@ class ParquetImageSource(Source):
             raise SourceError(f"{self.data_file}: episode {self.episode} has no rows")
 
 
-# ----------------------------------------------------------------------------- LeRobot datasets
+# ----------------------------------------------------------------------------- metadata files
 
 
 def is_lerobot_dataset(folder: Path) -> bool:
-    """A LeRobot-format dataset has meta/info.json."""
-    return (folder / "meta" / "info.json").is_file()
+    """A LeRobot-format dataset has meta/info.json (of any kind: reading it reports a bad one)."""
+    return (folder / "meta" / "info.json").exists()
 
 
-def _read_json(path: Path) -> Any:
+def _read_text(path: Path, limit: int | None) -> str:
+    """The text of a metadata file: regular files only, size-limited (`unidomain.files`)."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise SourceError(f"{path}: cannot read JSON: {exc}") from exc
+        return read_text_limited(path, limit).removeprefix("\ufeff")
+    except InputError as exc:
+        raise SourceError(str(exc)) from None
 
 
-def _read_jsonl(path: Path) -> list[dict[str, Any]]:
-    rows: list[dict[str, Any]] = []
+def read_json_limited(path: Path, limit: int | None = None) -> Any:
+    """A JSON file (a manifest, info.json), refused past the size limit or when not a file."""
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise SourceError(f"{path}: cannot read: {exc}") from exc
-    for number, line in enumerate(lines, start=1):
+        return json.loads(_read_text(path, limit))
+    except json.JSONDecodeError as exc:
+        raise SourceError(f"{path}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+
+
+def read_jsonl_limited(path: Path, limit: int | None = None) -> list[tuple[int, Any]]:
+    """(line number, value) of every non-blank line of a JSONL file."""
+    rows: list[tuple[int, Any]] = []
+    for number, line in enumerate(_read_text(path, limit).splitlines(), start=1):
         if not line.strip():
             continue
         try:
-            rows.append(json.loads(line))
+            rows.append((number, json.loads(line)))
         except json.JSONDecodeError as exc:
-            raise SourceError(f"{path}:{number}: invalid JSON line: {exc.msg}") from exc
-    return rows
-
-
-def choose_camera(available: Sequence[str], wanted: str | None, where: Path) -> str:
-    """The camera feature key: exact match, else the unique key containing `wanted`."""
-    if not available:
-        raise SourceError(f"{where}: dataset has no video or image features")
-    if wanted is None:
-        return available[0]
-    if wanted in available:
-        return wanted
-    matches = [k for k in available if wanted in k]
-    if len(matches) == 1:
-        return matches[0]
-    what = "matches several cameras" if matches else "is not a camera"
-    raise SourceError(f"{where}: --camera {wanted!r} {what}; available: {', '.join(available)}")
-
-
-def _format_path(template: Any, **values: Any) -> str:
-    if not isinstance(template, str):
-        raise SourceError(f"meta/info.json has no usable path template (got {template!r})")
-    try:
-        return template.format(**values)
-    except (KeyError, IndexError, ValueError) as exc:
-        raise SourceError(f"path template {template!r} cannot be filled: {exc}") from exc
-
-
-def lerobot_sources(root: Path, camera: str | None, decode_threads: int = 0) -> list[Source]:
-    """One source per episode of a LeRobot dataset (v2.x or v3.0) for the chosen camera."""
-    try:
-        return _lerobot_sources(root, camera, decode_threads)
-    except (KeyError, TypeError, ValueError, AttributeError) as exc:
-        problem = f"{type(exc).__name__}: {exc}"
-        raise SourceError(f"{root}: malformed LeRobot metadata ({problem})") from exc
-
-
-def _lerobot_sources(root: Path, camera: str | None, decode_threads: int) -> list[Source]:
-    info_path = root / "meta" / "info.json"
-    info = _read_json(info_path)
-    if not isinstance(info, dict) or not isinstance(info.get("features"), dict):
-        raise SourceError(f"{info_path}: missing 'features'")
-    features: dict[str, Any] = info["features"]
-    cameras = [
-        k
-        for k, f in features.items()
-        if isinstance(f, dict) and f.get("dtype") in ("video", "image")
-    ]
-    key = choose_camera(cameras, camera, root)
-    dtype = features[key]["dtype"]
-    fps = float(info["fps"]) if info.get("fps") else None
-    version = str(info.get("codebase_version", "v2.0"))
-    name = root.resolve().name
-    episodes = _lerobot_episodes(root, info, version)
-    sources: list[Source] = []
-    chunks_size = int(info.get("chunks_size") or 1000)
-    for ep in episodes:
-        index = int(ep["episode_index"])
-        tasks = ep.get("tasks")
-        instruction = "; ".join(map(str, tasks)) if isinstance(tasks, list) and tasks else None
-        extra = {
-            "camera": key,
-            "episode": index,
-            "dataset": str(root),
-            "format": f"lerobot {version}",
-        }
-        length = int(ep["length"]) if ep.get("length") is not None else None
-        sid = f"{name}/episode_{index:06d}"
-        if version.startswith("v3"):
-            data_file = root / _format_path(
-                info.get("data_path"),
-                chunk_index=int(ep.get("data/chunk_index", 0)),
-                file_index=int(ep.get("data/file_index", 0)),
-            )
-        else:
-            data_file = root / _format_path(
-                info.get("data_path"), episode_chunk=index // chunks_size, episode_index=index
-            )
-        if dtype == "image":
-            sources.append(
-                ParquetImageSource(
-                    sid,
-                    data_file,
-                    SourceKind.LEROBOT,
-                    fps,
-                    length,
-                    instruction,
-                    extra,
-                    column=key,
-                    episode=index,
-                    data_file=data_file,
-                )
-            )
-            continue
-        if version.startswith("v3"):
-            prefix = f"videos/{key}/"
-            video = root / _format_path(
-                info.get("video_path"),
-                video_key=key,
-                chunk_index=int(ep.get(prefix + "chunk_index", 0)),
-                file_index=int(ep.get(prefix + "file_index", 0)),
-            )
-            start = ep.get(prefix + "from_timestamp")
-            end = ep.get(prefix + "to_timestamp")
-            sources.append(
-                VideoSource(
-                    sid,
-                    video,
-                    SourceKind.LEROBOT,
-                    fps,
-                    length,
-                    instruction,
-                    extra,
-                    start_s=float(start) if start is not None else None,
-                    end_s=float(end) if end is not None else None,
-                    decode_threads=decode_threads,
-                )
-            )
-        else:
-            video = root / _format_path(
-                info.get("video_path"),
-                episode_chunk=index // chunks_size,
-                video_key=key,
-                episode_index=index,
-            )
-            sources.append(
-                VideoSource(
-                    sid,
-                    video,
-                    SourceKind.LEROBOT,
-                    fps,
-                    length,
-                    instruction,
-                    extra,
-                    decode_threads=decode_threads,
-                )
-            )
-    return sources
-
-
-def _lerobot_episodes(root: Path, info: dict[str, Any], version: str) -> list[dict[str, Any]]:
-    meta = root / "meta"
-    if version.startswith("v3"):
-        import pyarrow.parquet as pq
-
-        files = sorted((meta / "episodes").rglob("*.parquet"), key=lambda p: natural_key(str(p)))
-        if not files:
-            raise SourceError(f"{meta / 'episodes'}: no episode metadata parquet files")
-        rows: list[dict[str, Any]] = []
-        for file in files:
-            try:
-                rows.extend(pq.read_table(file).to_pylist())
-            except Exception as exc:  # pyarrow raises several types for broken files
-                raise SourceError(f"{file}: cannot read episode metadata: {exc}") from exc
-        return sorted(rows, key=lambda r: int(r["episode_index"]))
-    episodes_file = meta / "episodes.jsonl"
-    if episodes_file.is_file():
-        return sorted(_read_jsonl(episodes_file), key=lambda r: int(r["episode_index"]))
-    # No episode list: fall back to the episode parquet files themselves.
-    import pyarrow.parquet as pq
-
-    rows = []
-    data_files = sorted(
-        (root / "data").rglob("episode_*.parquet"), key=lambda p: natural_key(p.name)
-    )
-    for file in data_files:
-        match = re.search(r"episode_(\d+)", file.name)
-        if match:
-            try:
-                length = pq.ParquetFile(file).metadata.num_rows
-            except Exception as exc:
-                raise SourceError(f"{file}: cannot read parquet footer: {exc}") from exc
-            rows.append({"episode_index": int(match.group(1)), "length": length})
-    if not rows:
-        raise SourceError(f"{root}: LeRobot dataset without meta/episodes.jsonl or episode files")
+            raise SourceError(f"{path}:{number}: invalid JSON line: {exc.msg}") from None
     return rows
 
 
@@ -671,65 +505,107 @@ def _is_media_file(path: Path) -> bool:
 
 def expand_input(
     path: Path, camera: str | None = None, decode_threads: int = 0, sid: str | None = None
-) -> list[Source]:
-    """The sources one command-line input stands for (raise SourceError when none)."""
+) -> list[Source | BadInput]:
+    """The sources one input stands for; parts of it that cannot be used come back as BadInput.
+
+    Raises SourceError when the input as a whole cannot be used (missing, not a file or folder,
+    an unreadable manifest or dataset, a folder with nothing to extract).
+    """
     if not path.exists():
         raise SourceError(f"{path}: no such file or folder")
+    if not path.is_file() and not path.is_dir():
+        raise SourceError(f"{path}: not a regular file or folder (a pipe, device or socket)")
     base = sid or (path.name if path.is_dir() else path.stem)
     if path.is_file():
         if path.suffix.lower() in MANIFEST_SUFFIXES:
             return read_manifest(path, camera, decode_threads)
         return [_source_for_file(path, base, decode_threads)]
     if is_lerobot_dataset(path):
+        from unidomain.keyframes.lerobot import lerobot_sources
+
         episodes = lerobot_sources(path, camera, decode_threads)
         if sid:
-            for s in episodes:
-                s.id = f"{sid}/{s.id.split('/', 1)[1]}"
+            for item in episodes:
+                item.id = f"{sid}/{item.id.split('/', 1)[1]}"
         return episodes
     if list_frame_files(path):
         return [FrameFolderSource(base, path, SourceKind.FRAMES)]
-    sources: list[Source] = []
-    children = sorted(os.scandir(path), key=lambda e: natural_key(e.name))
-    for entry in children:
-        child = Path(entry.path)
-        if entry.name.startswith("."):
-            continue
-        if entry.is_file() and _is_media_file(child):
-            sources.append(_source_for_file(child, f"{base}/{child.stem}", decode_threads))
-        elif entry.is_dir():
-            if is_lerobot_dataset(child):
-                for s in lerobot_sources(child, camera, decode_threads):
-                    s.id = f"{base}/{s.id}"
-                    sources.append(s)
-            elif list_frame_files(child):
-                sources.append(FrameFolderSource(f"{base}/{child.name}", child, SourceKind.FRAMES))
-    if not sources:
+    found = _expand_folder(path, base, camera, decode_threads)
+    if not found:
         raise SourceError(
             f"{path}: no frame images, videos, GIFs, frame folders or LeRobot datasets found"
         )
-    return sources
+    return found
 
 
-def read_manifest(path: Path, camera: str | None, decode_threads: int) -> list[Source]:
-    """Sources of a manifest: a JSON list or JSONL of {id, instruction, path}, paths relative."""
+def _expand_folder(
+    folder: Path, base: str, camera: str | None, decode_threads: int
+) -> list[Source | BadInput]:
+    """The inputs inside a folder, one level deep; a bad one does not hide the others."""
+    found: list[Source | BadInput] = []
+    for entry in sorted(os.scandir(folder), key=lambda e: natural_key(e.name)):
+        if entry.name.startswith("."):
+            continue
+        child = Path(entry.path)
+        try:
+            found.extend(_expand_child(child, base, camera, decode_threads))
+        except SourceError as exc:
+            found.append(BadInput(f"{base}/{child.name}", child, str(exc)))
+    return found
+
+
+def _expand_child(
+    child: Path, base: str, camera: str | None, decode_threads: int
+) -> list[Source | BadInput]:
+    if child.is_file():
+        if _is_media_file(child):
+            return [_source_for_file(child, f"{base}/{child.stem}", decode_threads)]
+        return []
+    if not child.is_dir():
+        return []
+    if is_lerobot_dataset(child):
+        from unidomain.keyframes.lerobot import lerobot_sources
+
+        episodes = lerobot_sources(child, camera, decode_threads)
+        for item in episodes:
+            item.id = f"{base}/{item.id}"
+        return episodes
+    if list_frame_files(child):
+        return [FrameFolderSource(f"{base}/{child.name}", child, SourceKind.FRAMES)]
+    return []
+
+
+def read_manifest(path: Path, camera: str | None, decode_threads: int) -> list[Source | BadInput]:
+    """Sources of a manifest: a JSON list or JSONL of {id, instruction, path}, paths relative.
+
+    An item that cannot be used is one BadInput; the manifest's other items go on.
+    """
     if path.suffix.lower() == ".jsonl":
-        rows = _read_jsonl(path)
+        rows = read_jsonl_limited(path)
     else:
-        data = _read_json(path)
-        rows = data.get("items", data) if isinstance(data, dict) else data
-    if not isinstance(rows, list):
-        raise SourceError(f"{path}: a manifest is a list of {{id, instruction, path}} objects")
-    sources: list[Source] = []
-    for number, row in enumerate(rows, start=1):
-        if not isinstance(row, dict) or not row.get("path"):
-            raise SourceError(f"{path}: item {number} has no 'path'")
-        item_path = (path.parent / str(row["path"])).resolve()
+        data = read_json_limited(path)
+        items = data.get("items", data) if isinstance(data, dict) else data
+        if not isinstance(items, list):
+            raise SourceError(f"{path}: a manifest is a list of {{id, instruction, path}} objects")
+        rows = list(enumerate(items, start=1))
+    found: list[Source | BadInput] = []
+    for number, row in rows:
+        where = f"{path}:{number}" if path.suffix.lower() == ".jsonl" else f"{path}: item {number}"
+        if not isinstance(row, dict) or not isinstance(row.get("path"), str) or not row["path"]:
+            found.append(BadInput(f"{path.stem}/item_{number}", path, f"{where} has no 'path'"))
+            continue
+        item_path = (path.parent / row["path"]).resolve()
         item_id = str(row.get("id") or item_path.stem)
-        for source in expand_input(item_path, camera, decode_threads, sid=item_id):
-            if row.get("instruction") and source.instruction is None:
-                source.instruction = str(row["instruction"])
-            sources.append(source)
-    return sources
+        try:
+            items_found = expand_input(item_path, camera, decode_threads, sid=item_id)
+        except SourceError as exc:
+            found.append(BadInput(item_id, item_path, str(exc)))
+            continue
+        for item in items_found:
+            if isinstance(item, Source) and row.get("instruction") and item.instruction is None:
+                item.instruction = str(row["instruction"])
+            found.append(item)
+    return found
 
 
 def _safe_id(sid: str) -> str:
@@ -747,6 +623,9 @@ def discover(
             found.extend(expand_input(path, camera, decode_threads))
         except SourceError as exc:
             found.append(BadInput(path.stem or path.name, path, str(exc)))
+        except Exception as exc:  # one input that breaks in an unforeseen way never stops a batch
+            problem = f"{path}: unexpected {type(exc).__name__}: {exc}"
+            found.append(BadInput(path.stem or path.name, path, problem))
     seen: dict[str, int] = {}
     for item in found:
         base = _safe_id(item.id)
