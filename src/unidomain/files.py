@@ -136,3 +136,32 @@ def _megabytes(n: int) -> str:
 def read_text_limited(path: str | Path, limit: int | None = None) -> str:
     """`read_bytes_limited` decoded as UTF-8 (invalid bytes replaced; a BOM is kept)."""
     return read_bytes_limited(path, limit).decode("utf-8", errors="replace")
+
+
+def check_writable_file(path: str | Path) -> None:
+    """Raise InputError (naming the file) unless `path` can be written as a file now.
+
+    Call it before long work, so a bad output path fails first. Refused: a directory, an
+    existing file without write permission (its mode has no write bit, even for root), a
+    path below something that is not a directory, a folder where no file can be created
+    (read-only mount, permissions). Missing parent folders are fine (writes create them).
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise InputError(f"{p}: is a directory, expected a file to write")
+    if p.exists():
+        mode = p.stat().st_mode
+        if not mode & 0o222 or not os.access(p, os.W_OK):
+            raise InputError(f"{p}: is read-only, cannot write it")
+    folder = p.absolute().parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise InputError(f"{p}: cannot write it, {folder} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".unidomain-probe-", dir=folder)
+    except OSError as exc:
+        raise InputError(f"{p}: cannot write it ({exc.strerror or exc})") from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(probe)

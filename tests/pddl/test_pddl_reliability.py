@@ -48,7 +48,7 @@ def assert_clean_failure(code: int, err: str, expected: int = 2) -> None:
 def test_check_dev_zero_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = cli(capsys, "check", "/dev/zero")
     assert_clean_failure(code, err)
-    assert "/dev/zero: is a device" in err
+    assert "/dev/zero: cannot read: is a device" in err
 
 
 def test_check_fifo_and_directory_are_refused(
@@ -72,7 +72,7 @@ def test_check_refuses_a_file_past_the_limit(
     monkeypatch.setenv("UNIDOMAIN_MAX_INPUT_MB", "0.001")
     code, _, err = cli(capsys, "check", str(big))
     assert_clean_failure(code, err)
-    assert "big.pddl: larger than the input limit" in err
+    assert "big.pddl: cannot read: larger than the input limit" in err
     monkeypatch.setenv("UNIDOMAIN_MAX_INPUT_MB", "1")
     code, out, _ = cli(capsys, "check", "--json", str(big))
     assert code == 0 and json.loads(out)["ok"]
@@ -258,3 +258,94 @@ def test_bom_lenient_warns_strict_errs() -> None:
     strict = parse_domain(text, "bom.pddl", lenient=False)
     assert [(d.code, d.line) for d in strict.diagnostics if d.is_error] == [("bom", 1)]
     assert strict.model is not None  # the rest of the file still reads
+
+
+# --- item 15: unwritable outputs -------------------------------------------------------------
+
+_BLOCKS = str(EX / "blocks" / "domain.pddl")
+
+
+def test_graph_html_to_a_directory_or_unwritable_path(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    code, out, err = cli(capsys, "graph", "--html", str(tmp_path), _BLOCKS)
+    assert_clean_failure(code, err)
+    assert f"{tmp_path}: is a directory" in err and out == ""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    for target in (blocker / "g.html", Path("/proc/unidomain-graph.html")):
+        code, out, err = cli(capsys, "graph", "--json", "--html", str(target), _BLOCKS)
+        assert_clean_failure(code, err)
+        assert str(target) in err and out == ""  # refused before the work
+
+
+def test_graph_outputs_are_written_atomically(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    out_dir = tmp_path / "new" / "folder"
+    args = ["--html", "g.html", "--graphml", "g.graphml", "--export-json", "g.json"]
+    paths = [str(out_dir / a) if not a.startswith("--") else a for a in args]
+    code, _, err = cli(capsys, "graph", *paths, _BLOCKS)
+    assert code == 0, err
+    assert sorted(p.name for p in out_dir.iterdir()) == ["g.graphml", "g.html", "g.json"]
+    assert json.loads((out_dir / "g.json").read_text())["stats"]["operators"] == 4
+
+
+def test_fmt_in_place_on_a_read_only_file(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Refused before anything is written: the writable file is not rewritten either."""
+    writable, readonly = tmp_path / "a.pddl", tmp_path / "b.pddl"
+    text = (EX / "llm" / "rack-problem.pddl").read_text()
+    ugly = text.replace("\n", "\n\n")
+    writable.write_text(ugly)
+    readonly.write_text(ugly)
+    readonly.chmod(0o444)
+    code, _, err = cli(capsys, "fmt", "-i", str(writable), str(readonly))
+    assert_clean_failure(code, err)
+    assert f"{readonly}: is read-only" in err
+    assert writable.read_text() == ugly and readonly.read_text() == ugly
+    readonly.chmod(0o644)
+    code, _, err = cli(capsys, "fmt", "-i", str(writable), str(readonly))
+    assert code == 0, err
+    assert writable.read_text() == readonly.read_text() != ugly
+    code, _, err = cli(capsys, "fmt", "-i", str(tmp_path))
+    assert_clean_failure(code, err)
+
+
+# --- issue 8: the summary names the failing step; `check --json` with an unreadable plan -----
+
+
+def test_check_summary_names_the_failing_step(capsys: pytest.CaptureFixture[str]) -> None:
+    b = EX / "blocks"
+    args = [str(b / "domain.pddl"), str(b / "three-blocks.pddl"), str(b / "three-blocks-bad.plan")]
+    code, out, _ = cli(capsys, "check", *args)
+    assert code == 1
+    summary = out.strip().splitlines()[-1]
+    assert summary.startswith("0 errors, 0 warnings/notes; plan invalid: step 2 (pick-up b)")
+    assert "false preconditions (handempty)" in summary
+    code, out, _ = cli(capsys, "check", "--json", *args)
+    assert code == 1 and json.loads(out)["summary"] == summary
+
+
+def test_check_json_with_an_unreadable_plan(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    b = EX / "blocks"
+    task = [str(b / "domain.pddl"), str(b / "three-blocks.pddl")]
+    missing = tmp_path / "missing.plan"
+    code, out, err = cli(capsys, "check", "--json", *task, str(missing))
+    assert_clean_failure(code, err)
+    obj = json.loads(out)
+    assert obj["ok"] is False and obj["plan"]["valid"] is False
+    assert [(d["code"], d["file"]) for d in obj["diagnostics"]] == [("unreadable", str(missing))]
+    bad = tmp_path / "bad.plan"
+    bad.write_text("(unstack c a)\nnot a step\n")
+    code, out, err = cli(capsys, "check", "--json", *task, str(bad))
+    assert code == 1, err
+    diags = json.loads(out)["diagnostics"]
+    assert [(d["code"], d["line"]) for d in diags] == [("plan-syntax", 2)]
+    code, out, err = cli(capsys, "check", *task, "/dev/zero")
+    assert_clean_failure(code, err)
+    assert "/dev/zero: cannot read: is a device" in err
+    assert "plan not validated" in out.splitlines()[-1]

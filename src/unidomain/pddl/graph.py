@@ -10,15 +10,11 @@ from typing import Any
 
 import networkx as nx
 
-from unidomain.pddl.model import EQUALITY, Domain, Literal
+from unidomain.files import atomic_write_text
+from unidomain.pddl.model import EQUALITY, Domain
 
 PRED = "predicate"
 OP = "operator"
-
-
-def literal_node(lit: Literal) -> str:
-    """Node id of a literal: `on` or `not on` (a negated literal is its own node)."""
-    return lit.predicate if lit.positive else f"not {lit.predicate}"
 
 
 def operator_node(name: str) -> str:
@@ -95,13 +91,13 @@ def graph_json(g: nx.DiGraph) -> dict[str, Any]:
 
 
 def write_graphml(g: nx.DiGraph, path: str | Path) -> None:
-    """Write GraphML (networkx)."""
-    nx.write_graphml(g, str(path))
+    """Write GraphML (networkx), atomically."""
+    atomic_write_text(path, "\n".join(nx.generate_graphml(g)) + "\n")
 
 
 def write_json(g: nx.DiGraph, path: str | Path) -> None:
-    """Write the JSON form."""
-    Path(path).write_text(json.dumps(graph_json(g), indent=2, sort_keys=True) + "\n")
+    """Write the JSON form, atomically."""
+    atomic_write_text(path, json.dumps(graph_json(g), indent=2, sort_keys=True) + "\n")
 
 
 def write_html(g: nx.DiGraph, path: str | Path, title: str = "knowledge graph") -> None:
@@ -158,4 +154,4 @@ def write_html(g: nx.DiGraph, path: str | Path, title: str = "knowledge graph") 
         "precondition, green add effect, red delete effect. Hover for details.</p>"
         f"<table>{rows}</table>" + "".join(parts) + "</body></html>\n"
     )
-    Path(path).write_text(page, encoding="utf-8")
+    atomic_write_text(path, page)

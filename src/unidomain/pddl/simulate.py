@@ -22,6 +22,16 @@ _STEP = re.compile(r"^\s*(?:\d+(?:\.\d+)?\s*:\s*)?\(([^()]*)\)\s*(?:\[[^\]]*\])?
 _COST = re.compile(r";\s*cost\s*=\s*(\d+)", re.IGNORECASE)
 
 
+class PlanSyntaxError(InputError):
+    """A plan line that is not a step; says which file and line."""
+
+    def __init__(self, file: str | None, line: int, detail: str) -> None:
+        super().__init__(f"{file or '<plan>'}:{line}: {detail}")
+        self.file = file
+        self.line = line
+        self.detail = detail
+
+
 def parse_plan(text: str, file: str | None = None) -> Plan:
     """Read a plan: one `(op a b)` per line (IPC `0: (op a) [1]` also), `;` comments."""
     steps: list[PlanStep] = []
@@ -38,9 +48,8 @@ def parse_plan(text: str, file: str | None = None) -> Plan:
         line = line.split(";", 1)[0]
         m = _STEP.match(line)
         if not m or not m.group(1).split():
-            raise InputError(
-                f"{file or '<plan>'}:{lineno}: expected a step like '(action arg ...)', "
-                f"got {raw.strip()!r}"
+            raise PlanSyntaxError(
+                file, lineno, f"expected a step like '(action arg ...)', got {raw.strip()!r}"
             )
         parts = m.group(1).lower().split()
         steps.append(PlanStep(parts[0], tuple(parts[1:]), lineno))
