@@ -174,21 +174,22 @@ def test_clear_errors(
     assert code == 2 and "--cache-mode: cache_mode: expected one of read-write" in err
 
 
-def test_endpoint_down_is_reported_with_attempts(
+def test_endpoint_down_is_one_quick_retry_then_a_clear_error(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     with fake_openai_server() as server:
         url = server.base_url  # a port that is free again once the server stops
-    env = {
-        "UNIDOMAIN_CACHE_DIR": str(tmp_path),
-        "UNIDOMAIN_LLM_MAX_ATTEMPTS": "3",
-        "UNIDOMAIN_LLM_BACKOFF_BASE": "0.01",
-    }
+    # Default retry settings (6 attempts, 1 s backoff): a refusal must still end at once.
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path)}
+    started = time.monotonic()
     code, _, err = call_main(["llm", "ask", "hi", "--base-url", url], env, monkeypatch, capsys)
+    assert time.monotonic() - started < 2.0
     assert code == 1
     last = err.strip().splitlines()[-1]
     assert last.startswith("error: LLM call failed for stage 'ask'")
-    assert "after 3 attempt(s): connection error" in last
+    assert last.endswith(
+        f"after 2 attempt(s): cannot connect to {url}: connection refused; is the server running?"
+    )
 
 
 def test_scripted_backend_from_file(
@@ -260,7 +261,10 @@ def test_readme_llm_section_runs(tmp_path: Path) -> None:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
         port = sock.getsockname()[1]
-    Image.new("RGB", (640, 480), (90, 60, 30)).save(tmp_path / "scene.png")
+    # The picture the README names, wherever it says it is (scene.png, data/demo/scene.png).
+    for image in re.findall(r"--image (\S+)", block):
+        (tmp_path / image).parent.mkdir(parents=True, exist_ok=True)
+        Image.new("RGB", (640, 480), (90, 60, 30)).save(tmp_path / image)
     script = "set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n" + block.replace(
         "8765", str(port)
     )

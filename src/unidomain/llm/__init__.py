@@ -15,6 +15,8 @@ _EXPORTS = {
     "ResponseCache": "unidomain.llm.cache",
     "LLMClient": "unidomain.llm.client",
     "LLMResponse": "unidomain.llm.client",
+    "check_ready": "unidomain.llm.client",
+    "BACKENDS": "unidomain.llm.backend",
     "ExtractionError": "unidomain.llm.errors",
     "LLMCallError": "unidomain.llm.errors",
     "LLMDisabledError": "unidomain.llm.errors",

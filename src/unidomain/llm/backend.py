@@ -1,17 +1,25 @@
-"""Backends behind the client: the OpenAI-compatible HTTP one (official `openai` package)."""
+"""Backends behind the client: the Backend protocol and its `{name: factory}` registry.
+
+Adding a backend is one class (with `send`, `asend`, `close`, built from the LLMConfig) and
+one line in `BACKENDS`; `--llm NAME[:ARG]` then selects it (the argument is
+`config.backend_arg`) and the option's help and validation list it. The HTTP backend for
+OpenAI-compatible endpoints lives in `unidomain.llm.openai_backend` (imported on first use).
+"""
 
 from __future__ import annotations
 
-import asyncio
 import email.utils
+import importlib
 import time
-import weakref
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-import openai
+from unidomain.errors import ConfigError, InputError
+from unidomain.llm.errors import LLMDisabledError, TransportError
 
-from unidomain.llm.errors import TransportError
+if TYPE_CHECKING:
+    from unidomain.llm.config import LLMConfig
 
 STAGE_HEADER = "X-Unidomain-Stage"
 PROMPT_HEADER = "X-Unidomain-Prompt"
@@ -50,6 +58,10 @@ class Backend(Protocol):
         ...
 
 
+BackendFactory = Callable[["LLMConfig"], Backend]
+"""Builds a backend from the resolved configuration; cheap (no request) and validating."""
+
+
 def parse_retry_after(value: str | None) -> float | None:
     """Seconds from a Retry-After header (delta-seconds or an HTTP date)."""
     if not value:
@@ -66,136 +78,153 @@ def parse_retry_after(value: str | None) -> float | None:
     return max(0.0, when.timestamp() - time.time())
 
 
-def _retry_after(exc: openai.APIStatusError) -> float | None:
-    headers = exc.response.headers
-    ms = headers.get("retry-after-ms")
-    if ms:
-        try:
-            return max(0.0, float(ms) / 1000.0)
-        except ValueError:
-            pass
-    return parse_retry_after(headers.get("retry-after"))
+class OffBackend:
+    """`--llm off`: every stage that needs a model fails with a message saying so."""
 
+    name = "off"
 
-def _status_message(exc: openai.APIStatusError) -> str:
-    body = exc.body
-    if isinstance(body, dict):
-        inner = body.get("error", body)
-        if isinstance(inner, dict) and isinstance(inner.get("message"), str):
-            return inner["message"]
-        if isinstance(inner, str):
-            return inner
-    return exc.message
+    def __init__(self, config: LLMConfig) -> None:
+        self.config = config
 
-
-def translate_error(exc: Exception) -> TransportError:
-    """Map an `openai` exception onto the retry policy's terms."""
-    if isinstance(exc, openai.APITimeoutError):
-        return TransportError("request timed out", retryable=True)
-    if isinstance(exc, openai.APIConnectionError):
-        cause = exc.__cause__ or exc.__context__
-        detail = f": {type(cause).__name__}" if cause is not None else ""
-        return TransportError(f"connection error{detail}", retryable=True)
-    if isinstance(exc, openai.APIStatusError):
-        status = exc.status_code
-        message = f"HTTP {status}: {_status_message(exc)}"
-        if status == 429:
-            return TransportError(
-                message, retryable=True, status=status, retry_after=_retry_after(exc)
-            )
-        if status >= 500:
-            return TransportError(
-                message, retryable=True, status=status, retry_after=_retry_after(exc)
-            )
-        # 408 is the server reporting a timeout; every other 4xx is the request's fault.
-        return TransportError(message, retryable=status == 408, status=status)
-    if isinstance(exc, openai.APIResponseValidationError):
-        return TransportError(
-            "the server's answer did not have the chat completion shape", retryable=True
+    def _refuse(self, stage: str, prompt_id: str) -> LLMDisabledError:
+        return LLMDisabledError(
+            f"stage '{stage}' (prompt '{prompt_id}') needs a model, but the LLM layer is off "
+            "(--llm off); choose a backend with --llm"
         )
-    if isinstance(exc, ValueError):  # a body that is not JSON at all
-        return TransportError(f"unreadable response body ({type(exc).__name__})", retryable=True)
-    raise exc
-
-
-def _completion(response: Any) -> RawCompletion:
-    try:
-        choice = response.choices[0]
-    except (AttributeError, IndexError, TypeError):
-        raise TransportError("the server's answer has no choices", retryable=True) from None
-    usage = getattr(response, "usage", None)
-    return RawCompletion(
-        text=choice.message.content or "",
-        finish_reason=choice.finish_reason or "stop",
-        model=getattr(response, "model", None) or "",
-        tokens_in=int(getattr(usage, "prompt_tokens", 0) or 0),
-        tokens_out=int(getattr(usage, "completion_tokens", 0) or 0),
-    )
-
-
-class OpenAIBackend:
-    """Any OpenAI-compatible chat endpoint through the official client, its retries off."""
-
-    name = "openai"
-
-    def __init__(self, base_url: str, api_key: str, timeout: float) -> None:
-        self.base_url = base_url
-        # max_retries=0: our retry policy is the only one, so every attempt is counted.
-        self._sync = openai.OpenAI(
-            base_url=base_url, api_key=api_key, timeout=timeout, max_retries=0
-        )
-        self._api_key = api_key
-        self._timeout = timeout
-        self._async: weakref.WeakKeyDictionary[asyncio.AbstractEventLoop, openai.AsyncOpenAI] = (
-            weakref.WeakKeyDictionary()
-        )
-
-    def _headers(self, stage: str, prompt_id: str) -> dict[str, str]:
-        return {STAGE_HEADER: stage, PROMPT_HEADER: prompt_id}
 
     def send(
-        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+        self,
+        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
+        *,
+        stage: str,
+        prompt_id: str,
+        timeout: float,  # noqa: ARG002
     ) -> RawCompletion:
-        """Blocking chat completion."""
-        try:
-            response = self._sync.chat.completions.create(
-                **payload, timeout=timeout, extra_headers=self._headers(stage, prompt_id)
-            )
-        except (openai.OpenAIError, ValueError) as exc:
-            raise translate_error(exc) from None
-        return _completion(response)
-
-    def _async_client(self) -> openai.AsyncOpenAI:
-        # An async HTTP client belongs to the event loop it first ran on.
-        loop = asyncio.get_running_loop()
-        client = self._async.get(loop)
-        if client is None:
-            client = openai.AsyncOpenAI(
-                base_url=self.base_url, api_key=self._api_key, timeout=self._timeout, max_retries=0
-            )
-            self._async[loop] = client
-        return client
+        """Refuse."""
+        raise self._refuse(stage, prompt_id)
 
     async def asend(
-        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
+        self,
+        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
+        *,
+        stage: str,
+        prompt_id: str,
+        timeout: float,  # noqa: ARG002
     ) -> RawCompletion:
-        """Async chat completion."""
-        try:
-            response = await self._async_client().chat.completions.create(
-                **payload, timeout=timeout, extra_headers=self._headers(stage, prompt_id)
-            )
-        except (openai.OpenAIError, ValueError) as exc:
-            raise translate_error(exc) from None
-        return _completion(response)
-
-    def list_models(self, timeout: float) -> list[str]:
-        """Model ids the endpoint offers (GET /models)."""
-        try:
-            page = self._sync.with_options(timeout=timeout).models.list()
-        except (openai.OpenAIError, ValueError) as exc:
-            raise translate_error(exc) from None
-        return sorted(m.id for m in page.data)
+        """Refuse."""
+        raise self._refuse(stage, prompt_id)
 
     def close(self) -> None:
-        """Close the blocking client (async clients close with their loop)."""
-        self._sync.close()
+        """Nothing to release."""
+
+
+class ReplayBackend:
+    """`--llm replay:PATH`: answers come from the cache alone; nothing is ever sent.
+
+    The client looks every request up first and reports a miss naming the stage and prompt;
+    this backend is only reached if that lookup was bypassed.
+    """
+
+    name = "replay"
+
+    def __init__(self, config: LLMConfig) -> None:
+        self.path = config.resolved_cache_path
+        if not self.path.exists():
+            raise ConfigError(f"{self.path}: replay cache not found")
+
+    def _refuse(self, stage: str, prompt_id: str) -> TransportError:
+        return TransportError(
+            f"{self.path}: replay sends no requests (stage '{stage}', prompt '{prompt_id}')",
+            retryable=False,
+        )
+
+    def send(
+        self,
+        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
+        *,
+        stage: str,
+        prompt_id: str,
+        timeout: float,  # noqa: ARG002
+    ) -> RawCompletion:
+        """Refuse: a replay never sends."""
+        raise self._refuse(stage, prompt_id)
+
+    async def asend(
+        self,
+        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
+        *,
+        stage: str,
+        prompt_id: str,
+        timeout: float,  # noqa: ARG002
+    ) -> RawCompletion:
+        """Refuse: a replay never sends."""
+        raise self._refuse(stage, prompt_id)
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def _openai(config: LLMConfig) -> Backend:
+    from unidomain.llm.openai_backend import OpenAIEndpoints
+
+    return OpenAIEndpoints(config)
+
+
+def _scripted(config: LLMConfig) -> Backend:
+    from unidomain.llm.scripted import Script, ScriptedBackend
+
+    if config.script_path is None:
+        raise ConfigError("the scripted backend needs a script file: --llm scripted:PATH")
+    try:
+        return ScriptedBackend(Script.load(config.script_path))
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+# name -> factory. The order is the order of the --llm help text.
+BACKENDS: dict[str, BackendFactory] = {
+    "openai": _openai,
+    "replay": ReplayBackend,
+    "scripted": _scripted,
+    "off": OffBackend,
+}
+
+# How each built-in backend's `--llm` spec takes its argument (others: NAME or NAME:ARG).
+SPEC_FORMS: dict[str, str] = {
+    "openai": "openai[:MODEL]",
+    "replay": "replay:PATH",
+    "scripted": "scripted:PATH",
+    "off": "off",
+}
+
+
+def spec_forms() -> list[str]:
+    """The accepted `--llm` spec forms, one per registered backend."""
+    return [SPEC_FORMS.get(name, f"{name}[:ARG]") for name in BACKENDS]
+
+
+def backend_help() -> str:
+    """Help text of every `--llm` option, from the registry."""
+    return f"LLM backend, one of: {', '.join(spec_forms())}."
+
+
+def make_backend(config: LLMConfig) -> Backend:
+    """The registered backend for `config.backend`; ConfigError when none is registered."""
+    name = config.backend_name
+    factory = BACKENDS.get(name)
+    if factory is None:
+        raise ConfigError(f"unknown LLM backend '{name}' (one of: {', '.join(spec_forms())})")
+    return factory(config)
+
+
+# The HTTP implementation is imported on first use, so the CLI starts without `openai`.
+_LAZY = {"OpenAIBackend", "OpenAIEndpoints", "translate_error"}
+
+
+def __getattr__(name: str) -> Any:
+    """Names of `unidomain.llm.openai_backend`, loaded when first asked for."""
+    if name in _LAZY:
+        return getattr(importlib.import_module("unidomain.llm.openai_backend"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

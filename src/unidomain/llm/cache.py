@@ -71,27 +71,61 @@ class ResponseCache:
     def _connect(self) -> sqlite3.Connection:
         try:
             if self.mode is CacheMode.READ_WRITE:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
-                conn = sqlite3.connect(
-                    self.path, timeout=60.0, isolation_level=None, check_same_thread=False
-                )
-                conn.execute("PRAGMA journal_mode=WAL")
-                conn.execute("PRAGMA synchronous=NORMAL")
-                conn.execute(
-                    "CREATE TABLE IF NOT EXISTS answers ("
-                    " key TEXT PRIMARY KEY, kind TEXT NOT NULL, model TEXT NOT NULL,"
-                    " stage TEXT NOT NULL, prompt_id TEXT NOT NULL, request TEXT NOT NULL,"
-                    " answer TEXT NOT NULL, created_at REAL NOT NULL)"
-                )
-                conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
-            else:
-                uri = f"{self.path.resolve().as_uri()}?mode=ro"
-                conn = sqlite3.connect(
-                    uri, uri=True, timeout=60.0, isolation_level=None, check_same_thread=False
-                )
-                conn.execute("SELECT count(*) FROM answers")
+                return self._open_read_write()
+            return self._open_read_only()
         except sqlite3.DatabaseError as exc:
             raise InputError(f"{self.path}: not a usable LLM cache ({exc})") from None
+
+    def _open_read_write(self) -> sqlite3.Connection:
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise InputError(
+                f"{self.path.parent}: cannot create the LLM cache folder "
+                f"({exc.strerror or exc}); set UNIDOMAIN_CACHE_DIR, or use --cache-mode "
+                "read-only or off"
+            ) from None
+        try:
+            conn = sqlite3.connect(
+                self.path, timeout=60.0, isolation_level=None, check_same_thread=False
+            )
+            conn.execute("PRAGMA journal_mode=WAL")
+        except sqlite3.OperationalError as exc:
+            raise InputError(
+                f"{self.path}: cannot open the LLM cache for writing ({exc}); on a read-only "
+                "folder use --cache-mode read-only (or replay)"
+            ) from None
+        conn.execute("PRAGMA synchronous=NORMAL")
+        conn.execute(
+            "CREATE TABLE IF NOT EXISTS answers ("
+            " key TEXT PRIMARY KEY, kind TEXT NOT NULL, model TEXT NOT NULL,"
+            " stage TEXT NOT NULL, prompt_id TEXT NOT NULL, request TEXT NOT NULL,"
+            " answer TEXT NOT NULL, created_at REAL NOT NULL)"
+        )
+        conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+        return conn
+
+    def _open_read_only(self) -> sqlite3.Connection:
+        """Open without writing anything, not even lock or WAL index files.
+
+        Plain `mode=ro` first (it sees a concurrent writer's latest answers); where that
+        cannot work, e.g. on a read-only mount, `immutable=1`, which needs no side files.
+        """
+        base = self.path.resolve().as_uri()
+        try:
+            return self._query_ready(f"{base}?mode=ro")
+        except sqlite3.OperationalError:
+            return self._query_ready(f"{base}?mode=ro&immutable=1")
+
+    def _query_ready(self, uri: str) -> sqlite3.Connection:
+        conn = sqlite3.connect(
+            uri, uri=True, timeout=60.0, isolation_level=None, check_same_thread=False
+        )
+        try:
+            conn.execute("SELECT count(*) FROM answers").fetchone()
+        except sqlite3.DatabaseError:
+            conn.close()
+            raise
         return conn
 
     @property

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import logging
-import os
 import random
-import re
 import threading
 import time
 from collections.abc import Sequence
@@ -13,45 +11,72 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-from unidomain.errors import ConfigError
-from unidomain.llm.backend import Backend, OpenAIBackend, RawCompletion
+from unidomain.errors import ConfigError, InputError
+from unidomain.llm.backend import Backend, OffBackend, RawCompletion, make_backend
 from unidomain.llm.cache import KIND_REJECTED, CachedAnswer, ResponseCache, request_key
 from unidomain.llm.config import (
-    LOCAL_DUMMY_KEY,
     BackendKind,
     CacheMode,
     LLMConfig,
     StageSettings,
-    is_local_url,
     load_config,
 )
 from unidomain.llm.errors import (
     LLMAuthError,
     LLMCallError,
-    LLMDisabledError,
     ReplayMissError,
     TransportError,
 )
 from unidomain.llm.ledger import CacheUse, CallRecord, Ledger, Outcome
 from unidomain.llm.limits import RequestLimiter
 from unidomain.llm.messages import Message, as_messages, summarize_payload, to_openai
+from unidomain.llm.redact import redact, redact_secrets_only
 from unidomain.llm.retry import Attempts, RetryPolicy, acall_with_retry, call_with_retry
-from unidomain.llm.scripted import Script, ScriptedBackend
 from unidomain.llm.structured import JSONConversation, StructuredResult
+
+__all__ = ["LLMClient", "LLMResponse", "check_ready", "redact"]
 
 T = TypeVar("T")
 log = logging.getLogger("unidomain.llm")
 Prompt = str | Message | Sequence[Message]
-# Shapes of keys that must never reach a log, trace or cache even if a server echoes them.
-_KEY_SHAPES = re.compile(r"\b(sk-[A-Za-z0-9_\-]{8,}|Bearer\s+\S+)")
 
 
-def redact(text: str, secrets: Sequence[str] = ()) -> str:
-    """`text` with the given secrets and anything shaped like an API key replaced by ***."""
-    for secret in secrets:
-        if secret and len(secret) >= 4:
-            text = text.replace(secret, "***")
-    return _KEY_SHAPES.sub("***", text)
+def _as_stages(stage: str | Sequence[str]) -> list[str]:
+    return [stage] if isinstance(stage, str) else list(stage)
+
+
+def _check_backend(backend: Backend, stages: Sequence[str]) -> None:
+    check = getattr(backend, "check", None)
+    if callable(check):
+        for name in stages:
+            check(name)
+
+
+def check_ready(
+    config: LLMConfig | None = None, *, stage: str | Sequence[str] = "ask"
+) -> LLMConfig:
+    """Fail fast, before any work, if calls of `stage` (one or several) could not be made.
+
+    Resolves the configuration when none is given (`load_config()`), then checks what needs
+    no request: the backend is registered and builds (a scripted file parses, a replay
+    cache exists), the cache opens in its mode (a folder that cannot be created, a file that
+    is not a cache), and every stage's endpoint has its API key (local endpoints need none).
+    Raises ConfigError (exit 2) with a message naming the problem; returns the config.
+    """
+    config = config if config is not None else load_config()
+    stages = _as_stages(stage)
+    try:
+        ResponseCache(config.resolved_cache_path, config.cache_mode).close()
+        backend = make_backend(config)
+    except ConfigError:
+        raise
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    try:
+        _check_backend(backend, stages)
+    finally:
+        backend.close()
+    return config
 
 
 @dataclass(frozen=True)
@@ -128,13 +153,24 @@ class LLMClient:
         self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
         self._rng = random.Random(seed)
         self._lock = threading.Lock()
-        self._backends: dict[tuple[str, str, float], Backend] = {}
-        self._secrets: list[str] = []
         self._rejects_format: set[tuple[str, str]] = set()
-        self._injected = backend
-        if backend is None and cfg.backend is BackendKind.SCRIPTED:
-            assert cfg.script_path is not None
-            self._injected = ScriptedBackend(Script.load(cfg.script_path))
+        # Built now, so a bad spec or script file fails before any work (never a request).
+        self._owns_backend = backend is None or cfg.backend is BackendKind.OFF
+        if cfg.backend is BackendKind.OFF:
+            self._backend: Backend = OffBackend(cfg)
+        elif backend is not None:
+            self._backend = backend
+        else:
+            self._backend = make_backend(cfg)
+
+    @property
+    def backend(self) -> Backend:
+        """Where this client's requests go."""
+        return self._backend
+
+    def check_ready(self, stage: str | Sequence[str] = "ask") -> None:
+        """Raise ConfigError now if a call of `stage` could not be sent (e.g. no API key)."""
+        _check_backend(self._backend, _as_stages(stage))
 
     @classmethod
     def from_config(
@@ -180,33 +216,8 @@ class LLMClient:
         key = request_key(payload, sample)
         return _Call(stage, prompt_id or key[:12], settings, payload, sample, key)
 
-    def _backend_for(self, call: _Call) -> Backend:
-        if self.config.backend is BackendKind.OFF:
-            raise LLMDisabledError(
-                f"stage '{call.stage}' (prompt '{call.prompt_id}') needs a model, but the LLM "
-                "layer is off (--llm off); choose a backend with --llm"
-            )
-        if self._injected is not None:
-            return self._injected
-        if self.config.backend is BackendKind.REPLAY:  # never reached: lookups raise first
-            raise self._replay_miss(call)
-        s = call.settings
-        ident = (s.base_url, s.api_key_env, s.timeout)
-        with self._lock:
-            backend = self._backends.get(ident)
-            if backend is None:
-                key = os.environ.get(s.api_key_env)
-                if not key:
-                    if not is_local_url(s.base_url):
-                        raise ConfigError(
-                            f"no API key for {s.base_url}: set ${s.api_key_env} (or point "
-                            "api_key_env at the variable that holds it)"
-                        )
-                    key = LOCAL_DUMMY_KEY
-                self._secrets.append(key)
-                backend = OpenAIBackend(s.base_url, key, s.timeout)
-                self._backends[ident] = backend
-        return backend
+    def _backend_for(self, call: _Call) -> Backend:  # noqa: ARG002 - one backend per client
+        return self._backend
 
     # -- cache and ledger --------------------------------------------------------------------
     def _replay_miss(self, call: _Call) -> ReplayMissError:
@@ -228,6 +239,7 @@ class LLMClient:
         latency: float,
         answer: CachedAnswer | None = None,
         error: str | None = None,
+        note: str | None = None,
     ) -> None:
         tokens_in = answer.tokens_in if answer else 0
         tokens_out = answer.tokens_out if answer else 0
@@ -252,7 +264,8 @@ class LLMClient:
                 outcome=outcome,
                 requests=requests,
                 finish_reason=answer.finish_reason if answer else None,
-                error=redact(error, self._secrets) if error else None,
+                error=redact(error) if error else None,
+                note=note,
             )
         )
 
@@ -320,20 +333,30 @@ class LLMClient:
     ) -> LLMResponse:
         latency = time.monotonic() - started
         answer = CachedAnswer(
-            raw.text,
+            redact_secrets_only(raw.text),  # a server that echoes the key keeps it to itself
             raw.finish_reason,
             raw.model or call.settings.model,
             raw.tokens_in,
             raw.tokens_out,
             round(latency, 4),
         )
-        self.cache.put(
-            call.key,
-            answer,
-            stage=call.stage,
-            prompt_id=call.prompt_id,
-            request_summary=summarize_payload(call.payload),
-        )
+        size = len(answer.text.encode("utf-8"))
+        note = None
+        if size > self.config.cache_max_answer_bytes:
+            note = (
+                f"answer of {size} bytes not cached (cache_max_answer_bytes = "
+                f"{self.config.cache_max_answer_bytes})"
+            )
+            if self.cache.writable:
+                log.info("%s: %s", call.prompt_id, note)
+        else:
+            self.cache.put(
+                call.key,
+                answer,
+                stage=call.stage,
+                prompt_id=call.prompt_id,
+                request_summary=summarize_payload(call.payload),
+            )
         self._record(
             call,
             Outcome.OK,
@@ -341,6 +364,7 @@ class LLMClient:
             requests=attempts.count,
             latency=latency,
             answer=answer,
+            note=note if self.cache.writable else None,
         )
         return self._response(call, answer, latency, cached=False, requests=attempts.count)
 
@@ -353,7 +377,7 @@ class LLMClient:
                 self._rejects_format.add((call.settings.base_url, call.settings.model))
             log.info(
                 "server refused response_format (%s); asking via the prompt only",
-                redact(error.reason, self._secrets),
+                redact(error.reason),
             )
             self.cache.put(
                 call.key,
@@ -371,7 +395,7 @@ class LLMClient:
                 error=error.reason,
             )
             return _RejectedFormat()
-        reason = redact(error.reason, self._secrets)
+        reason = redact(error.reason)
         self._record(
             call,
             Outcome.ERROR,
@@ -565,12 +589,9 @@ class LLMClient:
         return self.ledger.write_summary(path)
 
     def close(self) -> None:
-        """Close backends and the cache."""
-        with self._lock:
-            backends = list(self._backends.values())
-            self._backends.clear()
-        for backend in backends:
-            backend.close()
+        """Close the backend (when this client built it) and the cache."""
+        if self._owns_backend:
+            self._backend.close()
         self.cache.close()
 
     def __enter__(self) -> LLMClient:

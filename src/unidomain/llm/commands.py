@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, cast
 
 import typer
+
+from unidomain.llm.backend import backend_help
 
 llm_app = typer.Typer(
     name="llm",
@@ -14,7 +15,6 @@ llm_app = typer.Typer(
 )
 
 
-@llm_app.command("ask")
 def ask(
     prompt: str = typer.Argument(..., help="The question to send."),
     image: list[Path] = typer.Option(
@@ -30,9 +30,7 @@ def ask(
     ),
     stage: str = typer.Option("ask", "--stage", help="Stage name: selects per-stage settings."),
     system_prompt: str | None = typer.Option(None, "--system", help="A system message."),
-    llm: str | None = typer.Option(
-        None, "--llm", help="Backend: openai, openai:MODEL, replay:PATH, scripted:PATH or off."
-    ),
+    llm: str | None = typer.Option(None, "--llm", help=backend_help()),
     model: str | None = typer.Option(None, "--model", help="Model id (overrides config)."),
     base_url: str | None = typer.Option(None, "--base-url", help="OpenAI-compatible endpoint."),
     config_file: Path | None = typer.Option(
@@ -47,11 +45,14 @@ def ask(
         None, "--run-dir", help="Append the call to DIR/trace.jsonl and totals to summary.json."
     ),
 ) -> None:
-    """Send PROMPT (and images) to the model and print the answer."""
+    """Send PROMPT (and images) to the model and print the answer.
+
+    Exit codes: 0 answered; 1 the call failed (endpoint down, retries used up, no usable
+    answer); 2 configuration or input (bad settings, no API key, missing file, replay miss).
+    """
     from unidomain.console import print_json
-    from unidomain.llm.client import LLMClient
+    from unidomain.llm.ask import ask as ask_once
     from unidomain.llm.config import load_config
-    from unidomain.llm.messages import image_from_file, system, user
 
     config = load_config(
         config_file,
@@ -64,52 +65,24 @@ def ask(
             "max_tokens": max_tokens,
         },
     )
-    parts: list[Any] = [prompt]
-    parts += [image_from_file(p, config.image_max_side) for p in image]
-    messages = ([system(system_prompt)] if system_prompt else []) + [user(*parts)]
-    with LLMClient(config, run_dir=run_dir) as client:
-        try:
-            answer: Any
-            if answer_json:
-                result = client.complete_json(messages, cast(Any, Any), stage=stage)
-                answer = result.value
-                record = client.ledger.records[-1]
-                info = {
-                    "cached": record.cache.value == "hit",
-                    "attempts": result.attempts,
-                    "prompt_id": result.prompt_id,
-                    "model": record.model,
-                }
-            else:
-                resp = client.complete(messages, stage=stage)
-                answer = resp.text
-                info = {
-                    "cached": resp.cached,
-                    "requests": resp.requests,
-                    "prompt_id": resp.prompt_id,
-                    "model": resp.model,
-                    "finish_reason": resp.finish_reason,
-                }
-        finally:
-            if run_dir is not None:
-                client.write_summary()
-        totals = client.ledger.totals()
+    result = ask_once(
+        config,
+        prompt,
+        images=image,
+        system_prompt=system_prompt,
+        stage=stage,
+        answer_json=answer_json,
+        run_dir=run_dir,
+    )
     if json_out:
-        print_json(
-            {
-                "answer": answer,
-                "stage": stage,
-                **info,
-                "tokens_in": totals["tokens_in"],
-                "tokens_out": totals["tokens_out"],
-                "requests_total": totals["requests"],
-                "calls": totals["calls"],
-            }
-        )
+        print_json(result)
     elif answer_json:
-        print_json(answer)
+        print_json(result["answer"])
     else:
-        typer.echo(answer)
+        typer.echo(result["answer"])
+
+
+llm_app.command("ask")(ask)
 
 
 def register(app: typer.Typer) -> None:

@@ -33,10 +33,14 @@ CACHE_FILENAME = "llm-cache.sqlite"
 # Sent instead of a real key to endpoints on this machine: the openai client refuses to run
 # without one, and local servers (vLLM, Ollama, llama.cpp) ignore it.
 LOCAL_DUMMY_KEY = "unidomain-local-no-key"
+# A response body larger than this is cut off with an error (a runaway or hostile server).
+DEFAULT_MAX_RESPONSE_BYTES = 32 * 1024 * 1024
+# Answers longer than this (UTF-8 bytes) are returned but not cached; the trace says so.
+DEFAULT_CACHE_MAX_ANSWER_BYTES = 1024 * 1024
 
 
 class BackendKind(str, Enum):
-    """Where answers come from."""
+    """The built-in backends (`unidomain.llm.backend.BACKENDS` may register more by name)."""
 
     OPENAI = "openai"
     REPLAY = "replay"
@@ -120,7 +124,10 @@ def is_local_url(url: str) -> bool:
 class LLMConfig:
     """Resolved configuration of the LLM layer; `load_config` builds it from all sources."""
 
-    backend: BackendKind = BackendKind.OPENAI
+    # A BackendKind, or the name of another backend registered in backend.BACKENDS.
+    backend: BackendKind | str = BackendKind.OPENAI
+    # The ARG of `--llm NAME:ARG` for registered backends other than the built-in ones.
+    backend_arg: str | None = None
     script_path: Path | None = None
     base_url: str = DEFAULT_BASE_URL
     model: str = DEFAULT_MODEL
@@ -129,7 +136,10 @@ class LLMConfig:
     max_tokens: int = 2048
     # Newer hosted reasoning models only accept "max_completion_tokens".
     token_limit_param: str = "max_tokens"
+    # Wall-clock seconds for one HTTP request, from connecting to the body's last byte.
     timeout: float = 120.0
+    max_response_bytes: int = DEFAULT_MAX_RESPONSE_BYTES
+    cache_max_answer_bytes: int = DEFAULT_CACHE_MAX_ANSWER_BYTES
     seed: int | None = None
     json_mode: JSONMode = JSONMode.OBJECT
     json_attempts: int = 3
@@ -149,8 +159,12 @@ class LLMConfig:
 
     def __post_init__(self) -> None:
         # Accept plain strings from Python callers for the enum fields.
+        if not isinstance(self.backend, BackendKind):
+            try:
+                object.__setattr__(self, "backend", BackendKind(self.backend))
+            except ValueError:
+                object.__setattr__(self, "backend", str(self.backend))
         for name, kind in (
-            ("backend", BackendKind),
             ("cache_mode", CacheMode),
             ("json_mode", JSONMode),
         ):
@@ -165,6 +179,11 @@ class LLMConfig:
             object.__setattr__(self, "cache_path", self.cache_dir / CACHE_FILENAME)
         if self.backend is BackendKind.REPLAY:
             object.__setattr__(self, "cache_mode", CacheMode.REPLAY)
+
+    @property
+    def backend_name(self) -> str:
+        """The backend's registry name."""
+        return self.backend.value if isinstance(self.backend, BackendKind) else self.backend
 
     @property
     def resolved_cache_path(self) -> Path:
@@ -210,7 +229,8 @@ class LLMConfig:
     def describe(self) -> dict[str, Any]:
         """JSON-able view for doctor and run config files; shows whether a key is set, never it."""
         out: dict[str, Any] = {
-            "backend": self.backend.value,
+            "backend": self.backend_name,
+            "backend_arg": self.backend_arg,
             "script_path": str(self.script_path) if self.script_path else None,
             "base_url": self.base_url,
             "model": self.model,
@@ -219,6 +239,8 @@ class LLMConfig:
             "temperature": self.temperature,
             "max_tokens": self.max_tokens,
             "timeout_s": self.timeout,
+            "max_response_bytes": self.max_response_bytes,
+            "cache_max_answer_bytes": self.cache_max_answer_bytes,
             "seed": self.seed,
             "json_mode": self.json_mode.value,
             "json_attempts": self.json_attempts,
@@ -324,6 +346,8 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "max_tokens": (_to_int, lambda v: v > 0, "positive"),
     "token_limit_param": (_token_param, _anything, ""),
     "timeout": (_to_float, lambda v: v > 0, "positive"),
+    "max_response_bytes": (_to_int, lambda v: v >= 1024, "at least 1024"),
+    "cache_max_answer_bytes": (_to_int, lambda v: v >= 0, "non-negative"),
     "seed": (_to_optional_int, _anything, ""),
     "json_mode": (_enum(JSONMode), _anything, ""),
     "json_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
@@ -368,13 +392,22 @@ def _convert(name: str, value: Any, origin: str) -> Any:
 
 
 def parse_spec(spec: str, origin: str = "--llm") -> dict[str, Any]:
-    """Turn an `--llm` spec (openai, openai:MODEL, replay:PATH, scripted:PATH, off) into values."""
+    """Turn an `--llm` spec (openai, openai:MODEL, replay:PATH, scripted:PATH, off, or any
+    backend registered in `unidomain.llm.backend.BACKENDS`, as NAME or NAME:ARG) into values."""
+    from unidomain.llm.backend import BACKENDS, spec_forms
+
     text = spec.strip()
     kind, _, arg = text.partition(":")
-    kind = kind.lower()
+    kind = kind.strip().lower()
+    if kind not in BACKENDS:
+        raise ConfigError(
+            f"{origin}: unknown LLM spec '{text}' (use one of: {', '.join(spec_forms())})"
+        )
     if kind == "openai":
         return {"backend": BackendKind.OPENAI, **({"model": arg} if arg else {})}
-    if kind == "off" and not arg:
+    if kind == "off":
+        if arg:
+            raise ConfigError(f"{origin}: 'off' takes no argument, got '{text}'")
         return {"backend": BackendKind.OFF}
     if kind in ("replay", "scripted"):
         if not arg:
@@ -385,10 +418,7 @@ def parse_spec(spec: str, origin: str = "--llm") -> dict[str, Any]:
         if path.is_dir():
             path = path / CACHE_FILENAME
         return {"backend": BackendKind.REPLAY, "cache_path": path, "cache_mode": CacheMode.REPLAY}
-    raise ConfigError(
-        f"{origin}: unknown LLM spec '{text}' (use openai, openai:MODEL, replay:PATH, "
-        "scripted:PATH or off)"
-    )
+    return {"backend": kind, "backend_arg": arg or None}
 
 
 def _load_toml(path: Path) -> dict[str, Any]:

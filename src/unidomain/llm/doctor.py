@@ -11,8 +11,8 @@ from unidomain.errors import UnidomainError
 
 def check(ping: bool) -> dict[str, Any]:
     """Resolved LLM settings; with `ping`, list the endpoint's models and time the request."""
-    from unidomain.llm.client import redact
     from unidomain.llm.config import BackendKind, load_config
+    from unidomain.llm.redact import redact
 
     try:
         config = load_config()
@@ -24,14 +24,14 @@ def check(ping: bool) -> dict[str, Any]:
     if not ping:
         return report
     if config.backend is not BackendKind.OPENAI:
-        report["ping"] = f"skipped: backend is {config.backend.value}"
+        report["ping"] = f"skipped: backend is {config.backend_name}"
         return report
     key = config.api_key()
     if key is None:
         report.update(ok=False, ping=f"no API key: ${config.api_key_env} is not set")
         return report
-    from unidomain.llm.backend import OpenAIBackend
     from unidomain.llm.errors import TransportError
+    from unidomain.llm.openai_backend import OpenAIBackend
 
     backend = OpenAIBackend(config.base_url, key, config.timeout)
     started = time.monotonic()

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 from unidomain.errors import InputError, UnidomainError
+from unidomain.llm.redact import redact
 
 
 class LLMError(UnidomainError):
     """A model call could not produce a usable answer (exit code 1: not the user's input)."""
 
     exit_code: int = 1
+
+    def __init__(self, message: str) -> None:
+        super().__init__(redact(message))
 
 
 class LLMCallError(LLMError):
@@ -69,7 +73,7 @@ class ExtractionError(ValueError):
 
 
 class TransportError(Exception):
-    """One HTTP attempt failed; `retryable` and `retry_after` drive the retry policy."""
+    """One HTTP attempt failed; `retryable`, `retry_after` and `refused` drive the retries."""
 
     def __init__(
         self,
@@ -78,9 +82,14 @@ class TransportError(Exception):
         retryable: bool,
         status: int | None = None,
         retry_after: float | None = None,
+        refused: bool = False,
     ) -> None:
+        # Server text enters the layer here: mask keys before anything can log or store it.
+        reason = redact(reason)
         super().__init__(reason)
         self.reason = reason
         self.retryable = retryable
         self.status = status
         self.retry_after = retry_after
+        # The connection was refused: nothing listens there, so retrying is nearly futile.
+        self.refused = refused

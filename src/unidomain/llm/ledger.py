@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import threading
 import time
 from collections.abc import Mapping
@@ -13,7 +11,9 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
+from unidomain.files import atomic_write_text
 from unidomain.llm.config import Price
+from unidomain.llm.redact import redact
 
 
 class CacheUse(str, Enum):
@@ -51,12 +51,16 @@ class CallRecord:
     requests: int
     finish_reason: str | None = None
     error: str | None = None
+    # Something the reader of the trace should know, e.g. that the answer was not cached.
+    note: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-able dict, enums as their values."""
+        """JSON-able dict, enums as their values (`note` only when there is one)."""
         out = asdict(self)
         out["cache"] = self.cache.value
         out["outcome"] = self.outcome.value
+        if out["note"] is None:
+            del out["note"]
         return out
 
 
@@ -93,17 +97,9 @@ def _add(totals: dict[str, Any], rec: CallRecord) -> None:
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:
-    """Write key-sorted JSON to `path` via a temp file and rename: never half-written."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(obj, fh, indent=2, sort_keys=True, ensure_ascii=False)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write key-sorted JSON to `path` atomically, API keys masked."""
+    text = json.dumps(obj, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+    atomic_write_text(path, redact(text))
 
 
 class Ledger:
@@ -127,10 +123,12 @@ class Ledger:
 
     def record(self, rec: CallRecord) -> None:
         """Keep `rec` and append it to the trace as one line."""
-        line = json.dumps(
-            {"kind": "llm_call", "time": round(time.time(), 3), **rec.to_json()},
-            sort_keys=True,
-            ensure_ascii=False,
+        line = redact(
+            json.dumps(
+                {"kind": "llm_call", "time": round(time.time(), 3), **rec.to_json()},
+                sort_keys=True,
+                ensure_ascii=False,
+            )
         )
         with self._lock:
             self.records.append(rec)

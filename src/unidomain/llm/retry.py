@@ -27,18 +27,25 @@ class RetryPolicy:
     jitter: float = 0.5
     # A Retry-After longer than this is not waited for: the call fails at once.
     retry_after_max: float = 300.0
+    # A refused connection (nothing listens there) gets this many quick retries, no more.
+    refused_retries: int = 1
+    refused_delay: float = 0.25
 
     def delay(self, attempt: int, error: TransportError, rng: random.Random) -> float:
         """Seconds to wait after failed attempt number `attempt` (1-based)."""
         backoff = min(self.max_delay, self.base * (2 ** (attempt - 1)))
         backoff *= 1.0 - self.jitter * rng.random()
+        if error.refused:
+            return min(backoff, self.refused_delay)
         if error.retry_after is not None and error.retry_after > 0:
             return error.retry_after  # the server said how long; wait exactly that
         return backoff
 
-    def should_retry(self, attempt: int, error: TransportError) -> bool:
-        """Whether another attempt follows failed attempt `attempt`."""
+    def should_retry(self, attempt: int, error: TransportError, refusals: int = 0) -> bool:
+        """Whether another attempt follows failed attempt `attempt` (`refusals` so far)."""
         if not error.retryable or attempt >= self.max_attempts:
+            return False
+        if error.refused and refusals > self.refused_retries:
             return False
         return error.retry_after is None or error.retry_after <= self.retry_after_max
 
@@ -50,6 +57,12 @@ class Attempts:
     count: int = 0
     waited_s: float = 0.0
     last_error: TransportError | None = None
+    refusals: int = 0
+
+    def failed(self, error: TransportError) -> None:
+        """Note a failed attempt."""
+        self.last_error = error
+        self.refusals += error.refused
 
 
 def _note(attempts: Attempts, error: TransportError, delay: float) -> None:
@@ -77,8 +90,8 @@ def call_with_retry(
         try:
             return send()
         except TransportError as error:
-            attempts.last_error = error
-            if not policy.should_retry(attempts.count, error):
+            attempts.failed(error)
+            if not policy.should_retry(attempts.count, error, attempts.refusals):
                 raise
             delay = policy.delay(attempts.count, error, rng)
             _note(attempts, error, delay)
@@ -99,8 +112,8 @@ async def acall_with_retry(
         try:
             return await send()
         except TransportError as error:
-            attempts.last_error = error
-            if not policy.should_retry(attempts.count, error):
+            attempts.failed(error)
+            if not policy.should_retry(attempts.count, error, attempts.refusals):
                 raise
             delay = policy.delay(attempts.count, error, rng)
             _note(attempts, error, delay)
