@@ -30,6 +30,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.keyframes.commands",
     "unidomain.fusion.commands",
     "unidomain.online.commands",
+    "unidomain.pretrain.commands",
 ]
 
 

@@ -1,0 +1,404 @@
+"""Pretraining at batch scale: a manifest of demonstrations, workers, status.jsonl and resume.
+
+Layout of the output folder DIR:
+
+    DIR/domains/<id>/   passed demonstrations: the atomic domain folder (data/atomic format)
+                        plus trace.jsonl and result.json; `unidomain fuse DIR/domains/*` reads it
+    DIR/failed/<id>/    failed or errored demonstrations, the same files, kept for inspection
+    DIR/keyframes/<id>/ keyframes extracted from videos, frame folders and LeRobot episodes
+    DIR/status.jsonl    one line per finished item; a rerun skips those (no model request)
+    DIR/summary.json    pass rate, mean rounds, failure modes, LLM calls and tokens
+    DIR/config.json     the resolved pretraining settings
+
+Each item is built in DIR/.work/<id>/ and renamed into place when it is complete, so a killed
+run leaves no half-written item: it is redone on the next run (its answers come from the
+LLM cache, so already answered calls are not sent again).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import shutil
+import threading
+import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from unidomain.errors import InputError
+from unidomain.files import atomic_write_json
+from unidomain.llm.client import LLMClient
+from unidomain.pretrain.config import PretrainConfig
+from unidomain.pretrain.failures import add_counts
+from unidomain.pretrain.loop import (
+    RESULT_FILE,
+    Demonstration,
+    PretrainResult,
+    Status,
+    learn_atomic_domain,
+    write_result,
+)
+
+DOMAINS_DIR = "domains"
+FAILED_DIR = "failed"
+KEYFRAMES_DIR = "keyframes"
+WORK_DIR = ".work"
+STATUS_FILE = "status.jsonl"
+SUMMARY_FILE = "summary.json"
+CONFIG_FILE = "config.json"
+_IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
+
+ProgressCallback = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class ManifestItem:
+    """One demonstration of a manifest: `path` is resolved against the manifest's folder."""
+
+    id: str
+    instruction: str
+    path: Path
+
+
+def safe_id(raw: str) -> str:
+    """A folder name (and provenance id) for an item id."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", raw).strip("._") or "item"
+
+
+def _rows(path: Path) -> list[Any]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the manifest ({exc.strerror})") from None
+    if path.suffix.lower() == ".jsonl":
+        rows = []
+        for number, line in enumerate(text.splitlines(), start=1):
+            if not line.strip():
+                continue
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError as exc:
+                raise InputError(f"{path}: line {number}: invalid JSON: {exc.msg}") from None
+        return rows
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+    rows = data.get("items") if isinstance(data, dict) else data
+    if not isinstance(rows, list):
+        raise InputError(
+            f'{path}: a manifest is a list of {{id, instruction, path}} or {{"items"}}'
+        )
+    return rows
+
+
+def read_manifest(path: str | Path) -> list[ManifestItem]:
+    """The items of a JSON or JSONL manifest of `{id, instruction, path}` (DESIGN.md §3)."""
+    manifest = Path(path)
+    items: list[ManifestItem] = []
+    seen: set[str] = set()
+    for number, row in enumerate(_rows(manifest), start=1):
+        where = f"{manifest}: item {number}"
+        if not isinstance(row, dict):
+            raise InputError(f"{where}: expected an object with id, instruction and path")
+        missing = [k for k in ("instruction", "path") if not str(row.get(k) or "").strip()]
+        if missing:
+            raise InputError(f"{where}: missing {' and '.join(missing)}")
+        item_path = (manifest.parent / str(row["path"])).resolve()
+        item_id = safe_id(str(row.get("id") or item_path.stem))
+        if item_id in seen:
+            raise InputError(f"{where}: id '{item_id}' appears twice")
+        seen.add(item_id)
+        items.append(ManifestItem(item_id, str(row["instruction"]).strip(), item_path))
+    if not items:
+        raise InputError(f"{manifest}: the manifest has no items")
+    return items
+
+
+def _images(folder: Path) -> list[Path]:
+    from unidomain.keyframes.sources import natural_key
+
+    found = [p for p in folder.iterdir() if p.suffix.lower() in _IMAGE_SUFFIXES]
+    return sorted(found, key=lambda p: natural_key(p.name))
+
+
+def keyframes_for(item: ManifestItem, cache: Path) -> list[Path]:
+    """The keyframe images of an item: extracted already, or extracted now into `cache`.
+
+    A folder named `keyframes`, or one holding `keyframes/` (what `unidomain keyframes`
+    writes) or `energy.json`, is keyframes already; any other input (video, GIF, frame folder,
+    LeRobot episode) goes through keyframe extraction once and is reused afterwards.
+    """
+    path = item.path
+    if path.is_dir():
+        if (path / KEYFRAMES_DIR).is_dir():
+            return _images(path / KEYFRAMES_DIR)
+        if path.name == KEYFRAMES_DIR or (path / "energy.json").is_file():
+            return _images(path)
+    done = cache / item.id / KEYFRAMES_DIR
+    if (cache / item.id / "energy.json").is_file() and done.is_dir():
+        return _images(done)
+    return _extract(item, cache)
+
+
+def _extract(item: ManifestItem, cache: Path) -> list[Path]:
+    from unidomain.keyframes.extract import KeyframeConfig, extract
+    from unidomain.keyframes.sources import BadInput, SourceError, expand_input
+
+    try:
+        sources = expand_input(item.path, sid=item.id)
+    except SourceError as exc:
+        raise InputError(str(exc)) from None
+    bad = [s for s in sources if isinstance(s, BadInput)]
+    good = [s for s in sources if not isinstance(s, BadInput)]
+    if bad:
+        raise InputError(bad[0].error)
+    if len(good) != 1:
+        raise InputError(
+            f"{item.path}: holds {len(good)} demonstrations; a manifest item names one "
+            "(a video, a frame folder, a LeRobot episode or a keyframe folder)"
+        )
+    source = good[0]
+    source.id = item.id
+    result = extract(source, cache, KeyframeConfig(plot=False))
+    return _images(Path(result.output or cache / item.id) / KEYFRAMES_DIR)
+
+
+def item_key(item: ManifestItem, config: PretrainConfig, model: str) -> str:
+    """What a finished item was made from: a rerun redoes the item when this changes."""
+    data = [item.id, item.instruction, str(item.path), config.fingerprint(), model]
+    return hashlib.sha256(json.dumps(data).encode()).hexdigest()[:20]
+
+
+def load_status(path: Path) -> dict[str, dict[str, Any]]:
+    """Finished items by id (the last line of an id wins); a torn last line is ignored."""
+    done: dict[str, dict[str, Any]] = {}
+    if not path.is_file():
+        return done
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(record, dict) and isinstance(record.get("id"), str):
+            done[record["id"]] = record
+    return done
+
+
+def _append_status(path: Path, record: dict[str, Any], lock: threading.Lock) -> None:
+    line = json.dumps(record, sort_keys=True) + "\n"
+    with lock, path.open("a", encoding="utf-8") as fh:
+        fh.write(line)
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+@dataclass
+class BatchSummary:
+    """What a batch did; `to_json` is summary.json (the LLM totals are added under "llm")."""
+
+    items: int = 0
+    passed: int = 0
+    failed: int = 0
+    errors: int = 0
+    skipped: int = 0
+    rounds: list[int] = field(default_factory=list)
+    failure_modes: dict[str, int] = field(default_factory=dict)
+    llm_calls: int = 0
+    tokens: dict[str, int] = field(default_factory=dict)
+    seconds: float = 0.0
+    results: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def add(self, item_id: str, result: dict[str, Any], skipped: bool) -> None:
+        """Count one finished item from its result.json."""
+        self.results[item_id] = result
+        status = result.get("status")
+        self.passed += status == Status.PASSED.value
+        self.failed += status == Status.FAILED.value
+        self.errors += status == Status.ERROR.value
+        self.skipped += skipped
+        if result.get("rounds"):
+            self.rounds.append(int(result["rounds"]))
+        self.failure_modes = add_counts(self.failure_modes, result.get("failure_modes", {}))
+        self.llm_calls += int(result.get("llm_calls", 0))
+        self.tokens = add_counts(self.tokens, result.get("tokens", {}))
+
+    def to_json(self) -> dict[str, Any]:
+        """Pass rate, mean rounds, failure modes, calls, tokens and each item's status."""
+        return {
+            "items": self.items,
+            "passed": self.passed,
+            "failed": self.failed,
+            "errors": self.errors,
+            "skipped": self.skipped,
+            "pass_rate": round(self.passed / self.items, 4) if self.items else 0.0,
+            "mean_rounds": round(sum(self.rounds) / len(self.rounds), 4) if self.rounds else 0.0,
+            "failure_modes": self.failure_modes,
+            "llm_calls": self.llm_calls,
+            "tokens": self.tokens,
+            "seconds": round(self.seconds, 3),
+            "status": {k: self.results[k].get("status") for k in sorted(self.results)},
+        }
+
+
+def item_folder(out: Path, item_id: str, status: str) -> Path:
+    """Where a finished item lives: domains/ when it passed, failed/ otherwise."""
+    return out / (DOMAINS_DIR if status == Status.PASSED.value else FAILED_DIR) / item_id
+
+
+def _place(work: Path, out: Path, item_id: str, status: str) -> Path:
+    """Move a finished item folder into place, replacing an older one (atomic rename)."""
+    for old in (item_folder(out, item_id, "passed"), item_folder(out, item_id, "failed")):
+        if old.exists():
+            shutil.rmtree(old)
+    dest = item_folder(out, item_id, status)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    os.replace(work, dest)
+    return dest
+
+
+class _Batch:
+    """One run over a manifest: shared client, status file and progress counts."""
+
+    def __init__(
+        self,
+        items: list[ManifestItem],
+        out: Path,
+        config: PretrainConfig,
+        client: LLMClient,
+        progress: ProgressCallback | None,
+    ) -> None:
+        self.items = items
+        self.out = out
+        self.config = config
+        self.client = client
+        self.progress = progress
+        self.lock = threading.Lock()
+        self.status_lock = threading.Lock()
+        self.counts = {"passed": 0, "failed": 0, "error": 0, "running": 0}
+        self.done = 0
+        self.summary = BatchSummary(items=len(items))
+
+    def report(self) -> None:
+        if self.progress is None:
+            return
+        with self.lock:
+            c = dict(self.counts)
+            done = self.done
+        label = f"passed {c['passed']} · failed {c['failed'] + c['error']} · running {c['running']}"
+        self.progress(label, done, len(self.items))
+
+    def finish(self, item_id: str, result: dict[str, Any], skipped: bool) -> None:
+        with self.lock:
+            status = str(result.get("status"))
+            self.counts[status if status in self.counts else "error"] += 1
+            self.done += 1
+            self.summary.add(item_id, result, skipped)
+        self.report()
+
+    def demonstration(self, item: ManifestItem) -> Demonstration:
+        frames = keyframes_for(item, self.out / KEYFRAMES_DIR)
+        return Demonstration(item.id, item.instruction, frames)
+
+    def run_item(self, item: ManifestItem, key: str) -> None:
+        with self.lock:
+            self.counts["running"] += 1
+        self.report()
+        try:
+            try:
+                demo = self.demonstration(item)
+            except InputError as exc:
+                result = PretrainResult(item.id, item.instruction, Status.ERROR, error=str(exc))
+            else:
+                result = learn_atomic_domain(demo, self.client, self.config)
+            work = self.out / WORK_DIR / item.id
+            if work.exists():
+                shutil.rmtree(work)
+            write_result(result, work)
+            dest = _place(work, self.out, item.id, result.status.value)
+            record = {
+                "id": item.id,
+                "key": key,
+                "status": result.status.value,
+                "folder": str(dest.relative_to(self.out)),
+            }
+            _append_status(self.out / STATUS_FILE, record, self.status_lock)
+        finally:
+            with self.lock:
+                self.counts["running"] -= 1
+        self.finish(item.id, result.to_json(), skipped=False)
+
+
+def _resumed(out: Path, record: dict[str, Any]) -> dict[str, Any] | None:
+    """The result.json of an item finished earlier, or None when its folder is gone."""
+    path = out / str(record.get("folder", "")) / RESULT_FILE
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def pretrain_batch(
+    manifest: str | Path,
+    out: str | Path,
+    config: PretrainConfig | None = None,
+    client: LLMClient | None = None,
+    *,
+    workers: int = 1,
+    force: bool = False,
+    progress: ProgressCallback | None = None,
+) -> BatchSummary:
+    """Learn an atomic domain for every item of `manifest` into `out`; resumable.
+
+    Workers are threads sharing `client`, so they share its concurrency and rate limits.
+    Items finished by an earlier run with the same settings are skipped without any request.
+    """
+    if workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
+    config = config or PretrainConfig()
+    items = read_manifest(manifest)
+    root = Path(out)
+    if root.exists() and not root.is_dir():
+        raise InputError(f"{root}: exists and is not a folder")
+    root.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(root / WORK_DIR, ignore_errors=True)  # cut-off items of a killed run
+    own = client is None
+    client = client or LLMClient(run_dir=root)
+    model = client.config.model
+    atomic_write_json(root / CONFIG_FILE, {"pretrain": config.to_json(), "model": model})
+    started = time.monotonic()
+    batch = _Batch(items, root, config, client, progress)
+    status = {} if force else load_status(root / STATUS_FILE)
+    todo: list[tuple[ManifestItem, str]] = []
+    for item in items:
+        key = item_key(item, config, model)
+        record = status.get(item.id)
+        earlier = _resumed(root, record) if record and record.get("key") == key else None
+        if earlier is not None:
+            batch.finish(item.id, earlier, skipped=True)
+        else:
+            todo.append((item, key))
+    batch.report()
+    try:
+        if workers == 1:
+            for item, key in todo:
+                batch.run_item(item, key)
+        else:
+            with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pretrain") as pool:
+                for future in [pool.submit(batch.run_item, i, k) for i, k in todo]:
+                    future.result()
+    finally:
+        shutil.rmtree(root / WORK_DIR, ignore_errors=True)
+    summary = batch.summary
+    summary.seconds = time.monotonic() - started
+    atomic_write_json(root / SUMMARY_FILE, summary.to_json())
+    if own:
+        client.write_summary(root / SUMMARY_FILE)
+        client.close()
+    return summary

@@ -1,0 +1,132 @@
+"""CLI commands of pretraining: `unidomain pretrain` and `unidomain unify`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from unidomain.pretrain.config import PretrainConfig
+
+_DEFAULTS = PretrainConfig()
+
+
+def _paragraphs(text: str) -> str:
+    """Help text with each paragraph on one line (the terminal wraps it)."""
+    return "\n\n".join(" ".join(p.split()) for p in text.strip().split("\n\n"))
+
+
+LLM_HELP = "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH); see `llm ask`."
+
+PRETRAIN_HELP = """Learn one atomic domain per demonstration of a manifest, in a closed loop.
+
+MANIFEST is JSON or JSONL of {id, instruction, path}; a path (relative to the manifest) is a
+video, a GIF, a frame folder, a LeRobot episode, or a folder of keyframes already extracted.
+
+Writes DIR/domains/<id>/ for each passed demonstration (domain.pddl, domain.meta.json,
+instruction.txt, tests/, trace.jsonl, result.json; `unidomain fuse DIR/domains/*` reads it),
+DIR/failed/<id>/ for the others, DIR/status.jsonl, DIR/summary.json and DIR/config.json.
+A rerun skips finished items without any model request.
+
+Exit codes: 0 every item passed; 1 some item failed or had an error; 2 bad input or
+configuration.
+"""
+
+UNIFY_HELP = """Unify the passing atomic domains of DIR into one domain.
+
+DIR is a pretraining output folder (its domains/) or any folder of atomic domain folders
+(e.g. data/atomic); folders whose result.json says failed or error are left out. Identical
+nodes are merged (same name, arity and types; operators equal up to parameter renaming) and
+provenance is kept. Writes OUT/domain.pddl, OUT/domain.meta.json and OUT/stats.json: the
+knowledge-graph statistics of `unidomain graph` plus the distribution of operator verbs.
+
+Exit codes: 0 done; 2 bad input (no atomic domain, unreadable domain).
+"""
+
+
+def pretrain(
+    manifest: Path = typer.Argument(..., help="JSON/JSONL manifest of {id, instruction, path}."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder DIR."),
+    workers: int = typer.Option(1, "--workers", "-j", min=1, help="Items learned at once."),
+    rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
+    tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
+    theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
+    vision: bool = typer.Option(
+        _DEFAULTS.vision, "--vision/--no-vision", help="Send keyframe images (off: step index)."
+    ),
+    revision: bool = typer.Option(_DEFAULTS.revision, "--revision/--no-revision"),
+    solvability: bool = typer.Option(_DEFAULTS.solvability, "--solvability/--no-solvability"),
+    verification: bool = typer.Option(_DEFAULTS.verification, "--verification/--no-verification"),
+    closed_loop: bool = typer.Option(
+        _DEFAULTS.closed_loop, "--closed-loop/--no-closed-loop", help="Off: one round."
+    ),
+    planner_time: float = typer.Option(
+        _DEFAULTS.planner_time_s, "--planner-time", help="Planner CPU seconds per test."
+    ),
+    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
+    config_file: Path | None = typer.Option(None, "--config", help="TOML settings file."),
+    force: bool = typer.Option(False, "--force", help="Redo items finished earlier."),
+    json_out: bool = typer.Option(False, "--json", help="Print summary.json."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress."),
+) -> None:
+    """Learn atomic domains from demonstrations (see the help text above)."""
+    from unidomain.console import EXIT_FAILED, print_json, progress
+    from unidomain.llm.client import LLMClient
+    from unidomain.pretrain.batch import pretrain_batch
+
+    config = PretrainConfig(
+        rounds=rounds,
+        tests=tests,
+        theta=theta,
+        vision=vision,
+        revision=revision,
+        solvability=solvability,
+        verification=verification,
+        closed_loop=closed_loop,
+        planner_time_s=planner_time,
+    )
+    client = LLMClient.from_config(config_file, spec=llm, run_dir=out)
+    try:
+        with progress("pretrain", enabled=not quiet) as callback:
+            summary = pretrain_batch(
+                manifest, out, config, client, workers=workers, force=force, progress=callback
+            )
+        client.write_summary(out / "summary.json")
+    finally:
+        client.close()
+    data = summary.to_json()
+    if json_out:
+        print_json(data)
+    else:
+        typer.echo(
+            f"{summary.passed} passed, {summary.failed} failed, {summary.errors} errors "
+            f"of {summary.items} ({summary.skipped} from an earlier run); {out}/domains"
+        )
+    if summary.passed != summary.items:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def unify(
+    folder: Path = typer.Argument(..., help="Pretraining output or a folder of atomic domains."),
+    out: Path = typer.Option(..., "-o", "--out", help="Output folder of the unified domain."),
+    name: str = typer.Option("unified", "--name", help="Name of the unified domain."),
+    json_out: bool = typer.Option(False, "--json", help="Print the statistics as JSON."),
+) -> None:
+    """Unify passing atomic domains (see the help text above)."""
+    from unidomain.console import print_json
+    from unidomain.pretrain.unify import unify_folder
+
+    stats = unify_folder(folder, out, name)
+    if json_out:
+        print_json(stats)
+    else:
+        typer.echo(
+            f"{stats['atomic_domains']} atomic domains -> {stats['predicates']} predicates, "
+            f"{stats['operators']} operators, {stats['causal_edges']} causal edges; {out}"
+        )
+
+
+def register(app: typer.Typer) -> None:
+    """Add `pretrain` and `unify` to the CLI."""
+    app.command("pretrain", help=_paragraphs(PRETRAIN_HELP))(pretrain)
+    app.command("unify", help=_paragraphs(UNIFY_HELP))(unify)
