@@ -89,12 +89,12 @@ def _rows(path: Path) -> list[Any]:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
-    rows = data.get("items") if isinstance(data, dict) else data
-    if not isinstance(rows, list):
+    found = data.get("items") if isinstance(data, dict) else data
+    if not isinstance(found, list):
         raise InputError(
             f'{path}: a manifest is a list of {{id, instruction, path}} or {{"items"}}'
         )
-    return rows
+    return found
 
 
 def read_manifest(path: str | Path) -> list[ManifestItem]:
