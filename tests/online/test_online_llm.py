@@ -27,6 +27,7 @@ from online_testutil import (
 from test_online_oracle import JSON_KEYS
 
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
+from unidomain.llm.scripted import Reply
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl import read_domain, read_problem
 from unidomain.planner import solve
@@ -194,3 +195,61 @@ def test_unusable_answers_give_invalid_problem(
     assert result.status is TaskStatus.INVALID_PROBLEM
     assert result.llm_calls == 3 and len(result.repairs) == 1
     assert "no PDDL (define (problem" in result.reason
+
+
+def test_demo_with_an_llm_runs_the_full_pipeline(
+    grounding_server: FakeOpenAIServer,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    script(grounding_server, DEMO_PASS1, DEMO_PASS2)
+    out = tmp_path / "demo"
+    code, stdout, stderr = call_cli(
+        ["demo", "-o", str(out), "--json"],
+        monkeypatch,
+        capsys,
+        OPENAI_BASE_URL=grounding_server.base_url,
+        UNIDOMAIN_CACHE_DIR=str(tmp_path / "cache"),
+    )
+    assert code == 0, stderr
+    data = json.loads(stdout)
+    assert data["mode"] == "llm" and data["valid"] is True and data["llm_calls"] == 2
+    assert data["cost"] == optimal_cost(META / "domain.pddl", DEMO / "problem.pddl")
+    assert [r.prompt_id for r in grounding_server.chat_requests] == [
+        "demo_corn_towel/pass1",
+        "demo_corn_towel/pass2",
+    ]
+    assert "image_url" in json.dumps(grounding_server.chat_requests[0].messages)
+    assert Path(data["report"]).is_file()
+
+
+def test_plan_batch_with_llm_failure_is_retried_on_rerun(
+    grounding_server: FakeOpenAIServer,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    manifest = tmp_path / "manifest.json"
+    items = [{"id": "corn", "instruction": INSTRUCTION, "path": str(DEMO)}]
+    manifest.write_text(json.dumps(items))
+    env = {
+        "OPENAI_BASE_URL": grounding_server.base_url,
+        "UNIDOMAIN_CACHE_DIR": str(tmp_path / "cache"),
+        "UNIDOMAIN_LLM_MAX_ATTEMPTS": "1",
+    }
+    args = ["plan-batch", str(manifest), str(META), "-o", str(tmp_path / "b"), "--json"]
+    grounding_server.add(Reply.error(400, "model not loaded"), stage="grounding")
+    code, stdout, _ = call_cli(args, monkeypatch, capsys, **env)
+    assert code == 1
+    (first,) = json.loads(stdout)
+    assert first["status"] == "failed" and "model not loaded" in first["error"]
+    script(grounding_server, DEMO_PASS1, DEMO_PASS2)
+    code, stdout, _ = call_cli(args, monkeypatch, capsys, **env)
+    assert code == 0
+    (second,) = json.loads(stdout)
+    assert second["status"] == "solved" and second["skipped"] is False
+    assert second["llm_calls"] == 2
+    code, stdout, _ = call_cli(args, monkeypatch, capsys, **env)
+    assert code == 0 and json.loads(stdout)[0]["skipped"] is True
+    assert len(grounding_server.chat_requests) == 3

@@ -171,7 +171,8 @@ def plan_batch(
             )
             record.update(result.to_json())
         except UnidomainError as exc:
-            record.update({"status": "input_error", "error": str(exc)})
+            # Not finished: a rerun tries this item again (a model call may have failed).
+            record.update({"status": "failed", "error": str(exc), "finished": False})
         _append(status_path, record)
         records.append({**record, "skipped": False})
     report("done", len(items), len(items))
