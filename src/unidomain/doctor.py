@@ -85,30 +85,34 @@ def collect(ping: bool = False) -> dict[str, Any]:
     return report
 
 
+def doctor(
+    json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+    ping: bool = typer.Option(False, "--ping", help="Also contact configured services."),
+) -> None:
+    """Report what is installed and configured (never prints API keys).
+
+    Exit codes: 0 always (a broken component is reported in its section).
+    """
+    from unidomain.console import print_json
+
+    report = collect(ping=ping)
+    if json_out:
+        print_json(report)
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    console.print(f"unidomain {report['unidomain']}  python {report['python']}")
+    for name, value in report.items():
+        if not isinstance(value, dict):
+            continue
+        table = Table(title=name, show_header=False, title_justify="left")
+        for key, val in value.items():
+            table.add_row(str(key), "-" if val is None else str(val))
+        console.print(table)
+
+
 def register(app: typer.Typer) -> None:
     """Add the `doctor` command to the CLI."""
-
-    @app.command()
-    def doctor(
-        json_out: bool = typer.Option(False, "--json", help="Print the report as JSON."),
-        ping: bool = typer.Option(False, "--ping", help="Also contact configured services."),
-    ) -> None:
-        """Report what is installed and configured (never prints API keys)."""
-        from unidomain.console import print_json
-
-        report = collect(ping=ping)
-        if json_out:
-            print_json(report)
-            return
-        from rich.console import Console
-        from rich.table import Table
-
-        console = Console()
-        console.print(f"unidomain {report['unidomain']}  python {report['python']}")
-        for name, value in report.items():
-            if not isinstance(value, dict):
-                continue
-            table = Table(title=name, show_header=False, title_justify="left")
-            for key, val in value.items():
-                table.add_row(str(key), "-" if val is None else str(val))
-            console.print(table)
+    app.command()(doctor)

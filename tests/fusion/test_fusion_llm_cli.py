@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from fusion_testutil import ROOT, atomic
 
+from unidomain.bench.ablations import one_shot
 from unidomain.errors import InputError
-from unidomain.fusion.ablations import one_shot
 from unidomain.fusion.grouping import HeuristicGrouper
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors

@@ -23,8 +23,6 @@ from unidomain.pddl.model import Domain, Operator
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
 
-ANNOTATORS = ("heuristic", "llm")
-
 
 class Source(str, enum.Enum):
     """Where an item's annotation came from."""

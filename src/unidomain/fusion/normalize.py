@@ -413,7 +413,3 @@ def humanize(name: str) -> str:
     """A name as words for embedding: `robotHandEmpty` -> `robot hand empty`."""
     return " ".join(raw_tokens(name)) or name
 
-
-def canonical_spelling(name: str) -> str:
-    """snake_case spelling of a name (`OnTable` -> `on_table`)."""
-    return "_".join(raw_tokens(name)) or name

@@ -84,9 +84,6 @@ def rename_problem(problem: Problem, renames: Renames) -> Problem:
     )
 
 
-def permuted(pred: Predicate, order: tuple[int, ...]) -> Predicate:
-    """A predicate declaration with its parameters reordered: new[i] = old[order[i]]."""
-    return Predicate(pred.name, tuple(pred.params[i] for i in order), pred.pos)
 
 
 def merged_declaration(

@@ -8,28 +8,27 @@ registry, and every configuration error is raised before any domain is read or a
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from unidomain.bench.ablations import naive_union, no_fusion, one_shot
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import DomainMeta, write_meta
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
-from unidomain.fusion.ablations import naive_union, no_fusion, one_shot
 from unidomain.fusion.atomic import AtomicDomain, load_all
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
 from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.tree import TreeConfig, TreeNode, fuse_tree
 from unidomain.pddl.model import Domain
+from unidomain.pddl.names import is_pddl_name
 from unidomain.pddl.writer import write_domain
 from unidomain.registry import lookup
 
 ANNOTATION_FILE = "annotation.json"
-_PDDL_NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
 
 
 @dataclass(frozen=True)
@@ -239,7 +238,7 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
     fc = config.fusion
     if not (0.0 <= fc.tau_predicates <= 1.0 and 0.0 <= fc.tau_operators <= 1.0):
         raise InputError("--tau-p and --tau-o must be between 0 and 1")
-    if not _PDDL_NAME.match(config.name):
+    if not is_pddl_name(config.name):
         raise InputError(
             f"--name {config.name!r}: a domain name must be a PDDL name (a lowercase letter, "
             "then letters, digits, '_' or '-')"

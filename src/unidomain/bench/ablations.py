@@ -1,4 +1,4 @@
-"""Ablations of fusion: no fusion (closest atomic domain), naive union, one-shot LLM merge."""
+"""Fusion ablations (the paper's): no fusion, naive union, one-shot LLM merge."""
 
 from __future__ import annotations
 
@@ -18,8 +18,6 @@ from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain
 from unidomain.pretrain.unify import unify
 from unidomain.prompts import load_prompt
-
-MODES = ("tree", "none", "union", "oneshot")
 
 
 class TextLLM(Protocol):

@@ -1,0 +1,1 @@
+"""Evaluation: benchmark suite, reference worlds, metrics, baselines and ablations."""
