@@ -137,6 +137,7 @@ class _State:
     model: str
     api_key: str | None
     accept_response_format: bool
+    latency_s: float = 0.0  # added to every chat answer (benchmarks: a model's fixed latency)
     requests: list[SeenRequest] = field(default_factory=list)
     shape_errors: list[str] = field(default_factory=list)
     in_flight: int = 0
@@ -279,8 +280,9 @@ class _Handler(BaseHTTPRequestHandler):
         self._serve(reply, body)
 
     def _serve(self, reply: Reply, body: dict[str, Any]) -> None:
-        if reply.delay_s:
-            time.sleep(reply.delay_s)
+        wait = reply.delay_s + self.server.state.latency_s
+        if wait:
+            time.sleep(wait)
         if reply.drop:
             self.close_connection = True
             return
@@ -340,8 +342,9 @@ class FakeOpenAIServer:
         model: str = "fake-model",
         api_key: str | None = None,
         accept_response_format: bool = True,
+        latency_s: float = 0.0,
     ) -> None:
-        self._state = _State(script or Script(), model, api_key, accept_response_format)
+        self._state = _State(script or Script(), model, api_key, accept_response_format, latency_s)
         self._server: _Server | None = None
         self._thread: threading.Thread | None = None
 
@@ -482,6 +485,9 @@ def main(argv: list[str] | None = None) -> None:
         help="answer every request not covered by the script with this text",
     )
     parser.add_argument("--model", default="fake-model", help="model id to report")
+    parser.add_argument(
+        "--latency", type=float, default=0.0, help="seconds added to every answer (default 0)"
+    )
     args = parser.parse_args(argv)
     try:
         script = Script.load(args.script) if args.script else Script()
@@ -491,7 +497,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.reply is not None:
         script.add(args.reply, repeat_last=True)
     server = _Server(("127.0.0.1", args.port), _Handler)
-    server.state = _State(script, args.model, None, True)
+    server.state = _State(script, args.model, None, True, args.latency)
     print(f"http://127.0.0.1:{server.server_address[1]}/v1", flush=True)
     try:
         server.serve_forever(poll_interval=0.2)
