@@ -136,7 +136,8 @@ def test_graph_json_and_html(tmp_path: Path) -> None:
 
 def test_fmt_check_and_in_place(tmp_path: Path) -> None:
     src = tmp_path / "d.pddl"
-    src.write_text((EX / "blocks" / "domain.pddl").read_text())
+    # The shipped example is canonical; indent it differently to have something to format.
+    src.write_text((EX / "blocks" / "domain.pddl").read_text().replace("\n  ", "\n   "))
     assert run("fmt", "--check", str(src)).returncode == 1
     assert run("fmt", "-i", str(src)).returncode == 0
     assert run("fmt", "--check", str(src)).returncode == 0

@@ -1,26 +1,54 @@
 ; Blocks world with a single robot arm (four operators).
 (define (domain blocks)
   (:requirements :strips :typing)
-  (:types block)
+  (:types
+    block)
   (:predicates
-    (on ?x - block ?y - block)
-    (ontable ?x - block)
     (clear ?x - block)
     (handempty)
-    (holding ?x - block))
+    (holding ?x - block)
+    (on ?x ?y - block)
+    (ontable ?x - block))
   (:action pick-up
     :parameters (?x - block)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+    :precondition (and
+      (clear ?x)
+      (handempty)
+      (ontable ?x))
+    :effect (and
+      (not (clear ?x))
+      (not (handempty))
+      (holding ?x)
+      (not (ontable ?x))))
   (:action put-down
     :parameters (?x - block)
-    :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
+    :precondition (and
+      (holding ?x))
+    :effect (and
+      (clear ?x)
+      (handempty)
+      (not (holding ?x))
+      (ontable ?x)))
   (:action stack
-    :parameters (?x - block ?y - block)
-    :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
+    :parameters (?x ?y - block)
+    :precondition (and
+      (clear ?y)
+      (holding ?x))
+    :effect (and
+      (clear ?x)
+      (not (clear ?y))
+      (handempty)
+      (not (holding ?x))
+      (on ?x ?y)))
   (:action unstack
-    :parameters (?x - block ?y - block)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
+    :parameters (?x ?y - block)
+    :precondition (and
+      (clear ?x)
+      (handempty)
+      (on ?x ?y))
+    :effect (and
+      (not (clear ?x))
+      (clear ?y)
+      (not (handempty))
+      (holding ?x)
+      (not (on ?x ?y)))))

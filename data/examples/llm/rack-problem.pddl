@@ -1,5 +1,14 @@
 (define (problem bowl-to-table)
   (:domain rack_bowl)
-  (:objects arm - robot bowl - object rack1 - rack table1 - table)
-  (:init (hand_free arm) (on_rack bowl rack1) (clear_surface table1))
-  (:goal (and (on_table bowl table1) (hand_free arm))))
+  (:objects
+    rack1 - rack
+    arm - robot
+    table1 - table
+    bowl)
+  (:init
+    (clear_surface table1)
+    (hand_free arm)
+    (on_rack bowl rack1))
+  (:goal (and
+    (hand_free arm)
+    (on_table bowl table1))))

@@ -3,7 +3,8 @@
 - `check_files(domain, problem, plan)`: read, check and validate; a `CheckReport` with the
   diagnostics, the plan's validation, the summary line and the exit code. Unreadable files are
   diagnostics too (code `unreadable`, exit code 2), so `--json` always prints one object.
-- `format_file(path)`: the canonical text of a domain or problem file (`FormatResult`);
+- `format_file(path)`: the canonical text of a domain or problem file (`FormatResult`), with
+  the comment lines at its top kept;
   `format_files(paths, in_place=True)` rewrites them atomically, checking first that every
   file can be written.
 - `graph_files(domains, html=..., graphml=..., export_json=...)`: the knowledge-graph counts;
@@ -198,9 +199,25 @@ def format_text(text: str, file: str | None = None, lenient: bool = True) -> str
     if res.model is None or has_errors(res.diagnostics):
         errors = [d for d in res.diagnostics if d.is_error]
         raise PDDLError(str(errors[0]) if errors else f"{file}: cannot read", res.diagnostics)
-    if isinstance(res.model, Domain):
-        return write_domain(res.model)
-    return write_problem(res.model)
+    body = write_domain(res.model) if isinstance(res.model, Domain) else write_problem(res.model)
+    return leading_comments(text) + body
+
+
+def leading_comments(text: str) -> str:
+    """The comment lines at the top of `text` (before anything else), which `fmt` keeps;
+    blank lines between them are kept, trailing white space and a BOM are not."""
+    kept: list[str] = []
+    for line in text.removeprefix("\ufeff").splitlines():
+        stripped = line.strip()
+        if stripped.startswith(";"):
+            kept.append(stripped)
+        elif stripped:
+            break
+        elif kept:
+            kept.append("")
+    while kept and not kept[-1]:
+        kept.pop()
+    return "".join(line + "\n" for line in kept)
 
 
 def format_file(path: str | Path, lenient: bool = True) -> FormatResult:
