@@ -167,6 +167,12 @@ def run_pipeline(mode: str, video: Path, scratch: Path) -> dict[str, Any]:
     }
 
 
+def ratio(value: float, width: int, digits: int) -> str:
+    """`value` as `1.5x` right-aligned in `width` characters; `-` when not measured (NaN)."""
+    text = "-" if value != value else f"{value:.{digits}f}x"
+    return f"{text:>{width}}"
+
+
 def bench_file(
     label: str, video: Path, scratch: Path, repeats: int, modes: tuple[str, ...]
 ) -> dict[str, dict[str, Any]]:
@@ -207,10 +213,13 @@ def bench_file(
             else ""
         )
         print(
-            f"  {mode:<9} {run['seconds']:7.2f} {fps:9.0f} {vs_jpeg:7.1f}x {vs_dec:9.2f}x"
-            f" {run['cpu']:7.2f} {cpu_jpeg:7.1f}x {cpu_dec:9.2f}x"
+            f"  {mode:<9} {run['seconds']:7.2f} {fps:9.0f} {ratio(vs_jpeg, 8, 1)} "
+            f"{ratio(vs_dec, 10, 2)} {run['cpu']:7.2f} {ratio(cpu_jpeg, 8, 1)} "
+            f"{ratio(cpu_dec, 10, 2)}"
             f" {run['peak'] / 2**20:7.0f}MB{extra}"
         )
+    if "jpeg" not in best:
+        print("  (jpeg row skipped: no ffmpeg CLI; targets against it not checked)")
     if "jpeg" in best and "ours" in best:
         ours = np.array(best["ours"]["energies"], dtype=np.float64)
         jpeg = np.array(best["jpeg"]["energies"], dtype=np.float64)
@@ -253,12 +262,17 @@ def main() -> None:
     if args.child:
         print(json.dumps(child(*args.child)))
         return
-    if shutil.which("ffmpeg") is None:
-        raise SystemExit("the JPEG pipeline needs the ffmpeg CLI (apt-get install -y ffmpeg)")
-    version = subprocess.run(["ffmpeg", "-version"], capture_output=True, text=True).stdout
-    print(
-        f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.1f}, {version.splitlines()[0]}"
-    )
+    has_ffmpeg = shutil.which("ffmpeg") is not None
+    if has_ffmpeg:
+        version = subprocess.run(["ffmpeg", "-version"], capture_output=True, text=True).stdout
+        tool = version.splitlines()[0] if version else "ffmpeg"
+    else:
+        tool = "no ffmpeg CLI"
+        print(
+            "skipping the jpeg row: it needs the ffmpeg CLI on PATH (apt-get install -y ffmpeg); "
+            "the other rows run without it, and their 'vs jpeg' columns stay empty"
+        )
+    print(f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.1f}, {tool}")
     print(
         "wall = elapsed time of the work (best of the repeats); CPU = user+system time of all "
         "its threads (less sensitive to other load on the machine)"
@@ -271,7 +285,9 @@ def main() -> None:
         generate(high, args.frames, crf=12, noise=6.0)  # about 20 Mbit/s
         generate(long, 3 * args.frames, crf=18, noise=3.0)
         print(f"generated videos in {time.perf_counter() - t:.0f} s")
-        modes = ("jpeg", "decode", "ours", "ours+io")
+        modes = (
+            ("jpeg", "decode", "ours", "ours+io") if has_ffmpeg else ("decode", "ours", "ours+io")
+        )
         bench_file("low bitrate", low, scratch, args.repeats, modes)
         bench_file("high bitrate", high, scratch, args.repeats, modes)
         best_long = bench_file("low bitrate, 3x longer", long, scratch, 1, ("decode", "ours"))

@@ -22,15 +22,26 @@ FIXTURES = ROOT / "tests" / "fixtures" / "keyframes"
 def naive_keyframes(energies: Sequence[int], window: int, min_spacing: int = 0) -> list[int]:
     """The rule written as plainly as possible (quadratic, no cleverness) to compare against."""
     e = list(energies)
-    n = len(e)
-    if n == 0:
+    if not e:
         return []
+    reps = _plateau_representatives(e, _naive_candidates(e, window))
+    return _naive_spacing(reps, len(e), min_spacing)
+
+
+def _naive_candidates(e: list[int], window: int) -> list[int]:
+    """Frames that are the max or min of their window, plus both ends."""
+    n = len(e)
     candidates = []
     for t in range(n):
-        lo, hi = max(0, t - window), min(n - 1, t + window)
-        span = e[lo : hi + 1]
+        span = e[max(0, t - window) : min(n - 1, t + window) + 1]
         if t in (0, n - 1) or e[t] == max(span) or e[t] == min(span):
             candidates.append(t)
+    return candidates
+
+
+def _plateau_representatives(e: list[int], candidates: list[int]) -> list[int]:
+    """One frame per run of consecutive equal-energy candidates."""
+    n = len(e)
     runs: list[list[int]] = []
     for t in candidates:
         if runs and runs[-1][-1] == t - 1 and e[t - 1] == e[t]:
@@ -46,6 +57,11 @@ def naive_keyframes(energies: Sequence[int], window: int, min_spacing: int = 0) 
             reps.extend([0, n - 1])
         else:
             reps.append(first)
+    return reps
+
+
+def _naive_spacing(reps: list[int], n: int, min_spacing: int) -> list[int]:
+    """Greedy minimum spacing from the start; the last frame replaces a too-close predecessor."""
     if min_spacing <= 1:
         return reps
     kept = [reps[0]]
