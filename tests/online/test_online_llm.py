@@ -253,3 +253,29 @@ def test_plan_batch_with_llm_failure_is_retried_on_rerun(
     code, stdout, _ = call_cli(args, monkeypatch, capsys, **env)
     assert code == 0 and json.loads(stdout)[0]["skipped"] is True
     assert len(grounding_server.chat_requests) == 3
+
+
+def test_broken_pass2_falls_back_to_the_checked_pass1_problem(
+    grounding_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    broken = DEMO_PASS2.replace("(dirty table)", "(dirty table kitchen)")
+    script(grounding_server, DEMO_PASS1, broken, broken)
+    with client_for(grounding_server, tmp_path / "cache") as client:
+        result = plan_task(TaskInput(META, INSTRUCTION), client=client)
+    assert result.status is TaskStatus.SOLVED and result.llm_calls == 3
+    assert result.repairs[0].after == "pass2"
+    assert any("'dirty' takes 1 arguments" in d for d in result.repairs[0].details)
+    assert "pass-1 problem is used" in result.reason
+
+
+def test_folder_without_metadata_plans_with_unannotated_skills(tmp_path: Path) -> None:
+    from unidomain.domains import write_domain_folder
+
+    gold = VILAIN_BW / "problems" / "problem1.pddl"
+    if not gold.is_file():
+        pytest.skip("ViLaIn data not found")
+    folder = write_domain_folder(tmp_path / "bw", read_domain(VILAIN_BW / "domain.pddl"))
+    result = plan_task(TaskInput(folder, BLOCKS_INSTRUCTION, problem=gold))
+    assert result.status is TaskStatus.SOLVED
+    assert result.cost == optimal_cost(folder / "domain.pddl", gold)
+    assert result.skills[0].verb is None and result.skills[0].words.startswith("pick up ")

@@ -261,7 +261,7 @@ class _Run:
         ans1, diags1, msgs = self.grounded(msgs, "pass1", full)
         p0 = ans1.problem
         usable0 = p0 if p0 is not None and not has_errors(diags1) else None
-        compact = self.filtered(p0) if p0 is not None else full
+        compact = self.filtered(p0)
         if not self.config.two_pass:
             self.result.diagnostics = diags1
             return usable0, compact, msgs
@@ -278,8 +278,15 @@ class _Run:
             return usable0, compact, msgs
         return None, compact, msgs
 
-    def filtered(self, problem: Problem) -> Domain:
-        if self.config.filtering:
+    def filtered(self, problem: Problem | None) -> Domain:
+        """The compact domain for `problem` (the full domain when there is no problem)."""
+        if problem is None:
+            full = self.folder.domain
+            compact, record = (
+                full,
+                Filtering((), (), (), tuple(sorted(full.operators)), len(full.operators)),
+            )
+        elif self.config.filtering:
             compact, record = filter_domain(self.folder.domain, problem)
         else:
             compact, record = no_filtering(self.folder.domain, problem)
