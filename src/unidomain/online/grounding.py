@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -67,7 +68,8 @@ def predicates_text(domain: Domain, meta: DomainMeta | None, grouping: bool) -> 
 def operators_text(domain: Domain) -> str:
     """Every action of the domain as canonical PDDL."""
     return "\n".join(
-        operator_text(domain.operators[n], domain.typed).strip() for n in sorted(domain.operators)
+        textwrap.dedent(operator_text(domain.operators[n], domain.typed))
+        for n in sorted(domain.operators)
     )
 
 
