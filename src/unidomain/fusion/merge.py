@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
@@ -20,6 +21,7 @@ from unidomain.fusion.judges import (
 from unidomain.fusion.normalize import NameKey, name_key, raw_tokens
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
+    Candidate,
     Rename,
     candidate_pairs,
     merged_declaration,
@@ -162,8 +164,272 @@ def _skills(meta: DomainMeta) -> dict[str, Skill | None]:
     return {n: info.skill for n, info in meta.operators.items()}
 
 
-def _decision_json(kind: str, left: str, right: str, sim: float, d: Decision) -> dict[str, Any]:
+def _decision_json(left: str, right: str, sim: float, d: Decision) -> dict[str, Any]:
     return {"left": left, "right": right, "similarity": round(sim, 4), **d.to_json()}
+
+
+@dataclass(frozen=True)
+class _Pair:
+    """The two domains being fused and what every step of the fusion shares."""
+
+    left: FusedDomain
+    right: FusedDomain
+    judge: Judge
+    embedder: Embedder
+    config: FusionConfig
+    types: TypeSystem
+    vocab: frozenset[str]
+    report: NodeReport
+
+
+@dataclass(frozen=True)
+class _Match:
+    """A candidate pair the judge merged: left name, right name and the decision."""
+
+    left: str
+    right: str
+    decision: Decision
+
+
+@dataclass(frozen=True)
+class _OperatorMatch(_Match):
+    """A merged operator pair, with the right operator aligned to the left one."""
+
+    aligned: Operator
+    mapping: dict[str, str]  # right parameter -> merged parameter (for the right skill)
+
+
+_MatchT = TypeVar("_MatchT", bound=_Match)
+
+
+@dataclass
+class _Matching(Generic[_MatchT]):
+    """The one-to-one merges of a step and the final name of every item of both sides."""
+
+    matches: list[_MatchT]
+    final: dict[str, str]  # "m:<left>", "l:<name>", "r:<name>" -> final name
+
+    def kept(self, side: str, names: Iterable[str]) -> Iterator[tuple[str, str]]:
+        """(name, final name) of each unmerged item of one side ("l" or "r"), sorted by name."""
+        for n in sorted(names):
+            key = f"{side}:{n}"
+            if key in self.final:
+                yield n, self.final[key]
+
+
+@dataclass
+class _PredicateMerge:
+    """What merging predicates hands to merging operators: renames, declarations, metadata."""
+
+    left_renames: dict[str, Rename]
+    right_renames: dict[str, Rename]
+    predicates: dict[str, Predicate]
+    meta: dict[str, PredicateInfo]
+
+
+def _match(
+    candidates: list[Candidate],
+    decide: Callable[[Candidate], _MatchT | None],
+    left_names: list[str],
+    right_names: list[str],
+) -> _Matching[_MatchT]:
+    """Decide candidates best first, each name merged at most once; then name every item."""
+    matches: list[_MatchT] = []
+    taken_l: set[str] = set()
+    taken_r: set[str] = set()
+    for c in candidates:
+        if c.left in taken_l or c.right in taken_r:
+            continue
+        m = decide(c)
+        if m is not None:
+            taken_l.add(c.left)
+            taken_r.add(c.right)
+            matches.append(m)
+    wanted: list[tuple[str, str]] = []
+    for m in sorted(matches, key=lambda x: (x.decision.name or x.left, x.left, x.right)):
+        wanted.append((f"m:{m.left}", m.decision.name or m.left))
+    wanted += [(f"l:{n}", n) for n in left_names if n not in taken_l]
+    wanted += [(f"r:{n}", n) for n in right_names if n not in taken_r]
+    return _Matching(matches, unique_names(wanted))
+
+
+def _match_predicates(pair: _Pair) -> _Matching[_Match]:
+    """Judge the candidate predicate pairs and name the predicates of the fused domain."""
+    ld, rd, report = pair.left.domain, pair.right.domain, pair.report
+    lroles = domain_roles(ld, _skills(pair.left.meta))
+    rroles = domain_roles(rd, _skills(pair.right.meta))
+    lnames, rnames = sorted(ld.predicates), sorted(rd.predicates)
+    lkeys: dict[str, NameKey] = {n: name_key(n, pair.vocab) for n in lnames}
+    rkeys: dict[str, NameKey] = {n: name_key(n, pair.vocab) for n in rnames}
+    sims = similarity(
+        pair.embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
+        pair.embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
+    )
+    cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_predicates, lkeys, rkeys)
+    report.candidate_pairs += len(cands)
+
+    def decide(c: Candidate) -> _Match | None:
+        lp, rp = ld.predicates[c.left], rd.predicates[c.right]
+        q = PredicateQuestion(
+            lp,
+            rp,
+            lkeys[c.left],
+            rkeys[c.right],
+            lroles[c.left],
+            rroles[c.right],
+            frozenset(lkeys[o] for o in lroles[c.left].opposites),
+            frozenset(rkeys[o] for o in rroles[c.right].opposites),
+            type_orders(lp, rp, pair.types.compatible),
+            c.similarity,
+            pair.left.weight("p", c.left),
+            pair.right.weight("p", c.right),
+        )
+        d = pair.judge.judge_predicates(q)
+        report.predicate_decisions.append(_decision_json(c.left, c.right, c.similarity, d))
+        return _Match(c.left, c.right, d) if d.merge and pair.config.merge_predicates else None
+
+    matching = _match(cands, decide, lnames, rnames)
+    report.merged_predicates = len(matching.matches)
+    return matching
+
+
+def _merge_predicates(pair: _Pair) -> _PredicateMerge:
+    """The fused domain's predicates, their metadata, and how each side's predicates map there."""
+    left, right = pair.left, pair.right
+    ld, rd = left.domain, right.domain
+    matching = _match_predicates(pair)
+    out = _PredicateMerge({}, {}, {}, {})
+    for m in matching.matches:
+        fname = matching.final[f"m:{m.left}"]
+        lp, rp = ld.predicates[m.left], rd.predicates[m.right]
+        order = m.decision.order if m.decision.order is not None else tuple(range(lp.arity))
+        out.left_renames[m.left] = Rename.identity(fname, lp.arity)
+        out.right_renames[m.right] = Rename(fname, order)
+        out.predicates[fname] = merged_declaration(fname, lp, rp, order, pair.types.general)
+        out.meta[fname] = _merge_pred_info(
+            left.meta.predicates.get(m.left), right.meta.predicates.get(m.right)
+        )
+    for side, dom, ren, meta in (
+        ("l", ld, out.left_renames, left.meta),
+        ("r", rd, out.right_renames, right.meta),
+    ):
+        for n, fname in matching.kept(side, dom.predicates):
+            p = dom.predicates[n]
+            ren[n] = Rename.identity(fname, p.arity)
+            out.predicates[fname] = Predicate(fname, p.params)
+            info = meta.predicates.get(n)
+            out.meta[fname] = PredicateInfo(
+                info.group if info else None, list(info.sources) if info else []
+            )
+    return out
+
+
+def _match_operators(
+    pair: _Pair, lops: dict[str, Operator], rops: dict[str, Operator]
+) -> _Matching[_OperatorMatch]:
+    """Judge the candidate operator pairs (contradictory unions refused) and name the operators."""
+    report = pair.report
+    lnames, rnames = sorted(lops), sorted(rops)
+    lkeys = {n: name_key(n, pair.vocab) for n in lnames}
+    rkeys = {n: name_key(n, pair.vocab) for n in rnames}
+    sims = similarity(
+        pair.embedder.embed([operator_text(lops[n]) for n in lnames]),
+        pair.embedder.embed([operator_text(rops[n]) for n in rnames]),
+    )
+    cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
+    report.candidate_pairs += len(cands)
+
+    def decide(c: Candidate) -> _OperatorMatch | None:
+        lop, rop = lops[c.left], rops[c.right]
+        al = align(lop, rop, pair.types.specific)
+        raligned = mapped(rop, al, lop)
+        merged, contra = union(lop, raligned, lop.name, pair.types.specific)
+        oq = OperatorQuestion(
+            lop,
+            rop,
+            raligned,
+            al,
+            merged,
+            tuple(contra),
+            c.similarity,
+            pair.left.weight("o", c.left),
+            pair.right.weight("o", c.right),
+        )
+        d = pair.judge.judge_operators(oq)
+        entry = _decision_json(c.left, c.right, c.similarity, d)
+        entry["alignment"] = al.to_json()
+        if contra and d.merge:
+            # The judge would merge, but the union requires or makes p and (not p).
+            report.rejected_unions.append(
+                {
+                    "left": c.left,
+                    "right": c.right,
+                    "contradictions": contra,
+                    "judge": d.judge,
+                    "judge_reason": d.reason,
+                }
+            )
+            d = Decision(Verdict.SEPARATE, True, d.judge, "union rejected: " + "; ".join(contra))
+            entry.update(d.to_json())
+        report.operator_decisions.append(entry)
+        if not (d.merge and pair.config.merge_operators):
+            return None
+        return _OperatorMatch(c.left, c.right, d, raligned, full_mapping(al.mapping(), lop, rop))
+
+    matching = _match(cands, decide, lnames, rnames)
+    report.merged_operators = len(matching.matches)
+    return matching
+
+
+def _merge_operators(
+    pair: _Pair, preds: _PredicateMerge
+) -> tuple[dict[str, Operator], dict[str, OperatorInfo]]:
+    """The fused domain's operators (over the merged predicates) and their metadata."""
+    left, right = pair.left, pair.right
+    lops = {n: rename_operator(op, preds.left_renames) for n, op in left.domain.operators.items()}
+    rops = {n: rename_operator(op, preds.right_renames) for n, op in right.domain.operators.items()}
+    matching = _match_operators(pair, lops, rops)
+    ops: dict[str, Operator] = {}
+    ometa: dict[str, OperatorInfo] = {}
+    for m in matching.matches:
+        fname = matching.final[f"m:{m.left}"]
+        merged, _ = union(lops[m.left], m.aligned, fname, pair.types.specific)
+        ops[fname] = merged
+        oli, ori = left.meta.operators.get(m.left), right.meta.operators.get(m.right)
+        skill = (
+            oli.skill
+            if oli and oli.skill
+            else (ori.skill.renamed(m.mapping) if ori and ori.skill else None)
+        )
+        ometa[fname] = OperatorInfo(
+            skill, sorted({*(oli.sources if oli else []), *(ori.sources if ori else [])})
+        )
+    for side, table, meta in (("l", lops, left.meta), ("r", rops, right.meta)):
+        for n, fname in matching.kept(side, table):
+            ops[fname] = replace(table[n], name=fname)
+            oinfo = meta.operators.get(n)
+            ometa[fname] = OperatorInfo(
+                oinfo.skill if oinfo else None, list(oinfo.sources) if oinfo else []
+            )
+    return ops, ometa
+
+
+def _merge_constants(ld: Domain, rd: Domain, ts: TypeSystem, notes: list[str]) -> dict[str, str]:
+    """Both sides' constants; a constant typed differently keeps the more specific type."""
+    constants = dict(ld.constants)
+    for cname, ctype in sorted(rd.constants.items()):
+        if cname in constants and constants[cname] != ctype:
+            spec = ts.specific(constants[cname], ctype)
+            if spec is None:
+                notes.append(
+                    f"constant '{cname}' is a '{constants[cname]}' on the left "
+                    f"and a '{ctype}' on the right; kept '{constants[cname]}'"
+                )
+            else:
+                constants[cname] = spec
+        else:
+            constants[cname] = ctype
+    return constants
 
 
 def fuse_pair(
@@ -180,193 +446,22 @@ def fuse_pair(
     types, notes = merge_types(ld.types, rd.types)
     report.notes += notes
     ts = TypeSystem(types)
-    vocab = _vocab(ld, rd)
-
-    # -- predicates ------------------------------------------------------------------------
-    lroles = domain_roles(ld, _skills(left.meta))
-    rroles = domain_roles(rd, _skills(right.meta))
-    lnames, rnames = sorted(ld.predicates), sorted(rd.predicates)
-    lkeys: dict[str, NameKey] = {n: name_key(n, vocab) for n in lnames}
-    rkeys: dict[str, NameKey] = {n: name_key(n, vocab) for n in rnames}
-    sims = similarity(
-        embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
-        embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
-    )
-    pairs: list[tuple[str, str, Decision]] = []
-    taken_l: set[str] = set()
-    taken_r: set[str] = set()
-    pcands = candidate_pairs(lnames, rnames, sims, config.tau_predicates, lkeys, rkeys)
-    report.candidate_pairs += len(pcands)
-    for c in pcands:
-        if c.left in taken_l or c.right in taken_r:
-            continue
-        lp, rp = ld.predicates[c.left], rd.predicates[c.right]
-        q = PredicateQuestion(
-            lp,
-            rp,
-            lkeys[c.left],
-            rkeys[c.right],
-            lroles[c.left],
-            rroles[c.right],
-            frozenset(lkeys[o] for o in lroles[c.left].opposites),
-            frozenset(rkeys[o] for o in rroles[c.right].opposites),
-            type_orders(lp, rp, ts.compatible),
-            c.similarity,
-            left.weight("p", c.left),
-            right.weight("p", c.right),
-        )
-        d = judge.judge_predicates(q)
-        report.predicate_decisions.append(_decision_json("p", c.left, c.right, c.similarity, d))
-        if d.merge and config.merge_predicates:
-            taken_l.add(c.left)
-            taken_r.add(c.right)
-            pairs.append((c.left, c.right, d))
-    report.merged_predicates = len(pairs)
-    wanted: list[tuple[str, str]] = []
-    for ln, _, d in sorted(pairs, key=lambda t: (t[2].name or t[0], t[0], t[1])):
-        wanted.append((f"m:{ln}", d.name or ln))
-    wanted += [(f"l:{n}", n) for n in lnames if n not in taken_l]
-    wanted += [(f"r:{n}", n) for n in rnames if n not in taken_r]
-    final = unique_names(wanted)
-    lren: dict[str, Rename] = {}
-    rren: dict[str, Rename] = {}
-    preds: dict[str, Predicate] = {}
-    pmeta: dict[str, PredicateInfo] = {}
-    for ln, rn, d in pairs:
-        fname = final[f"m:{ln}"]
-        lp, rp = ld.predicates[ln], rd.predicates[rn]
-        order = d.order if d.order is not None else tuple(range(lp.arity))
-        lren[ln] = Rename.identity(fname, lp.arity)
-        rren[rn] = Rename(fname, order)
-        preds[fname] = merged_declaration(fname, lp, rp, order, ts.general)
-        pmeta[fname] = _merge_pred_info(left.meta.predicates.get(ln), right.meta.predicates.get(rn))
-    for side, dom, ren, meta in (("l", ld, lren, left.meta), ("r", rd, rren, right.meta)):
-        for n in sorted(dom.predicates):
-            key = f"{side}:{n}"
-            if key not in final:
-                continue
-            fname = final[key]
-            p = dom.predicates[n]
-            ren[n] = Rename.identity(fname, p.arity)
-            preds[fname] = Predicate(fname, p.params)
-            info = meta.predicates.get(n)
-            pmeta[fname] = PredicateInfo(
-                info.group if info else None, list(info.sources) if info else []
-            )
-    lops = {n: rename_operator(op, lren) for n, op in ld.operators.items()}
-    rops = {n: rename_operator(op, rren) for n, op in rd.operators.items()}
-
-    # -- operators -------------------------------------------------------------------------
-    lonames, ronames = sorted(lops), sorted(rops)
-    okeys_l = {n: name_key(n, vocab) for n in lonames}
-    okeys_r = {n: name_key(n, vocab) for n in ronames}
-    osims = similarity(
-        embedder.embed([operator_text(lops[n]) for n in lonames]),
-        embedder.embed([operator_text(rops[n]) for n in ronames]),
-    )
-    opairs: list[tuple[str, str, Decision, Operator, dict[str, str]]] = []
-    otaken_l: set[str] = set()
-    otaken_r: set[str] = set()
-    ocands = candidate_pairs(lonames, ronames, osims, config.tau_operators, okeys_l, okeys_r)
-    report.candidate_pairs += len(ocands)
-    for c in ocands:
-        if c.left in otaken_l or c.right in otaken_r:
-            continue
-        lop, rop = lops[c.left], rops[c.right]
-        al = align(lop, rop, ts.specific)
-        raligned = mapped(rop, al, lop)
-        merged, contra = union(lop, raligned, lop.name, ts.specific)
-        oq = OperatorQuestion(
-            lop,
-            rop,
-            raligned,
-            al,
-            merged,
-            tuple(contra),
-            c.similarity,
-            left.weight("o", c.left),
-            right.weight("o", c.right),
-        )
-        d = judge.judge_operators(oq)
-        entry = _decision_json("o", c.left, c.right, c.similarity, d)
-        entry["alignment"] = al.to_json()
-        if contra and d.merge:
-            # The judge would merge, but the union requires or makes p and (not p).
-            report.rejected_unions.append(
-                {
-                    "left": c.left,
-                    "right": c.right,
-                    "contradictions": contra,
-                    "judge": d.judge,
-                    "judge_reason": d.reason,
-                }
-            )
-            d = Decision(Verdict.SEPARATE, True, d.judge, "union rejected: " + "; ".join(contra))
-            entry.update(d.to_json())
-        report.operator_decisions.append(entry)
-        if d.merge and config.merge_operators:
-            otaken_l.add(c.left)
-            otaken_r.add(c.right)
-            opairs.append((c.left, c.right, d, raligned, full_mapping(al.mapping(), lop, rop)))
-    report.merged_operators = len(opairs)
-    owanted: list[tuple[str, str]] = []
-    for ln, _, d, _, _ in sorted(opairs, key=lambda t: (t[2].name or t[0], t[0], t[1])):
-        owanted.append((f"m:{ln}", d.name or ln))
-    owanted += [(f"l:{n}", n) for n in lonames if n not in otaken_l]
-    owanted += [(f"r:{n}", n) for n in ronames if n not in otaken_r]
-    ofinal = unique_names(owanted)
-    ops: dict[str, Operator] = {}
-    ometa: dict[str, OperatorInfo] = {}
-    for ln, rn, _, raligned, pmap in opairs:
-        fname = ofinal[f"m:{ln}"]
-        merged, _ = union(lops[ln], raligned, fname, ts.specific)
-        ops[fname] = merged
-        oli, ori = left.meta.operators.get(ln), right.meta.operators.get(rn)
-        skill = (
-            oli.skill
-            if oli and oli.skill
-            else (ori.skill.renamed(pmap) if ori and ori.skill else None)
-        )
-        ometa[fname] = OperatorInfo(
-            skill, sorted({*(oli.sources if oli else []), *(ori.sources if ori else [])})
-        )
-    for side, table, meta in (("l", lops, left.meta), ("r", rops, right.meta)):
-        for n in sorted(table):
-            key = f"{side}:{n}"
-            if key not in ofinal:
-                continue
-            fname = ofinal[key]
-            ops[fname] = replace(table[n], name=fname)
-            oinfo = meta.operators.get(n)
-            ometa[fname] = OperatorInfo(
-                oinfo.skill if oinfo else None, list(oinfo.sources) if oinfo else []
-            )
-
-    constants = dict(ld.constants)
-    for cname, ctype in sorted(rd.constants.items()):
-        if cname in constants and constants[cname] != ctype:
-            spec = ts.specific(constants[cname], ctype)
-            if spec is None:
-                report.notes.append(
-                    f"constant '{cname}' is a '{constants[cname]}' on the left "
-                    f"and a '{ctype}' on the right; kept '{constants[cname]}'"
-                )
-            else:
-                constants[cname] = spec
-        else:
-            constants[cname] = ctype
+    pair = _Pair(left, right, judge, embedder, config, ts, _vocab(ld, rd), report)
+    preds = _merge_predicates(pair)
+    ops, ometa = _merge_operators(pair, preds)
+    constants = _merge_constants(ld, rd, ts, report.notes)
     functions = dict(rd.functions)
     functions.update(ld.functions)
     domain = Domain(
-        name, ld.requirements | rd.requirements, types, constants, preds, functions, ops
+        name, ld.requirements | rd.requirements, types, constants, preds.predicates, functions, ops
     )
     renames: dict[str, dict[str, Rename]] = {}
-    for fd, ren in ((left, lren), (right, rren)):
+    for fd, ren in ((left, preds.left_renames), (right, preds.right_renames)):
         for leaf in fd.leaves:
             renames[leaf] = {orig: r.then(ren[r.name]) for orig, r in fd.renames[leaf].items()}
     fused = FusedDomain(
         domain,
-        DomainMeta(pmeta, ometa),
+        DomainMeta(preds.meta, ometa),
         tuple(sorted(left.leaves + right.leaves)),
         renames,
         left.used_sources | right.used_sources,
