@@ -23,6 +23,7 @@ from unidomain.llm.messages import Message, image_from_file, system, user
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import Diagnostic, Severity, has_errors, sort_diagnostics
 from unidomain.pddl.model import Domain, Problem
+from unidomain.pddl.names import pddl_name
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain, write_problem
 from unidomain.pretrain.config import PretrainConfig
@@ -146,12 +147,6 @@ class PretrainResult:
         return out
 
 
-def pddl_name(item_id: str) -> str:
-    """A PDDL domain name for an item id (lower case, letters first)."""
-    name = re.sub(r"[^a-z0-9_-]+", "-", item_id.lower()).strip("-_") or "demo"
-    return name if name[0].isalpha() else f"d-{name}"
-
-
 def _prompt(template: str, **values: Any) -> str:
     return Template(load_prompt(template)).substitute({k: str(v) for k, v in values.items()})
 
@@ -205,7 +200,7 @@ class _Learner:
         self.demo = demo
         self.client = client
         self.config = config
-        self.name = pddl_name(demo.id)
+        self.name = pddl_name(demo.id, "demo")
         self.result = PretrainResult(demo.id, demo.instruction, Status.FAILED)
         self.system = system(load_prompt("pretrain_system").strip())
 
