@@ -7,7 +7,6 @@ verification -> refinement, at most L rounds. Every model call and every stage i
 from __future__ import annotations
 
 import json
-import re
 import time
 from dataclasses import dataclass, field, replace
 from enum import Enum
