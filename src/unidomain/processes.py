@@ -197,7 +197,7 @@ def clear_stop() -> None:
     _REGISTRY.stop_signal = 0
 
 
-def _reap(proc: subprocess.Popen[str], grace_s: float) -> None:
+def _reap(proc: subprocess.Popen[bytes], grace_s: float) -> None:
     """Give an interrupted child `grace_s` to exit, then kill its group and reap it."""
     with contextlib.suppress(subprocess.TimeoutExpired):
         proc.wait(timeout=grace_s)
@@ -215,46 +215,52 @@ def run_child(
     """Run `cmd` in its own process group, capture stdout+stderr, and kill the whole group on
     any way out (timeout: SIGKILL and `timed_out`; exception: forwarded stop, then SIGKILL).
 
-    Raises `Interrupted` without starting anything when an interrupt is in progress, and
-    `OSError` when the program cannot be started.
+    Output goes to an anonymous temporary file, so a grandchild that outlives the child
+    cannot keep us waiting. Raises `Interrupted` without starting anything when an interrupt
+    is in progress, and `OSError` when the program cannot be started.
     """
     if _REGISTRY.stop_signal:
         raise Interrupted(_REGISTRY.stop_signal)
-    start = time.perf_counter()
-    proc = subprocess.Popen(
-        list(cmd),
-        cwd=cwd,
-        env=dict(env) if env is not None else None,
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        encoding="utf-8",
-        errors="replace",
-        start_new_session=True,
-    )
+    with tempfile.TemporaryFile() as sink:
+        start = time.perf_counter()
+        proc = subprocess.Popen(
+            list(cmd),
+            cwd=cwd,
+            env=dict(env) if env is not None else None,
+            stdin=subprocess.DEVNULL,
+            stdout=sink,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+        timed_out = _wait(proc, timeout_s)
+        elapsed = time.perf_counter() - start
+        sink.seek(0)
+        output = sink.read().decode("utf-8", errors="replace")
+    return Finished(proc.returncode, output, elapsed, timed_out)
+
+
+def _wait(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
+    """Wait for a registered child; True when it was killed on the timeout. Its group is
+    killed on every way out."""
     pgid = proc.pid
-    timed_out = False
     try:
         _register_group(pgid)
         if _REGISTRY.stop_signal:  # an interrupt came while we were starting it
             raise Interrupted(_REGISTRY.stop_signal)
         try:
-            out, _ = proc.communicate(timeout=timeout_s)
+            proc.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
-            timed_out = True
             kill_group(pgid)
-            out, _ = proc.communicate()
+            proc.wait()
+            return True
+        return False
     except BaseException:
         kill_group(pgid, signal.SIGTERM)
         _reap(proc, GRACE_S)
-        if proc.stdout is not None:
-            proc.stdout.close()
         raise
     finally:
         kill_group(pgid)  # whatever the child left running in its group
         _unregister_group(pgid)
-    return Finished(proc.returncode, out or "", time.perf_counter() - start, timed_out)
 
 
 @contextlib.contextmanager

@@ -37,13 +37,14 @@ _MS = (
     "max_states=50k,threshold_before_merge=1))"
 )
 
-_LAMA_FIRST = "lama-first"
+_ASTAR_LMCUT = "astar-lmcut"
+_LAMA_FIRST = "lama-first"  # our name for it and Fast Downward's alias
 
 SEARCHES: dict[str, PlannerConfig] = {
     c.name: c
     for c in [
         PlannerConfig(
-            "astar-lmcut",
+            _ASTAR_LMCUT,
             True,
             "astar(lmcut())",
             description="A* with the LM-cut heuristic (optimal; the default)",
@@ -74,7 +75,7 @@ SEARCHES: dict[str, PlannerConfig] = {
 }
 """Search configurations by name: the CLI's `--search` choices and help come from here."""
 CONFIGS = SEARCHES  # the earlier name, kept for callers
-DEFAULT_OPTIMAL = "astar-lmcut"
+DEFAULT_OPTIMAL = _ASTAR_LMCUT
 DEFAULT_SATISFICING = _LAMA_FIRST
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_text
 from unidomain.pddl.writer import write_plan
+from unidomain.planner.base import Planner
 from unidomain.planner.configs import DEFAULT_OPTIMAL, DEFAULT_SATISFICING
 from unidomain.planner.result import DEFAULT_LIMITS, Limits, PlanResult
 from unidomain.planner.solve import solve_files
@@ -91,6 +92,7 @@ def solve_and_write(
     lenient: bool = True,
     plan_out: Path | None = None,
     logs: Path | None = None,
+    planner: Planner | None = None,
 ) -> SolveOutcome:
     """What `unidomain solve` does: check the outputs (InputError), solve, write the outputs.
 
@@ -107,5 +109,5 @@ def solve_and_write(
         DEFAULT_LIMITS.memory_mb if memory_mb is None else memory_mb,
     )
     name = search or (DEFAULT_OPTIMAL if optimal else DEFAULT_SATISFICING)
-    result = solve_files(domain, problem, name, limits, lenient=lenient)
+    result = solve_files(domain, problem, name, limits, lenient=lenient, planner=planner)
     return SolveOutcome(result, write_outputs(result, plan_out, logs))
