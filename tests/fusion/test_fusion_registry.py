@@ -115,3 +115,38 @@ def test_an_output_that_is_a_file_is_refused_before_work(tmp_path: Path) -> None
     with pytest.raises(InputError, match="exists and is not a folder"):
         run_fusion([ATOMIC / "demo_01_pick_place_table"], target, FuseConfig(embedder="hash"))
     assert target.read_text() == "x"
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        FuseConfig(judge="llm"),
+        FuseConfig(judge="llm-only"),
+        FuseConfig(annotate="llm"),
+        FuseConfig(mode="oneshot"),
+    ],
+    ids=["judge-llm", "judge-llm-only", "annotate-llm", "oneshot"],
+)
+def test_a_missing_api_key_fails_before_any_domain_is_read(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, config: FuseConfig
+) -> None:
+    import unidomain.fusion.run as run_module
+    from unidomain.errors import ConfigError
+
+    for name in (
+        "OPENAI_API_KEY",
+        "OPENAI_BASE_URL",
+        "UNIDOMAIN_LLM",
+        "UNIDOMAIN_LLM_BASE_URL",
+        "UNIDOMAIN_CONFIG",
+    ):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("UNIDOMAIN_CACHE_DIR", str(tmp_path / "cache"))
+
+    def no_work(_paths: object) -> None:
+        raise AssertionError("domains were read before the configuration was checked")
+
+    monkeypatch.setattr(run_module, "load_all", no_work)
+    with pytest.raises(ConfigError, match="no API key"):
+        run_fusion([ATOMIC], tmp_path / "out", config)
+    assert not (tmp_path / "out").exists()

@@ -196,6 +196,7 @@ def run_retrieval(
         from unidomain.llm.client import LLMClient
 
         client = LLMClient.from_config(spec=llm, run_dir=None)
+        client.check_ready("fusion_judge")
     emb = make_embedder(embedder)
     warm = getattr(emb, "warm_up", None)
     if callable(warm):

@@ -75,6 +75,11 @@ class FusionRun:
             self._client = LLMClient.from_config(spec=self.config.llm, run_dir=self.out)
         return self._client
 
+    @property
+    def has_client(self) -> bool:
+        """Whether something asked for the LLM client."""
+        return self._client is not None
+
     def embedder(self) -> Embedder:
         """The embedder, built on first use."""
         if self._embedder is None:
@@ -266,8 +271,13 @@ def run_fusion(
     run = FusionRun(out, config, progress)
     try:
         judge = JUDGES[config.judge](run) if config.mode == "tree" else None
-        if config.mode in _LLM_MODES or config.annotate in _LLM_ANNOTATORS:
-            run.client()
+        stages = []
+        if run.has_client or config.mode in _LLM_MODES:
+            stages.append("fusion_judge")  # a judge that asked for the client, or oneshot
+        if config.annotate in _LLM_ANNOTATORS:
+            stages.append("grouping")
+        if stages:
+            run.client().check_ready(stages)  # a missing key or bad backend fails here
         if config.mode in ("tree", "none"):
             emb = run.embedder()
             warm = getattr(emb, "warm_up", None)
