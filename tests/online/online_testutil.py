@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import os
 import sys
+from functools import cache
 from pathlib import Path
 
 import pytest
 
 from unidomain.domains import DomainMeta, OperatorInfo, PredicateInfo, Skill, write_domain_folder
-from unidomain.pddl import read_domain
+from unidomain.pddl import read_domain, read_problem
+from unidomain.planner import solve
 
 REPO = Path(__file__).resolve().parents[2]
 META = REPO / "data" / "meta"
@@ -40,6 +42,14 @@ def vilain_blocks_folder(tmp: Path) -> Path:
         },
     )
     return write_domain_folder(tmp / "blocks-meta", domain, meta)
+
+
+@cache
+def optimal_cost(domain_path: Path, problem_path: Path) -> int:
+    """The optimal cost the planner finds for these files (solved once per session)."""
+    res = solve(read_domain(domain_path), read_problem(problem_path))
+    assert res.status.value == "solved_optimally" and res.cost is not None
+    return res.cost
 
 
 def call_cli(

@@ -22,6 +22,7 @@ from online_testutil import (
     REPAIR_MATCH,
     VILAIN_BW,
     call_cli,
+    optimal_cost,
     vilain_blocks_folder,
 )
 from test_online_oracle import JSON_KEYS
@@ -30,7 +31,6 @@ from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 from unidomain.llm.scripted import Reply
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl import read_domain, read_problem
-from unidomain.planner import solve
 
 INSTRUCTION = (DEMO / "instruction.txt").read_text().strip()
 
@@ -53,12 +53,6 @@ def o_pre_o_eff(domain_path: Path, problem_path: Path) -> set[str]:
         for name, op in domain.operators.items()
         if {lit.atom.predicate for lit in [*op.precondition, *op.effect]} & used
     }
-
-
-def optimal_cost(domain_path: Path, problem_path: Path) -> int:
-    res = solve(read_domain(domain_path), read_problem(problem_path))
-    assert res.status.value == "solved_optimally" and res.cost is not None
-    return res.cost
 
 
 def test_correct_run_two_calls_optimal_plan_headers_and_image(
@@ -183,6 +177,7 @@ def test_replayed_run_makes_no_request(grounding_server: FakeOpenAIServer, tmp_p
     assert len(grounding_server.chat_requests) == 2
     assert second.to_json()["plan"] == first.to_json()["plan"]
     assert second.llm_calls == 2  # calls counted, answered from the cache
+    assert (first.llm_requests, second.llm_requests) == (2, 0)
 
 
 def test_unusable_answers_give_invalid_problem(

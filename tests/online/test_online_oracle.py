@@ -6,13 +6,12 @@ import json
 from pathlib import Path
 
 import pytest
-from online_testutil import DEMO, META, call_cli
+from online_testutil import DEMO, META, call_cli, optimal_cost
 
 from unidomain.domains import DomainMeta, OperatorInfo, PredicateInfo, Skill, write_domain_folder
 from unidomain.online.batch import plan_batch
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl import parse_domain, read_domain, read_problem
-from unidomain.planner import solve
 
 JSON_KEYS = {
     "status",
@@ -53,11 +52,9 @@ def test_demo_without_llm_prints_the_optimal_plan_and_validates(
     assert "No LLM is configured: oracle grounding" in stdout
     assert "the plan validates" in stdout
     # The optimum, computed by the planner on the gold problem and the full meta-domain.
-    best = solve(read_domain(META / "domain.pddl"), read_problem(DEMO / "problem.pddl"))
-    assert best.status.value == "solved_optimally" and best.cost is not None
     plan = (out / "plan.txt").read_text().splitlines()
     steps = [line for line in plan if line.startswith("(")]
-    assert len(steps) == best.cost
+    assert len(steps) == optimal_cost(META / "domain.pddl", DEMO / "problem.pddl")
     for step in steps:
         assert step in stdout
     skills = json.loads((out / "skills.json").read_text())
@@ -111,8 +108,7 @@ def test_no_filtering_keeps_every_operator(tmp_path: Path) -> None:
     result = plan_task(task, PlanConfig(filtering=False), out_dir=tmp_path)
     assert result.status is TaskStatus.SOLVED
     assert result.operators_kept == result.operators_total == 25
-    best = solve(read_domain(META / "domain.pddl"), read_problem(DEMO / "problem.pddl"))
-    assert result.cost == best.cost
+    assert result.cost == optimal_cost(META / "domain.pddl", DEMO / "problem.pddl")
 
 
 def chain_folder(tmp: Path) -> Path:

@@ -35,6 +35,7 @@ class Answer:
     latency_s: float = 0.0
     cached: bool = False
     model: str = ""
+    requests: int = 0  # HTTP requests made (0 when answered from the cache or a replay)
 
 
 def _types_text(domain: Domain) -> str:
@@ -175,5 +176,13 @@ def ask(client: LLMClient, messages: list[Message], label: str, prompt_id: str) 
     resp = client.complete(messages, stage=STAGE, prompt_id=prompt_id)
     problem, diags = read_answer(resp.text, label, resp.finish_reason)
     return Answer(
-        label, resp.prompt_id, resp.text, problem, diags, resp.latency_s, resp.cached, resp.model
+        label,
+        resp.prompt_id,
+        resp.text,
+        problem,
+        diags,
+        resp.latency_s,
+        resp.cached,
+        resp.model,
+        resp.requests,
     )

@@ -107,7 +107,8 @@ class PlanTaskResult:
     plan: list[str] = field(default_factory=list)
     cost: int | None = None
     skills: list[SkillCommand] = field(default_factory=list)
-    llm_calls: int = 0
+    llm_calls: int = 0  # grounding calls the method made (answered by a model or the cache)
+    llm_requests: int = 0  # of those, HTTP requests actually sent (0 on a replayed run)
     thinking_time_s: float = 0.0
     planner_time_s: float = 0.0
     operators_kept: int = 0
@@ -141,6 +142,7 @@ class PlanTaskResult:
         return {
             **self.to_json(),
             "grounding": self.grounding,
+            "llm_requests": self.llm_requests,
             "reason": self.reason,
             "plan_domain": self.plan_domain,
             "planner_status": dict(self.planner_status),
@@ -200,6 +202,7 @@ class _Run:
         answer = grounding.ask(self.client, messages, label, prompt_id)
         self.last = answer
         self.result.llm_calls += 1
+        self.result.llm_requests += answer.requests
         self.result.thinking_time_s += answer.latency_s
         self.write(f"{label}.answer.txt", answer.text)
         if answer.problem is not None:
