@@ -6,7 +6,9 @@ import ast
 import inspect
 import json
 from pathlib import Path
+from typing import Any
 
+import pytest
 from kf_testutil import ROOT, encode_video, moving_frames
 from typer.testing import CliRunner
 
@@ -77,3 +79,28 @@ def test_cli_prints_a_progress_line_per_input_when_not_a_terminal(tmp_path: Path
         app, ["keyframes", str(a), "-o", str(out), "--json", "--quiet", "--force"]
     )
     assert quiet.exit_code == 0 and quiet.stderr == ""
+
+
+def test_interrupt_exits_130_and_keeps_finished_inputs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from unidomain.cli import main
+
+    a = encode_video(tmp_path / "a.mp4", moving_frames(12, seed=1))
+    b = encode_video(tmp_path / "b.mp4", moving_frames(14, seed=2))
+    real = batch.run_one
+
+    def interrupted_on_b(source: Any, *args: Any) -> Any:
+        if source.id == "b":
+            raise KeyboardInterrupt
+        return real(source, *args)
+
+    monkeypatch.setattr(batch, "run_one", interrupted_on_b)
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as caught:
+        main(["keyframes", str(a), str(b), "-o", str(out), "--quiet", "--no-plot"])
+    assert caught.value.code == 130
+    assert sorted(p.name for p in out.iterdir()) == ["a", "status.jsonl"]
+    monkeypatch.setattr(batch, "run_one", real)
+    results = batch.extract_batch([a, b], out, KeyframeConfig(plot=False))
+    assert [r.status.value for r in results] == ["skipped", "done"]

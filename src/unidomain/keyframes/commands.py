@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -99,12 +100,13 @@ def keyframes(
 
 
 def _report(result: KeyframeResult) -> None:
+    # Through sys.stderr, not click: a live progress bar redirects it to print above the bar.
     from unidomain.keyframes.extract import ItemStatus
 
     if result.status is ItemStatus.FAILED:
-        typer.echo(f"error: {result.error}", err=True)
+        print(f"error: {result.error}", file=sys.stderr, flush=True)
     for warning in result.warnings:
-        typer.echo(f"warning: {warning}", err=True)
+        print(f"warning: {warning}", file=sys.stderr, flush=True)
 
 
 def _print_table(results: list[KeyframeResult]) -> None:
