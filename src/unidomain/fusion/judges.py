@@ -147,35 +147,16 @@ class StructuralJudge:
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
-        left, right = q.left, q.right
-
-        def no(reason: str, certain: bool = True) -> Decision:
-            return Decision(Verdict.SEPARATE, certain, self.name, reason)
-
-        if left.arity != right.arity:
-            return no(f"arity {left.arity} vs {right.arity}")
-        if not q.orders:
-            return no(f"argument types {left.types} and {right.types} are incompatible")
         rel = relation(q.left_key, q.right_key)
-        if rel is Relation.NEGATED:
-            return no(f"one name negates the other ({q.left_key} vs {q.right_key})")
-        if rel is Relation.ANTONYM:
-            return no(f"antonyms ({q.left_key} vs {q.right_key})")
-        if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
-            return no("an operator adds one and deletes the other: opposites")
         agree, conflicts = role_agreement(q.left_roles, q.right_roles)
-        if conflicts and not agree:
-            return no(f"opposite roles under the same skills ({conflicts} conflicts)")
-        identity = tuple(range(left.arity))
-        orders = q.orders
-        if rel is Relation.CONVERSE:
-            # A converse name means swapped arguments; keep it only if the roles say so.
-            orders = tuple(o for o in q.orders if o != identity)
-            if not orders:
-                return no(
-                    f"converse names ({q.left_key} vs {q.right_key}) but no other "
-                    "argument order fits the types"
-                )
+        refusal = self._refusal(q, rel, agree, conflicts)
+        if refusal is not None:
+            return Decision(Verdict.SEPARATE, True, self.name, refusal)
+        identity = tuple(range(q.left.arity))
+        # A converse name means swapped arguments; keep it only if the roles say so.
+        orders = (
+            tuple(o for o in q.orders if o != identity) if rel is Relation.CONVERSE else q.orders
+        )
         order = max(
             orders,
             key=lambda o: (
@@ -183,55 +164,71 @@ class StructuralJudge:
                 -orders.index(o),
             ),
         )
-        name = _pick_name(left.name, right.name, q.left_weight, q.right_weight)
+        verdict, certain, why = self._verdict(q, rel, order, agree, conflicts)
+        if verdict is Verdict.SEPARATE:
+            return Decision(verdict, certain, self.name, why)
+        name = _pick_name(q.left.name, q.right.name, q.left_weight, q.right_weight)
         note = f" (arguments reordered {list(order)})" if order != identity else ""
+        return Decision(verdict, certain, self.name, why + note, name, order)
+
+    @staticmethod
+    def _refusal(q: PredicateQuestion, rel: Relation, agree: int, conflicts: int) -> str | None:
+        """Why two predicates certainly differ, or None when the evidence must be weighed."""
+        left, right = q.left, q.right
+        if left.arity != right.arity:
+            return f"arity {left.arity} vs {right.arity}"
+        if not q.orders:
+            return f"argument types {left.types} and {right.types} are incompatible"
+        if rel is Relation.NEGATED:
+            return f"one name negates the other ({q.left_key} vs {q.right_key})"
+        if rel is Relation.ANTONYM:
+            return f"antonyms ({q.left_key} vs {q.right_key})"
+        if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
+            return "an operator adds one and deletes the other: opposites"
+        if conflicts and not agree:
+            return f"opposite roles under the same skills ({conflicts} conflicts)"
+        identity = tuple(range(left.arity))
+        if rel is Relation.CONVERSE and all(o == identity for o in q.orders):
+            return (
+                f"converse names ({q.left_key} vs {q.right_key}) but no other "
+                "argument order fits the types"
+            )
+        return None
+
+    def _verdict(
+        self,
+        q: PredicateQuestion,
+        rel: Relation,
+        order: tuple[int, ...],
+        agree: int,
+        conflicts: int,
+    ) -> tuple[Verdict, bool, str]:
+        """(verdict, certain, reason) for two predicates no certain refusal separates."""
+        keys = f"({q.left_key} vs {q.right_key})"
         if rel is Relation.EQUAL:
             certain = conflicts == 0
             why = "same normalized name" + ("" if certain else f" but {conflicts} role conflicts")
-            return Decision(Verdict.MERGE, certain, self.name, why + note, name, order)
+            return Verdict.MERGE, certain, why
         if rel is Relation.CONVERSE:
+            identity = tuple(range(q.left.arity))
             if position_similarity(q.left_roles, q.right_roles, order) > position_similarity(
                 q.left_roles, q.right_roles, identity
             ):
-                return Decision(
-                    Verdict.MERGE,
-                    False,
-                    self.name,
-                    f"converse names ({q.left_key} vs {q.right_key}) with swapped "
-                    "arguments, as their roles show" + note,
-                    name,
-                    order,
-                )
-            return no(
-                f"converse names ({q.left_key} vs {q.right_key}) and the roles do not "
-                "show swapped arguments",
-                False,
-            )
+                why = f"converse names {keys} with swapped arguments, as their roles show"
+                return Verdict.MERGE, False, why
+            why = f"converse names {keys} and the roles do not show swapped arguments"
+            return Verdict.SEPARATE, False, why
         if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
             how = (
                 "one name refines the other"
                 if rel is Relation.SUBSET
                 else "one name negates the other's antonym"
             )
-            return Decision(
-                Verdict.MERGE,
-                False,
-                self.name,
-                f"{how} ({q.left_key} vs {q.right_key}), roles agree ({agree})" + note,
-                name,
-                order,
-            )
+            return Verdict.MERGE, False, f"{how} {keys}, roles agree ({agree})"
         if self._same_roles(q, order, conflicts):
-            return Decision(
-                Verdict.MERGE,
-                False,
-                self.name,
-                f"unrelated names ({q.left_key} vs {q.right_key}) but the same "
-                f"roles under the same skills ({agree})" + note,
-                name,
-                order,
-            )
-        return no(f"different concepts ({q.left_key} vs {q.right_key})", False)
+            why = f"unrelated names {keys} but the same roles under the same skills ({agree})"
+            return Verdict.MERGE, False, why
+        return Verdict.SEPARATE, False, f"different concepts {keys}"
 
     @staticmethod
     def _same_roles(q: PredicateQuestion, order: tuple[int, ...], conflicts: int) -> bool:
