@@ -191,7 +191,7 @@ class _Run:
         if self.out is None:
             return
         self.out.mkdir(parents=True, exist_ok=True)
-        line = json.dumps({"stage": f"online.{stage}", **info}, sort_keys=True)
+        line = json.dumps({"kind": "stage", "stage": f"online.{stage}", **info}, sort_keys=True)
         with (self.out / "trace.jsonl").open("a", encoding="utf-8") as fh:
             fh.write(line + "\n")
 
