@@ -28,7 +28,9 @@ from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.unify import unify_folder
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
-GIF = DATA / "franka-control-media" / "docs" / "assets" / "keyboard-teleop-install-gear.gif"
+MEDIA = DATA / "franka-control-media" / "docs" / "assets"
+GIF = MEDIA / "keyboard-teleop-install-gear.gif"
+POURING = MEDIA / "spacemouse-teleop-pouring.gif"
 LIBERO = DATA / "libero-bddl" / "libero" / "libero" / "bddl_files" / "libero_goal"
 CALVIN = DATA / "calvin" / "calvin_models" / "conf" / "annotations" / "new_playtable.yaml"
 FAST = PretrainConfig(rounds=3, planner_time_s=2.0)
@@ -87,13 +89,12 @@ def test_three_item_manifest_then_fuse_and_unify(
     cheese = _libero_instruction("put_the_cream_cheese_in_the_bowl")
     bowl = _libero_instruction("put_the_bowl_on_top_of_the_cabinet")
     block = _calvin_instruction("rotate_red_block_right")
-    write_keyframes(tmp_path / "demo_b" / "keyframes")
     write_keyframes(tmp_path / "demo_c" / "keyframes", count=2)
     manifest = _manifest(
         tmp_path,
         [
             {"id": "demo_a", "instruction": cheese, "path": str(GIF)},
-            {"id": "demo_b", "instruction": block, "path": "demo_b"},
+            {"id": "demo_b", "instruction": block, "path": str(POURING)},
             {"id": "demo_c", "instruction": bowl, "path": "demo_c/keyframes"},
         ],
     )
@@ -103,10 +104,12 @@ def test_three_item_manifest_then_fuse_and_unify(
         script_item(server, block, revision=BROKEN_DOMAIN, refinement=BROKEN_DOMAIN)
         script_item(server, bowl, tests=TESTS_WITH_INVALID)
         args = ["pretrain", str(manifest), "-o", str(out), "--rounds", "3", "--workers", "2"]
-        code = _main([*args, "--planner-time", "2", "--json"], _env(server, tmp_path), monkeypatch)
+        env = {**_env(server, tmp_path), "UNIDOMAIN_LLM_MAX_CONCURRENCY": "1"}
+        code = _main([*args, "--planner-time", "2", "--json"], env, monkeypatch)
         stages = Counter((r.prompt_id or "").split("/")[0] for r in server.chat_requests)
         assert all(r.stage and r.prompt_id for r in server.chat_requests)
         assert not server.shape_errors
+        assert server.max_in_flight == 1  # two workers share one client's limit
     assert code == 1  # one item never passes
     summary = json.loads(capsys.readouterr().out)
     assert summary["status"] == {"demo_a": "passed", "demo_b": "failed", "demo_c": "passed"}
@@ -122,7 +125,9 @@ def test_three_item_manifest_then_fuse_and_unify(
     assert c["status"] == "passed" and c["invalid_tests"] == 2
     assert stages["demo_a"] == 4 + 1 + 2 + 1 + 1  # 5 GIF keyframes: 4 proposals
     assert json.loads((out / "summary.json").read_text())["llm"]["calls"] == summary["llm_calls"]
-    assert len((out / "keyframes" / "demo_a" / "keyframes").iterdir().__next__().name) > 0
+    assert len(list((out / "keyframes" / "demo_a" / "keyframes").glob("*.png"))) == 5
+    config = json.loads((out / "config.json").read_text())
+    assert config["pretrain"]["rounds"] == 3 and config["llm"]["model"] == "fake-model"
 
     fused = tmp_path / "fused"
     domains = sorted(str(p) for p in (out / "domains").iterdir())
@@ -164,9 +169,18 @@ def test_kill_mid_batch_and_resume(tmp_path: Path) -> None:
         assert 1 <= len(before) < 4
         asked_before = Counter((r.prompt_id or "").split("/")[0] for r in server.chat_requests)
         client = client_for(server, tmp_path / "cache")
-        summary = pretrain_batch(manifest, out, PretrainConfig(tests=3, planner_time_s=2.0), client)
+        seen: list[tuple[str, int, int]] = []
+        summary = pretrain_batch(
+            manifest,
+            out,
+            PretrainConfig(tests=3, planner_time_s=2.0),
+            client,
+            progress=lambda label, done, total: seen.append((label, done, total)),
+        )
         asked = Counter((r.prompt_id or "").split("/")[0] for r in server.chat_requests)
     assert summary.passed == 4 and summary.skipped == len(before)
+    assert seen[-1] == ("passed 4 · failed 0 · running 0", 4, 4)
+    assert any("running 1" in label for label, _, _ in seen)
     for item in before:
         assert asked[item] == asked_before[item]  # a finished item is never asked again
     lines = [json.loads(x) for x in (out / "status.jsonl").read_text().splitlines()]

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import unidomain
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json
 from unidomain.llm.client import LLMClient
@@ -305,6 +306,14 @@ class _Batch:
         frames = keyframes_for(item, self.out / KEYFRAMES_DIR)
         return Demonstration(item.id, item.instruction, frames)
 
+    def _learn(self, demo: Demonstration) -> PretrainResult:
+        """Learn one item; an unexpected failure ends this item in `error`, not the batch."""
+        try:
+            return learn_atomic_domain(demo, self.client, self.config)
+        except (OSError, InputError, ValueError, RuntimeError) as exc:
+            error = f"{type(exc).__name__}: {exc}"
+            return PretrainResult(demo.id, demo.instruction, Status.ERROR, error=error)
+
     def run_item(self, item: ManifestItem, key: str) -> None:
         with self.lock:
             self.counts["running"] += 1
@@ -315,7 +324,7 @@ class _Batch:
             except InputError as exc:
                 result = PretrainResult(item.id, item.instruction, Status.ERROR, error=str(exc))
             else:
-                result = learn_atomic_domain(demo, self.client, self.config)
+                result = self._learn(demo)
             work = self.out / WORK_DIR / item.id
             if work.exists():
                 shutil.rmtree(work)
@@ -371,7 +380,15 @@ def pretrain_batch(
     own = client is None
     client = client or LLMClient(run_dir=root)
     model = client.config.model
-    atomic_write_json(root / CONFIG_FILE, {"pretrain": config.to_json(), "model": model})
+    atomic_write_json(
+        root / CONFIG_FILE,
+        {
+            "pretrain": config.to_json(),
+            "llm": {"model": model, "seed": client.config.seed},
+            "workers": workers,
+            "version": unidomain.__version__,
+        },
+    )
     started = time.monotonic()
     batch = _Batch(items, root, config, client, progress)
     status = {} if force else load_status(root / STATUS_FILE)
