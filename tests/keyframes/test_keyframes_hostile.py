@@ -158,7 +158,7 @@ def test_fewer_frames_reaching_the_announced_end_are_not_a_shortfall(tmp_path: P
 
 
 def _dataset(root: Path, **info_changes: Any) -> Path:
-    from test_keyframes_lerobot import build_v21
+    from kf_lerobot import build_v21
 
     build_v21(root)
     info_path = root / "meta" / "info.json"
@@ -272,7 +272,7 @@ def test_templates_use_only_their_fields(tmp_path: Path) -> None:
 def test_v30_episode_with_a_bad_time_range(tmp_path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
-    from test_keyframes_lerobot import CAMERAS, build_v30
+    from kf_lerobot import CAMERAS, build_v30
 
     from unidomain.keyframes.sources import BadInput, VideoSource, expand_input
 

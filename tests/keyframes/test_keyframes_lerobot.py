@@ -6,15 +6,14 @@ import io
 import json
 from pathlib import Path
 
-import av
-import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-from kf_testutil import encode_video, moving_frames
+from kf_lerobot import CAMERAS, FPS, LENGTHS, build_v21, build_v30, energies_of_file, episode_table
+from kf_testutil import moving_frames
 from PIL import Image
 
-from unidomain.keyframes.energy import image_energy, video_frame_energy
+from unidomain.keyframes.energy import image_energy
 from unidomain.keyframes.extract import KeyframeConfig, extract
 from unidomain.keyframes.sources import (
     BadInput,
@@ -24,134 +23,6 @@ from unidomain.keyframes.sources import (
     expand_input,
     is_lerobot_dataset,
 )
-
-CAMERAS = ("observation.images.front", "observation.images.wrist")
-LENGTHS = (12, 9)
-FPS = 10
-
-
-def _video_feature() -> dict[str, object]:
-    return {
-        "dtype": "video",
-        "shape": [48, 64, 3],
-        "names": ["height", "width", "channels"],
-        "info": {"video.fps": FPS, "video.codec": "h264", "video.pix_fmt": "yuv420p"},
-    }
-
-
-def _episode_table(episode: int, length: int, start_index: int) -> pa.Table:
-    return pa.table(
-        {
-            "timestamp": pa.array([i / FPS for i in range(length)], pa.float32()),
-            "frame_index": pa.array(range(length), pa.int64()),
-            "episode_index": pa.array([episode] * length, pa.int64()),
-            "index": pa.array(range(start_index, start_index + length), pa.int64()),
-            "task_index": pa.array([0] * length, pa.int64()),
-            "observation.state": pa.array(
-                [[0.1 * i, 0.2] for i in range(length)], pa.list_(pa.float32())
-            ),
-        }
-    )
-
-
-def _frames(camera: int, episode: int, length: int) -> list[np.ndarray]:
-    return moving_frames(length, seed=10 * camera + episode)
-
-
-def _energies_of_file(path: Path) -> list[int]:
-    with av.open(str(path)) as container:
-        return [video_frame_energy(f) for f in container.decode(video=0)]
-
-
-def build_v21(root: Path) -> dict[tuple[int, int], Path]:
-    """Two episodes, two cameras, one mp4 per episode and camera."""
-    (root / "meta").mkdir(parents=True)
-    info = {
-        "codebase_version": "v2.1",
-        "robot_type": "franka",
-        "fps": FPS,
-        "chunks_size": 1000,
-        "total_episodes": 2,
-        "total_frames": sum(LENGTHS),
-        "data_path": "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet",
-        "video_path": (
-            "videos/chunk-{episode_chunk:03d}/{video_key}/episode_{episode_index:06d}.mp4"
-        ),
-        "features": {
-            CAMERAS[0]: _video_feature(),
-            "observation.state": {"dtype": "float32"},
-            CAMERAS[1]: _video_feature(),
-            "timestamp": {"dtype": "float32"},
-        },
-    }
-    (root / "meta" / "info.json").write_text(json.dumps(info))
-    tasks = ["pick up the cube", "put the cube in the bowl"]
-    (root / "meta" / "episodes.jsonl").write_text(
-        "".join(
-            json.dumps({"episode_index": e, "tasks": [tasks[e]], "length": n}) + "\n"
-            for e, n in enumerate(LENGTHS)
-        )
-    )
-    (root / "meta" / "tasks.jsonl").write_text(
-        "".join(json.dumps({"task_index": i, "task": t}) + "\n" for i, t in enumerate(tasks))
-    )
-    videos = {}
-    start = 0
-    for e, n in enumerate(LENGTHS):
-        data = root / "data" / "chunk-000" / f"episode_{e:06d}.parquet"
-        data.parent.mkdir(parents=True, exist_ok=True)
-        pq.write_table(_episode_table(e, n, start), data)
-        start += n
-        for c, cam in enumerate(CAMERAS):
-            path = root / "videos" / "chunk-000" / cam / f"episode_{e:06d}.mp4"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            videos[(c, e)] = encode_video(path, _frames(c, e, n), fps=FPS)
-    return videos
-
-
-def build_v30(root: Path) -> dict[int, Path]:
-    """Two episodes concatenated in one mp4 per camera, located by from/to timestamps."""
-    (root / "meta" / "episodes" / "chunk-000").mkdir(parents=True)
-    info = {
-        "codebase_version": "v3.0",
-        "fps": FPS,
-        "chunks_size": 1000,
-        "data_path": "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet",
-        "video_path": "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4",
-        "features": {CAMERAS[0]: _video_feature(), CAMERAS[1]: _video_feature()},
-    }
-    (root / "meta" / "info.json").write_text(json.dumps(info))
-    data = root / "data" / "chunk-000" / "file-000.parquet"
-    data.parent.mkdir(parents=True)
-    pq.write_table(
-        pa.concat_tables(
-            [_episode_table(0, LENGTHS[0], 0), _episode_table(1, LENGTHS[1], LENGTHS[0])]
-        ),
-        data,
-    )
-    videos = {}
-    for c, cam in enumerate(CAMERAS):
-        path = root / "videos" / cam / "chunk-000" / "file-000.mp4"
-        path.parent.mkdir(parents=True)
-        frames = _frames(c, 0, LENGTHS[0]) + _frames(c, 1, LENGTHS[1])
-        videos[c] = encode_video(path, frames, fps=FPS, options={"g": "4"})
-    starts = [0.0, LENGTHS[0] / FPS]
-    rows = {
-        "episode_index": [0, 1],
-        "tasks": [["stack the blocks"], ["unstack the blocks"]],
-        "length": list(LENGTHS),
-        "data/chunk_index": [0, 0],
-        "data/file_index": [0, 0],
-        "dataset_from_index": [0, LENGTHS[0]],
-        "dataset_to_index": [LENGTHS[0], sum(LENGTHS)],
-    }
-    for cam in CAMERAS:
-        rows[f"videos/{cam}/chunk_index"] = [0, 0]
-        rows[f"videos/{cam}/file_index"] = [0, 0]
-        rows[f"videos/{cam}/from_timestamp"] = starts
-        rows[f"videos/{cam}/to_timestamp"] = [starts[1], sum(LENGTHS) / FPS]
-    pq.write_table(pa.table(rows), root / "meta" / "episodes" / "chunk-000" / "file-000.parquet")
-    return videos
 
 
 def test_v21_dataset_camera_choice_and_energies(tmp_path: Path) -> None:
@@ -166,10 +37,10 @@ def test_v21_dataset_camera_choice_and_energies(tmp_path: Path) -> None:
             source.open()
             assert source.length_hint == LENGTHS[e]
             got = [f.energy for f in source.frames()]
-            assert got == _energies_of_file(videos[(c, e)])
+            assert got == energies_of_file(videos[(c, e)])
         assert sources[1].instruction == "put the cube in the bowl"
         assert sources[0].describe()["camera"] == CAMERAS[c]
-    assert _energies_of_file(videos[(0, 0)]) != _energies_of_file(videos[(1, 0)])
+    assert energies_of_file(videos[(0, 0)]) != energies_of_file(videos[(1, 0)])
 
 
 def test_camera_errors_list_the_cameras(tmp_path: Path) -> None:
@@ -185,7 +56,7 @@ def test_v30_episodes_are_time_ranges_of_one_file(tmp_path: Path) -> None:
     root = tmp_path / "v3"
     videos = build_v30(root)
     for camera, c in ((None, 0), ("wrist", 1)):
-        whole = _energies_of_file(videos[c])
+        whole = energies_of_file(videos[c])
         assert len(whole) == sum(LENGTHS)
         sources = expand_input(root, camera=camera)
         assert len(sources) == 2
@@ -227,7 +98,7 @@ def test_image_features_in_parquet(tmp_path: Path) -> None:
         buf = io.BytesIO()
         Image.fromarray(rgb).save(buf, "PNG")
         cells.append({"bytes": buf.getvalue(), "path": None})
-    table = _episode_table(0, len(frames), 0).append_column(
+    table = episode_table(0, len(frames), 0).append_column(
         "observation.image",
         pa.array(cells, pa.struct([("bytes", pa.binary()), ("path", pa.string())])),
     )

@@ -299,7 +299,8 @@ def _episode_rows(root: Path, info: Info) -> list[tuple[str, Any]]:
 def _parquet_episode_rows(folder: Path) -> list[tuple[str, Any]]:
     import pyarrow.parquet as pq
 
-    files = sorted(folder.rglob("*.parquet"), key=lambda p: natural_key(str(p)))
+    found = [p for p in folder.rglob("*.parquet") if p.is_file()]  # never a FIFO that blocks
+    files = sorted(found, key=lambda p: natural_key(str(p)))
     if not files:
         raise SourceError(f"{folder}: no episode metadata parquet files")
     rows: list[tuple[str, Any]] = []
