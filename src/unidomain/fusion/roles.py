@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from unidomain.domains.meta import Skill
 from unidomain.fusion.normalize import name_key
 from unidomain.fusion.skills import verb_class
-from unidomain.pddl.model import EQUALITY, Domain, Literal
+from unidomain.pddl.model import EQUALITY, Domain, Literal, Operator
 
 PRE, PRE_NOT, ADD, DEL = "pre", "pre_not", "add", "del"
 OPPOSITE_ROLE = {PRE: PRE_NOT, PRE_NOT: PRE, ADD: DEL, DEL: ADD}
@@ -38,47 +38,69 @@ def _role(lit: Literal, in_effect: bool) -> str:
     return PRE if lit.positive else PRE_NOT
 
 
-def domain_roles(
-    domain: Domain, skills: Mapping[str, Skill | None] | None = None
-) -> dict[str, PredicateRoles]:
-    """The roles of every declared predicate of `domain`."""
-    skills = skills or {}
-    profile: dict[str, set[tuple[str, str]]] = {n: set() for n in domain.predicates}
-    positions: dict[str, list[set[Feature]]] = {
-        n: [set() for _ in p.params] for n, p in domain.predicates.items()
-    }
-    opposites: dict[str, set[str]] = {n: set() for n in domain.predicates}
-    keys = {n: str(name_key(n)) for n in domain.predicates}
-    for op in domain.operators.values():
+def _skill_roles(skill: Skill | None) -> dict[str, str]:
+    """Parameter -> its part in the operator's skill ("object", "target")."""
+    out: dict[str, str] = {}
+    if skill is not None:
+        if skill.object:
+            out[skill.object] = "object"
+        if skill.target:
+            out[skill.target] = "target"
+    return out
+
+
+def _tagged_literals(op: Operator) -> list[tuple[Literal, str]]:
+    """The operator's literals (equality left out), each with its role."""
+    tagged = [(lit, _role(lit, False)) for lit in op.precondition] + [
+        (lit, _role(lit, True)) for lit in op.effect
+    ]
+    return [(lit, r) for lit, r in tagged if lit.predicate != EQUALITY]
+
+
+@dataclass
+class _RoleTables:
+    """Roles of every declared predicate, filled operator by operator."""
+
+    profile: dict[str, set[tuple[str, str]]]
+    positions: dict[str, list[set[Feature]]]
+    opposites: dict[str, set[str]]
+    keys: dict[str, str]
+
+    @classmethod
+    def empty(cls, domain: Domain) -> _RoleTables:
+        """No roles yet for the predicates of `domain`."""
+        return cls(
+            {n: set() for n in domain.predicates},
+            {n: [set() for _ in p.params] for n, p in domain.predicates.items()},
+            {n: set() for n in domain.predicates},
+            {n: str(name_key(n)) for n in domain.predicates},
+        )
+
+    def add_uses(self, op: Operator, skill: Skill | None) -> None:
+        """The roles `op` gives each predicate it mentions, and its arguments' company."""
         verb = verb_class(op.name)
-        skill = skills.get(op.name)
-        skill_role = {}
-        if skill is not None:
-            if skill.object:
-                skill_role[skill.object] = "object"
-            if skill.target:
-                skill_role[skill.target] = "target"
-        tagged = [(lit, _role(lit, False)) for lit in op.precondition] + [
-            (lit, _role(lit, True)) for lit in op.effect
-        ]
-        tagged = [(lit, r) for lit, r in tagged if lit.predicate != EQUALITY]
+        skill_role = _skill_roles(skill)
+        tagged = _tagged_literals(op)
         by_term: dict[str, list[tuple[str, int, str]]] = {}
         for lit, role in tagged:
             for i, term in enumerate(lit.args):
                 by_term.setdefault(term, []).append((lit.predicate, i, role))
         for lit, role in tagged:
             name = lit.predicate
-            if name not in profile:
+            if name not in self.profile:
                 continue
-            profile[name].add((verb, role))
-            slots = positions[name]
+            self.profile[name].add((verb, role))
+            slots = self.positions[name]
             for i, term in enumerate(lit.args[: len(slots)]):
                 feats = slots[i]
                 feats.add(("skill", verb, skill_role.get(term, "other"), role))
                 for other, j, orole in by_term.get(term, []):
                     if other == name and j == i:
                         continue
-                    feats.add(("with", role, keys.get(other, other), str(j), orole))
+                    feats.add(("with", role, self.keys.get(other, other), str(j), orole))
+
+    def add_opposites(self, op: Operator) -> None:
+        """Declared predicates `op` adds and deletes against each other (same arguments)."""
         adds = [lit for lit in op.effect if lit.positive]
         dels = [lit for lit in op.effect if not lit.positive]
         for a in adds:
@@ -86,20 +108,32 @@ def domain_roles(
                 if (
                     a.predicate != d.predicate
                     and a.args == d.args
-                    and a.predicate in opposites
-                    and d.predicate in opposites
+                    and a.predicate in self.opposites
+                    and d.predicate in self.opposites
                 ):
-                    opposites[a.predicate].add(d.predicate)
-                    opposites[d.predicate].add(a.predicate)
-    return {
-        n: PredicateRoles(
-            frozenset(profile[n]),
-            tuple(frozenset(s) for s in positions[n]),
-            frozenset(opposites[n]),
-            bool(profile[n]),
+                    self.opposites[a.predicate].add(d.predicate)
+                    self.opposites[d.predicate].add(a.predicate)
+
+    def roles(self, name: str) -> PredicateRoles:
+        """The finished roles of one predicate."""
+        return PredicateRoles(
+            frozenset(self.profile[name]),
+            tuple(frozenset(s) for s in self.positions[name]),
+            frozenset(self.opposites[name]),
+            bool(self.profile[name]),
         )
-        for n in domain.predicates
-    }
+
+
+def domain_roles(
+    domain: Domain, skills: Mapping[str, Skill | None] | None = None
+) -> dict[str, PredicateRoles]:
+    """The roles of every declared predicate of `domain`."""
+    skills = skills or {}
+    tables = _RoleTables.empty(domain)
+    for op in domain.operators.values():
+        tables.add_uses(op, skills.get(op.name))
+        tables.add_opposites(op)
+    return {n: tables.roles(n) for n in domain.predicates}
 
 
 def role_agreement(a: PredicateRoles, b: PredicateRoles) -> tuple[int, int]:
