@@ -64,6 +64,8 @@ class ManifestItem:
     id: str
     instruction: str
     path: Path
+    episode: int | None = None  # which episode of a LeRobot dataset
+    camera: str | None = None  # which camera of a LeRobot dataset (default: the first)
 
 
 def safe_id(raw: str) -> str:
@@ -115,7 +117,14 @@ def read_manifest(path: str | Path) -> list[ManifestItem]:
         if item_id in seen:
             raise InputError(f"{where}: id '{item_id}' appears twice")
         seen.add(item_id)
-        items.append(ManifestItem(item_id, str(row["instruction"]).strip(), item_path))
+        episode = row.get("episode")
+        if episode is not None and (not isinstance(episode, int) or episode < 0):
+            raise InputError(f"{where}: episode must be a non-negative integer, got {episode!r}")
+        camera = row.get("camera")
+        instruction = str(row["instruction"]).strip()
+        items.append(
+            ManifestItem(item_id, instruction, item_path, episode, str(camera) if camera else None)
+        )
     if not items:
         raise InputError(f"{manifest}: the manifest has no items")
     return items
@@ -152,17 +161,24 @@ def _extract(item: ManifestItem, cache: Path) -> list[Path]:
     from unidomain.keyframes.sources import BadInput, SourceError, expand_input
 
     try:
-        sources = expand_input(item.path, sid=item.id)
+        sources = expand_input(item.path, camera=item.camera, sid=item.id)
     except SourceError as exc:
         raise InputError(str(exc)) from None
-    bad = [s for s in sources if isinstance(s, BadInput)]
     good = [s for s in sources if not isinstance(s, BadInput)]
-    if bad:
-        raise InputError(bad[0].error)
+    if item.episode is not None:
+        label = f"episode_{item.episode:06d}"
+        good = [s for s in good if s.id.endswith(f"/{label}")]
+        if not good:
+            raise InputError(f"{item.path}: has no {label}")
+    else:
+        bad = [s for s in sources if isinstance(s, BadInput)]
+        if bad:
+            raise InputError(bad[0].error)
     if len(good) != 1:
         raise InputError(
             f"{item.path}: holds {len(good)} demonstrations; a manifest item names one "
-            "(a video, a frame folder, a LeRobot episode or a keyframe folder)"
+            "(a video, a frame folder, a keyframe folder, or a LeRobot dataset with "
+            '"episode": N)'
         )
     source = good[0]
     source.id = item.id
