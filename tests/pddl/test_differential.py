@@ -109,7 +109,7 @@ def lenient_repair(pair: Any, ours: Ours, fd: Any) -> str | None:
     return None
 
 
-def problem_object_in_action(pair: Any, ours: Ours, fd: Any) -> str | None:
+def problem_object_in_action(_pair: Any, ours: Ours, fd: Any) -> str | None:
     """PROBLEM_OBJECT_IN_ACTION: an action names an object that is no domain constant. The
     translator requires it in :constants; we accept it when the problem declares it (with an
     `undefined-constant` warning), and `solve` declares it a constant for the planner.

@@ -89,30 +89,7 @@ def _check_operator(domain: Domain, op: Operator, rep: _Report, declared: set[st
     for lit in sorted(op.literals(), key=_lit_order):
         used.update(lit.args)
         _check_atom_terms(domain, op, lit.atom, params, rep)
-    cost_atom = op.cost if isinstance(op.cost, Atom) else None
-    if cost_atom is not None:
-        used.update(cost_atom.args)
-        fn = domain.functions.get(cost_atom.predicate)
-        if fn is None:
-            rep.error(
-                "undefined-function",
-                f"cost function '{cost_atom.predicate}' of '{op.name}' is not declared",
-                cost_atom.pos or op.pos,
-            )
-        elif fn.arity != len(cost_atom.args):
-            rep.error(
-                "arity-mismatch",
-                f"cost function '{fn.name}' takes {fn.arity} arguments, '{op.name}' gives "
-                f"{len(cost_atom.args)}",
-                cost_atom.pos or op.pos,
-            )
-        for arg in cost_atom.args:
-            if arg.startswith("?") and arg not in params:
-                rep.error(
-                    "undeclared-parameter",
-                    f"'{arg}' in the cost of '{op.name}' is not a parameter",
-                    cost_atom.pos or op.pos,
-                )
+    used |= _check_cost(domain, op, params, rep)
     for p in op.parameters:
         if p.name not in used:
             rep.warn(
@@ -120,6 +97,14 @@ def _check_operator(domain: Domain, op: Operator, rep: _Report, declared: set[st
                 f"parameter '{p.name}' of '{op.name}' is never used",
                 p.pos or op.pos,
             )
+    _check_conflicts(op, rep)
+    reason = _never_fires(domain, op, params)
+    if reason:
+        rep.warn("never-applicable", f"action '{op.name}' can never fire: {reason}", op.pos)
+
+
+def _check_conflicts(op: Operator, rep: _Report) -> None:
+    """A literal required both true and false, an atom both added and deleted."""
     pre_pos = {lit.atom for lit in op.precondition if lit.positive}
     pre_neg = {lit.atom for lit in op.precondition if not lit.positive}
     for atom in sorted(pre_pos & pre_neg, key=Atom.sort_key):
@@ -136,9 +121,35 @@ def _check_operator(domain: Domain, op: Operator, rep: _Report, declared: set[st
             f"effect of '{op.name}' both adds and deletes {atom} (the add wins)",
             atom.pos or op.pos,
         )
-    reason = _never_fires(domain, op, params)
-    if reason:
-        rep.warn("never-applicable", f"action '{op.name}' can never fire: {reason}", op.pos)
+
+
+def _check_cost(domain: Domain, op: Operator, params: dict[str, str], rep: _Report) -> set[str]:
+    """Check a function-term action cost; returns the terms it uses."""
+    cost_atom = op.cost if isinstance(op.cost, Atom) else None
+    if cost_atom is None:
+        return set()
+    fn = domain.functions.get(cost_atom.predicate)
+    if fn is None:
+        rep.error(
+            "undefined-function",
+            f"cost function '{cost_atom.predicate}' of '{op.name}' is not declared",
+            cost_atom.pos or op.pos,
+        )
+    elif fn.arity != len(cost_atom.args):
+        rep.error(
+            "arity-mismatch",
+            f"cost function '{fn.name}' takes {fn.arity} arguments, '{op.name}' gives "
+            f"{len(cost_atom.args)}",
+            cost_atom.pos or op.pos,
+        )
+    for arg in cost_atom.args:
+        if arg.startswith("?") and arg not in params:
+            rep.error(
+                "undeclared-parameter",
+                f"'{arg}' in the cost of '{op.name}' is not a parameter",
+                cost_atom.pos or op.pos,
+            )
+    return set(cost_atom.args)
 
 
 def _lit_order(lit: Literal) -> tuple[int, int, tuple[str, tuple[str, ...], bool]]:
@@ -241,6 +252,50 @@ def check_problem(domain: Domain, problem: Problem) -> list[Diagnostic]:
             f"problem is for domain '{problem.domain_name}', the domain is '{domain.name}'",
             problem.pos,
         )
+    objects = _check_objects(domain, problem, rep)
+    for op in sorted(domain.operators.values(), key=lambda o: o.name):
+        params = set(op.parameter_names)
+        missing = sorted(
+            {
+                a
+                for lit in op.literals()
+                for a in lit.args
+                if not a.startswith("?") and a not in params and a not in objects
+            }
+        )
+        for name in missing:
+            rep.error(
+                "undefined-object",
+                f"action '{op.name}' uses '{name}', which is neither a constant of the domain "
+                "nor an object of this problem",
+                problem.pos,
+            )
+    for atom in sorted(problem.init, key=Atom.sort_key):
+        _check_ground(domain, atom, objects, "init", rep)
+    for lit in sorted(problem.goal, key=Literal.sort_key):
+        _check_ground(domain, lit.atom, objects, "goal", rep)
+    _check_function_values(domain, problem, objects, rep)
+    return sort_diagnostics(rep.items)
+
+
+def _check_function_values(
+    domain: Domain, problem: Problem, objects: dict[str, str], rep: _Report
+) -> None:
+    for fn in sorted(problem.function_values, key=Atom.sort_key):
+        decl = domain.functions.get(fn.predicate)
+        if decl is None:
+            rep.error("undefined-function", f"function '{fn.predicate}' is not declared", fn.pos)
+        elif decl.arity != len(fn.args):
+            rep.error(
+                "arity-mismatch", f"function '{decl.name}' takes {decl.arity} arguments", fn.pos
+            )
+        for arg in fn.args:
+            if arg not in objects:
+                rep.error("undefined-object", f"'{arg}' in {fn} is not an object", fn.pos)
+
+
+def _check_objects(domain: Domain, problem: Problem, rep: _Report) -> dict[str, str]:
+    """Types of the problem's objects; every name (constants too) with its type."""
     declared = domain.all_types()
     objects = dict(domain.constants)
     for name, tp in sorted(problem.objects.items()):
@@ -267,39 +322,7 @@ def check_problem(domain: Domain, problem: Problem) -> list[Diagnostic]:
                 problem.object_pos.get(name),
             )
         objects[name] = tp
-    for op in sorted(domain.operators.values(), key=lambda o: o.name):
-        params = set(op.parameter_names)
-        missing = sorted(
-            {
-                a
-                for lit in op.literals()
-                for a in lit.args
-                if not a.startswith("?") and a not in params and a not in objects
-            }
-        )
-        for name in missing:
-            rep.error(
-                "undefined-object",
-                f"action '{op.name}' uses '{name}', which is neither a constant of the domain "
-                "nor an object of this problem",
-                problem.pos,
-            )
-    for atom in sorted(problem.init, key=Atom.sort_key):
-        _check_ground(domain, atom, objects, "init", rep)
-    for lit in sorted(problem.goal, key=Literal.sort_key):
-        _check_ground(domain, lit.atom, objects, "goal", rep)
-    for fn in sorted(problem.function_values, key=Atom.sort_key):
-        decl = domain.functions.get(fn.predicate)
-        if decl is None:
-            rep.error("undefined-function", f"function '{fn.predicate}' is not declared", fn.pos)
-        elif decl.arity != len(fn.args):
-            rep.error(
-                "arity-mismatch", f"function '{decl.name}' takes {decl.arity} arguments", fn.pos
-            )
-        for arg in fn.args:
-            if arg not in objects:
-                rep.error("undefined-object", f"'{arg}' in {fn} is not an object", fn.pos)
-    return sort_diagnostics(rep.items)
+    return objects
 
 
 def _check_ground(

@@ -6,6 +6,7 @@ lenient repairs of LLM-written text (recorded as diagnostics) need them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -224,42 +225,51 @@ class _Builder:
         return Atom(head.text, tuple(args), lst.pos)
 
     def condition(self, expr: SExpr, out: list[Literal], context: str, goal: bool = False) -> None:
-        """Flatten a conjunctive condition into literals; report unsupported constructs."""
+        """Flatten a conjunctive condition into literals; report unsupported constructs.
+
+        Iterative (a work list, not recursion), in the order of the text."""
+        del goal  # the goal reads like any other condition
+        todo = [expr]
+        while todo:
+            todo.extend(reversed(self._condition_part(todo.pop(), out, context)))
+
+    def _condition_part(self, expr: SExpr, out: list[Literal], context: str) -> list[SExpr]:
+        """Read one part of a condition; returns the parts of a conjunction to read next."""
         if isinstance(expr, Symbol):
             self.error("syntax", f"expected a condition in {context}, got '{expr.raw}'", expr.pos)
-            return
+            return []
         head = expr.head
         if head is None:
             if expr.items:
                 self.error("syntax", f"expected a condition in {context}", expr.pos)
-            return  # () is the empty condition
+            return []  # () is the empty condition
         if head == "and":
-            for sub in expr.items[1:]:
-                self.condition(sub, out, context, goal)
-            return
+            return expr.items[1:]
         if head == "not":
-            if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
-                self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
-                return
-            inner = expr.items[1]
-            if inner.head in _UNSUPPORTED_GD or inner.head in ("and", "not"):
-                self.unsupported(f"negated '{inner.head}'", inner.pos)
-                return
-            atom = self.atom(inner, context)
-            if atom is not None:
-                self._note_atom(atom, negative=True)
-                out.append(Literal(atom, False))
-            return
-        if head in _UNSUPPORTED_GD:
+            self._negated_condition(expr, out, context)
+        elif head in _UNSUPPORTED_GD:
             self.unsupported(_UNSUPPORTED_GD[head], expr.pos)
-            return
-        if head == EQUALITY and any(isinstance(x, SList) for x in expr.items[1:]):
+        elif head == EQUALITY and any(isinstance(x, SList) for x in expr.items[1:]):
             self.unsupported("numeric comparison (=)", expr.pos)
+        else:
+            atom = self.atom(expr, context)
+            if atom is not None:
+                self._note_atom(atom, negative=False)
+                out.append(Literal(atom, True))
+        return []
+
+    def _negated_condition(self, expr: SList, out: list[Literal], context: str) -> None:
+        if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
+            self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
             return
-        atom = self.atom(expr, context)
+        inner = expr.items[1]
+        if inner.head in _UNSUPPORTED_GD or inner.head in ("and", "not"):
+            self.unsupported(f"negated '{inner.head}'", inner.pos)
+            return
+        atom = self.atom(inner, context)
         if atom is not None:
-            self._note_atom(atom, negative=False)
-            out.append(Literal(atom, True))
+            self._note_atom(atom, negative=True)
+            out.append(Literal(atom, False))
 
     def _note_atom(self, atom: Atom, negative: bool) -> None:
         if atom.predicate == EQUALITY:
@@ -268,43 +278,50 @@ class _Builder:
             self.used_negative = True
 
     def effect(self, expr: SExpr, out: list[Literal], costs: list[Cost], context: str) -> None:
-        """Flatten a conjunctive effect into literals and action-cost increments."""
+        """Flatten a conjunctive effect into literals and action-cost increments (iterative)."""
+        todo = [expr]
+        while todo:
+            todo.extend(reversed(self._effect_part(todo.pop(), out, costs, context)))
+
+    def _effect_part(
+        self, expr: SExpr, out: list[Literal], costs: list[Cost], context: str
+    ) -> list[SExpr]:
+        """Read one part of an effect; returns the parts of a conjunction to read next."""
         if isinstance(expr, Symbol):
             self.error("syntax", f"expected an effect in {context}, got '{expr.raw}'", expr.pos)
-            return
+            return []
         head = expr.head
         if head is None:
             if expr.items:
                 self.error("syntax", f"expected an effect in {context}", expr.pos)
-            return
+            return []
         if head == "and":
-            for sub in expr.items[1:]:
-                self.effect(sub, out, costs, context)
-            return
+            return expr.items[1:]
         if head in ("forall", "when"):
             self.unsupported(_UNSUPPORTED_GD[head], expr.pos)
-            return
-        if head in ("probabilistic", "oneof"):
+        elif head in ("probabilistic", "oneof"):
             self.unsupported(f"non-deterministic effect ({head})", expr.pos)
-            return
-        if head in _NUMERIC_EFFECTS:
+        elif head in _NUMERIC_EFFECTS:
             cost = self._cost(expr) if head == "increase" else None
             if cost is None:
                 self.unsupported(f"numeric effect ({head})", expr.pos)
             else:
                 costs.append(cost)
-            return
-        if head == "not":
-            if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
-                self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
-                return
-            atom = self.atom(expr.items[1], context)
+        elif head == "not":
+            self._negated_effect(expr, out, context)
+        else:
+            atom = self.atom(expr, context)
             if atom is not None:
-                out.append(Literal(atom, False))
+                out.append(Literal(atom, True))
+        return []
+
+    def _negated_effect(self, expr: SList, out: list[Literal], context: str) -> None:
+        if len(expr.items) != 2 or not isinstance(expr.items[1], SList):
+            self.error("syntax", f"'not' takes one atom in {context}", expr.pos)
             return
-        atom = self.atom(expr, context)
+        atom = self.atom(expr.items[1], context)
         if atom is not None:
-            out.append(Literal(atom, True))
+            out.append(Literal(atom, False))
 
     def _cost(self, expr: SList) -> Cost | None:
         # (increase (total-cost) 5) or (increase (total-cost) (f ?a ?b))
@@ -408,94 +425,28 @@ class _Builder:
         declared_reqs: set[str] = set()
         seen_sections: dict[str, SourcePos] = {}
         raw_predicates: list[Predicate] = []
+        handlers: dict[str, Callable[[SList, Domain], None]] = {
+            ":types": self.types,
+            ":constants": self.constants,
+            ":functions": self.functions,
+            ":action": self.add_action,
+        }
         for sec in self.sections(form):
             head = sec.head or ""
-            repeatable = (":action", ":derived", ":durative-action")
-            if head not in repeatable and head in seen_sections:
-                self.repair(
-                    "repair-duplicate-section",
-                    f"section '{head}' appears again (first at line {seen_sections[head].line})",
-                    "merged",
-                    sec.pos,
-                )
-            seen_sections.setdefault(head, sec.pos)
+            self._note_section(
+                head, sec, seen_sections, (":action", ":derived", ":durative-action")
+            )
             if head == ":requirements":
                 declared_reqs |= self.requirements(sec)
-            elif head == ":types":
-                for t in self.typed_list(sec.items[1:], ":types", variables=False):
-                    if t.name in RESERVED_TYPES:
-                        self.error(
-                            "reserved-name",
-                            f"'{t.name}' is a reserved type (of numeric fluents) and cannot be "
-                            "declared",
-                            t.pos,
-                        )
-                        continue
-                    if t.name in dom.types and dom.types[t.name] != t.type:
-                        self.warn(
-                            "duplicate-type",
-                            f"type '{t.name}' declared twice, with parents "
-                            f"'{dom.types[t.name]}' and '{t.type}'; the last is kept",
-                            t.pos,
-                        )
-                    if t.name != OBJECT:
-                        dom.types[t.name] = t.type
-                        if t.pos:
-                            dom.type_pos.setdefault(t.name, t.pos)
-                self.used_types = True
-            elif head == ":constants":
-                for c in self.typed_list(sec.items[1:], ":constants", variables=False):
-                    if c.name in dom.constants:
-                        self.repair(
-                            "repair-duplicate-constant",
-                            f"constant '{c.name}' declared twice",
-                            "the last type is kept",
-                            c.pos,
-                        )
-                    dom.constants[c.name] = c.type
-                    if c.pos:
-                        dom.constant_pos[c.name] = c.pos
             elif head == ":predicates":
-                for item in sec.items[1:]:
-                    pred = self.predicate_decl(item, ":predicates")
-                    if pred is not None:
-                        raw_predicates.append(pred)
-            elif head == ":functions":
-                self.functions(sec, dom)
-            elif head == ":action":
-                op = self.action(sec)
-                if op is None:
-                    continue
-                if op.name in dom.operators:
-                    first = dom.operators[op.name].pos
-                    self.repair(
-                        "repair-duplicate-action",
-                        f"action '{op.name}' defined again (first at line "
-                        f"{first.line if first else '?'})",
-                        "the last definition is kept",
-                        op.pos,
-                    )
-                    del dom.operators[op.name]
-                dom.operators[op.name] = op
+                raw_predicates += self.predicates(sec)
             elif head in _UNSUPPORTED_SECTIONS:
                 self.unsupported(_UNSUPPORTED_SECTIONS[head], sec.pos)
+            elif head in handlers:
+                handlers[head](sec, dom)
             else:
                 self.error("syntax", f"unknown domain section '{head}'", sec.pos)
-        for pred in raw_predicates:
-            old = dom.predicates.get(pred.name)
-            if old is not None:
-                if old.arity != pred.arity:
-                    self.error(
-                        "duplicate-predicate",
-                        f"predicate '{pred.name}' declared with arity {old.arity} and {pred.arity}",
-                        pred.pos,
-                    )
-                else:
-                    self.warn(
-                        "duplicate-predicate", f"predicate '{pred.name}' declared twice", pred.pos
-                    )
-                continue
-            dom.predicates[pred.name] = pred
+        self.add_predicates(dom, raw_predicates)
         if ":typing" in declared_reqs:
             self.used_types = True
         if self.lenient:
@@ -505,6 +456,97 @@ class _Builder:
             self.declare_used_predicates(dom)
             self.infer_parameter_types(dom)
         return dom
+
+    def _note_section(
+        self,
+        head: str,
+        sec: SList,
+        seen: dict[str, SourcePos],
+        repeatable: tuple[str, ...] = (),
+    ) -> None:
+        """Report a section given twice (a repair: its contents are merged)."""
+        if head not in repeatable and head in seen:
+            self.repair(
+                "repair-duplicate-section",
+                f"section '{head}' appears again (first at line {seen[head].line})",
+                "merged",
+                sec.pos,
+            )
+        seen.setdefault(head, sec.pos)
+
+    def types(self, sec: SList, dom: Domain) -> None:
+        for t in self.typed_list(sec.items[1:], ":types", variables=False):
+            if t.name in RESERVED_TYPES:
+                self.error(
+                    "reserved-name",
+                    f"'{t.name}' is a reserved type (of numeric fluents) and cannot be declared",
+                    t.pos,
+                )
+                continue
+            if t.name in dom.types and dom.types[t.name] != t.type:
+                self.warn(
+                    "duplicate-type",
+                    f"type '{t.name}' declared twice, with parents "
+                    f"'{dom.types[t.name]}' and '{t.type}'; the last is kept",
+                    t.pos,
+                )
+            if t.name != OBJECT:
+                dom.types[t.name] = t.type
+                if t.pos:
+                    dom.type_pos.setdefault(t.name, t.pos)
+        self.used_types = True
+
+    def constants(self, sec: SList, dom: Domain) -> None:
+        for c in self.typed_list(sec.items[1:], ":constants", variables=False):
+            if c.name in dom.constants:
+                self.repair(
+                    "repair-duplicate-constant",
+                    f"constant '{c.name}' declared twice",
+                    "the last type is kept",
+                    c.pos,
+                )
+            dom.constants[c.name] = c.type
+            if c.pos:
+                dom.constant_pos[c.name] = c.pos
+
+    def predicates(self, sec: SList) -> list[Predicate]:
+        out = []
+        for item in sec.items[1:]:
+            pred = self.predicate_decl(item, ":predicates")
+            if pred is not None:
+                out.append(pred)
+        return out
+
+    def add_predicates(self, dom: Domain, raw_predicates: list[Predicate]) -> None:
+        for pred in raw_predicates:
+            old = dom.predicates.get(pred.name)
+            if old is None:
+                dom.predicates[pred.name] = pred
+            elif old.arity != pred.arity:
+                self.error(
+                    "duplicate-predicate",
+                    f"predicate '{pred.name}' declared with arity {old.arity} and {pred.arity}",
+                    pred.pos,
+                )
+            else:
+                self.warn(
+                    "duplicate-predicate", f"predicate '{pred.name}' declared twice", pred.pos
+                )
+
+    def add_action(self, sec: SList, dom: Domain) -> None:
+        op = self.action(sec)
+        if op is None:
+            return
+        if op.name in dom.operators:
+            first = dom.operators[op.name].pos
+            self.repair(
+                "repair-duplicate-action",
+                f"action '{op.name}' defined again (first at line {first.line if first else '?'})",
+                "the last definition is kept",
+                op.pos,
+            )
+            del dom.operators[op.name]
+        dom.operators[op.name] = op
 
     def declare_parent_types(self, dom: Domain) -> None:
         """Lenient: a parent type that is never declared itself becomes a subtype of object."""
@@ -563,6 +605,30 @@ class _Builder:
             self.error("syntax", "action without a name", sec.pos)
             return None
         name = items[0].text
+        fields = self.action_fields(items, name)
+        params: list[TypedName] = []
+        if ":parameters" in fields:
+            plist = fields[":parameters"]
+            if isinstance(plist, SList):
+                params = self.typed_list(plist.items, f"parameters of '{name}'", variables=True)
+            else:
+                self.error("syntax", f"parameters of '{name}' must be a list", plist.pos)
+        pre: list[Literal] = []
+        if ":precondition" in fields:
+            self.condition(fields[":precondition"], pre, f"precondition of '{name}'")
+        eff: list[Literal] = []
+        costs: list[Cost] = []
+        if ":effect" in fields:
+            self.effect(fields[":effect"], eff, costs, f"effect of '{name}'")
+        cost: Cost | None = None
+        if len(costs) > 1:
+            self.unsupported("several total-cost increases in one action", sec.pos)
+        elif costs:
+            cost = costs[0]
+        return Operator(name, tuple(params), frozenset(pre), frozenset(eff), cost, sec.pos)
+
+    def action_fields(self, items: list[SExpr], name: str) -> dict[str, SExpr]:
+        """`:key value` pairs after the action's name (the last of a repeated key is kept)."""
         fields: dict[str, SExpr] = {}
         i = 1
         while i < len(items):
@@ -591,26 +657,7 @@ class _Builder:
                 self.error("syntax", f"unknown action field '{key.raw}' in '{name}'", key.pos)
             fields[key.text] = items[i + 1]
             i += 2
-        params: list[TypedName] = []
-        if ":parameters" in fields:
-            plist = fields[":parameters"]
-            if isinstance(plist, SList):
-                params = self.typed_list(plist.items, f"parameters of '{name}'", variables=True)
-            else:
-                self.error("syntax", f"parameters of '{name}' must be a list", plist.pos)
-        pre: list[Literal] = []
-        if ":precondition" in fields:
-            self.condition(fields[":precondition"], pre, f"precondition of '{name}'")
-        eff: list[Literal] = []
-        costs: list[Cost] = []
-        if ":effect" in fields:
-            self.effect(fields[":effect"], eff, costs, f"effect of '{name}'")
-        cost: Cost | None = None
-        if len(costs) > 1:
-            self.unsupported("several total-cost increases in one action", sec.pos)
-        elif costs:
-            cost = costs[0]
-        return Operator(name, tuple(params), frozenset(pre), frozenset(eff), cost, sec.pos)
+        return fields
 
     def declare_used_predicates(self, dom: Domain) -> None:
         """Lenient: declare predicates used but never declared, with the used arity."""
@@ -679,43 +726,20 @@ class _Builder:
         goal: list[Literal] = []
         for sec in self.sections(form):
             head = sec.head or ""
-            if head in seen:
-                self.repair(
-                    "repair-duplicate-section",
-                    f"section '{head}' appears again (first at line {seen[head].line})",
-                    "merged",
-                    sec.pos,
-                )
-            seen.setdefault(head, sec.pos)
+            self._note_section(head, sec, seen)
             if head == ":domain":
-                if len(sec.items) == 2 and isinstance(sec.items[1], Symbol):
-                    prob.domain_name = sec.items[1].text
-                else:
-                    self.error("syntax", "expected (:domain NAME)", sec.pos)
+                prob.domain_name = self.domain_ref(sec) or prob.domain_name
             elif head == ":requirements":
                 declared_reqs |= self.requirements(sec)
             elif head == ":objects":
-                for o in self.typed_list(sec.items[1:], ":objects", variables=False):
-                    if o.name in prob.objects:
-                        self.repair(
-                            "repair-duplicate-object",
-                            f"object '{o.name}' declared twice",
-                            "the last type is kept",
-                            o.pos,
-                        )
-                    prob.objects[o.name] = o.type
-                    if o.pos:
-                        prob.object_pos.setdefault(o.name, o.pos)
+                self.objects(sec, prob)
             elif head == ":init":
                 self.init(sec, init, prob)
             elif head == ":goal":
-                if len(sec.items) != 2:
-                    self.error("syntax", "(:goal ...) takes one condition", sec.pos)
-                for item in sec.items[1:]:
-                    self.condition(item, goal, "goal", goal=True)
+                self.goal(sec, goal)
             elif head == ":metric":
                 prob.metric = self.metric(sec)
-            elif head in (":constraints",):
+            elif head == ":constraints":
                 self.unsupported("constraints (:constraints)", sec.pos)
             else:
                 self.error("syntax", f"unknown problem section '{head}'", sec.pos)
@@ -725,6 +749,32 @@ class _Builder:
         prob.goal = frozenset(goal)
         prob.requirements = frozenset(declared_reqs)
         return prob
+
+    def domain_ref(self, sec: SList) -> str | None:
+        """The NAME of `(:domain NAME)`."""
+        if len(sec.items) == 2 and isinstance(sec.items[1], Symbol):
+            return sec.items[1].text
+        self.error("syntax", "expected (:domain NAME)", sec.pos)
+        return None
+
+    def goal(self, sec: SList, out: list[Literal]) -> None:
+        if len(sec.items) != 2:
+            self.error("syntax", "(:goal ...) takes one condition", sec.pos)
+        for item in sec.items[1:]:
+            self.condition(item, out, "goal", goal=True)
+
+    def objects(self, sec: SList, prob: Problem) -> None:
+        for o in self.typed_list(sec.items[1:], ":objects", variables=False):
+            if o.name in prob.objects:
+                self.repair(
+                    "repair-duplicate-object",
+                    f"object '{o.name}' declared twice",
+                    "the last type is kept",
+                    o.pos,
+                )
+            prob.objects[o.name] = o.type
+            if o.pos:
+                prob.object_pos.setdefault(o.name, o.pos)
 
     def init(self, sec: SList, out: list[Atom], prob: Problem) -> None:
         negated: list[SList] = []

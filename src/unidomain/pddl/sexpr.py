@@ -364,16 +364,7 @@ def _parse_form(
                     )
                 )
                 return None, None
-            role = None
-            if stack and stack[-1].items and isinstance(stack[-1].items[-1], Symbol):
-                prev = stack[-1].items[-1].text
-                if prev.startswith(":"):
-                    role = prev
-            new = SList([], scanner.position(off))
-            if stack:
-                stack[-1].items.append(new)
-            stack.append(new)
-            roles.append(role)
+            _open_list(stack, roles, scanner.position(off))
             continue
         if tok == ")":
             if not stack:
@@ -402,50 +393,72 @@ def _parse_form(
         )
         if misplaced and not reported_unbalanced:
             reported_unbalanced = True
-            # The list that should have been closed: for a section head, the one enclosing
-            # the new list; for an action key, the deepest open list.
-            culprit_idx = len(stack) - 2 if is_head and low in SECTION_HEADS else len(stack) - 1
-            culprit = stack[culprit_idx]
-            section_idx = 2 if culprit_idx >= 2 else culprit_idx
-            section = stack[section_idx]
-            role = roles[section_idx]
-            context = ""
-            if role in (":precondition", ":effect"):
-                action = _action_name(stack[1]) if len(stack) > 1 else None
-                context = (
-                    f" (inside the {role[1:]}"
-                    + (f" of action '{action}'" if action else "")
-                    + f" that starts at line {section.pos.line})"
-                )
-            diags.append(
-                Diagnostic.at(
-                    Severity.ERROR,
-                    "unbalanced-parens",
-                    f"'(' opened at line {culprit.pos.line}, column {culprit.pos.column} is "
-                    f"never closed{context}: '{sym.raw}' at line {sym.pos.line} ends up "
-                    "inside it; a ')' is missing before that line",
-                    culprit.pos,
-                )
-            )
+            diags.append(_misplaced_keyword(stack, roles, sym, is_head))
         stack[-1].items.append(sym)
     if stack and not reported_unbalanced:
-        innermost = stack[-1]
-        what = _describe(innermost)
-        if len(stack) >= 2 and stack[1].head in (":action", ":durative-action"):
-            name = _action_name(stack[1])
-            what = f"action '{name}'" if len(stack) == 2 else f"{what} in action '{name}'"
-        diags.append(
-            Diagnostic.at(
-                Severity.ERROR,
-                "unbalanced-parens",
-                f"'(' of {what} opened at line {innermost.pos.line}, column "
-                f"{innermost.pos.column} is never closed (end of file reached)",
-                innermost.pos,
-            )
-        )
-    elif stack:
-        pass  # already reported at the misplaced keyword
+        diags.append(_never_closed(stack))
+    # (when reported_unbalanced, the misplaced keyword already told where a ')' is missing)
     return None, None
+
+
+def _open_list(stack: list[SList], roles: list[str | None], pos: SourcePos) -> None:
+    """Push a new list; its role is the `:keyword` just before it in its parent, if any."""
+    role = None
+    if stack and stack[-1].items and isinstance(stack[-1].items[-1], Symbol):
+        prev = stack[-1].items[-1].text
+        if prev.startswith(":"):
+            role = prev
+    new = SList([], pos)
+    if stack:
+        stack[-1].items.append(new)
+    stack.append(new)
+    roles.append(role)
+
+
+def _misplaced_keyword(
+    stack: list[SList], roles: list[str | None], sym: Symbol, is_head: bool
+) -> Diagnostic:
+    """A section head or action key found too deep: the list that should have been closed."""
+    low = sym.text
+    # The list that should have been closed: for a section head, the one enclosing the new
+    # list; for an action key, the deepest open list.
+    culprit_idx = len(stack) - 2 if is_head and low in SECTION_HEADS else len(stack) - 1
+    culprit = stack[culprit_idx]
+    section_idx = 2 if culprit_idx >= 2 else culprit_idx
+    section = stack[section_idx]
+    role = roles[section_idx]
+    context = ""
+    if role in (":precondition", ":effect"):
+        action = _action_name(stack[1]) if len(stack) > 1 else None
+        context = (
+            f" (inside the {role[1:]}"
+            + (f" of action '{action}'" if action else "")
+            + f" that starts at line {section.pos.line})"
+        )
+    return Diagnostic.at(
+        Severity.ERROR,
+        "unbalanced-parens",
+        f"'(' opened at line {culprit.pos.line}, column {culprit.pos.column} is "
+        f"never closed{context}: '{sym.raw}' at line {sym.pos.line} ends up "
+        "inside it; a ')' is missing before that line",
+        culprit.pos,
+    )
+
+
+def _never_closed(stack: list[SList]) -> Diagnostic:
+    """The end of the text reached with lists still open: the innermost one, described."""
+    innermost = stack[-1]
+    what = _describe(innermost)
+    if len(stack) >= 2 and stack[1].head in (":action", ":durative-action"):
+        name = _action_name(stack[1])
+        what = f"action '{name}'" if len(stack) == 2 else f"{what} in action '{name}'"
+    return Diagnostic.at(
+        Severity.ERROR,
+        "unbalanced-parens",
+        f"'(' of {what} opened at line {innermost.pos.line}, column "
+        f"{innermost.pos.column} is never closed (end of file reached)",
+        innermost.pos,
+    )
 
 
 def _action_name(lst: SList) -> str | None:
