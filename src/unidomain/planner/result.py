@@ -61,7 +61,10 @@ class Limits:
                 f"time limit {self.time_s:g} s is below the minimum of {MIN_TIME_S:g} s "
                 "(the planner limits CPU time in whole seconds)"
             )
-        if isinstance(self.memory_mb, bool) or not isinstance(self.memory_mb, int):
+        whole = isinstance(self.memory_mb, int) or (
+            isinstance(self.memory_mb, float) and self.memory_mb.is_integer()
+        )
+        if isinstance(self.memory_mb, bool) or not whole:
             raise InputError(f"memory limit {self.memory_mb!r}: expected a whole number of MB")
         if self.memory_mb < MIN_MEMORY_MB:
             raise InputError(
