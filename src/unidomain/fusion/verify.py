@@ -47,14 +47,14 @@ def used_predicates(domain: Domain) -> set[str]:
     }
 
 
-def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list[str]:
-    """Everything wrong with a fused domain that needs no planner."""
-    out: list[str] = []
+def _dangling_predicates(fused: FusedDomain) -> list[str]:
+    """Predicates used but not declared, or declared and no longer used though once they were."""
     dom = fused.domain
-    out += [f"check: {d.message} [{d.code}]" for d in check_domain(dom) if d.is_error]
     used = used_predicates(dom)
-    for name in sorted(used - set(dom.predicates)):
-        out.append(f"dangling predicate: '{name}' is used but not declared")
+    out = [
+        f"dangling predicate: '{name}' is used but not declared"
+        for name in sorted(used - set(dom.predicates))
+    ]
     for name in sorted(set(dom.predicates) - used):
         info = fused.meta.predicates.get(name)
         if info and set(info.sources) & fused.used_sources:
@@ -62,26 +62,54 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
                 f"dangling predicate: '{name}' is no longer used by any operator, "
                 "though its sources were"
             )
-    sources: list[tuple[str, list[list[str]], list[list[str]]]] = [
-        (
-            "predicate",
-            [i.sources for i in fused.meta.predicates.values()],
-            [i.sources for c in children for i in c.meta.predicates.values()],
-        ),
-        (
-            "operator",
-            [i.sources for i in fused.meta.operators.values()],
-            [i.sources for c in children for i in c.meta.operators.values()],
-        ),
-    ]
-    for kind, table, child_tables in sources:
-        have: Counter[str] = Counter(s for srcs in table for s in set(srcs))
-        want: Counter[str] = Counter(s for srcs in child_tables for s in set(srcs))
-        for src in sorted(set(want) - set(have)):
-            out.append(f"lost {kind}: source '{src}' is in no {kind} of the fused domain")
-        for src, n in sorted(have.items()):
-            if n > 1:
-                out.append(f"duplicated {kind}: source '{src}' is in {n} {kind}s")
+    return out
+
+
+def _provenance_problems(
+    kind: str, table: list[list[str]], child_tables: list[list[str]]
+) -> list[str]:
+    """Sources of the children that the fused domain lost, or holds more than once."""
+    out: list[str] = []
+    have: Counter[str] = Counter(s for srcs in table for s in set(srcs))
+    want: Counter[str] = Counter(s for srcs in child_tables for s in set(srcs))
+    for src in sorted(set(want) - set(have)):
+        out.append(f"lost {kind}: source '{src}' is in no {kind} of the fused domain")
+    for src, n in sorted(have.items()):
+        if n > 1:
+            out.append(f"duplicated {kind}: source '{src}' is in {n} {kind}s")
+    return out
+
+
+def _rename_problems(fused: FusedDomain) -> list[str]:
+    """Renames that point at no predicate of the right arity."""
+    out: list[str] = []
+    for leaf, renames in sorted(fused.renames.items()):
+        for orig, r in sorted(renames.items()):
+            pred = fused.domain.predicates.get(r.name)
+            if pred is None or pred.arity != len(r.order):
+                out.append(
+                    f"rename of {leaf}/{orig} points at '{r.name}', which is not a "
+                    f"predicate of that arity"
+                )
+    return out
+
+
+def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list[str]:
+    """Everything wrong with a fused domain that needs no planner."""
+    out: list[str] = []
+    dom = fused.domain
+    out += [f"check: {d.message} [{d.code}]" for d in check_domain(dom) if d.is_error]
+    out += _dangling_predicates(fused)
+    out += _provenance_problems(
+        "predicate",
+        [i.sources for i in fused.meta.predicates.values()],
+        [i.sources for c in children for i in c.meta.predicates.values()],
+    )
+    out += _provenance_problems(
+        "operator",
+        [i.sources for i in fused.meta.operators.values()],
+        [i.sources for c in children for i in c.meta.operators.values()],
+    )
     n_children = sum(len(c.domain.operators) for c in children)
     if len(dom.operators) > n_children:
         out.append(f"{len(dom.operators)} operators from {n_children}: operators were invented")
@@ -89,14 +117,7 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
         fused.meta.predicates
     ):
         out.append("metadata and domain name different predicates or operators")
-    for leaf, renames in sorted(fused.renames.items()):
-        for orig, r in sorted(renames.items()):
-            pred = dom.predicates.get(r.name)
-            if pred is None or pred.arity != len(r.order):
-                out.append(
-                    f"rename of {leaf}/{orig} points at '{r.name}', which is not a "
-                    f"predicate of that arity"
-                )
+    out += _rename_problems(fused)
     return out
 
 
