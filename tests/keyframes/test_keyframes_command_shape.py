@@ -70,13 +70,15 @@ def test_cli_prints_a_progress_line_per_input_when_not_a_terminal(tmp_path: Path
     a = encode_video(tmp_path / "a.mp4", moving_frames(12, seed=1))
     b = encode_video(tmp_path / "b.mp4", moving_frames(14, seed=2))
     out = tmp_path / "out"
-    result = CliRunner().invoke(app, ["keyframes", str(a), str(b), "-o", str(out), "--json"])
+    result = CliRunner().invoke(
+        app, ["keyframes", str(a), str(b), "-o", str(out), "--json", "--no-plot"]
+    )
     assert result.exit_code == 0, result.stderr
     lines = result.stderr.splitlines()
     assert lines == ["keyframes: a done (1/2)", "keyframes: b done (2/2)"]
     assert [d["status"] for d in json.loads(result.stdout)] == ["done", "done"]
     quiet = CliRunner().invoke(
-        app, ["keyframes", str(a), "-o", str(out), "--json", "--quiet", "--force"]
+        app, ["keyframes", str(a), "-o", str(out), "--json", "--quiet", "--force", "--no-plot"]
     )
     assert quiet.exit_code == 0 and quiet.stderr == ""
 
