@@ -157,10 +157,12 @@ def test_killed_planner_is_an_error_and_leaves_nothing(
     assert_clean(tmp)
 
 
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, -15)])
 def test_interrupted_solve_many_stops_every_planner(
-    work: tuple[Path, Path, dict[str, str]],
+    work: tuple[Path, Path, dict[str, str]], sig: signal.Signals, code: int
 ) -> None:
-    """The library: Ctrl-C while `solve_many` runs planners in threads."""
+    """The library: Ctrl-C while `solve_many` runs planners in threads cleans up in `finally`;
+    SIGTERM with Python's default action (no handler) leaves it to the watchdog."""
     tmp, problem, env = work
     script = textwrap.dedent(
         f"""
@@ -182,9 +184,10 @@ def test_interrupted_solve_many_stops_every_planner(
     )
     two = lambda: sum("--internal-plan-file" in c for c in naming(tmp).values()) >= 2  # noqa: E731
     assert wait_for(lambda: two() or proc.poll() is not None, timeout=60)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     out, _ = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and "interrupted" in out
+    assert proc.returncode == code
+    assert ("interrupted" in out) == (sig == signal.SIGINT)
     assert_clean(tmp)
 
 
