@@ -19,9 +19,10 @@ _MIN_SECRET = 4  # shorter values would mask ordinary words
 _SHAPES = (
     # Authorization header values, as raw headers or echoed as JSON/dict items.
     re.compile(
-        r"(?i)(\bauthorization\b[\"']?\s*[:=]\s*[\"']?)(?:(?:bearer|basic|token)\s+)?[^\s\"',;}\]]+"
+        r"(?i)(authorization[\"']?\s*[:=]\s*[\"']?)(?:(?:bearer|basic|token)\s+)?"
+        r"[^\s\"',;}\]\\]+"
     ),
-    re.compile(r"(?i)\b(bearer\s+)[A-Za-z0-9._~+/=\-]+"),
+    re.compile(r"(?i)(bearer\s+)[A-Za-z0-9._~+/=\-]+"),
     re.compile(r"()\bsk-[A-Za-z0-9_\-]{8,}"),
 )
 _secrets: set[str] = set()
