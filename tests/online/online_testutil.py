@@ -161,3 +161,37 @@ BLOCKS_PASS2 = """```lisp
 REPAIR_MATCH = "cannot be used as it is"
 PASS1_MATCH = "First grounding pass"
 PASS2_MATCH = "Second grounding pass"
+
+
+LOCAL_ANSWERS = SHARED / "local-model-answers"
+IPC_BLOCKS = SHARED / "ipc-downward-benchmarks" / "blocks" / "domain.pddl"
+
+
+def real_answer(name: str) -> str:
+    """A real small model's answer, verbatim (skips when the data is absent)."""
+    path = LOCAL_ANSWERS / name
+    if not path.is_file():
+        pytest.skip(f"{path} not found")
+    return path.read_text(encoding="utf-8")
+
+
+def ipc_blocks_folder(tmp: Path) -> Path:
+    """The IPC 4-operator blocks domain as a user's meta-domain folder (metadata written here)."""
+    if not IPC_BLOCKS.is_file():
+        pytest.skip(f"{IPC_BLOCKS} not found")
+    meta = DomainMeta(
+        predicates={
+            "on": PredicateInfo("spatial"),
+            "ontable": PredicateInfo("spatial"),
+            "clear": PredicateInfo("state"),
+            "handempty": PredicateInfo("state"),
+            "holding": PredicateInfo("state"),
+        },
+        operators={
+            "pick-up": OperatorInfo(Skill("pick_up", "?x")),
+            "put-down": OperatorInfo(Skill("put_down", "?x")),
+            "stack": OperatorInfo(Skill("put_down", "?x", "?y")),
+            "unstack": OperatorInfo(Skill("pick_up", "?x", "?y")),
+        },
+    )
+    return write_domain_folder(tmp / "ipc-blocks", read_domain(IPC_BLOCKS), meta)

@@ -22,7 +22,9 @@ from online_testutil import (
     REPAIR_MATCH,
     VILAIN_BW,
     call_cli,
+    ipc_blocks_folder,
     optimal_cost,
+    real_answer,
     vilain_blocks_folder,
 )
 from test_online_oracle import JSON_KEYS
@@ -274,3 +276,40 @@ def test_folder_without_metadata_plans_with_unannotated_skills(tmp_path: Path) -
     assert result.status is TaskStatus.SOLVED
     assert result.cost == optimal_cost(folder / "domain.pddl", gold)
     assert result.skills[0].verb is None and result.skills[0].words.startswith("pick up ")
+
+
+BW3 = "Stack a on b and b on c (c is on a; a and b are on the table; the hand is empty)."
+
+
+def test_real_small_model_answers_no_problem_form_then_repaired(
+    grounding_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    # Qwen2.5-Coder-0.5B wrote a domain and an "(define (initial-state) ...)" instead of a problem.
+    folder = ipc_blocks_folder(tmp_path)
+    pass1 = real_answer("q05-qb_problem.txt")
+    repair = real_answer("q15-noamx-contended-qb_problem.txt")
+    pass2 = real_answer("q15-qb_problem_guided.txt")
+    script(grounding_server, pass1, pass2, repair)
+    out = tmp_path / "o"
+    with client_for(grounding_server, tmp_path / "cache") as client:
+        result = plan_task(TaskInput(folder, BW3, task_id="bw3"), client=client, out_dir=out)
+    assert result.status is TaskStatus.SOLVED, result.reason
+    assert result.llm_calls == 3 and result.repairs[0].after == "pass1"
+    assert "no (define (problem ...)) form" in result.repairs[0].details[0]
+    assert result.cost == optimal_cost(folder / "domain.pddl", out / "problem.pddl") == 6
+
+
+def test_real_small_model_unsolvable_problem_repaired(
+    grounding_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    # Qwen2.5-Coder-1.5B's problem passes every check but block b is nowhere: no plan exists.
+    folder = ipc_blocks_folder(tmp_path)
+    pass1 = real_answer("q15-noamx-contended-qb_problem.txt")
+    pass2 = real_answer("q15-qb_problem.txt")
+    fixed = real_answer("q15-qb_problem_guided.txt")
+    script(grounding_server, pass1, pass2, fixed)
+    with client_for(grounding_server, tmp_path / "cache") as client:
+        result = plan_task(TaskInput(folder, BW3, task_id="bw3"), client=client)
+    assert result.status is TaskStatus.SOLVED and result.cost == 6
+    assert [r.after for r in result.repairs] == ["planner"]
+    assert result.planner_status["compact"] == "unsolvable"

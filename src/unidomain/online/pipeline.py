@@ -18,7 +18,7 @@ from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.llm.messages import Message
 from unidomain.online import grounding
 from unidomain.online.filtering import Filtering, filter_domain, no_filtering
-from unidomain.online.problem_checks import check_grounded
+from unidomain.online.problem_checks import adopt_domain_name, check_grounded
 from unidomain.online.skills import SkillCommand, plan_skills
 from unidomain.pddl.diagnostics import Diagnostic, has_errors, sort_diagnostics
 from unidomain.pddl.model import Domain, Problem
@@ -211,6 +211,9 @@ class _Run:
 
     def checked(self, answer: grounding.Answer, domain: Domain) -> list[Diagnostic]:
         diags = list(answer.read_diagnostics)
+        if answer.problem is not None:
+            answer.problem, renamed = adopt_domain_name(answer.problem, domain)
+            diags += renamed
         if answer.problem is not None and not has_errors(diags):
             diags += check_grounded(domain, answer.problem)
         diags = sort_diagnostics(diags)
@@ -306,9 +309,9 @@ class _Run:
         if not isinstance(res.model, Problem):
             first = next((d for d in res.diagnostics if d.is_error), None)
             raise InputError(str(first) if first else f"{path}: not a PDDL problem")
-        problem = res.model
+        problem, renamed = adopt_domain_name(res.model, self.folder.domain)
         diags = sort_diagnostics(
-            list(res.diagnostics) + check_grounded(self.folder.domain, problem)
+            list(res.diagnostics) + renamed + check_grounded(self.folder.domain, problem)
         )
         self.result.diagnostics = diags
         self.result.passes.append({"pass": "oracle", "file": str(path), "errors": _errors(diags)})

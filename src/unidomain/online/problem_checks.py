@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
 from unidomain.pddl.checks import check_problem
@@ -145,6 +146,21 @@ def _missing_hand(domain: Domain, problem: Problem, file: str | None) -> list[Di
             file,
         )
     ]
+
+
+def adopt_domain_name(problem: Problem, domain: Domain) -> tuple[Problem, list[Diagnostic]]:
+    """The problem addressed to `domain` (models name domains freely); a warning if renamed."""
+    if problem.domain_name == domain.name:
+        return problem, []
+    file = problem.pos.file if problem.pos else None
+    note = Diagnostic(
+        Severity.WARNING,
+        "repair-domain-name",
+        f"the problem names domain '{problem.domain_name}'; it is read as a problem of "
+        f"'{domain.name}'",
+        file,
+    )
+    return dataclasses.replace(problem, domain_name=domain.name), [note]
 
 
 def check_grounded(domain: Domain, problem: Problem) -> list[Diagnostic]:
