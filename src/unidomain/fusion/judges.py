@@ -14,7 +14,7 @@ import itertools
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, Protocol, TypeVar
 
 from pydantic import BaseModel, Field
 
@@ -336,6 +336,8 @@ class OperatorAnswer(BaseModel):
     comment: str = ""
 
 
+_AnswerT = TypeVar("_AnswerT", PredicateAnswer, OperatorAnswer)
+
 _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
 
 
@@ -373,6 +375,27 @@ class LLMJudge:
     def _memo_key(self, prompt_id: str, prompt: str) -> str:
         return hashlib.sha256((prompt_id + "\0" + prompt).encode()).hexdigest()
 
+    def _ask(
+        self,
+        prompt_id: str,
+        prompt: str,
+        schema: type[_AnswerT],
+        decide: Callable[[_AnswerT], Decision],
+    ) -> Decision:
+        """The memoized decision for this prompt, or one model call whose answer `decide` reads."""
+        key = self._memo_key(prompt_id, prompt)
+        hit = self._memo.get(key)
+        if hit is not None:
+            self.stats.memo_hits += 1
+            return hit
+        self.stats.llm_calls += 1
+        answer: _AnswerT = self.client.complete_json(
+            prompt, schema, stage=self.stage, prompt_id=prompt_id
+        ).value
+        decision = decide(answer)
+        self._memo[key] = decision
+        return decision
+
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Ask the model whether two predicates are one."""
         self.stats.predicate_questions += 1
@@ -382,18 +405,12 @@ class LLMJudge:
             left_roles=_roles_text(q.left_roles),
             right_roles=_roles_text(q.right_roles),
         )
-        key = self._memo_key("fusion_judge.predicates", prompt)
-        hit = self._memo.get(key)
-        if hit is not None:
-            self.stats.memo_hits += 1
-            return hit
-        self.stats.llm_calls += 1
-        answer: PredicateAnswer = self.client.complete_json(
-            prompt, PredicateAnswer, stage=self.stage, prompt_id="fusion_judge.predicates"
-        ).value
-        decision = self._predicate_decision(q, answer)
-        self._memo[key] = decision
-        return decision
+        return self._ask(
+            "fusion_judge.predicates",
+            prompt,
+            PredicateAnswer,
+            lambda answer: self._predicate_decision(q, answer),
+        )
 
     def _predicate_decision(self, q: PredicateQuestion, answer: PredicateAnswer) -> Decision:
         comment = answer.comment.strip() or "(no comment)"
@@ -432,25 +449,21 @@ class LLMJudge:
             left=operator_text(q.left, True),
             right=operator_text(q.right_aligned, True),
         )
-        key = self._memo_key("fusion_judge.operators", prompt)
-        hit = self._memo.get(key)
-        if hit is not None:
-            self.stats.memo_hits += 1
-            return hit
-        self.stats.llm_calls += 1
-        answer: OperatorAnswer = self.client.complete_json(
-            prompt, OperatorAnswer, stage=self.stage, prompt_id="fusion_judge.operators"
-        ).value
+        return self._ask(
+            "fusion_judge.operators",
+            prompt,
+            OperatorAnswer,
+            lambda answer: self._operator_decision(q, answer),
+        )
+
+    def _operator_decision(self, q: OperatorQuestion, answer: OperatorAnswer) -> Decision:
         comment = answer.comment.strip() or "(no comment)"
         if not answer.merge:
-            decision = Decision(Verdict.SEPARATE, False, self.name, comment)
-        else:
-            name = answer.name.strip()
-            if not _IDENT.match(name):
-                name = _pick_name(q.left.name, q.right.name, q.left_weight, q.right_weight)
-            decision = Decision(Verdict.MERGE, False, self.name, comment, name)
-        self._memo[key] = decision
-        return decision
+            return Decision(Verdict.SEPARATE, False, self.name, comment)
+        name = answer.name.strip()
+        if not _IDENT.match(name):
+            name = _pick_name(q.left.name, q.right.name, q.left_weight, q.right_weight)
+        return Decision(Verdict.MERGE, False, self.name, comment, name)
 
 
 @dataclass
