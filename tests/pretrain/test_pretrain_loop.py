@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -31,7 +32,7 @@ from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.loop import Demonstration, Status, learn_atomic_domain, write_result
 
 INSTRUCTION = "Put the cup on the rack."
-FAST = PretrainConfig(planner_time_s=2.0)
+FAST = PretrainConfig(tests=3, planner_time_s=2.0)  # K = 3 keeps the planner calls few
 
 
 @pytest.fixture()
@@ -64,8 +65,8 @@ def test_missing_operator_is_added_by_refinement_in_round_2(
     res = learn_atomic_domain(demo, _client(server, tmp_path), FAST)
     assert res.status is Status.PASSED
     assert len(res.rounds) == 2 and res.score == 1.0
-    assert res.rounds[0].score == pytest.approx(0.2)
-    assert res.failure_modes == {"missing_operator": 4}
+    assert res.rounds[0].score == pytest.approx(1 / 3)
+    assert res.failure_modes == {"missing_operator": 2}
     assert _stages(server) == [
         "proposal",
         "proposal",
@@ -92,14 +93,14 @@ def test_missing_operator_is_added_by_refinement_in_round_2(
     # The refinement quotes the planner's verdict and the failure modes.
     refine = _last(server, "refinement")
     assert "no operator makes the goal (on_rack cup) true" in refine
-    assert "missing_operator 4" in refine
+    assert "missing_operator 2" in refine
     assert "test 1: solved" in refine
     assert res.llm_calls == 7 and res.tokens_in > 0 and res.tokens_out > 0
 
     out = write_result(res, tmp_path / "out" / "demo_01")
     folder = read_domain_folder(out)
     assert sorted(folder.domain.operators) == ["pick_up", "place_on_rack"]
-    assert [name for name, _ in folder.tests] == [f"task_0{i}.pddl" for i in range(1, 6)]
+    assert [name for name, _ in folder.tests] == [f"task_0{i}.pddl" for i in range(1, 4)]
     assert folder.instruction == INSTRUCTION
     atomic = load_atomic(out)
     assert atomic.meta.operators["pick_up"].sources == ["demo_01/pick_up"]
@@ -144,14 +145,14 @@ def test_commonsense_violation_fails_the_round(
     assert "while holding the cup" in refine
     assert "put_on_rack" in res.domain_text
     # The hardest solved test (longest plan) was the one verified.
-    assert "(on_rack bowl)" in server.chat_requests[4].text
+    assert "(on_rack plate)" in server.chat_requests[4].text
 
 
 def test_never_converging_domain_fails_after_l_rounds(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
     script_item(server, "cup on the rack", revision=BROKEN_DOMAIN, refinement=BROKEN_DOMAIN)
-    cfg = PretrainConfig(rounds=3, planner_time_s=2.0)
+    cfg = replace(FAST, rounds=3)
     res = learn_atomic_domain(demo, _client(server, tmp_path), cfg)
     assert res.status is Status.FAILED and len(res.rounds) == 3
     assert _stages(server).count("refinement") == 2
@@ -164,7 +165,7 @@ def test_invalid_tests_are_counted_and_the_domain_passes_on_the_valid_ones(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
     script_item(server, "cup on the rack", tests=TESTS_WITH_INVALID)
-    res = learn_atomic_domain(demo, _client(server, tmp_path), FAST)
+    res = learn_atomic_domain(demo, _client(server, tmp_path), replace(FAST, tests=5))
     assert res.status is Status.PASSED and len(res.rounds) == 1
     assert res.to_json()["invalid_tests"] == 2
     assert res.failure_modes == {"invalid_test": 2}
@@ -200,7 +201,7 @@ def test_vision_off_sends_the_step_index_instead_of_images(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
     script_item(server, "cup on the rack")
-    res = learn_atomic_domain(demo, _client(server, tmp_path), PretrainConfig(vision=False))
+    res = learn_atomic_domain(demo, _client(server, tmp_path), replace(FAST, vision=False))
     assert res.status is Status.PASSED
     proposal = server.chat_requests[1]
     assert proposal.stage == "proposal"
@@ -222,7 +223,7 @@ def test_ablation_switches_skip_their_stage(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path, switch: str, stages: list[str]
 ) -> None:
     script_item(server, "cup on the rack")
-    cfg = PretrainConfig(**{switch: False})  # type: ignore[arg-type]
+    cfg = replace(FAST, **{switch: False})  # type: ignore[arg-type]
     res = learn_atomic_domain(demo, _client(server, tmp_path), cfg)
     assert _stages(server) == stages
     assert res.status is Status.PASSED
@@ -232,7 +233,7 @@ def test_no_closed_loop_is_one_round_without_refinement(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
     script_item(server, "cup on the rack", revision=PICK_ONLY_DOMAIN)
-    res = learn_atomic_domain(demo, _client(server, tmp_path), PretrainConfig(closed_loop=False))
+    res = learn_atomic_domain(demo, _client(server, tmp_path), replace(FAST, closed_loop=False))
     assert res.status is Status.FAILED and len(res.rounds) == 1
     assert "refinement" not in _stages(server)
 
