@@ -31,7 +31,9 @@ from test_online_oracle import JSON_KEYS
 
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 from unidomain.llm.scripted import Reply
+from unidomain.online.grounding import read_answer
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
+from unidomain.online.problem_checks import check_grounded
 from unidomain.pddl import read_domain, read_problem
 
 INSTRUCTION = (DEMO / "instruction.txt").read_text().strip()
@@ -142,9 +144,13 @@ def test_user_domain_pass1_mistakes_repaired_via_cli(
     repair = grounding_server.chat_requests[1]
     assert repair.prompt_id == "bw1/repair" and repair.stage == "grounding"
     quoted = repair.messages[-1]["content"]
-    assert "'pink_block' in init fact (ontable pink_block)" in quoted
-    assert "predicate 'handempty' takes 1 arguments" in quoted
-    assert "predicate 'arm_free' in init is not declared" in quoted
+    problem, _ = read_answer(BLOCKS_PASS1, "pass1")
+    assert problem is not None
+    errors = [d for d in check_grounded(read_domain(folder / "domain.pddl"), problem) if d.is_error]
+    assert {d.code for d in errors} >= {"undefined-object", "arity-mismatch", "undefined-predicate"}
+    for d in errors:
+        assert d.message in quoted
+    assert "pink_block" in quoted and "handempty" in quoted and "arm_free" in quoted
     # The real ViLaIn photo went out as a JPEG data URL.
     url = next(
         p["image_url"]["url"]
@@ -261,7 +267,7 @@ def test_broken_pass2_falls_back_to_the_checked_pass1_problem(
         result = plan_task(TaskInput(META, INSTRUCTION), client=client)
     assert result.status is TaskStatus.SOLVED and result.llm_calls == 3
     assert result.repairs[0].after == "pass2"
-    assert any("'dirty' takes 1 arguments" in d for d in result.repairs[0].details)
+    assert any("[arity-mismatch]" in d and "dirty" in d for d in result.repairs[0].details)
     assert "pass-1 problem is used" in result.reason
 
 
