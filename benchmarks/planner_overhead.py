@@ -26,7 +26,14 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.pddl import parse_plan
-from unidomain.planner import Limits, PlannerConfig, get_config, solve_files
+from unidomain.planner import (
+    DEFAULT_OPTIMAL,
+    DEFAULT_SATISFICING,
+    Limits,
+    PlannerConfig,
+    get_config,
+    solve_files,
+)
 from unidomain.planner.fast_downward import FastDownward
 
 TARGET = 1.10
@@ -52,42 +59,47 @@ def tasks() -> list[Task]:
             "examples/three-blocks",
             EXAMPLES / "blocks/domain.pddl",
             EXAMPLES / "blocks/three-blocks.pddl",
-            "astar-lmcut",
+            DEFAULT_OPTIMAL,
         ),
         Task(
             "examples/eight-blocks",
             EXAMPLES / "blocks/domain.pddl",
             EXAMPLES / "blocks/eight-blocks.pddl",
-            "astar-lmcut",
+            DEFAULT_OPTIMAL,
         ),
     ]
     corpus = [
-        ("ipc/blocks-6-0", "ipc-downward-benchmarks/blocks", "probBLOCKS-6-0.pddl", "astar-lmcut"),
-        ("ipc/gripper-01", "ipc-downward-benchmarks/gripper", "prob01.pddl", "astar-lmcut"),
+        (
+            "ipc/blocks-6-0",
+            "ipc-downward-benchmarks/blocks",
+            "probBLOCKS-6-0.pddl",
+            DEFAULT_OPTIMAL,
+        ),
+        ("ipc/gripper-01", "ipc-downward-benchmarks/gripper", "prob01.pddl", DEFAULT_OPTIMAL),
         (
             "ipc/logistics-5-0",
             "ipc-downward-benchmarks/logistics00",
             "probLOGISTICS-5-0.pddl",
-            "astar-lmcut",
+            DEFAULT_OPTIMAL,
         ),
-        ("ipc/depot-01", "ipc-downward-benchmarks/depot", "p01.pddl", "astar-lmcut"),
+        ("ipc/depot-01", "ipc-downward-benchmarks/depot", "p01.pddl", DEFAULT_OPTIMAL),
         (
             "ipc/sokoban-01",
             "ipc-downward-benchmarks/sokoban-opt08-strips",
             "p01.pddl",
-            "astar-lmcut",
+            DEFAULT_OPTIMAL,
         ),
         (
             "ipc/barman-01",
             "ipc-downward-benchmarks/barman-opt11-strips",
             "pfile01-001.pddl",
-            "lama-first",
+            DEFAULT_SATISFICING,
         ),
         (
             "ipc/parking-03",
             "ipc-downward-benchmarks/parking-opt11-strips",
             "pfile03-011.pddl",
-            "lama-first",
+            DEFAULT_SATISFICING,
         ),
         # LLM+P tyreworld is left out: the driver rejects its original files (an action names
         # an object that is no :constant), which solve_files handles.
