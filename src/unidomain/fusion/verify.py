@@ -10,6 +10,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from unidomain.domains.meta import OperatorInfo, PredicateInfo
 from unidomain.fusion.merge import FusedDomain
 from unidomain.fusion.predicates import rename_problem
 from unidomain.pddl.checks import check_domain
@@ -17,6 +18,7 @@ from unidomain.pddl.model import EQUALITY, Domain, Plan, Problem
 from unidomain.pddl.simulate import validate_plan
 from unidomain.planner import Limits, PlanResult, solve
 
+SourcedInfo = PredicateInfo | OperatorInfo
 TestSet = Mapping[str, list[tuple[str, Problem]]]  # leaf id -> (test file name, problem)
 
 
@@ -66,12 +68,14 @@ def _dangling_predicates(fused: FusedDomain) -> list[str]:
 
 
 def _provenance_problems(
-    kind: str, table: list[list[str]], child_tables: list[list[str]]
+    kind: str, table: Mapping[str, SourcedInfo], child_tables: Sequence[Mapping[str, SourcedInfo]]
 ) -> list[str]:
     """Sources of the children that the fused domain lost, or holds more than once."""
     out: list[str] = []
-    have: Counter[str] = Counter(s for srcs in table for s in set(srcs))
-    want: Counter[str] = Counter(s for srcs in child_tables for s in set(srcs))
+    have: Counter[str] = Counter(s for i in table.values() for s in set(i.sources))
+    want: Counter[str] = Counter(
+        s for t in child_tables for i in t.values() for s in set(i.sources)
+    )
     for src in sorted(set(want) - set(have)):
         out.append(f"lost {kind}: source '{src}' is in no {kind} of the fused domain")
     for src, n in sorted(have.items()):
@@ -100,16 +104,9 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
     dom = fused.domain
     out += [f"check: {d.message} [{d.code}]" for d in check_domain(dom) if d.is_error]
     out += _dangling_predicates(fused)
-    out += _provenance_problems(
-        "predicate",
-        [i.sources for i in fused.meta.predicates.values()],
-        [i.sources for c in children for i in c.meta.predicates.values()],
-    )
-    out += _provenance_problems(
-        "operator",
-        [i.sources for i in fused.meta.operators.values()],
-        [i.sources for c in children for i in c.meta.operators.values()],
-    )
+    meta = fused.meta
+    out += _provenance_problems("predicate", meta.predicates, [c.meta.predicates for c in children])
+    out += _provenance_problems("operator", meta.operators, [c.meta.operators for c in children])
     n_children = sum(len(c.domain.operators) for c in children)
     if len(dom.operators) > n_children:
         out.append(f"{len(dom.operators)} operators from {n_children}: operators were invented")
