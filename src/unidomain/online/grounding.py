@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,7 +11,7 @@ from typing import TYPE_CHECKING
 from unidomain.domains import GROUPS, DomainMeta
 from unidomain.llm.errors import ExtractionError
 from unidomain.llm.messages import Message, assistant, image_from_file, system, user
-from unidomain.llm.structured import extract_pddl
+from unidomain.llm.structured import extract_pddl, extract_pddl_blocks
 from unidomain.pddl.diagnostics import Diagnostic, Severity
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem
@@ -164,11 +165,22 @@ def read_answer(
     file = f"{label} answer"
     try:
         block = extract_pddl(text, "problem", finish_reason)
+        single = len(extract_pddl_blocks(text, finish_reason)) == 1
     except ExtractionError as exc:
         return None, [Diagnostic(Severity.ERROR, "no-problem", str(exc), file)]
+    if single:
+        # The whole answer (prose and fences are skipped): lines and columns as the model wrote.
+        result = parse_problem(text, file, lenient=True)
+        if isinstance(result.model, Problem):
+            return result.model, list(result.diagnostics)
     result = parse_problem(block, file, lenient=True)
     problem = result.model if isinstance(result.model, Problem) else None
-    return problem, list(result.diagnostics)
+    offset = text[: max(text.find(block), 0)].count("\n")
+    diags = [
+        dataclasses.replace(d, line=d.line + offset) if d.line is not None else d
+        for d in result.diagnostics
+    ]
+    return problem, diags
 
 
 def ask(client: LLMClient, messages: list[Message], label: str, prompt_id: str) -> Answer:
