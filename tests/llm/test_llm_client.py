@@ -386,3 +386,25 @@ def test_backoff_grows_is_capped_and_jittered() -> None:
     assert policy.delay(1, told, rng) == 2.5
     assert policy.should_retry(9, transient) and not policy.should_retry(10, transient)
     assert not policy.should_retry(1, TransportError("HTTP 400", retryable=False, status=400))
+
+
+def test_null_content_is_retried_then_answered(
+    fake_server: FakeOpenAIServer, make_client: MakeClient
+) -> None:
+    fake_server.add(Reply.null(), "second time lucky")
+    resp = make_client().complete("say something")
+    assert (resp.text, resp.requests) == ("second time lucky", 2)
+
+
+def test_null_content_from_a_script_fails_clearly() -> None:
+    from unidomain.llm.config import LLMConfig
+    from unidomain.llm.scripted import ScriptedBackend
+
+    backend = ScriptedBackend([Reply.null(), Reply.null()])
+    config = LLMConfig(cache_mode="off", max_attempts=2, backoff_base=0.0)
+    with LLMClient(config, backend=backend) as client, pytest.raises(LLMCallError) as info:
+        client.complete("anything?")
+    assert str(info.value).endswith(
+        "after 2 attempt(s): the server's answer has no text (message content is null)"
+    )
+    assert Reply.from_json({"null_content": True}, "script") == Reply.null()

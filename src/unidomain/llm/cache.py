@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import os
 import sqlite3
 import threading
 import time
@@ -50,6 +51,39 @@ class CachedAnswer:
     tokens_out: int
     latency_s: float
     kind: str = KIND_ANSWER
+
+
+def _nearest_existing(path: Path) -> Path:
+    for candidate in (path, *path.parents):
+        if candidate.exists():
+            return candidate
+    return Path("/")
+
+
+def check_cache(path: Path, mode: CacheMode) -> None:
+    """Raise InputError if a cache at `path` could not be used in `mode`; writes nothing."""
+    path = Path(path)
+    if mode is CacheMode.OFF:
+        return
+    if mode is not CacheMode.READ_WRITE:
+        if path.exists() or mode is CacheMode.REPLAY:
+            ResponseCache(path, mode).close()  # opened read-only: nothing is written
+        return
+    if path.exists():
+        if not (os.access(path, os.W_OK) and os.access(path.parent, os.W_OK)):
+            raise InputError(
+                f"{path}: cannot open the LLM cache for writing (read-only); use "
+                "--cache-mode read-only (or replay)"
+            )
+        ResponseCache(path, CacheMode.READ_ONLY).close()  # a file that is not a cache
+        return
+    base = _nearest_existing(path.parent)
+    if not base.is_dir() or not os.access(base, os.W_OK | os.X_OK):
+        reason = "not a folder" if not base.is_dir() else "not writable"
+        raise InputError(
+            f"{path.parent}: cannot create the LLM cache folder ({base} is {reason}); set "
+            "UNIDOMAIN_CACHE_DIR, or use --cache-mode read-only or off"
+        )
 
 
 class ResponseCache:

@@ -13,7 +13,13 @@ from typing import Any, TypeVar
 
 from unidomain.errors import ConfigError, InputError
 from unidomain.llm.backend import Backend, OffBackend, RawCompletion, make_backend
-from unidomain.llm.cache import KIND_REJECTED, CachedAnswer, ResponseCache, request_key
+from unidomain.llm.cache import (
+    KIND_REJECTED,
+    CachedAnswer,
+    ResponseCache,
+    check_cache,
+    request_key,
+)
 from unidomain.llm.config import (
     BackendKind,
     CacheMode,
@@ -58,15 +64,16 @@ def check_ready(
     """Fail fast, before any work, if calls of `stage` (one or several) could not be made.
 
     Resolves the configuration when none is given (`load_config()`), then checks what needs
-    no request: the backend is registered and builds (a scripted file parses, a replay
-    cache exists), the cache opens in its mode (a folder that cannot be created, a file that
-    is not a cache), and every stage's endpoint has its API key (local endpoints need none).
+    no request and writes nothing: the backend is registered and builds (a scripted file
+    parses, a replay cache exists), the cache can be used in its mode (not a folder that
+    cannot be created, a read-only file to write to, or a file that is not a cache), and
+    every stage's endpoint has its API key (local endpoints need none).
     Raises ConfigError (exit 2) with a message naming the problem; returns the config.
     """
     config = config if config is not None else load_config()
     stages = _as_stages(stage)
     try:
-        ResponseCache(config.resolved_cache_path, config.cache_mode).close()
+        check_cache(config.resolved_cache_path, config.cache_mode)
         backend = make_backend(config)
     except ConfigError:
         raise

@@ -19,6 +19,13 @@ def check(ping: bool) -> dict[str, Any]:
     except UnidomainError as exc:
         return {"ok": False, "error": str(exc)}
     report: dict[str, Any] = {"ok": True, **config.describe()}
+    from unidomain.llm.client import check_ready
+
+    try:  # what a run would refuse at its start: no key, unusable cache or script
+        check_ready(config, stage=("ask", *sorted(config.stages)))
+        report["ready"] = "ok"
+    except UnidomainError as exc:
+        report["ready"] = str(exc)
     if config.backend is BackendKind.REPLAY:
         report["cache_exists"] = config.resolved_cache_path.exists()
     if not ping:

@@ -304,7 +304,10 @@ class _Handler(BaseHTTPRequestHandler):
                 {
                     "index": 0,
                     "finish_reason": reply.finish_reason,
-                    "message": {"role": "assistant", "content": reply.text},
+                    "message": {
+                        "role": "assistant",
+                        "content": None if reply.null_content else reply.text,
+                    },
                 }
             ],
             "usage": {
@@ -477,7 +480,13 @@ def main(argv: list[str] | None = None) -> None:
         prog="python -m unidomain.llm.fakeserver",
         description="A fake OpenAI-compatible server on 127.0.0.1 with scripted replies.",
     )
-    parser.add_argument("--port", type=int, default=0, help="port (default: any free one)")
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=0,
+        help="port; 0 (the default) picks a free one. The first line of stdout is always the "
+        "server's URL, http://127.0.0.1:PORT/v1, so a caller can read the port from it",
+    )
     parser.add_argument("--script", type=Path, help="JSON script file of rules and replies")
     parser.add_argument(
         "--reply",

@@ -163,7 +163,12 @@ class _LoopThread:
         self.thread.start()
 
     def run(self, coro: Coroutine[Any, Any, T]) -> T:
-        return asyncio.run_coroutine_threadsafe(coro, self.loop).result()
+        future = asyncio.run_coroutine_threadsafe(coro, self.loop)
+        try:
+            return future.result()
+        except BaseException:
+            future.cancel()  # Ctrl-C in the caller: stop the request too
+            raise
 
     def stop(self) -> None:
         if self.pid == os.getpid() and self.thread.is_alive():
@@ -245,11 +250,9 @@ class OpenAIBackend:
         self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
     ) -> RawCompletion:
         """Blocking chat completion (run on the backend's own event loop)."""
-        with self._lock:
-            if self._runner is None or self._runner.pid != os.getpid():
-                self._runner = _LoopThread()  # also after a fork: threads do not survive it
-            runner = self._runner
-        return runner.run(self._attempt(payload, self._headers(stage, prompt_id), timeout))
+        return self._runner_here().run(
+            self._attempt(payload, self._headers(stage, prompt_id), timeout)
+        )
 
     async def asend(
         self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
@@ -257,18 +260,26 @@ class OpenAIBackend:
         """Async chat completion on the caller's event loop."""
         return await self._attempt(payload, self._headers(stage, prompt_id), timeout)
 
-    def list_models(self, timeout: float) -> list[str]:
-        """Model ids the endpoint offers (GET /models)."""
-        client = openai.OpenAI(
-            base_url=self.base_url, api_key=self._api_key, timeout=timeout, max_retries=0
-        )
+    async def _models(self, timeout: float) -> list[str]:
         try:
-            page = client.models.list()
+            page = await asyncio.wait_for(self._client().models.list(timeout=timeout), timeout)
+        except asyncio.TimeoutError:
+            raise TransportError(
+                f"request timed out: no complete answer within {timeout:g} s", retryable=True
+            ) from None
         except (openai.OpenAIError, ValueError) as exc:
             raise translate_error(exc, self.base_url) from None
-        finally:
-            client.close()
         return sorted(m.id for m in page.data)
+
+    def list_models(self, timeout: float) -> list[str]:
+        """Model ids the endpoint offers (GET /models), within `timeout` wall-clock seconds."""
+        return self._runner_here().run(self._models(timeout))
+
+    def _runner_here(self) -> _LoopThread:
+        with self._lock:
+            if self._runner is None or self._runner.pid != os.getpid():
+                self._runner = _LoopThread()  # also after a fork: threads do not survive it
+            return self._runner
 
     def close(self) -> None:
         """Close the clients of the background loop and stop it."""

@@ -59,6 +59,8 @@ class Reply:
     delay_s: float = 0.0
     drop: bool = False
     bad_body: bool = False
+    # HTTP 200 whose message content is null (some servers answer so on an empty generation).
+    null_content: bool = False
 
     @classmethod
     def answer(cls, text: str, *, finish_reason: str = "stop", delay_s: float = 0.0) -> Reply:
@@ -88,6 +90,11 @@ class Reply:
         return cls(bad_body=True)
 
     @classmethod
+    def null(cls) -> Reply:
+        """HTTP 200 whose message content is null."""
+        return cls(null_content=True)
+
+    @classmethod
     def from_json(cls, value: Any, origin: str) -> Reply:
         """A reply from a script file entry: a string is an answer, an object names fields."""
         if isinstance(value, str):
@@ -103,6 +110,7 @@ class Reply:
             "delay": "delay_s",
             "drop": "drop",
             "bad_body": "bad_body",
+            "null_content": "null_content",
         }
         unknown = sorted(set(value) - set(names))
         if unknown:
@@ -234,6 +242,10 @@ def fault_error(reply: Reply) -> TransportError | None:
         return TransportError("connection error: server disconnected", retryable=True)
     if reply.bad_body:
         return TransportError("unreadable response body (JSONDecodeError)", retryable=True)
+    if reply.null_content:
+        return TransportError(
+            "the server's answer has no text (message content is null)", retryable=True
+        )
     if reply.status != 200:
         retryable = reply.status in (408, 429) or reply.status >= 500
         return TransportError(
