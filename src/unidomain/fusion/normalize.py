@@ -412,4 +412,3 @@ def relation(a: NameKey, b: NameKey) -> Relation:
 def humanize(name: str) -> str:
     """A name as words for embedding: `robotHandEmpty` -> `robot hand empty`."""
     return " ".join(raw_tokens(name)) or name
-

@@ -84,8 +84,6 @@ def rename_problem(problem: Problem, renames: Renames) -> Problem:
     )
 
 
-
-
 def merged_declaration(
     name: str,
     left: Predicate,
