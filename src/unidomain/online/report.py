@@ -39,11 +39,20 @@ def render_report(
     notes: list[str],
 ) -> str:
     """The report as one self-contained HTML page."""
-    esc = html.escape
+
+    def esc(value: object) -> str:
+        return "" if value is None else html.escape(str(value))
+
     rows = "\n".join(
-        f"<tr><td>{s.step}</td><td><code>{esc(s.action)}</code></td><td>{esc(str(s.verb))}</td>"
-        f"<td>{esc(str(s.object))}</td><td>{esc(str(s.target))}</td><td>{esc(s.words)}</td></tr>"
+        f"<tr><td>{s.step}</td><td><code>{esc(s.action)}</code></td><td>{esc(s.verb)}</td>"
+        f"<td>{esc(s.object)}</td><td>{esc(s.target)}</td><td>{esc(s.words)}</td></tr>"
         for s in result.skills
+    )
+    repairs = "".join(
+        f"<li>after {esc(r.after)}: {esc(r.what)}<ul>"
+        + "".join(f"<li><code>{esc(d)}</code></li>" for d in r.details)
+        + "</ul></li>"
+        for r in result.repairs
     )
     out = result.output
     problem_file = "problem.pddl" if out and (out / "problem.pddl").is_file() else ""
@@ -54,10 +63,11 @@ def render_report(
         "<h1>Online task plan</h1>",
         f"<p><b>Instruction:</b> {esc(instruction)}</p>",
         *(f'<p class="note">{esc(n)}</p>' for n in notes),
-        f"<p><b>Status:</b> {esc(result.status.value)}; cost {esc(str(result.cost))}; "
+        f"<p><b>Status:</b> {esc(result.status.value)}; cost {esc(result.cost)}; "
         f"grounding {esc(result.grounding)}; {result.llm_calls} LLM call(s); "
         f"operators kept {result.operators_kept} of {result.operators_total}; "
         f"{esc(validation)}</p>",
+        f"<h2>Repair calls</h2><ul>{repairs}</ul>" if repairs else "",
         "<h2>Scene</h2>",
         _image_tag(image),
         "<h2>Plan and skill commands</h2>",
