@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import typer
@@ -94,9 +95,8 @@ def pretrain(
         client.write_summary(out / "summary.json")
     finally:
         client.close()
-    data = summary.to_json()
-    if json_out:
-        print_json(data)
+    if json_out:  # summary.json as written: the batch's counts and the LLM ledger's totals
+        print_json(json.loads((out / "summary.json").read_text(encoding="utf-8")))
     else:
         typer.echo(
             f"{summary.passed} passed, {summary.failed} failed, {summary.errors} errors "

@@ -1,0 +1,51 @@
+"""The shipped example (data/examples/pretrain) runs as its README says (scripted backend)."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "data" / "examples" / "pretrain"
+
+
+def _main(args: list[str], tmp: Path, monkeypatch: pytest.MonkeyPatch) -> int:
+    for name in list(os.environ):
+        if name.startswith(("OPENAI_", "UNIDOMAIN_")):
+            monkeypatch.delenv(name)
+    monkeypatch.setenv("UNIDOMAIN_CACHE_DIR", str(tmp / "cache"))
+    from unidomain.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(args)
+    return int(info.value.code or 0)
+
+
+def test_shipped_example_pretrain_then_unify(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "pretrain"
+    script = f"scripted:{EXAMPLE / 'script.json'}"
+    args = ["pretrain", str(EXAMPLE / "manifest.jsonl"), "-o", str(out), "--llm", script]
+    assert _main([*args, "--rounds", "3", "--json", "-q"], tmp_path, monkeypatch) == 1
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["status"] == {
+        "demo_frames_never": "failed",
+        "demo_video_invalid_test": "passed",
+        "demo_video_refined": "passed",
+    }
+    refined = json.loads((out / "domains" / "demo_video_refined" / "result.json").read_text())
+    assert refined["rounds"] == 2 and refined["failure_modes"] == {"missing_operator": 4}
+    # The rerun asks nothing: every item is finished.
+    assert _main([*args, "--rounds", "3", "--json", "-q"], tmp_path, monkeypatch) == 1
+    again = json.loads(capsys.readouterr().out)
+    assert again["skipped"] == 3 and again["llm"]["calls"] == 0
+    assert (
+        _main(["unify", str(out), "-o", str(tmp_path / "u"), "--json"], tmp_path, monkeypatch) == 0
+    )
+    stats = json.loads(capsys.readouterr().out)
+    assert (stats["atomic_domains"], stats["predicates"], stats["operators"]) == (2, 4, 2)
+    assert stats["verbs"] == {"pick": 1, "place": 1}
