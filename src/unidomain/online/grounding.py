@@ -10,7 +10,14 @@ from typing import TYPE_CHECKING
 
 from unidomain.domains import GROUPS, DomainMeta
 from unidomain.llm.errors import ExtractionError
-from unidomain.llm.messages import Message, assistant, image_from_file, system, user
+from unidomain.llm.messages import (
+    DEFAULT_MAX_SIDE,
+    Message,
+    assistant,
+    image_from_file,
+    system,
+    user,
+)
 from unidomain.llm.structured import extract_pddl, extract_pddl_blocks
 from unidomain.pddl.diagnostics import Diagnostic, Severity
 from unidomain.pddl.model import Domain, Problem
@@ -81,7 +88,7 @@ class Scene:
 
     image: Path | None = None
     text: str | None = None
-    image_max_side: int = 1024
+    image_max_side: int = DEFAULT_MAX_SIDE
 
     def prompt_text(self) -> str:
         """The scene paragraph of a prompt."""

@@ -177,8 +177,11 @@ class _Run:
             "oracle" if task.problem is not None else "llm",
             operators_total=len(folder.domain.operators),
         )
-        image_side = client.config.image_max_side if client is not None else 1024
-        self.scene = grounding.Scene(task.image, task.scene_text, image_side)
+        self.scene = (
+            grounding.Scene(task.image, task.scene_text, client.config.image_max_side)
+            if client is not None
+            else grounding.Scene(task.image, task.scene_text)
+        )
         self.repairs_left = config.max_repairs
         self.last: grounding.Answer | None = None
 
