@@ -177,3 +177,9 @@ def blocks_problem(n: int, blocks: int) -> str:
         f"(define (problem blocks_{n}) (:domain blocks) (:objects {' '.join(names)})\n"
         f"  (:init {' '.join(init)})\n  (:goal (and {' '.join(goal)})))"
     )
+
+
+# place_on_rack asks for the cup to be on the table while held: no test that needs it solves.
+UNSOLVABLE_DOMAIN = domain_answer(
+    _PICK, _PLACE.replace("(and (holding ?r ?o))", "(and (holding ?r ?o) (on_table ?o))")
+)

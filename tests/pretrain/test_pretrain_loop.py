@@ -17,6 +17,7 @@ from pretrain_testutil import (
     INVALID,
     PICK_ONLY_DOMAIN,
     TESTS_WITH_INVALID,
+    UNSOLVABLE_DOMAIN,
     VALID,
     blocks_problem,
     problems_answer,
@@ -132,6 +133,21 @@ def test_static_failure_is_caught_before_the_planner_and_repaired(
     assert res.rounds[0].outcomes == []  # no test, no planner call in the failed round
     assert _stages(server)[3:5] == ["refinement", "test_problems"]
     assert quoted in _last(server, "refinement")
+
+
+def test_unsolvable_tests_are_quoted_to_refinement_with_the_planner_verdict(
+    server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
+) -> None:
+    script_item(server, "cup on the rack", revision=UNSOLVABLE_DOMAIN, refinement=FULL_DOMAIN)
+    res = learn_atomic_domain(demo, _client(server, tmp_path), FAST)
+    assert res.status is Status.PASSED and len(res.rounds) == 2
+    assert res.failure_modes == {"unsolvable_test": 2}
+    assert [o.status for o in res.rounds[0].outcomes] == ["solved_optimally"] + ["unsolvable"] * 2
+    refine = _last(server, "refinement")
+    assert "test 2: unsolvable" in refine and "planner log (end):" in refine
+    assert "translator error: Simplified to trivially false goal" in refine
+    assert "Task is provably unsolvable." in refine  # the end of the planner's log
+    assert "(define (problem test_2)" in refine  # the failed test itself is shown
 
 
 def test_commonsense_violation_fails_the_round(

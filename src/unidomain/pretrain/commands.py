@@ -7,6 +7,7 @@ from pathlib import Path
 
 import typer
 
+from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
 
 _DEFAULTS = PretrainConfig()
@@ -61,6 +62,9 @@ def pretrain(
     closed_loop: bool = typer.Option(
         _DEFAULTS.closed_loop, "--closed-loop/--no-closed-loop", help="Off: one round."
     ),
+    planner: str = typer.Option(
+        _DEFAULTS.planner, "--planner", help=f"Planner search, one of: {', '.join(CONFIGS)}."
+    ),
     planner_time: float = typer.Option(
         _DEFAULTS.planner_time_s, "--planner-time", help="Planner CPU seconds per test."
     ),
@@ -84,6 +88,7 @@ def pretrain(
         solvability=solvability,
         verification=verification,
         closed_loop=closed_loop,
+        planner=planner,
         planner_time_s=planner_time,
     )
     client = LLMClient.from_config(config_file, spec=llm, run_dir=out)

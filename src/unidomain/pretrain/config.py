@@ -42,6 +42,9 @@ class PretrainConfig:
             raise InputError(f"min_valid_tests must be at least 1, got {self.min_valid_tests}")
         if self.planner_time_s <= 0 or self.planner_memory_mb <= 0:
             raise InputError("planner limits must be positive")
+        from unidomain.planner.configs import get_config
+
+        get_config(self.planner)  # an unknown search is an input error naming the choices
         if self.max_keyframes < 2:
             raise InputError(f"max_keyframes must be at least 2, got {self.max_keyframes}")
 
