@@ -34,9 +34,9 @@ Exit codes: 0 every item passed; 1 some item failed or had an error; 2 bad input
 configuration.
 """
 
-UNIFY_HELP = """Unify the passing atomic domains of DIR into one domain.
+UNIFY_HELP = """Unify the passing atomic domains of FOLDER into one domain.
 
-DIR is a pretraining output folder (its domains/) or any folder of atomic domain folders
+FOLDER is a pretraining output folder (its domains/) or any folder of atomic domain folders
 (e.g. data/atomic); folders whose result.json says failed or error are left out. Identical
 nodes are merged (same name, arity and types; operators equal up to parameter renaming) and
 provenance is kept. Writes OUT/domain.pddl, OUT/domain.meta.json and OUT/stats.json: the
@@ -56,11 +56,21 @@ def pretrain(
     vision: bool = typer.Option(
         _DEFAULTS.vision, "--vision/--no-vision", help="Send keyframe images (off: step index)."
     ),
-    revision: bool = typer.Option(_DEFAULTS.revision, "--revision/--no-revision"),
-    solvability: bool = typer.Option(_DEFAULTS.solvability, "--solvability/--no-solvability"),
-    verification: bool = typer.Option(_DEFAULTS.verification, "--verification/--no-verification"),
+    revision: bool = typer.Option(
+        _DEFAULTS.revision, "--revision/--no-revision", help="Off: D0 is used as proposed."
+    ),
+    solvability: bool = typer.Option(
+        _DEFAULTS.solvability,
+        "--solvability/--no-solvability",
+        help="Off: no test problems and no planner (nor verification).",
+    ),
+    verification: bool = typer.Option(
+        _DEFAULTS.verification,
+        "--verification/--no-verification",
+        help="Off: no commonsense check of the hardest solved test's plan.",
+    ),
     closed_loop: bool = typer.Option(
-        _DEFAULTS.closed_loop, "--closed-loop/--no-closed-loop", help="Off: one round."
+        _DEFAULTS.closed_loop, "--closed-loop/--no-closed-loop", help="Off: one round, no refinement."
     ),
     planner: str = typer.Option(
         _DEFAULTS.planner, "--planner", help=f"Planner search, one of: {', '.join(CONFIGS)}."
