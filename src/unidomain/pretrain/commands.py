@@ -70,7 +70,9 @@ def pretrain(
         help="Off: no commonsense check of the hardest solved test's plan.",
     ),
     closed_loop: bool = typer.Option(
-        _DEFAULTS.closed_loop, "--closed-loop/--no-closed-loop", help="Off: one round, no refinement."
+        _DEFAULTS.closed_loop,
+        "--closed-loop/--no-closed-loop",
+        help="Off: one round, no refinement.",
     ),
     planner: str = typer.Option(
         _DEFAULTS.planner, "--planner", help=f"Planner search, one of: {', '.join(CONFIGS)}."
