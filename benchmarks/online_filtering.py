@@ -5,7 +5,7 @@ For each task: the gold problem (oracle grounding) gives the compact domain exac
 once untimed, then `--repeats` times each in alternating order, and the medians of the
 planner's wall time and its expanded-state count are compared. `PlanResult` does not expose
 expanded states, so this script reads them from Fast Downward's search log ("Expanded N
-state(s)."), here only.
+state(s)."), here only; likewise the translator's ground-action count ("Translator operators").
 
 Tasks: the shipped demo task (data/demo), every shipped benchmark task whose gold problem is in
 the meta-domain's vocabulary (data/bench/*/*/gold/problem.pddl, when present), and synthetic
@@ -32,6 +32,7 @@ from unidomain.planner import Limits, solve
 ROOT = Path(__file__).resolve().parents[1]
 META = ROOT / "data" / "meta"
 _EXPANDED = re.compile(r"Expanded (\d+) state\(s\)\.")
+_GROUND = re.compile(r"Translator operators: (\d+)")
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,8 @@ class Row:
     time_full: float
     expanded_compact: int | None
     expanded_full: int | None
+    ground_compact: int | None
+    ground_full: int | None
 
 
 def scaled(problem: Problem, k: int) -> Problem:
@@ -87,6 +90,12 @@ def expanded(log: str) -> int | None:
     return int(counts[-1]) if counts else None
 
 
+def ground_operators(log: str) -> int | None:
+    """How many ground actions the translator kept (after its own relevance analysis)."""
+    counts = _GROUND.findall(log)
+    return int(counts[-1]) if counts else None
+
+
 def measure(
     name: str, full: Domain, problem: Problem, search: str, limits: Limits, repeats: int
 ) -> Row:
@@ -110,6 +119,8 @@ def measure(
         statistics.median(times["full"]),
         expanded(last["compact"].search_log),
         expanded(last["full"].search_log),
+        ground_operators(last["compact"].translator_log),
+        ground_operators(last["full"].translator_log),
     )
 
 
@@ -131,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     limits = Limits(args.time_limit, 2048)
     head = (
         f"{'task':<26} {'ops kept':>9} {'cost c/f':>9} {'time c (s)':>11} {'time f (s)':>11} "
-        f"{'ratio':>6} {'exp c':>9} {'exp f':>9} {'ratio':>6}"
+        f"{'ratio':>6} {'exp c':>9} {'exp f':>9} {'ratio':>6} {'ground c/f':>11}"
     )
     print(f"search {args.search}, medians of {args.repeats} runs; ratio = compact / full")
     print(head)
@@ -145,7 +156,8 @@ def main(argv: list[str] | None = None) -> int:
             f"{f'{row.cost_compact}/{row.cost_full}':>9} {row.time_compact:>11.3f} "
             f"{row.time_full:>11.3f} {_ratio(row.time_compact, row.time_full):>6} "
             f"{row.expanded_compact!s:>9} {row.expanded_full!s:>9} "
-            f"{_ratio(row.expanded_compact, row.expanded_full):>6}",
+            f"{_ratio(row.expanded_compact, row.expanded_full):>6} "
+            f"{f'{row.ground_compact}/{row.ground_full}':>11}",
             flush=True,
         )
     t_c = sum(r.time_compact for r in rows)
