@@ -9,6 +9,7 @@ import httpx
 import pytest
 
 from unidomain.errors import InputError
+from unidomain.llm.client import LLMClient
 from unidomain.llm.errors import TransportError
 from unidomain.llm.fakeserver import FakeOpenAIServer, check_chat_request
 from unidomain.llm.scripted import Reply, Script, ScriptedBackend
@@ -225,3 +226,30 @@ def test_scripted_backend_faults_and_records() -> None:
             timeout=1,
         )
     assert (info.value.status, info.value.retryable) == (400, False)
+
+
+def test_command_line_server_on_port_zero(tmp_path: Path) -> None:
+    """`python -m unidomain.llm.fakeserver --port 0`: stdout's first line is the URL (port)."""
+    import subprocess
+    import sys
+
+    from unidomain.llm.config import LLMConfig
+
+    script = tmp_path / "script.json"
+    script.write_text('{"rules": [{"replies": ["from the command line"]}]}')
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "unidomain.llm.fakeserver", "--port", "0", "--script", str(script)],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None
+        url = proc.stdout.readline().strip()
+        host, _, port = url.removeprefix("http://").removesuffix("/v1").partition(":")
+        assert host == "127.0.0.1" and int(port) > 0
+        config = LLMConfig(base_url=url, cache_mode="off", max_attempts=1)
+        with LLMClient(config) as client:
+            assert client.complete("hello").text == "from the command line"
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
