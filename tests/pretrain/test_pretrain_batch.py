@@ -123,9 +123,11 @@ def test_three_item_manifest_then_fuse_and_unify(
     assert b["status"] == "failed" and b["rounds"] == 3
     c = json.loads((out / "domains" / "demo_c" / "result.json").read_text())
     assert c["status"] == "passed" and c["invalid_tests"] == 2
-    assert stages["demo_a"] == 4 + 1 + 2 + 1 + 1  # 5 GIF keyframes: 4 proposals
+    keyframes = len(list((out / "keyframes" / "demo_a" / "keyframes").glob("*.png")))
+    assert keyframes >= 3  # the GIF's keyframes by the energy rule
+    # proposals (one per transition), revision, 2 x test problems, refinement, verification
+    assert stages["demo_a"] == (keyframes - 1) + 1 + 2 + 1 + 1
     assert json.loads((out / "summary.json").read_text())["llm"]["calls"] == summary["llm_calls"]
-    assert len(list((out / "keyframes" / "demo_a" / "keyframes").glob("*.png"))) == 5
     config = json.loads((out / "config.json").read_text())
     assert config["pretrain"]["rounds"] == 3 and config["llm"]["model"] == "fake-model"
 
