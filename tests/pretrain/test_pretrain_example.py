@@ -49,3 +49,28 @@ def test_shipped_example_pretrain_then_unify(
     stats = json.loads(capsys.readouterr().out)
     assert (stats["atomic_domains"], stats["predicates"], stats["operators"]) == (2, 4, 2)
     assert stats["verbs"] == {"pick": 1, "place": 1}
+
+
+def test_cli_switches_and_bad_items(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    rows = [json.loads(x) for x in (EXAMPLE / "manifest.jsonl").read_text().splitlines()]
+    rows = [{**rows[2], "path": str(ROOT / "data" / "examples" / "keyframes" / "pick_place.mp4")}]
+    rows.append({"id": "gone", "instruction": "Open the drawer.", "path": "no/such/video.mp4"})
+    manifest = tmp_path / "m.json"
+    manifest.write_text(json.dumps(rows))
+    out = tmp_path / "out"
+    script = f"scripted:{EXAMPLE / 'script.json'}"
+    args = ["pretrain", str(manifest), "-o", str(out), "--llm", script, "-q"]
+    assert _main([*args, "--vision", "maybe"], tmp_path, monkeypatch) == 2
+    assert "--vision: expected one of on, off" in capsys.readouterr().err
+    code = _main([*args, "--vision", "off", "--no-verification"], tmp_path, monkeypatch)
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "error: gone: " in err and "no such file or folder" in err
+    trace = (out / "domains" / "demo_video_invalid_test" / "trace.jsonl").read_text()
+    records = [json.loads(line) for line in trace.splitlines()]
+    stages = [r["stage"] for r in records if r["kind"] == "llm_call"]
+    assert "verification" not in stages and stages.count("proposal") >= 1
+    gone = json.loads((out / "failed" / "gone" / "result.json").read_text())
+    assert gone["status"] == "error" and gone["llm_calls"] == 0

@@ -11,6 +11,7 @@ from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
 
 _DEFAULTS = PretrainConfig()
+VISION = {"on": True, "off": False}
 
 
 def _paragraphs(text: str) -> str:
@@ -53,8 +54,11 @@ def pretrain(
     rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
     tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
     theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
-    vision: bool = typer.Option(
-        _DEFAULTS.vision, "--vision/--no-vision", help="Send keyframe images (off: step index)."
+    vision: str = typer.Option(
+        "on" if _DEFAULTS.vision else "off",
+        "--vision",
+        help="on: each proposal shows the two keyframes; off (text-only models): the "
+        "instruction and the step index.",
     ),
     revision: bool = typer.Option(
         _DEFAULTS.revision, "--revision/--no-revision", help="Off: D0 is used as proposed."
@@ -87,15 +91,17 @@ def pretrain(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress."),
 ) -> None:
     """Learn atomic domains from demonstrations (see the help text above)."""
-    from unidomain.console import EXIT_FAILED, print_json, progress
+    from unidomain.console import EXIT_FAILED, fail, print_json, progress
     from unidomain.llm.client import LLMClient
     from unidomain.pretrain.batch import pretrain_batch
 
+    if vision not in VISION:
+        fail(f"--vision: expected one of {', '.join(VISION)}, got '{vision}'")
     config = PretrainConfig(
         rounds=rounds,
         tests=tests,
         theta=theta,
-        vision=vision,
+        vision=VISION[vision],
         revision=revision,
         solvability=solvability,
         verification=verification,
@@ -112,6 +118,9 @@ def pretrain(
         client.write_summary(out / "summary.json")
     finally:
         client.close()
+    for item_id, result in sorted(summary.results.items()):
+        if result.get("error"):
+            typer.echo(f"error: {item_id}: {result['error']}", err=True)
     if json_out:  # summary.json as written: the batch's counts and the LLM ledger's totals
         print_json(json.loads((out / "summary.json").read_text(encoding="utf-8")))
     else:
