@@ -175,6 +175,7 @@ def test_never_converging_domain_fails_after_l_rounds(
     assert res.failure_modes == {"syntax_error": 3}
     out = write_result(res, tmp_path / "demo_01")
     assert (out / "result.json").is_file() and (out / "trace.jsonl").is_file()
+    assert (out / "domain.txt").read_text() == res.domain_text  # kept for inspection
 
 
 def test_invalid_tests_are_counted_and_the_domain_passes_on_the_valid_ones(

@@ -34,7 +34,7 @@ from unidomain.prompts import load_prompt
 
 TRACE_FILE = "trace.jsonl"
 RESULT_FILE = "result.json"
-RAW_DOMAIN_FILE = "domain.txt"  # a failed domain our reader cannot build is kept as text
+RAW_DOMAIN_FILE = "domain.txt"  # a failed item's last domain text, as the model wrote it
 
 
 class Status(str, Enum):
@@ -177,9 +177,10 @@ def static_check(text: str, name: str) -> DomainCheck:
     res = parse_domain(text, "domain.pddl", lenient=True)
     diags = list(res.diagnostics)
     model = res.model if isinstance(res.model, Domain) else None
-    if model is not None and not has_errors(diags):
+    if model is not None:
         model.name = name
-        diags += check_domain(model)
+        if not has_errors(diags):
+            diags += check_domain(model)
     diags = sort_diagnostics(diags)
     modes = [m for m in (diagnostic_mode(d) for d in diags) if m is not None]
     if model is None and not modes:
@@ -503,8 +504,9 @@ def write_result(result: PretrainResult, folder: Path) -> Path:
         )
     else:
         atomic_write_text(folder / "instruction.txt", result.instruction.strip() + "\n")
-        if result.domain_text:
-            atomic_write_text(folder / RAW_DOMAIN_FILE, result.domain_text)
+    if result.status is not Status.PASSED and result.domain_text:
+        # The last domain exactly as the model wrote it: our lines in the trace refer to it.
+        atomic_write_text(folder / RAW_DOMAIN_FILE, result.domain_text)
     lines = "".join(_json_line(r) for r in result.trace)
     atomic_write_text(folder / TRACE_FILE, lines)
     atomic_write_json(folder / RESULT_FILE, result.to_json())
