@@ -253,6 +253,7 @@ def test_doctor_shows_config_without_key_and_pings(
     assert code == 0 and "api_key_set" in out and key not in out
 
 
+@pytest.mark.slow  # ~10 s; tests/test_readme.py runs every README block by default
 def test_readme_llm_section_runs(tmp_path: Path) -> None:
     """The README's "LLM endpoints" shell block runs as written (on a free port, fresh HOME)."""
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
