@@ -43,6 +43,15 @@ def test_shipped_example_pretrain_then_unify(
     assert _main([*args, "--rounds", "3", "--json", "-q"], tmp_path, monkeypatch) == 1
     again = json.loads(capsys.readouterr().out)
     assert again["skipped"] == 3 and again["llm"]["calls"] == 0
+    # A replay from the cache alone, into a fresh folder, writes byte-identical files.
+    replay = ["pretrain", str(EXAMPLE / "manifest.jsonl"), "-o", str(tmp_path / "replayed")]
+    replay += ["--llm", f"replay:{tmp_path / 'cache'}", "--rounds", "3", "-q"]
+    assert _main(replay, tmp_path, monkeypatch) == 1
+    for name in ("demo_video_refined", "demo_video_invalid_test"):
+        for file in ("domain.pddl", "domain.meta.json", "result.json", "tests/task_03.pddl"):
+            first = (out / "domains" / name / file).read_bytes()
+            assert (tmp_path / "replayed" / "domains" / name / file).read_bytes() == first
+    capsys.readouterr()
     assert (
         _main(["unify", str(out), "-o", str(tmp_path / "u"), "--json"], tmp_path, monkeypatch) == 0
     )
