@@ -1,0 +1,26 @@
+(define (problem blocks-01)
+  (:domain meta)
+  (:objects
+    b1 b2 b3 b4 b5 b6 b7 b8 - block
+    table - surface)
+  (:init
+    (clean table)
+    (hand_free)
+    (is_clear b1)
+    (on_table b3)
+    (on_top_of b1 b5)
+    (on_top_of b2 b8)
+    (on_top_of b4 b3)
+    (on_top_of b5 b7)
+    (on_top_of b6 b2)
+    (on_top_of b7 b6)
+    (on_top_of b8 b4))
+  (:goal (and
+    (on_table b7)
+    (on_table b8)
+    (on_top_of b1 b3)
+    (on_top_of b2 b4)
+    (on_top_of b3 b5)
+    (on_top_of b4 b6)
+    (on_top_of b5 b7)
+    (on_top_of b6 b8))))

@@ -1,0 +1,25 @@
+(define (problem blocks-01)
+  (:domain skills)
+  (:objects
+    b1 b2 b3 b4 b5 b6 b7 b8 - block
+    table - table)
+  (:init
+    (clear b1)
+    (hand_free)
+    (on_block b1 b5)
+    (on_block b2 b8)
+    (on_block b4 b3)
+    (on_block b5 b7)
+    (on_block b6 b2)
+    (on_block b7 b6)
+    (on_block b8 b4)
+    (on_table b3 table))
+  (:goal (and
+    (on_block b1 b3)
+    (on_block b2 b4)
+    (on_block b3 b5)
+    (on_block b4 b6)
+    (on_block b5 b7)
+    (on_block b6 b8)
+    (on_table b7 table)
+    (on_table b8 table))))

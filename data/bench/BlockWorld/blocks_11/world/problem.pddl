@@ -1,0 +1,28 @@
+(define (problem blocks-11)
+  (:domain skills)
+  (:objects
+    purple_block_1 purple_block_2 purple_block_3 yellow_block_1 yellow_block_2 yellow_block_3 - block
+    purple_bowl yellow_bowl - bowl
+    apple - food
+    table - table
+    pen - tool)
+  (:init
+    (clear purple_block_2)
+    (clear yellow_block_1)
+    (clear yellow_block_2)
+    (hand_free)
+    (in_bowl pen yellow_bowl)
+    (on_block yellow_block_1 purple_block_1)
+    (on_block yellow_block_2 yellow_block_3)
+    (on_block yellow_block_3 purple_block_3)
+    (on_table apple table)
+    (on_table purple_block_1 table)
+    (on_table purple_block_2 table)
+    (on_table purple_block_3 table))
+  (:goal (and
+    (in_bowl purple_block_1 purple_bowl)
+    (in_bowl purple_block_2 purple_bowl)
+    (in_bowl purple_block_3 purple_bowl)
+    (in_bowl yellow_block_1 yellow_bowl)
+    (in_bowl yellow_block_2 yellow_bowl)
+    (in_bowl yellow_block_3 yellow_bowl))))

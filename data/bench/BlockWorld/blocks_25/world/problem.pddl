@@ -1,0 +1,23 @@
+(define (problem blocks-25)
+  (:domain skills)
+  (:objects
+    purple_block_1 purple_block_2 purple_block_3 yellow_block_1 yellow_block_2 - block
+    purple_bowl yellow_bowl - bowl
+    mug - cup
+    table - table)
+  (:init
+    (clear purple_block_2)
+    (clear yellow_block_1)
+    (hand_free)
+    (on_block purple_block_2 yellow_block_2)
+    (on_block yellow_block_1 purple_block_1)
+    (on_block yellow_block_2 purple_block_3)
+    (on_table mug table)
+    (on_table purple_block_1 table)
+    (on_table purple_block_3 table))
+  (:goal (and
+    (in_bowl purple_block_1 purple_bowl)
+    (in_bowl purple_block_2 purple_bowl)
+    (in_bowl purple_block_3 purple_bowl)
+    (in_bowl yellow_block_1 yellow_bowl)
+    (in_bowl yellow_block_2 yellow_bowl))))
