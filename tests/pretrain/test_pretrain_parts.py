@@ -157,3 +157,13 @@ def test_unify_merges_operators_equal_up_to_renaming_and_skips_failed(tmp_path: 
     sources = meta["operators"]["open_drawer"]["sources"]
     assert sources == ["b/open_drawer", "demo_08_open_drawer/open_drawer"]
     assert operator_verb("pick_up_from_rack") == "pick"
+
+
+def test_keyframes_are_thinned_only_when_asked() -> None:
+    from unidomain.pretrain.loop import thin_keyframes
+
+    frames = [Path(f"{i}.png") for i in range(10)]
+    assert thin_keyframes(frames, None) == frames
+    assert thin_keyframes(frames, 4) == [Path("0.png"), Path("3.png"), Path("6.png"), Path("9.png")]
+    with pytest.raises(InputError, match="max_keyframes"):
+        PretrainConfig(max_keyframes=1)

@@ -29,7 +29,9 @@ class PretrainConfig:
     planner_time_s: float = 10.0  # per test problem (the planner limits CPU time)
     planner_memory_mb: int = 2048
     log_excerpt_chars: int = 600  # planner log quoted to the refinement call, per test
-    max_keyframes: int = 12  # more keyframes than this are thinned evenly (first and last kept)
+    # None: one proposal per keyframe transition (the protocol); a number caps the calls by
+    # thinning the keyframes evenly (first and last kept).
+    max_keyframes: int | None = None
 
     def __post_init__(self) -> None:
         if self.rounds < 1:
@@ -45,7 +47,7 @@ class PretrainConfig:
         from unidomain.planner.configs import get_config
 
         get_config(self.planner)  # an unknown search is an input error naming the choices
-        if self.max_keyframes < 2:
+        if self.max_keyframes is not None and self.max_keyframes < 2:
             raise InputError(f"max_keyframes must be at least 2, got {self.max_keyframes}")
 
     @property

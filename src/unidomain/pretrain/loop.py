@@ -150,9 +150,9 @@ def _prompt(template: str, **values: Any) -> str:
     return Template(load_prompt(template)).substitute({k: str(v) for k, v in values.items()})
 
 
-def thin_keyframes(frames: list[Path], limit: int) -> list[Path]:
-    """At most `limit` frames, evenly spaced, first and last kept."""
-    if len(frames) <= limit:
+def thin_keyframes(frames: list[Path], limit: int | None) -> list[Path]:
+    """At most `limit` frames (None: all), evenly spaced, first and last kept."""
+    if limit is None or len(frames) <= limit:
         return list(frames)
     step = (len(frames) - 1) / (limit - 1)
     return [frames[round(i * step)] for i in range(limit)]
