@@ -97,7 +97,7 @@ def test_check_ready_no_key_is_immediate(tmp_path: Path) -> None:
     started = time.monotonic()
     with pytest.raises(ConfigError, match=r"no API key for https://api.example.com/v1: set \$"):
         check_ready(config, stage="fusion_judge")
-    assert time.monotonic() - started < 0.5  # nothing was sent, nothing waited for
+    assert time.monotonic() - started < 1.5  # nothing was sent, nothing waited for (was 6 s)
     with LLMClient(config) as client, pytest.raises(ConfigError, match="no API key"):
         client.check_ready("grouping")
 

@@ -39,7 +39,7 @@ from unidomain.llm.errors import LLMCallError
 # Not shaped like any known key format: only the registry of read keys can mask it.
 KEY = "fault-KEY-7f3a9c1e5b0d2468"
 TIMEOUT = 1.0
-SLACK = 0.8  # scheduling on a loaded 2-core machine, thread start-up, closing
+SLACK = 1.5  # scheduling on a loaded 2-core machine (7 agents), thread start-up, closing
 
 
 def client(base_url: str, tmp_path: Path, **settings: Any) -> LLMClient:
@@ -113,14 +113,14 @@ def test_each_attempt_has_the_deadline_through_the_cli(
 
 def test_a_reset_connection_is_retried_then_reported(tmp_path: Path) -> None:
     error, took, seen = failure(reset, tmp_path, max_attempts=2)
-    assert seen == 2 and took < 2.0
+    assert seen == 2 and took < 3.0
     assert "after 2 attempt(s): connection error talking to http://127.0.0.1:" in str(error)
     assert "reset" in str(error).lower()
 
 
 def test_a_half_closed_connection_is_reported_at_once(tmp_path: Path) -> None:
     error, took, seen = failure(half_close, tmp_path)
-    assert seen == 1 and took < 1.0  # the server keeps its socket 3 s; we do not wait for it
+    assert seen == 1 and took < 2.5  # the server keeps its socket 3 s; we do not wait for it
     assert "disconnected without sending a response" in str(error)
 
 

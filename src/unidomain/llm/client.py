@@ -168,7 +168,11 @@ class LLMClient:
         elif backend is not None:
             self._backend = backend
         else:
-            self._backend = make_backend(cfg)
+            try:
+                self._backend = make_backend(cfg)
+            except BaseException:
+                self.cache.close()
+                raise
 
     @property
     def backend(self) -> Backend:
