@@ -167,3 +167,25 @@ def test_keyframes_are_thinned_only_when_asked() -> None:
     assert thin_keyframes(frames, 4) == [Path("0.png"), Path("3.png"), Path("6.png"), Path("9.png")]
     with pytest.raises(InputError, match="max_keyframes"):
         PretrainConfig(max_keyframes=1)
+
+
+ANSWERS = ROOT / ".." / "shared" / "data" / "local-model-answers"
+
+
+@pytest.mark.skipif(not ANSWERS.is_dir(), reason="../shared/data absent")
+def test_real_small_model_answers_are_read_or_reported() -> None:
+    # Qwen2.5-Coder closes the domain after its first action with one ')' too many.
+    guided = (ANSWERS / "q15-qa_domain_guided.txt").read_text()
+    text, repairs = domain_from_answer(guided, "blocks")
+    check = static_check(text, "blocks")
+    assert check.ok and check.domain is not None
+    assert sorted(check.domain.operators) == ["pick-up", "put-down", "stack", "unstack"]
+    assert repairs == [
+        "actions after the end of the domain form moved inside it: put-down, stack, unstack"
+    ]
+    # Every real answer is either usable or fails with a named mode and a located diagnostic.
+    for path in sorted(ANSWERS.glob("q*qa_domain*.txt")):
+        check = static_check(domain_from_answer(path.read_text(), "blocks")[0], "blocks")
+        if not check.ok:
+            assert check.modes, path.name
+            assert any(d.is_error and d.line for d in check.diagnostics), path.name

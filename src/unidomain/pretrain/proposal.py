@@ -172,6 +172,26 @@ class Draft:
         return "\n".join(lines) + "\n"
 
 
+def _with_stray_actions(block: str, rest: str) -> tuple[str, list[str]]:
+    """`block` with the actions written after its end moved inside it.
+
+    Small models close the domain early with one `)` too many after an action; the actions
+    that follow are then outside the `(define ...)` form, and would be lost.
+    """
+    known = {m.group(1).lower() for m in _ACTION_NAME.finditer(block)}
+    stray: dict[str, str] = {}
+    for form in find_forms(clean_answer(rest), ":action"):
+        match = _ACTION_NAME.match(form.text)
+        if match is not None and match.group(1).lower() not in known | set(stray):
+            stray[match.group(1).lower()] = form.text.strip()
+    if not stray:
+        return block, []
+    end = block.rstrip().rfind(")")
+    fixed = block[:end].rstrip() + "\n  " + "\n  ".join(stray.values()) + ")\n"
+    names = ", ".join(stray)
+    return fixed, [f"actions after the end of the domain form moved inside it: {names}"]
+
+
 def domain_from_answer(answer: str, name: str) -> tuple[str, list[str]]:
     """The domain text of a revision or refinement answer, and the repairs made to find it.
 
@@ -180,9 +200,11 @@ def domain_from_answer(answer: str, name: str) -> tuple[str, list[str]]:
     `(:action ...)` forms is assembled into a domain.
     """
     try:
-        return extract_pddl(answer, "domain"), []
+        block = extract_pddl(answer, "domain")
     except ExtractionError:
         pass
+    else:
+        return _with_stray_actions(block, answer[answer.find(block) + len(block) :])
     text = clean_answer(answer)
     match = _DEFINE_DOMAIN.search(text)
     if match is not None:
