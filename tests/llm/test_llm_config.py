@@ -178,3 +178,16 @@ def test_key_is_read_at_use_and_never_described(monkeypatch: pytest.MonkeyPatch)
         LOCAL_DUMMY_KEY
     )
     assert config.describe()["api_key_set"] is False
+
+
+def test_size_limits_are_settings(tmp_path: Path) -> None:
+    default = LLMConfig()
+    assert default.max_response_bytes == 32 * 1024 * 1024
+    assert default.cache_max_answer_bytes == 1024 * 1024
+    toml = tmp_path / "llm.toml"
+    toml.write_text("[llm]\nmax_response_bytes = 4096\ncache_max_answer_bytes = 0\n")
+    config = load_config(toml, env={"UNIDOMAIN_LLM_MAX_RESPONSE_BYTES": "8192"})
+    assert (config.max_response_bytes, config.cache_max_answer_bytes) == (8192, 0)
+    assert config.describe()["cache_max_answer_bytes"] == 0
+    with pytest.raises(ConfigError, match="max_response_bytes: must be at least 1024, got 10"):
+        load_config(overrides={"max_response_bytes": 10}, env={})
