@@ -281,7 +281,7 @@ def pair_scores(
 
 def translate(
     problem: Problem,
-    name: str,
+    _name: str,
     root: FusedDomain,
     atomics: list[AtomicDomain],
     truth: dict[str, tuple[str, str]],
@@ -404,22 +404,195 @@ def _truth_script(sources: list[tuple[str, Domain, list[Problem]]], seed: int) -
     return script
 
 
+SHIPPED_TRUTH = Path(__file__).resolve().with_name("fusion_quality_shipped_truth.json")
+SHIPPED = Path(__file__).resolve().parents[1] / "data" / "atomic"
+
+
+def _pairs(groups: list[list[str]]) -> set[tuple[str, str]]:
+    return {pair for g in groups for pair in itertools.combinations(sorted(set(g)), 2)}
+
+
+def _prf(predicted: set[tuple[str, str]], actual: set[tuple[str, str]]) -> dict[str, Any]:
+    tp = len(predicted & actual)
+    return {
+        "precision": round(tp / len(predicted), 4) if predicted else 1.0,
+        "recall": round(tp / len(actual), 4) if actual else 1.0,
+        "tp": tp,
+        "predicted": len(predicted),
+        "actual": len(actual),
+    }
+
+
+def _fused_groups(root: FusedDomain, kind: str, known: set[str]) -> list[list[str]]:
+    table: dict[str, Any] = root.meta.predicates if kind == "p" else root.meta.operators
+    return [[s.lower() for s in info.sources if s.lower() in known] for info in table.values()]
+
+
+FUSION = FusionConfig()  # main() sets the options under test
+
+
+def _fuse_folders(folders: list[Path], judge: Any, embedder: Embedder, name: str) -> Any:
+    from unidomain.fusion.atomic import load_all
+
+    atomics = load_all([str(f) for f in folders])
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = TreeConfig(
+            FUSION,
+            judge=getattr(judge, "name", "?"),
+            embedder=embedder.model_id,
+            smoke_test=False,
+            name=name,
+        )
+        return fuse_tree(atomics, Path(tmp), judge, embedder, cfg)
+
+
+def shipped_set(judge: Any, embedder: Embedder) -> dict[str, Any]:
+    """data/atomic fused as shipped, scored against the hand-checked truth file."""
+    truth = json.loads(SHIPPED_TRUTH.read_text())
+    res = _fuse_folders(sorted(SHIPPED.iterdir()), judge, embedder, "meta")
+    row: dict[str, Any] = {"source": "data/atomic (kitchen/desktop/blocks household set)"}
+    for kind, key in (("p", "predicates"), ("o", "operators")):
+        groups = [[s.lower() for s in g] for g in truth[key].values()]
+        known = {s for g in groups for s in g}
+        row[key] = _prf(_pairs(_fused_groups(res.root, kind, known)), _pairs(groups))
+    return row
+
+
+def _order_errors(root: FusedDomain, nodes: dict[str, Any]) -> int:
+    """Merged pairs of one original predicate whose arguments were lined up wrongly."""
+    seen: dict[tuple[str, str], set[tuple[int, ...]]] = defaultdict(set)
+    for leaf, table in root.renames.items():
+        for gen, ren in table.items():
+            node = next((v for k, v in nodes.items() if k == f"{leaf}/{gen}".lower()), None)
+            if node is None:
+                continue
+            composed = tuple(node["order"][i] for i in ren.order)
+            seen[(ren.name, node["original"])].add(composed)
+    return sum(len(v) - 1 for v in seen.values())
+
+
+def heldout_set(
+    judge: Any, embedder: Embedder, seed: int, keep: Path | None = None
+) -> dict[str, Any]:
+    """The generated held-out set: per source and per half, precision and recall."""
+    from unidomain.fusion.quality import generate_heldout
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = keep or Path(tmp)
+        truth = generate_heldout(DATA, out, seed)
+        nodes = {k.lower(): v for k, v in truth["nodes"].items()}
+        rows = []
+        totals: dict[str, dict[str, set[tuple[str, str]]]] = defaultdict(lambda: defaultdict(set))
+        for source, info in truth["sources"].items():
+            folders = [out / source / aid for aid in info["atomic_domains"]]
+            res = _fuse_folders(folders, judge, embedder, source.replace(".", "-"))
+            row: dict[str, Any] = {"source": source, "half": info["half"]}
+            for kind, key in (("p", "predicates"), ("o", "operators")):
+                by_orig: dict[str, list[str]] = defaultdict(list)
+                for ref, node in nodes.items():
+                    if node["source"] == source and node["kind"] == kind:
+                        by_orig[node["original"]].append(ref)
+                known = {r for g in by_orig.values() for r in g}
+                pred = _pairs(_fused_groups(res.root, kind, known))
+                act = _pairs(list(by_orig.values()))
+                row[key] = _prf(pred, act)
+                totals[f"{info['half']}:{key}"]["pred"] |= pred
+                totals[f"{info['half']}:{key}"]["act"] |= act
+            row["argument_order_errors"] = _order_errors(res.root, nodes)
+            row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
+            rows.append(row)
+    halves = {
+        half: {
+            key: _prf(totals[f"{half}:{key}"]["pred"], totals[f"{half}:{key}"]["act"])
+            for key in ("predicates", "operators")
+        }
+        for half in ("tune", "holdout")
+    }
+    return {"seed": seed, "split_rule": truth["split_rule"], "rows": rows, "halves": halves}
+
+
+def _short(score: dict[str, Any]) -> str:
+    counts = f"{score['tp']}/{score['predicted']}/{score['actual']}"
+    return f"P {score['precision']:.3f} R {score['recall']:.3f} ({counts})"
+
+
 def main() -> int:
     """Run the benchmark and print the tables."""
+    from unidomain.fusion.quality import DEFAULT_SEED
+
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--llm", action="store_true", help="also count LLM judge calls (fake server)")
-    ap.add_argument("--problems", type=int, default=3, help="problems per source")
+    ap.add_argument("--legacy", action="store_true", help="also run the first labelled set")
+    ap.add_argument("--llm", action="store_true", help="legacy set: count LLM judge calls")
+    ap.add_argument("--problems", type=int, default=3, help="legacy set: problems per source")
     ap.add_argument("--embedder", default="auto")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=DEFAULT_SEED, help="held-out generator seed")
+    ap.add_argument("--keep", type=Path, help="write the held-out set into this folder")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument(
+        "--structural-operators",
+        action="store_true",
+        help="FusionConfig(structural_operators=True): operators by structure, to a fixpoint",
+    )
     args = ap.parse_args()
-    if not DATA.is_dir():
-        print(f"{DATA} not found: nothing to measure")
-        return 0
-    sources = load_sources(args.problems)
+    global FUSION
+    FUSION = FusionConfig(structural_operators=args.structural_operators)
     emb = make_embedder(args.embedder)
     t0 = time.perf_counter()
-    result = run(StructuralJudge(), emb, sources, args.seed, True)
-    print(f"structural judge ({emb.model_id}), {time.perf_counter() - t0:.1f} s")
+    shipped = shipped_set(StructuralJudge(), emb)
+    held = heldout_set(StructuralJudge(), emb, args.seed, args.keep) if DATA.is_dir() else None
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "embedder": emb.model_id,
+                    "fusion": FUSION.to_json(),
+                    "shipped": shipped,
+                    "heldout": held,
+                }
+            )
+        )
+    else:
+        print(
+            f"structural judge, no LLM ({emb.model_id}), {FUSION.to_json()}, "
+            f"{time.perf_counter() - t0:.1f} s"
+        )
+        print(f"shipped set, {shipped['source']}:")
+        print(
+            f"  predicates {_short(shipped['predicates'])}; "
+            f"operators {_short(shipped['operators'])}"
+        )
+        if held is None:
+            print(f"{DATA} not found: no held-out set")
+        else:
+            print(f"held-out set (generator seed {held['seed']}; {held['split_rule']}):")
+            for row in held["rows"]:
+                print(
+                    f"  {row['half']:<7} {row['source']:<17} predicates {_short(row['predicates'])}"
+                    f"; operators {_short(row['operators'])}; order errors "
+                    f"{row['argument_order_errors']}"
+                )
+            for half, score in held["halves"].items():
+                label = "tuned on" if half == "tune" else "never tuned on"
+                print(
+                    f"  {half} half ({label}): predicates {_short(score['predicates'])}; "
+                    f"operators {_short(score['operators'])}"
+                )
+    if args.legacy:
+        legacy(args, emb)
+    return 0
+
+
+def legacy(args: argparse.Namespace, emb: Embedder) -> None:
+    """The first labelled set (external domains split two operators at a time)."""
+    if not DATA.is_dir():
+        print(f"{DATA} not found: nothing to measure")
+        return
+    sources = load_sources(args.problems)
+    t0 = time.perf_counter()
+    result = run(StructuralJudge(), emb, sources, 0, True)
+    print(
+        f"legacy labelled set, structural judge ({emb.model_id}), {time.perf_counter() - t0:.1f} s"
+    )
     for row in result["rows"]:
         print("  " + json.dumps(row))
     print("summary:", json.dumps(result["summary"]))
@@ -431,13 +604,13 @@ def main() -> int:
             ("LLM for every candidate pair", "llm-only"),
         ):
             with (
-                fake_openai_server(_truth_script(sources, args.seed)) as server,
+                fake_openai_server(_truth_script(sources, 0)) as server,
                 tempfile.TemporaryDirectory() as cache,
             ):
                 client = client_for(server, Path(cache))
                 llm = LLMJudge(client)
                 judge = CascadeJudge(StructuralJudge(), llm) if make == "cascade" else llm
-                res = run(judge, emb, sources, args.seed, False)
+                res = run(judge, emb, sources, 0, False)
                 client.close()
                 print(
                     f"{label}: {llm.stats.llm_calls} LLM calls "
@@ -448,7 +621,6 @@ def main() -> int:
                     f"{sum(r['candidate_pairs'] for r in res['rows'])}"
                 )
                 print("  summary:", json.dumps(res["summary"]))
-    return 0
 
 
 if __name__ == "__main__":

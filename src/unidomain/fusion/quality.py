@@ -8,6 +8,30 @@ no word and no spelling with the original (`carry` / `transporting`, `free` / `v
 
 from __future__ import annotations
 
+import itertools
+import random
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from unidomain.domains import write_domain_folder
+from unidomain.domains.meta import DomainMeta, source_ref
+from unidomain.errors import InputError
+from unidomain.files import atomic_write_json
+from unidomain.fusion.atomic import default_meta
+from unidomain.pddl.model import (
+    EQUALITY,
+    Atom,
+    Domain,
+    Literal,
+    Operator,
+    Predicate,
+    Problem,
+    TypedName,
+)
+from unidomain.pddl.reader import parse_domain, read_text
+
 # word of an original name -> alternatives another author might write (frozen: see above)
 HELDOUT_SYNONYMS: dict[str, tuple[str, ...]] = {
     # places and positions
@@ -145,3 +169,296 @@ HELDOUT_SYNONYMS: dict[str, tuple[str, ...]] = {
     "puton": ("don", "wear"),
     "remove": ("take_off", "doff"),
 }
+
+
+# ---------------------------------------------------------------------------------------------
+# The generator (written after the synonym list above; the list is its only vocabulary).
+
+# (source id, domain file under the data root); none of them is used by data/atomic.
+HELDOUT_SOURCES: tuple[tuple[str, str], ...] = (
+    ("ipc-barman", "ipc-downward-benchmarks/barman-opt11-strips/domain.pddl"),
+    ("ipc-childsnack", "ipc-downward-benchmarks/childsnack-opt14-strips/domain.pddl"),
+    ("ipc-depot", "ipc-downward-benchmarks/depot/domain.pddl"),
+    ("ipc-driverlog", "ipc-downward-benchmarks/driverlog/domain.pddl"),
+    ("pddlgym-footwear", "pddlgym/pddlgym/pddl/footwear.pddl"),
+    ("ipc-gripper", "ipc-downward-benchmarks/gripper/domain.pddl"),
+    ("ipc-hiking", "ipc-downward-benchmarks/hiking-opt14-strips/domain.pddl"),
+    ("ipc-logistics00", "ipc-downward-benchmarks/logistics00/domain.pddl"),
+    ("ipc-miconic", "ipc-downward-benchmarks/miconic/domain.pddl"),
+    ("ipc-parking", "ipc-downward-benchmarks/parking-opt11-strips/domain.pddl"),
+    ("ipc-satellite", "ipc-downward-benchmarks/satellite/domain.pddl"),
+    ("ipc-zenotravel", "ipc-downward-benchmarks/zenotravel/domain.pddl"),
+)
+TUNE, HOLDOUT = "tune", "holdout"
+TRUTH_FILE = "truth.json"
+DEFAULT_SEED = 12
+P_SYNONYM = 0.5  # chance that a word with alternatives is replaced
+P_PERMUTE = 0.35  # chance that a predicate of arity >= 2 lists its arguments in another order
+P_SHUFFLE = 0.5  # chance that an operator lists its parameters in another order
+EXTRA_OPERATORS = (1, 2)  # operators a demonstration uses besides its own (fewer if none left)
+
+
+def half_of(source: str) -> str:
+    """The fixed split: sources sorted by id, even positions tune, odd positions are held out."""
+    ids = sorted(s for s, _ in HELDOUT_SOURCES)
+    return TUNE if ids.index(source) % 2 == 0 else HOLDOUT
+
+
+def _words(name: str) -> list[str]:
+    return [w for w in re.split(r"[-_]", name.lower()) if w]
+
+
+def respell(name: str, rng: random.Random) -> str:
+    """Another author's name for `name`: synonyms for some words, then one spelling style."""
+    words: list[str] = []
+    for w in _words(name):
+        alts = HELDOUT_SYNONYMS.get(w)
+        if alts and rng.random() < P_SYNONYM:
+            words.extend(_words(rng.choice(alts)))
+        else:
+            words.append(w)
+    style = rng.choice(("snake", "kebab", "camel", "concat", "keep"))
+    if style == "kebab":
+        out = "-".join(words)
+    elif style == "camel":
+        out = words[0] + "".join(w.capitalize() for w in words[1:])
+    elif style == "concat" and len(words) <= 2:
+        out = "".join(words)
+    else:
+        out = "_".join(words)
+    return out if re.match(r"^[a-z][a-z0-9_\-]*$", out, re.IGNORECASE) else "p_" + out
+
+
+@dataclass(frozen=True)
+class TruthNode:
+    """Which original node a generated node is, and (predicates) how its arguments moved."""
+
+    kind: str  # "p" or "o"
+    source: str
+    original: str
+    order: tuple[int, ...] = ()  # predicates: generated args[i] = original args[order[i]]
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON form."""
+        return {
+            "kind": self.kind,
+            "source": self.source,
+            "original": self.original,
+            "order": list(self.order),
+        }
+
+
+def _strip_costs(dom: Domain) -> Domain:
+    """The domain without action costs (atomic domains learned from demonstrations have none)."""
+    ops = {n: replace(op, cost=None) for n, op in dom.operators.items()}
+    reqs = frozenset(r for r in dom.requirements if r != ":action-costs")
+    return replace(dom, requirements=reqs, functions={}, operators=ops)
+
+
+def _demonstrations(ops: list[str], dom: Domain, rng: random.Random) -> list[list[str]]:
+    """One operator group per operator: it and 1-2 others, preferring ones it shares a
+    predicate with (a demonstration uses related actions); every operator appears twice or more.
+    """
+    preds = {o: {lit.predicate for lit in dom.operators[o].literals()} for o in ops}
+    groups = []
+    for o in ops:
+        others = [x for x in ops if x != o]
+        related = [x for x in others if preds[x] & preds[o] - {EQUALITY}]
+        pool = related or others
+        k = min(len(pool), rng.randint(*EXTRA_OPERATORS))
+        groups.append(sorted([o, *rng.sample(pool, k)]))
+    for i, o in enumerate(ops):  # an operator seen once is added to the next demonstration
+        if len(ops) > 1 and sum(o in g for g in groups) < 2:
+            nxt = (i + 1) % len(ops)
+            groups[nxt] = sorted({*groups[nxt], o})
+    return groups
+
+
+def _rename_lits(
+    lits: frozenset[Literal], pmap: dict[str, tuple[str, tuple[int, ...]]], vmap: dict[str, str]
+) -> frozenset[Literal]:
+    out = []
+    for lit in lits:
+        args = tuple(vmap.get(a, a) for a in lit.args)
+        if lit.predicate in pmap:
+            name, order = pmap[lit.predicate]
+            args = tuple(args[i] for i in order)
+        else:
+            name = lit.predicate
+        out.append(Literal(Atom(name, args), lit.positive))
+    return frozenset(out)
+
+
+def _test_problem(dom: Domain, op: Operator) -> Problem | None:
+    """A one-step test: the operator's positive preconditions hold; its effects are the goal."""
+    if any(lit.predicate == EQUALITY and lit.positive for lit in op.precondition):
+        return None
+    objs = {p.name: f"obj{i + 1}" for i, p in enumerate(op.parameters)}
+
+    def ground(lit: Literal) -> Atom:
+        return Atom(lit.predicate, tuple(objs.get(a, a) for a in lit.args))
+
+    init = frozenset(
+        ground(lit) for lit in op.precondition if lit.positive and lit.predicate != EQUALITY
+    )
+    goal = frozenset(
+        Literal(ground(lit), lit.positive)
+        for lit in op.effect
+        if (ground(lit) in init) != lit.positive
+    )
+    if not goal:
+        return None
+    objects = {objs[p.name]: p.type for p in op.parameters}
+    return Problem(f"{dom.name}-test", dom.name, dom.requirements, objects, init, {}, goal)
+
+
+@dataclass
+class _Atomizer:
+    """Builds the atomic domains of one source domain."""
+
+    source: str
+    dom: Domain
+    rng: random.Random
+    truth: dict[str, TruthNode] = field(default_factory=dict)
+
+    def predicate_map(self, used: list[str]) -> dict[str, tuple[str, tuple[int, ...]]]:
+        """Original predicate -> (generated name, argument order), names distinct."""
+        out: dict[str, tuple[str, tuple[int, ...]]] = {}
+        taken: set[str] = set()
+        for p in used:
+            arity = self.dom.predicates[p].arity
+            order = tuple(range(arity))
+            if arity >= 2 and self.rng.random() < P_PERMUTE:
+                perms = [q for q in itertools.permutations(range(arity)) if q != order]
+                order = self.rng.choice(perms)
+            name = respell(p, self.rng)
+            if name.lower() in taken:
+                name = p
+            taken.add(name.lower())
+            out[p] = (name, order)
+        return out
+
+    def operator(
+        self, o: str, pmap: dict[str, tuple[str, tuple[int, ...]]], taken: set[str]
+    ) -> Operator:
+        """The generated form of operator `o` under the predicate map `pmap`."""
+        op = self.dom.operators[o]
+        params = list(op.parameters)
+        if len(params) >= 2 and self.rng.random() < P_SHUFFLE:
+            self.rng.shuffle(params)
+        vmap = {
+            p.name: f"?{_words(respell(p.name[1:], self.rng))[0]}{i}" for i, p in enumerate(params)
+        }
+        name = respell(o, self.rng)
+        if name.lower() in taken:
+            name = o
+        taken.add(name.lower())
+        return Operator(
+            name,
+            tuple(TypedName(vmap[p.name], p.type) for p in params),
+            _rename_lits(op.precondition, pmap, vmap),
+            _rename_lits(op.effect, pmap, vmap),
+        )
+
+    def atomic(self, k: int, group: list[str]) -> tuple[Domain, DomainMeta, Problem | None]:
+        """Atomic domain number `k`, made of the operators in `group`."""
+        aid = f"{self.source}-{k:02d}"
+        used = sorted(
+            {
+                lit.predicate
+                for o in group
+                for lit in self.dom.operators[o].literals()
+                if lit.predicate != EQUALITY
+            }
+        )
+        pmap = self.predicate_map(used)
+        preds: dict[str, Predicate] = {}
+        for p in used:
+            name, order = pmap[p]
+            params = self.dom.predicates[p].params
+            preds[name] = Predicate(name, tuple(params[i] for i in order))
+            self.truth[source_ref(aid, name)] = TruthNode("p", self.source, p, order)
+        ops: dict[str, Operator] = {}
+        taken: set[str] = set()
+        for o in group:
+            op = self.operator(o, pmap, taken)
+            ops[op.name] = op
+            self.truth[source_ref(aid, op.name)] = TruthNode("o", self.source, o)
+        adom = Domain(
+            aid.replace(".", "-"),
+            self.dom.requirements,
+            dict(self.dom.types),
+            dict(self.dom.constants),
+            preds,
+            {},
+            ops,
+        )
+        first = ops[min(ops)]
+        return adom, default_meta(aid, adom), _test_problem(adom, first)
+
+
+Atomic = tuple[str, Domain, DomainMeta, "Problem | None"]
+
+
+def atomize(source: str, dom: Domain, seed: int) -> tuple[list[Atomic], dict[str, TruthNode]]:
+    """The atomic domains of one source (id, domain, metadata, test) and the truth of each node."""
+    dom = _strip_costs(dom)
+    rng = random.Random(f"{seed}:{source}")
+    az = _Atomizer(source, dom, rng)
+    out = []
+    for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
+        adom, meta, test = az.atomic(k, group)
+        out.append((f"{source}-{k:02d}", adom, meta, test))
+    return out, az.truth
+
+
+def load_source(data_root: Path, relpath: str) -> Domain:
+    """A source domain; InputError when it is missing or outside our subset."""
+    path = data_root / relpath
+    if not path.is_file():
+        raise InputError(f"{path}: held-out source domain not found")
+    res = parse_domain(read_text(path), str(path))
+    if not isinstance(res.model, Domain) or not res.ok:
+        first = next((d for d in res.diagnostics if d.is_error), None)
+        raise InputError(f"{path}: not in our PDDL subset: {first.message if first else '?'}")
+    return res.model
+
+
+def generate_heldout(
+    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+) -> dict[str, Any]:
+    """Write the held-out set: `out/<source>/<atomic id>/` folders and `out/truth.json`.
+
+    Returns the truth: seed, each source's half and origin, and every generated node's original.
+    """
+    chosen = [(s, p) for s, p in HELDOUT_SOURCES if sources is None or s in sources]
+    truth: dict[str, TruthNode] = {}
+    meta_sources: dict[str, Any] = {}
+    for source, relpath in chosen:
+        dom = load_source(data_root, relpath)
+        atomics, t = atomize(source, dom, seed)
+        for aid, adom, meta, test in atomics:
+            names = ", ".join(sorted(adom.operators))
+            write_domain_folder(
+                out / source / aid,
+                adom,
+                meta,
+                instruction=f"a demonstration of {names} (generated from {relpath})",
+                tests=[("task_01.pddl", test)] if test is not None else [],
+            )
+        truth.update(t)
+        meta_sources[source] = {
+            "half": half_of(source),
+            "origin": relpath,
+            "atomic_domains": [aid for aid, *_ in atomics],
+            "predicates": len(dom.predicates),
+            "operators": len(dom.operators),
+        }
+    data = {
+        "seed": seed,
+        "split_rule": "sources sorted by id: even positions tune, odd positions holdout",
+        "sources": meta_sources,
+        "nodes": {ref: node.to_json() for ref, node in sorted(truth.items())},
+    }
+    atomic_write_json(out / TRUTH_FILE, data)
+    return data
