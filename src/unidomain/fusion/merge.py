@@ -15,10 +15,12 @@ from unidomain.fusion.judges import (
     Judge,
     OperatorQuestion,
     PredicateQuestion,
+    StructuralJudge,
     Verdict,
+    _pick_name,
     type_orders,
 )
-from unidomain.fusion.normalize import NameKey, name_key, raw_tokens
+from unidomain.fusion.normalize import NameKey, name_key, raw_tokens, relation
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
     Candidate,
@@ -28,7 +30,9 @@ from unidomain.fusion.predicates import (
     rename_operator,
     unique_names,
 )
-from unidomain.fusion.roles import domain_roles
+from unidomain.fusion.roles import domain_roles, role_agreement
+from unidomain.fusion.skills import verb_class
+from unidomain.fusion.structure import Equivalence, equivalences
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -40,15 +44,22 @@ class FusionConfig:
     tau_operators: float = 0.3
     merge_predicates: bool = True
     merge_operators: bool = True
+    # Operators by structure (issue 12): equivalent operators merge whatever their names and
+    # make their predicates one, to a fixpoint. Off by default: on, it changes data/meta.
+    structural_operators: bool = False
 
     def to_json(self) -> dict[str, Any]:
-        """JSON form (part of every node id)."""
-        return {
+        """JSON form (part of every node id; a setting at its default is left out, so the
+        ids of runs from before it existed stay valid)."""
+        out: dict[str, Any] = {
             "tau_predicates": self.tau_predicates,
             "tau_operators": self.tau_operators,
             "merge_predicates": self.merge_predicates,
             "merge_operators": self.merge_operators,
         }
+        if self.structural_operators:
+            out["structural_operators"] = True
+        return out
 
 
 @dataclass
@@ -245,6 +256,15 @@ def _match(
             taken_l.add(c.left)
             taken_r.add(c.right)
             matches.append(m)
+    return _named(matches, left_names, right_names)
+
+
+def _named(
+    matches: list[_MatchT], left_names: list[str], right_names: list[str]
+) -> _Matching[_MatchT]:
+    """Final names for the merged pairs and for every unmerged item of both sides."""
+    taken_l = {m.left for m in matches}
+    taken_r = {m.right for m in matches}
     wanted: list[tuple[str, str]] = []
     for m in sorted(matches, key=lambda x: (x.decision.name or x.left, x.left, x.right)):
         wanted.append((f"m:{m.left}", m.decision.name or m.left))
@@ -268,29 +288,133 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_predicates, lkeys, rkeys)
     report.candidate_pairs += len(cands)
 
-    def decide(c: Candidate) -> _Match | None:
-        lp, rp = ld.predicates[c.left], rd.predicates[c.right]
-        q = PredicateQuestion(
+    def question(left: str, right: str, sim: float) -> PredicateQuestion:
+        lp, rp = ld.predicates[left], rd.predicates[right]
+        return PredicateQuestion(
             lp,
             rp,
-            lkeys[c.left],
-            rkeys[c.right],
-            lroles[c.left],
-            rroles[c.right],
-            frozenset(lkeys[o] for o in lroles[c.left].opposites),
-            frozenset(rkeys[o] for o in rroles[c.right].opposites),
+            lkeys[left],
+            rkeys[right],
+            lroles[left],
+            rroles[right],
+            frozenset(lkeys[o] for o in lroles[left].opposites),
+            frozenset(rkeys[o] for o in rroles[right].opposites),
             type_orders(lp, rp, pair.types.compatible),
-            c.similarity,
-            pair.left.weight("p", c.left),
-            pair.right.weight("p", c.right),
+            sim,
+            pair.left.weight("p", left),
+            pair.right.weight("p", right),
         )
+
+    def decide(c: Candidate) -> _Match | None:
+        q = question(c.left, c.right, c.similarity)
         d = pair.judge.judge_predicates(q)
-        report.predicate_decisions.append(_decision_json(c.left, c.right, c.similarity, d))
+        entry = _decision_json(c.left, c.right, c.similarity, d)
+        entry["evidence"] = _predicate_evidence(q)
+        report.predicate_decisions.append(entry)
         return _Match(c.left, c.right, d) if d.merge and pair.config.merge_predicates else None
 
     matching = _match(cands, decide, lnames, rnames)
+    if pair.config.structural_operators and pair.config.merge_predicates:
+        sim_of = {
+            (i, j): float(sims[a, b]) for a, i in enumerate(lnames) for b, j in enumerate(rnames)
+        }
+        matches = structural_predicates(
+            pair, matching.matches, lambda a, b: question(a, b, sim_of[(a, b)])
+        )
+        matching = _named(matches, lnames, rnames)
     report.merged_predicates = len(matching.matches)
     return matching
+
+
+def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
+    """What a predicate decision could see: arity, types, names, roles (for tree.json)."""
+    agree, conflicts = role_agreement(q.left_roles, q.right_roles)
+    return {
+        "arity": [q.left.arity, q.right.arity],
+        "type_orders": len(q.orders),
+        "names": [str(q.left_key), str(q.right_key), relation(q.left_key, q.right_key).value],
+        "roles_agree": agree,
+        "roles_conflict": conflicts,
+        "opposites": q.right_key in q.left_opposites or q.left_key in q.right_opposites,
+    }
+
+
+MAX_STRUCTURE_ROUNDS = 8
+_RIGHT = "~r~"  # prefix of right-side predicates not merged yet (never a PDDL name)
+
+
+def _provisional(pair: _Pair, matches: list[_Match]) -> tuple[dict[str, Operator], frozenset[str]]:
+    """Right operators over the left's names where merged, and the unmerged right names."""
+    rd = pair.right.domain
+    ren: dict[str, Rename] = {}
+    for m in matches:
+        arity = rd.predicates[m.right].arity
+        ren[m.right] = Rename(m.left, m.decision.order or tuple(range(arity)))
+    free = []
+    for n, p in rd.predicates.items():
+        if n not in ren:
+            ren[n] = Rename.identity(_RIGHT + n, p.arity)
+            free.append(_RIGHT + n)
+    return {n: rename_operator(op, ren) for n, op in rd.operators.items()}, frozenset(free)
+
+
+def _induced(eqs: list[Equivalence]) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
+    """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped."""
+    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
+    first: dict[str, Equivalence] = {}
+    for eq in eqs:
+        for r, lname, order in eq.predicates:
+            seen.setdefault(r[len(_RIGHT) :], set()).add((lname, order))
+            first.setdefault(r[len(_RIGHT) :], eq)
+    lefts = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
+    out = {}
+    for r, v in sorted(seen.items()):
+        if len(v) == 1 and lefts[next(iter(v))[0]] == 1:
+            lname, order = next(iter(v))
+            out[r] = (lname, order, first[r])
+    return out
+
+
+def structural_predicates(
+    pair: _Pair, matches: list[_Match], question: Callable[[str, str], PredicateQuestion]
+) -> list[_Match]:
+    """Predicate merges that equivalent operators show, added round by round to a fixpoint.
+
+    Each new pair still passes the structural judge's vetoes (arity, types, negation,
+    antonyms, opposite roles): only a certain refusal stops it.
+    """
+    veto_judge = StructuralJudge()
+    matches = list(matches)
+    for _ in range(MAX_STRUCTURE_ROUNDS):
+        taken_l = {m.left for m in matches}
+        rops, rfree = _provisional(pair, matches)
+        lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
+        eqs = equivalences(pair.left.domain.operators, rops, lfree, rfree)
+        added = 0
+        for r, (lname, order, eq) in _induced(eqs).items():
+            q = question(lname, r)
+            veto = veto_judge.judge_predicates(q)
+            evidence = {
+                **_predicate_evidence(q),
+                "operators": [eq.left, eq.right],
+                "veto": veto.reason if veto.certain and not veto.merge else None,
+            }
+            if evidence["veto"] is None and order not in q.orders:
+                evidence["veto"] = f"argument order {list(order)} does not fit the types"
+            if evidence["veto"] is not None:
+                d = Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + evidence["veto"])
+            else:
+                why = f"equivalent operators {eq.left} / {eq.right} use them in the same places"
+                name = _pick_name(lname, r, q.left_weight, q.right_weight)
+                d = Decision(Verdict.MERGE, False, "structure", why, name, order)
+                matches.append(_Match(lname, r, d))
+                added += 1
+            entry = _decision_json(lname, r, q.similarity, d)
+            entry["evidence"] = evidence
+            pair.report.predicate_decisions.append(entry)
+        if not added:
+            break
+    return matches
 
 
 def _merge_predicates(pair: _Pair) -> _PredicateMerge:
@@ -337,6 +461,15 @@ def _match_operators(
         pair.embedder.embed([operator_text(rops[n]) for n in rnames]),
     )
     cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
+    structural: set[tuple[str, str]] = set()
+    if pair.config.structural_operators:
+        structural = {(e.left, e.right) for e in equivalences(lops, rops, frozenset(), frozenset())}
+        index = {n: i for i, n in enumerate(lnames)}, {n: j for j, n in enumerate(rnames)}
+        first = [
+            Candidate(a, b, float(sims[index[0][a], index[1][b]]), a == b, lkeys[a] == rkeys[b])
+            for a, b in sorted(structural)
+        ]
+        cands = first + [c for c in cands if (c.left, c.right) not in structural]
     report.candidate_pairs += len(cands)
 
     def decide(c: Candidate) -> _OperatorMatch | None:
@@ -358,6 +491,11 @@ def _match_operators(
         d = pair.judge.judge_operators(oq)
         entry = _decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
+        entry["evidence"] = {
+            "skills": [verb_class(c.left), verb_class(c.right)],
+            "structurally_equal": (c.left, c.right) in structural,
+            "contradictions": len(contra),
+        }
         if contra and d.merge:
             # The judge would merge, but the union requires or makes p and (not p).
             report.rejected_unions.append(

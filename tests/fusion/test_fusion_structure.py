@@ -1,0 +1,107 @@
+"""Operators by structure: equivalence up to renaming, look-alikes refused, the fixpoint."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fusion_testutil import atomic, domain
+
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.structure import equivalence, equivalences
+from unidomain.fusion.tree import leaf_of
+
+LEFT = """(define (domain l) (:requirements :strips)
+  (:predicates (carry ?o ?g) (free ?g) (at ?o ?r) (robot_at ?r))
+  (:action pick :parameters (?o ?r ?g)
+    :precondition (and (at ?o ?r) (robot_at ?r) (free ?g))
+    :effect (and (carry ?o ?g) (not (at ?o ?r)) (not (free ?g)))))"""
+RIGHT = """(define (domain r) (:requirements :strips)
+  (:predicates (transporting ?h ?x) (vacant ?h) (situated ?r ?x) (bot_in ?r))
+  (:action grab :parameters (?h ?x ?r)
+    :precondition (and (situated ?r ?x) (bot_in ?r) (vacant ?h))
+    :effect (and (transporting ?h ?x) (not (situated ?r ?x)) (not (vacant ?h)))))"""
+
+
+def test_equivalence_maps_renamed_and_reordered_predicates() -> None:
+    left, right = domain(LEFT), domain(RIGHT)
+    maps = equivalence(
+        left.operators["pick"],
+        right.operators["grab"],
+        frozenset(left.predicates),
+        frozenset(right.predicates),
+    )
+    assert len(maps) == 1
+    got = {r: (lname, order) for r, lname, order in maps[0]}
+    assert got["situated"] == ("at", (1, 0))
+    assert got["transporting"] == ("carry", (1, 0))
+    assert got["vacant"] == ("free", (0,))
+
+
+def test_look_alike_operators_give_no_evidence() -> None:
+    right = domain(
+        RIGHT.replace(
+            "(:action grab",
+            "(:action grab2 :parameters (?h ?x ?r) :precondition (and (situated ?r ?x) "
+            "(bot_in ?r) (vacant ?h)) :effect (and (transporting ?h ?x) (not (situated ?r ?x)) "
+            "(not (vacant ?h))))\n  (:action grab",
+        )
+    )
+    left = domain(LEFT)
+    eqs = equivalences(
+        left.operators, right.operators, frozenset(left.predicates), frozenset(right.predicates)
+    )
+    assert eqs == []
+
+
+def test_fixpoint_merges_synonyms_and_operator_only_when_enabled() -> None:
+    a, b = atomic("a", LEFT), atomic("b", RIGHT)
+    emb = make_embedder("hash")
+    on = FusionConfig(structural_operators=True)
+    fused, report = fuse_pair(leaf_of(a), leaf_of(b), StructuralJudge(), emb, on, "n")
+    assert len(fused.domain.predicates) == 4 and len(fused.domain.operators) == 1
+    structural = [d for d in report.predicate_decisions if d["judge"] == "structure"]
+    assert structural and all(d["evidence"]["operators"] == ["pick", "grab"] for d in structural)
+    off, _ = fuse_pair(leaf_of(a), leaf_of(b), StructuralJudge(), emb, FusionConfig(), "n")
+    assert len(off.domain.operators) == 2
+    assert "structural_operators" not in FusionConfig().to_json()  # old node ids stay valid
+
+
+def test_antonym_veto_beats_structure() -> None:
+    left = LEFT.replace("free", "empty_hand")
+    right = RIGHT.replace("vacant", "full_hand")
+    a, b = atomic("a", left), atomic("b", right)
+    on = FusionConfig(structural_operators=True)
+    fused, report = fuse_pair(
+        leaf_of(a), leaf_of(b), StructuralJudge(), make_embedder("hash"), on, "n"
+    )
+    vetoed = [d for d in report.predicate_decisions if d["evidence"].get("veto")]
+    assert any({d["left"], d["right"]} == {"empty_hand", "full_hand"} for d in vetoed)
+    assert "empty_hand" in fused.domain.predicates and "full_hand" in fused.domain.predicates
+
+
+def test_heldout_generator_is_seeded_and_truthful(tmp_path: Path) -> None:
+    from unidomain.fusion.atomic import load_all
+    from unidomain.fusion.quality import HOLDOUT, TUNE, generate_heldout, half_of
+
+    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+    if not data.is_dir():
+        import pytest
+
+        pytest.skip("../shared/data not present")
+    t1 = generate_heldout(data, tmp_path / "a", 3, ["ipc-gripper", "ipc-miconic"])
+    t2 = generate_heldout(data, tmp_path / "b", 3, ["ipc-gripper", "ipc-miconic"])
+    assert t1 == t2 and t1["seed"] == 3
+    assert {half_of("ipc-gripper"), half_of("ipc-miconic")} <= {TUNE, HOLDOUT}
+    atomics = load_all([str(tmp_path / "a" / "ipc-gripper"), str(tmp_path / "a" / "ipc-miconic")])
+    refs = {
+        s.lower()
+        for a in atomics
+        for t in (a.meta.predicates, a.meta.operators)
+        for i in t.values()
+        for s in i.sources
+    }
+    assert refs == {k.lower() for k in t1["nodes"]}
+    ops = [(v["source"], v["original"]) for v in t1["nodes"].values() if v["kind"] == "o"]
+    assert all(ops.count(o) >= 2 for o in ops)  # every operator is seen at least twice
