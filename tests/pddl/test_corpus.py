@@ -362,8 +362,12 @@ def test_alternative_ipc_domains_are_unsupported(corpus: Any, pattern: str) -> N
     for f in files:
         for lenient in (False, True):
             res = parse_domain(f.text, f.rel, lenient=lenient)
-            errors = _errors(res)
-            assert errors and all(d.code == "unsupported" and d.line for d in errors)
+            # Strict reading also refuses the requirements the planner does not accept
+            # (:fluents, :durative-actions); lenient reading drops them with a warning.
+            refused = {"requirement-refused"} if not lenient else set()
+            assert all(d.code in {"unsupported"} | refused and d.line for d in _errors(res))
+            errors = [d for d in _errors(res) if d.code == "unsupported"]
+            assert errors
             named = {
                 m.group(0)
                 for d in errors

@@ -349,3 +349,48 @@ def test_check_json_with_an_unreadable_plan(
     assert_clean_failure(code, err)
     assert "/dev/zero: cannot read: is a device" in err
     assert "plan not validated" in out.splitlines()[-1]
+
+
+# --- found by the fuzzing suite (tests/pddl/test_pddl_fuzz.py), each refused by the translator
+
+
+def _errors_of(text: str, kind: str, lenient: bool) -> list[tuple[str, int | None]]:
+    res = (parse_domain if kind == "domain" else parse_problem)(text, "f.pddl", lenient)
+    return [(d.code, d.line) for d in res.diagnostics if d.is_error]
+
+
+def test_a_variable_is_no_predicate_name() -> None:
+    text = "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :effect (?x)))"
+    for lenient in (True, False):
+        assert _errors_of(text, "domain", lenient) == [("syntax", 2)]
+
+
+def test_empty_list_inside_a_conjunction_or_as_the_goal(translator: Any) -> None:
+    dom = "(define (domain d) (:predicates (p))\n (:action a :parameters () :effect (and () (p))))"
+    prob = "(define (problem q) (:domain d) (:init)\n (:goal ()))"
+    assert _errors_of(dom, "domain", False) == [("empty-list", 2)]
+    assert _errors_of(prob, "problem", False) == [("empty-list", 2)]
+    assert _errors_of(dom, "domain", True) == _errors_of(prob, "problem", True) == []
+    assert not translator(dom, prob.replace("()", "(p)")).accepted
+    assert not translator(dom.replace("()", ""), prob).accepted
+    # At the top of an action, () is the empty condition or effect: legal for both.
+    legal = "(define (domain d) (:predicates (p)) (:action a :parameters () :precondition ()"
+    legal += " :effect (p)))"
+    assert _errors_of(legal, "domain", False) == []
+    assert translator(legal, prob.replace("()", "(p)")).accepted
+
+
+def test_problem_sections_in_the_translator_s_order(translator: Any) -> None:
+    dom = "(define (domain d) (:predicates (p ?x)))"
+    no_goal = "(define (problem q) (:domain d) (:objects a)\n (:init (p a)))"
+    late_objects = "(define (problem q) (:domain d) (:init)\n (:objects a) (:goal (and)))"
+    assert _errors_of(no_goal, "problem", False) == [("missing-goal", 1)]
+    assert _errors_of(late_objects, "problem", False) == [("section-order", 2)]
+    for text in (no_goal, late_objects):
+        assert _errors_of(text, "problem", True) == []  # the canonical text is in order
+        assert not translator(dom, text).accepted
+    late_predicates = (
+        "(define (domain d) (:action a :parameters () :effect (p))\n (:predicates (p)))"
+    )
+    assert _errors_of(late_predicates, "domain", False) == [("section-order", 2)]
+    assert _errors_of(late_predicates, "domain", True) == []

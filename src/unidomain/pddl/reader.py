@@ -32,7 +32,27 @@ from unidomain.pddl.sexpr import SExpr, SList, Symbol, parse_define
 SUPPORTED_REQUIREMENTS = frozenset(
     {":strips", ":typing", ":negative-preconditions", ":equality", ":action-costs"}
 )
+PLANNER_REQUIREMENTS = frozenset(
+    {
+        ":strips",
+        ":adl",
+        ":typing",
+        ":negation",
+        ":equality",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":derived-predicates",
+        ":action-costs",
+    }
+)
+"""The requirements Fast Downward's translator accepts; any other is refused by it (strict
+reading reports an error, lenient reading drops it with a warning)."""
 KNOWN_REQUIREMENTS = SUPPORTED_REQUIREMENTS | {
+    ":negation",
     ":disjunctive-preconditions",
     ":existential-preconditions",
     ":universal-preconditions",
@@ -70,6 +90,8 @@ _UNSUPPORTED_SECTIONS = {
 }
 
 
+_ACTION_SECTIONS = (":action", ":derived", ":durative-action")
+_PROBLEM_ORDER = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
 RESERVED_TYPES = frozenset({"number"})
 """Type names a domain may not declare (Fast Downward refuses them)."""
 _KEYWORDS = frozenset({"define", "domain", "problem", "and", "not", "either", "-", "number"})
@@ -201,6 +223,11 @@ class _Builder:
         if not isinstance(head, Symbol):
             self.error("syntax", f"expected a predicate name in {context}", lst.pos)
             return None
+        if head.text[0] in "?:" or head.text == "-":
+            self.error(
+                "syntax", f"expected a predicate name in {context}, got '{head.raw}'", head.pos
+            )
+            return None
         args: list[str] = []
         items = lst.items[1:]
         i = 0
@@ -228,10 +255,20 @@ class _Builder:
         """Flatten a conjunctive condition into literals; report unsupported constructs.
 
         Iterative (a work list, not recursion), in the order of the text."""
-        del goal  # the goal reads like any other condition
-        todo = [expr]
+        # `()` is the empty condition of an action; Fast Downward refuses it as a goal and
+        # inside a conjunction (lenient reading drops it there).
+        todo: list[tuple[SExpr, bool]] = [(expr, goal)]
         while todo:
-            todo.extend(reversed(self._condition_part(todo.pop(), out, context)))
+            part, nested = todo.pop()
+            if nested and isinstance(part, SList) and not part.items:
+                self._empty_list(part, context)
+                continue
+            subs = self._condition_part(part, out, context)
+            todo.extend((sub, True) for sub in reversed(subs))
+
+    def _empty_list(self, lst: SList, context: str) -> None:
+        where = "as the goal" if context == "goal" else f"inside a conjunction in {context}"
+        self.repair("repair-empty-list", f"empty list '()' {where}", "ignored", lst.pos)
 
     def _condition_part(self, expr: SExpr, out: list[Literal], context: str) -> list[SExpr]:
         """Read one part of a condition; returns the parts of a conjunction to read next."""
@@ -242,7 +279,7 @@ class _Builder:
         if head is None:
             if expr.items:
                 self.error("syntax", f"expected a condition in {context}", expr.pos)
-            return []  # () is the empty condition
+            return []
         if head == "and":
             return expr.items[1:]
         if head == "not":
@@ -279,9 +316,14 @@ class _Builder:
 
     def effect(self, expr: SExpr, out: list[Literal], costs: list[Cost], context: str) -> None:
         """Flatten a conjunctive effect into literals and action-cost increments (iterative)."""
-        todo = [expr]
+        todo: list[tuple[SExpr, bool]] = [(expr, False)]
         while todo:
-            todo.extend(reversed(self._effect_part(todo.pop(), out, costs, context)))
+            part, nested = todo.pop()
+            if nested and isinstance(part, SList) and not part.items:
+                self._empty_list(part, context)
+                continue
+            subs = self._effect_part(part, out, costs, context)
+            todo.extend((sub, True) for sub in reversed(subs))
 
     def _effect_part(
         self, expr: SExpr, out: list[Literal], costs: list[Cost], context: str
@@ -355,8 +397,22 @@ class _Builder:
                 self.error("syntax", "expected a :requirement keyword", item.pos)
                 continue
             if item.text not in KNOWN_REQUIREMENTS:
-                self.warn("unknown-requirement", f"unknown requirement '{item.raw}'", item.pos)
-            elif item.text not in SUPPORTED_REQUIREMENTS:
+                self.repair(
+                    "repair-unknown-requirement",
+                    f"unknown requirement '{item.raw}'",
+                    "dropped",
+                    item.pos,
+                )
+                continue
+            if item.text not in PLANNER_REQUIREMENTS:
+                self.repair(
+                    "repair-requirement-refused",
+                    f"requirement '{item.raw}' is refused by the planner (Fast Downward)",
+                    "dropped",
+                    item.pos,
+                )
+                continue
+            if item.text not in SUPPORTED_REQUIREMENTS:
                 self.warn(
                     "requirement-outside-subset",
                     f"requirement '{item.raw}' is declared; only constructs outside the "
@@ -447,6 +503,8 @@ class _Builder:
             else:
                 self.error("syntax", f"unknown domain section '{head}'", sec.pos)
         self.add_predicates(dom, raw_predicates)
+        if not self.lenient:
+            self.domain_layout(seen_sections)
         if ":typing" in declared_reqs:
             self.used_types = True
         if self.lenient:
@@ -456,6 +514,21 @@ class _Builder:
             self.declare_used_predicates(dom)
             self.infer_parameter_types(dom)
         return dom
+
+    def domain_layout(self, seen: dict[str, SourcePos]) -> None:
+        """Strict: declarations (requirements, types, constants, predicates, functions) come
+        before the first action, as Fast Downward reads them."""
+        actions = [pos for head, pos in seen.items() if head in _ACTION_SECTIONS]
+        if not actions:
+            return
+        first = min(actions, key=lambda p: (p.line, p.column))
+        for head, pos in seen.items():
+            if head not in _ACTION_SECTIONS and (pos.line, pos.column) > (first.line, first.column):
+                self.error(
+                    "section-order",
+                    f"({head} ...) must come before the first action (line {first.line})",
+                    pos,
+                )
 
     def _note_section(
         self,
@@ -745,10 +818,41 @@ class _Builder:
                 self.error("syntax", f"unknown problem section '{head}'", sec.pos)
         if not prob.domain_name:
             self.error("syntax", "problem has no (:domain NAME)", form.pos)
+        self.problem_layout(form, list(seen.items()))
         prob.init = frozenset(init)
         prob.goal = frozenset(goal)
         prob.requirements = frozenset(declared_reqs)
         return prob
+
+    def problem_layout(self, form: SList, sections: list[tuple[str, SourcePos]]) -> None:
+        """The sections Fast Downward needs, in the order it reads them: (:domain) first,
+        then optional (:requirements) and (:objects), then (:init) and (:goal), then an optional
+        (:metric). Strict reading reports a missing or misplaced section; lenient reading
+        warns about a missing (:init)/(:goal) (read as empty; the canonical text has them)."""
+        heads = [h for h, _ in sections]
+        for needed in (":init", ":goal"):
+            if needed not in heads:
+                self.repair(
+                    f"repair-missing-{needed[1:]}",
+                    f"problem has no ({needed} ...)",
+                    "read as empty",
+                    form.pos,
+                )
+        if self.lenient:
+            return
+        rank = {h: k for k, h in enumerate(_PROBLEM_ORDER)}
+        last = -1
+        for head, pos in sections:
+            if head not in rank:
+                continue
+            if rank[head] < last:
+                after = _PROBLEM_ORDER[last]
+                self.error(
+                    "section-order",
+                    f"({head} ...) must come before ({after} ...) (the order of PDDL problems)",
+                    pos,
+                )
+            last = max(last, rank[head])
 
     def domain_ref(self, sec: SList) -> str | None:
         """The NAME of `(:domain NAME)`."""
