@@ -31,6 +31,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.fusion.commands",
     "unidomain.online.commands",
     "unidomain.pretrain.commands",
+    "unidomain.bench.commands",
 ]
 
 

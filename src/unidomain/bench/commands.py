@@ -1,0 +1,130 @@
+"""CLI commands of evaluation: `unidomain evaluate` (one plan) and `unidomain eval` (a suite)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
+
+LLM_HELP = "LLM backend spec for --grounding llm (openai, replay:PATH, ...); see `llm ask`."
+CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
+
+
+def evaluate(
+    task_dir: Path = typer.Argument(..., help="Task folder (task.json, world/, gold/)."),
+    plan: Path = typer.Argument(
+        ..., help="Plan file: PDDL steps, skill calls verb(object[, target]) or words."
+    ),
+    domain: Path | None = typer.Option(
+        None,
+        "--domain",
+        help="Domain folder of the plan's PDDL steps (with skill annotations); "
+        "default: the task's reference world.",
+    ),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> None:
+    """Simulate a plan in a task's reference world: success, cost, c*, steps, failure.
+
+    Exit codes: 0 the plan succeeds, 1 it fails (parse error, unknown object or skill,
+    inapplicable step, goal not met), 2 bad input (unreadable task, plan or domain).
+    """
+    from unidomain.bench.evaluate import evaluate_path
+    from unidomain.console import print_json
+
+    result = evaluate_path(task_dir, plan, domain)
+    if json_out:
+        print_json(result.to_json())
+    else:
+        for step in result.steps:
+            typer.echo(f"  {step['step']:2d}. {step['call']:<40} {step['action'] or '-'}")
+        verdict = "success" if result.success else f"failure: {result.failure.cls}"  # type: ignore[union-attr]
+        typer.echo(f"{verdict}; cost {result.cost}, optimal {result.optimal_cost}")
+        if result.failure is not None:
+            typer.echo(f"  {result.failure.reason}")
+    raise typer.Exit(0 if result.success else 1)
+
+
+def _client(llm: str | None, config_file: Path | None, run_dir: Path | None) -> Any:
+    from unidomain.llm.client import LLMClient
+    from unidomain.llm.config import load_config
+
+    return LLMClient(load_config(config_file, spec=llm), run_dir=run_dir)
+
+
+def eval_suite(
+    suite: Path = typer.Option(..., "--suite", help="Suite folder (<class>/<task id>/...)."),
+    method: str | None = typer.Option(
+        None, "--method", help=f"Method to run, one of: {', '.join(METHODS)}."
+    ),
+    plans: Path | None = typer.Option(
+        None, "--plans", help="Folder of <task id>.plan files to score instead of a method."
+    ),
+    grounding: str = typer.Option(
+        "oracle", "--grounding", help=f"Grounding of the method, one of: {', '.join(GROUNDINGS)}."
+    ),
+    meta: Path = typer.Option(DEFAULT_META_DIR, "--meta", help="Meta-domain folder (methods)."),
+    domain: Path | None = typer.Option(
+        None, "--domain", help="Domain folder of PDDL steps in --plans files."
+    ),
+    out: Path | None = typer.Option(
+        None, "-o", "--out", help="Results folder: results.json and results.md."
+    ),
+    only: list[str] | None = typer.Option(None, "--only", help="Evaluate only this task id."),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
+    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+) -> None:
+    """Score a method or a folder of plans on a suite: SR, SPL, OR(K), per task and per class.
+
+    Exit codes: 0 evaluated (whatever the scores), 2 bad input (suite, plans folder, method,
+    grounding, configuration).
+    """
+    from unidomain.bench.methods import MethodSettings
+    from unidomain.bench.runner import run_eval
+    from unidomain.console import print_json, progress
+
+    if (method is None) == (plans is None):
+        raise typer.BadParameter("give exactly one of --method and --plans", param_hint="--method")
+    if method is not None and method not in METHODS:
+        raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
+    if grounding not in GROUNDINGS:
+        raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
+    client = _client(llm, config_file, out) if method and grounding == "llm" else None
+    try:
+        settings = MethodSettings(grounding, meta, client)
+        with progress("evaluating", enabled=not json_out) as callback:
+            report = run_eval(
+                suite,
+                method=method,
+                plans=plans,
+                settings=settings,
+                plan_domain=domain,
+                out_dir=out,
+                only=only or None,
+                progress=callback,
+            )
+    finally:
+        if client is not None:
+            client.close()
+    if json_out:
+        data = report.to_json()
+        print_json({**data["aggregate"], "per_class": data["per_class"], "tasks": data["tasks"]})
+    else:
+        for t in report.tasks:
+            e = t.evaluation
+            why = f" ({e.failure.cls}: {e.failure.reason})" if e.failure else ""
+            typer.echo(
+                f"{e.task_id}: {'ok' if e.success else 'FAIL'} {e.cost}/{e.optimal_cost}{why}"
+            )
+        typer.echo(report.markdown())
+        if out is not None:
+            typer.echo(f"results: {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add `evaluate` and `eval` to the CLI."""
+    app.command("evaluate")(evaluate)
+    app.command("eval")(eval_suite)

@@ -1,0 +1,107 @@
+"""Methods that produce plans for benchmark tasks: the Protocol and its `{name: factory}` registry.
+
+A method reads a task (instruction, scene image and words, gold problem for oracle grounding)
+and returns a plan text in any form the evaluator reads, with the domain of PDDL steps and its
+thinking time and LLM calls. Adding a method means one class and one line in `METHODS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+from unidomain.bench.suite import GOLD_NOTE, Task
+from unidomain.domains import DomainFolder, read_domain_folder
+from unidomain.errors import InputError
+
+GROUNDINGS = ("oracle", "llm")
+DEFAULT_META_DIR = Path("data/meta")
+
+
+@dataclass
+class MethodPlan:
+    """A method's answer for one task; `text` None when it has no plan (then `reason`)."""
+
+    text: str | None
+    domain: DomainFolder | None = None
+    reason: str = ""
+    thinking_time_s: float = 0.0
+    llm_calls: int = 0
+
+
+@dataclass
+class MethodSettings:
+    """What a method factory gets: grounding mode, the meta-domain folder, an LLM client."""
+
+    grounding: str = "oracle"
+    meta_dir: Path = DEFAULT_META_DIR
+    client: Any = None
+    options: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.grounding not in GROUNDINGS:
+            raise InputError(f"unknown grounding '{self.grounding}' (use {', '.join(GROUNDINGS)})")
+
+
+class Method(Protocol):
+    """Plans one task."""
+
+    name: str
+
+    def plan(self, task: Task) -> MethodPlan:
+        """The method's plan for the task."""
+        ...
+
+
+class UnidomainMethod:
+    """Ours: online planning on the meta-domain (`unidomain.online.plan_task`).
+
+    Oracle grounding plans from the task's gold problem (no model call); LLM grounding asks the
+    configured model for the problem from the instruction and the scene.
+    """
+
+    name = "unidomain"
+
+    def __init__(self, settings: MethodSettings) -> None:
+        self.settings = settings
+        if settings.grounding == "llm" and settings.client is None:
+            raise InputError("LLM grounding needs a configured model (see `unidomain llm ask`)")
+        self.folder = read_domain_folder(settings.meta_dir)
+
+    def plan(self, task: Task) -> MethodPlan:
+        """Plan the task on the meta-domain; the plan's PDDL steps refer to it."""
+        from unidomain.online.pipeline import TaskInput, plan_task
+
+        gold = None
+        if self.settings.grounding == "oracle":
+            gold = task.gold
+            if gold is None:
+                note = task.path / "gold" / GOLD_NOTE
+                why = note.read_text(encoding="utf-8").strip() if note.is_file() else ""
+                return MethodPlan(None, reason=f"no gold problem ({why or 'not in the suite'})")
+        scene = task.scene_text or None
+        inputs = TaskInput(
+            self.settings.meta_dir, task.instruction, task.image, scene, gold, task.id
+        )
+        client = self.settings.client if gold is None else None
+        result = plan_task(inputs, client=client)
+        time_s, calls = result.thinking_time_s, result.llm_calls
+        if not result.status.solved:
+            reason = f"{result.status.value}: {result.reason}".rstrip(": ")
+            return MethodPlan(None, None, reason, time_s, calls)
+        return MethodPlan("\n".join(result.plan) + "\n", self.folder, "", time_s, calls)
+
+
+METHODS: dict[str, Callable[[MethodSettings], Method]] = {
+    "unidomain": UnidomainMethod,
+}
+"""Methods by name: the `eval --method` choices and help come from here."""
+
+
+def get_method(name: str, settings: MethodSettings) -> Method:
+    """Make the method `name`; InputError naming the known ones."""
+    if name not in METHODS:
+        raise InputError(f"unknown method '{name}' (known: {', '.join(METHODS)})")
+    return METHODS[name](settings)

@@ -1,0 +1,163 @@
+"""`run_eval`: score a method, or a folder of plan files, on a suite; results.json and results.md.
+
+Plans come from a registered method (`--method`) or from `<task id>.plan` files in a folder
+(directly or under `<class>/`), from any method, ours or not.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from unidomain import __version__
+from unidomain.bench.evaluate import Evaluation, evaluate_file, evaluate_text, no_plan
+from unidomain.bench.generators import CLASSES
+from unidomain.bench.methods import MethodSettings, get_method
+from unidomain.bench.metrics import Outcome, aggregate, by_class, markdown_table
+from unidomain.bench.suite import Task, read_suite
+from unidomain.domains import DomainFolder, read_domain_folder
+from unidomain.errors import InputError
+from unidomain.files import atomic_write_json, atomic_write_text
+
+RESULTS_JSON = "results.json"
+RESULTS_MD = "results.md"
+
+
+@dataclass
+class TaskResult:
+    """One task's evaluation with the method's usage."""
+
+    evaluation: Evaluation
+    thinking_time_s: float = 0.0
+    llm_calls: int = 0
+
+    def outcome(self) -> Outcome:
+        """What the metrics need."""
+        e = self.evaluation
+        return Outcome(
+            e.task_id,
+            e.task_class,
+            e.success,
+            e.cost,
+            e.optimal_cost,
+            self.thinking_time_s,
+            self.llm_calls,
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        """`{"id", "class", "success", "cost", "optimal_cost", "failure", "steps", ...}`."""
+        e = self.evaluation
+        return {
+            "id": e.task_id,
+            "class": e.task_class,
+            **e.to_json(),
+            "thinking_time_s": round(self.thinking_time_s, 4),
+            "llm_calls": self.llm_calls,
+        }
+
+
+@dataclass
+class EvalReport:
+    """Every task's result, the aggregate and the per-class table."""
+
+    label: str
+    tasks: list[TaskResult] = field(default_factory=list)
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def overall(self) -> dict[str, Any]:
+        """The aggregate metrics over every task."""
+        return aggregate(t.outcome() for t in self.tasks)
+
+    @property
+    def per_class(self) -> dict[str, dict[str, Any]]:
+        """The aggregate metrics per class."""
+        return by_class((t.outcome() for t in self.tasks), CLASSES)
+
+    def to_json(self) -> dict[str, Any]:
+        """results.json: settings, per-task results, aggregate and per-class metrics."""
+        return {
+            "method": self.label,
+            "settings": self.settings,
+            "package": {"name": "unidomain", "version": __version__},
+            "aggregate": self.overall,
+            "per_class": self.per_class,
+            "tasks": [t.to_json() for t in self.tasks],
+        }
+
+    def markdown(self) -> str:
+        """results.md: the per-class table."""
+        return markdown_table(self.per_class, self.overall, self.label)
+
+
+def find_plan(plans: Path, task: Task) -> Path | None:
+    """`<task id>.plan` in the plans folder or its `<class>/` sub-folder."""
+    for candidate in (plans / f"{task.id}.plan", plans / task.cls / f"{task.id}.plan"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def run_eval(
+    suite: Path,
+    *,
+    method: str | None = None,
+    plans: Path | None = None,
+    settings: MethodSettings | None = None,
+    plan_domain: Path | None = None,
+    out_dir: Path | None = None,
+    only: list[str] | None = None,
+    progress: Callable[[str, int, int], None] | None = None,
+) -> EvalReport:
+    """Evaluate a method or a plans folder on every task of the suite (or those in `only`)."""
+    if (method is None) == (plans is None):
+        raise InputError("give exactly one of a method or a plans folder")
+    if plans is not None and not plans.is_dir():
+        raise InputError(f"{plans}: plans folder not found")
+    tasks = [t for t in read_suite(suite) if not only or t.id in only]
+    domain: DomainFolder | None = read_domain_folder(plan_domain) if plan_domain else None
+    settings = settings or MethodSettings()
+    runner = get_method(method, settings) if method is not None else None
+    label = method if method is not None else f"plans:{plans}"
+    report = EvalReport(
+        f"{label} ({settings.grounding} grounding)" if runner else label,
+        settings={
+            "suite": str(suite),
+            "method": method,
+            "plans": str(plans) if plans else None,
+            "grounding": settings.grounding if runner else None,
+            "meta_dir": str(settings.meta_dir) if runner else None,
+            "plan_domain": str(plan_domain) if plan_domain else None,
+        },
+    )
+    for done, task in enumerate(tasks, start=1):
+        if runner is not None:
+            answer = runner.plan(task)
+            if answer.text is None:
+                evaluation = no_plan(task, answer.reason or "the method gave no plan")
+            else:
+                evaluation = evaluate_text(task, answer.text, answer.domain or domain)
+            report.tasks.append(TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls))
+        else:
+            assert plans is not None
+            path = find_plan(plans, task)
+            if path is None:
+                evaluation = no_plan(task, f"no {task.id}.plan in {plans}")
+            else:
+                evaluation = evaluate_file(task, path, domain)
+            report.tasks.append(TaskResult(evaluation))
+        if progress is not None:
+            progress(task.id, done, len(tasks))
+    if out_dir is not None:
+        write_report(report, out_dir)
+    return report
+
+
+def write_report(report: EvalReport, out_dir: Path) -> None:
+    """results.json and results.md in out_dir (atomically)."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"{out_dir}: exists and is not a folder")
+    atomic_write_json(out_dir / RESULTS_JSON, report.to_json())
+    atomic_write_text(out_dir / RESULTS_MD, report.markdown())
