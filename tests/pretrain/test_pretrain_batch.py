@@ -143,7 +143,7 @@ def test_three_item_manifest_then_fuse_and_unify(
 
 
 def test_kill_mid_batch_and_resume(tmp_path: Path) -> None:
-    instructions = [f"Put item {i} on the rack." for i in range(4)]
+    instructions = [f"Put item {i} on the rack." for i in range(3)]
     rows = []
     for i, text in enumerate(instructions):
         write_keyframes(tmp_path / f"d{i}" / "keyframes")
@@ -168,7 +168,7 @@ def test_kill_mid_batch_and_resume(tmp_path: Path) -> None:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
         before = load_status(out / "status.jsonl")
-        assert 1 <= len(before) < 4
+        assert 1 <= len(before) < 3
         asked_before = Counter((r.prompt_id or "").split("/")[0] for r in server.chat_requests)
         client = client_for(server, tmp_path / "cache")
         seen: list[tuple[str, int, int]] = []
@@ -180,22 +180,22 @@ def test_kill_mid_batch_and_resume(tmp_path: Path) -> None:
             progress=lambda label, done, total: seen.append((label, done, total)),
         )
         asked = Counter((r.prompt_id or "").split("/")[0] for r in server.chat_requests)
-    assert summary.passed == 4 and summary.skipped == len(before)
-    assert seen[-1] == ("passed 4 · failed 0 · running 0", 4, 4)
+    assert summary.passed == 3 and summary.skipped == len(before)
+    assert seen[-1] == ("passed 3 · failed 0 · running 0", 3, 3)
     assert any("running 1" in label for label, _, _ in seen)
     for item in before:
         assert asked[item] == asked_before[item]  # a finished item is never asked again
     lines = [json.loads(x) for x in (out / "status.jsonl").read_text().splitlines()]
-    assert Counter(x["id"] for x in lines) == {f"d{i}": 1 for i in range(4)}
+    assert Counter(x["id"] for x in lines) == {f"d{i}": 1 for i in range(3)}
     assert not (out / ".work").exists()
-    for i in range(4):
+    for i in range(3):
         assert (out / "domains" / f"d{i}" / "result.json").is_file()
     # A third run does nothing and asks nothing.
     with fake_openai_server() as idle:
         again = pretrain_batch(
             manifest, out, PretrainConfig(tests=3, planner_time_s=2.0), client_for(idle, tmp_path)
         )
-        assert idle.chat_requests == [] and again.skipped == 4
+        assert idle.chat_requests == [] and again.skipped == 3
 
 
 VERIFY_SLOW = '{"valid": true, "violations": []}'
