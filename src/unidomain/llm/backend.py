@@ -78,19 +78,11 @@ def parse_retry_after(value: str | None) -> float | None:
     return max(0.0, when.timestamp() - time.time())
 
 
-class OffBackend:
-    """`--llm off`: every stage that needs a model fails with a message saying so."""
+class _NeverSends:
+    """A backend that answers every request with the error `_refuse` gives."""
 
-    name = "off"
-
-    def __init__(self, config: LLMConfig) -> None:
-        self.config = config
-
-    def _refuse(self, stage: str, prompt_id: str) -> LLMDisabledError:
-        return LLMDisabledError(
-            f"stage '{stage}' (prompt '{prompt_id}') needs a model, but the LLM layer is off "
-            "(--llm off); choose a backend with --llm"
-        )
+    def _refuse(self, stage: str, prompt_id: str) -> Exception:
+        raise NotImplementedError
 
     def send(
         self,
@@ -104,21 +96,31 @@ class OffBackend:
         raise self._refuse(stage, prompt_id)
 
     async def asend(
-        self,
-        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
-        *,
-        stage: str,
-        prompt_id: str,
-        timeout: float,  # noqa: ARG002
+        self, payload: dict[str, Any], *, stage: str, prompt_id: str, timeout: float
     ) -> RawCompletion:
         """Refuse."""
-        raise self._refuse(stage, prompt_id)
+        return self.send(payload, stage=stage, prompt_id=prompt_id, timeout=timeout)
 
     def close(self) -> None:
         """Nothing to release."""
 
 
-class ReplayBackend:
+class OffBackend(_NeverSends):
+    """`--llm off`: every stage that needs a model fails with a message saying so."""
+
+    name = "off"
+
+    def __init__(self, config: LLMConfig) -> None:
+        self.config = config
+
+    def _refuse(self, stage: str, prompt_id: str) -> Exception:
+        return LLMDisabledError(
+            f"stage '{stage}' (prompt '{prompt_id}') needs a model, but the LLM layer is off "
+            "(--llm off); choose a backend with --llm"
+        )
+
+
+class ReplayBackend(_NeverSends):
     """`--llm replay:PATH`: answers come from the cache alone; nothing is ever sent.
 
     The client looks every request up first and reports a miss naming the stage and prompt;
@@ -132,36 +134,11 @@ class ReplayBackend:
         if not self.path.exists():
             raise ConfigError(f"{self.path}: replay cache not found")
 
-    def _refuse(self, stage: str, prompt_id: str) -> TransportError:
+    def _refuse(self, stage: str, prompt_id: str) -> Exception:
         return TransportError(
             f"{self.path}: replay sends no requests (stage '{stage}', prompt '{prompt_id}')",
             retryable=False,
         )
-
-    def send(
-        self,
-        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
-        *,
-        stage: str,
-        prompt_id: str,
-        timeout: float,  # noqa: ARG002
-    ) -> RawCompletion:
-        """Refuse: a replay never sends."""
-        raise self._refuse(stage, prompt_id)
-
-    async def asend(
-        self,
-        payload: dict[str, Any],  # noqa: ARG002 - nothing is sent
-        *,
-        stage: str,
-        prompt_id: str,
-        timeout: float,  # noqa: ARG002
-    ) -> RawCompletion:
-        """Refuse: a replay never sends."""
-        raise self._refuse(stage, prompt_id)
-
-    def close(self) -> None:
-        """Nothing to release."""
 
 
 def _openai(config: LLMConfig) -> Backend:

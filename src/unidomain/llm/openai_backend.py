@@ -14,7 +14,7 @@ import json
 import os
 import threading
 import weakref
-from collections.abc import Coroutine
+from collections.abc import Awaitable, Coroutine
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import openai
@@ -233,17 +233,21 @@ class OpenAIBackend:
                 chunks.append(chunk)
         return json.loads(b"".join(chunks))
 
-    async def _attempt(
-        self, payload: dict[str, Any], headers: dict[str, str], timeout: float
-    ) -> RawCompletion:
+    async def _within(self, coro: Awaitable[T], timeout: float) -> T:
+        """`coro`'s result if it ends within `timeout` wall-clock seconds; else cancelled."""
         try:
-            data = await asyncio.wait_for(self._body(payload, headers, timeout), timeout)
+            return await asyncio.wait_for(coro, timeout)
         except asyncio.TimeoutError:
             raise TransportError(
                 f"request timed out: no complete answer within {timeout:g} s", retryable=True
             ) from None
         except (openai.OpenAIError, ValueError) as exc:
             raise translate_error(exc, self.base_url) from None
+
+    async def _attempt(
+        self, payload: dict[str, Any], headers: dict[str, str], timeout: float
+    ) -> RawCompletion:
+        data = await self._within(self._body(payload, headers, timeout), timeout)
         return completion_from_json(data)
 
     def send(
@@ -261,14 +265,7 @@ class OpenAIBackend:
         return await self._attempt(payload, self._headers(stage, prompt_id), timeout)
 
     async def _models(self, timeout: float) -> list[str]:
-        try:
-            page = await asyncio.wait_for(self._client().models.list(timeout=timeout), timeout)
-        except asyncio.TimeoutError:
-            raise TransportError(
-                f"request timed out: no complete answer within {timeout:g} s", retryable=True
-            ) from None
-        except (openai.OpenAIError, ValueError) as exc:
-            raise translate_error(exc, self.base_url) from None
+        page = await self._within(self._client().models.list(timeout=timeout), timeout)
         return sorted(m.id for m in page.data)
 
     def list_models(self, timeout: float) -> list[str]:
