@@ -529,4 +529,7 @@ def test_the_oracle_met_accepted_texts() -> None:
     that `check` accepts, not only on rejected ones."""
     if not ORACLE_CALLS:
         pytest.skip("the oracle test did not run in this session")
-    assert sum(1 for n in ORACLE_CALLS if n) >= len(ORACLE_CALLS) // 5, ORACLE_CALLS
+    accepted = sum(1 for n in ORACLE_CALLS if n)
+    print(f"oracle: {len(ORACLE_CALLS)} examples, {accepted} accepted by check, ", end="")
+    print(f"{sum(ORACLE_CALLS)} translator calls")
+    assert accepted >= len(ORACLE_CALLS) // 5, ORACLE_CALLS

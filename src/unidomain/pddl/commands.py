@@ -33,7 +33,7 @@ def check(
     Exit codes:
     0 no error and the plan (if given) is valid;
     1 errors found, or the plan fails;
-    2 a file cannot be read (missing, not a regular file, too large).
+    2 a file cannot be read (missing, not a regular file, over $UNIDOMAIN_MAX_INPUT_MB: 16 MB).
     """
     report = check_files(domain, problem, plan, lenient=not strict)
     if json_out:
