@@ -105,3 +105,20 @@ def test_heldout_generator_is_seeded_and_truthful(tmp_path: Path) -> None:
     assert refs == {k.lower() for k in t1["nodes"]}
     ops = [(v["source"], v["original"]) for v in t1["nodes"].values() if v["kind"] == "o"]
     assert all(ops.count(o) >= 2 for o in ops)  # every operator is seen at least twice
+
+
+def test_fuse_cli_structural_operators_flag(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from unidomain.cli import app
+    from unidomain.domains import write_domain_folder
+    from unidomain.fusion.atomic import default_meta
+
+    for ident, text in (("a", LEFT), ("b", RIGHT)):
+        dom = domain(text)
+        write_domain_folder(tmp_path / "in" / ident, dom, default_meta(ident, dom))
+    args = ["fuse", str(tmp_path / "in"), "--embedder", "hash", "--no-smoke-test", "-q"]
+    on = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "on"), "--structural-operators"])
+    off = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "off")])
+    assert on.exit_code == 0 and off.exit_code == 0, on.output + off.output
+    assert "operators: 1" in on.output and "operators: 2" in off.output

@@ -47,6 +47,12 @@ def fuse(
     tau_o: float = typer.Option(
         _FUSION.tau_operators, "--tau-o", help="Operator similarity threshold (0 to 1)."
     ),
+    structural_operators: bool = typer.Option(
+        _FUSION.structural_operators,
+        "--structural-operators/--no-structural-operators",
+        help="Merge operators that coincide up to renaming, and the predicates they show "
+        "to be one, to a fixpoint (off by default: it changes the shipped meta-domain).",
+    ),
     smoke_test: bool | None = typer.Option(
         None,
         "--smoke-test/--no-smoke-test",
@@ -80,7 +86,7 @@ def fuse(
         judge=judge,
         annotate=annotate,
         embedder=embedder,
-        fusion=FusionConfig(tau_p, tau_o),
+        fusion=FusionConfig(tau_p, tau_o, structural_operators=structural_operators),
         smoke_test=smoke_test,
         name=name,
         task=task,
