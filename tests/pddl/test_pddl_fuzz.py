@@ -178,11 +178,11 @@ def _exercise(text: str, kind: str) -> None:
         if isinstance(model, Domain):
             check_domain(model)
             if res.ok:
-                _round_trip_domain(model, lenient)
+                _round_trip(model, lenient)
         elif isinstance(model, Problem):
             check_problem(_BLOCKS_DOMAIN, model)
             if res.ok:
-                _round_trip_problem(model, lenient)
+                _round_trip(model, lenient)
 
 
 _BLOCKS = parse_domain((EXAMPLES / "blocks" / "domain.pddl").read_text(), lenient=False).model
@@ -190,24 +190,17 @@ assert isinstance(_BLOCKS, Domain)
 _BLOCKS_DOMAIN: Domain = _BLOCKS
 
 
-def _round_trip_domain(dom: Domain, lenient: bool) -> None:
-    text = write_domain(dom)
-    again = parse_domain(text, "w.pddl", lenient=False)
+def _round_trip(model: Domain | Problem, lenient: bool) -> None:
+    """The canonical text reads back strictly (to the same model when read strictly) and
+    writes to the same bytes."""
+    write: Callable[[Any], str] = write_domain if isinstance(model, Domain) else write_problem
+    read = parse_domain if isinstance(model, Domain) else parse_problem
+    text = write(model)
+    again = read(text, "w.pddl", lenient=False)
     assert again.ok, (text, [str(d) for d in again.diagnostics])
     if not lenient:
-        assert again.model == dom
-    assert isinstance(again.model, Domain)
-    assert write_domain(again.model) == text
-
-
-def _round_trip_problem(prob: Problem, lenient: bool) -> None:
-    text = write_problem(prob)
-    again = parse_problem(text, "w.pddl", lenient=False)
-    assert again.ok, (text, [str(d) for d in again.diagnostics])
-    if not lenient:
-        assert again.model == prob
-    assert isinstance(again.model, Problem)
-    assert write_problem(again.model) == text
+        assert again.model == model
+    assert write(again.model) == text
 
 
 _MUTATIONS = ("delete", "duplicate", "swap", "glue", "open", "close", "replace", "unicode")

@@ -570,17 +570,24 @@ class _Builder:
         self.used_types = True
 
     def constants(self, sec: SList, dom: Domain) -> None:
-        for c in self.typed_list(sec.items[1:], ":constants", variables=False):
-            if c.name in dom.constants:
+        self.names(sec, "constant", dom.constants, dom.constant_pos)
+
+    def names(
+        self, sec: SList, kind: str, table: dict[str, str], positions: dict[str, SourcePos]
+    ) -> None:
+        """Typed names of (:constants ...) or (:objects ...); a name given twice is a repair
+        (the last type is kept, the position of the first)."""
+        for tn in self.typed_list(sec.items[1:], f":{kind}s", variables=False):
+            if tn.name in table:
                 self.repair(
-                    "repair-duplicate-constant",
-                    f"constant '{c.name}' declared twice",
+                    f"repair-duplicate-{kind}",
+                    f"{kind} '{tn.name}' declared twice",
                     "the last type is kept",
-                    c.pos,
+                    tn.pos,
                 )
-            dom.constants[c.name] = c.type
-            if c.pos:
-                dom.constant_pos[c.name] = c.pos
+            table[tn.name] = tn.type
+            if tn.pos:
+                positions.setdefault(tn.name, tn.pos)
 
     def predicates(self, sec: SList) -> list[Predicate]:
         out = []
@@ -868,17 +875,7 @@ class _Builder:
             self.condition(item, out, "goal", goal=True)
 
     def objects(self, sec: SList, prob: Problem) -> None:
-        for o in self.typed_list(sec.items[1:], ":objects", variables=False):
-            if o.name in prob.objects:
-                self.repair(
-                    "repair-duplicate-object",
-                    f"object '{o.name}' declared twice",
-                    "the last type is kept",
-                    o.pos,
-                )
-            prob.objects[o.name] = o.type
-            if o.pos:
-                prob.object_pos.setdefault(o.name, o.pos)
+        self.names(sec, "object", prob.objects, prob.object_pos)
 
     def init(self, sec: SList, out: list[Atom], prob: Problem) -> None:
         negated: list[SList] = []
