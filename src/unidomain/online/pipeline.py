@@ -24,7 +24,7 @@ from unidomain.pddl.diagnostics import Diagnostic, has_errors, sort_diagnostics
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem, read_text
 from unidomain.pddl.writer import write_domain, write_plan, write_problem
-from unidomain.planner import Limits, PlanResult, PlanStatus, solve
+from unidomain.planner import DEFAULT_OPTIMAL, Limits, PlanResult, PlanStatus, solve
 from unidomain.planner import configs as planner_configs
 
 if TYPE_CHECKING:
@@ -61,7 +61,7 @@ class PlanConfig:
     two_pass: bool = True  # pass 2 against the compact domain (--single-pass)
     max_repairs: int = 1  # repair calls per task (diagnostics or planner verdict quoted)
     full_domain_fallback: bool = True  # try the full domain when the compact one has no plan
-    planner: str = "astar-lmcut"
+    planner: str = DEFAULT_OPTIMAL
     time_limit_s: float = 120.0
     memory_limit_mb: int = 2048
 

@@ -7,6 +7,7 @@ import json
 from dataclasses import asdict, dataclass
 
 from unidomain.errors import InputError
+from unidomain.planner import DEFAULT_OPTIMAL, MIN_TIME_S
 
 # Bump when the loop's behaviour changes, so that resumed batches redo their items.
 LOOP_VERSION = 1
@@ -25,7 +26,7 @@ class PretrainConfig:
     solvability: bool = True  # ablation --no-solvability: no test problems, no planner
     verification: bool = True  # ablation --no-verification: no commonsense check of a plan
     closed_loop: bool = True  # ablation --no-closed-loop: one round, no refinement
-    planner: str = "astar-lmcut"
+    planner: str = DEFAULT_OPTIMAL
     planner_time_s: float = 10.0  # per test problem (the planner limits CPU time)
     planner_memory_mb: int = 2048
     log_excerpt_chars: int = 600  # planner log quoted to the refinement call, per test
@@ -42,8 +43,10 @@ class PretrainConfig:
             raise InputError(f"--theta must be between 0 and 1, got {self.theta}")
         if self.min_valid_tests < 1:
             raise InputError(f"min_valid_tests must be at least 1, got {self.min_valid_tests}")
-        if self.planner_time_s <= 0 or self.planner_memory_mb <= 0:
-            raise InputError("planner limits must be positive")
+        if self.planner_time_s < MIN_TIME_S or self.planner_memory_mb <= 0:
+            raise InputError(
+                f"--planner-time must be at least {MIN_TIME_S:g} s and the memory limit positive"
+            )
         from unidomain.planner.configs import get_config
 
         get_config(self.planner)  # an unknown search is an input error naming the choices
