@@ -63,7 +63,9 @@ def eval_suite(
         None, "--plans", help="Folder of <task id>.plan files to score instead of a method."
     ),
     grounding: str = typer.Option(
-        "oracle", "--grounding", help=f"Grounding of the method, one of: {', '.join(GROUNDINGS)}."
+        "oracle",
+        "--grounding",
+        help=f"Grounding of the unidomain method, one of: {', '.join(GROUNDINGS)}.",
     ),
     meta: Path = typer.Option(DEFAULT_META_DIR, "--meta", help="Meta-domain folder (methods)."),
     domain: Path | None = typer.Option(
@@ -82,7 +84,7 @@ def eval_suite(
     Exit codes: 0 evaluated (whatever the scores), 2 bad input (suite, plans folder, method,
     grounding, configuration).
     """
-    from unidomain.bench.methods import MethodSettings
+    from unidomain.bench.methods import MethodSettings, needs_client
     from unidomain.bench.runner import run_eval
     from unidomain.console import print_json, progress
 
@@ -92,7 +94,7 @@ def eval_suite(
         raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
     if grounding not in GROUNDINGS:
         raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
-    client = _client(llm, config_file, out) if method and grounding == "llm" else None
+    client = _client(llm, config_file, out) if method and needs_client(method, grounding) else None
     try:
         settings = MethodSettings(grounding, meta, client)
         with progress("evaluating", enabled=not json_out) as callback:

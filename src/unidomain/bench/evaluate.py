@@ -288,11 +288,10 @@ def evaluate_text(task: Task, text: str, plan_domain: DomainFolder | None = None
     return evaluate_calls(task, calls)
 
 
-def no_plan(task: Task, reason: str) -> Evaluation:
-    """The evaluation of a task for which the method gave no plan."""
-    return Evaluation(
-        task.id, task.cls, False, None, task.optimal_cost, failure=Failure("no_plan", None, reason)
-    )
+def no_plan(task: Task, reason: str, cls: str = "no_plan") -> Evaluation:
+    """The evaluation of a task for which the method gave no plan (or no readable one)."""
+    failure = Failure(cls, None, reason)
+    return Evaluation(task.id, task.cls, False, None, task.optimal_cost, failure=failure)
 
 
 def evaluate_file(task: Task, plan: Path, plan_domain: DomainFolder | None = None) -> Evaluation:

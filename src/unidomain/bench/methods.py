@@ -8,51 +8,30 @@ thinking time and LLM calls. Adding a method means one class and one line in `ME
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Protocol
 
+from unidomain.bench.baselines import CodeAsPolicies, VlmCot
+from unidomain.bench.protocol import (
+    DEFAULT_META_DIR,
+    GROUNDINGS,
+    Method,
+    MethodPlan,
+    MethodSettings,
+)
 from unidomain.bench.suite import GOLD_NOTE, Task
-from unidomain.domains import DomainFolder, read_domain_folder
+from unidomain.domains import read_domain_folder
 from unidomain.errors import InputError
 
-GROUNDINGS = ("oracle", "llm")
-DEFAULT_META_DIR = Path("data/meta")
-
-
-@dataclass
-class MethodPlan:
-    """A method's answer for one task; `text` None when it has no plan (then `reason`)."""
-
-    text: str | None
-    domain: DomainFolder | None = None
-    reason: str = ""
-    thinking_time_s: float = 0.0
-    llm_calls: int = 0
-
-
-@dataclass
-class MethodSettings:
-    """What a method factory gets: grounding mode, the meta-domain folder, an LLM client."""
-
-    grounding: str = "oracle"
-    meta_dir: Path = DEFAULT_META_DIR
-    client: Any = None
-    options: dict[str, Any] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        if self.grounding not in GROUNDINGS:
-            raise InputError(f"unknown grounding '{self.grounding}' (use {', '.join(GROUNDINGS)})")
-
-
-class Method(Protocol):
-    """Plans one task."""
-
-    name: str
-
-    def plan(self, task: Task) -> MethodPlan:
-        """The method's plan for the task."""
-        ...
+__all__ = [
+    "DEFAULT_META_DIR",
+    "GROUNDINGS",
+    "METHODS",
+    "Method",
+    "MethodPlan",
+    "MethodSettings",
+    "UnidomainMethod",
+    "get_method",
+    "needs_client",
+]
 
 
 class UnidomainMethod:
@@ -63,6 +42,7 @@ class UnidomainMethod:
     """
 
     name = "unidomain"
+    uses_llm = False  # only with --grounding llm
 
     def __init__(self, settings: MethodSettings) -> None:
         self.settings = settings
@@ -96,6 +76,8 @@ class UnidomainMethod:
 
 METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "unidomain": UnidomainMethod,
+    "vlm-cot": VlmCot,
+    "code-as-policies": CodeAsPolicies,
 }
 """Methods by name: the `eval --method` choices and help come from here."""
 
@@ -105,3 +87,8 @@ def get_method(name: str, settings: MethodSettings) -> Method:
     if name not in METHODS:
         raise InputError(f"unknown method '{name}' (known: {', '.join(METHODS)})")
     return METHODS[name](settings)
+
+
+def needs_client(name: str, grounding: str) -> bool:
+    """Whether the method `name` needs an LLM client with this grounding."""
+    return bool(getattr(METHODS.get(name), "uses_llm", False)) or grounding == "llm"

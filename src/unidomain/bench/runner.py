@@ -136,7 +136,8 @@ def run_eval(
         if runner is not None:
             answer = runner.plan(task)
             if answer.text is None:
-                evaluation = no_plan(task, answer.reason or "the method gave no plan")
+                reason = answer.reason or "the method gave no plan"
+                evaluation = no_plan(task, reason, answer.failure)
             else:
                 evaluation = evaluate_text(task, answer.text, answer.domain or domain)
             report.tasks.append(TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls))

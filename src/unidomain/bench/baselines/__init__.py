@@ -1,0 +1,102 @@
+"""LLM-only baselines with our own prompts: VLM-CoT and Code-as-Policies.
+
+Each reads the same instruction, scene image and words, and skill list (prompt
+`bench_system`). VLM-CoT reasons step by step and writes skill calls after `PLAN:`;
+Code-as-Policies writes a Python program that the sandboxed `ast` interpreter runs (never
+exec or eval) to collect its skill calls. One model call per task, cached like every call.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from unidomain.bench.baselines.interpreter import SandboxError, run_policy
+from unidomain.bench.protocol import MethodPlan, MethodSettings
+from unidomain.bench.suite import Task
+from unidomain.errors import InputError
+from unidomain.llm.messages import Message, image_from_file, system, user
+from unidomain.prompts import load_prompt
+
+STAGE_PREFIX = "baselines"
+_PLAN_MARK = re.compile(r"^\s*[#*]*\s*plan\s*[:：]\s*[*]*\s*(.*)$", re.IGNORECASE | re.MULTILINE)
+_FENCE = re.compile(r"```[a-zA-Z0-9_-]*\s*\n(.*?)```", re.DOTALL)
+
+
+def task_messages(task: Task, prompt: str) -> list[Message]:
+    """The system prompt with the skills, and the task prompt with the scene image if any."""
+    text = load_prompt(prompt).format(
+        instruction=task.instruction.strip(),
+        scene=task.scene_text.strip() or "(no description)",
+    )
+    head = system(load_prompt("bench_system").strip())
+    if task.image is None:
+        return [head, user(text)]
+    return [head, user(text, image_from_file(task.image))]
+
+
+def plan_section(answer: str) -> str:
+    """The lines after the last `PLAN:` line (fences dropped), or the whole answer."""
+    marks = list(_PLAN_MARK.finditer(answer))
+    body = answer
+    if marks:
+        last = marks[-1]
+        body = (last.group(1) + "\n" + answer[last.end() :]).strip()
+    lines = [ln for ln in body.splitlines() if not ln.strip().startswith("```")]
+    return "\n".join(ln for ln in lines if ln.strip()) + "\n"
+
+
+def python_code(answer: str) -> str:
+    """The first fenced code block of an answer, or the whole answer."""
+    m = _FENCE.search(answer)
+    return m.group(1) if m else answer
+
+
+class _LLMBaseline:
+    name = "baseline"
+    uses_llm = True
+    prompt = ""
+
+    def __init__(self, settings: MethodSettings) -> None:
+        if settings.client is None:
+            raise InputError(f"the {self.name} baseline needs a configured model")
+        self.client: Any = settings.client
+
+    def ask(self, task: Task) -> tuple[str, float]:
+        stage = f"{STAGE_PREFIX}.{self.name.replace('-', '_')}"
+        resp = self.client.complete(
+            task_messages(task, self.prompt), stage=stage, prompt_id=f"{task.id}/{self.name}"
+        )
+        return resp.text, float(resp.latency_s)
+
+
+class VlmCot(_LLMBaseline):
+    """VLM-CoT: step-by-step reasoning, then a list of skill calls."""
+
+    name = "vlm-cot"
+    prompt = "bench_vlm_cot"
+
+    def plan(self, task: Task) -> MethodPlan:
+        """One call; the skill calls after `PLAN:` are the plan."""
+        text, latency = self.ask(task)
+        return MethodPlan(plan_section(text), None, "", latency, 1)
+
+
+class CodeAsPolicies(_LLMBaseline):
+    """Code-as-Policies: a Python program of skill calls, run by the sandboxed interpreter."""
+
+    name = "code-as-policies"
+    prompt = "bench_cap"
+
+    def plan(self, task: Task) -> MethodPlan:
+        """One call; the skill calls the program makes are the plan."""
+        text, latency = self.ask(task)
+        try:
+            calls = run_policy(python_code(text), set(task.problem.objects))
+        except SandboxError as exc:
+            return MethodPlan(None, None, f"program refused: {exc}", latency, 1, "parse_error")
+        lines = [f"{v}({', '.join(a for a in (o, t) if a)})" for v, o, t in calls]
+        return MethodPlan("\n".join(lines) + "\n", None, "", latency, 1)
+
+
+__all__ = ["CodeAsPolicies", "SandboxError", "VlmCot", "plan_section", "python_code", "run_policy"]

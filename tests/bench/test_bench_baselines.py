@@ -1,0 +1,110 @@
+"""VLM-CoT and Code-as-Policies end to end: scripted answers on the fake server, evaluated."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from bench_testutil import CORN_OPTIMAL, build_small_suite
+
+from unidomain.bench.methods import MethodSettings
+from unidomain.bench.runner import run_eval
+from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
+
+CORN = "Move the corn"
+PEN = "Take the pen out"
+
+
+@pytest.fixture(scope="module")
+def small_suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("suite")
+    build_small_suite(root)
+    return root
+
+
+@pytest.fixture
+def server() -> Iterator[FakeOpenAIServer]:
+    with fake_openai_server() as s:
+        yield s
+
+
+def _requests_ok(server: FakeOpenAIServer, stage: str, ids: list[str]) -> None:
+    seen = server.chat_requests
+    assert server.shape_errors == []
+    assert sorted(r.prompt_id or "" for r in seen) == sorted(ids)
+    assert {r.stage for r in seen} == {stage}
+    first = seen[0]
+    assert "pick_up(object" in first.text and "lean(object" in first.text  # the skill list
+    parts = first.messages[-1]["content"]
+    assert any(p.get("type") == "image_url" for p in parts)  # the scene image
+
+
+def test_vlm_cot(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -> None:
+    server.add(
+        "The lid covers the pot, so it must come off first.\n\nPLAN:\n" + CORN_OPTIMAL,
+        stage="baselines.vlm_cot",
+        match=CORN,
+    )
+    server.add(
+        "Plan: open the green drawer\n2. take the pen out of it\n3. put the pen on the desk\n",
+        stage="baselines.vlm_cot",
+        match=PEN,
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="vlm-cot",
+            settings=MethodSettings(client=client),
+            only=["kitchen_01", "desktop_01"],
+        )
+    results = {t.evaluation.task_id: t for t in report.tasks}
+    assert results["kitchen_01"].evaluation.success
+    assert results["kitchen_01"].evaluation.cost == 9
+    assert results["desktop_01"].evaluation.success
+    assert results["desktop_01"].evaluation.cost == 3
+    assert all(t.llm_calls == 1 and t.thinking_time_s >= 0 for t in report.tasks)
+    assert report.overall["SR"] == 1.0 and report.overall["llm_calls"] == 1.0
+    _requests_ok(server, "baselines.vlm_cot", ["kitchen_01/vlm-cot", "desktop_01/vlm-cot"])
+
+
+def test_code_as_policies(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -> None:
+    program = """Here is the program.
+```python
+def move(thing, source, target):
+    pick_up(thing, source)
+    put_down(thing, target)
+
+move("lid", "pot", "table")
+move("corn", "pot", "orange_bowl")
+open("yellow_drawer")
+pick_up("towel", "yellow_drawer")
+wipe("towel", "table")
+put_down("towel", "yellow_drawer")
+for d in ["yellow_drawer"]:
+    close(d)
+```"""
+    server.add(program, stage="baselines.code_as_policies", match=CORN)
+    server.add(
+        "```python\nimport os\nos.system('rm -rf /')\n```",
+        stage="baselines.code_as_policies",
+        match=PEN,
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="code-as-policies",
+            settings=MethodSettings(client=client),
+            only=["kitchen_01", "desktop_01"],
+        )
+    results = {t.evaluation.task_id: t.evaluation for t in report.tasks}
+    assert results["kitchen_01"].success and results["kitchen_01"].cost == 9
+    failure = results["desktop_01"].failure
+    assert failure is not None and failure.cls == "parse_error"
+    assert "imports are not allowed" in failure.reason
+    assert report.overall["SR"] == 0.5
+    _requests_ok(
+        server,
+        "baselines.code_as_policies",
+        ["kitchen_01/code-as-policies", "desktop_01/code-as-policies"],
+    )
