@@ -6,7 +6,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from bench_testutil import CORN_OPTIMAL, build_small_suite
+from bench_testutil import CORN_OPTIMAL, META, build_small_suite
 
 from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
@@ -108,3 +108,21 @@ for d in ["yellow_drawer"]:
         "baselines.code_as_policies",
         ["kitchen_01/code-as-policies", "desktop_01/code-as-policies"],
     )
+
+
+def test_unidomain_with_llm_grounding(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    gold = (small_suite / "Desktop" / "desktop_01" / "gold" / "problem.pddl").read_text()
+    server.add(f"The problem:\n```pddl\n{gold}```\n", stage="grounding", repeat_last=True)
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="unidomain",
+            settings=MethodSettings(grounding="llm", meta_dir=META, client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.evaluation.success and result.evaluation.cost == 3
+    assert result.llm_calls == 2
+    assert [r.prompt_id for r in server.chat_requests] == ["desktop_01/pass1", "desktop_01/pass2"]

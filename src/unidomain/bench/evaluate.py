@@ -216,6 +216,24 @@ def _describe_false(step: PlanStep, false: list[Literal]) -> str:
     return f"{step} needs " + ", ".join(str(x) for x in false)
 
 
+def _no_operator(sim: Simulator, meta: DomainMeta, call: SkillCall) -> str:
+    """Why no operator of the skill takes the call's arguments: the types they need."""
+    needs = []
+    for name in sorted(sim.domain.operators):
+        skill = meta.operators[name].skill if name in meta.operators else None
+        if skill is None or skill.verb != call.verb:
+            continue
+        types = {p.name: p.type for p in sim.domain.operators[name].parameters}
+        roles = [types.get(skill.object or "", "?")]
+        if skill.target is not None:
+            roles.append(types.get(skill.target, "?"))
+        needs.append(f"{name}({', '.join(roles)})")
+    have = ", ".join(f"'{n}' is a {sim.objects[n]}" for n in (call.object, call.target) if n)
+    if not needs:
+        return f"the reference world has no '{call.verb}' operator"
+    return f"no operator of '{call.verb}' takes these arguments ({have}); it has {'; '.join(needs)}"
+
+
 def map_call(sim: Simulator, meta: DomainMeta, call: SkillCall) -> tuple[PlanStep | None, str]:
     """The applicable ground step for a call, or (None, which step came closest and why)."""
     best: tuple[int, PlanStep, list[Literal], str] | None = None
@@ -226,7 +244,7 @@ def map_call(sim: Simulator, meta: DomainMeta, call: SkillCall) -> tuple[PlanSte
         if best is None or len(false) < best[0]:
             best = (len(false) if false else 99, step, false, reason)
     if best is None:
-        return None, f"no '{call.verb}' operator of the reference world takes {call}"
+        return None, _no_operator(sim, meta, call)
     _, step, false, reason = best
     return None, _describe_false(step, false) if false else f"{step}: {reason}"
 
