@@ -42,6 +42,7 @@ _COMMENT = re.compile(r";[^\n]*")
 _PROBLEM_FOLDERS = ("instances", "problems", "generated_basic")
 _LLM_IC = "llm-plus-p/experiments/run0/problems/llm_ic_pddl"
 _WORLD_MODELS = "llm-world-models-household"
+_MODEL_ANSWERS = "local-model-answers"  # raw answers of small local models (often broken)
 
 
 @dataclass(frozen=True)
@@ -433,10 +434,11 @@ def _small_tasks(corpus: Corpus, per_domain: int) -> list[CorpusPair]:
         for p in corpus.problems_of(dom):
             if (
                 p.rel.startswith(_LLM_IC)
+                or p.source == _MODEL_ANSWERS
                 or "additional-notes" in p.rel
                 or p.source == "ipc2016-unsolvability"
             ):
-                continue  # noisy, deliberately buggy or unsolvable: tested on their own
+                continue  # model-written, deliberately buggy or unsolvable: tested on their own
             by_folder.setdefault(p.folder, []).append(p)
         for probs in by_folder.values():
             out += [CorpusPair(dom, p) for p in probs[:per_domain]]
