@@ -14,6 +14,7 @@ from unidomain.files import (
     MAX_INPUT_ENV,
     atomic_write_json,
     atomic_write_text,
+    check_writable_file,
     max_input_bytes,
     read_bytes_limited,
     read_text_limited,
@@ -91,3 +92,23 @@ def test_read_limited_refuses_what_never_ends(tmp_path: Path) -> None:
         read_text_limited(tmp_path)
     with pytest.raises(InputError, match="no such file"):
         read_text_limited(tmp_path / "missing.pddl")
+
+
+# --- output paths checked before the work (issue 9, item 15) ---------------------------------
+
+
+def test_check_writable_file(tmp_path: Path) -> None:
+    check_writable_file(tmp_path / "new" / "deeper" / "out.html")  # folders get created
+    existing = tmp_path / "x.txt"
+    existing.write_text("x")
+    check_writable_file(existing)
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no probe left
+    with pytest.raises(InputError, match="is a directory"):
+        check_writable_file(tmp_path)
+    existing.chmod(0o444)
+    with pytest.raises(InputError, match=r"x\.txt: is read-only"):
+        check_writable_file(existing)
+    with pytest.raises(InputError, match="is not a directory"):
+        check_writable_file(existing / "below.txt")
+    with pytest.raises(InputError, match="cannot write it"):
+        check_writable_file("/proc/unidomain-probe.html")
