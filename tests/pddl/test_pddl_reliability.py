@@ -17,6 +17,7 @@ from unidomain.pddl import (
     check_problem,
     has_errors,
     parse_domain,
+    parse_plan,
     parse_problem,
     write_domain,
     write_problem,
@@ -394,3 +395,8 @@ def test_problem_sections_in_the_translator_s_order(translator: Any) -> None:
     )
     assert _errors_of(late_predicates, "domain", False) == [("section-order", 2)]
     assert _errors_of(late_predicates, "domain", True) == []
+
+
+def test_a_plan_with_a_byte_order_mark_reads() -> None:
+    plan = parse_plan("\ufeff(unstack c a)\n(put-down c)\n", "bom.plan")
+    assert [str(s) for s in plan.steps] == ["(unstack c a)", "(put-down c)"]

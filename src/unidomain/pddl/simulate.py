@@ -33,9 +33,13 @@ class PlanSyntaxError(InputError):
 
 
 def parse_plan(text: str, file: str | None = None) -> Plan:
-    """Read a plan: one `(op a b)` per line (IPC `0: (op a) [1]` also), `;` comments."""
+    """Read a plan: one `(op a b)` per line (IPC `0: (op a) [1]` also), `;` comments.
+
+    Raises PlanSyntaxError (an InputError with the file and line) for a line that is no step.
+    """
     steps: list[PlanStep] = []
     cost: int | None = None
+    text = text.removeprefix("\ufeff")  # a byte-order mark is no step
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
         if not line:
