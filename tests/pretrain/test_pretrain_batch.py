@@ -206,5 +206,5 @@ def test_bad_manifest_is_an_input_error(tmp_path: Path) -> None:
 
     path = tmp_path / "m.json"
     path.write_text('[{"id": "x", "path": "nowhere"}]')
-    with pytest.raises(InputError, match="item 1: missing instruction"):
+    with pytest.raises(InputError, match="item 1: missing or empty instruction"):
         pretrain_batch(path, tmp_path / "out")

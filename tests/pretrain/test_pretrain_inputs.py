@@ -32,7 +32,7 @@ def test_manifest_json_jsonl_and_items(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="item 2: id 'a_1' appears twice"):
         read_manifest(tmp_path / "dup.json")
     (tmp_path / "bad.jsonl").write_text('{"id": 1,\n')
-    with pytest.raises(InputError, match=r"bad\.jsonl: line 1: invalid JSON"):
+    with pytest.raises(InputError, match=r"bad\.jsonl:1: invalid JSON"):
         read_manifest(tmp_path / "bad.jsonl")
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import hashlib
-import json
 import multiprocessing
 import os
 import tempfile
@@ -24,6 +23,7 @@ from unidomain.keyframes.extract import (
     output_dir,
 )
 from unidomain.keyframes.sources import BadInput, Source, SourceKind, discover
+from unidomain.status import append_status, load_status
 
 STATUS_FILE = "status.jsonl"
 
@@ -33,28 +33,6 @@ def job_key(source: Source, config: KeyframeConfig) -> str:
     options = config.fingerprint(uses_camera=source.kind is SourceKind.LEROBOT)
     text = f"{source.id}\n{source.signature()}\n{options}"
     return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
-def load_status(path: Path) -> dict[str, dict[str, Any]]:
-    """Latest status record per id; a torn last line (crash mid-write) is ignored."""
-    records: dict[str, dict[str, Any]] = {}
-    if not path.is_file():
-        return records
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(record, dict) and isinstance(record.get("id"), str):
-            records[record["id"]] = record
-    return records
-
-
-def _append_status(path: Path, record: dict[str, Any]) -> None:
-    with path.open("a", encoding="utf-8") as fh:
-        fh.write(json.dumps(record, sort_keys=True) + "\n")
-        fh.flush()
-        os.fsync(fh.fileno())
 
 
 def _failed(source: Source | BadInput, message: str) -> KeyframeResult:
@@ -156,7 +134,7 @@ def run_batch(
             line["key"] = keys.get(result.id)
             line["seconds"] = round(result.seconds, 3)
             try:
-                _append_status(status_path, line)
+                append_status(status_path, line)
             except OSError as exc:
                 raise InputError(
                     f"{status_path}: cannot record the result of {result.id}: {exc.strerror or exc}"

@@ -21,6 +21,7 @@ from PIL import Image, ImageSequence
 from unidomain.errors import InputError
 from unidomain.files import read_text_limited
 from unidomain.keyframes.energy import image_energy, video_frame_energy
+from unidomain.manifest import manifest_rows
 
 IMAGE_SUFFIXES = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm"})
 VIDEO_SUFFIXES = frozenset(
@@ -580,17 +581,12 @@ def read_manifest(path: Path, camera: str | None, decode_threads: int) -> list[S
 
     An item that cannot be used is one BadInput; the manifest's other items go on.
     """
-    if path.suffix.lower() == ".jsonl":
-        rows = read_jsonl_limited(path)
-    else:
-        data = read_json_limited(path)
-        items = data.get("items", data) if isinstance(data, dict) else data
-        if not isinstance(items, list):
-            raise SourceError(f"{path}: a manifest is a list of {{id, instruction, path}} objects")
-        rows = list(enumerate(items, start=1))
+    try:
+        rows = manifest_rows(path)
+    except InputError as exc:
+        raise SourceError(str(exc)) from None
     found: list[Source | BadInput] = []
-    for number, row in rows:
-        where = f"{path}:{number}" if path.suffix.lower() == ".jsonl" else f"{path}: item {number}"
+    for number, (where, row) in enumerate(rows, start=1):
         if not isinstance(row, dict) or not isinstance(row.get("path"), str) or not row["path"]:
             found.append(BadInput(f"{path.stem}/item_{number}", path, f"{where} has no 'path'"))
             continue

@@ -5,15 +5,16 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import os
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from unidomain.console import ProgressCallback
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json
+from unidomain.manifest import ManifestItem
+from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.online.pipeline import PlanConfig, TaskInput, plan_task
+from unidomain.status import append_status, load_status
 
 if TYPE_CHECKING:
     from unidomain.llm.client import LLMClient
@@ -26,55 +27,9 @@ _SCENE_TEXT = "scene.txt"
 _GOLD = ("gold/problem.pddl", "problem.pddl")
 
 
-@dataclass(frozen=True)
-class ManifestItem:
-    """One task of a manifest: `{id, instruction, path}`, the path relative to the manifest."""
-
-    id: str
-    instruction: str
-    path: Path
-
-
-def _item(entry: Any, where: str, base: Path) -> ManifestItem:
-    if not isinstance(entry, dict):
-        raise InputError(f"{where}: expected an object with id, instruction and path")
-    missing = [k for k in ("id", "instruction", "path") if not isinstance(entry.get(k), str)]
-    if missing:
-        raise InputError(f"{where}: missing or non-string {', '.join(missing)}")
-    if "/" in entry["id"] or not entry["id"].strip():
-        raise InputError(f"{where}: id {entry['id']!r} must be a non-empty name without '/'")
-    return ManifestItem(entry["id"], entry["instruction"], (base / entry["path"]).resolve())
-
-
 def read_manifest(path: Path) -> list[ManifestItem]:
-    """Read a JSON (list) or JSONL manifest; errors name the file and the line or entry."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read the manifest ({exc.strerror})") from None
-    base = path.parent
-    items: list[ManifestItem] = []
-    stripped = text.lstrip()
-    if stripped.startswith("["):
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
-        items = [_item(e, f"{path}: entry {i + 1}", base) for i, e in enumerate(data)]
-    else:
-        for number, line in enumerate(text.splitlines(), start=1):
-            if not line.strip():
-                continue
-            try:
-                entry = json.loads(line)
-            except json.JSONDecodeError as exc:
-                raise InputError(f"{path}: line {number}: invalid JSON: {exc.msg}") from None
-            items.append(_item(entry, f"{path}: line {number}", base))
-    ids = [i.id for i in items]
-    dupes = sorted({i for i in ids if ids.count(i) > 1})
-    if dupes:
-        raise InputError(f"{path}: duplicate id(s) {', '.join(dupes)}")
-    return items
+    """Read a JSON (list) or JSONL manifest of tasks; each needs an id, instruction and path."""
+    return _read_manifest(path, require_id=True)
 
 
 def task_for(item: ManifestItem, meta_dir: Path, oracle: bool) -> TaskInput:
@@ -115,27 +70,6 @@ def _key(item: ManifestItem, meta_dir: Path, config: PlanConfig, oracle: bool) -
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def load_status(path: Path) -> dict[str, dict[str, Any]]:
-    """The latest status record per id (a torn last line is ignored)."""
-    records: dict[str, dict[str, Any]] = {}
-    if path.is_file():
-        for line in path.read_text(encoding="utf-8").splitlines():
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError:
-                continue
-            if isinstance(record, dict) and isinstance(record.get("id"), str):
-                records[record["id"]] = record
-    return records
-
-
-def _append(path: Path, record: dict[str, Any]) -> None:
-    with path.open("a", encoding="utf-8") as fh:
-        fh.write(json.dumps(record, sort_keys=True) + "\n")
-        fh.flush()
-        os.fsync(fh.fileno())
-
-
 def plan_batch(
     manifest: Path,
     meta_dir: Path,
@@ -173,7 +107,7 @@ def plan_batch(
         except UnidomainError as exc:
             # Not finished: a rerun tries this item again (a model call may have failed).
             record.update({"status": "failed", "error": str(exc), "finished": False})
-        _append(status_path, record)
+        append_status(status_path, record)
         records.append({**record, "skipped": False})
     report("done", len(items), len(items))
     counts: dict[str, int] = {}

@@ -20,7 +20,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import re
 import shutil
 import threading
 import time
@@ -34,6 +33,7 @@ import unidomain
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json
 from unidomain.llm.client import LLMClient
+from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.failures import add_counts
 from unidomain.pretrain.loop import (
@@ -44,6 +44,7 @@ from unidomain.pretrain.loop import (
     learn_atomic_domain,
     write_result,
 )
+from unidomain.status import append_status, load_status
 
 DOMAINS_DIR = "domains"
 FAILED_DIR = "failed"
@@ -68,65 +69,24 @@ class ManifestItem:
     camera: str | None = None  # which camera of a LeRobot dataset (default: the first)
 
 
-def safe_id(raw: str) -> str:
-    """A folder name (and provenance id) for an item id."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", raw).strip("._") or "item"
-
-
-def _rows(path: Path) -> list[Any]:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read the manifest ({exc.strerror})") from None
-    if path.suffix.lower() == ".jsonl":
-        rows = []
-        for number, line in enumerate(text.splitlines(), start=1):
-            if not line.strip():
-                continue
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError as exc:
-                raise InputError(f"{path}: line {number}: invalid JSON: {exc.msg}") from None
-        return rows
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
-    found = data.get("items") if isinstance(data, dict) else data
-    if not isinstance(found, list):
-        raise InputError(
-            f'{path}: a manifest is a list of {{id, instruction, path}} or {{"items"}}'
-        )
-    return found
-
-
 def read_manifest(path: str | Path) -> list[ManifestItem]:
-    """The items of a JSON or JSONL manifest of `{id, instruction, path}` (DESIGN.md §3)."""
-    manifest = Path(path)
+    """The items of a JSON or JSONL manifest of `{id, instruction, path}` (DESIGN.md §3), with
+    the optional LeRobot keys `episode` (a non-negative integer) and `camera`."""
     items: list[ManifestItem] = []
-    seen: set[str] = set()
-    for number, row in enumerate(_rows(manifest), start=1):
-        where = f"{manifest}: item {number}"
-        if not isinstance(row, dict):
-            raise InputError(f"{where}: expected an object with id, instruction and path")
-        missing = [k for k in ("instruction", "path") if not str(row.get(k) or "").strip()]
-        if missing:
-            raise InputError(f"{where}: missing {' and '.join(missing)}")
-        item_path = (manifest.parent / str(row["path"])).resolve()
-        item_id = safe_id(str(row.get("id") or item_path.stem))
-        if item_id in seen:
-            raise InputError(f"{where}: id '{item_id}' appears twice")
-        seen.add(item_id)
-        episode = row.get("episode")
-        if episode is not None and (not isinstance(episode, int) or episode < 0):
-            raise InputError(f"{where}: episode must be a non-negative integer, got {episode!r}")
-        camera = row.get("camera")
-        instruction = str(row["instruction"]).strip()
+    for number, item in enumerate(_read_manifest(path), start=1):
+        episode = item.fields.get("episode")
+        if episode is not None and (
+            not isinstance(episode, int) or isinstance(episode, bool) or episode < 0
+        ):
+            raise InputError(
+                f"{path}: item {number}: episode must be a non-negative integer, got {episode!r}"
+            )
+        camera = item.fields.get("camera")
         items.append(
-            ManifestItem(item_id, instruction, item_path, episode, str(camera) if camera else None)
+            ManifestItem(
+                item.id, item.instruction, item.path, episode, str(camera) if camera else None
+            )
         )
-    if not items:
-        raise InputError(f"{manifest}: the manifest has no items")
     return items
 
 
@@ -190,29 +150,6 @@ def item_key(item: ManifestItem, config: PretrainConfig, model: str) -> str:
     """What a finished item was made from: a rerun redoes the item when this changes."""
     data = [item.id, item.instruction, str(item.path), config.fingerprint(), model]
     return hashlib.sha256(json.dumps(data).encode()).hexdigest()[:20]
-
-
-def load_status(path: Path) -> dict[str, dict[str, Any]]:
-    """Finished items by id (the last line of an id wins); a torn last line is ignored."""
-    done: dict[str, dict[str, Any]] = {}
-    if not path.is_file():
-        return done
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(record, dict) and isinstance(record.get("id"), str):
-            done[record["id"]] = record
-    return done
-
-
-def _append_status(path: Path, record: dict[str, Any], lock: threading.Lock) -> None:
-    line = json.dumps(record, sort_keys=True) + "\n"
-    with lock, path.open("a", encoding="utf-8") as fh:
-        fh.write(line)
-        fh.flush()
-        os.fsync(fh.fileno())
 
 
 @dataclass
@@ -296,7 +233,6 @@ class _Batch:
         self.client = client
         self.progress = progress
         self.lock = threading.Lock()
-        self.status_lock = threading.Lock()
         self.counts = {"passed": 0, "failed": 0, "error": 0, "running": 0}
         self.done = 0
         self.summary = BatchSummary(items=len(items))
@@ -352,7 +288,7 @@ class _Batch:
                 "status": result.status.value,
                 "folder": str(dest.relative_to(self.out)),
             }
-            _append_status(self.out / STATUS_FILE, record, self.status_lock)
+            append_status(self.out / STATUS_FILE, record)
         finally:
             with self.lock:
                 self.counts["running"] -= 1

@@ -1,0 +1,103 @@
+"""Batch manifests (DESIGN.md §3): JSON or JSONL of `{id, instruction, path}`, paths relative.
+
+Every batch command (keyframes, pretrain, plan-batch) reads its manifest here, so the accepted
+shapes and the error messages are the same everywhere: a JSON list, a JSON object with an
+`"items"` list, or one JSON object per line (`.jsonl`, or any file whose text does not start
+with `[` or `{`).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from unidomain.errors import InputError
+from unidomain.files import read_text_limited
+
+
+@dataclass(frozen=True)
+class ManifestItem:
+    """One item: `path` resolved against the manifest's folder; `fields` holds every other key."""
+
+    id: str
+    instruction: str
+    path: Path
+    fields: dict[str, Any] = field(default_factory=dict)
+
+
+def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
+    """`(where, row)` for every item of a manifest; `where` names the file and line or item.
+
+    Raises InputError for a manifest that cannot be read as a whole (missing, too large, not
+    JSON); single rows are returned as they are, for the caller to check.
+    """
+    manifest = Path(path)
+    text = read_text_limited(manifest)
+    head = text.lstrip()[:1]
+    if manifest.suffix.lower() != ".jsonl" and head in ("[", "{"):
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            if head == "[" or exc.msg != "Extra data":
+                raise InputError(f"{manifest}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+            data = None  # several objects: one per line (JSONL), read below
+        if isinstance(data, list):
+            return [(f"{manifest}: item {i}", row) for i, row in enumerate(data, start=1)]
+        if isinstance(data, dict) and "items" in data:
+            if not isinstance(data["items"], list):
+                raise InputError(f'{manifest}: "items" must be a list')
+            return [(f"{manifest}: item {i}", r) for i, r in enumerate(data["items"], start=1)]
+        if data is not None:
+            return [(f"{manifest}:1", data)]  # one object: a one-item manifest
+    rows: list[tuple[str, Any]] = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            rows.append((f"{manifest}:{number}", json.loads(line)))
+        except json.JSONDecodeError as exc:
+            raise InputError(f"{manifest}:{number}: invalid JSON: {exc.msg}") from None
+    return rows
+
+
+def safe_id(raw: str) -> str:
+    """An item id as a folder name (and provenance id): unsafe characters become `_`."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", raw).strip("._") or "item"
+
+
+def read_manifest(
+    path: str | Path, *, require_id: bool = False, require_instruction: bool = True
+) -> list[ManifestItem]:
+    """The items of a manifest, checked: each an object with a path (and an instruction),
+    ids unique. Without an id, an item is named after its path (`safe_id` of the stem)."""
+    manifest = Path(path)
+    items: list[ManifestItem] = []
+    seen: set[str] = set()
+    for where, row in manifest_rows(manifest):
+        if not isinstance(row, dict):
+            raise InputError(f"{where}: expected an object with id, instruction and path")
+        needed = ["path"] + (["instruction"] if require_instruction else [])
+        needed += ["id"] if require_id else []
+        missing = [k for k in needed if not isinstance(row.get(k), str) or not row[k].strip()]
+        if missing:
+            raise InputError(f"{where}: missing or empty {', '.join(missing)}")
+        item_path = (manifest.parent / row["path"]).resolve()
+        raw_id = str(row.get("id") or item_path.stem)
+        item_id = safe_id(raw_id)
+        if require_id and item_id != raw_id:
+            raise InputError(
+                f"{where}: id {raw_id!r} must be a name of letters, digits, '.', '_' or '-'"
+            )
+        if item_id in seen:
+            raise InputError(f"{where}: id '{item_id}' appears twice in the manifest")
+        seen.add(item_id)
+        extra = {k: v for k, v in row.items() if k not in ("id", "instruction", "path")}
+        items.append(
+            ManifestItem(item_id, str(row.get("instruction") or "").strip(), item_path, extra)
+        )
+    if not items:
+        raise InputError(f"{manifest}: the manifest has no items")
+    return items
