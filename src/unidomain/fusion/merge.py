@@ -20,7 +20,7 @@ from unidomain.fusion.judges import (
     _pick_name,
     type_orders,
 )
-from unidomain.fusion.normalize import NameKey, name_key, raw_tokens, relation
+from unidomain.fusion.normalize import NameKey, Relation, name_key, raw_tokens, relation
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
     Candidate,
@@ -32,7 +32,7 @@ from unidomain.fusion.predicates import (
 )
 from unidomain.fusion.roles import domain_roles, role_agreement
 from unidomain.fusion.skills import verb_class
-from unidomain.fusion.structure import Equivalence, equivalences
+from unidomain.fusion.structure import Equivalence, PredMap, equivalences, is_plain
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -340,7 +340,11 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
 
 
 MAX_STRUCTURE_ROUNDS = 8
+# Two predicate maps fit equivalent operators equally: the one whose pairs' embedding
+# similarities sum higher by this margin wins (similarity as one signal, never alone).
+STRUCTURE_TIE_MARGIN = 0.1
 _RIGHT = "~r~"  # prefix of right-side predicates not merged yet (never a PDDL name)
+_REORDER = "~o~"  # key prefix of a merged predicate whose argument order equivalence corrects
 
 
 def _provisional(pair: _Pair, matches: list[_Match]) -> tuple[dict[str, Operator], frozenset[str]]:
@@ -358,21 +362,111 @@ def _provisional(pair: _Pair, matches: list[_Match]) -> tuple[dict[str, Operator
     return {n: rename_operator(op, ren) for n, op in rd.operators.items()}, frozenset(free)
 
 
-def _induced(eqs: list[Equivalence]) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
+def _resolved(eq: Equivalence, sim: Callable[[str, str], float]) -> PredMap:
+    """The predicate pairs an equivalence shows: those all its maps agree on, and of the
+    rest, the map whose pairs' names are most alike when it is clearly ahead."""
+    if len(eq.maps) == 1:
+        return eq.maps[0]
+    scored = sorted(
+        (
+            (sum(sim(lname, r[len(_RIGHT) :]) for r, lname, _ in m if r.startswith(_RIGHT)), m)
+            for m in eq.maps
+        ),
+        key=lambda x: -x[0],
+    )
+    if scored[0][0] - scored[1][0] >= STRUCTURE_TIE_MARGIN:
+        return scored[0][1]
+    return eq.certain
+
+
+def _induced(
+    eqs: list[Equivalence], sim: Callable[[str, str], float]
+) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
     """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
     first: dict[str, Equivalence] = {}
     for eq in eqs:
-        for r, lname, order in eq.predicates:
-            seen.setdefault(r[len(_RIGHT) :], set()).add((lname, order))
-            first.setdefault(r[len(_RIGHT) :], eq)
-    lefts = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
+        for r, lname, order in _resolved(eq, sim):
+            if not r.startswith(_RIGHT):
+                if order == tuple(range(len(order))):
+                    continue  # a shared predicate, lined up as merged
+                key = _REORDER + r  # a shared predicate whose merge order looks wrong
+            else:
+                key = r[len(_RIGHT) :]
+            seen.setdefault(key, set()).add((lname, order))
+            first.setdefault(key, eq)
+    lefts = Counter(
+        next(iter(v))[0] for k, v in seen.items() if len(v) == 1 and not k.startswith(_REORDER)
+    )
     out = {}
     for r, v in sorted(seen.items()):
-        if len(v) == 1 and lefts[next(iter(v))[0]] == 1:
+        if len(v) == 1 and (r.startswith(_REORDER) or lefts[next(iter(v))[0]] == 1):
             lname, order = next(iter(v))
             out[r] = (lname, order, first[r])
     return out
+
+
+def _reorder(
+    pair: _Pair,
+    matches: list[_Match],
+    lname: str,
+    order: tuple[int, ...],
+    eq: Equivalence,
+    question: Callable[[str, str], PredicateQuestion],
+) -> int:
+    """Correct the argument order of the merge of `lname` as equivalent operators show (1 when
+    corrected, 0 when the types refuse the new order)."""
+    i = next(k for k, m in enumerate(matches) if m.left == lname)
+    m = matches[i]
+    old = m.decision.order or tuple(range(len(order)))
+    new = tuple(old[j] for j in order)
+    q = question(m.left, m.right)
+    ok = new in q.orders
+    d = (
+        Decision(
+            Verdict.MERGE,
+            False,
+            "structure",
+            f"argument order {list(old)} -> {list(new)}: equivalent operators {eq.left} / "
+            f"{eq.right} line the arguments up so",
+            m.decision.name,
+            new,
+        )
+        if ok
+        else Decision(Verdict.MERGE, False, "structure", "reorder refused by the types")
+    )
+    entry = _decision_json(m.left, m.right, q.similarity, d)
+    entry["evidence"] = {**_predicate_evidence(q), "operators": [eq.left, eq.right], "veto": None}
+    pair.report.predicate_decisions.append(entry)
+    if not ok:
+        return 0
+    matches[i] = _Match(m.left, m.right, d)
+    return 1
+
+
+def _closer_name(
+    pair: _Pair,
+    lname: str,
+    rname: str,
+    sim: float,
+    question: Callable[[str, str], PredicateQuestion],
+    unmerged: tuple[frozenset[str], frozenset[str]],
+) -> str | None:
+    """For names that share no concept: a veto when either has a clearly closer name (by
+    embedding similarity, same arity, not merged yet) on the other side: look-alike operators
+    (load a truck, load a plane) fit each other, and then only the names tell them apart."""
+    arity = pair.left.domain.predicates[lname].arity
+    for other in sorted(unmerged[1]):
+        if other != rname and pair.right.domain.predicates[other].arity == arity:
+            s = question(lname, other).similarity
+            if s >= sim + STRUCTURE_TIE_MARGIN:
+                return f"{lname} is closer to {other} ({s:.2f}) than to {rname} ({sim:.2f})"
+    for other in sorted(unmerged[0]):
+        if other != lname and pair.left.domain.predicates[other].arity == arity:
+            s = question(other, rname).similarity
+            if s >= sim + STRUCTURE_TIE_MARGIN:
+                return f"{rname} is closer to {other} ({s:.2f}) than to {lname} ({sim:.2f})"
+    return None
 
 
 def structural_predicates(
@@ -391,7 +485,12 @@ def structural_predicates(
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
         eqs = equivalences(pair.left.domain.operators, rops, lfree, rfree)
         added = 0
-        for r, (lname, order, eq) in _induced(eqs).items():
+        induced = _induced(eqs, lambda a, b: question(a, b).similarity)
+        for key, (lname, order, eq) in induced.items():
+            if key.startswith(_REORDER):
+                added += _reorder(pair, matches, lname, order, eq, question)
+                continue
+            r = key
             q = question(lname, r)
             veto = veto_judge.judge_predicates(q)
             evidence = {
@@ -401,6 +500,9 @@ def structural_predicates(
             }
             if evidence["veto"] is None and order not in q.orders:
                 evidence["veto"] = f"argument order {list(order)} does not fit the types"
+            if evidence["veto"] is None and evidence["names"][2] == Relation.DISJOINT.value:
+                unmerged = lfree, frozenset(n[len(_RIGHT) :] for n in rfree)
+                evidence["veto"] = _closer_name(pair, lname, r, q.similarity, question, unmerged)
             if evidence["veto"] is not None:
                 d = Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + evidence["veto"])
             else:
@@ -463,7 +565,11 @@ def _match_operators(
     cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
     structural: set[tuple[str, str]] = set()
     if pair.config.structural_operators:
-        structural = {(e.left, e.right) for e in equivalences(lops, rops, frozenset(), frozenset())}
+        structural = {
+            (e.left, e.right)
+            for e in equivalences(lops, rops, frozenset(), frozenset())
+            if any(is_plain(m) for m in e.maps)
+        }
         index = {n: i for i, n in enumerate(lnames)}, {n: j for j, n in enumerate(rnames)}
         first = [
             Candidate(a, b, float(sims[index[0][a], index[1][b]]), a == b, lkeys[a] == rkeys[b])

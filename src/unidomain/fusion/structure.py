@@ -15,12 +15,21 @@ import itertools
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from unidomain.pddl.model import EQUALITY, Atom, Literal, Operator
+from unidomain.pddl.model import EQUALITY, Literal, Operator
 
-# Parameter bijections are enumerated exhaustively up to this many parameters.
-MAX_PARAMETERS = 6
+# Literal-by-literal search: at most this many steps per operator pair (beyond: ambiguous),
+# and at most this many distinct predicate maps collected.
+MAX_STEPS = 20000
+MAX_MAPS = 8
+_MAX_PERMUTED_ARITY = 4
 
-PredMap = tuple[tuple[str, str, tuple[int, ...]], ...]  # (right pred, left pred, order), sorted
+# (right pred, left pred, order), sorted; shared predicates appear as (p, p, order)
+PredMap = tuple[tuple[str, str, tuple[int, ...]], ...]
+
+
+def is_plain(m: PredMap) -> bool:
+    """Whether a map renames nothing and reorders nothing: the operators are equal as written."""
+    return all(r == lname and o == tuple(range(len(o))) for r, lname, o in m)
 
 
 @dataclass(frozen=True)
@@ -29,84 +38,138 @@ class Equivalence:
 
     left: str
     right: str
-    predicates: PredMap  # right predicate -> left predicate with argument order
+    maps: tuple[PredMap, ...]  # every predicate map under which they coincide (>= 1)
+
+    @property
+    def certain(self) -> PredMap:
+        """The predicate pairs every map agrees on."""
+        common = set(self.maps[0])
+        for m in self.maps[1:]:
+            common &= set(m)
+        return tuple(sorted(common))
 
 
 def _sections(op: Operator) -> list[tuple[str, Literal]]:
     return [("pre", x) for x in op.precondition] + [("eff", x) for x in op.effect]
 
 
-def _order(left_args: tuple[str, ...], right_args: tuple[str, ...]) -> tuple[int, ...] | None:
-    """order with left_args[i] == right_args[order[i]], when the arguments determine it."""
-    if len(set(right_args)) != len(right_args):
-        return tuple(range(len(left_args))) if left_args == right_args else None
-    try:
-        return tuple(right_args.index(a) for a in left_args)
-    except ValueError:
-        return None
+@dataclass
+class _Search:
+    """Backtracking over right literals: each takes a distinct left literal, binding right
+    parameters to left parameters (same type, one-to-one) and right free predicates to left
+    free predicates (same arity, one argument order, one-to-one). A predicate both sides
+    already share matches only itself, in one argument order per operator pair: an order other
+    than the identity says the earlier merge lined its arguments up wrongly."""
 
+    left: list[tuple[str, Literal]]
+    right: list[tuple[str, Literal]]
+    left_free: frozenset[str]
+    right_free: frozenset[str]
+    ltypes: dict[str, str]
+    rtypes: dict[str, str]
+    found: set[PredMap]
+    steps: int = 0
 
-def _match_free(
-    lfree: list[tuple[str, Literal]],
-    rfree: list[tuple[str, Literal]],
-    binding: dict[str, tuple[str, tuple[int, ...]]],
-) -> dict[str, tuple[str, tuple[int, ...]]] | None:
-    """Pair each right free literal with a left one, predicates mapped one-to-one (backtracking)."""
-    if not rfree:
-        return binding
-    sec, rlit = rfree[0]
-    used_left = {v[0] for v in binding.values()}
-    for i, (lsec, llit) in enumerate(lfree):
-        if lsec != sec or llit.positive != rlit.positive or len(llit.args) != len(rlit.args):
-            continue
-        order = _order(llit.args, rlit.args)
-        if order is None:
-            continue
-        known = binding.get(rlit.predicate)
-        if known is not None and known != (llit.predicate, order):
-            continue
-        if known is None and llit.predicate in used_left:
-            continue
-        nb = {**binding, rlit.predicate: (llit.predicate, order)}
-        got = _match_free(lfree[:i] + lfree[i + 1 :], rfree[1:], nb)
-        if got is not None:
-            return got
-    return None
+    def bind_args(
+        self,
+        largs: tuple[str, ...],
+        rargs: tuple[str, ...],
+        order: tuple[int, ...],
+        params: dict[str, str],
+    ) -> dict[str, str] | None:
+        """`params` extended so that right args reordered by `order` become `largs`, or None."""
+        out = dict(params)
+        used = set(out.values())
+        for k, i in enumerate(order):
+            r, lname = rargs[i], largs[k]
+            if r not in self.rtypes or lname not in self.ltypes:
+                if r != lname:  # constants match only themselves
+                    return None
+                continue
+            if r in out:
+                if out[r] != lname:
+                    return None
+                continue
+            if lname in used or self.ltypes[lname] != self.rtypes[r]:
+                return None
+            out[r] = lname
+            used.add(lname)
+        return out
 
+    def orders(
+        self, rlit: Literal, llit: Literal, preds: dict[str, tuple[str, tuple[int, ...]]]
+    ) -> list[tuple[int, ...]]:
+        """Argument orders under which `rlit` may become `llit`, given the predicates bound."""
+        n = len(rlit.args)
+        fixed = rlit.predicate not in self.right_free
+        if fixed != (llit.predicate not in self.left_free):
+            return []
+        if fixed and llit.predicate != rlit.predicate:
+            return []
+        known = preds.get(rlit.predicate)
+        if known is not None:
+            return [known[1]] if known[0] == llit.predicate else []
+        if not fixed and llit.predicate in {v[0] for v in preds.values()}:
+            return []
+        if n > _MAX_PERMUTED_ARITY:
+            return [tuple(range(n))]
+        return list(itertools.permutations(range(n)))
 
-def _renamed(lit: Literal, mapping: dict[str, str]) -> Literal:
-    return Literal(Atom(lit.predicate, tuple(mapping.get(a, a) for a in lit.args)), lit.positive)
+    def run(
+        self,
+        i: int,
+        used: frozenset[int],
+        params: dict[str, str],
+        preds: dict[str, tuple[str, tuple[int, ...]]],
+    ) -> None:
+        """Extend a partial match from right literal `i` on; complete maps go into `found`."""
+        if len(self.found) >= MAX_MAPS or self.steps > MAX_STEPS:
+            return
+        self.steps += 1
+        if i == len(self.right):
+            self.found.add(tuple(sorted((r, lname, o) for r, (lname, o) in preds.items())))
+            return
+        sec, rlit = self.right[i]
+        for j, (lsec, llit) in enumerate(self.left):
+            if j in used or lsec != sec or llit.positive != rlit.positive:
+                continue
+            if len(llit.args) != len(rlit.args):
+                continue
+            for order in self.orders(rlit, llit, preds):
+                bound = self.bind_args(llit.args, rlit.args, order, params)
+                if bound is None:
+                    continue
+                np = preds
+                if rlit.predicate not in preds:
+                    np = {**preds, rlit.predicate: (llit.predicate, order)}
+                self.run(i + 1, used | {j}, bound, np)
 
 
 def equivalence(
     left: Operator, right: Operator, left_free: frozenset[str], right_free: frozenset[str]
 ) -> list[PredMap]:
-    """The distinct predicate maps under which `right` is `left` (empty list: not equivalent)."""
-    if len(left.parameters) != len(right.parameters) or len(left.parameters) > MAX_PARAMETERS:
+    """The distinct predicate maps under which `right` is `left` (empty: not equivalent, or
+    the search gave up after MAX_STEPS steps)."""
+    if len(left.parameters) != len(right.parameters):
         return []
     if len(left.precondition) != len(right.precondition) or len(left.effect) != len(right.effect):
         return []
     if sorted(p.type for p in left.parameters) != sorted(p.type for p in right.parameters):
         return []
-    lsec = _sections(left)
-    lfixed = {(s, x) for s, x in lsec if x.predicate not in left_free}
-    lfree = sorted(((s, x) for s, x in lsec if x.predicate in left_free), key=_key)
-    found: set[PredMap] = set()
-    for perm in itertools.permutations(left.parameters):
-        if any(lp.type != rp.type for lp, rp in zip(perm, right.parameters)):
-            continue
-        mapping = {rp.name: lp.name for lp, rp in zip(perm, right.parameters)}
-        rsec = [(s, _renamed(x, mapping)) for s, x in _sections(right)]
-        rfixed = {(s, x) for s, x in rsec if x.predicate not in right_free}
-        if rfixed != lfixed:
-            continue
-        rfree = sorted(((s, x) for s, x in rsec if x.predicate in right_free), key=_key)
-        if len(rfree) != len(lfree):
-            continue
-        got = _match_free(lfree, rfree, {})
-        if got is not None:
-            found.add(tuple(sorted((r, lname, o) for r, (lname, o) in got.items())))
-    return sorted(found)
+    rsec = sorted(_sections(right), key=lambda x: (x[1].predicate in right_free, _key(x)))
+    search = _Search(
+        _sections(left),
+        rsec,
+        left_free,
+        right_free,
+        {p.name: p.type for p in left.parameters},
+        {p.name: p.type for p in right.parameters},
+        set(),
+    )
+    search.run(0, frozenset(), {}, {})
+    if search.steps > MAX_STEPS:
+        return []
+    return sorted(search.found)
 
 
 def _key(item: tuple[str, Literal]) -> tuple[str, tuple[object, ...]]:
@@ -121,22 +184,18 @@ def equivalences(
 ) -> list[Equivalence]:
     """Operator pairs that coincide, each operator in at most one unambiguous pair.
 
-    A pair counts only when its predicate map is unique and neither operator has another
-    equivalent partner: two look-alike operators on one side (load a truck, load a plane)
-    give no evidence about which is which.
+    A pair counts only when neither operator has another equivalent partner: two look-alike
+    operators on one side (load a truck, load a plane) give no evidence about which is which.
     """
-    pairs: dict[tuple[str, str], PredMap] = {}
-    ambiguous: set[tuple[str, str]] = set()
+    pairs: dict[tuple[str, str], tuple[PredMap, ...]] = {}
     for ln, lop in sorted(left_ops.items()):
         if any(x.predicate == EQUALITY for x in lop.precondition):
             continue
         for rn, rop in sorted(right_ops.items()):
             maps = equivalence(lop, rop, left_free, right_free)
-            if len(maps) == 1:
-                pairs[(ln, rn)] = maps[0]
-            elif maps:
-                ambiguous.add((ln, rn))
-    involved = list(pairs) + sorted(ambiguous)
+            if maps:
+                pairs[(ln, rn)] = tuple(maps)
+    involved = list(pairs)
     lcount = _count(ln for ln, _ in involved)
     rcount = _count(rn for _, rn in involved)
     return [
