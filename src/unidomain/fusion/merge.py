@@ -343,6 +343,8 @@ MAX_STRUCTURE_ROUNDS = 8
 # Two predicate maps fit equivalent operators equally: the one whose pairs' embedding
 # similarities sum higher by this margin wins (similarity as one signal, never alone).
 STRUCTURE_TIE_MARGIN = 0.1
+# A name this much closer to another unmerged predicate vetoes a pair whose names share nothing.
+STRUCTURE_NAME_MARGIN = 0.2  # set on the tune half of the held-out set
 _RIGHT = "~r~"  # prefix of right-side predicates not merged yet (never a PDDL name)
 _REORDER = "~o~"  # key prefix of a merged predicate whose argument order equivalence corrects
 
@@ -459,12 +461,12 @@ def _closer_name(
     for other in sorted(unmerged[1]):
         if other != rname and pair.right.domain.predicates[other].arity == arity:
             s = question(lname, other).similarity
-            if s >= sim + STRUCTURE_TIE_MARGIN:
+            if s >= sim + STRUCTURE_NAME_MARGIN:
                 return f"{lname} is closer to {other} ({s:.2f}) than to {rname} ({sim:.2f})"
     for other in sorted(unmerged[0]):
         if other != lname and pair.left.domain.predicates[other].arity == arity:
             s = question(other, rname).similarity
-            if s >= sim + STRUCTURE_TIE_MARGIN:
+            if s >= sim + STRUCTURE_NAME_MARGIN:
                 return f"{rname} is closer to {other} ({s:.2f}) than to {lname} ({sim:.2f})"
     return None
 
@@ -550,6 +552,34 @@ def _merge_predicates(pair: _Pair) -> _PredicateMerge:
     return out
 
 
+def _static(ops: Iterable[Operator]) -> frozenset[str]:
+    """Predicates no operator changes (type-like facts such as `(truck ?t)`)."""
+    ops = list(ops)
+    changed = {x.predicate for op in ops for x in op.effect}
+    return frozenset(x.predicate for op in ops for x in op.precondition) - changed
+
+
+def _kind_clash(left: Operator, right: Operator, static: frozenset[str]) -> str | None:
+    """Why two aligned operators act on different kinds of object: a parameter one requires to
+    be a `p` (static, unary) and the other a `q`, neither requiring the other's."""
+
+    def kinds(op: Operator) -> dict[str, set[str]]:
+        out: dict[str, set[str]] = {}
+        for x in op.precondition:
+            if x.positive and len(x.args) == 1 and x.predicate in static:
+                out.setdefault(x.args[0], set()).add(x.predicate)
+        return out
+
+    lk, rk = kinds(left), kinds(right)
+    for param in sorted(set(lk) & set(rk)):
+        if lk[param] - rk[param] and rk[param] - lk[param]:
+            return (
+                f"{param} is a {'/'.join(sorted(lk[param]))} on the left and a "
+                f"{'/'.join(sorted(rk[param]))} on the right: different kinds of object"
+            )
+    return None
+
+
 def _match_operators(
     pair: _Pair, lops: dict[str, Operator], rops: dict[str, Operator]
 ) -> _Matching[_OperatorMatch]:
@@ -577,6 +607,7 @@ def _match_operators(
         ]
         cands = first + [c for c in cands if (c.left, c.right) not in structural]
     report.candidate_pairs += len(cands)
+    static = _static([*lops.values(), *rops.values()])
 
     def decide(c: Candidate) -> _OperatorMatch | None:
         lop, rop = lops[c.left], rops[c.right]
@@ -595,6 +626,9 @@ def _match_operators(
             pair.right.weight("o", c.right),
         )
         d = pair.judge.judge_operators(oq)
+        kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
+        if kinds is not None and d.merge:
+            d = Decision(Verdict.SEPARATE, True, "structure", kinds)
         entry = _decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         entry["evidence"] = {
