@@ -82,6 +82,24 @@ _OUTSIDE_HEADS = frozenset(
 _TOKEN = re.compile(r"[()]|[^\s()]+")
 
 
+def _outside_head(
+    tokens: list[tuple[str, int, int]], k: int, head: str, section: str | None
+) -> str | None:
+    """The construct a list opened at token `k` starts when it is outside the subset."""
+    nxt = tokens[k + 2][0] if k + 2 < len(tokens) else ""
+    after = tokens[k + 3][0] if k + 3 < len(tokens) else ""
+    if head in _OUTSIDE_HEADS:
+        return head
+    if head == "increase" and not (nxt == "(" and after == "total-cost"):
+        return "increase"
+    if head == "=" and nxt == "(" and section != ":init":
+        return "="  # numeric comparison
+    metric = [t for t, _, _ in tokens[k + 2 : k + 6]]
+    if head == ":metric" and metric != ["minimize", "(", "total-cost", ")"]:
+        return ":metric"
+    return None
+
+
 def outside_subset_constructs(text: str) -> list[Construct]:
     """Outermost constructs outside the subset in `text` (nested ones are not listed).
 
@@ -104,23 +122,7 @@ def outside_subset_constructs(text: str) -> list[Construct]:
             inside = bool(stack) and stack[-1][1]
             if len(stack) == 1:
                 section = head
-            hit = None
-            if not inside and head is not None:
-                nxt = tokens[k + 2][0] if k + 2 < len(tokens) else ""
-                after = tokens[k + 3][0] if k + 3 < len(tokens) else ""
-                if head in _OUTSIDE_HEADS:
-                    hit = head
-                elif head == "increase" and not (nxt == "(" and after == "total-cost"):
-                    hit = "increase"
-                elif head == "=" and nxt == "(" and section != ":init":
-                    hit = "="  # numeric comparison
-                elif head == ":metric" and [t for t, _, _ in tokens[k + 2 : k + 6]] != [
-                    "minimize",
-                    "(",
-                    "total-cost",
-                    ")",
-                ]:
-                    hit = ":metric"
+            hit = None if inside or head is None else _outside_head(tokens, k, head, section)
             if hit:
                 found.append(Construct(hit, line, col))
             stack.append((head, inside or hit is not None))

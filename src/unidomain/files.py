@@ -138,6 +138,29 @@ def read_text_limited(path: str | Path, limit: int | None = None) -> str:
     return read_bytes_limited(path, limit).decode("utf-8", errors="replace")
 
 
+def probe_writable_folder(folder: str | Path, target: str | Path, what: str = "it") -> None:
+    """Create and remove a file in `folder`, so that a read-only mount or a missing permission
+    shows now, before any work, as an InputError naming `target`."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise InputError(f"{target}: cannot write {what}, {folder} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".unidomain-probe-", dir=folder)
+    except OSError as exc:
+        raise InputError(f"{target}: cannot write {what} ({exc.strerror or exc})") from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(probe)
+
+
+def nearest_existing(path: str | Path) -> Path:
+    """`path` itself when it exists, else its closest existing ancestor."""
+    current = Path(path).absolute()
+    while not current.exists() and current != current.parent:
+        current = current.parent
+    return current
+
+
 def check_writable_file(path: str | Path) -> None:
     """Raise InputError (naming the file) unless `path` can be written as a file now.
 
@@ -153,15 +176,12 @@ def check_writable_file(path: str | Path) -> None:
         mode = p.stat().st_mode
         if not mode & 0o222 or not os.access(p, os.W_OK):
             raise InputError(f"{p}: is read-only, cannot write it")
-    folder = p.absolute().parent
-    while not folder.exists() and folder != folder.parent:
-        folder = folder.parent
-    if not folder.is_dir():
-        raise InputError(f"{p}: cannot write it, {folder} is not a directory")
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".unidomain-probe-", dir=folder)
-    except OSError as exc:
-        raise InputError(f"{p}: cannot write it ({exc.strerror or exc})") from None
-    os.close(fd)
-    with contextlib.suppress(OSError):
-        os.unlink(probe)
+    probe_writable_folder(nearest_existing(p.parent), p)
+
+
+def check_writable_folder(path: str | Path, what: str = "into it") -> None:
+    """Raise InputError unless `path` is, or can be created as, a folder we can write into."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError(f"{p}: exists and is not a folder")
+    probe_writable_folder(nearest_existing(p), p, what)

@@ -7,7 +7,6 @@ registry, and every configuration error is raised before any domain is read or a
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +16,7 @@ from unidomain.bench.ablations import naive_union, no_fusion, one_shot
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import DomainMeta, write_meta
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.files import atomic_write_json, atomic_write_text, check_writable_folder
 from unidomain.fusion.atomic import AtomicDomain, load_all
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
@@ -224,17 +223,6 @@ _LLM_MODES = {"oneshot"}
 _LLM_ANNOTATORS = {"llm"}
 
 
-def _check_output_dir(out: Path) -> None:
-    """Fail before any work when `out` cannot become a writable folder."""
-    if out.exists() and not out.is_dir():
-        raise InputError(f"-o {out}: exists and is not a folder")
-    probe = out
-    while not probe.exists():
-        probe = probe.parent
-    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
-        raise InputError(f"-o {out}: cannot write into {probe}")
-
-
 def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
     mode = lookup(MODES, config.mode, "--mode")
     annotator = lookup(ANNOTATORS, config.annotate, "--annotate")
@@ -250,7 +238,7 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
         )
     if config.mode == "none" and not config.task:
         raise InputError("--mode none needs --task (the task class to pick a domain for)")
-    _check_output_dir(out)
+    check_writable_folder(out)
     return mode, annotator
 
 

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_text
+from unidomain.files import atomic_write_text, nearest_existing, probe_writable_folder
 from unidomain.pddl.writer import write_plan
 from unidomain.planner.base import Planner
 from unidomain.planner.configs import DEFAULT_OPTIMAL, DEFAULT_SATISFICING
@@ -20,40 +17,18 @@ TRANSLATOR_LOG = "translate.log"
 SEARCH_LOG = "search.log"
 
 
-def _nearest_existing(path: Path) -> Path:
-    """`path` or its closest ancestor that exists."""
-    current = path.absolute()
-    while not current.exists() and current != current.parent:
-        current = current.parent
-    return current
-
-
-def _probe_writable(folder: Path, target: Path, what: str) -> None:
-    """Create and remove a file in `folder`, so a read-only mount or a missing permission
-    shows now, before any work, as an InputError naming `target`."""
-    if not folder.is_dir():
-        raise InputError(f"{target}: cannot write {what}: {folder} is not a folder")
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".unidomain-probe-", dir=folder)
-    except OSError as exc:
-        raise InputError(f"{target}: cannot write {what} ({exc.strerror or exc})") from None
-    os.close(fd)
-    with contextlib.suppress(OSError):
-        os.unlink(probe)
-
-
 def check_output_file(path: Path, what: str) -> None:
     """Raise InputError unless `path` can be written as a file (its folders may be missing)."""
     if path.is_dir():
         raise InputError(f"{path}: is a folder; {what} needs a file path")
-    _probe_writable(_nearest_existing(path.parent), path, what)
+    probe_writable_folder(nearest_existing(path.parent), path, what)
 
 
 def check_output_folder(path: Path, what: str) -> None:
     """Raise InputError unless `path` is, or can be created as, a writable folder."""
     if path.exists() and not path.is_dir():
         raise InputError(f"{path}: is a file; {what} needs a folder")
-    _probe_writable(_nearest_existing(path), path, what)
+    probe_writable_folder(nearest_existing(path), path, what)
 
 
 @dataclass
