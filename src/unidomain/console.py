@@ -1,4 +1,4 @@
-"""Shared helpers of the command line (errors, JSON, progress); a leaf module that imports no stage."""
+"""Shared helpers of the command line (errors, JSON, progress); a leaf: it imports no stage."""
 
 from __future__ import annotations
 
