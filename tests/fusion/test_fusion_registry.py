@@ -150,3 +150,17 @@ def test_a_missing_api_key_fails_before_any_domain_is_read(
     with pytest.raises(ConfigError, match="no API key"):
         run_fusion([ATOMIC], tmp_path / "out", config)
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 4])
+def test_retrieve_k_is_a_limit_and_never_a_magic_value(k: int) -> None:
+    from unidomain.fusion.retrieval import run_retrieval
+
+    res, paths = run_retrieval(
+        [ATOMIC], "put things in a drawer", "manual", k=k, threshold=0.0, embedder="hash"
+    )
+    assert len(paths) == k == len(res.domains)
+    unlimited, _ = run_retrieval(
+        [ATOMIC], "put things in a drawer", "manual", threshold=0.0, embedder="hash"
+    )
+    assert len(unlimited.domains) == 40
