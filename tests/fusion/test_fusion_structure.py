@@ -122,3 +122,21 @@ def test_fuse_cli_structural_operators_flag(tmp_path: Path) -> None:
     off = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "off")])
     assert on.exit_code == 0 and off.exit_code == 0, on.output + off.output
     assert "operators: 1" in on.output and "operators: 2" in off.output
+
+
+def test_self_merge_joins_copies_inside_one_node() -> None:
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    a, b = atomic("a", LEFT), atomic("b", RIGHT)
+    emb = make_embedder("hash")
+    plain, _ = fuse_pair(leaf_of(a), leaf_of(b), StructuralJudge(), emb, FusionConfig(), "n")
+    assert len(plain.domain.operators) == 2  # the name judge alone keeps the copies apart
+    report = NodeReport()
+    merged = self_merge(plain, TypeSystem(plain.domain.types), report)
+    assert len(merged.domain.predicates) == 4 and len(merged.domain.operators) == 1
+    (op,) = merged.meta.operators.values()
+    assert sorted(op.sources) == ["a/pick", "b/grab"]
+    # every original predicate of both leaves still resolves to a declared predicate
+    for table in merged.renames.values():
+        assert all(r.name in merged.domain.predicates for r in table.values())
+    assert all(d["evidence"]["within_node"] for d in report.predicate_decisions)

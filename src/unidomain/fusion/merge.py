@@ -32,7 +32,13 @@ from unidomain.fusion.predicates import (
 )
 from unidomain.fusion.roles import domain_roles, role_agreement
 from unidomain.fusion.skills import verb_class
-from unidomain.fusion.structure import Equivalence, PredMap, equivalences, is_plain
+from unidomain.fusion.structure import (
+    Equivalence,
+    PredMap,
+    equivalence,
+    equivalences,
+    is_plain,
+)
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -744,7 +750,163 @@ def fuse_pair(
         renames,
         left.used_sources | right.used_sources,
     )
+    if config.structural_operators and config.merge_predicates and config.merge_operators:
+        fused = self_merge(fused, ts, report)
     return fused, report
+
+
+def _leaves_of(sources: Iterable[str]) -> frozenset[str]:
+    return frozenset(src.split("/", 1)[0] for src in sources)
+
+
+def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], str, str]]:
+    """Inside one fused domain: predicate r -> (p, order, operator a, operator b) when two
+    operators from disjoint demonstrations coincide once r reads as p. Names that one
+    demonstration uses side by side are two things and never proposed."""
+    dom, meta = fd.domain, fd.meta
+    pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
+    oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
+    allp = frozenset(dom.predicates)
+    names = sorted(dom.operators)
+    found: list[tuple[str, str, PredMap]] = []
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            if oleaves[a] & oleaves[b]:
+                continue
+            maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
+            if maps:
+                found.append((a, b, Equivalence(a, b, tuple(maps)).certain))
+    partners = Counter([a for a, _, _ in found] + [b for _, b, _ in found])
+    seen: dict[str, set[tuple[str, tuple[int, ...], str, str]]] = {}
+    for a, b, certain in found:
+        if partners[a] != 1 or partners[b] != 1:
+            continue
+        for r, p, order in certain:
+            if r != p and not (pleaves[r] & pleaves[p]):
+                seen.setdefault(r, set()).add((p, order, a, b))
+    out = {}
+    targets = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
+    for r, v in sorted(seen.items()):
+        if len(v) != 1:
+            continue
+        p, order, a, b = next(iter(v))
+        if targets[p] == 1 and p not in seen and r not in targets:
+            out[r] = (p, order, a, b)
+    return out
+
+
+def _apply_self_merge(
+    fd: FusedDomain, r: str, p: str, order: tuple[int, ...], ts: TypeSystem
+) -> FusedDomain:
+    """Predicate r becomes p (p's argument i = r's argument order[i]) everywhere."""
+    dom, meta = fd.domain, fd.meta
+    ren = {r: Rename(p, order)}
+    preds = {n: d for n, d in dom.predicates.items() if n != r}
+    preds[p] = merged_declaration(p, dom.predicates[p], dom.predicates[r], order, ts.general)
+    pmeta = {n: i for n, i in meta.predicates.items() if n != r}
+    pmeta[p] = _merge_pred_info(meta.predicates.get(p), meta.predicates.get(r))
+    ops = {n: rename_operator(op, ren) for n, op in dom.operators.items()}
+    renames = {
+        leaf: {o: (x.then(ren[r]) if x.name == r else x) for o, x in table.items()}
+        for leaf, table in fd.renames.items()
+    }
+    new = replace(dom, predicates=preds, operators=ops)
+    return FusedDomain(
+        new, DomainMeta(pmeta, dict(meta.operators)), fd.leaves, renames, fd.used_sources
+    )
+
+
+def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
+    """Operators from disjoint demonstrations that are now equal as written become one."""
+    dom, meta = fd.domain, fd.meta
+    oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
+    ops, ometa = dict(dom.operators), dict(meta.operators)
+    for a in sorted(dom.operators):
+        for b in sorted(dom.operators):
+            if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
+                continue
+            eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
+            if not eq or not any(is_plain(m) for m in eq[0].maps):
+                continue
+            ia, ib = ometa[a], ometa[b]
+            keep, drop = (b, a) if len(ib.sources) > len(ia.sources) else (a, b)
+            ometa[keep] = OperatorInfo(
+                ometa[keep].skill or ometa[drop].skill,
+                sorted({*ometa[keep].sources, *ometa[drop].sources}),
+            )
+            del ops[drop], ometa[drop]
+            oleaves[keep] = oleaves[a] | oleaves[b]
+            report.merged_operators += 1
+            report.operator_decisions.append(
+                {
+                    "left": keep,
+                    "right": drop,
+                    "verdict": "merge",
+                    "certain": False,
+                    "judge": "structure",
+                    "reason": "equal as written after predicates merged inside the node",
+                    "evidence": {"structurally_equal": True, "within_node": True},
+                }
+            )
+    return replace(fd, domain=replace(dom, operators=ops), meta=DomainMeta(meta.predicates, ometa))
+
+
+def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDomain:
+    """Merges inside one fused domain, to a fixpoint: a pair fuses what its sides show, but two
+    copies of one concept that came from the same side (their demonstrations shared no
+    operator) are found only here, through equivalent operators. Vetoes as for pairs."""
+    veto_judge = StructuralJudge()
+    for _ in range(MAX_STRUCTURE_ROUNDS):
+        props = _self_proposals(fd)
+        roles = domain_roles(fd.domain, _skills(fd.meta))
+        done = 0
+        for r, (p, order, a, b) in props.items():
+            if p not in fd.domain.predicates or r not in fd.domain.predicates:
+                continue
+            lp, rp = fd.domain.predicates[p], fd.domain.predicates[r]
+            lk, rk = name_key(p), name_key(r)
+            q = PredicateQuestion(
+                lp,
+                rp,
+                lk,
+                rk,
+                roles[p],
+                roles[r],
+                frozenset(name_key(o) for o in roles[p].opposites),
+                frozenset(name_key(o) for o in roles[r].opposites),
+                type_orders(lp, rp, ts.compatible),
+                0.0,
+            )
+            veto = veto_judge.judge_predicates(q)
+            vetoed = (veto.certain and not veto.merge) or order not in q.orders
+            d = (
+                Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + veto.reason)
+                if vetoed
+                else Decision(
+                    Verdict.MERGE,
+                    False,
+                    "structure",
+                    f"inside the node, operators {a} / {b} coincide once {r} reads as {p}",
+                    p,
+                    order,
+                )
+            )
+            entry = _decision_json(p, r, 0.0, d)
+            entry["evidence"] = {
+                **_predicate_evidence(q),
+                "operators": [a, b],
+                "within_node": True,
+                "veto": veto.reason if vetoed else None,
+            }
+            report.predicate_decisions.append(entry)
+            if not vetoed:
+                fd = _apply_self_merge(fd, r, p, order, ts)
+                report.merged_predicates += 1
+                done += 1
+        fd = _merge_equal_operators(fd, report)
+        if not done:
+            break
+    return fd
 
 
 def _merge_pred_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:
