@@ -57,7 +57,7 @@ def test_world_is_written_in_the_sixteen_skills() -> None:
 
 
 def test_regenerates_byte_for_byte(tmp_path: Path) -> None:
-    only = ["blocks_01", "blocks_02", "desktop_05", "kitchen_04", "combo_09"]
+    only = ["blocks_01", "blocks_25", "desktop_05", "kitchen_04", "combo_09"]
     generate_suite(tmp_path, DEFAULT_SEED, only)
     written = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file())
     assert len(written) == 5 * 7

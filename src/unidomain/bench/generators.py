@@ -470,6 +470,163 @@ def corn_towel() -> TaskSpec:
     return TaskSpec("kitchen_01", "Kitchen", instruction, scene, source)
 
 
+def hard_blocks() -> TaskSpec:
+    """By hand: reverse a six-block tower and crown it with a block kept in a closed drawer."""
+    scene = Scene()
+    tower = [
+        "red_block",
+        "blue_block",
+        "green_block",
+        "yellow_block",
+        "orange_block",
+        "purple_block",
+    ]
+    scene.stack(tower)
+    scene.drawer("wooden_drawer")
+    scene.place("white_block", "block", "wooden_drawer")
+    scene.place("mug", "cup", None)
+    goal = [*reversed(tower), "white_block"]
+    scene.want("on_table", goal[0])
+    for below, above in itertools.pairwise(goal):
+        scene.want("on_block", above, below)
+    scene.want("drawer_closed", "wooden_drawer")
+    words = (
+        "Turn the tower upside down: from top to bottom it must read white, red, blue, green, "
+        "yellow, orange, purple, with the white block from the wooden drawer on top. Leave the "
+        "drawer closed and do not move the mug."
+    )
+    return TaskSpec("blocks_25", "BlockWorld", words, scene, "by hand: reversed tower")
+
+
+def hard_desktop() -> TaskSpec:
+    """By hand: tidy the whole desk for the night."""
+    scene = Scene(table="desk")
+    scene.fact("dirty", "desk")
+    scene.drawer("blue_drawer")
+    scene.drawer("green_drawer")
+    scene.cloth("cloth", "blue_drawer")
+    scene.cloth("napkin", None)
+    for doc in ("report", "letter", "invoice"):
+        scene.place(doc, "document", None)
+    scene.place("pen", "tool", None)
+    scene.place("stapler", "tool", "green_drawer")
+    scene.place("ruler", "tool", None)
+    for spot in ("left_corner", "middle_spot"):
+        scene.add(spot, "spot")
+    scene.add("paper_box", "box")
+    scene.fact("at", "paper_box", "middle_spot")
+    for goal in (
+        ("in_drawer", "report", "blue_drawer"),
+        ("in_drawer", "letter", "blue_drawer"),
+        ("in_drawer", "invoice", "blue_drawer"),
+        ("in_drawer", "pen", "green_drawer"),
+        ("on_table", "stapler"),
+        ("clean", "desk"),
+        ("in_drawer", "cloth", "blue_drawer"),
+        ("folded", "napkin"),
+        ("at", "paper_box", "left_corner"),
+        ("drawer_closed", "blue_drawer"),
+        ("drawer_closed", "green_drawer"),
+    ):
+        scene.want(*goal)
+    words = (
+        "Tidy the desk for the night: file the report, the letter and the invoice in the blue "
+        "drawer; swap the pen and the stapler (the pen goes into the green drawer, the stapler "
+        "comes out onto the desk); wipe the desk with the cloth from the blue drawer and put the "
+        "cloth back; fold the napkin; push the paper box to the left corner. Both drawers must end "
+        "up closed; the ruler stays where it is."
+    )
+    return TaskSpec("desktop_25", "Desktop", words, scene, "by hand: tidy the desk")
+
+
+def hard_kitchen() -> TaskSpec:
+    """By hand: prepare a soup with two pots, lids, a rack, a drawer and a dirty counter."""
+    scene = Scene()
+    scene.add("counter", "surface")
+    scene.fact("dirty", "counter")
+    scene.pot("soup_pot", "soup_lid")
+    scene.pot("small_pot", "small_lid")
+    scene.add("rack", "rack")
+    scene.add("white_bowl", "bowl")
+    scene.stands["white_bowl"] = "rack"
+    scene.drawer("cutlery_drawer")
+    scene.place("spoon", "utensil", "cutlery_drawer")
+    scene.cloth("sponge", "cutlery_drawer")
+    scene.place("carrot", "food", None)
+    scene.place("potato", "food", None)
+    scene.place("corn", "food", "small_pot")
+    scene.place("milk_cup", "cup", "rack")
+    scene.fact("full", "milk_cup")
+    scene.place("knife", "tool", None)
+    for goal in (
+        ("in_pot", "carrot", "soup_pot"),
+        ("in_pot", "potato", "soup_pot"),
+        ("lid_on", "soup_lid", "soup_pot"),
+        ("in_bowl", "corn", "white_bowl"),
+        ("filled", "white_bowl"),
+        ("on_rack", "milk_cup", "rack"),
+        ("stirred", "white_bowl"),
+        ("in_drawer", "spoon", "cutlery_drawer"),
+        ("clean", "counter"),
+        ("drawer_closed", "cutlery_drawer"),
+    ):
+        scene.want(*goal)
+    words = (
+        "Make soup: put the carrot and the potato into the soup pot and cover it again. Move the "
+        "corn from the small pot into the white bowl, pour the milk cup into the bowl and put the "
+        "cup back on the rack, then stir the bowl with the spoon from the cutlery drawer and put "
+        "the spoon back. Wipe the counter with the sponge and close the cutlery drawer."
+    )
+    return TaskSpec("kitchen_25", "Kitchen", words, scene, "by hand: make soup")
+
+
+def hard_combination() -> TaskSpec:
+    """By hand: blocks, desk and kitchen in one long task."""
+    scene = Scene()
+    scene.stack(["red_block", "green_block", "blue_block"])
+    scene.drawer("yellow_drawer")
+    scene.place("notebook", "book", "yellow_drawer")
+    scene.cloth("towel", "yellow_drawer")
+    scene.fact("dirty", "table")
+    scene.pot("pot", "lid")
+    scene.place("egg", "food", "pot")
+    scene.add("rack", "rack")
+    scene.add("orange_bowl", "bowl")
+    scene.stands["orange_bowl"] = "rack"
+    scene.place("spoon", "utensil", None)
+    scene.place("pen", "tool", None)
+    for goal in (
+        ("on_table", "blue_block"),
+        ("on_block", "green_block", "blue_block"),
+        ("on_block", "red_block", "green_block"),
+        ("on_table", "notebook"),
+        ("clean", "table"),
+        ("in_drawer", "towel", "yellow_drawer"),
+        ("in_drawer", "pen", "yellow_drawer"),
+        ("drawer_closed", "yellow_drawer"),
+        ("in_bowl", "egg", "orange_bowl"),
+        ("stirred", "orange_bowl"),
+    ):
+        scene.want(*goal)
+    words = (
+        "Turn the block tower upside down (blue at the bottom, then green, red on top). Take the "
+        "notebook out of the yellow drawer, wipe the table with the towel from the same drawer and "
+        "put the towel back together with the pen, leaving the drawer closed. Move the egg from "
+        "the pot into the orange bowl and stir the bowl with the spoon."
+    )
+    return TaskSpec("combo_25", "Combination", words, scene, "by hand: everything at once")
+
+
+HAND_WRITTEN: dict[str, Callable[[], TaskSpec]] = {
+    "blocks_01": eight_blocks,
+    "kitchen_01": corn_towel,
+    "blocks_25": hard_blocks,
+    "desktop_25": hard_desktop,
+    "kitchen_25": hard_kitchen,
+    "combo_25": hard_combination,
+}
+"""Tasks written by hand: the paper's two published tasks and the hardest of each class."""
+
 _PREFIX = {
     "BlockWorld": "blocks",
     "Desktop": "desktop",
@@ -487,10 +644,8 @@ def task_ids() -> list[tuple[str, str]]:
 
 def make_task(cls: str, task_id: str, seed: int) -> TaskSpec:
     """The task `task_id` of class `cls`, drawn from the suite seed (hand-written ones fixed)."""
-    if task_id == "blocks_01":
-        return eight_blocks()
-    if task_id == "kitchen_01":
-        return corn_towel()
+    if task_id in HAND_WRITTEN:
+        return HAND_WRITTEN[task_id]()
     index = int(task_id.rsplit("_", 1)[1])
     rng = random.Random(f"{seed}/{task_id}")
     if cls == "BlockWorld":

@@ -1,24 +1,29 @@
 (define (problem blocks-25)
   (:domain meta)
   (:objects
-    purple_block_1 purple_block_2 purple_block_3 yellow_block_1 yellow_block_2 - block
-    purple_bowl yellow_bowl - bowl
+    blue_block green_block orange_block purple_block red_block white_block yellow_block - block
+    wooden_drawer - drawer
     mug - item
     table - surface)
   (:init
     (clean table)
+    (drawer_closed wooden_drawer)
     (hand_free)
-    (is_clear purple_block_2)
-    (is_clear yellow_block_1)
+    (inside white_block wooden_drawer)
+    (is_clear purple_block)
     (on_table mug)
-    (on_table purple_block_1)
-    (on_table purple_block_3)
-    (on_top_of purple_block_2 yellow_block_2)
-    (on_top_of yellow_block_1 purple_block_1)
-    (on_top_of yellow_block_2 purple_block_3))
+    (on_table red_block)
+    (on_top_of blue_block red_block)
+    (on_top_of green_block blue_block)
+    (on_top_of orange_block yellow_block)
+    (on_top_of purple_block orange_block)
+    (on_top_of yellow_block green_block))
   (:goal (and
-    (in_bowl purple_block_1 purple_bowl)
-    (in_bowl purple_block_2 purple_bowl)
-    (in_bowl purple_block_3 purple_bowl)
-    (in_bowl yellow_block_1 yellow_bowl)
-    (in_bowl yellow_block_2 yellow_bowl))))
+    (drawer_closed wooden_drawer)
+    (on_table purple_block)
+    (on_top_of blue_block green_block)
+    (on_top_of green_block yellow_block)
+    (on_top_of orange_block purple_block)
+    (on_top_of red_block blue_block)
+    (on_top_of white_block red_block)
+    (on_top_of yellow_block orange_block))))

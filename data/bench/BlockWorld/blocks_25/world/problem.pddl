@@ -1,23 +1,28 @@
 (define (problem blocks-25)
   (:domain skills)
   (:objects
-    purple_block_1 purple_block_2 purple_block_3 yellow_block_1 yellow_block_2 - block
-    purple_bowl yellow_bowl - bowl
+    blue_block green_block orange_block purple_block red_block white_block yellow_block - block
     mug - cup
+    wooden_drawer - drawer
     table - table)
   (:init
-    (clear purple_block_2)
-    (clear yellow_block_1)
+    (clear purple_block)
+    (drawer_closed wooden_drawer)
     (hand_free)
-    (on_block purple_block_2 yellow_block_2)
-    (on_block yellow_block_1 purple_block_1)
-    (on_block yellow_block_2 purple_block_3)
+    (in_drawer white_block wooden_drawer)
+    (on_block blue_block red_block)
+    (on_block green_block blue_block)
+    (on_block orange_block yellow_block)
+    (on_block purple_block orange_block)
+    (on_block yellow_block green_block)
     (on_table mug table)
-    (on_table purple_block_1 table)
-    (on_table purple_block_3 table))
+    (on_table red_block table))
   (:goal (and
-    (in_bowl purple_block_1 purple_bowl)
-    (in_bowl purple_block_2 purple_bowl)
-    (in_bowl purple_block_3 purple_bowl)
-    (in_bowl yellow_block_1 yellow_bowl)
-    (in_bowl yellow_block_2 yellow_bowl))))
+    (drawer_closed wooden_drawer)
+    (on_block blue_block green_block)
+    (on_block green_block yellow_block)
+    (on_block orange_block purple_block)
+    (on_block red_block blue_block)
+    (on_block white_block red_block)
+    (on_block yellow_block orange_block)
+    (on_table purple_block table))))

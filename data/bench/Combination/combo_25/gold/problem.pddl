@@ -1,32 +1,38 @@
 (define (problem combo-25)
   (:domain meta)
   (:objects
-    green_block orange_block purple_block white_block - block
-    black_drawer - drawer
-    corn ladle pen tape - item
-    red_pot_lid - lid
-    red_pot - pot
+    blue_block green_block red_block - block
+    orange_bowl - bowl
+    towel - cloth
+    yellow_drawer - drawer
+    egg notebook pen spoon - item
+    lid - lid
+    pot - pot
+    rack - rack
     table - surface)
   (:init
-    (clean table)
-    (drawer_closed black_drawer)
+    (dirty table)
+    (drawer_closed yellow_drawer)
+    (flat towel)
     (hand_free)
-    (inside pen black_drawer)
-    (inside tape black_drawer)
-    (is_clear purple_block)
-    (is_clear white_block)
-    (lid_on red_pot_lid red_pot)
-    (on_table corn)
-    (on_table green_block)
-    (on_table ladle)
-    (on_table purple_block)
-    (on_top_of orange_block green_block)
-    (on_top_of white_block orange_block))
+    (inside notebook yellow_drawer)
+    (inside towel yellow_drawer)
+    (inside_pot egg pot)
+    (is_clear blue_block)
+    (lid_on lid pot)
+    (on_table pen)
+    (on_table red_block)
+    (on_table spoon)
+    (on_top_of blue_block green_block)
+    (on_top_of green_block red_block))
   (:goal (and
-    (inside_pot corn red_pot)
-    (lid_on red_pot_lid red_pot)
-    (on_table green_block)
-    (on_table tape)
-    (on_top_of orange_block white_block)
-    (on_top_of purple_block orange_block)
-    (on_top_of white_block green_block))))
+    (clean table)
+    (drawer_closed yellow_drawer)
+    (in_bowl egg orange_bowl)
+    (inside pen yellow_drawer)
+    (inside towel yellow_drawer)
+    (on_table blue_block)
+    (on_table notebook)
+    (on_top_of green_block blue_block)
+    (on_top_of red_block green_block)
+    (stirred orange_bowl))))

@@ -1,32 +1,41 @@
 (define (problem combo-25)
   (:domain skills)
   (:objects
-    green_block orange_block purple_block white_block - block
-    black_drawer - drawer
-    corn - food
-    red_pot_lid - lid
-    red_pot - pot
+    blue_block green_block red_block - block
+    notebook - book
+    orange_bowl - bowl
+    towel - cloth
+    yellow_drawer - drawer
+    egg - food
+    lid - lid
+    pot - pot
+    rack - rack
     table - table
-    ladle pen tape - tool)
+    pen - tool
+    spoon - utensil)
   (:init
-    (clear purple_block)
-    (clear white_block)
-    (drawer_closed black_drawer)
+    (clear blue_block)
+    (dirty table)
+    (drawer_closed yellow_drawer)
+    (flat towel)
     (hand_free)
-    (in_drawer pen black_drawer)
-    (in_drawer tape black_drawer)
-    (lid_on red_pot_lid red_pot)
-    (on_block orange_block green_block)
-    (on_block white_block orange_block)
-    (on_table corn table)
-    (on_table green_block table)
-    (on_table ladle table)
-    (on_table purple_block table))
+    (in_drawer notebook yellow_drawer)
+    (in_drawer towel yellow_drawer)
+    (in_pot egg pot)
+    (lid_on lid pot)
+    (on_block blue_block green_block)
+    (on_block green_block red_block)
+    (on_table pen table)
+    (on_table red_block table)
+    (on_table spoon table))
   (:goal (and
-    (in_pot corn red_pot)
-    (lid_on red_pot_lid red_pot)
-    (on_block orange_block white_block)
-    (on_block purple_block orange_block)
-    (on_block white_block green_block)
-    (on_table green_block table)
-    (on_table tape table))))
+    (clean table)
+    (drawer_closed yellow_drawer)
+    (in_bowl egg orange_bowl)
+    (in_drawer pen yellow_drawer)
+    (in_drawer towel yellow_drawer)
+    (on_block green_block blue_block)
+    (on_block red_block green_block)
+    (on_table blue_block table)
+    (on_table notebook table)
+    (stirred orange_bowl))))

@@ -1,21 +1,36 @@
 (define (problem desktop-25)
   (:domain meta)
   (:objects
-    sponge - cloth
-    brown_drawer - drawer
-    paper_box scissors tape - item
-    middle_spot right_corner - spot
+    cloth napkin - cloth
+    blue_drawer green_drawer - drawer
+    invoice letter paper_box pen report ruler stapler - item
+    left_corner middle_spot - spot
     desk - surface)
   (:init
-    (at paper_box right_corner)
-    (dirty desk)
-    (drawer_closed brown_drawer)
-    (flat sponge)
-    (hand_free)
-    (inside scissors brown_drawer)
-    (inside tape brown_drawer)
-    (on_table sponge))
-  (:goal (and
     (at paper_box middle_spot)
+    (dirty desk)
+    (drawer_closed blue_drawer)
+    (drawer_closed green_drawer)
+    (flat cloth)
+    (flat napkin)
+    (hand_free)
+    (inside cloth blue_drawer)
+    (inside stapler green_drawer)
+    (on_table invoice)
+    (on_table letter)
+    (on_table napkin)
+    (on_table pen)
+    (on_table report)
+    (on_table ruler))
+  (:goal (and
+    (at paper_box left_corner)
     (clean desk)
-    (on_table scissors))))
+    (drawer_closed blue_drawer)
+    (drawer_closed green_drawer)
+    (folded napkin)
+    (inside cloth blue_drawer)
+    (inside invoice blue_drawer)
+    (inside letter blue_drawer)
+    (inside pen green_drawer)
+    (inside report blue_drawer)
+    (on_table stapler))))

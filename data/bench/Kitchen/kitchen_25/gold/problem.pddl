@@ -1,29 +1,38 @@
 (define (problem kitchen-25)
   (:domain meta)
   (:objects
-    green_bowl - bowl
-    napkin - cloth
-    apple cutting_board milk_cup mug tomato - item
-    pink_pot_lid - lid
-    pink_pot - pot
+    white_bowl - bowl
+    sponge - cloth
+    cutlery_drawer - drawer
+    carrot corn knife milk_cup potato spoon - item
+    small_lid soup_lid - lid
+    small_pot soup_pot - pot
     rack - rack
-    table - surface)
+    counter table - surface)
   (:init
     (clean table)
-    (flat napkin)
+    (dirty counter)
+    (drawer_closed cutlery_drawer)
+    (flat sponge)
     (full milk_cup)
     (hand_free)
-    (inside_pot apple pink_pot)
-    (inside_pot mug pink_pot)
-    (lid_on pink_pot_lid pink_pot)
-    (on_rack cutting_board rack)
+    (inside sponge cutlery_drawer)
+    (inside spoon cutlery_drawer)
+    (inside_pot corn small_pot)
+    (lid_on small_lid small_pot)
+    (lid_on soup_lid soup_pot)
     (on_rack milk_cup rack)
-    (on_table napkin)
-    (on_table tomato))
+    (on_table carrot)
+    (on_table knife)
+    (on_table potato))
   (:goal (and
-    (full green_bowl)
-    (inside_pot tomato pink_pot)
-    (lid_on pink_pot_lid pink_pot)
+    (clean counter)
+    (drawer_closed cutlery_drawer)
+    (full white_bowl)
+    (in_bowl corn white_bowl)
+    (inside spoon cutlery_drawer)
+    (inside_pot carrot soup_pot)
+    (inside_pot potato soup_pot)
+    (lid_on soup_lid soup_pot)
     (on_rack milk_cup rack)
-    (on_table cutting_board)
-    (scrunched napkin))))
+    (stirred white_bowl))))

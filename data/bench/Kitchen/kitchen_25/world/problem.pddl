@@ -1,30 +1,41 @@
 (define (problem kitchen-25)
   (:domain skills)
   (:objects
-    green_bowl - bowl
-    napkin - cloth
-    milk_cup mug - cup
-    apple tomato - food
-    pink_pot_lid - lid
-    pink_pot - pot
+    white_bowl - bowl
+    sponge - cloth
+    milk_cup - cup
+    cutlery_drawer - drawer
+    carrot corn potato - food
+    small_lid soup_lid - lid
+    small_pot soup_pot - pot
     rack - rack
+    counter - surface
     table - table
-    cutting_board - tool)
+    knife - tool
+    spoon - utensil)
   (:init
-    (flat napkin)
+    (dirty counter)
+    (drawer_closed cutlery_drawer)
+    (flat sponge)
     (full milk_cup)
     (hand_free)
-    (in_pot apple pink_pot)
-    (in_pot mug pink_pot)
-    (lid_on pink_pot_lid pink_pot)
-    (on_rack cutting_board rack)
+    (in_drawer sponge cutlery_drawer)
+    (in_drawer spoon cutlery_drawer)
+    (in_pot corn small_pot)
+    (lid_on small_lid small_pot)
+    (lid_on soup_lid soup_pot)
     (on_rack milk_cup rack)
-    (on_table napkin table)
-    (on_table tomato table))
+    (on_table carrot table)
+    (on_table knife table)
+    (on_table potato table))
   (:goal (and
-    (filled green_bowl)
-    (in_pot tomato pink_pot)
-    (lid_on pink_pot_lid pink_pot)
+    (clean counter)
+    (drawer_closed cutlery_drawer)
+    (filled white_bowl)
+    (in_bowl corn white_bowl)
+    (in_drawer spoon cutlery_drawer)
+    (in_pot carrot soup_pot)
+    (in_pot potato soup_pot)
+    (lid_on soup_lid soup_pot)
     (on_rack milk_cup rack)
-    (on_table cutting_board table)
-    (scrunched napkin))))
+    (stirred white_bowl))))
