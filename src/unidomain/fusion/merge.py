@@ -777,21 +777,23 @@ def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], st
             if maps:
                 found.append((a, b, Equivalence(a, b, tuple(maps)).certain))
     partners = Counter([a for a, _, _ in found] + [b for _, b, _ in found])
-    seen: dict[str, set[tuple[str, tuple[int, ...], str, str]]] = {}
+    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
+    shown_by: dict[str, tuple[str, str]] = {}
     for a, b, certain in found:
         if partners[a] != 1 or partners[b] != 1:
             continue
         for r, p, order in certain:
             if r != p and not (pleaves[r] & pleaves[p]):
-                seen.setdefault(r, set()).add((p, order, a, b))
+                seen.setdefault(r, set()).add((p, order))
+                shown_by.setdefault(r, (a, b))
     out = {}
     targets = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
     for r, v in sorted(seen.items()):
         if len(v) != 1:
             continue
-        p, order, a, b = next(iter(v))
+        p, order = next(iter(v))
         if targets[p] == 1 and p not in seen and r not in targets:
-            out[r] = (p, order, a, b)
+            out[r] = (p, order, *shown_by[r])
     return out
 
 
