@@ -125,4 +125,6 @@ def test_unidomain_with_llm_grounding(
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3
     assert result.llm_calls == 2
+    assert result.grounding is not None and result.grounding.exact
+    assert report.grounding_accuracy["Desktop"] == {"N": 1, "exact": 1.0, "equivalent": 1.0}
     assert [r.prompt_id for r in server.chat_requests] == ["desktop_01/pass1", "desktop_01/pass2"]

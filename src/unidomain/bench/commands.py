@@ -9,7 +9,10 @@ import typer
 
 from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
 
-LLM_HELP = "LLM backend spec for --grounding llm (openai, replay:PATH, ...); see `llm ask`."
+LLM_HELP = (
+    "LLM backend spec for --grounding llm and the LLM baselines (openai, replay:PATH, ...); "
+    "see `llm ask`."
+)
 CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
 
 

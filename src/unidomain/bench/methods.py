@@ -7,7 +7,9 @@ thinking time and LLM calls. Adding a method means one class and one line in `ME
 
 from __future__ import annotations
 
+import tempfile
 from collections.abc import Callable
+from pathlib import Path
 
 from unidomain.bench.baselines import CodeAsPolicies, VlmCot
 from unidomain.bench.protocol import (
@@ -20,6 +22,8 @@ from unidomain.bench.protocol import (
 from unidomain.bench.suite import GOLD_NOTE, Task
 from unidomain.domains import read_domain_folder
 from unidomain.errors import InputError
+from unidomain.pddl.model import Problem
+from unidomain.pddl.reader import parse_problem
 
 __all__ = [
     "DEFAULT_META_DIR",
@@ -65,13 +69,27 @@ class UnidomainMethod:
         inputs = TaskInput(
             self.settings.meta_dir, task.instruction, task.image, scene, gold, task.id
         )
-        client = self.settings.client if gold is None else None
-        result = plan_task(inputs, client=client)
+        if gold is not None:
+            result = plan_task(inputs)
+            problem = None
+        else:
+            with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as run_dir:
+                result = plan_task(inputs, client=self.settings.client, out_dir=Path(run_dir))
+                problem = _read_problem(Path(run_dir) / "problem.pddl")
         time_s, calls = result.thinking_time_s, result.llm_calls
         if not result.status.solved:
             reason = f"{result.status.value}: {result.reason}".rstrip(": ")
-            return MethodPlan(None, None, reason, time_s, calls)
-        return MethodPlan("\n".join(result.plan) + "\n", self.folder, "", time_s, calls)
+            return MethodPlan(None, None, reason, time_s, calls, problem=problem)
+        text = "\n".join(result.plan) + "\n"
+        return MethodPlan(text, self.folder, "", time_s, calls, problem=problem)
+
+
+def _read_problem(path: Path) -> Problem | None:
+    """The grounded problem a run wrote, if it wrote a readable one."""
+    if not path.is_file():
+        return None
+    res = parse_problem(path.read_text(encoding="utf-8"), str(path), lenient=True)
+    return res.model if isinstance(res.model, Problem) else None
 
 
 METHODS: dict[str, Callable[[MethodSettings], Method]] = {

@@ -9,6 +9,7 @@ from typing import Any, Protocol
 from unidomain.bench.suite import Task
 from unidomain.domains import DomainFolder
 from unidomain.errors import InputError
+from unidomain.pddl.model import Problem
 
 GROUNDINGS = ("oracle", "llm")
 DEFAULT_META_DIR = Path("data/meta")
@@ -24,6 +25,7 @@ class MethodPlan:
     thinking_time_s: float = 0.0
     llm_calls: int = 0
     failure: str = "no_plan"  # the failure class when text is None (e.g. parse_error)
+    problem: Problem | None = None  # the problem the method grounded (LLM grounding)
 
 
 @dataclass

@@ -14,12 +14,15 @@ from typing import Any
 from unidomain import __version__
 from unidomain.bench.evaluate import Evaluation, evaluate_file, evaluate_text, no_plan
 from unidomain.bench.generators import CLASSES
+from unidomain.bench.grounding_accuracy import GroundingMatch, compare_problems
 from unidomain.bench.methods import MethodSettings, get_method
 from unidomain.bench.metrics import Outcome, aggregate, by_class, markdown_table
 from unidomain.bench.suite import Task, read_suite
 from unidomain.domains import DomainFolder, read_domain_folder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.pddl.model import Problem
+from unidomain.pddl.reader import parse_problem, read_text
 
 RESULTS_JSON = "results.json"
 RESULTS_MD = "results.md"
@@ -32,6 +35,7 @@ class TaskResult:
     evaluation: Evaluation
     thinking_time_s: float = 0.0
     llm_calls: int = 0
+    grounding: GroundingMatch | None = None  # LLM grounding compared with the gold problem
 
     def outcome(self) -> Outcome:
         """What the metrics need."""
@@ -55,6 +59,7 @@ class TaskResult:
             **e.to_json(),
             "thinking_time_s": round(self.thinking_time_s, 4),
             "llm_calls": self.llm_calls,
+            "grounding": self.grounding.to_json() if self.grounding else None,
         }
 
 
@@ -76,6 +81,23 @@ class EvalReport:
         """The aggregate metrics per class."""
         return by_class((t.outcome() for t in self.tasks), CLASSES)
 
+    @property
+    def grounding_accuracy(self) -> dict[str, dict[str, Any]]:
+        """Per class and overall: how many grounded problems are exact / equivalent to gold."""
+        rows: dict[str, list[GroundingMatch]] = {}
+        for t in self.tasks:
+            if t.grounding is not None:
+                rows.setdefault(t.evaluation.task_class, []).append(t.grounding)
+                rows.setdefault("overall", []).append(t.grounding)
+        return {
+            name: {
+                "N": len(ms),
+                "exact": round(sum(m.exact for m in ms) / len(ms), 6),
+                "equivalent": round(sum(m.equivalent for m in ms) / len(ms), 6),
+            }
+            for name, ms in rows.items()
+        }
+
     def to_json(self) -> dict[str, Any]:
         """results.json: settings, per-task results, aggregate and per-class metrics."""
         return {
@@ -84,12 +106,23 @@ class EvalReport:
             "package": {"name": "unidomain", "version": __version__},
             "aggregate": self.overall,
             "per_class": self.per_class,
+            "grounding_accuracy": self.grounding_accuracy,
             "tasks": [t.to_json() for t in self.tasks],
         }
 
     def markdown(self) -> str:
-        """results.md: the per-class table."""
-        return markdown_table(self.per_class, self.overall, self.label)
+        """results.md: the per-class table, and grounding accuracy when there is some."""
+        text = markdown_table(self.per_class, self.overall, self.label)
+        accuracy = self.grounding_accuracy
+        if accuracy:
+            lines = ["", "Grounding accuracy (generated problem vs gold, up to renaming):", ""]
+            lines += ["| class | N | exact | equivalent |", "|---|---|---|---|"]
+            for name, row in accuracy.items():
+                lines.append(
+                    f"| {name} | {row['N']} | {row['exact']:.2f} | {row['equivalent']:.2f} |"
+                )
+            text += "\n".join(lines) + "\n"
+        return text
 
 
 def find_plan(plans: Path, task: Task) -> Path | None:
@@ -140,7 +173,10 @@ def run_eval(
                 evaluation = no_plan(task, reason, answer.failure)
             else:
                 evaluation = evaluate_text(task, answer.text, answer.domain or domain)
-            report.tasks.append(TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls))
+            match = _grounding_match(task, answer.problem, settings)
+            report.tasks.append(
+                TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls, match)
+            )
         else:
             assert plans is not None
             path = find_plan(plans, task)
@@ -154,6 +190,19 @@ def run_eval(
     if out_dir is not None:
         write_report(report, out_dir)
     return report
+
+
+def _grounding_match(
+    task: Task, problem: Problem | None, settings: MethodSettings
+) -> GroundingMatch | None:
+    """The grounded problem against the task's gold problem (None without either)."""
+    if problem is None or task.gold is None:
+        return None
+    gold = parse_problem(read_text(task.gold), str(task.gold), lenient=True).model
+    if not isinstance(gold, Problem):
+        return None
+    domain = read_domain_folder(settings.meta_dir).domain
+    return compare_problems(domain, problem, gold)
 
 
 def write_report(report: EvalReport, out_dir: Path) -> None:
