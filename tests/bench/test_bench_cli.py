@@ -138,16 +138,29 @@ def test_eval_plans_folder_matches_a_hand_count(
     assert task["failure"]["class"] == "no_plan"
 
 
-def test_eval_unidomain_oracle_on_shipped_tasks(capsys: pytest.CaptureFixture[str]) -> None:
+def test_eval_unidomain_oracle_on_shipped_tasks(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    only = ["--only", "desktop_02", "--only", "desktop_05", "--only", "kitchen_01"]
     argv = ["eval", "--suite", str(SUITE), "--method", "unidomain", "--grounding", "oracle"]
-    argv += ["--meta", str(META), "--only", "desktop_02", "--only", "desktop_05", "--json"]
+    argv += ["--meta", str(META), *only, "-o", str(tmp_path / "run"), "--json"]
     code, out = _run(argv, capsys)
     data = json.loads(out)
     assert code == 0
     tasks = {t["id"]: t for t in data["tasks"]}
     assert tasks["desktop_02"]["success"]  # the meta-domain plans it and the world agrees
-    assert tasks["desktop_05"]["failure"]["class"] == "no_plan"  # the lamp: no gold problem
-    assert data["SR"] == 0.5
+    assert tasks["desktop_05"]["failure"]["class"] == "no_plan"  # the lean: no gold problem
+    # the meta-domain takes the corn out of the pot without lifting the lid
+    failure = tasks["kitchen_01"]["failure"]
+    assert failure["class"] == "inapplicable" and "(uncovered pot)" in failure["reason"]
+    assert data["SR"] == pytest.approx(1 / 3, abs=1e-6)
+    # the plans it wrote score the same with eval --plans and the meta-domain's annotations
+    plans = tmp_path / "run" / "plans"
+    assert sorted(p.name for p in plans.iterdir()) == ["desktop_02.plan", "kitchen_01.plan"]
+    argv = ["eval", "--suite", str(SUITE), "--plans", str(plans), "--domain", str(META), *only]
+    code, out = _run([*argv, "--json"], capsys)
+    again = json.loads(out)
+    assert {k: again[k] for k in ("SR", "SPL", "OR0")} == {k: data[k] for k in ("SR", "SPL", "OR0")}
 
 
 @pytest.mark.parametrize(

@@ -26,6 +26,7 @@ from unidomain.pddl.reader import parse_problem, read_text
 
 RESULTS_JSON = "results.json"
 RESULTS_MD = "results.md"
+PLANS_DIR = "plans"  # a method's plans, <task id>.plan: `eval --plans` scores them again
 
 
 @dataclass
@@ -168,6 +169,8 @@ def run_eval(
     for done, task in enumerate(tasks, start=1):
         if runner is not None:
             answer = runner.plan(task)
+            if out_dir is not None and answer.text is not None:
+                atomic_write_text(out_dir / PLANS_DIR / f"{task.id}.plan", answer.text)
             if answer.text is None:
                 reason = answer.reason or "the method gave no plan"
                 evaluation = no_plan(task, reason, answer.failure)
