@@ -89,3 +89,34 @@ def test_errors(text: str, kind: str) -> None:
     with pytest.raises(PhraseError) as exc:
         parse_line(text, INDEX)
     assert exc.value.kind == kind
+
+
+ROLES = {
+    "pick_up": ("spoon", "green_drawer"),
+    "put_down": ("corn", "orange_bowl"),
+    "open": ("green_drawer", None),
+    "close": ("green_drawer", None),
+    "fold": ("towel", None),
+    "wipe": ("towel", "table"),
+    "scrunch": ("towel", None),
+    "stir": ("spoon", "orange_bowl"),
+    "push": ("crate", "middle_spot"),
+    "slide": ("crate", "left_corner"),
+    "press": ("printer_button", None),
+    "turn_on": ("lamp", None),
+    "turn_off": ("lamp", None),
+    "pull": ("crate", "left_corner"),
+    "pour": ("milk_cup", "orange_bowl"),
+    "lean": ("book", "bookend"),
+}
+
+
+@pytest.mark.parametrize("verb", sorted(ROLES))
+def test_reads_back_the_words_online_planning_gives(verb: str) -> None:
+    from unidomain.domains import SKILLS
+    from unidomain.online.skills import phrase
+
+    assert set(ROLES) == set(SKILLS)
+    obj, target = ROLES[verb]
+    words = phrase(verb, obj, target, OBJECTS.get(target or ""))
+    assert parse_line(words, INDEX) == [PhraseCall(verb, obj, target)], words
