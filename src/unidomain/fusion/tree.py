@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from unidomain import __version__
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
@@ -43,7 +44,10 @@ NODE_FILE = "node.json"
 TREE_FILE = "tree.json"
 NODES_DIR = "nodes"
 SMOKE_AUTO_MAX_LEAVES = 64
-FORMAT_VERSION = 2  # 2: smoke-test setting and planner in node ids; reused plans recorded
+# 2: smoke-test setting and planner in node ids; reused plans recorded.
+# 3: the package version in node ids (a resumed run after an upgrade recomputes its nodes);
+#    decisions record their evidence.
+FORMAT_VERSION = 3
 
 
 class FusionError(UnidomainError):
@@ -74,6 +78,7 @@ class TreeConfig:
             "smoke_test": self.smoke_for(leaves),
             "planner": self.planner,
             "format": FORMAT_VERSION,
+            "code": __version__,
         }
 
 

@@ -1,0 +1,42 @@
+"""Node ids carry the package version: a resumed run after an upgrade recomputes its nodes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fusion_testutil import atomic
+
+from unidomain.fusion import tree
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree
+
+DOM = """(define (domain d{i}) (:requirements :strips)
+  (:predicates (holding ?o) (hand_free) (on_table ?o))
+  (:action pick_up{i} :parameters (?o) :precondition (and (hand_free) (on_table ?o))
+    :effect (and (holding ?o) (not (hand_free)) (not (on_table ?o)))))"""
+
+
+def _atomics() -> list:  # type: ignore[type-arg]
+    return [atomic(f"a{i}", DOM.format(i=i)) for i in range(3)]
+
+
+def test_node_ids_change_with_the_package_version(monkeypatch: pytest.MonkeyPatch) -> None:
+    cfg = TreeConfig(smoke_test=False)
+    before = [n.id for level in plan_tree(_atomics(), cfg)[1:] for n in level if n.left]
+    monkeypatch.setattr(tree, "__version__", "999.0")
+    after = [n.id for level in plan_tree(_atomics(), cfg)[1:] for n in level if n.left]
+    assert before and set(before).isdisjoint(after)
+
+
+def test_resume_after_upgrade_recomputes(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = TreeConfig(embedder=emb.model_id, smoke_test=False)
+    first = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
+    again = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
+    assert first.computed == 2 and again.resumed == 2 and again.computed == 0
+    monkeypatch.setattr(tree, "__version__", "999.0")
+    upgraded = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
+    assert upgraded.computed == 2 and upgraded.resumed == 0
+    assert upgraded.root.domain == first.root.domain  # same content, fresh nodes
