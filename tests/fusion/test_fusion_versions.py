@@ -40,3 +40,16 @@ def test_resume_after_upgrade_recomputes(monkeypatch: pytest.MonkeyPatch, tmp_pa
     upgraded = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
     assert upgraded.computed == 2 and upgraded.resumed == 0
     assert upgraded.root.domain == first.root.domain  # same content, fresh nodes
+
+
+def test_two_workers_write_the_same_bytes(tmp_path: Path) -> None:
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = TreeConfig(embedder=emb.model_id, smoke_test=False)
+    atomics = [atomic(f"a{i}", DOM.format(i=i)) for i in range(5)]
+    fuse_tree(atomics, tmp_path / "one", judge, emb, cfg)
+    two = fuse_tree(atomics, tmp_path / "two", judge, emb, cfg, workers=2)
+    assert two.computed == 4
+    files = sorted(p.relative_to(tmp_path / "one") for p in (tmp_path / "one").rglob("*.*"))
+    assert files
+    for rel in files:
+        assert (tmp_path / "one" / rel).read_bytes() == (tmp_path / "two" / rel).read_bytes()

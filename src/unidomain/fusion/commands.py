@@ -47,6 +47,12 @@ def fuse(
     tau_o: float = typer.Option(
         _FUSION.tau_operators, "--tau-o", help="Operator similarity threshold (0 to 1)."
     ),
+    workers: int = typer.Option(
+        _DEFAULTS.workers,
+        "--workers",
+        help="Tree mode: fuse the independent nodes of each level in this many worker "
+        "processes (output byte-identical to 1; needs --judge structural).",
+    ),
     structural_operators: bool = typer.Option(
         _FUSION.structural_operators,
         "--structural-operators/--no-structural-operators",
@@ -91,6 +97,7 @@ def fuse(
         name=name,
         task=task,
         png=png,
+        workers=workers,
         llm=llm,
         embedding_cache=cache,
     )

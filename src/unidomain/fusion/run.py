@@ -45,6 +45,7 @@ class FuseConfig:
     png: bool = True
     llm: str | None = None  # LLM backend spec; None: the configured one
     embedding_cache: Path | None = None
+    workers: int = 1  # tree mode: independent nodes of a level fused in this many processes
 
 
 @dataclass
@@ -125,7 +126,9 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
         done += 1
         run.report(f"level {node.level}", done, total)
 
-    result = fuse_tree(atomics, run.out, judge, emb, tree_cfg, step, progress=run.report)
+    result = fuse_tree(
+        atomics, run.out, judge, emb, tree_cfg, step, progress=run.report, workers=cfg.workers
+    )
     if cfg.png:
         from unidomain.viz.fusion_tree import tree_png
 
@@ -235,6 +238,13 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
         raise InputError(
             f"--name {config.name!r}: a domain name must be a PDDL name (a lowercase letter, "
             "then letters, digits, '_' or '-')"
+        )
+    if config.workers < 1:
+        raise InputError(f"--workers {config.workers}: at least 1")
+    if config.workers > 1 and config.judge != "structural":
+        raise InputError(
+            f"--workers {config.workers} needs --judge structural (an LLM judge's client "
+            "and cache stay in the main process)"
         )
     if config.mode == "none" and not config.task:
         raise InputError("--mode none needs --task (the task class to pick a domain for)")

@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 import shutil
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from unidomain import __version__
 from unidomain.console import ProgressCallback
@@ -239,6 +243,46 @@ def _fuse_checked(
     )
 
 
+@dataclass
+class FrozenEmbedder:
+    """Vectors computed in the main process, for a worker: same numbers, no model to load."""
+
+    model_id: str
+    vectors: dict[str, np.ndarray]
+    dim: int
+
+    def embed(self, texts: Sequence[str]) -> np.ndarray:
+        """One stored row per text."""
+        if not texts:
+            return np.zeros((0, self.dim), dtype=np.float32)
+        return np.stack([self.vectors[t] for t in texts])
+
+
+def _frozen(embedder: Embedder, *sides: FusedDomain) -> FrozenEmbedder:
+    """The vectors a node's fusion will ask for: its children's predicate and operator texts."""
+    texts = sorted(
+        {predicate_text(p) for fd in sides for p in fd.domain.predicates.values()}
+        | {operator_text(o) for fd in sides for o in fd.domain.operators.values()}
+    )
+    rows = embedder.embed(texts)
+    return FrozenEmbedder(embedder.model_id, dict(zip(texts, rows)), int(rows.shape[1]))
+
+
+def _fuse_job(
+    node: TreeNode,
+    left: FusedDomain,
+    right: FusedDomain,
+    judge: Judge,
+    embedder: FrozenEmbedder,
+    config: TreeConfig,
+    tests: TestSet | None,
+    plans: dict[str, dict[PlanKey, Plan]],
+) -> tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]:
+    """One node in a worker process: the fused domain, its record and the plans it found."""
+    fd, record = _fuse_checked(node, left, right, judge, embedder, config, tests, plans)
+    return fd, record, plans.get(node.id, {})
+
+
 def _brief(report: NodeReport) -> dict[str, Any]:
     return {
         "merged_predicates": report.merged_predicates,
@@ -282,8 +326,14 @@ def fuse_tree(
     config: TreeConfig,
     on_node: Callable[[TreeNode, bool], None] | None = None,
     progress: ProgressCallback | None = None,
+    workers: int = 1,
 ) -> TreeResult:
-    """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes."""
+    """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes.
+
+    With `workers` > 1 the nodes of a level, which are independent, are fused in that many
+    worker processes; the output is byte-identical to a run with one worker (every worker
+    gets the main process's embedding vectors, and results are taken in node order).
+    """
     if not atomics:
         raise InputError("nothing to fuse: no atomic domain given")
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -311,38 +361,38 @@ def fuse_tree(
         assert node.atomic is not None
         fused[node.id] = leaf_of(by_id[node.atomic])
         plans[node.id] = plans.pop(node.atomic, {})
-    for level in levels[1:]:
-        for node in level:
-            if node.id in fused:
-                continue  # carried up from the level below
-            assert node.left is not None and node.right is not None
-            folder = nodes_dir / node.folder_name
-            wanted_folders.add(node.folder_name)
-            loaded = _load_node(folder, node)
-            if loaded is not None:
-                fd, record = loaded
-                resumed += 1
-            else:
-                fd, record = _fuse_checked(
-                    node,
-                    fused[node.left],
-                    fused[node.right],
-                    judge,
-                    embedder,
-                    config,
-                    tests,
-                    plans,
-                )
-                _save_node(folder, fd, record)
-                computed += 1
-            fused[node.id] = fd
-            records.append(record)
-            if on_node is not None:
-                on_node(node, loaded is not None)
-    if nodes_dir.is_dir():  # nodes of earlier runs with other inputs would mislead a reader
-        for stale in sorted(nodes_dir.iterdir()):
-            if stale.name not in wanted_folders and stale.is_dir():
-                shutil.rmtree(stale)
+    pool = _pool(workers)
+    try:
+        for level in levels[1:]:
+            todo = [n for n in level if n.id not in fused]  # others carried up from below
+            jobs = _submit(pool, todo, nodes_dir, fused, judge, embedder, config, tests, plans)
+            for node in todo:
+                assert node.left is not None and node.right is not None
+                folder = nodes_dir / node.folder_name
+                wanted_folders.add(node.folder_name)
+                loaded = _load_node(folder, node)
+                if loaded is not None:
+                    fd, record = loaded
+                    resumed += 1
+                else:
+                    job = jobs.get(node.id)
+                    if job is not None:
+                        fd, record, plans[node.id] = job.result()
+                    else:
+                        left, right = fused[node.left], fused[node.right]
+                        fd, record = _fuse_checked(
+                            node, left, right, judge, embedder, config, tests, plans
+                        )
+                    _save_node(folder, fd, record)
+                    computed += 1
+                fused[node.id] = fd
+                records.append(record)
+                if on_node is not None:
+                    on_node(node, loaded is not None)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    _remove_stale(nodes_dir, wanted_folders)
     root_node = levels[-1][0]
     root = fused[root_node.id]
     final = replace(root.domain, name=config.name)
@@ -353,6 +403,49 @@ def fuse_tree(
     atomic_write_json(out_dir / TREE_FILE, tree)
     all_nodes = [n for level in levels for n in level]
     return TreeResult(root, list({n.id: n for n in all_nodes}.values()), computed, resumed, tree)
+
+
+def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
+    """Remove node folders of earlier runs with other inputs: they would mislead a reader."""
+    if nodes_dir.is_dir():
+        for stale in sorted(nodes_dir.iterdir()):
+            if stale.name not in wanted and stale.is_dir():
+                shutil.rmtree(stale)
+
+
+def _pool(workers: int) -> ProcessPoolExecutor | None:
+    """Worker processes (spawned: no state inherited from threads of the main process)."""
+    if workers <= 1:
+        return None
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+
+
+def _submit(
+    pool: ProcessPoolExecutor | None,
+    todo: list[TreeNode],
+    nodes_dir: Path,
+    fused: dict[str, FusedDomain],
+    judge: Judge,
+    embedder: Embedder,
+    config: TreeConfig,
+    tests: TestSet | None,
+    plans: dict[str, dict[PlanKey, Plan]],
+) -> dict[str, Future[tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]]]:
+    """Start the level's nodes that are not on disk yet in the pool (none without a pool)."""
+    jobs: dict[str, Future[tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]]] = {}
+    if pool is None or len(todo) < 2:
+        return jobs
+    for node in todo:
+        assert node.left is not None and node.right is not None
+        if (nodes_dir / node.folder_name / NODE_FILE).is_file():
+            continue  # probably finished: loaded (or recomputed) in order by the caller
+        left, right = fused[node.left], fused[node.right]
+        known = {k: plans[k] for k in (node.left, node.right) if k in plans}
+        frozen = _frozen(embedder, left, right)
+        jobs[node.id] = pool.submit(
+            _fuse_job, node, left, right, judge, frozen, config, tests, known
+        )
+    return jobs
 
 
 def _tree_json(
