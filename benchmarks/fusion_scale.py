@@ -132,8 +132,10 @@ def generate(n: int, seed: int = 0) -> list[AtomicDomain]:
     return out
 
 
-def run_ours(n: int) -> dict[str, object]:
+def run_ours(n: int, workers: int = 1) -> dict[str, object]:
     """Tree fusion of n generated domains (structural judge, hashing embedder)."""
+    import hashlib
+
     from unidomain.fusion.embeddings import HashEmbedder
     from unidomain.fusion.judges import StructuralJudge
     from unidomain.fusion.tree import TreeConfig, fuse_tree
@@ -148,8 +150,14 @@ def run_ours(n: int) -> dict[str, object]:
             StructuralJudge(),
             emb,
             TreeConfig(embedder=emb.model_id, smoke_test=False),
+            workers=workers,
         )
+        digest = hashlib.sha256(
+            (Path(tmp) / "domain.pddl").read_bytes() + (Path(tmp) / "domain.meta.json").read_bytes()
+        ).hexdigest()[:16]
     return {
+        "workers": workers,
+        "output_sha256": digest,
         "time_s": round(time.perf_counter() - t0, 2),
         "predicates": len(res.root.domain.predicates),
         "operators": len(res.root.domain.operators),
@@ -192,8 +200,15 @@ def run_naive(n: int, cap_s: float) -> dict[str, object]:
 
 
 def _child(kind: str, n: int, cap: float) -> dict[str, object]:
-    out = run_ours(n) if kind == "ours" else run_naive(n, cap)
+    if kind.startswith("ours"):
+        out = run_ours(n, int(kind.split(":")[1]) if ":" in kind else 1)
+    else:
+        out = run_naive(n, cap)
     out["peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)
+    # largest single worker process (spawned workers are children of this one)
+    out["peak_rss_worker_mb"] = round(
+        resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024, 1
+    )
     return out
 
 
@@ -207,6 +222,10 @@ def main() -> int:
         default=120.0,
         help="seconds before the naive run stops and is extrapolated",
     )
+    ap.add_argument(
+        "--workers", type=int, nargs="+", default=[1, 2], help="worker counts of ours to compare"
+    )
+    ap.add_argument("--no-naive", action="store_true", help="only ours")
     ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -214,7 +233,8 @@ def main() -> int:
         return 0
     for n in args.sizes:
         results = {}
-        for kind in ("ours", "naive"):
+        kinds = [f"ours:{w}" for w in args.workers] + ([] if args.no_naive else ["naive"])
+        for kind in kinds:
             p = subprocess.run(
                 [sys.executable, __file__, "--child", kind, str(n), str(args.naive_cap)],
                 capture_output=True,
@@ -224,15 +244,23 @@ def main() -> int:
                 print(p.stderr)
                 return 1
             results[kind] = json.loads(p.stdout.strip().splitlines()[-1])
-        ours, naive = results["ours"], results["naive"]
-        print(f"n={n}: ours {json.dumps(ours)}")
-        print(f"n={n}: naive {json.dumps(naive)}")
-        print(
-            f"n={n}: time naive/ours = {float(naive['time_s']) / float(ours['time_s']):.1f}x"
-            f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
-            f"peak RSS naive/ours = "
-            f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x"
-        )
+            print(f"n={n}: {kind} {json.dumps(results[kind])}", flush=True)
+        ours = results[f"ours:{args.workers[0]}"]
+        for w in args.workers[1:]:
+            other = results[f"ours:{w}"]
+            print(
+                f"n={n}: {w} workers vs {args.workers[0]}: speed-up "
+                f"{float(ours['time_s']) / float(other['time_s']):.2f}x, byte-identical output: "
+                f"{other['output_sha256'] == ours['output_sha256']}"
+            )
+        if "naive" in results:
+            naive = results["naive"]
+            print(
+                f"n={n}: time naive/ours = {float(naive['time_s']) / float(ours['time_s']):.1f}x"
+                f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
+                f"peak RSS naive/ours = "
+                f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x"
+            )
     return 0
 
 
