@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from bench_testutil import META, SUITE
 
+from unidomain.bench.evaluate import evaluate_text
 from unidomain.bench.generators import CLASSES, TASKS_PER_CLASS
 from unidomain.bench.suite import DEFAULT_SEED, generate_suite, read_suite, read_task
 from unidomain.bench.world import world_domain, world_meta
@@ -70,6 +71,13 @@ def _check_task(task_id: str, second: str) -> None:
     res = solve(task.world, task.problem, second)
     assert res.status is PlanStatus.SOLVED_OPTIMALLY, (task_id, res.reason)
     assert res.cost == task.optimal_cost, task_id
+    # the optimal plan succeeds in the evaluator, as PDDL steps and as skill calls
+    assert res.plan is not None
+    ev = evaluate_text(task, "\n".join(res.plan.lines()))
+    assert ev.success and ev.cost == task.optimal_cost, (task_id, ev.failure)
+    calls = "\n".join(s["call"] for s in ev.steps)
+    again = evaluate_text(task, calls)
+    assert again.success and [s["action"] for s in again.steps] == [s["action"] for s in ev.steps]
     if task.gold is not None:
         meta = read_domain_folder(META)
         gold = parse_problem(read_text(task.gold), str(task.gold)).model

@@ -4,7 +4,9 @@ A plan line is one of: a PDDL step `(op a b)` of a domain whose `domain.meta.jso
 skills (the task's own world by default), a skill call `verb(object[, target])`, or words read
 by the phrase parser. Each call is mapped to the reference world's operator of that skill whose
 preconditions hold (an omitted target means the table when an operator of the skill puts things
-there; any other free parameter is whatever makes the step applicable) and applied. Failure
+there; any other free parameter is whatever makes the step applicable; among several, the
+operator whose parameters have the most specific types, so a lid is put on a pot, not in it)
+and applied. Failure
 classes: parse_error, unknown_skill, unknown_object, inapplicable, goal_unmet, no_plan.
 """
 
@@ -177,7 +179,7 @@ def read_calls(
 def _groundings(sim: Simulator, meta: DomainMeta, call: SkillCall) -> list[PlanStep]:
     """Every ground step of the call's skill that fits its object and target, best first."""
     domain = sim.domain
-    out: list[tuple[tuple[int, str], PlanStep]] = []
+    out: list[tuple[tuple[int, int, str], PlanStep]] = []
     for name in sorted(domain.operators):
         info = meta.operators.get(name)
         skill = info.skill if info else None
@@ -206,8 +208,13 @@ def _groundings(sim: Simulator, meta: DomainMeta, call: SkillCall) -> list[PlanS
             domain.is_subtype(p.type, "table") for p in op.parameters if p.name == skill.target
         )
         rank = 0 if not free_target or table_target else 1
+        # the operator made for the object's kind first: put_down(lid, pot) puts the lid on
+        types = {p.name: p.type for p in op.parameters}
+        specific = -sum(
+            len(domain.supertypes(types[r])) for r in (skill.object, skill.target) if r in types
+        )
         for args in itertools.product(*choices):
-            out.append(((rank, name), PlanStep(name, tuple(args))))
+            out.append(((rank, specific, name), PlanStep(name, tuple(args))))
     out.sort(key=lambda x: x[0])
     return [step for _, step in out]
 

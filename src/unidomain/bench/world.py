@@ -7,7 +7,8 @@ the skill's object and target. The constraints of the scene are preconditions:
 - one arm: every grasp needs `(hand_free)`, every placement frees it;
 - drawers: taking from or putting into a drawer needs it open; opening and closing need a free hand;
 - stacked blocks: only a clear block can be picked up or stacked on;
-- lids: a pot with its lid on can neither be filled nor emptied;
+- lids: a pot with its lid on can neither be filled nor emptied; a lid goes on a pot or on the
+  table, never into a container;
 - bowls stand on racks and are not moved; things on a rack are taken from the rack;
 - a cloth is folded or scrunched lying on the table, wiping needs the cloth in hand,
   stirring a utensil in hand, pouring a full cup in hand;
@@ -32,8 +33,9 @@ _DOMAIN = """
   (:requirements :strips :typing)
   (:types
     graspable drawer pot bowl rack surface spot box appliance button support - object
-    block item - graspable
-    cloth utensil cup lid food tool book document - item
+    thing lid - graspable
+    block item - thing
+    cloth utensil cup food tool book document - item
     table - surface)
   (:predicates
     (hand_free) (holding ?o - graspable)
@@ -62,19 +64,19 @@ _DOMAIN = """
     :effect (and (holding ?b) (clear ?c) (not (hand_free)) (not (on_block ?b ?c))
       (not (clear ?b))))
   (:action pick_from_drawer
-    :parameters (?o - graspable ?d - drawer)
+    :parameters (?o - thing ?d - drawer)
     :precondition (and (hand_free) (in_drawer ?o ?d) (drawer_open ?d))
     :effect (and (holding ?o) (not (hand_free)) (not (in_drawer ?o ?d))))
   (:action pick_from_pot
-    :parameters (?o - graspable ?p - pot)
+    :parameters (?o - thing ?p - pot)
     :precondition (and (hand_free) (in_pot ?o ?p) (uncovered ?p))
     :effect (and (holding ?o) (not (hand_free)) (not (in_pot ?o ?p))))
   (:action pick_from_bowl
-    :parameters (?o - graspable ?b - bowl)
+    :parameters (?o - thing ?b - bowl)
     :precondition (and (hand_free) (in_bowl ?o ?b))
     :effect (and (holding ?o) (not (hand_free)) (not (in_bowl ?o ?b))))
   (:action pick_from_rack
-    :parameters (?o - graspable ?r - rack)
+    :parameters (?o - thing ?r - rack)
     :precondition (and (hand_free) (on_rack ?o ?r))
     :effect (and (holding ?o) (not (hand_free)) (not (on_rack ?o ?r))))
   (:action remove_lid
@@ -94,21 +96,29 @@ _DOMAIN = """
     :precondition (and (holding ?b) (clear ?c))
     :effect (and (on_block ?b ?c) (clear ?b) (hand_free) (not (holding ?b)) (not (clear ?c))))
   (:action put_in_drawer
-    :parameters (?o - graspable ?d - drawer)
+    :parameters (?o - thing ?d - drawer)
     :precondition (and (holding ?o) (drawer_open ?d))
     :effect (and (in_drawer ?o ?d) (hand_free) (not (holding ?o))))
   (:action put_in_pot
-    :parameters (?o - graspable ?p - pot)
+    :parameters (?o - thing ?p - pot)
     :precondition (and (holding ?o) (uncovered ?p))
     :effect (and (in_pot ?o ?p) (hand_free) (not (holding ?o))))
   (:action put_in_bowl
-    :parameters (?o - graspable ?b - bowl)
+    :parameters (?o - thing ?b - bowl)
     :precondition (and (holding ?o))
     :effect (and (in_bowl ?o ?b) (hand_free) (not (holding ?o))))
   (:action put_on_rack
-    :parameters (?o - graspable ?r - rack)
+    :parameters (?o - thing ?r - rack)
     :precondition (and (holding ?o))
     :effect (and (on_rack ?o ?r) (hand_free) (not (holding ?o))))
+  (:action pick_lid_from_table
+    :parameters (?l - lid ?t - table)
+    :precondition (and (hand_free) (on_table ?l ?t))
+    :effect (and (holding ?l) (not (hand_free)) (not (on_table ?l ?t))))
+  (:action put_lid_on_table
+    :parameters (?l - lid ?t - table)
+    :precondition (and (holding ?l))
+    :effect (and (on_table ?l ?t) (hand_free) (not (holding ?l))))
   (:action put_lid_on
     :parameters (?l - lid ?p - pot)
     :precondition (and (holding ?l) (uncovered ?p))
@@ -181,6 +191,8 @@ SKILL_OF: dict[str, tuple[str, str | None, str | None]] = {
     "pick_from_bowl": ("pick_up", "?o", "?b"),
     "pick_from_rack": ("pick_up", "?o", "?r"),
     "remove_lid": ("pick_up", "?l", "?p"),
+    "pick_lid_from_table": ("pick_up", "?l", "?t"),
+    "put_lid_on_table": ("put_down", "?l", "?t"),
     "put_on_table": ("put_down", "?o", "?t"),
     "put_block_on_table": ("put_down", "?b", "?t"),
     "stack": ("put_down", "?b", "?c"),

@@ -1,9 +1,10 @@
 (define (domain skills)
   (:requirements :strips :typing)
   (:types
-    block item - graspable
-    book cloth cup document food lid tool utensil - item
+    lid thing - graspable
+    book cloth cup document food tool utensil - item
     table - surface
+    block item - thing
     appliance bowl box button drawer graspable pot rack spot support surface)
   (:predicates
     (at ?x - box ?s - spot)
@@ -78,7 +79,7 @@
       (holding ?b)
       (not (on_table ?b ?t))))
   (:action pick_from_bowl
-    :parameters (?o - graspable ?b - bowl)
+    :parameters (?o - thing ?b - bowl)
     :precondition (and
       (hand_free)
       (in_bowl ?o ?b))
@@ -87,7 +88,7 @@
       (holding ?o)
       (not (in_bowl ?o ?b))))
   (:action pick_from_drawer
-    :parameters (?o - graspable ?d - drawer)
+    :parameters (?o - thing ?d - drawer)
     :precondition (and
       (drawer_open ?d)
       (hand_free)
@@ -97,7 +98,7 @@
       (holding ?o)
       (not (in_drawer ?o ?d))))
   (:action pick_from_pot
-    :parameters (?o - graspable ?p - pot)
+    :parameters (?o - thing ?p - pot)
     :precondition (and
       (hand_free)
       (in_pot ?o ?p)
@@ -107,7 +108,7 @@
       (holding ?o)
       (not (in_pot ?o ?p))))
   (:action pick_from_rack
-    :parameters (?o - graspable ?r - rack)
+    :parameters (?o - thing ?r - rack)
     :precondition (and
       (hand_free)
       (on_rack ?o ?r))
@@ -124,6 +125,15 @@
       (not (hand_free))
       (holding ?o)
       (not (on_table ?o ?t))))
+  (:action pick_lid_from_table
+    :parameters (?l - lid ?t - table)
+    :precondition (and
+      (hand_free)
+      (on_table ?l ?t))
+    :effect (and
+      (not (hand_free))
+      (holding ?l)
+      (not (on_table ?l ?t))))
   (:action pour_into_bowl
     :parameters (?c - cup ?b - bowl)
     :precondition (and
@@ -167,7 +177,7 @@
       (not (holding ?b))
       (on_table ?b ?t)))
   (:action put_in_bowl
-    :parameters (?o - graspable ?b - bowl)
+    :parameters (?o - thing ?b - bowl)
     :precondition (and
       (holding ?o))
     :effect (and
@@ -175,7 +185,7 @@
       (not (holding ?o))
       (in_bowl ?o ?b)))
   (:action put_in_drawer
-    :parameters (?o - graspable ?d - drawer)
+    :parameters (?o - thing ?d - drawer)
     :precondition (and
       (drawer_open ?d)
       (holding ?o))
@@ -184,7 +194,7 @@
       (not (holding ?o))
       (in_drawer ?o ?d)))
   (:action put_in_pot
-    :parameters (?o - graspable ?p - pot)
+    :parameters (?o - thing ?p - pot)
     :precondition (and
       (holding ?o)
       (uncovered ?p))
@@ -202,8 +212,16 @@
       (not (holding ?l))
       (lid_on ?l ?p)
       (not (uncovered ?p))))
+  (:action put_lid_on_table
+    :parameters (?l - lid ?t - table)
+    :precondition (and
+      (holding ?l))
+    :effect (and
+      (hand_free)
+      (not (holding ?l))
+      (on_table ?l ?t)))
   (:action put_on_rack
-    :parameters (?o - graspable ?r - rack)
+    :parameters (?o - thing ?r - rack)
     :precondition (and
       (holding ?o))
     :effect (and
