@@ -47,7 +47,7 @@ def test_optimal_plan_as_skill_calls_and_as_words(small_suite: Path) -> None:
         assert (ev.cost, ev.optimal_cost, ev.failure) == (9, 9, None)
         actions = [s["action"] for s in ev.steps]
         assert actions[0] == "(remove_lid lid pot)"
-        assert actions[1] == "(put_on_table lid table)"  # an omitted target is the table
+        assert actions[1] == "(put_lid_on_table lid table)"  # an omitted target is the table
         assert actions[3] == "(put_in_bowl corn orange_bowl)"
 
 
