@@ -327,6 +327,7 @@ def run(
                 name=name,
             )
             res = fuse_tree(atomics, Path(tmp), judge, embedder, cfg)
+            candidates = sum(n["report"].get("candidate_pairs", 0) for n in res.tree["nodes"])
         root = res.root
         row: dict[str, Any] = {
             "source": name,
@@ -341,9 +342,7 @@ def run(
             totals[f"{kind}_act"] += act
             row[f"{kind}_precision"] = round(tp / pred, 3) if pred else 1.0
             row[f"{kind}_recall"] = round(tp / act, 3) if act else 1.0
-        row["candidate_pairs"] = sum(
-            n["report"].get("candidate_pairs", 0) for n in res.tree["nodes"]
-        )
+        row["candidate_pairs"] = candidates
         same = solved = counted = 0
         if solve_problems:
             for prob in probs:

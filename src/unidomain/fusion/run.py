@@ -135,7 +135,7 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
         tree_png(result.tree, run.out / "tree.png")
     summary = {
         "mode": "tree",
-        **result.tree["summary"],
+        **result.summary,
         "nodes_computed": result.computed,
         "nodes_resumed": result.resumed,
     }

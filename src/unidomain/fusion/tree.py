@@ -105,13 +105,83 @@ class TreeNode:
 
 @dataclass
 class TreeResult:
-    """The root domain and how the run went."""
+    """The root domain and how the run went (tree.json is read back only when asked for)."""
 
     root: FusedDomain
     nodes: list[TreeNode]
     computed: int
     resumed: int
-    tree: dict[str, Any]
+    summary: dict[str, Any]
+    tree_path: Path
+
+    @property
+    def tree(self) -> dict[str, Any]:
+        """The whole tree.json (every node's record: large for big trees)."""
+        data: dict[str, Any] = json.loads(self.tree_path.read_text(encoding="utf-8"))
+        return data
+
+
+_NODES_PLACEHOLDER = "@@unidomain-tree-nodes@@"
+
+
+class _RecordSpool:
+    """Node records streamed to a file as they are made, in tree.json's own layout, with the
+    counts the summary needs; memory stays flat however many nodes the tree has."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._file = path.open("w", encoding="utf-8")
+        self.count = 0
+        self.counts: dict[str, int] = dict.fromkeys(
+            (
+                "predicate_questions",
+                "predicate_merges",
+                "operator_questions",
+                "operator_merges",
+                "certain_decisions",
+                "rejected_unions",
+                "fallback_nodes",
+            ),
+            0,
+        )
+        self.by_judge: dict[str, int] = {}
+
+    def add(self, record: dict[str, Any]) -> None:
+        """Append one record (as json.dumps(indent=2) nests it under "nodes")."""
+        text = json.dumps(record, indent=2, sort_keys=True, ensure_ascii=False)
+        self._file.write((",\n" if self.count else "") + "    " + text.replace("\n", "\n    "))
+        self.count += 1
+        rep = record["report"]
+        decisions = rep["predicate_decisions"] + rep["operator_decisions"]
+        self.counts["predicate_questions"] += len(rep["predicate_decisions"])
+        self.counts["operator_questions"] += len(rep["operator_decisions"])
+        self.counts["predicate_merges"] += rep["merged_predicates"]
+        self.counts["operator_merges"] += rep["merged_operators"]
+        self.counts["certain_decisions"] += sum(1 for d in decisions if d["certain"])
+        self.counts["rejected_unions"] += len(rep["rejected_unions"])
+        self.counts["fallback_nodes"] += record["mode"] != "full"
+        for d in decisions:
+            self.by_judge[d["judge"]] = self.by_judge.get(d["judge"], 0) + 1
+
+    def write_tree(self, target: Path, head: dict[str, Any]) -> None:
+        """Write tree.json (head with the records under "nodes") atomically, streaming."""
+        self._file.close()
+        text = json.dumps(
+            {**head, "nodes": _NODES_PLACEHOLDER}, indent=2, sort_keys=True, ensure_ascii=False
+        )
+        before, after = text.split(f'"{_NODES_PLACEHOLDER}"')
+        tmp = target.with_name(f".{target.name}.tmp")
+        with tmp.open("w", encoding="utf-8") as out, self.path.open(encoding="utf-8") as spool:
+            out.write(before)
+            if self.count:
+                out.write("[\n")
+                shutil.copyfileobj(spool, out)
+                out.write("\n  ]")
+            else:
+                out.write("[]")
+            out.write(after + "\n")
+        tmp.replace(target)
+        self.path.unlink()
 
 
 def _hash(*parts: str) -> str:
@@ -354,7 +424,7 @@ def fuse_tree(
         )
     )
     fused: dict[str, FusedDomain] = {}
-    records: list[dict[str, Any]] = []
+    spool = _RecordSpool(out_dir / f".{TREE_FILE}.records")
     computed = resumed = 0
     wanted_folders: set[str] = set()
     for node in levels[0]:
@@ -386,7 +456,10 @@ def fuse_tree(
                     _save_node(folder, fd, record)
                     computed += 1
                 fused[node.id] = fd
-                records.append(record)
+                for child in (node.left, node.right):  # children are needed no more
+                    fused.pop(child, None)
+                    plans.pop(child, None)
+                spool.add(record)
                 if on_node is not None:
                     on_node(node, loaded is not None)
     finally:
@@ -399,10 +472,17 @@ def fuse_tree(
     root = FusedDomain(final, root.meta, root.leaves, root.renames, root.used_sources)
     atomic_write_text(out_dir / "domain.pddl", write_domain(final))
     write_meta(out_dir / META_FILENAME, root.meta)
-    tree = _tree_json(levels, records, config, atomics, root, smoke, excluded)
-    atomic_write_json(out_dir / TREE_FILE, tree)
+    head = _tree_json(levels, spool, config, atomics, root, smoke, excluded)
+    spool.write_tree(out_dir / TREE_FILE, head)
     all_nodes = [n for level in levels for n in level]
-    return TreeResult(root, list({n.id: n for n in all_nodes}.values()), computed, resumed, tree)
+    return TreeResult(
+        root,
+        list({n.id: n for n in all_nodes}.values()),
+        computed,
+        resumed,
+        head["summary"],
+        out_dir / TREE_FILE,
+    )
 
 
 def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
@@ -450,36 +530,29 @@ def _submit(
 
 def _tree_json(
     levels: list[list[TreeNode]],
-    records: list[dict[str, Any]],
+    spool: _RecordSpool,
     config: TreeConfig,
     atomics: list[AtomicDomain],
     root: FusedDomain,
     smoke: bool,
     excluded: list[dict[str, Any]],
 ) -> dict[str, Any]:
-    judged_p = [d for r in records for d in r["report"]["predicate_decisions"]]
-    judged_o = [d for r in records for d in r["report"]["operator_decisions"]]
-
-    def by_judge(ds: list[dict[str, Any]]) -> dict[str, int]:
-        out: dict[str, int] = {}
-        for d in ds:
-            out[d["judge"]] = out.get(d["judge"], 0) + 1
-        return dict(sorted(out.items()))
-
+    """tree.json without its "nodes" (the spool holds those)."""
+    c = spool.counts
     summary = {
         "atomic_domains": len(atomics),
         "input_predicates": sum(len(a.domain.predicates) for a in atomics),
         "input_operators": sum(len(a.domain.operators) for a in atomics),
         "predicates": len(root.domain.predicates),
         "operators": len(root.domain.operators),
-        "predicate_questions": len(judged_p),
-        "predicate_merges": sum(r["report"]["merged_predicates"] for r in records),
-        "operator_questions": len(judged_o),
-        "operator_merges": sum(r["report"]["merged_operators"] for r in records),
-        "certain_decisions": sum(1 for d in judged_p + judged_o if d["certain"]),
-        "decisions_by_judge": by_judge(judged_p + judged_o),
-        "rejected_unions": sum(len(r["report"]["rejected_unions"]) for r in records),
-        "fallback_nodes": sum(1 for r in records if r["mode"] != "full"),
+        "predicate_questions": c["predicate_questions"],
+        "predicate_merges": c["predicate_merges"],
+        "operator_questions": c["operator_questions"],
+        "operator_merges": c["operator_merges"],
+        "certain_decisions": c["certain_decisions"],
+        "decisions_by_judge": dict(sorted(spool.by_judge.items())),
+        "rejected_unions": c["rejected_unions"],
+        "fallback_nodes": c["fallback_nodes"],
         "smoke_test": smoke,
         "tests_excluded": excluded,
     }
@@ -493,7 +566,6 @@ def _tree_json(
         },
         "leaves": leaves,
         "levels": [[n.id for n in level] for level in levels],
-        "nodes": records,
         "root": levels[-1][0].id,
         "summary": summary,
     }
