@@ -128,3 +128,50 @@ def test_unidomain_with_llm_grounding(
     assert result.grounding is not None and result.grounding.exact
     assert report.grounding_accuracy["Desktop"] == {"N": 1, "exact": 1.0, "equivalent": 1.0}
     assert [r.prompt_id for r in server.chat_requests] == ["desktop_01/pass1", "desktop_01/pass2"]
+
+
+def test_react_observations_from_the_reference_world(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    server.add(
+        "Thought: the pen is in the drawer.\nAction: pick_up(pen, green_drawer)",
+        "Thought: it is closed, open it.\nAction: open(green_drawer)",
+        "Action: take the pen out of the green drawer",
+        "Action: teleport(pen)",
+        "Thought: now onto the desk.\nAction: put_down(pen, desk)",
+        "Action: done",
+        stage="baselines.react",
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="react",
+            settings=MethodSettings(client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.evaluation.success and result.evaluation.cost == 3
+    assert result.llm_calls == 6
+    seen = server.chat_requests
+    assert [r.prompt_id for r in seen] == [f"desktop_01/react/{i:02d}" for i in range(6)]
+    assert "pick_up(pen, green_drawer) failed" in seen[1].text
+    assert "(drawer_open green_drawer)" in seen[1].text
+    assert "open(green_drawer) done" in seen[2].text
+    assert "could not read the action" in seen[4].text
+
+
+def test_react_budget_is_twice_the_optimum(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    server.add("Action: fold(towel)", stage="baselines.react", repeat_last=True)
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="react",
+            settings=MethodSettings(client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.llm_calls == 2 * 3  # c* = 3
+    assert result.evaluation.failure is not None
+    assert result.evaluation.failure.cls == "no_plan"

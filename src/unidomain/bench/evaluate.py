@@ -292,6 +292,28 @@ def evaluate_calls(task: Task, calls: list[SkillCall]) -> Evaluation:
     return result
 
 
+class WorldSession:
+    """A task's reference world stepped one skill call at a time (ReAct's observations)."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.sim = Simulator(task.world, task.problem)
+
+    def try_call(self, call: SkillCall) -> tuple[PlanStep | None, str]:
+        """Apply the call if some operator of its skill applies: (the step, "") or (None, why)."""
+        missing = _unknown(call, self.sim.objects)
+        if missing is not None:
+            return None, f"there is no '{missing}' in the scene"
+        step, why = map_call(self.sim, self.task.world_meta, call)
+        if step is not None:
+            self.sim.apply(step)
+        return step, why
+
+    def goal_reached(self) -> bool:
+        """Whether the task's goal holds now."""
+        return not self.sim.unmet_goals()
+
+
 def evaluate_text(task: Task, text: str, plan_domain: DomainFolder | None = None) -> Evaluation:
     """Read a plan text (PDDL, skill calls or words) and evaluate it in the task."""
     domain = plan_domain

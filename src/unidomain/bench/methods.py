@@ -11,7 +11,7 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from unidomain.bench.baselines import CodeAsPolicies, VlmCot
+from unidomain.bench.baselines import CodeAsPolicies, ReAct, VlmCot
 from unidomain.bench.protocol import (
     DEFAULT_META_DIR,
     GROUNDINGS,
@@ -96,6 +96,7 @@ METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "unidomain": UnidomainMethod,
     "vlm-cot": VlmCot,
     "code-as-policies": CodeAsPolicies,
+    "react": ReAct,
 }
 """Methods by name: the `eval --method` choices and help come from here."""
 

@@ -1,9 +1,11 @@
-"""LLM-only baselines with our own prompts: VLM-CoT and Code-as-Policies.
+"""LLM-only baselines with our own prompts: VLM-CoT, Code-as-Policies and ReAct.
 
 Each reads the same instruction, scene image and words, and skill list (prompt
 `bench_system`). VLM-CoT reasons step by step and writes skill calls after `PLAN:`;
 Code-as-Policies writes a Python program that the sandboxed `ast` interpreter runs (never
-exec or eval) to collect its skill calls. One model call per task, cached like every call.
+exec or eval) to collect its skill calls; ReAct alternates thought and action, each action
+tried in the reference world and its outcome sent back as the observation, for at most twice
+the optimal number of turns. Every call is cached like any other.
 """
 
 from __future__ import annotations
@@ -12,14 +14,18 @@ import re
 from typing import Any
 
 from unidomain.bench.baselines.interpreter import SandboxError, run_policy
+from unidomain.bench.evaluate import PlanReadError, WorldSession, read_calls
 from unidomain.bench.protocol import MethodPlan, MethodSettings
 from unidomain.bench.suite import Task
 from unidomain.errors import InputError
-from unidomain.llm.messages import Message, image_from_file, system, user
+from unidomain.llm.messages import Message, assistant, image_from_file, system, user
 from unidomain.prompts import load_prompt
 
 STAGE_PREFIX = "baselines"
 _PLAN_MARK = re.compile(r"^\s*[#*]*\s*plan\s*[:：]\s*[*]*\s*(.*)$", re.IGNORECASE | re.MULTILINE)
+_ACTION = re.compile(r"^\s*[*]*action[*]*\s*[:：]\s*(.+?)\s*$", re.IGNORECASE | re.MULTILINE)
+_DONE = re.compile(r"^(?:done|finish(?:ed)?|stop|complete)\W*$", re.IGNORECASE)
+REACT_BUDGET_FACTOR = 2  # turns allowed: this many times the task's optimal plan length
 _FENCE = re.compile(r"```[a-zA-Z0-9_-]*\s*\n(.*?)```", re.DOTALL)
 
 
@@ -99,4 +105,57 @@ class CodeAsPolicies(_LLMBaseline):
         return MethodPlan("\n".join(lines) + "\n", None, "", latency, 1)
 
 
-__all__ = ["CodeAsPolicies", "SandboxError", "VlmCot", "plan_section", "python_code", "run_policy"]
+class ReAct(_LLMBaseline):
+    """ReAct: thought, action, observation from the reference world; budget 2x the optimum."""
+
+    name = "react"
+    prompt = "bench_react"
+
+    def plan(self, task: Task) -> MethodPlan:
+        """Turns until the model says done or the budget ends; the executed calls are the plan."""
+        session = WorldSession(task)
+        messages = task_messages(task, self.prompt)
+        executed: list[str] = []
+        latency, calls = 0.0, 0
+        for turn in range(max(1, REACT_BUDGET_FACTOR * task.optimal_cost)):
+            resp = self.client.complete(
+                messages, stage=f"{STAGE_PREFIX}.react", prompt_id=f"{task.id}/react/{turn:02d}"
+            )
+            calls += 1
+            latency += float(resp.latency_s)
+            actions = _ACTION.findall(resp.text)
+            if actions and _DONE.match(actions[-1].strip("` ")):
+                break
+            observation = self._act(session, task, actions[-1] if actions else None, executed)
+            messages = [*messages, assistant(resp.text), user(observation)]
+        if not executed:
+            return MethodPlan(None, None, "no action was executed", latency, calls)
+        return MethodPlan("\n".join(executed) + "\n", None, "", latency, calls)
+
+    @staticmethod
+    def _act(session: WorldSession, task: Task, action: str | None, executed: list[str]) -> str:
+        if action is None:
+            return 'Observation: no "Action:" line found; write one skill call after "Action:".'
+        try:
+            found = read_calls(action.strip("` "), dict(task.problem.objects))
+        except PlanReadError as exc:
+            return f"Observation: could not read the action ({exc.failure.reason})."
+        if not found:
+            return "Observation: the action is empty."
+        call = found[0]
+        step, why = session.try_call(call)
+        if step is None:
+            return f"Observation: {call} failed: {why}."
+        executed.append(str(call))
+        return f"Observation: {call} done."
+
+
+__all__ = [
+    "CodeAsPolicies",
+    "ReAct",
+    "SandboxError",
+    "VlmCot",
+    "plan_section",
+    "python_code",
+    "run_policy",
+]
