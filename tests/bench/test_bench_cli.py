@@ -181,3 +181,35 @@ def test_eval_usage_errors(argv: list[str], capsys: pytest.CaptureFixture[str]) 
 def test_help_lists_exit_codes(command: str, capsys: pytest.CaptureFixture[str]) -> None:
     code, out = _run([command, "--help"], capsys)
     assert code == 0 and "Exit codes" in out
+
+
+def test_report_compares_results_folders(
+    small_suite: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plans = tmp_path / "plans"
+    plans.mkdir()
+    (plans / "kitchen_01.plan").write_text(CORN_WORDS)
+    (plans / "desktop_01.plan").write_text(PEN_EXTRA_STEP)
+    for name in ("a", "b"):
+        argv = [
+            "eval",
+            "--suite",
+            str(small_suite),
+            "--plans",
+            str(plans),
+            "-o",
+            str(tmp_path / name),
+        ]
+        assert _run([*argv, "--json"], capsys)[0] == 0
+    png = tmp_path / "bars.png"
+    code, out = _run(
+        ["report", str(tmp_path / "a"), str(tmp_path / "b"), "--png", str(png)], capsys
+    )
+    assert code == 0
+    rows = [line for line in out.splitlines() if line.startswith("| plans:")]
+    assert len(rows) == 4  # two in the metrics table, two in the usage table
+    # SR, SPL, OR2, OR1, OR0: BlockWorld none, Desktop one of two (4 for c* 3), then Kitchen
+    assert "| 0.00 | 0.00 | 0.00 | 0.00 | 0.00 | 0.50 | 0.38 | 0.50 | 0.50 | 0.00 |" in rows[0]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code, _ = _run(["report", str(tmp_path / "nothing")], capsys)
+    assert code == 2

@@ -129,7 +129,27 @@ def eval_suite(
             typer.echo(f"results: {out}")
 
 
+def report(
+    results: list[Path] = typer.Argument(..., help="Results folders of `eval -o` runs."),
+    png: Path | None = typer.Option(None, "--png", help="Also draw bar charts to this PNG."),
+    json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> None:
+    """Compare results folders: SR, SPL and OR at K = 2, 1, 0 per method and class.
+
+    Exit codes: 0 compared, 2 a folder without a readable results.json.
+    """
+    from unidomain.bench.report import compare_results
+    from unidomain.console import print_json
+
+    comparison = compare_results(results, png)
+    if json_out:
+        print_json(comparison.to_json())
+    else:
+        typer.echo(comparison.markdown())
+
+
 def register(app: typer.Typer) -> None:
-    """Add `evaluate` and `eval` to the CLI."""
+    """Add `evaluate`, `eval` and `report` to the CLI."""
     app.command("evaluate")(evaluate)
     app.command("eval")(eval_suite)
+    app.command("report")(report)
