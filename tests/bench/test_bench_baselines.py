@@ -175,3 +175,21 @@ def test_react_budget_is_twice_the_optimum(
     assert result.llm_calls == 2 * 3  # c* = 3
     assert result.evaluation.failure is not None
     assert result.evaluation.failure.cls == "no_plan"
+
+
+def test_ablations_are_methods(small_suite: Path) -> None:
+    from unidomain.bench.methods import METHODS, NoFiltering
+
+    assert {"unidomain-no-grouping", "unidomain-no-filtering", "unidomain-single-pass"} <= set(
+        METHODS
+    )
+    assert NoFiltering(MethodSettings(meta_dir=META)).plan_config().filtering is False
+    report = run_eval(
+        small_suite,
+        method="unidomain-no-filtering",
+        settings=MethodSettings(meta_dir=META),
+        only=["desktop_01"],
+    )
+    (result,) = report.tasks
+    assert result.evaluation.success and result.evaluation.cost == 3
+    assert report.label == "unidomain-no-filtering (oracle grounding)"

@@ -7,9 +7,11 @@ thinking time and LLM calls. Adding a method means one class and one line in `ME
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from unidomain.bench.baselines import CodeAsPolicies, ReAct, VlmCot
 from unidomain.bench.protocol import (
@@ -54,6 +56,14 @@ class UnidomainMethod:
             raise InputError("LLM grounding needs a configured model (see `unidomain llm ask`)")
         self.folder = read_domain_folder(settings.meta_dir)
 
+    ablation: dict[str, Any] = {}  # noqa: RUF012 (class constant) PlanConfig fields switched off
+
+    def plan_config(self) -> Any:
+        """The online planning settings of this variant."""
+        from unidomain.online.pipeline import PlanConfig
+
+        return dataclasses.replace(PlanConfig(), **self.ablation)
+
     def plan(self, task: Task) -> MethodPlan:
         """Plan the task on the meta-domain; the plan's PDDL steps refer to it."""
         from unidomain.online.pipeline import TaskInput, plan_task
@@ -70,11 +80,13 @@ class UnidomainMethod:
             self.settings.meta_dir, task.instruction, task.image, scene, gold, task.id
         )
         if gold is not None:
-            result = plan_task(inputs)
+            result = plan_task(inputs, self.plan_config())
             problem = None
         else:
             with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as run_dir:
-                result = plan_task(inputs, client=self.settings.client, out_dir=Path(run_dir))
+                result = plan_task(
+                    inputs, self.plan_config(), client=self.settings.client, out_dir=Path(run_dir)
+                )
                 problem = _read_problem(Path(run_dir) / "problem.pddl")
         time_s, calls = result.thinking_time_s, result.llm_calls
         if not result.status.solved:
@@ -92,8 +104,32 @@ def _read_problem(path: Path) -> Problem | None:
     return res.model if isinstance(res.model, Problem) else None
 
 
+class NoGrouping(UnidomainMethod):
+    """Ablation: predicates not grouped in the grounding prompts."""
+
+    name = "unidomain-no-grouping"
+    ablation = {"grouping": False}  # noqa: RUF012
+
+
+class NoFiltering(UnidomainMethod):
+    """Ablation: the planner gets every operator of the meta-domain."""
+
+    name = "unidomain-no-filtering"
+    ablation = {"filtering": False}  # noqa: RUF012
+
+
+class SinglePass(UnidomainMethod):
+    """Ablation: no second grounding pass against the compact domain."""
+
+    name = "unidomain-single-pass"
+    ablation = {"two_pass": False}  # noqa: RUF012
+
+
 METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "unidomain": UnidomainMethod,
+    "unidomain-no-grouping": NoGrouping,
+    "unidomain-no-filtering": NoFiltering,
+    "unidomain-single-pass": SinglePass,
     "vlm-cot": VlmCot,
     "code-as-policies": CodeAsPolicies,
     "react": ReAct,
