@@ -15,6 +15,22 @@ LLM_HELP = (
 )
 CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
 
+# Options that `plan` and `plan-batch` share (typer reads them afresh for each command).
+_NO_GROUPING = typer.Option(
+    False, "--no-grouping", help="Ablation: predicates not grouped in the prompts."
+)
+_NO_FILTERING = typer.Option(False, "--no-filtering", help="Ablation: keep every operator.")
+_SINGLE_PASS = typer.Option(False, "--single-pass", help="Ablation: no second grounding pass.")
+_MAX_REPAIRS = typer.Option(_DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task.")
+_SEARCH = typer.Option(
+    _DEFAULTS.planner, "--search", help=f"Planner search, one of: {', '.join(planner_searches())}."
+)
+_TIME_LIMIT = typer.Option(
+    _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
+)
+_LLM = typer.Option(None, "--llm", metavar="SPEC", help=LLM_HELP)
+_CONFIG = typer.Option(None, "--config", metavar="FILE", help=CONFIG_HELP)
+
 
 def _config(
     no_grouping: bool,
@@ -84,28 +100,14 @@ def plan(
         False, "--json", help="Print one JSON object (status, plan, cost, skills, ...)."
     ),
     task_id: str = typer.Option("task", "--id", help="Task id: the prefix of every prompt id."),
-    no_grouping: bool = typer.Option(
-        False, "--no-grouping", help="Ablation: predicates not grouped in the prompts."
-    ),
-    no_filtering: bool = typer.Option(
-        False, "--no-filtering", help="Ablation: keep every operator."
-    ),
-    single_pass: bool = typer.Option(
-        False, "--single-pass", help="Ablation: no second grounding pass."
-    ),
-    max_repairs: int = typer.Option(
-        _DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task."
-    ),
-    search: str = typer.Option(
-        _DEFAULTS.planner,
-        "--search",
-        help=f"Planner search, one of: {', '.join(planner_searches())}.",
-    ),
-    time_limit: float = typer.Option(
-        _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
-    ),
-    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    no_grouping: bool = _NO_GROUPING,
+    no_filtering: bool = _NO_FILTERING,
+    single_pass: bool = _SINGLE_PASS,
+    max_repairs: int = _MAX_REPAIRS,
+    search: str = _SEARCH,
+    time_limit: float = _TIME_LIMIT,
+    llm: str | None = _LLM,
+    config_file: Path | None = _CONFIG,
 ) -> None:
     """Plan a task on a meta-domain: grounding (LLM, or --problem), filtering, optimal plan, skills.
 
@@ -145,28 +147,14 @@ def plan_batch(
         False, "--oracle", help="Oracle grounding: each task's gold problem, no model call."
     ),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON list, a record per task."),
-    no_grouping: bool = typer.Option(
-        False, "--no-grouping", help="Ablation: predicates not grouped."
-    ),
-    no_filtering: bool = typer.Option(
-        False, "--no-filtering", help="Ablation: keep every operator."
-    ),
-    single_pass: bool = typer.Option(
-        False, "--single-pass", help="Ablation: no second grounding pass."
-    ),
-    max_repairs: int = typer.Option(
-        _DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task."
-    ),
-    search: str = typer.Option(
-        _DEFAULTS.planner,
-        "--search",
-        help=f"Planner search, one of: {', '.join(planner_searches())}.",
-    ),
-    time_limit: float = typer.Option(
-        _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
-    ),
-    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    no_grouping: bool = _NO_GROUPING,
+    no_filtering: bool = _NO_FILTERING,
+    single_pass: bool = _SINGLE_PASS,
+    max_repairs: int = _MAX_REPAIRS,
+    search: str = _SEARCH,
+    time_limit: float = _TIME_LIMIT,
+    llm: str | None = _LLM,
+    config_file: Path | None = _CONFIG,
 ) -> None:
     """Plan every task of a manifest; rerunning skips the tasks already finished (status.jsonl).
 
