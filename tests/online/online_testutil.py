@@ -20,19 +20,14 @@ SHARED = (REPO / ".." / "shared" / "data").resolve()
 VILAIN_BW = SHARED / "vilain-prodg" / "data" / "blocksworld"
 
 
-def vilain_blocks_folder(tmp: Path) -> Path:
-    """A user's meta-domain folder: ViLaIn's blocksworld domain with a domain.meta.json we write."""
-    if not (VILAIN_BW / "domain.pddl").is_file():
-        pytest.skip(f"ViLaIn data not found at {VILAIN_BW}")
-    domain = read_domain(VILAIN_BW / "domain.pddl")
-    meta = DomainMeta(
+def _blocks_meta(*more_states: str) -> DomainMeta:
+    """Groups and skills of the 4-operator blocks domain (pick-up, put-down, stack, unstack)."""
+    states = ("clear", "handempty", "holding", *more_states)
+    return DomainMeta(
         predicates={
             "on": PredicateInfo("spatial"),
             "ontable": PredicateInfo("spatial"),
-            "clear": PredicateInfo("state"),
-            "handempty": PredicateInfo("state"),
-            "handfull": PredicateInfo("state"),
-            "holding": PredicateInfo("state"),
+            **{name: PredicateInfo("state") for name in states},
         },
         operators={
             "pick-up": OperatorInfo(Skill("pick_up", "?x")),
@@ -41,7 +36,15 @@ def vilain_blocks_folder(tmp: Path) -> Path:
             "unstack": OperatorInfo(Skill("pick_up", "?x", "?y")),
         },
     )
-    return write_domain_folder(tmp / "blocks-meta", domain, meta)
+
+
+def vilain_blocks_folder(tmp: Path) -> Path:
+    """A user's meta-domain folder: ViLaIn's blocksworld domain with a domain.meta.json we write."""
+    if not (VILAIN_BW / "domain.pddl").is_file():
+        pytest.skip(f"ViLaIn data not found at {VILAIN_BW}")
+    return write_domain_folder(
+        tmp / "blocks-meta", read_domain(VILAIN_BW / "domain.pddl"), _blocks_meta("handfull")
+    )
 
 
 @cache
@@ -179,19 +182,4 @@ def ipc_blocks_folder(tmp: Path) -> Path:
     """The IPC 4-operator blocks domain as a user's meta-domain folder (metadata written here)."""
     if not IPC_BLOCKS.is_file():
         pytest.skip(f"{IPC_BLOCKS} not found")
-    meta = DomainMeta(
-        predicates={
-            "on": PredicateInfo("spatial"),
-            "ontable": PredicateInfo("spatial"),
-            "clear": PredicateInfo("state"),
-            "handempty": PredicateInfo("state"),
-            "holding": PredicateInfo("state"),
-        },
-        operators={
-            "pick-up": OperatorInfo(Skill("pick_up", "?x")),
-            "put-down": OperatorInfo(Skill("put_down", "?x")),
-            "stack": OperatorInfo(Skill("put_down", "?x", "?y")),
-            "unstack": OperatorInfo(Skill("pick_up", "?x", "?y")),
-        },
-    )
-    return write_domain_folder(tmp / "ipc-blocks", read_domain(IPC_BLOCKS), meta)
+    return write_domain_folder(tmp / "ipc-blocks", read_domain(IPC_BLOCKS), _blocks_meta())
