@@ -6,7 +6,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from bench_testutil import CORN_OPTIMAL, META, build_small_suite
+from bench_testutil import CORN_OPTIMAL, META
 
 from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
@@ -14,13 +14,6 @@ from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_s
 
 CORN = "Move the corn"
 PEN = "Take the pen out"
-
-
-@pytest.fixture(scope="module")
-def small_suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("suite")
-    build_small_suite(root)
-    return root
 
 
 @pytest.fixture

@@ -14,7 +14,6 @@ from bench_testutil import (
     PEN_EXTRA_STEP,
     SUITE,
     WIPE_UNMET,
-    build_small_suite,
 )
 
 from unidomain.cli import main
@@ -25,13 +24,6 @@ def _run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]
         main(argv)
     out = capsys.readouterr()
     return int(exc.value.code or 0), out.out
-
-
-@pytest.fixture(scope="module")
-def small_suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("suite")
-    build_small_suite(root)
-    return root
 
 
 def test_evaluate_json_success_and_failure(

@@ -13,26 +13,11 @@ from bench_testutil import (
     PARSE_ERROR,
     PEN_EXTRA_STEP,
     WIPE_UNMET,
-    build_small_suite,
 )
 
 from unidomain.bench.evaluate import evaluate_text
 from unidomain.bench.metrics import Outcome, aggregate, by_class
 from unidomain.bench.suite import read_suite, read_task
-
-
-@pytest.fixture(scope="module")
-def small_suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("suite")
-    costs = build_small_suite(root)
-    assert costs == {
-        "kitchen_01": 9,
-        "kitchen_02": 9,
-        "blocks_01": 4,
-        "desktop_01": 3,
-        "desktop_02": 2,
-    }
-    return root
 
 
 def _task(root: Path, cls: str, task_id: str):  # type: ignore[no-untyped-def]
