@@ -435,8 +435,14 @@ def fuse_tree(
     try:
         for level in levels[1:]:
             todo = [n for n in level if n.id not in fused]  # others carried up from below
-            jobs = _submit(pool, todo, nodes_dir, fused, judge, embedder, config, tests, plans)
-            for node in todo:
+            jobs: dict[str, Future[_JobResult]] = {}
+            for k, node in enumerate(todo):
+                if pool is not None and k % (JOBS_PER_WORKER * workers) == 0:
+                    # a window of jobs at a time: finished results wait in memory
+                    window = todo[k : k + JOBS_PER_WORKER * workers]
+                    jobs = _submit(
+                        pool, window, nodes_dir, fused, judge, embedder, config, tests, plans
+                    )
                 assert node.left is not None and node.right is not None
                 folder = nodes_dir / node.folder_name
                 wanted_folders.add(node.folder_name)
@@ -493,6 +499,10 @@ def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
                 shutil.rmtree(stale)
 
 
+_JobResult = tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]
+JOBS_PER_WORKER = 8  # jobs submitted per worker at a time
+
+
 def _pool(workers: int) -> ProcessPoolExecutor | None:
     """Worker processes (spawned: no state inherited from threads of the main process)."""
     if workers <= 1:
@@ -510,9 +520,9 @@ def _submit(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
-) -> dict[str, Future[tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]]]:
-    """Start the level's nodes that are not on disk yet in the pool (none without a pool)."""
-    jobs: dict[str, Future[tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]]] = {}
+) -> dict[str, Future[_JobResult]]:
+    """Start these nodes of a level that are not on disk yet in the pool."""
+    jobs: dict[str, Future[_JobResult]] = {}
     if pool is None or len(todo) < 2:
         return jobs
     for node in todo:
