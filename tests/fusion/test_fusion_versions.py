@@ -53,3 +53,14 @@ def test_two_workers_write_the_same_bytes(tmp_path: Path) -> None:
     assert files
     for rel in files:
         assert (tmp_path / "one" / rel).read_bytes() == (tmp_path / "two" / rel).read_bytes()
+
+
+def test_workers_setting_is_checked_before_any_work(tmp_path: Path) -> None:
+    from unidomain.errors import InputError
+    from unidomain.fusion.run import FuseConfig, run_fusion
+
+    with pytest.raises(InputError, match="--workers 0"):
+        run_fusion([tmp_path], tmp_path / "o", FuseConfig(workers=0))
+    with pytest.raises(InputError, match="needs --judge structural"):
+        run_fusion([tmp_path], tmp_path / "o", FuseConfig(workers=2, judge="llm"))
+    assert not (tmp_path / "o").exists()
