@@ -1,17 +1,20 @@
-"""Labelled fusion benchmark from real, externally written domains in ../shared/data.
+"""Fusion quality on two labelled sets: the shipped data/atomic and a generated held-out set.
 
-Each domain is split into atomic domains (atomic domain k holds operators k and k+1, so every
-operator is seen twice); every atomic domain renames its predicates, operators and variables
-in its own style (synonyms, snake/kebab/run-together spellings, is_/has_ prefixes). Fusing
-them back, we know which original node every renamed node came from, so merge precision and
-recall are exact (pairwise over original nodes). The original problems, translated into the
-fused vocabulary, must still solve with the same optimal cost.
+1. Shipped: data/atomic fused as `unidomain fuse` does, scored against the hand-checked truth
+   in benchmarks/fusion_quality_shipped_truth.json (which original nodes are one concept).
+2. Held-out: `unidomain.fusion.quality.generate_heldout` atomizes 12 IPC and household
+   domains that data/atomic does not use into per-demonstration atomic domains (renamed with
+   a synonym list committed before any result, arguments permuted, operators split among
+   demonstrations and duplicated across them) and writes the truth; each source is fused on
+   its own. Sources are split by a fixed rule (sorted ids, even positions "tune", odd
+   positions "holdout"): only the tune half may guide changes to the judge.
 
-With --llm, the LLM judge runs against the fake OpenAI-compatible server, whose scripted
-answers follow the ground truth, and we count its calls: structural-first cascade against one
-call per candidate pair (the official approach).
+Precision and recall are pairwise over original nodes, per source and per half; argument
+order errors count merged copies of one predicate whose arguments were lined up differently.
+The generator's seed is printed with the results. --legacy also runs the first labelled set
+(external domains split two operators at a time; --llm counts LLM judge calls there).
 
-    python benchmarks/fusion_quality.py [--llm] [--problems N]
+    python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
 """
 
 from __future__ import annotations
