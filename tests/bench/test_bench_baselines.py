@@ -186,3 +186,55 @@ def test_ablations_are_methods(small_suite: Path) -> None:
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3
     assert report.label == "unidomain-no-filtering (oracle grounding)"
+
+
+VLM_PDDL_ANSWER = """Here is my model.
+```pddl
+(define (domain desk)
+  (:requirements :strips :typing)
+  (:types thing drawer)
+  (:predicates (in ?o - thing ?d - drawer) (shut ?d - drawer) (opened ?d - drawer)
+               (free) (held ?o - thing) (on_desk ?o - thing))
+  (:action open
+    :parameters (?d - drawer)
+    :precondition (and (shut ?d) (free))
+    :effect (and (opened ?d) (not (shut ?d))))
+  (:action pick_up_from_drawer
+    :parameters (?o - thing ?d - drawer)
+    :precondition (and (in ?o ?d) (opened ?d) (free))
+    :effect (and (held ?o) (not (in ?o ?d)) (not (free))))
+  (:action put_down
+    :parameters (?o - thing)
+    :precondition (held ?o)
+    :effect (and (on_desk ?o) (free) (not (held ?o)))))
+```
+```pddl
+(define (problem pen) (:domain desk)
+  (:objects pen - thing green_drawer - drawer)
+  (:init (in pen green_drawer) (shut green_drawer) (free))
+  (:goal (on_desk pen)))
+```"""
+
+
+def test_vlm_pddl(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -> None:
+    from unidomain.bench.baselines import skill_of_action
+    from unidomain.domains import Skill
+
+    assert skill_of_action("pick_up_from_drawer", ("?o", "?d")) == Skill("pick_up", "?o", "?d")
+    assert skill_of_action("turn_on_lamp", ("?l",)) == Skill("turn_on", "?l", None)
+    assert skill_of_action("teleport", ("?x",)) is None
+    server.add(VLM_PDDL_ANSWER, stage="baselines.vlm_pddl", match=PEN)
+    server.add("I cannot write PDDL for this.", stage="baselines.vlm_pddl", match=CORN)
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="vlm-pddl",
+            settings=MethodSettings(client=client),
+            only=["desktop_01", "kitchen_01"],
+        )
+    results = {t.evaluation.task_id: t.evaluation for t in report.tasks}
+    pen = results["desktop_01"]
+    assert pen.success and pen.cost == 3
+    assert [s["action"] for s in pen.steps][-1] == "(put_on_table pen desk)"
+    corn = results["kitchen_01"].failure
+    assert corn is not None and corn.cls == "parse_error"

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from unidomain.bench.baselines import CodeAsPolicies, ReAct, VlmCot
+from unidomain.bench.baselines import CodeAsPolicies, ReAct, VlmCot, VlmPddl
 from unidomain.bench.protocol import (
     DEFAULT_META_DIR,
     GROUNDINGS,
@@ -133,6 +133,7 @@ METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "vlm-cot": VlmCot,
     "code-as-policies": CodeAsPolicies,
     "react": ReAct,
+    "vlm-pddl": VlmPddl,
 }
 """Methods by name: the `eval --method` choices and help come from here."""
 

@@ -5,20 +5,28 @@ Each reads the same instruction, scene image and words, and skill list (prompt
 Code-as-Policies writes a Python program that the sandboxed `ast` interpreter runs (never
 exec or eval) to collect its skill calls; ReAct alternates thought and action, each action
 tried in the reference world and its outcome sent back as the observation, for at most twice
-the optimal number of turns. Every call is cached like any other.
+the optimal number of turns; VLM-PDDL writes a domain (actions named after the skills) and a
+problem, and Fast Downward plans. Every call is cached like any other.
 """
 
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Any
 
 from unidomain.bench.baselines.interpreter import SandboxError, run_policy
 from unidomain.bench.evaluate import PlanReadError, WorldSession, read_calls
 from unidomain.bench.protocol import MethodPlan, MethodSettings
 from unidomain.bench.suite import Task
+from unidomain.domains import SKILLS, DomainFolder, DomainMeta, OperatorInfo, Skill
 from unidomain.errors import InputError
+from unidomain.llm.errors import ExtractionError
 from unidomain.llm.messages import Message, assistant, image_from_file, system, user
+from unidomain.llm.structured import extract_pddl
+from unidomain.pddl.diagnostics import has_errors
+from unidomain.pddl.reader import parse_domain, parse_problem
+from unidomain.planner import Limits, solve
 from unidomain.prompts import load_prompt
 
 STAGE_PREFIX = "baselines"
@@ -150,11 +158,63 @@ class ReAct(_LLMBaseline):
         return f"Observation: {call} done."
 
 
+def skill_of_action(name: str, params: tuple[str, ...]) -> Skill | None:
+    """The skill an action named after it means: the longest skill name the name starts with."""
+    words = name.lower().replace("-", "_")
+    for verb in sorted(SKILLS, key=len, reverse=True):
+        if words == verb or words.startswith(verb + "_"):
+            return Skill(
+                verb, params[0] if params else None, params[1] if len(params) > 1 else None
+            )
+    return None
+
+
+def _read(text: str, kind: str) -> tuple[Any, str]:
+    try:
+        block = extract_pddl(text, kind)  # type: ignore[arg-type]
+    except ExtractionError as exc:
+        return None, str(exc)
+    reader = parse_domain if kind == "domain" else parse_problem
+    res = reader(block, f"<vlm-pddl {kind}>", lenient=True)
+    if res.model is None or has_errors(res.diagnostics):
+        first = next((d for d in res.diagnostics if d.is_error), None)
+        return None, str(first) if first else f"no {kind}"
+    return res.model, ""
+
+
+class VlmPddl(_LLMBaseline):
+    """VLM-PDDL: the model writes a domain and a problem; Fast Downward plans."""
+
+    name = "vlm-pddl"
+    prompt = "bench_vlm_pddl"
+    search = "astar-lmcut"
+    time_limit_s = 60.0
+
+    def plan(self, task: Task) -> MethodPlan:
+        """One call; the planner's plan, read through the skills the action names say."""
+        text, latency = self.ask(task)
+        domain, why = _read(text, "domain")
+        problem, why_p = _read(text, "problem") if domain is not None else (None, "")
+        if domain is None or problem is None:
+            return MethodPlan(
+                None, None, f"unreadable PDDL: {why or why_p}", latency, 1, "parse_error"
+            )
+        meta = DomainMeta()
+        for name, op in domain.operators.items():
+            meta.operators[name] = OperatorInfo(skill_of_action(name, op.parameter_names))
+        result = solve(domain, problem, self.search, Limits(time_s=self.time_limit_s))
+        if not result.status.solved or result.plan is None:
+            return MethodPlan(None, None, f"planner: {result.status.value}", latency, 1)
+        folder = DomainFolder(Path("<vlm-pddl>"), domain, meta)
+        return MethodPlan("\n".join(result.plan.lines()) + "\n", folder, "", latency, 1)
+
+
 __all__ = [
     "CodeAsPolicies",
     "ReAct",
     "SandboxError",
     "VlmCot",
+    "VlmPddl",
     "plan_section",
     "python_code",
     "run_policy",
