@@ -136,6 +136,12 @@ def test_three_item_manifest_then_fuse_and_unify(
     fuse_args = ["fuse", *domains, "-o", str(fused), "--embedder", "hash", "--no-png", "-q"]
     assert _main(fuse_args, {}, monkeypatch) == 0
     assert (fused / "domain.pddl").is_file()
+    # The pretraining output folder itself: its passing domains only (demo_b failed).
+    whole = tmp_path / "fused-whole"
+    whole_args = ["fuse", str(out), "-o", str(whole), "--embedder", "hash", "--no-png", "-q"]
+    assert _main(whole_args, {}, monkeypatch) == 0
+    assert (whole / "domain.pddl").read_bytes() == (fused / "domain.pddl").read_bytes()
+    assert "demo_b" not in (whole / "domain.meta.json").read_text()
     stats = unify_folder(out, tmp_path / "unified")
     assert stats["atomic_domains"] == 2 and stats["left_out"] == []
     assert stats["verbs"] == {"pick": 1, "place": 1}  # identical nodes merged

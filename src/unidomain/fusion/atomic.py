@@ -105,7 +105,8 @@ def load_atomic(folder: str | Path) -> AtomicDomain:
 
 
 def discover(paths: list[str | Path]) -> list[Path]:
-    """Atomic domain folders among `paths` (each a folder, or a folder of folders), sorted by id."""
+    """Atomic domain folders among `paths`, sorted by id: each path an atomic domain folder, a
+    folder of them, or a pretraining output folder (its `domains/`)."""
     found: dict[str, Path] = {}
     for raw in paths:
         path = Path(raw)
@@ -113,6 +114,9 @@ def discover(paths: list[str | Path]) -> list[Path]:
             raise InputError(f"{path}: no such file or folder")
         if path.is_file():
             raise InputError(f"{path}: expected an atomic domain folder, not a file")
+        if (path / "domains").is_dir() and (path / "status.jsonl").is_file():
+            # A `unidomain pretrain -o DIR` output: its passing domains (failed/ stays out).
+            path = path / "domains"
         if (path / DOMAIN_FILENAME).is_file():
             folders = [path]
         else:
