@@ -339,6 +339,7 @@ def _frozen(embedder: Embedder, *sides: FusedDomain) -> FrozenEmbedder:
 
 
 def _fuse_job(
+    folder: Path,
     node: TreeNode,
     left: FusedDomain,
     right: FusedDomain,
@@ -348,8 +349,9 @@ def _fuse_job(
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
 ) -> tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]:
-    """One node in a worker process: the fused domain, its record and the plans it found."""
+    """One node in a worker process, saved there: the fused domain, its record, its plans."""
     fd, record = _fuse_checked(node, left, right, judge, embedder, config, tests, plans)
+    _save_node(folder, fd, record)
     return fd, record, plans.get(node.id, {})
 
 
@@ -446,20 +448,20 @@ def fuse_tree(
                 assert node.left is not None and node.right is not None
                 folder = nodes_dir / node.folder_name
                 wanted_folders.add(node.folder_name)
-                loaded = _load_node(folder, node)
+                job = jobs.get(node.id)
+                loaded = None if job is not None else _load_node(folder, node)
                 if loaded is not None:
                     fd, record = loaded
                     resumed += 1
                 else:
-                    job = jobs.get(node.id)
                     if job is not None:
-                        fd, record, plans[node.id] = job.result()
+                        fd, record, plans[node.id] = job.result()  # saved by the worker
                     else:
                         left, right = fused[node.left], fused[node.right]
                         fd, record = _fuse_checked(
                             node, left, right, judge, embedder, config, tests, plans
                         )
-                    _save_node(folder, fd, record)
+                        _save_node(folder, fd, record)
                     computed += 1
                 fused[node.id] = fd
                 for child in (node.left, node.right):  # children are needed no more
@@ -533,7 +535,16 @@ def _submit(
         known = {k: plans[k] for k in (node.left, node.right) if k in plans}
         frozen = _frozen(embedder, left, right)
         jobs[node.id] = pool.submit(
-            _fuse_job, node, left, right, judge, frozen, config, tests, known
+            _fuse_job,
+            nodes_dir / node.folder_name,
+            node,
+            left,
+            right,
+            judge,
+            frozen,
+            config,
+            tests,
+            known,
         )
     return jobs
 
