@@ -46,8 +46,8 @@ from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 class FusionConfig:
     """Thresholds and switches of pairwise fusion."""
 
-    tau_predicates: float = 0.3
-    tau_operators: float = 0.3
+    tau_predicates: float | None = 0.3  # None: no candidates by similarity, only by name
+    tau_operators: float | None = 0.3
     merge_predicates: bool = True
     merge_operators: bool = True
     # Operators by structure (issue 12): equivalent operators merge whatever their names and

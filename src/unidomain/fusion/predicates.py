@@ -124,16 +124,21 @@ def candidate_pairs(
     left: list[str],
     right: list[str],
     sims: np.ndarray,
-    tau: float,
+    tau: float | None,
     keys_left: Mapping[str, object],
     keys_right: Mapping[str, object],
 ) -> list[Candidate]:
-    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked."""
+    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked.
+
+    `tau` None: similarity proposes nothing, only equal names and keys are candidates.
+    """
     out: list[Candidate] = []
     if not left or not right:
         return out
-    rows, cols = np.nonzero(sims >= tau)
-    chosen = set(zip(rows.tolist(), cols.tolist()))
+    chosen: set[tuple[int, int]] = set()
+    if tau is not None:
+        rows, cols = np.nonzero(sims >= tau)
+        chosen = set(zip(rows.tolist(), cols.tolist()))
     right_index = {n: j for j, n in enumerate(right)}
     by_key: dict[object, list[int]] = {}
     for j, n in enumerate(right):

@@ -232,7 +232,7 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
     if config.mode == "tree":
         lookup(JUDGES, config.judge, "--judge")
     fc = config.fusion
-    if not (0.0 <= fc.tau_predicates <= 1.0 and 0.0 <= fc.tau_operators <= 1.0):
+    if any(t is not None and not 0.0 <= t <= 1.0 for t in (fc.tau_predicates, fc.tau_operators)):
         raise InputError("--tau-p and --tau-o must be between 0 and 1")
     if not is_pddl_name(config.name):
         raise InputError(

@@ -87,8 +87,8 @@ def unify(atomics: list[AtomicDomain], name: str = "unified") -> FusedDomain:
         raise ValueError("no atomic domain to unify")
     judge = IdentityJudge()
     embedder = HashEmbedder()
-    # Candidates come from equal names alone: a threshold above 1 disables similarity.
-    config = FusionConfig(tau_predicates=2.0, tau_operators=2.0)
+    # Candidates come from equal names alone: no similarity threshold.
+    config = FusionConfig(tau_predicates=None, tau_operators=None)
     acc = leaf_of(ordered[0])
     for atomic in ordered[1:]:
         acc, _ = fuse_pair(acc, leaf_of(atomic), judge, embedder, config, name)
