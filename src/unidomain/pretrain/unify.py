@@ -6,9 +6,7 @@ import json
 import re
 from collections import Counter
 from pathlib import Path
-from typing import Any
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any
 
 from unidomain.domains import write_domain_folder
 from unidomain.errors import InputError
@@ -18,8 +16,10 @@ from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
 from unidomain.fusion.merge import FusedDomain, FusionConfig, fuse_pair
 from unidomain.fusion.tree import leaf_of
-from unidomain.pddl.graph import build_graph, graph_stats
 from unidomain.pddl.model import Atom, Literal, Operator
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 STATS_FILE = "stats.json"
 RESULT_FILE = "result.json"  # written by pretraining next to each atomic domain
@@ -98,6 +98,8 @@ def unify(atomics: list[AtomicDomain], name: str = "unified") -> FusedDomain:
 
 def knowledge_graph(unified: FusedDomain) -> tuple[nx.DiGraph, dict[str, Any]]:
     """The knowledge graph of a unified domain and its counts."""
+    from unidomain.pddl.graph import build_graph, graph_stats  # networkx: loaded when needed
+
     g = build_graph(unified.domain)
     return g, graph_stats(g)
 
