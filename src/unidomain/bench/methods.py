@@ -22,7 +22,7 @@ from unidomain.bench.protocol import (
     MethodSettings,
 )
 from unidomain.bench.suite import GOLD_NOTE, Task
-from unidomain.domains import read_domain_folder
+from unidomain.domains import read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
 from unidomain.pddl.model import Problem
 from unidomain.pddl.reader import parse_problem
@@ -34,6 +34,7 @@ __all__ = [
     "Method",
     "MethodPlan",
     "MethodSettings",
+    "NoFusion",
     "UnidomainMethod",
     "get_method",
     "needs_client",
@@ -125,11 +126,52 @@ class SinglePass(UnidomainMethod):
     ablation = {"two_pass": False}  # noqa: RUF012
 
 
+DEFAULT_ATOMIC_DIR = Path("data/atomic")  # the atomic domains the w/o-fusion union is made of
+
+
+class NoFusion(UnidomainMethod):
+    """Ablation (the paper's w/o fusion): plan on the naive union of the atomic domains.
+
+    The union (`ablations.naive_union` of every atomic domain under `options["atomic_dirs"]`,
+    default data/atomic) is written once per run to a temporary domain folder. Its vocabulary
+    is not the meta-domain's, so the gold problems do not fit it: LLM grounding only, and no
+    grounding accuracy (the gold problems cannot be compared with a union-vocabulary problem).
+    """
+
+    name = "unidomain-no-fusion"
+
+    def __init__(self, settings: MethodSettings) -> None:
+        if settings.grounding == "oracle":
+            raise InputError(
+                f"{self.name}: oracle grounding is not possible (the gold problems are written "
+                "in the meta-domain's vocabulary, not the union's); use --grounding llm"
+            )
+        from unidomain.bench.ablations import naive_union
+        from unidomain.fusion.atomic import load_all
+
+        dirs = [Path(d) for d in settings.options.get("atomic_dirs", [DEFAULT_ATOMIC_DIR])]
+        atomics = load_all(list(dirs))
+        if not atomics:
+            shown = ", ".join(str(d) for d in dirs)
+            raise InputError(f"{self.name}: no atomic domain folder under {shown}")
+        union = naive_union(atomics)
+        self._tmp = tempfile.TemporaryDirectory(prefix="unidomain-union-")
+        root = write_domain_folder(Path(self._tmp.name) / "union", union.domain, union.meta)
+        super().__init__(dataclasses.replace(settings, meta_dir=root))
+
+    def plan(self, task: Task) -> MethodPlan:
+        """Plan on the union; the grounded problem is not reported (a different vocabulary)."""
+        answer = super().plan(task)
+        answer.problem = None
+        return answer
+
+
 METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "unidomain": UnidomainMethod,
     "unidomain-no-grouping": NoGrouping,
     "unidomain-no-filtering": NoFiltering,
     "unidomain-single-pass": SinglePass,
+    "unidomain-no-fusion": NoFusion,
     "vlm-cot": VlmCot,
     "code-as-policies": CodeAsPolicies,
     "react": ReAct,
