@@ -61,3 +61,101 @@ def test_no_fusion_plans_on_the_union(
     assert "drawer_is_shut" in seen[0].text  # the prompt shows the union's vocabulary
     assert "drawer_is_shut" not in (META / "domain.pddl").read_text()  # not the meta-domain
     assert report.label == "unidomain-no-fusion (llm grounding)"
+
+
+ISR_PROBLEM_WRONG = """Let me map the scene onto the domain.
+
+- The pen is in the green drawer, which is closed.
+- The hand is empty.
+
+```lisp
+(define (problem take-pen)
+  (:domain robot)
+  (:objects pen stapler - item green_drawer - drawer desk - surface)
+  (:init (inside pen green_drawer) (closed green_drawer) (hand_free) (on_table stapler))
+  (:goal (on_table pen)))
+```"""
+
+ISR_PROBLEM_FIXED = """You're right, sorry. Corrected:
+```pddl
+(define (problem take-pen)
+  (:domain meta)
+  (:objects pen stapler - item green_drawer - drawer desk - surface)
+  (:init (inside pen green_drawer) (drawer_closed green_drawer) (hand_free)
+         (on_table stapler) (clean desk))
+  (:goal (on_table pen)))
+```"""
+
+ISR_PLAN_FIRST = """The pen is inside the drawer, so I take it out and put it on the desk.
+
+PLAN:
+1. pick_up(pen, green_drawer)
+2. put_down(pen, desk)
+"""
+
+ISR_PLAN_REVISED = """I see, the drawer has to be opened first.
+
+**PLAN:**
+```
+open(green_drawer)
+pick_up(pen, green_drawer)
+put_down(pen, desk)
+```"""
+
+
+def test_isr_llm_revises_with_validator_feedback(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    server.add(
+        ISR_PROBLEM_WRONG,
+        ISR_PROBLEM_FIXED,
+        ISR_PLAN_FIRST,
+        ISR_PLAN_REVISED,
+        stage="baselines.isr_llm",
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="isr-llm",
+            settings=MethodSettings(meta_dir=META, client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.evaluation.success and result.evaluation.cost == 3, result.evaluation
+    assert result.llm_calls == 4
+    assert result.grounding is not None and result.grounding.exact  # meta vocabulary, as gold
+    seen = server.chat_requests
+    assert server.shape_errors == []
+    assert [r.prompt_id for r in seen] == [
+        "desktop_01/isr-llm/problem",
+        "desktop_01/isr-llm/problem-1",
+        "desktop_01/isr-llm/plan/00",
+        "desktop_01/isr-llm/plan/01",
+    ]
+    assert "(:action" in seen[0].text and "pick_up(object" in seen[0].text
+    assert any(p.get("type") == "image_url" for p in seen[0].messages[-1]["content"])
+    assert "'closed'" in seen[1].text  # the checker's error quoted back
+    assert "(drawer_closed green_drawer)" in seen[2].text  # the planner gets the problem
+    feedback = seen[3].text
+    assert "Step 1 failed (inapplicable)" in feedback
+    assert "pick_up(pen, green_drawer)" in feedback and "(drawer_open green_drawer)" in feedback
+
+
+def test_isr_llm_iterations_are_bounded(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    server.add(ISR_PROBLEM_FIXED, stage="baselines.isr_llm")
+    server.add("PLAN:\nopen(green_drawer)\n", stage="baselines.isr_llm", repeat_last=True)
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="isr-llm",
+            settings=MethodSettings(meta_dir=META, client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.llm_calls == 1 + 1 + 3  # the problem, the plan and 3 revisions
+    failure = result.evaluation.failure
+    assert failure is not None and failure.cls == "goal_unmet"
+    last = server.chat_requests[-1].text
+    assert "Every step executed, but these goal facts do not hold at the end: (" in last
