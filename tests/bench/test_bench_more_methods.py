@@ -159,3 +159,106 @@ def test_isr_llm_iterations_are_bounded(
     assert failure is not None and failure.cls == "goal_unmet"
     last = server.chat_requests[-1].text
     assert "Every step executed, but these goal facts do not hold at the end: (" in last
+
+
+BON_DOMAIN = """(define (domain desk)
+  (:requirements :strips :typing)
+  (:types thing drawer)
+  (:predicates (in ?o - thing ?d - drawer) (shut ?d - drawer) (opened ?d - drawer)
+               (free) (held ?o - thing) (on_desk ?o - thing))
+  (:action open
+    :parameters (?d - drawer)
+    :precondition (and (shut ?d) (free))
+    :effect (and (opened ?d) (not (shut ?d))))
+  (:action pick_up_from_drawer
+    :parameters (?o - thing ?d - drawer)
+    :precondition (and (in ?o ?d) (opened ?d) (free))
+    :effect (and (held ?o) (not (in ?o ?d)) (not (free))))
+  (:action put_down
+    :parameters (?o - thing)
+    :precondition (held ?o)
+    :effect (and (on_desk ?o) (free) (not (held ?o)))))"""
+
+BON_TRUNCATED = "Here is the domain:\n```pddl\n" + BON_DOMAIN[:300] + "\n"
+BON_ARITY = "```pddl\n" + BON_DOMAIN.replace("(in ?o ?d) (opened", "(in ?o) (opened") + "\n```"
+BON_UNNAMED = "Domain:\n```pddl\n" + BON_DOMAIN.replace("pick_up_from_drawer", "grab") + "\n```"
+BON_REVISED = "Renamed the action as asked.\n```pddl\n" + BON_DOMAIN + "\n```\nDone."
+BON_PROBLEM = """```pddl
+(define (problem pen) (:domain desk)
+  (:objects pen stapler - thing green_drawer - drawer)
+  (:init (in pen green_drawer) (shut green_drawer) (free) (on_desk stapler))
+  (:goal (on_desk pen)))
+```"""
+
+
+def test_bon_ivml_best_of_n_with_feedback(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    from unidomain.bench.baselines.bon_ivml import judge_domain
+
+    assert judge_domain(BON_TRUNCATED).domain is None
+    assert judge_domain(BON_ARITY).errors and judge_domain(BON_UNNAMED).errors == []
+    server.add(
+        BON_TRUNCATED,
+        BON_ARITY,
+        BON_UNNAMED,
+        BON_REVISED,
+        BON_PROBLEM,
+        stage="baselines.bon_ivml",
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="bon-ivml",
+            settings=MethodSettings(client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    pen = result.evaluation
+    assert pen.success and pen.cost == 3, pen
+    assert [s["call"] for s in pen.steps] == [
+        "open(green_drawer)",
+        "pick_up(pen, green_drawer)",
+        "put_down(pen)",
+    ]
+    assert result.llm_calls == 5
+    seen = server.chat_requests
+    assert server.shape_errors == []
+    assert [r.prompt_id for r in seen] == [
+        "desktop_01/bon-ivml/domain/0",
+        "desktop_01/bon-ivml/domain/1",
+        "desktop_01/bon-ivml/domain/2",
+        "desktop_01/bon-ivml/revise-checks",
+        "desktop_01/bon-ivml/problem",
+    ]
+    revise = seen[3].text
+    assert "action 'grab' is not named after a skill" in revise  # the best of the three
+    assert "(:action grab" in revise and "(in ?o)" not in revise
+    assert "(:action pick_up_from_drawer" in seen[4].text  # the problem is for the revision
+
+
+def test_bon_ivml_planner_verdict_goes_back(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    never_opens = BON_DOMAIN.replace(
+        ":precondition (and (shut ?d) (free))", ":precondition (and (shut ?d) (free) (opened ?d))"
+    )
+    server.add(
+        *["```pddl\n" + never_opens + "\n```"] * 3,
+        BON_PROBLEM,
+        BON_REVISED,
+        stage="baselines.bon_ivml",
+    )
+    with client_for(server, tmp_path / "cache") as client:
+        report = run_eval(
+            small_suite,
+            method="bon-ivml",
+            settings=MethodSettings(client=client),
+            only=["desktop_01"],
+        )
+    (result,) = report.tasks
+    assert result.evaluation.success and result.evaluation.cost == 3, result.evaluation
+    assert result.llm_calls == 5
+    seen = server.chat_requests
+    assert seen[-1].prompt_id == "desktop_01/bon-ivml/revise-planner"
+    assert "the planner found no plan" in seen[-1].text

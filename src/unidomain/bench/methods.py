@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.bench.baselines import CodeAsPolicies, ReAct, VlmCot, VlmPddl
+from unidomain.bench.baselines.bon_ivml import BonIvml
 from unidomain.bench.baselines.isr_llm import IsrLlm
 from unidomain.bench.protocol import (
     DEFAULT_META_DIR,
@@ -178,6 +179,7 @@ METHODS: dict[str, Callable[[MethodSettings], Method]] = {
     "react": ReAct,
     "vlm-pddl": VlmPddl,
     "isr-llm": IsrLlm,
+    "bon-ivml": BonIvml,
 }
 """Methods by name: the `eval --method` choices and help come from here."""
 
