@@ -125,3 +125,14 @@ def test_readme_runs_in_order_in_a_fresh_folder(tmp_path: Path) -> None:
 @pytest.mark.parametrize("lang", ["bash", "python"])
 def test_readme_has_runnable_blocks(lang: str) -> None:
     assert any(b[1] == lang for b in blocks())
+
+
+def test_readme_toml_settings_load(tmp_path: Path) -> None:
+    from unidomain.llm.config import load_config
+
+    (toml,) = re.findall(r"```toml\n(.*?)```", README, re.S)
+    path = tmp_path / "unidomain.toml"
+    path.write_text(toml, encoding="utf-8")
+    config = load_config(path)
+    assert config.base_url == "http://localhost:11434/v1" and config.call_deadline == 600
+    assert config.for_stage("proposal").model == "gpt-4o"

@@ -298,3 +298,26 @@ def test_redaction_shapes() -> None:
     }
     for text, masked in cases.items():
         assert redact(text) == masked
+
+
+def test_a_call_deadline_bounds_every_attempt_and_wait_together(tmp_path: Path) -> None:
+    # Six attempts of 1 s each would take over 6 s; the call deadline stops it at 1.5 s.
+    error, took, requests = failure(
+        trickle_body, tmp_path, max_attempts=6, call_deadline=1.5, backoff_base=0.05
+    )
+    assert took < 1.5 + SLACK
+    assert 1 <= requests <= 2
+    assert "no complete answer" in str(error)
+
+
+def test_without_a_call_deadline_attempts_are_the_bound(tmp_path: Path) -> None:
+    _, took, requests = failure(trickle_body, tmp_path, max_attempts=2, backoff_base=0.05)
+    assert requests == 2 and took >= 2 * TIMEOUT - 0.1
+
+
+def test_a_call_deadline_is_checked_in_the_settings() -> None:
+    from unidomain.errors import ConfigError
+    from unidomain.llm.config import load_config
+
+    with pytest.raises(ConfigError, match="call_deadline: must be positive"):
+        load_config(overrides={"call_deadline": -1})

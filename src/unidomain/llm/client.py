@@ -129,6 +129,13 @@ class _RejectedFormat(Exception):
     """The server refused response_format: retry the call with the prompt instructions only."""
 
 
+def _attempt_timeout(timeout: float, deadline: float | None) -> float:
+    """An attempt's wall-clock limit: the stage's timeout, cut to what the call has left."""
+    if deadline is None:
+        return timeout
+    return max(0.05, min(timeout, deadline - time.monotonic()))
+
+
 class LLMClient:
     """The one entry point to language and vision models.
 
@@ -155,7 +162,11 @@ class LLMClient:
         )
         self.ledger = ledger if ledger is not None else Ledger(run_dir, cfg.prices)
         self.policy = RetryPolicy(
-            cfg.max_attempts, cfg.backoff_base, cfg.backoff_max, retry_after_max=cfg.retry_after_max
+            cfg.max_attempts,
+            cfg.backoff_base,
+            cfg.backoff_max,
+            retry_after_max=cfg.retry_after_max,
+            call_deadline=cfg.call_deadline,
         )
         self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
         self._rng = random.Random(seed)
@@ -444,6 +455,7 @@ class LLMClient:
             return cached
         backend = self._backend_for(call)
         attempts = Attempts()
+        deadline = self.policy.deadline_from(started)
 
         def send() -> RawCompletion:
             with self.limiter.slot():
@@ -451,11 +463,11 @@ class LLMClient:
                     call.payload,
                     stage=call.stage,
                     prompt_id=call.prompt_id,
-                    timeout=call.settings.timeout,
+                    timeout=_attempt_timeout(call.settings.timeout, deadline),
                 )
 
         try:
-            raw = call_with_retry(send, self.policy, attempts, rng=self._rng)
+            raw = call_with_retry(send, self.policy, attempts, rng=self._rng, deadline=deadline)
         except TransportError as error:
             raise self._failed(call, error, attempts, started) from None
         return self._store(call, raw, attempts, started)
@@ -467,6 +479,7 @@ class LLMClient:
             return cached
         backend = self._backend_for(call)
         attempts = Attempts()
+        deadline = self.policy.deadline_from(started)
 
         async def send() -> RawCompletion:
             async with self.limiter.aslot():
@@ -474,11 +487,13 @@ class LLMClient:
                     call.payload,
                     stage=call.stage,
                     prompt_id=call.prompt_id,
-                    timeout=call.settings.timeout,
+                    timeout=_attempt_timeout(call.settings.timeout, deadline),
                 )
 
         try:
-            raw = await acall_with_retry(send, self.policy, attempts, rng=self._rng)
+            raw = await acall_with_retry(
+                send, self.policy, attempts, rng=self._rng, deadline=deadline
+            )
         except TransportError as error:
             raise self._failed(call, error, attempts, started) from None
         return self._store(call, raw, attempts, started)

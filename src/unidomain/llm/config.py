@@ -144,6 +144,9 @@ class LLMConfig:
     json_mode: JSONMode = JSONMode.OBJECT
     json_attempts: int = 3
     max_attempts: int = 6
+    # Wall-clock seconds for a whole call, every attempt and wait included (None: bounded by
+    # max_attempts x timeout plus backoff only). Attempts are cut short to meet it.
+    call_deadline: float | None = None
     backoff_base: float = 1.0
     backoff_max: float = 60.0
     retry_after_max: float = 300.0
@@ -245,6 +248,7 @@ class LLMConfig:
             "json_mode": self.json_mode.value,
             "json_attempts": self.json_attempts,
             "max_attempts": self.max_attempts,
+            "call_deadline_s": self.call_deadline,
             "backoff_base_s": self.backoff_base,
             "max_concurrency": self.max_concurrency,
             "requests_per_minute": self.requests_per_minute,
@@ -352,6 +356,7 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "json_mode": (_enum(JSONMode), _anything, ""),
     "json_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
     "max_attempts": (_to_int, lambda v: v >= 1, "at least 1"),
+    "call_deadline": (_to_optional_float, lambda v: v is None or v > 0, "positive"),
     "backoff_base": (_to_float, lambda v: v >= 0, "non-negative"),
     "backoff_max": (_to_float, lambda v: v >= 0, "non-negative"),
     "retry_after_max": (_to_float, lambda v: v >= 0, "non-negative"),

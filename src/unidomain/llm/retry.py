@@ -30,6 +30,12 @@ class RetryPolicy:
     # A refused connection (nothing listens there) gets this many quick retries, no more.
     refused_retries: int = 1
     refused_delay: float = 0.25
+    # Seconds for the whole call (attempts and waits); None: no limit beyond max_attempts.
+    call_deadline: float | None = None
+
+    def deadline_from(self, started: float) -> float | None:
+        """The monotonic time by which a call started at `started` must end, if any."""
+        return None if self.call_deadline is None else started + self.call_deadline
 
     def delay(self, attempt: int, error: TransportError, rng: random.Random) -> float:
         """Seconds to wait after failed attempt number `attempt` (1-based)."""
@@ -75,6 +81,11 @@ def _note(attempts: Attempts, error: TransportError, delay: float) -> None:
     )
 
 
+def _past(deadline: float | None, delay: float) -> bool:
+    """Whether waiting `delay` would leave no time before `deadline`."""
+    return deadline is not None and time.monotonic() + delay >= deadline
+
+
 def call_with_retry(
     send: Callable[[], T],
     policy: RetryPolicy,
@@ -82,8 +93,10 @@ def call_with_retry(
     *,
     rng: random.Random | None = None,
     sleep: Callable[[float], None] = time.sleep,
+    deadline: float | None = None,
 ) -> T:
-    """Run `send` until it succeeds, a non-retryable error, or the attempts run out."""
+    """Run `send` until it succeeds, a non-retryable error, the attempts run out, or no time
+    is left before `deadline` (a monotonic time) for another attempt."""
     rng = rng or random.Random()
     while True:
         attempts.count += 1
@@ -94,6 +107,8 @@ def call_with_retry(
             if not policy.should_retry(attempts.count, error, attempts.refusals):
                 raise
             delay = policy.delay(attempts.count, error, rng)
+            if _past(deadline, delay):
+                raise
             _note(attempts, error, delay)
             sleep(delay)
 
@@ -104,6 +119,7 @@ async def acall_with_retry(
     attempts: Attempts,
     *,
     rng: random.Random | None = None,
+    deadline: float | None = None,
 ) -> T:
     """Async `call_with_retry`."""
     rng = rng or random.Random()
@@ -116,5 +132,7 @@ async def acall_with_retry(
             if not policy.should_retry(attempts.count, error, attempts.refusals):
                 raise
             delay = policy.delay(attempts.count, error, rng)
+            if _past(deadline, delay):
+                raise
             _note(attempts, error, delay)
             await asyncio.sleep(delay)
