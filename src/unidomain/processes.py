@@ -19,6 +19,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import os
+import select
 import shutil
 import signal
 import subprocess
@@ -239,6 +240,33 @@ def run_child(
     return Finished(proc.returncode, output, elapsed, timed_out)
 
 
+def _exited_within(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
+    """Wait until the child exits or `timeout_s` passes; True when it exited (and is reaped).
+
+    `Popen.wait(timeout=...)` polls with sleeps of up to 50 ms, which a short planner run
+    pays in full; a pidfd (Linux 5.3+) wakes us the moment the child exits.
+    """
+    if timeout_s is None:
+        proc.wait()
+        return True
+    try:
+        fd = os.pidfd_open(proc.pid)
+    except (AttributeError, OSError):  # not Linux, or an old kernel: the polling wait
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            return False
+        return True
+    try:
+        ready, _, _ = select.select([fd], [], [], timeout_s)
+    finally:
+        os.close(fd)
+    if not ready:
+        return False
+    proc.wait()
+    return True
+
+
 def _wait(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
     """Wait for a registered child; True when it was killed on the timeout. Its group is
     killed on every way out."""
@@ -247,9 +275,7 @@ def _wait(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
         _register_group(pgid)
         if _REGISTRY.stop_signal:  # an interrupt came while we were starting it
             raise Interrupted(_REGISTRY.stop_signal)
-        try:
-            proc.wait(timeout=timeout_s)
-        except subprocess.TimeoutExpired:
+        if not _exited_within(proc, timeout_s):
             kill_group(pgid)
             proc.wait()
             return True
