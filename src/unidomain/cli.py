@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib
 import os
 import sys
+from typing import NoReturn
 
 import click
 import typer
@@ -46,8 +47,18 @@ _register_all()
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app; usage errors, our errors and bugs each end in one clear message."""
+    from unidomain.processes import Interrupted, forward_signals, stop_signal
+
+    signum = 0
     try:
-        code = app(args=argv, standalone_mode=False)
+        # SIGTERM and Ctrl-C: every child process group is stopped, `finally` blocks run.
+        with forward_signals():
+            try:
+                code = app(args=argv, standalone_mode=False)
+            finally:
+                signum = stop_signal()
+    except Interrupted as exc:
+        _interrupted(exc.signum)
     except click.exceptions.ClickException as exc:  # usage errors: usage line and one sentence
         exc.show()
         sys.exit(EXIT_USAGE)
@@ -72,4 +83,15 @@ def main(argv: list[str] | None = None) -> None:
             err=True,
         )
         sys.exit(EXIT_INTERNAL)
+    if signum:  # typer turned the interrupt into exit code 130; say which signal it was
+        _interrupted(signum)
     sys.exit(code if isinstance(code, int) else 0)
+
+
+def _interrupted(signum: int) -> NoReturn:
+    """One line and exit 128 + signal: 130 for Ctrl-C, 143 for SIGTERM."""
+    import signal as signals
+
+    name = signals.Signals(signum).name
+    typer.echo(f"interrupted by {name}: child processes stopped, temporary files removed", err=True)
+    sys.exit(128 + signum)

@@ -193,6 +193,11 @@ def stop_all(sig: int = signal.SIGTERM) -> None:
         kill_group(pgid, sig)
 
 
+def stop_signal() -> int:
+    """The signal that stopped the children (0: none so far); cleared by `clear_stop`."""
+    return _REGISTRY.stop_signal
+
+
 def clear_stop() -> None:
     """Allow new children again after `stop_all`."""
     _REGISTRY.stop_signal = 0
