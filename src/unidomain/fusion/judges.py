@@ -13,7 +13,7 @@ import hashlib
 import itertools
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol, TypeVar
 
 from pydantic import BaseModel, Field
@@ -466,33 +466,120 @@ class LLMJudge:
         return Decision(Verdict.MERGE, False, self.name, comment, name)
 
 
+Signals = tuple[tuple[str, ...], tuple[str, ...]]
+
+
+def predicate_signals(q: PredicateQuestion) -> Signals:
+    """(for, against): the structural evidence on a predicate pair, each signal in words.
+
+    For: related names (equal, subset, complement, converse, overlap) and shared roles.
+    Against: names with nothing in common, role conflicts, and converse names whose roles
+    do not show the swapped arguments the names promise.
+    """
+    rel = relation(q.left_key, q.right_key)
+    agree, conflicts = role_agreement(q.left_roles, q.right_roles)
+    pro: list[str] = []
+    con: list[str] = []
+    if rel is Relation.DISJOINT:
+        con.append("names share no concept")
+    elif rel not in (Relation.NEGATED, Relation.ANTONYM):
+        pro.append(f"related names ({rel.value})")
+    else:
+        con.append(f"names are {rel.value}")
+    if agree:
+        pro.append(f"{agree} shared roles")
+    if conflicts:
+        con.append(f"{conflicts} role conflicts")
+    if rel is Relation.CONVERSE and q.orders:
+        identity = tuple(range(q.left.arity))
+        swapped = max(
+            (position_similarity(q.left_roles, q.right_roles, o) for o in q.orders),
+            default=0.0,
+        )
+        if swapped <= position_similarity(q.left_roles, q.right_roles, identity):
+            con.append("roles do not show swapped arguments")
+    return tuple(pro), tuple(con)
+
+
+def operator_signals(q: OperatorQuestion) -> Signals:
+    """(for, against): the structural evidence on an operator pair, each signal in words.
+
+    For: the same skill class, effects in common. Against: different skill classes,
+    effects that differ, aligned parameters of different types, contradictions in the union.
+    """
+    left, right = q.left, q.right_aligned
+    vl, vr = verb_class(left.name), verb_class(q.right.name)
+    shared = left.effect & right.effect
+    pro: list[str] = []
+    con: list[str] = []
+    if vl == vr:
+        pro.append(f"same skill ({vl})")
+    else:
+        con.append(f"skills {vl} vs {vr}")
+    if shared:
+        pro.append(f"{len(shared)} shared effects")
+    if left.effect != right.effect:
+        con.append(f"{len(left.effect ^ right.effect)} effects not shared")
+    rtypes = {p.name: p.type for p in q.right.parameters}
+    ltypes = {p.name: p.type for p in left.parameters}
+    if any(rtypes[r] != ltypes[lname] for r, lname in q.alignment.pairs):
+        con.append("aligned parameters of different types")
+    if q.contradictions:
+        con.append(f"{len(q.contradictions)} contradictions in the union")
+    return tuple(pro), tuple(con)
+
+
 @dataclass
 class CascadeJudge:
-    """The structural judge first; only pairs it is not certain about go to the second judge."""
+    """The structural judge first; the second judge only for pairs it is not certain about.
+
+    With `mixed_only` (the `--judge llm` cascade) an uncertain pair reaches the second judge
+    only when its structural evidence is mixed: a signal for merging and one against (a
+    structural "separate" despite signals for counts as one against). Otherwise the structural
+    decision stands, noted in its reason: "separate" with no signal for merging, "merge" with
+    nothing against it.
+    """
 
     first: Judge
     second: Judge
     name: str = "cascade"
-    decided_first: int = 0
-    passed_on: int = 0
+    mixed_only: bool = False
+    decided_first: int = 0  # structural decisions that were certain
+    one_sided: int = 0  # uncertain, but evidence on one side only: not asked
+    passed_on: int = 0  # asked of the second judge
+
+    def counts(self) -> dict[str, int]:
+        """How the pairs were decided: structurally, one-sided without a call, asked."""
+        return {
+            "decided_structurally": self.decided_first,
+            "skipped_one_sided": self.one_sided,
+            "asked": self.passed_on,
+        }
+
+    def _route(self, d: Decision, signals: Callable[[], Signals]) -> Decision | None:
+        """The first judge's decision when it stands (certain or one-sided), else None."""
+        if d.certain:
+            self.decided_first += 1
+            return d
+        if self.mixed_only:
+            pro, con = signals()
+            # A "separate" that overrules signals for merging is itself a signal against.
+            if not pro or (not con and d.merge):
+                self.one_sided += 1
+                side = f"for: {', '.join(pro)}" if pro else f"against: {', '.join(con)}"
+                return replace(d, reason=f"{d.reason} [one-sided evidence, not asked; {side}]")
+        self.passed_on += 1
+        return None
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
-        d = self.first.judge_predicates(q)
-        if d.certain:
-            self.decided_first += 1
-            return d
-        self.passed_on += 1
-        return self.second.judge_predicates(q)
+        d = self._route(self.first.judge_predicates(q), lambda: predicate_signals(q))
+        return d if d is not None else self.second.judge_predicates(q)
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Merge two operators or keep them apart (a contradictory union is never merged)."""
-        d = self.first.judge_operators(q)
-        if d.certain:
-            self.decided_first += 1
-            return d
-        self.passed_on += 1
-        return self.second.judge_operators(q)
+        d = self._route(self.first.judge_operators(q), lambda: operator_signals(q))
+        return d if d is not None else self.second.judge_operators(q)
 
 
 class LLMSource(Protocol):
@@ -509,8 +596,8 @@ def _structural(_llm: LLMSource) -> Judge:
 
 
 def _cascade(llm: LLMSource) -> Judge:
-    """structural first, the LLM for the pairs it is not certain of"""
-    return CascadeJudge(StructuralJudge(), LLMJudge(llm.client()))
+    """structural first, the LLM only for uncertain pairs with mixed evidence"""
+    return CascadeJudge(StructuralJudge(), LLMJudge(llm.client()), mixed_only=True)
 
 
 def _llm_only(llm: LLMSource) -> Judge:
