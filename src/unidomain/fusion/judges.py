@@ -12,16 +12,17 @@ import enum
 import hashlib
 import itertools
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any, Protocol, TypeVar
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from unidomain.fusion.normalize import NameKey, Relation, relation
 from unidomain.fusion.operators import Alignment
 from unidomain.fusion.roles import PredicateRoles, position_similarity, role_agreement
 from unidomain.fusion.skills import verb_class
+from unidomain.llm.errors import StructuredOutputError
 from unidomain.pddl.model import Operator, Predicate
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
@@ -337,6 +338,7 @@ class OperatorAnswer(BaseModel):
 
 
 _AnswerT = TypeVar("_AnswerT", PredicateAnswer, OperatorAnswer)
+_QuestionT = TypeVar("_QuestionT", PredicateQuestion, OperatorQuestion)
 
 _IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
 
@@ -356,21 +358,91 @@ class JudgeStats:
     llm_calls: int = 0
     memo_hits: int = 0
     invalid_answers: int = 0
+    batch_calls: int = 0  # calls that asked about several pairs at once (part of llm_calls)
+    batched_pairs: int = 0  # pairs sent in batch calls
+    batch_unusable: int = 0  # pairs a batch answer missed or answered invalidly
 
     def to_json(self) -> dict[str, int]:
         """Counts as JSON."""
         return dict(sorted(self.__dict__.items()))
 
 
+class BatchAnswer(BaseModel):
+    """The LLM's answers about a batch of pairs: one object per pair, keyed by "pair"."""
+
+    answers: list[Any]
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bare_list(cls, value: Any) -> Any:
+        """A bare JSON list is the list of answers."""
+        return {"answers": value} if isinstance(value, list) else value
+
+
+def _pair_index(item: Any) -> int | None:
+    """The 1-based pair number an answer item names ("pair", "index" or "id"), or None."""
+    if not isinstance(item, dict):
+        return None
+    for key in ("pair", "index", "id"):
+        value = item.get(key)
+        if isinstance(value, bool):
+            continue
+        if isinstance(value, int):
+            return value
+        if isinstance(value, str) and value.strip().isdigit():
+            return int(value.strip())
+    return None
+
+
+def _answers_by_pair(answers: list[Any], count: int) -> dict[int, dict[str, Any]]:
+    """Answer items by pair number 1..count; the first item for a number wins."""
+    out: dict[int, dict[str, Any]] = {}
+    for item in answers:
+        i = _pair_index(item)
+        if i is not None and 1 <= i <= count and i not in out:
+            out[i] = item
+    return out
+
+
+def _validation_problem(exc: ValidationError) -> str:
+    first = exc.errors()[0]
+    where = ".".join(str(p) for p in first["loc"]) or "answer"
+    return f"{where}: {first['msg']}"
+
+
+@runtime_checkable
+class BatchingJudge(Protocol):
+    """A judge that can answer the candidate pairs of a step in batches before they are read."""
+
+    def prefetch_predicates(self, qs: Sequence[PredicateQuestion]) -> None:
+        """Ask about these predicate pairs now; `judge_predicates` reads the answers later."""
+        ...
+
+    def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
+        """Ask about these operator pairs now; `judge_operators` reads the answers later."""
+        ...
+
+
+# Pairs per `fusion_judge` call in the `--judge llm` cascade.
+BATCH_SIZE = 8
+
+
 @dataclass
 class LLMJudge:
-    """One LLM decision per candidate pair (merged name and comment), memoized and counted."""
+    """One LLM decision per candidate pair (merged name and comment), memoized and counted.
+
+    With `batch_size` > 1, `prefetch_*` asks about up to that many pairs per call; a pair the
+    batch answer misses or answers invalidly is remembered with the reason (`*_unusable`).
+    """
 
     client: StructuredLLM
     name: str = "llm"
     stage: str = "fusion_judge"
+    batch_size: int = 1
     stats: JudgeStats = field(default_factory=JudgeStats)
     _memo: dict[str, Decision] = field(default_factory=dict)
+    _batched: dict[str, Decision] = field(default_factory=dict)
+    _unusable: dict[str, str] = field(default_factory=dict)
 
     def _memo_key(self, prompt_id: str, prompt: str) -> str:
         return hashlib.sha256((prompt_id + "\0" + prompt).encode()).hexdigest()
@@ -396,15 +468,100 @@ class LLMJudge:
         self._memo[key] = decision
         return decision
 
-    def judge_predicates(self, q: PredicateQuestion) -> Decision:
-        """Ask the model whether two predicates are one."""
-        self.stats.predicate_questions += 1
-        prompt = load_prompt("fusion_judge_predicates.txt").format(
+    def _prefetch(
+        self,
+        kind: str,
+        qs: Sequence[_QuestionT],
+        single: Callable[[_QuestionT], str],
+        item: Callable[[int, _QuestionT], str],
+        decide: Callable[[_QuestionT, dict[str, Any]], Decision],
+    ) -> None:
+        """Batch calls for the pairs of `qs` not answered yet, `batch_size` pairs per call."""
+        if self.batch_size <= 1:
+            return
+        todo: dict[str, _QuestionT] = {}
+        for q in qs:
+            key = self._memo_key(f"fusion_judge.{kind}", single(q))
+            if key not in self._memo and key not in self._batched and key not in self._unusable:
+                todo.setdefault(key, q)
+        pending = list(todo.items())
+        for start in range(0, len(pending), self.batch_size):
+            chunk = pending[start : start + self.batch_size]
+            prompt = load_prompt(f"fusion_judge_{kind}_batch.txt").format(
+                count=len(chunk),
+                pairs="\n\n".join(item(i, q) for i, (_, q) in enumerate(chunk, 1)),
+            )
+            self.stats.llm_calls += 1
+            self.stats.batch_calls += 1
+            self.stats.batched_pairs += len(chunk)
+            try:
+                answer: BatchAnswer = self.client.complete_json(
+                    prompt, BatchAnswer, stage=self.stage, prompt_id=f"fusion_judge.{kind}_batch"
+                ).value
+                by_pair = _answers_by_pair(answer.answers, len(chunk))
+            except StructuredOutputError as exc:
+                by_pair, whole = {}, f"no usable batch answer ({exc})"
+            else:
+                whole = ""
+            for i, (key, q) in enumerate(chunk, 1):
+                raw = by_pair.get(i)
+                if raw is None:
+                    self.stats.batch_unusable += 1
+                    self._unusable[key] = whole or f"pair {i} missing from the batch answer"
+                    continue
+                try:
+                    self._batched[key] = decide(q, raw)
+                except ValidationError as exc:
+                    self.stats.batch_unusable += 1
+                    self._unusable[key] = (
+                        f"pair {i} answered invalidly ({_validation_problem(exc)})"
+                    )
+
+    def _batched_decision(self, kind: str, prompt: str) -> Decision | None:
+        return self._batched.get(self._memo_key(f"fusion_judge.{kind}", prompt))
+
+    @staticmethod
+    def _predicate_prompt(q: PredicateQuestion) -> str:
+        return load_prompt("fusion_judge_predicates.txt").format(
             left=predicate_text(q.left, True),
             right=predicate_text(q.right, True),
             left_roles=_roles_text(q.left_roles),
             right_roles=_roles_text(q.right_roles),
         )
+
+    @staticmethod
+    def _predicate_item(i: int, q: PredicateQuestion) -> str:
+        return (
+            f"Pair {i}\n"
+            f"  first predicate (model A): {predicate_text(q.left, True)}\n"
+            f"    used in model A: {_roles_text(q.left_roles)}\n"
+            f"  second predicate (model B): {predicate_text(q.right, True)}\n"
+            f"    used in model B: {_roles_text(q.right_roles)}"
+        )
+
+    def prefetch_predicates(self, qs: Sequence[PredicateQuestion]) -> None:
+        """Ask about these predicate pairs in batches; `judge_predicates` reads the answers."""
+        self._prefetch(
+            "predicates",
+            qs,
+            self._predicate_prompt,
+            self._predicate_item,
+            lambda q, raw: self._predicate_decision(q, PredicateAnswer.model_validate(raw)),
+        )
+
+    def predicates_unusable(self, q: PredicateQuestion) -> str | None:
+        """Why the batch answer about this predicate pair could not be used, or None."""
+        return self._unusable.get(
+            self._memo_key("fusion_judge.predicates", self._predicate_prompt(q))
+        )
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Ask the model whether two predicates are one (a batch answer, when there is one)."""
+        self.stats.predicate_questions += 1
+        prompt = self._predicate_prompt(q)
+        batched = self._batched_decision("predicates", prompt)
+        if batched is not None:
+            return batched
         return self._ask(
             "fusion_judge.predicates",
             prompt,
@@ -442,13 +599,44 @@ class LLMJudge:
         reason = comment + (" [" + "; ".join(notes) + "]" if notes else "")
         return Decision(Verdict.MERGE, False, self.name, reason, name, order)
 
-    def judge_operators(self, q: OperatorQuestion) -> Decision:
-        """Ask the model whether two operators are one."""
-        self.stats.operator_questions += 1
-        prompt = load_prompt("fusion_judge_operators.txt").format(
+    @staticmethod
+    def _operator_prompt(q: OperatorQuestion) -> str:
+        return load_prompt("fusion_judge_operators.txt").format(
             left=operator_text(q.left, True),
             right=operator_text(q.right_aligned, True),
         )
+
+    @staticmethod
+    def _operator_item(i: int, q: OperatorQuestion) -> str:
+        return (
+            f"Pair {i}\n"
+            f"Action from model A:\n{operator_text(q.left, True)}\n"
+            f"Action from model B:\n{operator_text(q.right_aligned, True)}"
+        )
+
+    def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
+        """Ask about these operator pairs in batches; `judge_operators` reads the answers."""
+        self._prefetch(
+            "operators",
+            qs,
+            self._operator_prompt,
+            self._operator_item,
+            lambda q, raw: self._operator_decision(q, OperatorAnswer.model_validate(raw)),
+        )
+
+    def operators_unusable(self, q: OperatorQuestion) -> str | None:
+        """Why the batch answer about this operator pair could not be used, or None."""
+        return self._unusable.get(
+            self._memo_key("fusion_judge.operators", self._operator_prompt(q))
+        )
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Ask the model whether two operators are one (a batch answer, when there is one)."""
+        self.stats.operator_questions += 1
+        prompt = self._operator_prompt(q)
+        batched = self._batched_decision("operators", prompt)
+        if batched is not None:
+            return batched
         return self._ask(
             "fusion_judge.operators",
             prompt,
@@ -547,6 +735,7 @@ class CascadeJudge:
     decided_first: int = 0  # structural decisions that were certain
     one_sided: int = 0  # uncertain, but evidence on one side only: not asked
     passed_on: int = 0  # asked of the second judge
+    fallbacks: int = 0  # asked, but the batch answer was unusable: structural decision kept
 
     def counts(self) -> dict[str, int]:
         """How the pairs were decided: structurally, one-sided without a call, asked."""
@@ -554,31 +743,71 @@ class CascadeJudge:
             "decided_structurally": self.decided_first,
             "skipped_one_sided": self.one_sided,
             "asked": self.passed_on,
+            "unusable_answers": self.fallbacks,
         }
 
-    def _route(self, d: Decision, signals: Callable[[], Signals]) -> Decision | None:
-        """The first judge's decision when it stands (certain or one-sided), else None."""
+    def _asks(self, d: Decision, signals: Callable[[], Signals]) -> tuple[bool, str]:
+        """(whether the second judge is asked, the one-sided evidence when it is not)."""
         if d.certain:
-            self.decided_first += 1
-            return d
+            return False, ""
         if self.mixed_only:
             pro, con = signals()
             # A "separate" that overrules signals for merging is itself a signal against.
             if not pro or (not con and d.merge):
-                self.one_sided += 1
-                side = f"for: {', '.join(pro)}" if pro else f"against: {', '.join(con)}"
-                return replace(d, reason=f"{d.reason} [one-sided evidence, not asked; {side}]")
-        self.passed_on += 1
-        return None
+                return False, f"for: {', '.join(pro)}" if pro else f"against: {', '.join(con)}"
+        return True, ""
+
+    def _route(self, d: Decision, signals: Callable[[], Signals]) -> Decision | None:
+        """The first judge's decision when it stands (certain or one-sided), else None."""
+        asks, side = self._asks(d, signals)
+        if asks:
+            self.passed_on += 1
+            return None
+        if d.certain:
+            self.decided_first += 1
+            return d
+        self.one_sided += 1
+        return replace(d, reason=f"{d.reason} [one-sided evidence, not asked; {side}]")
+
+    def _unusable(self, d: Decision, why: str | None) -> Decision | None:
+        """The first judge's decision when the second's batch answer was unusable, else None."""
+        if why is None:
+            return None
+        self.fallbacks += 1
+        return replace(d, reason=f"{d.reason} [LLM answer unusable: {why}; structural decision]")
+
+    def _asks_predicates(self, q: PredicateQuestion) -> bool:
+        return self._asks(self.first.judge_predicates(q), lambda: predicate_signals(q))[0]
+
+    def _asks_operators(self, q: OperatorQuestion) -> bool:
+        return self._asks(self.first.judge_operators(q), lambda: operator_signals(q))[0]
+
+    def prefetch_predicates(self, qs: Sequence[PredicateQuestion]) -> None:
+        """Batch the questions the second judge will be asked (the first decides the rest)."""
+        if isinstance(self.second, LLMJudge):
+            asked = [q for q in qs if self._asks_predicates(q)]
+            self.second.prefetch_predicates(asked)
+
+    def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
+        """Batch the questions the second judge will be asked (the first decides the rest)."""
+        if isinstance(self.second, LLMJudge):
+            asked = [q for q in qs if self._asks_operators(q)]
+            self.second.prefetch_operators(asked)
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
-        d = self._route(self.first.judge_predicates(q), lambda: predicate_signals(q))
+        first = self.first.judge_predicates(q)
+        d = self._route(first, lambda: predicate_signals(q))
+        if d is None and isinstance(self.second, LLMJudge):
+            d = self._unusable(first, self.second.predicates_unusable(q))
         return d if d is not None else self.second.judge_predicates(q)
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Merge two operators or keep them apart (a contradictory union is never merged)."""
-        d = self._route(self.first.judge_operators(q), lambda: operator_signals(q))
+        first = self.first.judge_operators(q)
+        d = self._route(first, lambda: operator_signals(q))
+        if d is None and isinstance(self.second, LLMJudge):
+            d = self._unusable(first, self.second.operators_unusable(q))
         return d if d is not None else self.second.judge_operators(q)
 
 
@@ -596,8 +825,9 @@ def _structural(_llm: LLMSource) -> Judge:
 
 
 def _cascade(llm: LLMSource) -> Judge:
-    """structural first, the LLM only for uncertain pairs with mixed evidence"""
-    return CascadeJudge(StructuralJudge(), LLMJudge(llm.client()), mixed_only=True)
+    """structural first, the LLM only for uncertain pairs with mixed evidence, in batches"""
+    second = LLMJudge(llm.client(), batch_size=BATCH_SIZE)
+    return CascadeJudge(StructuralJudge(), second, mixed_only=True)
 
 
 def _llm_only(llm: LLMSource) -> Judge:

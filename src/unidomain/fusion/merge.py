@@ -11,6 +11,7 @@ from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skil
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
+    BatchingJudge,
     Decision,
     Judge,
     OperatorQuestion,
@@ -319,6 +320,9 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
         report.predicate_decisions.append(entry)
         return _Match(c.left, c.right, d) if d.merge and pair.config.merge_predicates else None
 
+    if isinstance(pair.judge, BatchingJudge):
+        # Batching judges are asked about every candidate now; `decide` reads the answers.
+        pair.judge.prefetch_predicates([question(c.left, c.right, c.similarity) for c in cands])
     matching = _match(cands, decide, lnames, rnames)
     if pair.config.structural_operators and pair.config.merge_predicates:
         sim_of = {
@@ -615,22 +619,31 @@ def _match_operators(
     report.candidate_pairs += len(cands)
     static = _static([*lops.values(), *rops.values()])
 
+    asked: dict[tuple[str, str], OperatorQuestion] = {}
+
+    def question(c: Candidate) -> OperatorQuestion:
+        if (c.left, c.right) not in asked:
+            lop, rop = lops[c.left], rops[c.right]
+            al = align(lop, rop, pair.types.specific)
+            raligned = mapped(rop, al, lop)
+            merged, contra = union(lop, raligned, lop.name, pair.types.specific)
+            asked[(c.left, c.right)] = OperatorQuestion(
+                lop,
+                rop,
+                raligned,
+                al,
+                merged,
+                tuple(contra),
+                c.similarity,
+                pair.left.weight("o", c.left),
+                pair.right.weight("o", c.right),
+            )
+        return asked[(c.left, c.right)]
+
     def decide(c: Candidate) -> _OperatorMatch | None:
-        lop, rop = lops[c.left], rops[c.right]
-        al = align(lop, rop, pair.types.specific)
-        raligned = mapped(rop, al, lop)
-        merged, contra = union(lop, raligned, lop.name, pair.types.specific)
-        oq = OperatorQuestion(
-            lop,
-            rop,
-            raligned,
-            al,
-            merged,
-            tuple(contra),
-            c.similarity,
-            pair.left.weight("o", c.left),
-            pair.right.weight("o", c.right),
-        )
+        oq = question(c)
+        lop, rop, al, raligned = oq.left, oq.right, oq.alignment, oq.right_aligned
+        contra = list(oq.contradictions)
         d = pair.judge.judge_operators(oq)
         kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
         if kinds is not None and d.merge:
@@ -660,6 +673,8 @@ def _match_operators(
             return None
         return _OperatorMatch(c.left, c.right, d, raligned, full_mapping(al.mapping(), lop, rop))
 
+    if isinstance(pair.judge, BatchingJudge):
+        pair.judge.prefetch_operators([question(c) for c in cands])
     matching = _match(cands, decide, lnames, rnames)
     report.merged_operators = len(matching.matches)
     return matching
