@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
 
 import pytest
 from fusion_testutil import atomic
@@ -12,8 +14,10 @@ from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     BatchAnswer,
     CascadeJudge,
+    Decision,
     LLMJudge,
     StructuralJudge,
+    Verdict,
     _answers_by_pair,
 )
 from unidomain.fusion.merge import FusionConfig, fuse_pair
@@ -100,3 +104,25 @@ def test_answers_keyed_leniently() -> None:
     assert got == {2: {"pair": 2}, 1: {"index": "1"}}
     assert BatchAnswer.model_validate({"answers": [{"id": 1}]}).answers == [{"id": 1}]
     assert _answers_by_pair([{"pair": 9}, {"pair": True}], 3) == {}
+
+
+def test_prefetch_skips_pairs_whose_names_a_settled_merge_takes() -> None:
+    class First:
+        name = "first"
+
+        def judge_predicates(self, q: Any) -> Decision:
+            certain = (q.left.name, q.right.name) == ("a", "x")
+            return Decision(Verdict.MERGE, certain, self.name, "stub")
+
+    class Second(LLMJudge):
+        def prefetch_predicates(self, qs: Any) -> None:
+            self.sent = [(q.left.name, q.right.name) for q in qs]
+
+    def q(left: str, right: str) -> Any:
+        return SimpleNamespace(left=SimpleNamespace(name=left), right=SimpleNamespace(name=right))
+
+    second = Second(client=None)  # type: ignore[arg-type]
+    judge = CascadeJudge(First(), second)  # type: ignore[arg-type]
+    judge.prefetch_predicates([q("b", "y"), q("a", "x"), q("a", "y"), q("c", "x"), q("c", "z")])
+    # a/x is settled (certain): a/y and c/x can never be merged, so they are not asked.
+    assert second.sent == [("b", "y"), ("c", "z")]

@@ -776,23 +776,45 @@ class CascadeJudge:
         self.fallbacks += 1
         return replace(d, reason=f"{d.reason} [LLM answer unusable: {why}; structural decision]")
 
-    def _asks_predicates(self, q: PredicateQuestion) -> bool:
-        return self._asks(self.first.judge_predicates(q), lambda: predicate_signals(q))[0]
+    def _to_ask(
+        self, qs: Sequence[_QuestionT], route: Callable[[_QuestionT], tuple[Decision, bool]]
+    ) -> list[_QuestionT]:
+        """The questions, in the caller's best-first order, that will reach the second judge.
 
-    def _asks_operators(self, q: OperatorQuestion) -> bool:
-        return self._asks(self.first.judge_operators(q), lambda: operator_signals(q))[0]
+        Merges the first judge settles for good (certain or one-sided) take their two names,
+        as the one-to-one loop will, so later pairs with those names are not asked.
+        """
+        taken_l: set[str] = set()
+        taken_r: set[str] = set()
+        asked: list[_QuestionT] = []
+        for q in qs:
+            if q.left.name in taken_l or q.right.name in taken_r:
+                continue
+            d, asks = route(q)
+            if asks:
+                asked.append(q)
+            elif d.merge:
+                taken_l.add(q.left.name)
+                taken_r.add(q.right.name)
+        return asked
+
+    def _predicate_route(self, q: PredicateQuestion) -> tuple[Decision, bool]:
+        d = self.first.judge_predicates(q)
+        return d, self._asks(d, lambda: predicate_signals(q))[0]
+
+    def _operator_route(self, q: OperatorQuestion) -> tuple[Decision, bool]:
+        d = self.first.judge_operators(q)
+        return d, self._asks(d, lambda: operator_signals(q))[0]
 
     def prefetch_predicates(self, qs: Sequence[PredicateQuestion]) -> None:
         """Batch the questions the second judge will be asked (the first decides the rest)."""
         if isinstance(self.second, LLMJudge):
-            asked = [q for q in qs if self._asks_predicates(q)]
-            self.second.prefetch_predicates(asked)
+            self.second.prefetch_predicates(self._to_ask(qs, self._predicate_route))
 
     def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
         """Batch the questions the second judge will be asked (the first decides the rest)."""
         if isinstance(self.second, LLMJudge):
-            asked = [q for q in qs if self._asks_operators(q)]
-            self.second.prefetch_operators(asked)
+            self.second.prefetch_operators(self._to_ask(qs, self._operator_route))
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
