@@ -142,6 +142,9 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
     stats = getattr(getattr(judge, "second", judge), "stats", None)
     if stats is not None:
         summary["llm"] = stats.to_json()
+    routing = getattr(judge, "counts", None)
+    if routing is not None:
+        summary["judge_routing"] = routing()
     return summary, result.root.domain, result.root.meta
 
 
