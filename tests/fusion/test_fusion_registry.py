@@ -164,3 +164,20 @@ def test_retrieve_k_is_a_limit_and_never_a_magic_value(k: int) -> None:
         [ATOMIC], "put things in a drawer", "manual", threshold=0.0, embedder="hash"
     )
     assert len(unlimited.domains) == 40
+
+
+def test_the_settings_file_is_the_one_given_to_fusion(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from unidomain.errors import ConfigError
+
+    for name in ("OPENAI_API_KEY", "OPENAI_BASE_URL", "UNIDOMAIN_LLM_BASE_URL", "UNIDOMAIN_CONFIG"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("UNIDOMAIN_CACHE_DIR", str(tmp_path / "cache"))
+    settings = tmp_path / "settings.toml"
+    settings.write_text('[llm]\nbase_url = "https://models.example.invalid/v1"\n')
+    config = FuseConfig(judge="llm", llm_config_file=settings)
+    with pytest.raises(ConfigError, match=r"no API key for https://models\.example\.invalid/v1"):
+        run_fusion([ATOMIC], tmp_path / "out", config)
+    with pytest.raises(InputError, match="no such file"):
+        run_fusion([ATOMIC], tmp_path / "out", FuseConfig(llm_config_file=tmp_path / "nope"))

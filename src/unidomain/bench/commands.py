@@ -3,17 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import typer
 
 from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
-
-LLM_HELP = (
-    "LLM backend spec for --grounding llm and the LLM baselines (openai, replay:PATH, ...); "
-    "see `llm ask`."
-)
-CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
+from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 
 
 def evaluate(
@@ -50,13 +44,6 @@ def evaluate(
     raise typer.Exit(0 if result.success else 1)
 
 
-def _client(llm: str | None, config_file: Path | None, run_dir: Path | None) -> Any:
-    from unidomain.llm.client import LLMClient
-    from unidomain.llm.config import load_config
-
-    return LLMClient(load_config(config_file, spec=llm), run_dir=run_dir)
-
-
 def eval_suite(
     suite: Path = typer.Option(..., "--suite", help="Suite folder (<class>/<task id>/...)."),
     method: str | None = typer.Option(
@@ -79,8 +66,8 @@ def eval_suite(
     ),
     only: list[str] | None = typer.Option(None, "--only", help="Evaluate only this task id."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
-    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    llm: str | None = LLM_OPTION,
+    config_file: Path | None = CONFIG_OPTION,
 ) -> None:
     """Score a method or a folder of plans on a suite: SR, SPL, OR(K), per task and per class.
 
@@ -97,7 +84,9 @@ def eval_suite(
         raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
     if grounding not in GROUNDINGS:
         raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
-    client = _client(llm, config_file, out) if method and needs_client(method, grounding) else None
+    client = (
+        client_for(llm, config_file, out) if method and needs_client(method, grounding) else None
+    )
     try:
         settings = MethodSettings(grounding, meta, client)
         with progress("evaluating", enabled=not json_out) as callback:

@@ -6,12 +6,13 @@ from pathlib import Path
 
 import typer
 
-from unidomain.console import fail, print_json, progress
+from unidomain.console import print_json, progress
 from unidomain.fusion.embeddings import AUTO, EMBEDDERS
 from unidomain.fusion.judges import JUDGES
 from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.retrieval import AUTO_TOP_K, MANUAL_THRESHOLD, RETRIEVERS
 from unidomain.fusion.run import ANNOTATORS, MODES, FuseConfig, run_fusion
+from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION
 from unidomain.registry import choices_help
 
 _DEFAULTS = FuseConfig()
@@ -20,8 +21,6 @@ EMBEDDER_HELP = (
     choices_help(EMBEDDERS, "Embedding model:")
     + " Any other value is a sentence-transformers model name or local path."
 )
-LLM_HELP = "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH); see `llm ask`."
-CONFIG_HELP = "TOML settings file (the [llm] table); default $UNIDOMAIN_CONFIG."
 
 
 def fuse(
@@ -69,8 +68,8 @@ def fuse(
     name: str = typer.Option(_DEFAULTS.name, "--name", help="Name of the fused domain (PDDL)."),
     task: str | None = typer.Option(None, "--task", help="Task class, for --mode none."),
     png: bool = typer.Option(_DEFAULTS.png, "--png/--no-png", help="Draw tree.png."),
-    llm: str | None = typer.Option(None, "--llm", metavar="SPEC", help=LLM_HELP),
-    config: Path | None = typer.Option(None, "--config", metavar="FILE", help=CONFIG_HELP),
+    llm: str | None = LLM_OPTION,
+    config: Path | None = CONFIG_OPTION,
     cache: Path | None = typer.Option(
         None, "--embedding-cache", metavar="FILE", help="SQLite file caching embeddings."
     ),
@@ -86,7 +85,6 @@ def fuse(
     Exit codes: 0 the meta-domain was written; 2 bad arguments, unreadable input,
     configuration error, or a node that cannot be fused consistently; 130 interrupted.
     """
-    _use_config_file(config)
     cfg = FuseConfig(
         mode=mode,
         judge=judge,
@@ -99,6 +97,7 @@ def fuse(
         png=png,
         workers=workers,
         llm=llm,
+        llm_config_file=config,
         embedding_cache=cache,
     )
     with progress("fuse", enabled=not quiet) as report:
@@ -135,8 +134,8 @@ def retrieve(
         MANUAL_THRESHOLD, "--threshold", help="Instruction similarity threshold (manual)."
     ),
     embedder: str = typer.Option(AUTO, "--embedder", help=EMBEDDER_HELP),
-    llm: str | None = typer.Option(None, "--llm", metavar="SPEC", help=LLM_HELP),
-    config: Path | None = typer.Option(None, "--config", metavar="FILE", help=CONFIG_HELP),
+    llm: str | None = LLM_OPTION,
+    config: Path | None = CONFIG_OPTION,
     json_out: bool = typer.Option(False, "--json", help="Print the retrieval as JSON."),
 ) -> None:
     """Choose the atomic domains a task class needs; prints their folders (one a line).
@@ -146,7 +145,6 @@ def retrieve(
     """
     from unidomain.fusion.retrieval import run_retrieval
 
-    _use_config_file(config)
     with progress("retrieve") as report:
         res, paths = run_retrieval(
             domain_dirs,
@@ -157,6 +155,7 @@ def retrieve(
             threshold=threshold,
             embedder=embedder,
             llm=llm,
+            llm_config_file=config,
             progress=report,
         )
     if json_out:
@@ -164,17 +163,6 @@ def retrieve(
     else:
         for p in paths:
             typer.echo(str(p))
-
-
-def _use_config_file(path: Path | None) -> None:
-    """Make `--config FILE` the settings file of this process (as $UNIDOMAIN_CONFIG does)."""
-    if path is None:
-        return
-    import os
-
-    if not path.is_file():
-        fail(f"--config {path}: no such file")
-    os.environ["UNIDOMAIN_CONFIG"] = str(path)
 
 
 def register(app: typer.Typer) -> None:

@@ -178,6 +178,7 @@ def run_retrieval(
     threshold: float = MANUAL_THRESHOLD,
     embedder: str = "auto",
     llm: str | None = None,
+    llm_config_file: Path | None = None,
     progress: ProgressCallback | None = None,
 ) -> tuple[Retrieval, list[Path]]:
     """Retrieve the atomic domains among `inputs` that `task_class` needs, and their folders.
@@ -189,13 +190,15 @@ def run_retrieval(
     from unidomain.fusion.embeddings import make_embedder
 
     lookup(RETRIEVERS, method, "--method")
+    if llm_config_file is not None and not Path(llm_config_file).is_file():
+        raise InputError(f"--config {llm_config_file}: no such file")
     if k is not None and k < 1:
         raise InputError("-k must be at least 1")
     client = None
     if method == "auto" and not actions:
         from unidomain.llm.client import LLMClient
 
-        client = LLMClient.from_config(spec=llm, run_dir=None)
+        client = LLMClient.from_config(llm_config_file, spec=llm, run_dir=None)
         client.check_ready("fusion_judge")
     emb = make_embedder(embedder)
     warm = getattr(emb, "warm_up", None)

@@ -44,6 +44,7 @@ class FuseConfig:
     task: str | None = None  # the task class of --mode none
     png: bool = True
     llm: str | None = None  # LLM backend spec; None: the configured one
+    llm_config_file: Path | None = None  # TOML settings file; None: $UNIDOMAIN_CONFIG
     embedding_cache: Path | None = None
     workers: int = 1  # tree mode: independent nodes of a level fused in this many processes
 
@@ -72,7 +73,9 @@ class FusionRun:
         if self._client is None:
             from unidomain.llm.client import LLMClient
 
-            self._client = LLMClient.from_config(spec=self.config.llm, run_dir=self.out)
+            self._client = LLMClient.from_config(
+                self.config.llm_config_file, spec=self.config.llm, run_dir=self.out
+            )
         return self._client
 
     @property
@@ -249,6 +252,8 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
             f"--workers {config.workers} needs --judge structural (an LLM judge's client "
             "and cache stay in the main process)"
         )
+    if config.llm_config_file is not None and not config.llm_config_file.is_file():
+        raise InputError(f"--config {config.llm_config_file}: no such file")
     if config.mode == "none" and not config.task:
         raise InputError("--mode none needs --task (the task class to pick a domain for)")
     check_writable_folder(out)

@@ -7,14 +7,10 @@ from typing import Any
 
 import typer
 
+from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.online.pipeline import PlanConfig, planner_searches
 
 _DEFAULTS = PlanConfig()
-LLM_HELP = (
-    "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH, off); see `llm ask`."
-)
-CONFIG_HELP = "TOML config file with an 'llm' table (default $UNIDOMAIN_CONFIG)."
-
 # Options that `plan` and `plan-batch` share (typer reads them afresh for each command).
 _NO_GROUPING = typer.Option(
     False, "--no-grouping", help="Ablation: predicates not grouped in the prompts."
@@ -28,8 +24,6 @@ _SEARCH = typer.Option(
 _TIME_LIMIT = typer.Option(
     _DEFAULTS.time_limit_s, "--time-limit", help="Planner time limit per call (s)."
 )
-_LLM = typer.Option(None, "--llm", metavar="SPEC", help=LLM_HELP)
-_CONFIG = typer.Option(None, "--config", metavar="FILE", help=CONFIG_HELP)
 
 
 def _config(
@@ -48,13 +42,6 @@ def _config(
         time_limit_s=time_limit,
         max_repairs=max_repairs,
     )
-
-
-def _client(llm: str | None, config_file: Path | None, run_dir: Path | None) -> Any:
-    from unidomain.llm.client import LLMClient
-    from unidomain.llm.config import load_config
-
-    return LLMClient(load_config(config_file, spec=llm), run_dir=run_dir)
 
 
 def _print_plan(result: Any) -> None:
@@ -106,8 +93,8 @@ def plan(
     max_repairs: int = _MAX_REPAIRS,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
-    llm: str | None = _LLM,
-    config_file: Path | None = _CONFIG,
+    llm: str | None = LLM_OPTION,
+    config_file: Path | None = CONFIG_OPTION,
 ) -> None:
     """Plan a task on a meta-domain: grounding (LLM, or --problem), filtering, optimal plan, skills.
 
@@ -121,7 +108,7 @@ def plan(
         raise typer.BadParameter(f"{scene_text}: not a file", param_hint="--scene-text")
     text = scene_text.read_text(encoding="utf-8") if scene_text is not None else None
     task = TaskInput(meta_dir, instruction, image, text, problem, task_id)
-    client = None if problem is not None else _client(llm, config_file, out)
+    client = None if problem is not None else client_for(llm, config_file, out)
     try:
         result = plan_task(task, config, client=client, out_dir=out)
     finally:
@@ -153,8 +140,8 @@ def plan_batch(
     max_repairs: int = _MAX_REPAIRS,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
-    llm: str | None = _LLM,
-    config_file: Path | None = _CONFIG,
+    llm: str | None = LLM_OPTION,
+    config_file: Path | None = CONFIG_OPTION,
 ) -> None:
     """Plan every task of a manifest; rerunning skips the tasks already finished (status.jsonl).
 
@@ -164,7 +151,7 @@ def plan_batch(
     from unidomain.online.batch import plan_batch as run_batch
 
     config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
-    client = None if oracle else _client(llm, config_file, out)
+    client = None if oracle else client_for(llm, config_file, out)
     try:
         with progress("planning", enabled=not json_out) as callback:
             records = run_batch(manifest, meta_dir, out, config, client=client, progress=callback)
@@ -188,8 +175,8 @@ def demo(
     oracle: bool = typer.Option(
         False, "--oracle", help="Oracle grounding even when an LLM is configured."
     ),
-    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-    config_file: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    llm: str | None = LLM_OPTION,
+    config_file: Path | None = CONFIG_OPTION,
 ) -> None:
     """The paper's overview task on the shipped meta-domain: plan, skills, validation, report.
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import typer
 
+from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
 
@@ -18,8 +19,6 @@ def _paragraphs(text: str) -> str:
     """Help text with each paragraph on one line (the terminal wraps it)."""
     return "\n\n".join(" ".join(p.split()) for p in text.strip().split("\n\n"))
 
-
-LLM_HELP = "LLM backend spec (openai, openai:MODEL, replay:PATH, scripted:PATH); see `llm ask`."
 
 PRETRAIN_HELP = """Learn one atomic domain per demonstration of a manifest, in a closed loop.
 
@@ -84,15 +83,14 @@ def pretrain(
     planner_time: float = typer.Option(
         _DEFAULTS.planner_time_s, "--planner-time", help="Planner CPU seconds per test."
     ),
-    llm: str | None = typer.Option(None, "--llm", help=LLM_HELP),
-    config_file: Path | None = typer.Option(None, "--config", help="TOML settings file."),
+    llm: str | None = LLM_OPTION,
+    config_file: Path | None = CONFIG_OPTION,
     force: bool = typer.Option(False, "--force", help="Redo items finished earlier."),
     json_out: bool = typer.Option(False, "--json", help="Print summary.json."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress."),
 ) -> None:
     """Learn atomic domains from demonstrations (see the help text above)."""
     from unidomain.console import EXIT_FAILED, fail, print_json, progress
-    from unidomain.llm.client import LLMClient
     from unidomain.pretrain.batch import pretrain_batch
 
     if vision not in VISION:
@@ -109,7 +107,7 @@ def pretrain(
         planner=planner,
         planner_time_s=planner_time,
     )
-    client = LLMClient.from_config(config_file, spec=llm, run_dir=out)
+    client = client_for(llm, config_file, out)
     try:
         with progress("pretrain", enabled=not quiet) as callback:
             summary = pretrain_batch(
