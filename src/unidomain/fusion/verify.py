@@ -6,7 +6,6 @@ from __future__ import annotations
 import os
 from collections import Counter
 from collections.abc import Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -16,7 +15,7 @@ from unidomain.fusion.predicates import rename_problem
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.model import EQUALITY, Domain, Plan, Problem
 from unidomain.pddl.simulate import validate_plan
-from unidomain.planner import Limits, PlanResult, solve
+from unidomain.planner import DEFAULT_SATISFICING, Limits, PlanResult, solve_many
 
 SourcedInfo = PredicateInfo | OperatorInfo
 TestSet = Mapping[str, list[tuple[str, Problem]]]  # leaf id -> (test file name, problem)
@@ -119,18 +118,15 @@ def structural_problems(fused: FusedDomain, children: list[FusedDomain]) -> list
 
 
 PlanKey = tuple[str, str]  # (leaf id, test file name)
-SMOKE_PLANNER = "lama-first"
+SMOKE_PLANNER = DEFAULT_SATISFICING
 SMOKE_LIMITS = Limits(time_s=30.0, memory_mb=2048)
 
 
 def solve_all(
     tasks: list[tuple[Domain, Problem]], config: str = SMOKE_PLANNER, limits: Limits | None = None
 ) -> list[PlanResult]:
-    """Solve every (domain, problem) in parallel; results in input order."""
-    limits = limits or SMOKE_LIMITS
-    # Each solve is a planner subprocess, so threads give real parallelism.
-    with ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1))) as pool:
-        return list(pool.map(lambda task: solve(task[0], task[1], config, limits), tasks))
+    """Solve every (domain, problem) in parallel (at most 4 planners); results in input order."""
+    return solve_many(tasks, config, limits or SMOKE_LIMITS, workers=min(4, os.cpu_count() or 1))
 
 
 def _operator_map(child: FusedDomain, fused: FusedDomain) -> dict[str, str]:
