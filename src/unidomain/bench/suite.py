@@ -25,11 +25,11 @@ from unidomain.files import atomic_write_bytes, atomic_write_json, atomic_write_
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem, read_text
 from unidomain.pddl.writer import write_problem
-from unidomain.planner import PlanStatus, solve
+from unidomain.planner import DEFAULT_OPTIMAL, PlanStatus, solve
 
 DEFAULT_SEED = 13
 """The seed of the shipped suite (data/bench)."""
-OPTIMAL_SEARCH = "astar-lmcut"
+OPTIMAL_SEARCH = DEFAULT_OPTIMAL
 GOLD_NOTE = "gold_missing.txt"
 
 

@@ -26,7 +26,7 @@ from unidomain.llm.messages import Message, assistant, image_from_file, system, 
 from unidomain.llm.structured import extract_pddl
 from unidomain.pddl.diagnostics import has_errors
 from unidomain.pddl.reader import parse_domain, parse_problem
-from unidomain.planner import Limits, solve
+from unidomain.planner import DEFAULT_OPTIMAL, Limits, solve
 from unidomain.prompts import load_prompt
 
 STAGE_PREFIX = "baselines"
@@ -187,7 +187,7 @@ class VlmPddl(_LLMBaseline):
 
     name = "vlm-pddl"
     prompt = "bench_vlm_pddl"
-    search = "astar-lmcut"
+    search = DEFAULT_OPTIMAL
     time_limit_s = 60.0
 
     def plan(self, task: Task) -> MethodPlan:

@@ -27,7 +27,7 @@ from unidomain.pddl.checks import check_domain
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_problem
-from unidomain.planner import Limits, solve
+from unidomain.planner import DEFAULT_OPTIMAL, Limits, solve
 from unidomain.prompts import load_prompt
 
 
@@ -79,7 +79,7 @@ class BonIvml:
     name = "bon-ivml"
     uses_llm = True
     samples = 3  # N: domains sampled
-    search = "astar-lmcut"
+    search = DEFAULT_OPTIMAL
     time_limit_s = 60.0
 
     def __init__(self, settings: MethodSettings) -> None:
