@@ -47,16 +47,12 @@ _register_all()
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app; usage errors, our errors and bugs each end in one clear message."""
-    from unidomain.processes import Interrupted, forward_signals, stop_signal
+    from unidomain.processes import Interrupted, forward_signals
 
-    signum = 0
     try:
         # SIGTERM and Ctrl-C: every child process group is stopped, `finally` blocks run.
-        with forward_signals():
-            try:
-                code = app(args=argv, standalone_mode=False)
-            finally:
-                signum = stop_signal()
+        with forward_signals() as caught:
+            code = app(args=argv, standalone_mode=False)
     except Interrupted as exc:
         _interrupted(exc.signum)
     except click.exceptions.ClickException as exc:  # usage errors: usage line and one sentence
@@ -83,8 +79,8 @@ def main(argv: list[str] | None = None) -> None:
             err=True,
         )
         sys.exit(EXIT_INTERNAL)
-    if signum:  # typer turned the interrupt into exit code 130; say which signal it was
-        _interrupted(signum)
+    if caught.signum:  # typer turned the interrupt into exit code 130; say which signal it was
+        _interrupted(caught.signum)
     sys.exit(code if isinstance(code, int) else 0)
 
 

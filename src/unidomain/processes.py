@@ -193,11 +193,6 @@ def stop_all(sig: int = signal.SIGTERM) -> None:
         kill_group(pgid, sig)
 
 
-def stop_signal() -> int:
-    """The signal that stopped the children (0: none so far); cleared by `clear_stop`."""
-    return _REGISTRY.stop_signal
-
-
 def clear_stop() -> None:
     """Allow new children again after `stop_all`."""
     _REGISTRY.stop_signal = 0
@@ -310,21 +305,32 @@ def temporary_folder(prefix: str = "unidomain-") -> Iterator[Path]:
             _REGISTRY.tell(f"D {_hex(path)}\n")
 
 
+@dataclass
+class CaughtSignal:
+    """The first signal a `forward_signals()` block caught (0: none)."""
+
+    signum: int = 0
+
+
 @contextlib.contextmanager
 def forward_signals(
     signals: Sequence[int] = (signal.SIGINT, signal.SIGTERM),
-) -> Iterator[None]:
+) -> Iterator[CaughtSignal]:
     """Inside: SIGINT/SIGTERM are forwarded to every child group and raise `Interrupted`.
 
-    Only the main thread can handle signals; elsewhere this does nothing.
+    Yields a `CaughtSignal` that still names the signal after the block, even when code
+    inside turned the `Interrupted` into something else. Only the main thread can handle
+    signals; elsewhere this does nothing.
     """
+    caught = CaughtSignal()
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield caught
         return
 
     def handler(signum: int, _frame: FrameType | None) -> None:
         first = not _REGISTRY.stop_signal
         stop_all(signum)
+        caught.signum = caught.signum or signum
         if first:  # a second signal only forwards: it must not break the cleanup under way
             raise Interrupted(signum)
 
@@ -332,7 +338,7 @@ def forward_signals(
     for s in signals:
         signal.signal(s, handler)
     try:
-        yield
+        yield caught
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
