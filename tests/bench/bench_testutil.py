@@ -3,14 +3,33 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from unidomain.bench.generators import TaskSpec, corn_towel
+from unidomain.bench.methods import MethodSettings
+from unidomain.bench.runner import run_eval
 from unidomain.bench.scenes import Scene
 from unidomain.bench.suite import write_task
+from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 
 ROOT = Path(__file__).resolve().parents[2]
 SUITE = ROOT / "data" / "bench"
 META = ROOT / "data" / "meta"
+
+
+def eval_on_server(
+    suite: Path,
+    server: FakeOpenAIServer,
+    cache: Path,
+    method: str,
+    only: list[str],
+    **settings: Any,
+) -> Any:
+    """`run_eval` of `method` on the tasks `only`, its model calls answered by `server`."""
+    with client_for(server, cache) as client:
+        return run_eval(
+            suite, method=method, settings=MethodSettings(client=client, **settings), only=only
+        )
 
 
 def blocks_scene() -> Scene:

@@ -6,11 +6,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from bench_testutil import CORN_OPTIMAL, META
+from bench_testutil import CORN_OPTIMAL, META, eval_on_server
 
 from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
+from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
 
 CORN = "Move the corn"
 PEN = "Take the pen out"
@@ -44,13 +44,9 @@ def test_vlm_cot(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) ->
         stage="baselines.vlm_cot",
         match=PEN,
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="vlm-cot",
-            settings=MethodSettings(client=client),
-            only=["kitchen_01", "desktop_01"],
-        )
+    report = eval_on_server(
+        small_suite, server, tmp_path / "cache", "vlm-cot", ["kitchen_01", "desktop_01"]
+    )
     results = {t.evaluation.task_id: t for t in report.tasks}
     assert results["kitchen_01"].evaluation.success
     assert results["kitchen_01"].evaluation.cost == 9
@@ -83,13 +79,9 @@ for d in ["yellow_drawer"]:
         stage="baselines.code_as_policies",
         match=PEN,
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="code-as-policies",
-            settings=MethodSettings(client=client),
-            only=["kitchen_01", "desktop_01"],
-        )
+    report = eval_on_server(
+        small_suite, server, tmp_path / "cache", "code-as-policies", ["kitchen_01", "desktop_01"]
+    )
     results = {t.evaluation.task_id: t.evaluation for t in report.tasks}
     assert results["kitchen_01"].success and results["kitchen_01"].cost == 9
     failure = results["desktop_01"].failure
@@ -108,13 +100,15 @@ def test_unidomain_with_llm_grounding(
 ) -> None:
     gold = (small_suite / "Desktop" / "desktop_01" / "gold" / "problem.pddl").read_text()
     server.add(f"The problem:\n```pddl\n{gold}```\n", stage="grounding", repeat_last=True)
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="unidomain",
-            settings=MethodSettings(grounding="llm", meta_dir=META, client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(
+        small_suite,
+        server,
+        tmp_path / "cache",
+        "unidomain",
+        ["desktop_01"],
+        grounding="llm",
+        meta_dir=META,
+    )
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3
     assert result.llm_calls == 2
@@ -135,13 +129,7 @@ def test_react_observations_from_the_reference_world(
         "Action: done",
         stage="baselines.react",
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="react",
-            settings=MethodSettings(client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(small_suite, server, tmp_path / "cache", "react", ["desktop_01"])
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3
     assert result.llm_calls == 6
@@ -157,13 +145,7 @@ def test_react_budget_is_twice_the_optimum(
     small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
 ) -> None:
     server.add("Action: fold(towel)", stage="baselines.react", repeat_last=True)
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="react",
-            settings=MethodSettings(client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(small_suite, server, tmp_path / "cache", "react", ["desktop_01"])
     (result,) = report.tasks
     assert result.llm_calls == 2 * 3  # c* = 3
     assert result.evaluation.failure is not None
@@ -225,13 +207,9 @@ def test_vlm_pddl(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -
     assert skill_of_action("teleport", ("?x",)) is None
     server.add(VLM_PDDL_ANSWER, stage="baselines.vlm_pddl", match=PEN)
     server.add("I cannot write PDDL for this.", stage="baselines.vlm_pddl", match=CORN)
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="vlm-pddl",
-            settings=MethodSettings(client=client),
-            only=["desktop_01", "kitchen_01"],
-        )
+    report = eval_on_server(
+        small_suite, server, tmp_path / "cache", "vlm-pddl", ["desktop_01", "kitchen_01"]
+    )
     results = {t.evaluation.task_id: t.evaluation for t in report.tasks}
     pen = results["desktop_01"]
     assert pen.success and pen.cost == 3

@@ -6,7 +6,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from bench_testutil import META, ROOT
+from bench_testutil import META, ROOT, eval_on_server
 
 from unidomain.bench.methods import MethodSettings, get_method
 from unidomain.bench.runner import run_eval
@@ -113,13 +113,9 @@ def test_isr_llm_revises_with_validator_feedback(
         ISR_PLAN_REVISED,
         stage="baselines.isr_llm",
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="isr-llm",
-            settings=MethodSettings(meta_dir=META, client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(
+        small_suite, server, tmp_path / "cache", "isr-llm", ["desktop_01"], meta_dir=META
+    )
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3, result.evaluation
     assert result.llm_calls == 4
@@ -146,13 +142,9 @@ def test_isr_llm_iterations_are_bounded(
 ) -> None:
     server.add(ISR_PROBLEM_FIXED, stage="baselines.isr_llm")
     server.add("PLAN:\nopen(green_drawer)\n", stage="baselines.isr_llm", repeat_last=True)
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="isr-llm",
-            settings=MethodSettings(meta_dir=META, client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(
+        small_suite, server, tmp_path / "cache", "isr-llm", ["desktop_01"], meta_dir=META
+    )
     (result,) = report.tasks
     assert result.llm_calls == 1 + 1 + 3  # the problem, the plan and 3 revisions
     failure = result.evaluation.failure
@@ -206,13 +198,7 @@ def test_bon_ivml_best_of_n_with_feedback(
         BON_PROBLEM,
         stage="baselines.bon_ivml",
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="bon-ivml",
-            settings=MethodSettings(client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(small_suite, server, tmp_path / "cache", "bon-ivml", ["desktop_01"])
     (result,) = report.tasks
     pen = result.evaluation
     assert pen.success and pen.cost == 3, pen
@@ -249,13 +235,7 @@ def test_bon_ivml_planner_verdict_goes_back(
         BON_REVISED,
         stage="baselines.bon_ivml",
     )
-    with client_for(server, tmp_path / "cache") as client:
-        report = run_eval(
-            small_suite,
-            method="bon-ivml",
-            settings=MethodSettings(client=client),
-            only=["desktop_01"],
-        )
+    report = eval_on_server(small_suite, server, tmp_path / "cache", "bon-ivml", ["desktop_01"])
     (result,) = report.tasks
     assert result.evaluation.success and result.evaluation.cost == 3, result.evaluation
     assert result.llm_calls == 5
