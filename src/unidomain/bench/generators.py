@@ -115,7 +115,7 @@ def _blocks_sort(ctx: _Ctx, n: int) -> None:
         ctx.scene.stack(tower)
     for colour in colours:
         bowl = f"{colour}_bowl"
-        ctx.scene.add(bowl, "bowl")
+        ctx.scene.place(bowl, "bowl")
         for b in blocks:
             if b.startswith(colour):
                 ctx.scene.want("in_bowl", b, bowl)

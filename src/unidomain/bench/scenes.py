@@ -84,7 +84,7 @@ class Scene:
     objects: dict[str, str] = field(default_factory=dict)
     facts: set[Fact] = field(default_factory=set)
     goal: list[Fact] = field(default_factory=list)
-    stands: dict[str, str] = field(default_factory=dict)  # bowl -> the rack it stands on (words)
+    stands: dict[str, str] = field(default_factory=dict)  # bowl -> the rack it stands on
 
     def __post_init__(self) -> None:
         self.objects.setdefault(self.table, "table")
@@ -161,6 +161,10 @@ class Scene:
         return name
 
     # -- views ------------------------------------------------------------------------------
+    def initial_facts(self) -> set[Fact]:
+        """The initial state: the facts, and each standing bowl on its rack."""
+        return self.facts | {("on_rack", bowl, rack) for bowl, rack in self.stands.items()}
+
     def location(self, name: str) -> tuple[str, str | None]:
         """(relation, holder) of where a thing is in the initial state."""
         for f in sorted(self.facts):
@@ -184,7 +188,7 @@ def _reference_atom(scene: Scene, fact: Fact) -> Atom:
 
 def reference_problem(scene: Scene, name: str) -> Problem:
     """The task in the reference world."""
-    init = frozenset(_reference_atom(scene, f) for f in scene.facts)
+    init = frozenset(_reference_atom(scene, f) for f in scene.initial_facts())
     goal = frozenset(Literal(_reference_atom(scene, f)) for f in scene.goal)
     return Problem(name, "skills", objects=dict(scene.objects), init=init, goal=goal)
 
@@ -196,7 +200,7 @@ def gold_problem(scene: Scene, name: str) -> tuple[Problem | None, str]:
             return None, f"the meta-domain has no predicate for goal ({' '.join(f)})"
     objects = {n: t for n, k in scene.objects.items() if (t := META_TYPES[k]) is not None}
     init = set()
-    for f in scene.facts:
+    for f in sorted(scene.initial_facts()):
         pred = META_PREDICATES.get(f[0])
         if pred is not None and all(a in objects for a in f[1:]):
             init.add(Atom(pred, f[1:]))

@@ -7,9 +7,12 @@ the skill's object and target. The constraints of the scene are preconditions:
 - one arm: every grasp needs `(hand_free)`, every placement frees it;
 - drawers: taking from or putting into a drawer needs it open; opening and closing need a free hand;
 - stacked blocks: only a clear block can be picked up or stacked on;
-- lids: a pot with its lid on can neither be filled nor emptied; a lid goes on a pot or on the
-  table, never into a container;
-- bowls stand on racks and are not moved; things on a rack are taken from the rack;
+- lids: a pot with its lid on can neither be filled nor emptied; removing a lid sets it down on
+  the table (the paper's overview plan has no separate step for it); a lid goes back on a pot
+  or on the table, never into a container;
+- bowls are filled standing on the table: a bowl on a rack is taken off it first (the paper's
+  overview plan: pick_from_rack, place_on_table, then put_in_bowl); things on a rack are taken
+  from the rack;
 - a cloth is folded or scrunched lying on the table, wiping needs the cloth in hand,
   stirring a utensil in hand, pouring a full cup in hand;
 - boxes are pushed, pulled or slid between spots with a free hand; a lamp is switched on or off,
@@ -32,10 +35,10 @@ _DOMAIN = """
 (define (domain skills)
   (:requirements :strips :typing)
   (:types
-    graspable drawer pot bowl rack surface spot box appliance button support - object
+    graspable drawer pot rack surface spot box appliance button support - object
     thing lid - graspable
     block item - thing
-    cloth utensil cup food tool book document - item
+    cloth utensil cup food tool book document bowl - item
     table - surface)
   (:predicates
     (hand_free) (holding ?o - graspable)
@@ -80,9 +83,9 @@ _DOMAIN = """
     :precondition (and (hand_free) (on_rack ?o ?r))
     :effect (and (holding ?o) (not (hand_free)) (not (on_rack ?o ?r))))
   (:action remove_lid
-    :parameters (?l - lid ?p - pot)
+    :parameters (?l - lid ?p - pot ?t - table)
     :precondition (and (hand_free) (lid_on ?l ?p))
-    :effect (and (holding ?l) (uncovered ?p) (not (hand_free)) (not (lid_on ?l ?p))))
+    :effect (and (on_table ?l ?t) (uncovered ?p) (not (lid_on ?l ?p))))
   (:action put_on_table
     :parameters (?o - item ?t - table)
     :precondition (and (holding ?o))
@@ -104,8 +107,8 @@ _DOMAIN = """
     :precondition (and (holding ?o) (uncovered ?p))
     :effect (and (in_pot ?o ?p) (hand_free) (not (holding ?o))))
   (:action put_in_bowl
-    :parameters (?o - thing ?b - bowl)
-    :precondition (and (holding ?o))
+    :parameters (?o - thing ?b - bowl ?t - table)
+    :precondition (and (holding ?o) (on_table ?b ?t))
     :effect (and (in_bowl ?o ?b) (hand_free) (not (holding ?o))))
   (:action put_on_rack
     :parameters (?o - thing ?r - rack)

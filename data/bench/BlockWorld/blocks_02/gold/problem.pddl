@@ -14,8 +14,10 @@
     (on_table apple)
     (on_table mug)
     (on_table orange_block_2)
+    (on_table orange_bowl)
     (on_table red_block_2)
     (on_table red_block_3)
+    (on_table red_bowl)
     (on_top_of orange_block_1 red_block_3)
     (on_top_of red_block_1 red_block_2))
   (:goal (and

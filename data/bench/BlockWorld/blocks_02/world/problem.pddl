@@ -16,8 +16,10 @@
     (on_table apple table)
     (on_table mug table)
     (on_table orange_block_2 table)
+    (on_table orange_bowl table)
     (on_table red_block_2 table)
-    (on_table red_block_3 table))
+    (on_table red_block_3 table)
+    (on_table red_bowl table))
   (:goal (and
     (in_bowl orange_block_1 orange_bowl)
     (in_bowl orange_block_2 orange_bowl)

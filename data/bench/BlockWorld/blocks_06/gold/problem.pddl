@@ -13,8 +13,10 @@
     (is_clear red_block_2)
     (on_table apple)
     (on_table green_block_2)
+    (on_table green_bowl)
     (on_table red_block_1)
     (on_table red_block_2)
+    (on_table red_bowl)
     (on_top_of green_block_1 red_block_3)
     (on_top_of red_block_3 green_block_2))
   (:goal (and

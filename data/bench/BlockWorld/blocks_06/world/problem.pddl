@@ -14,8 +14,10 @@
     (on_block red_block_3 green_block_2)
     (on_table apple table)
     (on_table green_block_2 table)
+    (on_table green_bowl table)
     (on_table red_block_1 table)
-    (on_table red_block_2 table))
+    (on_table red_block_2 table)
+    (on_table red_bowl table))
   (:goal (and
     (in_bowl green_block_1 green_bowl)
     (in_bowl green_block_2 green_bowl)

@@ -13,7 +13,9 @@
     (on_block yellow_block_2 purple_block_2)
     (on_block yellow_block_3 purple_block_3)
     (on_table purple_block_3 table)
-    (on_table yellow_block_1 table))
+    (on_table purple_bowl table)
+    (on_table yellow_block_1 table)
+    (on_table yellow_bowl table))
   (:goal (and
     (in_bowl purple_block_1 purple_bowl)
     (in_bowl purple_block_2 purple_bowl)

@@ -15,7 +15,9 @@
     (on_block yellow_block_3 red_block_1)
     (on_table apple table)
     (on_table red_block_1 table)
-    (on_table yellow_block_1 table))
+    (on_table red_bowl table)
+    (on_table yellow_block_1 table)
+    (on_table yellow_bowl table))
   (:goal (and
     (in_bowl red_block_1 red_bowl)
     (in_bowl red_block_2 red_bowl)

@@ -16,6 +16,8 @@
     (on_table purple_block_1)
     (on_table purple_block_2)
     (on_table purple_block_3)
+    (on_table purple_bowl)
+    (on_table yellow_bowl)
     (on_top_of yellow_block_1 purple_block_1)
     (on_top_of yellow_block_2 yellow_block_3)
     (on_top_of yellow_block_3 purple_block_3))

@@ -12,7 +12,9 @@
     (is_clear yellow_block_2)
     (on_table green_block_1)
     (on_table green_block_2)
+    (on_table green_bowl)
     (on_table yellow_block_2)
+    (on_table yellow_bowl)
     (on_top_of yellow_block_1 green_block_2))
   (:goal (and
     (in_bowl green_block_1 green_bowl)

@@ -12,7 +12,9 @@
     (on_block yellow_block_1 green_block_2)
     (on_table green_block_1 table)
     (on_table green_block_2 table)
-    (on_table yellow_block_2 table))
+    (on_table green_bowl table)
+    (on_table yellow_block_2 table)
+    (on_table yellow_bowl table))
   (:goal (and
     (in_bowl green_block_1 green_bowl)
     (in_bowl green_block_2 green_bowl)

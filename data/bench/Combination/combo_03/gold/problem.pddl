@@ -16,6 +16,8 @@
     (inside_pot corn purple_pot)
     (is_clear pink_block)
     (lid_on purple_pot_lid purple_pot)
+    (on_rack orange_bowl rack)
+    (on_rack red_bowl rack)
     (on_table mug)
     (on_table napkin)
     (on_table red_block)

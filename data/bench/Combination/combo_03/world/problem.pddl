@@ -18,6 +18,8 @@
     (lid_on purple_pot_lid purple_pot)
     (on_block blue_block red_block)
     (on_block pink_block blue_block)
+    (on_rack orange_bowl rack)
+    (on_rack red_bowl rack)
     (on_table mug table)
     (on_table napkin table)
     (on_table red_block table))

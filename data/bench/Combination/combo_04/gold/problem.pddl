@@ -21,6 +21,7 @@
     (inside_pot tomato red_pot)
     (is_clear black_block)
     (lid_on red_pot_lid red_pot)
+    (on_rack pink_bowl rack)
     (on_table purple_block)
     (on_top_of black_block orange_block)
     (on_top_of orange_block purple_block))

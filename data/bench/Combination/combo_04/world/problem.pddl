@@ -24,6 +24,7 @@
     (lid_on red_pot_lid red_pot)
     (on_block black_block orange_block)
     (on_block orange_block purple_block)
+    (on_rack pink_bowl rack)
     (on_table purple_block table))
   (:goal (and
     (clean table)

@@ -18,6 +18,7 @@
     (is_clear green_block)
     (lid_on brown_pot_lid brown_pot)
     (on_rack ladle rack)
+    (on_rack red_bowl rack)
     (on_table blue_block)
     (on_table corn)
     (on_top_of brown_block blue_block)

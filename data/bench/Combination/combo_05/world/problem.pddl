@@ -20,6 +20,7 @@
     (on_block brown_block blue_block)
     (on_block green_block brown_block)
     (on_rack ladle rack)
+    (on_rack red_bowl rack)
     (on_table blue_block table)
     (on_table corn table))
   (:goal (and

@@ -15,6 +15,7 @@
     (inside notebook white_drawer)
     (inside spoon white_drawer)
     (is_clear brown_block)
+    (on_rack green_bowl rack)
     (on_rack water_cup rack)
     (on_table black_block)
     (on_table fork)

@@ -19,6 +19,7 @@
     (in_drawer spoon white_drawer)
     (on_block brown_block red_block)
     (on_block red_block black_block)
+    (on_rack green_bowl rack)
     (on_rack water_cup rack)
     (on_table black_block table)
     (on_table fork table)

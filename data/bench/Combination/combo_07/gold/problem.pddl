@@ -13,6 +13,8 @@
     (full milk_cup)
     (hand_free)
     (is_clear white_block)
+    (on_rack brown_bowl rack)
+    (on_rack green_bowl rack)
     (on_rack milk_cup rack)
     (on_table cloth)
     (on_table red_block)

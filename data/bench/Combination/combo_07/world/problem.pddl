@@ -17,6 +17,8 @@
     (hand_free)
     (on_block blue_block red_block)
     (on_block white_block blue_block)
+    (on_rack brown_bowl rack)
+    (on_rack green_bowl rack)
     (on_rack milk_cup rack)
     (on_table cloth table)
     (on_table red_block table)

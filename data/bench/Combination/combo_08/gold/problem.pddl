@@ -16,6 +16,7 @@
     (is_clear white_block)
     (lid_on red_pot_lid red_pot)
     (on_rack salt_shaker rack)
+    (on_rack white_bowl rack)
     (on_table form)
     (on_table invoice)
     (on_table letter)

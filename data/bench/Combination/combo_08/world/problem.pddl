@@ -19,6 +19,7 @@
     (on_block purple_block orange_block)
     (on_block white_block purple_block)
     (on_rack salt_shaker rack)
+    (on_rack white_bowl rack)
     (on_table form table)
     (on_table invoice table)
     (on_table letter table)

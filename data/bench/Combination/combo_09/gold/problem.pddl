@@ -20,6 +20,7 @@
     (is_clear red_block)
     (is_clear white_block)
     (lid_on green_pot_lid green_pot)
+    (on_rack yellow_bowl rack)
     (on_table carrot)
     (on_table pink_block)
     (on_table ruler)

@@ -23,6 +23,7 @@
     (in_drawer whisk red_drawer)
     (lid_on green_pot_lid green_pot)
     (on_block red_block pink_block)
+    (on_rack yellow_bowl rack)
     (on_table carrot table)
     (on_table pink_block table)
     (on_table ruler table)

@@ -17,6 +17,7 @@
     (inside_pot corn green_pot)
     (is_clear green_block)
     (lid_on green_pot_lid green_pot)
+    (on_rack blue_bowl rack)
     (on_table ladle)
     (on_table yellow_block)
     (on_top_of green_block red_block)

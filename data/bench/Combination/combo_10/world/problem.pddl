@@ -20,6 +20,7 @@
     (lid_on green_pot_lid green_pot)
     (on_block green_block red_block)
     (on_block red_block yellow_block)
+    (on_rack blue_bowl rack)
     (on_table ladle table)
     (on_table yellow_block table))
   (:goal (and

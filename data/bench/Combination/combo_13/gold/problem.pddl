@@ -21,6 +21,8 @@
     (is_clear black_block)
     (is_clear orange_block)
     (lid_on green_pot_lid green_pot)
+    (on_rack purple_bowl rack)
+    (on_rack white_bowl rack)
     (on_table black_block)
     (on_table pink_block)
     (on_top_of blue_block pink_block)

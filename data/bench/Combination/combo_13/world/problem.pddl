@@ -25,6 +25,8 @@
     (lid_on green_pot_lid green_pot)
     (on_block blue_block pink_block)
     (on_block orange_block blue_block)
+    (on_rack purple_bowl rack)
+    (on_rack white_bowl rack)
     (on_table black_block table)
     (on_table pink_block table))
   (:goal (and

@@ -16,6 +16,7 @@
     (is_clear blue_block)
     (is_clear green_block)
     (is_clear yellow_block)
+    (on_rack white_bowl rack)
     (on_table black_block)
     (on_table green_block)
     (on_table juice_cup)

@@ -17,6 +17,7 @@
     (hand_free)
     (in_bowl knife white_bowl)
     (on_block blue_block black_block)
+    (on_rack white_bowl rack)
     (on_table black_block table)
     (on_table green_block table)
     (on_table juice_cup table)

@@ -17,6 +17,7 @@
     (inside_pot salt_shaker white_pot)
     (is_clear purple_block)
     (lid_on white_pot_lid white_pot)
+    (on_rack blue_bowl rack)
     (on_rack cutting_board rack)
     (on_table blue_block)
     (on_table eraser)

@@ -20,6 +20,7 @@
     (lid_on white_pot_lid white_pot)
     (on_block purple_block red_block)
     (on_block red_block blue_block)
+    (on_rack blue_bowl rack)
     (on_rack cutting_board rack)
     (on_table blue_block table)
     (on_table eraser table))

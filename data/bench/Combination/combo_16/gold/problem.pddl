@@ -16,6 +16,8 @@
     (inside_pot onion yellow_pot)
     (is_clear yellow_block)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack pink_bowl rack)
+    (on_rack white_bowl rack)
     (on_table brown_block)
     (on_table ladle)
     (on_table sponge)

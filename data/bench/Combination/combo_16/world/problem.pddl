@@ -19,6 +19,8 @@
     (lid_on yellow_pot_lid yellow_pot)
     (on_block orange_block brown_block)
     (on_block yellow_block orange_block)
+    (on_rack pink_bowl rack)
+    (on_rack white_bowl rack)
     (on_table brown_block table)
     (on_table ladle table)
     (on_table sponge table))

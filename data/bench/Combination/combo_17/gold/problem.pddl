@@ -17,6 +17,7 @@
     (is_clear blue_block)
     (is_clear red_block)
     (is_clear white_block)
+    (on_rack white_bowl rack)
     (on_table blue_block)
     (on_table brown_block)
     (on_table red_block)

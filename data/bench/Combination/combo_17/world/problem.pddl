@@ -19,6 +19,7 @@
     (in_drawer eraser blue_drawer)
     (in_drawer ladle blue_drawer)
     (on_block white_block brown_block)
+    (on_rack white_bowl rack)
     (on_table blue_block table)
     (on_table brown_block table)
     (on_table red_block table)

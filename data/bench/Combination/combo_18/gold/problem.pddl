@@ -21,6 +21,7 @@
     (is_clear pink_block)
     (is_clear white_block)
     (lid_on white_pot_lid white_pot)
+    (on_rack green_bowl rack)
     (on_table corn)
     (on_table pink_block)
     (on_table red_block)

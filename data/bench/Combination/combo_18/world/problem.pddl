@@ -23,6 +23,7 @@
     (in_pot tomato white_pot)
     (lid_on white_pot_lid white_pot)
     (on_block white_block red_block)
+    (on_rack green_bowl rack)
     (on_table corn table)
     (on_table pink_block table)
     (on_table red_block table))

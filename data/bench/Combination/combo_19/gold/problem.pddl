@@ -17,6 +17,7 @@
     (inside_pot eraser pink_pot)
     (is_clear white_block)
     (lid_on pink_pot_lid pink_pot)
+    (on_rack orange_bowl rack)
     (on_table green_block)
     (on_table potato)
     (on_top_of black_block green_block)

@@ -20,6 +20,7 @@
     (lid_on pink_pot_lid pink_pot)
     (on_block black_block green_block)
     (on_block white_block black_block)
+    (on_rack orange_bowl rack)
     (on_table green_block table)
     (on_table potato table))
   (:goal (and

@@ -16,6 +16,7 @@
     (inside_pot egg white_pot)
     (is_clear orange_block)
     (lid_on white_pot_lid white_pot)
+    (on_rack black_bowl rack)
     (on_rack ladle rack)
     (on_table red_block)
     (on_table scissors)

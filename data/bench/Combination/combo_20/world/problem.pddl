@@ -19,6 +19,7 @@
     (lid_on white_pot_lid white_pot)
     (on_block orange_block pink_block)
     (on_block pink_block red_block)
+    (on_rack black_bowl rack)
     (on_rack ladle rack)
     (on_table red_block table)
     (on_table scissors table)

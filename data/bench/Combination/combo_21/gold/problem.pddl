@@ -17,6 +17,8 @@
     (inside_pot egg blue_pot)
     (is_clear pink_block)
     (lid_on blue_pot_lid blue_pot)
+    (on_rack red_bowl rack)
+    (on_rack yellow_bowl rack)
     (on_table red_block)
     (on_table spoon)
     (on_table stapler)

@@ -20,6 +20,8 @@
     (lid_on blue_pot_lid blue_pot)
     (on_block blue_block red_block)
     (on_block pink_block blue_block)
+    (on_rack red_bowl rack)
+    (on_rack yellow_bowl rack)
     (on_table red_block table)
     (on_table spoon table)
     (on_table stapler table))

@@ -17,6 +17,7 @@
     (is_clear green_block)
     (is_clear red_block)
     (on_rack milk_cup rack)
+    (on_rack pink_bowl rack)
     (on_table blue_block)
     (on_table green_block)
     (on_table knife)

@@ -19,6 +19,7 @@
     (in_bowl ruler pink_bowl)
     (on_block black_block blue_block)
     (on_rack milk_cup rack)
+    (on_rack pink_bowl rack)
     (on_table blue_block table)
     (on_table green_block table)
     (on_table knife table)

@@ -25,6 +25,7 @@
     (in_pot potato pink_pot)
     (lid_on pink_pot_lid pink_pot)
     (on_block orange_block green_block)
+    (on_rack brown_bowl rack)
     (on_rack cutting_board rack)
     (on_table blue_block table)
     (on_table green_block table)

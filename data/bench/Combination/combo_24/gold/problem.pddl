@@ -16,6 +16,7 @@
     (inside_pot egg yellow_pot)
     (is_clear purple_block)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack brown_bowl rack)
     (on_rack ruler rack)
     (on_table spoon)
     (on_table tea_towel)

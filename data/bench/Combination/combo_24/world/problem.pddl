@@ -19,6 +19,7 @@
     (lid_on yellow_pot_lid yellow_pot)
     (on_block blue_block yellow_block)
     (on_block purple_block blue_block)
+    (on_rack brown_bowl rack)
     (on_rack ruler rack)
     (on_table spoon table)
     (on_table tea_towel table)

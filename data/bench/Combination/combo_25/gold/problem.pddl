@@ -20,6 +20,7 @@
     (inside_pot egg pot)
     (is_clear blue_block)
     (lid_on lid pot)
+    (on_rack orange_bowl rack)
     (on_table pen)
     (on_table red_block)
     (on_table spoon)

@@ -25,6 +25,7 @@
     (lid_on lid pot)
     (on_block blue_block green_block)
     (on_block green_block red_block)
+    (on_rack orange_bowl rack)
     (on_table pen table)
     (on_table red_block table)
     (on_table spoon table))

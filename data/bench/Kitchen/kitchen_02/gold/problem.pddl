@@ -17,7 +17,9 @@
     (inside_pot tomato blue_pot)
     (lid_on blue_pot_lid blue_pot)
     (on_rack banana rack)
+    (on_rack green_bowl rack)
     (on_rack juice_cup rack)
+    (on_rack yellow_bowl rack)
     (on_table spatula)
     (on_table tissue))
   (:goal (and

@@ -18,7 +18,9 @@
     (in_pot tomato blue_pot)
     (lid_on blue_pot_lid blue_pot)
     (on_rack banana rack)
+    (on_rack green_bowl rack)
     (on_rack juice_cup rack)
+    (on_rack yellow_bowl rack)
     (on_table spatula table)
     (on_table tissue table))
   (:goal (and

@@ -16,6 +16,8 @@
     (full milk_cup)
     (hand_free)
     (inside sponge green_drawer)
+    (on_rack brown_bowl rack)
+    (on_rack orange_bowl rack)
     (on_table apple)
     (on_table milk_cup)
     (on_table spatula)

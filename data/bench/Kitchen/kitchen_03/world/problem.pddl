@@ -18,6 +18,8 @@
     (full milk_cup)
     (hand_free)
     (in_drawer sponge green_drawer)
+    (on_rack brown_bowl rack)
+    (on_rack orange_bowl rack)
     (on_table apple table)
     (on_table milk_cup table)
     (on_table spatula table)

@@ -18,6 +18,7 @@
     (lid_on yellow_pot_lid yellow_pot)
     (on_rack cutting_board rack)
     (on_rack salt_shaker rack)
+    (on_rack yellow_bowl rack)
     (on_table cloth table))
   (:goal (and
     (clean counter)

@@ -15,6 +15,7 @@
     (inside knife blue_drawer)
     (inside whisk blue_drawer)
     (on_rack mug rack)
+    (on_rack pink_bowl rack)
     (on_table glass)
     (on_table napkin))
   (:goal (and

@@ -16,6 +16,7 @@
     (in_drawer knife blue_drawer)
     (in_drawer whisk blue_drawer)
     (on_rack mug rack)
+    (on_rack pink_bowl rack)
     (on_table glass table)
     (on_table napkin table))
   (:goal (and

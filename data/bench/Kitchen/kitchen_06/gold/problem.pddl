@@ -16,6 +16,7 @@
     (hand_free)
     (inside sponge green_drawer)
     (inside whisk green_drawer)
+    (on_rack orange_bowl rack)
     (on_table fork)
     (on_table tea_towel))
   (:goal (and

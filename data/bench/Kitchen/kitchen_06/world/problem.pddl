@@ -17,6 +17,7 @@
     (hand_free)
     (in_drawer sponge green_drawer)
     (in_drawer whisk green_drawer)
+    (on_rack orange_bowl rack)
     (on_table fork table)
     (on_table tea_towel table))
   (:goal (and

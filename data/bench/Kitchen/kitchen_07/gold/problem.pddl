@@ -19,6 +19,7 @@
     (inside cloth red_drawer)
     (inside_pot tomato red_pot)
     (lid_on red_pot_lid red_pot)
+    (on_rack green_bowl rack)
     (on_table mug))
   (:goal (and
     (clean counter)

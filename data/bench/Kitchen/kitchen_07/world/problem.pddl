@@ -21,6 +21,7 @@
     (in_drawer cloth red_drawer)
     (in_pot tomato red_pot)
     (lid_on red_pot_lid red_pot)
+    (on_rack green_bowl rack)
     (on_table mug table))
   (:goal (and
     (clean counter)

@@ -12,6 +12,7 @@
     (hand_free)
     (on_rack knife rack)
     (on_rack plate rack)
+    (on_rack red_bowl rack)
     (on_rack water_cup rack)
     (on_table spoon table))
   (:goal (and

@@ -22,6 +22,7 @@
     (lid_on brown_pot_lid brown_pot)
     (lid_on orange_pot_lid orange_pot)
     (on_rack glass rack)
+    (on_rack white_bowl rack)
     (on_table potato))
   (:goal (and
     (clean counter)

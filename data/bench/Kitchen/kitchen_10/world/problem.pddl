@@ -24,6 +24,7 @@
     (lid_on brown_pot_lid brown_pot)
     (lid_on orange_pot_lid orange_pot)
     (on_rack glass rack)
+    (on_rack white_bowl rack)
     (on_table potato table))
   (:goal (and
     (clean counter)

@@ -13,6 +13,7 @@
     (flat tissue)
     (hand_free)
     (in_bowl apple brown_bowl)
+    (on_rack brown_bowl rack)
     (on_rack glass rack)
     (on_rack knife rack)
     (on_table spatula table)

@@ -15,6 +15,7 @@
     (lid_on pink_pot_lid pink_pot)
     (on_rack banana rack)
     (on_rack glass rack)
+    (on_rack pink_bowl rack)
     (on_table onion table))
   (:goal (and
     (in_bowl corn pink_bowl)

@@ -16,6 +16,7 @@
     (inside sponge white_drawer)
     (on_rack cutting_board rack)
     (on_rack knife rack)
+    (on_rack yellow_bowl rack)
     (on_table spoon))
   (:goal (and
     (clean counter)

@@ -17,6 +17,7 @@
     (in_drawer sponge white_drawer)
     (on_rack cutting_board rack)
     (on_rack knife rack)
+    (on_rack yellow_bowl rack)
     (on_table spoon table))
   (:goal (and
     (clean counter)

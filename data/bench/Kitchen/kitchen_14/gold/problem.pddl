@@ -13,6 +13,7 @@
     (hand_free)
     (on_rack milk_cup rack)
     (on_rack mug rack)
+    (on_rack orange_bowl rack)
     (on_rack plate rack)
     (on_table spatula)
     (on_table tissue))

@@ -14,6 +14,7 @@
     (hand_free)
     (on_rack milk_cup rack)
     (on_rack mug rack)
+    (on_rack orange_bowl rack)
     (on_rack plate rack)
     (on_table spatula table)
     (on_table tissue table))

@@ -12,7 +12,9 @@
     (hand_free)
     (inside_pot egg brown_pot)
     (lid_on brown_pot_lid brown_pot)
+    (on_rack purple_bowl rack)
     (on_rack salt_shaker rack)
+    (on_rack white_bowl rack)
     (on_table spoon)
     (on_table tomato))
   (:goal (and

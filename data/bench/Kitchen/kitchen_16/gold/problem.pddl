@@ -17,6 +17,7 @@
     (inside whisk blue_drawer)
     (inside_pot banana red_pot)
     (lid_on red_pot_lid red_pot)
+    (on_rack brown_bowl rack)
     (on_table mug)
     (on_table tea_towel)
     (on_table tomato))

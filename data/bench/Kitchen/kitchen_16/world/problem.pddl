@@ -18,6 +18,7 @@
     (in_drawer whisk blue_drawer)
     (in_pot banana red_pot)
     (lid_on red_pot_lid red_pot)
+    (on_rack brown_bowl rack)
     (on_table mug table)
     (on_table tea_towel table)
     (on_table tomato table))

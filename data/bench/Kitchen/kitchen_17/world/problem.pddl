@@ -11,6 +11,7 @@
     (flat napkin)
     (hand_free)
     (on_rack fork rack)
+    (on_rack orange_bowl rack)
     (on_rack plate rack)
     (on_table napkin table)
     (on_table whisk table))

@@ -17,6 +17,7 @@
     (hand_free)
     (inside rag purple_drawer)
     (lid_on white_pot_lid white_pot)
+    (on_rack green_bowl rack)
     (on_table banana)
     (on_table fork)
     (on_table glass)

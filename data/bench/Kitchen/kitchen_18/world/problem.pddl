@@ -20,6 +20,7 @@
     (hand_free)
     (in_drawer rag purple_drawer)
     (lid_on white_pot_lid white_pot)
+    (on_rack green_bowl rack)
     (on_table banana table)
     (on_table fork table)
     (on_table glass table)

@@ -13,6 +13,7 @@
     (full water_cup)
     (hand_free)
     (in_bowl mug brown_bowl)
+    (on_rack brown_bowl rack)
     (on_rack water_cup rack)
     (on_table banana)
     (on_table cutting_board)

@@ -15,6 +15,7 @@
     (full water_cup)
     (hand_free)
     (in_bowl mug brown_bowl)
+    (on_rack brown_bowl rack)
     (on_rack water_cup rack)
     (on_table banana table)
     (on_table cutting_board table)

@@ -15,6 +15,7 @@
     (in_bowl apple blue_bowl)
     (in_bowl knife blue_bowl)
     (lid_on pink_pot_lid pink_pot)
+    (on_rack blue_bowl rack)
     (on_table egg table)
     (on_table glass table)
     (on_table milk_cup table))

@@ -17,6 +17,7 @@
     (lid_on pink_pot_lid pink_pot)
     (on_rack knife rack)
     (on_rack water_cup rack)
+    (on_rack white_bowl rack)
     (on_table potato)
     (on_table tissue))
   (:goal (and

@@ -18,6 +18,7 @@
     (lid_on pink_pot_lid pink_pot)
     (on_rack knife rack)
     (on_rack water_cup rack)
+    (on_rack white_bowl rack)
     (on_table potato table)
     (on_table tissue table))
   (:goal (and

@@ -21,6 +21,7 @@
     (inside sponge red_drawer)
     (inside_pot onion brown_pot)
     (lid_on brown_pot_lid brown_pot)
+    (on_rack purple_bowl rack)
     (on_rack water_cup rack)
     (on_table knife)
     (on_table tea_towel))

@@ -23,6 +23,7 @@
     (in_drawer sponge red_drawer)
     (in_pot onion brown_pot)
     (lid_on brown_pot_lid brown_pot)
+    (on_rack purple_bowl rack)
     (on_rack water_cup rack)
     (on_table knife table)
     (on_table tea_towel table))

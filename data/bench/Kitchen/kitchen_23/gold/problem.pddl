@@ -21,6 +21,8 @@
     (inside_pot carrot yellow_pot)
     (lid_on black_pot_lid black_pot)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack orange_bowl rack)
+    (on_rack purple_bowl rack)
     (on_table banana)
     (on_table corn)
     (on_table water_cup))

@@ -22,6 +22,8 @@
     (in_pot carrot yellow_pot)
     (lid_on black_pot_lid black_pot)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack orange_bowl rack)
+    (on_rack purple_bowl rack)
     (on_table banana table)
     (on_table corn table)
     (on_table water_cup table))

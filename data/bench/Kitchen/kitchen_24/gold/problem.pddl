@@ -20,6 +20,8 @@
     (inside spoon green_drawer)
     (inside_pot onion yellow_pot)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack black_bowl rack)
+    (on_rack pink_bowl rack)
     (on_table cloth)
     (on_table juice_cup))
   (:goal (and

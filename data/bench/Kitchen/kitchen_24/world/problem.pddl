@@ -22,6 +22,8 @@
     (in_drawer spoon green_drawer)
     (in_pot onion yellow_pot)
     (lid_on yellow_pot_lid yellow_pot)
+    (on_rack black_bowl rack)
+    (on_rack pink_bowl rack)
     (on_table cloth table)
     (on_table juice_cup table))
   (:goal (and

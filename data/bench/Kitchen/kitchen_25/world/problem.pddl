@@ -25,6 +25,7 @@
     (lid_on small_lid small_pot)
     (lid_on soup_lid soup_pot)
     (on_rack milk_cup rack)
+    (on_rack white_bowl rack)
     (on_table carrot table)
     (on_table knife table)
     (on_table potato table))
