@@ -17,7 +17,8 @@
     (hand_free)
     (inside towel yellow_drawer)
     (inside_pot corn pot)
-    (lid_on lid pot))
+    (lid_on lid pot)
+    (on_rack orange_bowl rack))
   (:goal (and
     (clean table)
     (drawer_closed yellow_drawer)

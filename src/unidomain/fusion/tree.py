@@ -33,6 +33,7 @@ from unidomain.fusion.predicates import Rename
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,
+    LeafTests,
     NodeCheck,
     PlanKey,
     TestSet,
@@ -40,7 +41,7 @@ from unidomain.fusion.verify import (
     solve_all,
     used_predicates,
 )
-from unidomain.pddl.model import Plan, Problem
+from unidomain.pddl.model import Plan
 from unidomain.pddl.reader import read_domain
 from unidomain.pddl.writer import write_domain
 
@@ -51,7 +52,8 @@ SMOKE_AUTO_MAX_LEAVES = 64
 # 2: smoke-test setting and planner in node ids; reused plans recorded.
 # 3: the package version in node ids (a resumed run after an upgrade recomputes its nodes);
 #    decisions record their evidence.
-FORMAT_VERSION = 3
+# 4: smoke tests judge each leaf's view (preconditions over predicates it never had left out).
+FORMAT_VERSION = 4
 
 
 class FusionError(UnidomainError):
@@ -366,7 +368,7 @@ def leaf_tests(
     atomics: list[AtomicDomain],
     plans: dict[str, dict[PlanKey, Plan]] | None = None,
     progress: ProgressCallback | None = None,
-) -> tuple[dict[str, list[tuple[str, Problem]]], list[dict[str, Any]]]:
+) -> tuple[dict[str, LeafTests], list[dict[str, Any]]]:
     """The atomic domains' test problems that solve with their own domain, and the others.
 
     Every test of every leaf is solved in one parallel batch; the plans found go into `plans`
@@ -376,11 +378,11 @@ def leaf_tests(
     if progress is not None:
         progress("solving the atomic domains' tests", 0, len(jobs))
     results = solve_all([(a.domain, prob) for a, _, prob in jobs], SMOKE_PLANNER, SMOKE_LIMITS)
-    good: dict[str, list[tuple[str, Problem]]] = {a.id: [] for a in atomics}
+    good = {a.id: LeafTests(a.domain, []) for a in atomics}
     bad: list[dict[str, Any]] = []
     for (a, name, prob), res in zip(jobs, results):
         if res.status.solved:
-            good[a.id].append((name, prob))
+            good[a.id].problems.append((name, prob))
             if plans is not None and res.plan is not None:
                 plans.setdefault(a.id, {})[(a.id, name)] = res.plan
         else:

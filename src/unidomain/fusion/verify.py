@@ -11,14 +11,25 @@ from typing import Any
 
 from unidomain.domains.meta import OperatorInfo, PredicateInfo
 from unidomain.fusion.merge import FusedDomain
-from unidomain.fusion.predicates import rename_problem
+from unidomain.fusion.predicates import Rename, rename_problem
 from unidomain.pddl.checks import check_domain
-from unidomain.pddl.model import EQUALITY, Domain, Plan, Problem
+from unidomain.pddl.model import EQUALITY, OBJECT, Domain, Literal, Operator, Plan, Problem
 from unidomain.pddl.simulate import validate_plan
 from unidomain.planner import DEFAULT_SATISFICING, Limits, PlanResult, solve_many
 
 SourcedInfo = PredicateInfo | OperatorInfo
-TestSet = Mapping[str, list[tuple[str, Problem]]]  # leaf id -> (test file name, problem)
+
+
+@dataclass(frozen=True)
+class LeafTests:
+    """An atomic domain's test problems (file name, problem), and the domain they were
+    written for (its own types and predicates: what those tests can speak about)."""
+
+    domain: Domain
+    problems: list[tuple[str, Problem]]
+
+
+TestSet = Mapping[str, LeafTests]  # leaf id -> its tests
 
 
 @dataclass
@@ -159,6 +170,50 @@ def _reusable(domain: Domain, problem: Problem, plan: Plan | None) -> bool:
     return plan is not None and validate_plan(domain, problem, plan).valid
 
 
+def _statable(lit: Literal, op: Operator, leaf: Domain, forms: list[tuple[str, Rename]]) -> bool:
+    """Whether the leaf could have said this precondition: one of its predicates becomes it,
+    with every argument's type one the leaf gives that argument."""
+    types = {p.name: p.type for p in op.parameters}
+    for orig, ren in forms:
+        params = leaf.predicates[orig].params
+        if all(
+            a not in types
+            or (
+                (types[a] in leaf.types or types[a] == OBJECT)
+                and leaf.is_subtype(types[a], params[ren.order[k]].type)
+            )
+            for k, a in enumerate(lit.args)
+        ):
+            return True
+    return False
+
+
+def leaf_view(fused: FusedDomain, leaf: str, leaf_domain: Domain) -> Domain:
+    """The fused domain as one leaf's tests can judge it: preconditions the leaf could not
+    have stated (a predicate it never had, or an object type it gives no such predicate) are
+    left out.
+
+    A demonstration that never saw a lid cannot say whether its pot was covered, and one whose
+    bowls are not items cannot say that a bowl stands on the table; a merge that adds such a
+    precondition from another demonstration is new knowledge, not a broken test. Merges that
+    break what the leaf did say still fail its tests.
+    """
+    forms: dict[str, list[tuple[str, Rename]]] = {}
+    for orig, ren in sorted(fused.renames[leaf].items()):
+        if orig in leaf_domain.predicates:
+            forms.setdefault(ren.name, []).append((orig, ren))
+    ops = {}
+    for n, op in fused.domain.operators.items():
+        pre = frozenset(
+            x
+            for x in op.precondition
+            if x.predicate == EQUALITY
+            or (x.predicate in forms and _statable(x, op, leaf_domain, forms[x.predicate]))
+        )
+        ops[n] = replace(op, precondition=pre)
+    return replace(fused.domain, operators=ops)
+
+
 def smoke_tests(
     fused: FusedDomain,
     tests: TestSet,
@@ -168,7 +223,8 @@ def smoke_tests(
     plans: dict[PlanKey, Plan] | None = None,
     children: Sequence[FusedDomain] = (),
 ) -> tuple[list[str], list[dict[str, Any]]]:
-    """Solve every stored test problem of the atomic domains below `fused`, renamed.
+    """Solve every stored test problem of the atomic domains below `fused`, renamed, each on
+    its leaf's view of the fused domain (`leaf_view`).
 
     A test whose plan from a child node (`known`) still validates in the fused domain is
     solved without a planner call: merges that left its operators alone cannot break it, and
@@ -183,15 +239,21 @@ def smoke_tests(
             replace(rename_problem(problem, fused.renames[leaf]), domain_name=fused.domain.name),
         )
         for leaf in fused.leaves
-        for name, problem in tests.get(leaf, [])
+        if leaf in tests
+        for name, problem in tests[leaf].problems
     ]
+    views = {
+        leaf: leaf_view(fused, leaf, tests[leaf].domain)
+        for leaf in fused.leaves
+        if leaf in tests and tests[leaf].problems
+    }
     kept: dict[PlanKey, Plan] = {}
     for leaf, name, problem in jobs:
         carried = _carried_plan(known.get((leaf, name)), leaf, fused, children)
-        if carried is not None and _reusable(fused.domain, problem, carried):
+        if carried is not None and _reusable(views[leaf], problem, carried):
             kept[(leaf, name)] = carried
     todo = [job for job in jobs if (job[0], job[1]) not in kept]
-    outcomes = solve_all([(fused.domain, problem) for _, _, problem in todo], config, limits)
+    outcomes = solve_all([(views[leaf], problem) for leaf, _, problem in todo], config, limits)
     solved = dict(zip([(leaf, name) for leaf, name, _ in todo], outcomes))
     problems: list[str] = []
     results: list[dict[str, Any]] = []
