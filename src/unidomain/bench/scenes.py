@@ -52,7 +52,7 @@ META_PREDICATES: dict[str, str | None] = {
     "drawer_closed": "drawer_closed",
     "in_pot": "inside_pot",
     "lid_on": "lid_on",
-    "uncovered": None,
+    "uncovered": "uncovered",
     "in_bowl": "in_bowl",
     "on_rack": "on_rack",
     "dirty": "dirty",
