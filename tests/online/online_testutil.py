@@ -83,7 +83,7 @@ orange bowl standing on a rack, a yellow drawer that is closed, and a dirty tabl
   (:domain meta)
   (:objects corn - item lid - lid pot - pot orange_bowl - bowl rack - rack
             towel - cloth yellow_drawer - drawer table - surface)
-  (:init (hand_free)(inside_pot corn pot) (lid_on lid pot)
+  (:init (hand_free)(inside_pot corn pot) (lid_on lid pot) (on_rack orange_bowl rack)
          (inside towel yellow_drawer) (drawer_closed yellow_drawer) (dirty table))
   (:goal (and (in_bowl corn orange_bowl) (clean table)
               (inside towel yellow_drawer)(drawer_closed yellow_drawer)))
@@ -102,6 +102,7 @@ DEMO_PASS2 = """Here is the refined problem for the compact domain:
     lid - lid
     pot - pot
     orange_bowl - bowl
+    rack - rack
     towel - cloth
     yellow_drawer - drawer
     table - surface)
@@ -109,6 +110,7 @@ DEMO_PASS2 = """Here is the refined problem for the compact domain:
     (hand_free)
     (inside_pot corn pot)
     (lid_on lid pot)
+    (on_rack orange_bowl rack)
     (inside towel yellow_drawer)
     (drawer_closed yellow_drawer)
     (dirty table))
@@ -118,7 +120,7 @@ DEMO_PASS2 = """Here is the refined problem for the compact domain:
     (inside towel yellow_drawer)
     (drawer_closed yellow_drawer))))
 ```
-I removed the rack since it is not needed."""
+The bowl still has to come off the rack before the corn goes in."""
 
 # Pass 2 with the corn nowhere: every check passes, but no plan exists.
 DEMO_PASS2_UNSOLVABLE = DEMO_PASS2.replace("    (inside_pot corn pot)\n", "")

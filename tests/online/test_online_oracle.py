@@ -89,7 +89,7 @@ def test_plan_with_problem_json_shape_and_outputs(
     assert data["status"] == "solved" and data["llm_calls"] == 0 and data["repairs"] == 0
     assert data["cost"] == len(data["plan"]) == len(data["skills"])
     kept = expected_kept((META / "domain.pddl").read_text(), DEMO / "problem.pddl")
-    assert data["operators_kept"] == len(kept) and data["operators_total"] == 25
+    assert data["operators_kept"] == len(kept) and data["operators_total"] == 26
     compact = read_domain(out / "domain_compact.pddl")
     assert set(compact.operators) == kept
     for name in ("problem_oracle.pddl", "problem.pddl", "plan.txt", "skills.json", "trace.jsonl"):
@@ -107,7 +107,7 @@ def test_no_filtering_keeps_every_operator(tmp_path: Path) -> None:
     task = TaskInput(META, "demo", problem=DEMO / "problem.pddl")
     result = plan_task(task, PlanConfig(filtering=False), out_dir=tmp_path)
     assert result.status is TaskStatus.SOLVED
-    assert result.operators_kept == result.operators_total == 25
+    assert result.operators_kept == result.operators_total == 26
     assert result.cost == optimal_cost(META / "domain.pddl", DEMO / "problem.pddl")
 
 
