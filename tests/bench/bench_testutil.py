@@ -81,8 +81,9 @@ def build_small_suite(root: Path) -> dict[str, int]:
 
 
 CORN_OPTIMAL = """\
+pick_up(orange_bowl, rack)
+put_down(orange_bowl)
 pick_up(lid, pot)
-put_down(lid)
 pick_up(corn, pot)
 put_down(corn, orange_bowl)
 open(yellow_drawer)
@@ -93,11 +94,12 @@ close(yellow_drawer)
 """
 
 CORN_WORDS = """\
-1. Remove the lid from the pot and put it down on the table.
-2. Take the corn out of the pot, then place it into the orange bowl.
-3. Open the yellow drawer; take out the towel.
-4. Wipe the table with the towel.
-5. Put the towel back in the drawer and shut the drawer.
+1. Take the orange bowl off the rack and put it down on the table.
+2. Remove the lid from the pot.
+3. Take the corn out of the pot, then place it into the orange bowl.
+4. Open the yellow drawer; take out the towel.
+5. Wipe the table with the towel.
+6. Put the towel back in the drawer and shut the drawer.
 """
 
 PEN_EXTRA_STEP = """\

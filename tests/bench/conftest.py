@@ -18,8 +18,8 @@ def small_suite(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("suite")
     costs = build_small_suite(root)
     assert costs == {
-        "kitchen_01": 9,
-        "kitchen_02": 9,
+        "kitchen_01": 10,
+        "kitchen_02": 10,
         "blocks_01": 4,
         "desktop_01": 3,
         "desktop_02": 2,

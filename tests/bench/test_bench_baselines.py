@@ -35,7 +35,8 @@ def _requests_ok(server: FakeOpenAIServer, stage: str, ids: list[str]) -> None:
 
 def test_vlm_cot(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -> None:
     server.add(
-        "The lid covers the pot, so it must come off first.\n\nPLAN:\n" + CORN_OPTIMAL,
+        "The bowl stands on the rack and the lid covers the pot, so both must come off "
+        "first.\n\nPLAN:\n" + CORN_OPTIMAL,
         stage="baselines.vlm_cot",
         match=CORN,
     )
@@ -49,7 +50,7 @@ def test_vlm_cot(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) ->
     )
     results = {t.evaluation.task_id: t for t in report.tasks}
     assert results["kitchen_01"].evaluation.success
-    assert results["kitchen_01"].evaluation.cost == 9
+    assert results["kitchen_01"].evaluation.cost == 10
     assert results["desktop_01"].evaluation.success
     assert results["desktop_01"].evaluation.cost == 3
     assert all(t.llm_calls == 1 and t.thinking_time_s >= 0 for t in report.tasks)
@@ -64,7 +65,8 @@ def move(thing, source, target):
     pick_up(thing, source)
     put_down(thing, target)
 
-move("lid", "pot", "table")
+move("orange_bowl", "rack", "table")
+pick_up("lid", "pot")
 move("corn", "pot", "orange_bowl")
 open("yellow_drawer")
 pick_up("towel", "yellow_drawer")
@@ -83,7 +85,7 @@ for d in ["yellow_drawer"]:
         small_suite, server, tmp_path / "cache", "code-as-policies", ["kitchen_01", "desktop_01"]
     )
     results = {t.evaluation.task_id: t.evaluation for t in report.tasks}
-    assert results["kitchen_01"].success and results["kitchen_01"].cost == 9
+    assert results["kitchen_01"].success and results["kitchen_01"].cost == 10
     failure = results["desktop_01"].failure
     assert failure is not None and failure.cls == "parse_error"
     assert "imports are not allowed" in failure.reason

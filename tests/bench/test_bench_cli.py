@@ -39,8 +39,8 @@ def test_evaluate_json_success_and_failure(
     assert sorted(data) == ["cost", "failure", "optimal_cost", "steps", "success"]
     assert (data["success"], data["cost"], data["optimal_cost"], data["failure"]) == (
         True,
-        9,
-        9,
+        10,
+        10,
         None,
     )
     plan.write_text(BLOCKS_INAPPLICABLE)
@@ -134,6 +134,7 @@ def test_eval_unidomain_oracle_on_shipped_tasks(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     only = ["--only", "desktop_02", "--only", "desktop_05", "--only", "kitchen_01"]
+    only += ["--only", "kitchen_08"]
     argv = ["eval", "--suite", str(SUITE), "--method", "unidomain", "--grounding", "oracle"]
     argv += ["--meta", str(META), *only, "-o", str(tmp_path / "run"), "--json"]
     code, out = _run(argv, capsys)
@@ -142,13 +143,19 @@ def test_eval_unidomain_oracle_on_shipped_tasks(
     tasks = {t["id"]: t for t in data["tasks"]}
     assert tasks["desktop_02"]["success"]  # the meta-domain plans it and the world agrees
     assert tasks["desktop_05"]["failure"]["class"] == "no_plan"  # the lean: no gold problem
-    # the meta-domain takes the corn out of the pot without lifting the lid
-    failure = tasks["kitchen_01"]["failure"]
-    assert failure["class"] == "inapplicable" and "(uncovered pot)" in failure["reason"]
-    assert data["SR"] == pytest.approx(1 / 3, abs=1e-6)
+    # the paper's corn task: the bowl comes off the rack, the lid off the pot, in 10 steps
+    assert tasks["kitchen_01"]["success"] and tasks["kitchen_01"]["cost"] == 10
+    # the meta-domain drops the onion into the pot without lifting the lid
+    failure = tasks["kitchen_08"]["failure"]
+    assert failure["class"] == "inapplicable" and "(uncovered red_pot)" in failure["reason"]
+    assert data["SR"] == pytest.approx(2 / 4, abs=1e-6)
     # the plans it wrote score the same with eval --plans and the meta-domain's annotations
     plans = tmp_path / "run" / "plans"
-    assert sorted(p.name for p in plans.iterdir()) == ["desktop_02.plan", "kitchen_01.plan"]
+    assert sorted(p.name for p in plans.iterdir()) == [
+        "desktop_02.plan",
+        "kitchen_01.plan",
+        "kitchen_08.plan",
+    ]
     argv = ["eval", "--suite", str(SUITE), "--plans", str(plans), "--domain", str(META), *only]
     code, out = _run([*argv, "--json"], capsys)
     again = json.loads(out)

@@ -29,11 +29,12 @@ def test_optimal_plan_as_skill_calls_and_as_words(small_suite: Path) -> None:
     for text in (CORN_OPTIMAL, CORN_WORDS):
         ev = evaluate_text(task, text)
         assert ev.success, ev.failure
-        assert (ev.cost, ev.optimal_cost, ev.failure) == (9, 9, None)
+        assert (ev.cost, ev.optimal_cost, ev.failure) == (10, 10, None)
         actions = [s["action"] for s in ev.steps]
-        assert actions[0] == "(remove_lid lid pot)"
-        assert actions[1] == "(put_lid_on_table lid table)"  # an omitted target is the table
-        assert actions[3] == "(put_in_bowl corn orange_bowl)"
+        assert actions[0] == "(pick_from_rack orange_bowl rack)"
+        assert actions[1] == "(put_on_table orange_bowl table)"  # an omitted target is the table
+        assert actions[2] == "(remove_lid lid pot table)"  # the lid is set down with it
+        assert actions[4] == "(put_in_bowl corn orange_bowl table)"
 
 
 def test_one_extra_step(small_suite: Path) -> None:
@@ -79,7 +80,7 @@ def test_metrics_by_hand(small_suite: Path) -> None:
         ev = evaluate_text(task, plans[task.id])
         outcomes.append(Outcome(task.id, task.cls, ev.success, ev.cost, ev.optimal_cost))
     agg = aggregate(outcomes)
-    # successes: corn 9/9 and pen 4/3; SR 2/5, SPL (1 + 3/4)/5, OR0 1/5, OR1 = OR2 = 2/5
+    # successes: corn 10/10 and pen 4/3; SR 2/5, SPL (1 + 3/4)/5, OR0 1/5, OR1 = OR2 = 2/5
     assert (agg["N"], agg["SR"], agg["SPL"]) == (5, 0.4, 0.35)
     assert (agg["OR0"], agg["OR1"], agg["OR2"]) == (0.2, 0.4, 0.4)
     # SR values 1,1,0,0,0: sample variance 0.3, standard error sqrt(0.3 / 5)
