@@ -163,7 +163,7 @@ def test_retrieve_k_is_a_limit_and_never_a_magic_value(k: int) -> None:
     unlimited, _ = run_retrieval(
         [ATOMIC], "put things in a drawer", "manual", threshold=0.0, embedder="hash"
     )
-    assert len(unlimited.domains) == 40
+    assert len(unlimited.domains) == 42
 
 
 def test_the_settings_file_is_the_one_given_to_fusion(

@@ -122,7 +122,7 @@ def test_shipped_meta_domain_is_reproduced_and_passes_checks(
         assert out[name] == (SHIPPED_META / name).read_bytes(), name
     dom = read_domain(SHIPPED_META / "domain.pddl")
     assert not [d for d in check_domain(dom) if d.is_error]
-    assert len(dom.operators) < 40 and len(dom.predicates) < 40  # 75 and 157 went in
+    assert len(dom.operators) < 40 and len(dom.predicates) < 40  # 81 and 168 went in
 
 
 @pytest.mark.slow
