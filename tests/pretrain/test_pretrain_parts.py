@@ -128,9 +128,9 @@ def test_config_rejects_bad_values() -> None:
 
 def test_unify_shipped_atomic_domains(tmp_path: Path) -> None:
     stats = unify_folder(ROOT / "data" / "atomic", tmp_path / "unified")
-    assert stats["atomic_domains"] == 40
-    assert (stats["input_predicates"], stats["input_operators"]) == (157, 75)
-    assert stats["predicates"] < 157 and stats["operators"] < 75
+    assert stats["atomic_domains"] == 42
+    assert (stats["input_predicates"], stats["input_operators"]) == (168, 81)
+    assert stats["predicates"] < 168 and stats["operators"] < 81
     assert stats["causal_edges"] == stats["precondition_edges"] + stats["effect_edges"]
     assert sum(stats["verbs"].values()) == stats["operators"]
     assert stats["verbs"]["put"] >= 5 and stats["skills"]["pick_up"] >= 5
