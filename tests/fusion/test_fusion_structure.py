@@ -140,3 +140,65 @@ def test_self_merge_joins_copies_inside_one_node() -> None:
     for table in merged.renames.values():
         assert all(r.name in merged.domain.predicates for r in table.values())
     assert all(d["evidence"]["within_node"] for d in report.predicate_decisions)
+
+
+COPY = """(define (domain c) (:requirements :strips)
+  (:predicates (gripping ?g ?o) (idle ?g) (loc ?o ?r) (rob_loc ?r))
+  (:action seize :parameters (?g ?o ?r)
+    :precondition (and (loc ?o ?r) (rob_loc ?r) (idle ?g))
+    :effect (and (gripping ?g ?o) (not (loc ?o ?r)) (not (idle ?g)))))"""
+
+
+def test_self_merge_joins_three_copies() -> None:
+    """Three mutually equivalent operators are copies: each has two partners, and the
+    predicate pairs they show (in either direction) agree, so all three become one."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(), StructuralJudge()
+    ab, _ = fuse_pair(leaf_of(atomic("a", LEFT)), leaf_of(atomic("b", RIGHT)), judge, emb, cfg, "n")
+    abc, _ = fuse_pair(ab, leaf_of(atomic("c", COPY)), judge, emb, cfg, "m")
+    assert len(abc.domain.operators) == 3
+    merged = self_merge(abc, TypeSystem(abc.domain.types), NodeReport())
+    assert len(merged.domain.operators) == 1 and len(merged.domain.predicates) == 4
+    (op,) = merged.meta.operators.values()
+    assert sorted(op.sources) == ["a/pick", "b/grab", "c/seize"]
+    # the reordered arguments of `transporting` and `gripping` still line up with `carry`
+    assert merged.renames["b"]["transporting"] == merged.renames["c"]["gripping"]
+
+
+def _kind_leaf(ident: str, kind: str, verb: str) -> str:
+    return f"""(define (domain {ident}) (:requirements :strips)
+  (:predicates ({kind} ?v) (in ?o ?v) (at ?o ?l))
+  (:action {verb} :parameters (?o ?v ?l)
+    :precondition (and ({kind} ?v) (at ?o ?l))
+    :effect (and (in ?o ?v) (not (at ?o ?l)))))"""
+
+
+def test_self_merge_closer_name_keeps_look_alikes_apart() -> None:
+    """Loading a truck and loading a plane coincide once `plane` reads as `truck`; with a
+    clearly closer name for `plane` in the node (`jet`), only names tell them apart."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    # operators kept apart while building the node: the name judge would merge them
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(merge_operators=False), StructuralJudge()
+    t = leaf_of(atomic("t", _kind_leaf("t", "truck", "load_truck")))
+    p = leaf_of(atomic("p", _kind_leaf("p", "plane", "load_plane")))
+    fly = """(define (domain f) (:requirements :strips)
+  (:predicates (jet ?v) (flying ?v))
+  (:action fly :parameters (?v) :precondition (and (jet ?v)) :effect (and (flying ?v))))"""
+    tp, _ = fuse_pair(t, p, judge, emb, cfg, "n")
+    node, _ = fuse_pair(tp, leaf_of(atomic("f", fly)), judge, emb, cfg, "m")
+    ts = TypeSystem(node.domain.types)
+    assert len(node.domain.operators) == 3
+    assert len(self_merge(node, ts, NodeReport()).domain.operators) == 2  # structure alone
+    near = {frozenset(("plane", "jet")): 0.9}
+
+    def similar(a: str, b: str) -> float:
+        return near.get(frozenset((a, b)), 0.3)
+
+    report = NodeReport()
+    kept = self_merge(node, ts, report, similar)
+    assert len(kept.domain.operators) == 3
+    assert {"truck", "plane", "jet"} <= set(kept.domain.predicates)
+    vetoes = [d["evidence"]["veto"] for d in report.predicate_decisions]
+    assert any(v and "closer to jet" in v for v in vetoes)

@@ -19,6 +19,7 @@ SAME = [
     ("is_open", "opened"),
     ("is_closed", "shut"),
     ("clear", "nothing_on"),
+    ("clear", "nothing_above"),
     ("on", "on_top_of"),
     ("scrunched", "crumpled"),
     ("dirty", "stained"),
@@ -34,6 +35,12 @@ APART = [
     ("unfolded", "flat", Relation.COMPLEMENT),
     ("in_drawer", "inside", Relation.SUBSET),
     ("holding", "on_table", Relation.DISJOINT),
+    # "nothing held" is not holding: the antonym of a free hand, negated, is that hand
+    ("nothing_held", "hand_empty", Relation.COMPLEMENT),
+    ("nothingheld", "handempty", Relation.COMPLEMENT),
+    # "not full" cancels against "empty"; the objects named still differ
+    ("shaker_unfilled", "blender_empty", Relation.OVERLAP),
+    ("not_open", "closed", Relation.COMPLEMENT),
 ]
 
 

@@ -766,49 +766,107 @@ def fuse_pair(
         left.used_sources | right.used_sources,
     )
     if config.structural_operators and config.merge_predicates and config.merge_operators:
-        fused = self_merge(fused, ts, report)
+        fused = self_merge(fused, ts, report, _fused_similarity(pair, preds))
     return fused, report
+
+
+def _fused_similarity(pair: _Pair, preds: _PredicateMerge) -> Similar:
+    """Embedding similarity of two fused predicates, by the declarations they came from (the
+    left one for a merged pair); a name merged away inside the node keeps its survivor's."""
+    vectors: dict[str, Any] = {}
+    for dom, ren in (
+        (pair.right.domain, preds.right_renames),
+        (pair.left.domain, preds.left_renames),
+    ):
+        names = sorted(dom.predicates)
+        rows = pair.embedder.embed([predicate_text(dom.predicates[n]) for n in names])
+        vectors.update({ren[n].name: row for n, row in zip(names, rows, strict=True)})
+
+    def similar(a: str, b: str) -> float:
+        return float(similarity(vectors[a][None, :], vectors[b][None, :])[0, 0])
+
+    return similar
 
 
 def _leaves_of(sources: Iterable[str]) -> frozenset[str]:
     return frozenset(src.split("/", 1)[0] for src in sources)
 
 
-def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], str, str]]:
-    """Inside one fused domain: predicate r -> (p, order, operator a, operator b) when two
-    operators from disjoint demonstrations coincide once r reads as p. Names that one
-    demonstration uses side by side are two things and never proposed."""
+def _inverse(order: tuple[int, ...]) -> tuple[int, ...]:
+    """The argument order that undoes `order`."""
+    out = [0] * len(order)
+    for i, j in enumerate(order):
+        out[j] = i
+    return tuple(out)
+
+
+# A predicate pair inside one node: (x, y) with x < y, and the order reading y as x.
+_PairKey = tuple[str, str]
+
+
+def _pair_key(a: str, b: str) -> _PairKey:
+    return (a, b) if a < b else (b, a)
+
+
+def _self_evidence(fd: FusedDomain) -> dict[_PairKey, dict[tuple[int, ...], list[str]]]:
+    """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
+    by the argument order reading y as x, each with the operator pairs showing it. Names that
+    one demonstration uses side by side are two things and never shown."""
     dom, meta = fd.domain, fd.meta
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
     names = sorted(dom.operators)
-    found: list[tuple[str, str, PredMap]] = []
+    out: dict[_PairKey, dict[tuple[int, ...], list[str]]] = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if oleaves[a] & oleaves[b]:
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
-            if maps:
-                found.append((a, b, Equivalence(a, b, tuple(maps)).certain))
-    partners = Counter([a for a, _, _ in found] + [b for _, b, _ in found])
-    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
-    shown_by: dict[str, tuple[str, str]] = {}
-    for a, b, certain in found:
-        if partners[a] != 1 or partners[b] != 1:
+            if not maps:
+                continue
+            for r, q, order in Equivalence(a, b, tuple(maps)).certain:
+                if r == q or pleaves[r] & pleaves[q]:
+                    continue
+                key, o = ((q, r), order) if q < r else ((r, q), _inverse(order))
+                out.setdefault(key, {}).setdefault(o, []).append(f"{a} / {b}")
+    return out
+
+
+def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], str]]:
+    """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
+    most one merge per predicate per round. A pair shown with two argument orders is dropped;
+    a predicate shown with several partners merges only with the one clearly best shown, or,
+    when its partners are shown to be one as well (copies of one concept), with the first."""
+    ev = {k: v for k, v in _self_evidence(fd).items() if len(v) == 1}
+    support = {k: len(next(iter(v.values()))) for k, v in ev.items()}
+    partners: dict[str, set[str]] = {}
+    for x, y in ev:
+        partners.setdefault(x, set()).add(y)
+        partners.setdefault(y, set()).add(x)
+
+    def clear(name: str, key: _PairKey) -> bool:
+        others = partners[name] - set(key)
+        if not others:
+            return True
+        if all(support[key] > support[_pair_key(name, o)] for o in others):
+            return True
+        mate = key[1] if key[0] == name else key[0]
+        return all(_pair_key(mate, o) in ev for o in others)
+
+    out: dict[str, tuple[str, tuple[int, ...], str]] = {}
+    busy: set[str] = set()
+    for key in sorted(ev, key=lambda k: (-support[k], k)):
+        x, y = key
+        if x in busy or y in busy or not (clear(x, key) and clear(y, key)):
             continue
-        for r, p, order in certain:
-            if r != p and not (pleaves[r] & pleaves[p]):
-                seen.setdefault(r, set()).add((p, order))
-                shown_by.setdefault(r, (a, b))
-    out = {}
-    targets = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
-    for r, v in sorted(seen.items()):
-        if len(v) != 1:
-            continue
-        p, order = next(iter(v))
-        if targets[p] == 1 and p not in seen and r not in targets:
-            out[r] = (p, order, *shown_by[r])
+        order, shown = next(iter(ev[key].items()))
+        # y reads as x with `order`; the name with more sources survives.
+        if fd.weight("p", y) > fd.weight("p", x):
+            out[x] = (y, _inverse(order), "; ".join(shown))
+        else:
+            out[y] = (x, order, "; ".join(shown))
+        busy |= {x, y}
     return out
 
 
@@ -868,16 +926,59 @@ def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
     return replace(fd, domain=replace(dom, operators=ops), meta=DomainMeta(meta.predicates, ometa))
 
 
-def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDomain:
+Similar = Callable[[str, str], float]
+
+
+def _closer_inside(fd: FusedDomain, p: str, r: str, ts: TypeSystem, similar: Similar) -> str | None:
+    """For names that share no concept, inside one node: a veto when either has a clearly
+    closer name (embedding similarity) among the predicates it could also be (same arity,
+    compatible types, from other demonstrations), as `_closer_name` does for pairs."""
+    preds, meta = fd.domain.predicates, fd.meta.predicates
+    base = similar(p, r)
+    for name, mate in ((r, p), (p, r)):
+        mine = _leaves_of(meta[name].sources)
+        for other in sorted(preds):
+            if other in (p, r) or _leaves_of(meta[other].sources) & mine:
+                continue
+            if not type_orders(preds[name], preds[other], ts.compatible):
+                continue
+            s = similar(name, other)
+            if s >= base + STRUCTURE_NAME_MARGIN:
+                return f"{name} is closer to {other} ({s:.2f}) than to {mate} ({base:.2f})"
+    return None
+
+
+def _self_veto(
+    fd: FusedDomain,
+    q: PredicateQuestion,
+    order: tuple[int, ...],
+    ts: TypeSystem,
+    similar: Similar | None,
+) -> str | None:
+    """Why a merge inside a node is refused: the structural judge's certain refusals, an
+    argument order the types refuse, or (names sharing nothing) a clearly closer name."""
+    veto = StructuralJudge().judge_predicates(q)
+    if veto.certain and not veto.merge:
+        return veto.reason
+    if order not in q.orders:
+        return f"argument order {list(order)} does not fit the types"
+    if similar is not None and relation(q.left_key, q.right_key) is Relation.DISJOINT:
+        return _closer_inside(fd, q.left.name, q.right.name, ts, similar)
+    return None
+
+
+def self_merge(
+    fd: FusedDomain, ts: TypeSystem, report: NodeReport, similar: Similar | None = None
+) -> FusedDomain:
     """Merges inside one fused domain, to a fixpoint: a pair fuses what its sides show, but two
     copies of one concept that came from the same side (their demonstrations shared no
-    operator) are found only here, through equivalent operators. Vetoes as for pairs."""
-    veto_judge = StructuralJudge()
+    operator) are found only here, through equivalent operators. Vetoes as for pairs;
+    `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
     for _ in range(MAX_STRUCTURE_ROUNDS):
         props = _self_proposals(fd)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
-        for r, (p, order, a, b) in props.items():
+        for r, (p, order, shown) in props.items():
             if p not in fd.domain.predicates or r not in fd.domain.predicates:
                 continue
             lp, rp = fd.domain.predicates[p], fd.domain.predicates[r]
@@ -894,16 +995,16 @@ def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDoma
                 type_orders(lp, rp, ts.compatible),
                 0.0,
             )
-            veto = veto_judge.judge_predicates(q)
-            vetoed = (veto.certain and not veto.merge) or order not in q.orders
+            veto = _self_veto(fd, q, order, ts, similar)
+            vetoed = veto is not None
             d = (
-                Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + veto.reason)
+                Decision(Verdict.SEPARATE, True, "structure", f"vetoed: {veto}")
                 if vetoed
                 else Decision(
                     Verdict.MERGE,
                     False,
                     "structure",
-                    f"inside the node, operators {a} / {b} coincide once {r} reads as {p}",
+                    f"inside the node, operators {shown} coincide once {r} reads as {p}",
                     p,
                     order,
                 )
@@ -911,9 +1012,9 @@ def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDoma
             entry = _decision_json(p, r, 0.0, d)
             entry["evidence"] = {
                 **_predicate_evidence(q),
-                "operators": [a, b],
+                "operators": shown.split("; "),
                 "within_node": True,
-                "veto": veto.reason if vetoed else None,
+                "veto": veto,
             }
             report.predicate_decisions.append(entry)
             if not vetoed:

@@ -49,7 +49,9 @@ STOPWORDS = frozenset(
 )
 # Words naming the subject rather than the relation (`robot_holding` = `holding`).
 WEAK = frozenset({"robot", "object", "obj", "item", "thing", "entity", "agent", "target"})
-NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt"})
+# `nothing` / `none` negate what follows (`nothing_held` = not holding); phrases such as
+# `nothing_on` (= clear) are read first.
+NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt", "nothing", "none"})
 
 # Multi-word phrases that mean one concept; applied to token runs before synonyms.
 PHRASES: dict[tuple[str, ...], str] = {
@@ -74,6 +76,9 @@ PHRASES: dict[tuple[str, ...], str] = {
     ("in", "hand"): "hold",
     ("nothing", "on"): "clear",
     ("nothing", "on", "top"): "clear",
+    ("nothing", "above"): "clear",
+    ("nothing", "atop"): "clear",
+    ("nothing", "over"): "clear",
 }
 
 # concept -> words that express it (base forms; inflections are handled by `stem`).
@@ -394,8 +399,8 @@ def relation(a: NameKey, b: NameKey) -> Relation:
         return Relation.EQUAL if a.negated == b.negated else Relation.NEGATED
     only_a, only_b = a.concepts - b.concepts, b.concepts - a.concepts
     pairs = [frozenset((x, y)) for x in only_a for y in only_b]
-    if a.negated != b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in ANTONYMS:
-        return Relation.COMPLEMENT
+    if a.negated != b.negated and any(p in ANTONYMS for p in pairs):
+        return _negated_antonym(only_a, only_b) if a.negated else _negated_antonym(only_b, only_a)
     if a.negated == b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in CONVERSES:
         return Relation.CONVERSE
     if any(p in ANTONYMS for p in pairs):
@@ -407,6 +412,18 @@ def relation(a: NameKey, b: NameKey) -> Relation:
     if a.concepts & b.concepts:
         return Relation.OVERLAP
     return Relation.DISJOINT
+
+
+def _negated_antonym(neg: frozenset[str], pos: frozenset[str]) -> Relation:
+    """Extra concepts of a negated name (`neg`) and of a plain one (`pos`) with an antonym pair
+    between them: "not x" is "y" (x, y antonyms), so the pair cancels and the rest decides."""
+    x, y = next((x, y) for x in sorted(neg) for y in sorted(pos) if frozenset((x, y)) in ANTONYMS)
+    rest_neg, rest_pos = neg - {x}, pos - {y}
+    if any(frozenset((u, v)) in ANTONYMS for u in rest_neg for v in rest_pos):
+        return Relation.ANTONYM
+    if not rest_neg or not rest_pos:
+        return Relation.COMPLEMENT
+    return Relation.OVERLAP
 
 
 def humanize(name: str) -> str:
