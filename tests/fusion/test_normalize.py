@@ -41,6 +41,8 @@ APART = [
     # "not full" cancels against "empty"; the objects named still differ
     ("shaker_unfilled", "blender_empty", Relation.OVERLAP),
     ("not_open", "closed", Relation.COMPLEMENT),
+    # a number written onto a word tells two parts apart (a `_2` suffix does not: tokens test)
+    ("cocktail_part1", "cocktailPart2", Relation.OVERLAP),
 ]
 
 
@@ -59,6 +61,7 @@ def test_relations(a: str, b: str, rel: Relation) -> None:
 def test_tokens_and_compounds() -> None:
     assert tokens("robotHandEmpty") == ["robot", "hand", "empty"]
     assert tokens("on-table_2") == ["on", "table"]
+    assert tokens("cocktailPart1") == ["cocktail", "part", "1"]
     assert segment("ontable") == ["on", "table"]
     assert segment("handempty") == ["hand", "empty"]
     assert segment("xqzt") == ["xqzt"]

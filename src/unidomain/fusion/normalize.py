@@ -273,16 +273,23 @@ class NameKey:
 
 
 _CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])")
-_SPLIT = re.compile(r"[^A-Za-z]+")
+_SPLIT = re.compile(r"[^A-Za-z0-9]+")
+_RUNS = re.compile(r"[A-Za-z]+|[0-9]+")
 
 
 def raw_tokens(name: str) -> list[str]:
-    """Split a name at separators, digits and camelCase humps; lowercase."""
+    """Split a name at separators, digits and camelCase humps; lowercase. A number written
+    onto a word (`part1`) is a token of its own; one after a separator (`on_table_2`, a
+    uniqueness suffix) is dropped."""
     name = name.lstrip("?")
     parts: list[str] = []
     for chunk in _SPLIT.split(name):
-        if chunk:
-            parts.extend(p.lower() for p in _CAMEL.split(chunk) if p)
+        for k, run in enumerate(_RUNS.findall(chunk)):
+            if run.isdigit():
+                if k > 0:
+                    parts.append(run)
+                continue
+            parts.extend(p.lower() for p in _CAMEL.split(run) if p)
     return parts
 
 
