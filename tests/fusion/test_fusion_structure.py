@@ -202,3 +202,25 @@ def test_self_merge_closer_name_keeps_look_alikes_apart() -> None:
     assert {"truck", "plane", "jet"} <= set(kept.domain.predicates)
     vetoes = [d["evidence"]["veto"] for d in report.predicate_decisions]
     assert any(v and "closer to jet" in v for v in vetoes)
+
+
+def test_vetoed_look_alike_pairs_are_no_counter_evidence() -> None:
+    """`truck` is shown as `lorry` (drive) and as `plane` (a look-alike load); `jet` is shown as
+    `lorry` (a look-alike unload). Once the names refuse the look-alikes, truck = lorry stands."""
+    from unidomain.fusion.merge import _RIGHT, _induced
+    from unidomain.fusion.structure import Equivalence
+
+    eqs = [
+        Equivalence("drive", "drive2", (((_RIGHT + "truck", "lorry", (0,)),),)),
+        Equivalence("load", "load2", (((_RIGHT + "truck", "plane", (0,)),),)),
+        Equivalence("unload", "unload2", (((_RIGHT + "jet", "lorry", (0,)),),)),
+    ]
+    refused = {("plane", "truck"), ("lorry", "jet")}
+
+    def veto(left: str, right: str, _order: tuple[int, ...]) -> str | None:
+        return "names" if (left, right) in refused else None
+
+    assert _induced(eqs, lambda _a, _b: 0.0) == {}  # without the vetoes: all conflicting
+    got = _induced(eqs, lambda _a, _b: 0.0, veto)
+    assert got["truck"][:2] == ("lorry", (0,))
+    assert got["jet"][:2] == ("lorry", (0,))  # kept so that its veto is recorded

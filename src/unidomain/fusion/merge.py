@@ -392,9 +392,14 @@ def _resolved(eq: Equivalence, sim: Callable[[str, str], float]) -> PredMap:
 
 
 def _induced(
-    eqs: list[Equivalence], sim: Callable[[str, str], float]
+    eqs: list[Equivalence],
+    sim: Callable[[str, str], float],
+    veto: Callable[[str, str, tuple[int, ...]], str | None] | None = None,
 ) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
-    """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped."""
+    """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped.
+
+    A right predicate shown with several left partners keeps those `veto` (left, right,
+    order) does not refuse: a look-alike pair the names refuse is no counter-evidence."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
     first: dict[str, Equivalence] = {}
     for eq in eqs:
@@ -407,14 +412,30 @@ def _induced(
                 key = r[len(_RIGHT) :]
             seen.setdefault(key, set()).add((lname, order))
             first.setdefault(key, eq)
+    refused = {
+        (key, lname, o)
+        for key, shown in seen.items()
+        for lname, o in shown
+        if veto is not None and not key.startswith(_REORDER) and veto(lname, key, o) is not None
+    }
+    for key, shown in seen.items():
+        kept = {(lname, o) for lname, o in shown if (key, lname, o) not in refused}
+        if len(shown) > 1 and len(kept) == 1:
+            seen[key] = kept
     lefts = Counter(
-        next(iter(v))[0] for k, v in seen.items() if len(v) == 1 and not k.startswith(_REORDER)
+        lname
+        for k, v in seen.items()
+        if len(v) == 1 and not k.startswith(_REORDER)
+        for lname, o in v
+        if (k, lname, o) not in refused
     )
     out = {}
     for r, v in sorted(seen.items()):
-        if len(v) == 1 and (r.startswith(_REORDER) or lefts[next(iter(v))[0]] == 1):
-            lname, order = next(iter(v))
-            out[r] = (lname, order, first[r])
+        if len(v) != 1:
+            continue
+        lname, order = next(iter(v))
+        if r.startswith(_REORDER) or (r, lname, order) in refused or lefts[lname] == 1:
+            out[r] = (lname, order, first[r])  # a refused pair is kept to record its veto
     return out
 
 
@@ -481,6 +502,29 @@ def _closer_name(
     return None
 
 
+@dataclass(frozen=True)
+class _StructureVeto:
+    """Why a predicate pair that equivalent operators show is refused (None: not refused):
+    the structural judge's certain refusals, an argument order the types refuse, or (names
+    sharing nothing) a clearly closer unmerged name."""
+
+    pair: _Pair
+    question: Callable[[str, str], PredicateQuestion]
+    unmerged: tuple[frozenset[str], frozenset[str]]
+
+    def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
+        """The refusal of merging right `r` into left `lname` with `order`, or None."""
+        q = self.question(lname, r)
+        veto = StructuralJudge().judge_predicates(q)
+        if veto.certain and not veto.merge:
+            return veto.reason
+        if order not in q.orders:
+            return f"argument order {list(order)} does not fit the types"
+        if relation(q.left_key, q.right_key) is Relation.DISJOINT:
+            return _closer_name(self.pair, lname, r, q.similarity, self.question, self.unmerged)
+        return None
+
+
 def structural_predicates(
     pair: _Pair, matches: list[_Match], question: Callable[[str, str], PredicateQuestion]
 ) -> list[_Match]:
@@ -489,7 +533,6 @@ def structural_predicates(
     Each new pair still passes the structural judge's vetoes (arity, types, negation,
     antonyms, opposite roles): only a certain refusal stops it.
     """
-    veto_judge = StructuralJudge()
     matches = list(matches)
     for _ in range(MAX_STRUCTURE_ROUNDS):
         taken_l = {m.left for m in matches}
@@ -497,24 +540,25 @@ def structural_predicates(
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
         eqs = equivalences(pair.left.domain.operators, rops, lfree, rfree)
         added = 0
-        induced = _induced(eqs, lambda a, b: question(a, b).similarity)
+        veto_of = _StructureVeto(
+            pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
+        )
+        induced = _induced(
+            eqs,
+            lambda a, b: question(a, b).similarity,
+            veto_of,
+        )
         for key, (lname, order, eq) in induced.items():
             if key.startswith(_REORDER):
                 added += _reorder(pair, matches, lname, order, eq, question)
                 continue
             r = key
             q = question(lname, r)
-            veto = veto_judge.judge_predicates(q)
             evidence = {
                 **_predicate_evidence(q),
                 "operators": [eq.left, eq.right],
-                "veto": veto.reason if veto.certain and not veto.merge else None,
+                "veto": veto_of(lname, r, order),
             }
-            if evidence["veto"] is None and order not in q.orders:
-                evidence["veto"] = f"argument order {list(order)} does not fit the types"
-            if evidence["veto"] is None and evidence["names"][2] == Relation.DISJOINT.value:
-                unmerged = lfree, frozenset(n[len(_RIGHT) :] for n in rfree)
-                evidence["veto"] = _closer_name(pair, lname, r, q.similarity, question, unmerged)
             if evidence["veto"] is not None:
                 d = Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + evidence["veto"])
             else:
