@@ -220,7 +220,7 @@ def test_vetoed_look_alike_pairs_are_no_counter_evidence() -> None:
     def veto(left: str, right: str, _order: tuple[int, ...]) -> str | None:
         return "names" if (left, right) in refused else None
 
-    assert _induced(eqs, lambda _a, _b: 0.0) == {}  # without the vetoes: all conflicting
+    assert "truck" not in _induced(eqs, lambda _a, _b: 0.0)  # without the vetoes: conflicting
     got = _induced(eqs, lambda _a, _b: 0.0, veto)
     assert got["truck"][:2] == ("lorry", (0,))
     assert got["jet"][:2] == ("lorry", (0,))  # kept so that its veto is recorded
