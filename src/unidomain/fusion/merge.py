@@ -852,16 +852,20 @@ def _pair_key(a: str, b: str) -> _PairKey:
     return (a, b) if a < b else (b, a)
 
 
-def _self_evidence(fd: FusedDomain) -> dict[_PairKey, dict[tuple[int, ...], list[str]]]:
+# Evidence inside a node: predicate pair -> argument order -> (operator using x, using y).
+_Evidence = dict[_PairKey, dict[tuple[int, ...], list[tuple[str, str]]]]
+
+
+def _self_evidence(fd: FusedDomain) -> _Evidence:
     """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
-    by the argument order reading y as x, each with the operator pairs showing it. Names that
-    one demonstration uses side by side are two things and never shown."""
+    by the argument order reading y as x, each with the operator pairs showing it (the one
+    using x first). Names that one demonstration uses side by side are never shown."""
     dom, meta = fd.domain, fd.meta
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
     names = sorted(dom.operators)
-    out: dict[_PairKey, dict[tuple[int, ...], list[str]]] = {}
+    out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if oleaves[a] & oleaves[b]:
@@ -872,17 +876,25 @@ def _self_evidence(fd: FusedDomain) -> dict[_PairKey, dict[tuple[int, ...], list
             for r, q, order in Equivalence(a, b, tuple(maps)).certain:
                 if r == q or pleaves[r] & pleaves[q]:
                     continue
-                key, o = ((q, r), order) if q < r else ((r, q), _inverse(order))
-                out.setdefault(key, {}).setdefault(o, []).append(f"{a} / {b}")
+                if q < r:
+                    out.setdefault((q, r), {}).setdefault(order, []).append((a, b))
+                else:
+                    out.setdefault((r, q), {}).setdefault(_inverse(order), []).append((b, a))
     return out
 
 
-def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], str]]:
+def _shown(pairs: list[tuple[str, str]]) -> str:
+    return "; ".join(f"{a} / {b}" for a, b in pairs)
+
+
+def _self_proposals(
+    fd: FusedDomain, evidence: _Evidence
+) -> dict[str, tuple[str, tuple[int, ...], str]]:
     """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
     most one merge per predicate per round. A pair shown with two argument orders is dropped;
     a predicate shown with several partners merges only with the one clearly best shown, or,
     when its partners are shown to be one as well (copies of one concept), with the first."""
-    ev = {k: v for k, v in _self_evidence(fd).items() if len(v) == 1}
+    ev = {k: v for k, v in evidence.items() if len(v) == 1}
     support = {k: len(next(iter(v.values()))) for k, v in ev.items()}
     partners: dict[str, set[str]] = {}
     for x, y in ev:
@@ -907,11 +919,116 @@ def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], st
         order, shown = next(iter(ev[key].items()))
         # y reads as x with `order`; the name with more sources survives.
         if fd.weight("p", y) > fd.weight("p", x):
-            out[x] = (y, _inverse(order), "; ".join(shown))
+            out[x] = (y, _inverse(order), _shown(shown))
         else:
-            out[y] = (x, order, "; ".join(shown))
+            out[y] = (x, order, _shown(shown))
         busy |= {x, y}
     return out
+
+
+@dataclass(frozen=True)
+class _Reorder:
+    """Demonstrations whose atoms of one predicate an earlier merge lined up the other way."""
+
+    predicate: str
+    leaves: frozenset[str]
+    order: tuple[int, ...]  # new args[i] = old args[order[i]]
+    operators: tuple[str, ...]  # the operators rewritten
+    shown: str
+
+
+def _side_leaves(
+    fd: FusedDomain, name: str, pairs: list[tuple[str, str]], side: int
+) -> frozenset[str]:
+    """The demonstrations of `name` behind the operators on one side of some operator pairs."""
+    mine = _leaves_of(fd.meta.predicates[name].sources)
+    return (
+        frozenset().union(*(_leaves_of(fd.meta.operators[p[side]].sources) for p in pairs)) & mine
+    )
+
+
+def _order_fix(
+    fd: FusedDomain, key: _PairKey, shown: dict[tuple[int, ...], list[tuple[str, str]]]
+) -> _Reorder | None:
+    """Two argument orders shown for one pair, each by operators from other demonstrations of
+    one of the two predicates (while the other's demonstrations overlap): an earlier merge of
+    that predicate lined its arguments up one way for some demonstrations and the other way for
+    the rest. The demonstrations behind the order less often shown are lined up again."""
+    (o1, p1), (o2, p2) = sorted(shown.items(), key=lambda kv: (-len(kv[1]), kv[0]))
+    for side, name in enumerate(key):
+        mine, theirs = _side_leaves(fd, name, p1, side), _side_leaves(fd, name, p2, side)
+        other = 1 - side
+        if mine & theirs or not (
+            _side_leaves(fd, key[other], p1, other) & _side_leaves(fd, key[other], p2, other)
+        ):
+            continue
+        # key[1] reads as key[0] with o; make the p2 demonstrations agree with o1.
+        inv1, inv2 = _inverse(o1), _inverse(o2)
+        order = (
+            tuple(inv2[o1[i]] for i in range(len(o1)))
+            if side == 0
+            else tuple(o2[inv1[j]] for j in range(len(o1)))
+        )
+        decl = fd.domain.predicates[name]
+        if any(decl.params[order[i]].type != decl.params[i].type for i in range(len(order))):
+            return None
+        ops = []
+        for oname, op in sorted(fd.domain.operators.items()):
+            if not any(x.predicate == name for x in (*op.precondition, *op.effect)):
+                continue
+            used = _leaves_of(fd.meta.operators[oname].sources) & _leaves_of(
+                fd.meta.predicates[name].sources
+            )
+            if used and used <= theirs:
+                ops.append(oname)
+            elif used & theirs:
+                return None  # one operator mixes both line-ups: nothing to split
+        return _Reorder(name, theirs, order, tuple(ops), _shown(p2))
+    return None
+
+
+def _apply_reorder(fd: FusedDomain, fix: _Reorder) -> FusedDomain:
+    """The predicate's atoms reordered in the named operators and the named demonstrations."""
+    ren = {fix.predicate: Rename(fix.predicate, fix.order)}
+    ops = {
+        n: rename_operator(op, ren) if n in fix.operators else op
+        for n, op in fd.domain.operators.items()
+    }
+    renames = {
+        leaf: {
+            o: (x.then(ren[fix.predicate]) if leaf in fix.leaves and x.name == fix.predicate else x)
+            for o, x in table.items()
+        }
+        for leaf, table in fd.renames.items()
+    }
+    return replace(fd, domain=replace(fd.domain, operators=ops), renames=renames)
+
+
+def _fix_orders(fd: FusedDomain, evidence: _Evidence, report: NodeReport) -> FusedDomain:
+    """Line up again, inside one node, the predicates whose argument order equivalent operators
+    show differently for different demonstrations (each fix recorded as a decision)."""
+    for key, shown in sorted(evidence.items()):
+        if len(shown) != 2:
+            continue
+        fix = _order_fix(fd, key, shown)
+        if fix is None or not fix.operators:
+            continue
+        fd = _apply_reorder(fd, fix)
+        reason = (
+            f"inside the node, argument order {list(fix.order)} for demonstrations "
+            f"{', '.join(sorted(fix.leaves))}: operators {fix.shown} line the arguments up so"
+        )
+        d = Decision(Verdict.MERGE, False, "structure", reason, fix.predicate, fix.order)
+        entry = _decision_json(fix.predicate, fix.predicate, 0.0, d)
+        entry["evidence"] = {
+            "operators": list(fix.operators),
+            "within_node": True,
+            "reordered_leaves": sorted(fix.leaves),
+            "orders_shown": {str(list(o)): _shown(p) for o, p in sorted(shown.items())},
+            "veto": None,
+        }
+        report.predicate_decisions.append(entry)
+    return fd
 
 
 def _apply_self_merge(
@@ -1019,7 +1136,11 @@ def self_merge(
     operator) are found only here, through equivalent operators. Vetoes as for pairs;
     `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
     for _ in range(MAX_STRUCTURE_ROUNDS):
-        props = _self_proposals(fd)
+        evidence = _self_evidence(fd)
+        fixed = _fix_orders(fd, evidence, report)
+        if fixed is not fd:
+            fd, evidence = fixed, _self_evidence(fixed)
+        props = _self_proposals(fd, evidence)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
         for r, (p, order, shown) in props.items():
