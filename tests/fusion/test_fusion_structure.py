@@ -224,3 +224,47 @@ def test_vetoed_look_alike_pairs_are_no_counter_evidence() -> None:
     got = _induced(eqs, lambda _a, _b: 0.0, veto)
     assert got["truck"][:2] == ("lorry", (0,))
     assert got["jet"][:2] == ("lorry", (0,))  # kept so that its veto is recorded
+
+
+_ORDER_L = """(define (domain l) (:requirements :strips)
+  (:predicates (after ?c ?f) (free ?c) (spot ?c))
+  (:action shift :parameters (?c ?s ?d)
+    :precondition (and (after ?c ?s) (free ?c) (free ?d))
+    :effect (and (after ?c ?d) (not (after ?c ?s)) (not (free ?d)) (free ?s)))
+  (:action park :parameters (?c ?s)
+    :precondition (and (after ?c ?s) (free ?c))
+    :effect (and (spot ?c) (not (after ?c ?s)) (free ?s))))"""
+_ORDER_R1 = """(define (domain r1) (:requirements :strips)
+  (:predicates (back ?c ?f) (free ?c))
+  (:action slide :parameters (?c ?s ?d)
+    :precondition (and (back ?c ?s) (free ?c) (free ?d))
+    :effect (and (back ?c ?d) (not (back ?c ?s)) (not (free ?d)) (free ?s))))"""
+# the same predicate with its arguments the other way round, and other names for the rest
+_ORDER_R2 = """(define (domain r2) (:requirements :strips)
+  (:predicates (back ?f ?c) (loose ?c) (docked ?c))
+  (:action stow :parameters (?c ?s)
+    :precondition (and (back ?s ?c) (loose ?c))
+    :effect (and (docked ?c) (not (back ?s ?c)) (loose ?s))))"""
+
+
+def test_self_merge_lines_up_a_merge_made_the_wrong_way() -> None:
+    """`back` of r1 and r2 merge by name with the identity order, wrong for r2. Equivalent
+    operators then show back = after one way (slide) and the other way (stow): r2's atoms are
+    lined up again and the merges follow."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(), StructuralJudge()
+    r1, r2 = leaf_of(atomic("r1", _ORDER_R1)), leaf_of(atomic("r2", _ORDER_R2))
+    right, _ = fuse_pair(r1, r2, judge, emb, cfg, "r")
+    assert right.renames["r1"]["back"] == right.renames["r2"]["back"]  # the wrong line-up
+    node, _ = fuse_pair(leaf_of(atomic("l", _ORDER_L)), right, judge, emb, cfg, "n")
+    assert len(node.domain.operators) == 4
+    report = NodeReport()
+    merged = self_merge(node, TypeSystem(node.domain.types), report)
+    assert len(merged.domain.operators) == 2
+    after = merged.renames["l"]["after"]
+    assert merged.renames["r1"]["back"] == after
+    assert merged.renames["r2"]["back"].name == after.name
+    assert merged.renames["r2"]["back"].order == tuple(reversed(after.order))
+    fixes = [d for d in report.predicate_decisions if "reordered_leaves" in d["evidence"]]
+    assert [d["evidence"]["reordered_leaves"] for d in fixes] == [["r2"]]
