@@ -268,3 +268,22 @@ def test_self_merge_lines_up_a_merge_made_the_wrong_way() -> None:
     assert merged.renames["r2"]["back"].order == tuple(reversed(after.order))
     fixes = [d for d in report.predicate_decisions if "reordered_leaves" in d["evidence"]]
     assert [d["evidence"]["reordered_leaves"] for d in fixes] == [["r2"]]
+
+
+def test_structural_mode_keeps_operators_whose_effects_only_contain_each_other() -> None:
+    """Pouring into a clean container also marks it used; pouring into a used one does not.
+    The name judge merges them (one's effects contain the other's); structure keeps them."""
+    clean = """(define (domain a) (:requirements :strips)
+  (:predicates (full ?c) (clean ?c) (used ?c))
+  (:action pour :parameters (?c) :precondition (and (clean ?c))
+    :effect (and (full ?c) (used ?c) (not (clean ?c)))))"""
+    used = """(define (domain b) (:requirements :strips)
+  (:predicates (full ?c) (used ?c))
+  (:action pour :parameters (?c) :precondition (and (used ?c)) :effect (and (full ?c))))"""
+    a, b = leaf_of(atomic("a", clean)), leaf_of(atomic("b", used))
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    plain, _ = fuse_pair(a, b, judge, emb, FusionConfig(), "n")
+    assert len(plain.domain.operators) == 1
+    on, report = fuse_pair(a, b, judge, emb, FusionConfig(structural_operators=True), "n")
+    assert len(on.domain.operators) == 2
+    assert any("effects differ" in d["reason"] for d in report.operator_decisions)

@@ -692,6 +692,12 @@ def _match_operators(
         kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
         if kinds is not None and d.merge:
             d = Decision(Verdict.SEPARATE, True, "structure", kinds)
+        if pair.config.structural_operators and d.merge and lop.effect != raligned.effect:
+            # Copies of one operator coincide once their predicates are one; effects that only
+            # contain each other are two operators (pour into a clean / a used shaker).
+            d = Decision(
+                Verdict.SEPARATE, False, "structure", f"effects differ ({d.judge}: {d.reason})"
+            )
         entry = _decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         entry["evidence"] = {
