@@ -287,3 +287,29 @@ def test_structural_mode_keeps_operators_whose_effects_only_contain_each_other()
     on, report = fuse_pair(a, b, judge, emb, FusionConfig(structural_operators=True), "n")
     assert len(on.domain.operators) == 2
     assert any("effects differ" in d["reason"] for d in report.operator_decisions)
+
+
+_WEAK_L = """(define (domain l) (:requirements :strips)
+  (:predicates (in ?o ?v) (at ?o ?l))
+  (:action load :parameters (?o ?v ?l)
+    :precondition (and (at ?o ?l)) :effect (and (in ?o ?v) (not (at ?o ?l)))))"""
+_WEAK_R = """(define (domain r) (:requirements :strips)
+  (:predicates (loadedin ?o ?v) (at ?o ?l) (in_town ?l ?t))
+  (:action stow :parameters (?o ?v ?l)
+    :precondition (and (at ?o ?l)) :effect (and (loadedin ?o ?v) (not (at ?o ?l))))
+  (:action drive :parameters (?v ?a ?b ?t)
+    :precondition (and (at ?v ?a) (in_town ?a ?t) (in_town ?b ?t))
+    :effect (and (at ?v ?b) (not (at ?v ?a)))))"""
+
+
+def test_structure_is_weighed_before_a_name_that_only_refines() -> None:
+    """`in` refines into both `loadedin` and `in_town` by name; equivalent operators (load /
+    stow) show which one it is before the weaker name evidence is used."""
+    a, b = leaf_of(atomic("l", _WEAK_L)), leaf_of(atomic("r", _WEAK_R))
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    plain, _ = fuse_pair(a, b, judge, emb, FusionConfig(), "n")
+    assert plain.renames["l"]["in"].name == plain.renames["r"]["in_town"].name  # names alone
+    on, _ = fuse_pair(a, b, judge, emb, FusionConfig(structural_operators=True), "n")
+    assert on.renames["l"]["in"].name == on.renames["r"]["loadedin"].name
+    assert on.renames["r"]["in_town"].name != on.renames["l"]["in"].name
+    assert len(on.domain.operators) == 2

@@ -312,28 +312,49 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             pair.right.weight("p", right),
         )
 
-    def decide(c: Candidate) -> _Match | None:
+    decided: dict[tuple[str, str], Decision] = {}
+    recorded: set[tuple[str, str]] = set()
+
+    def decide(c: Candidate, weighed: bool = True) -> _Match | None:
+        """The judge's decision, recorded once; unless `weighed`, an uncertain merge waits."""
+        key = (c.left, c.right)
         q = question(c.left, c.right, c.similarity)
-        d = pair.judge.judge_predicates(q)
-        entry = _decision_json(c.left, c.right, c.similarity, d)
-        entry["evidence"] = _predicate_evidence(q)
-        report.predicate_decisions.append(entry)
+        if key not in decided:
+            decided[key] = pair.judge.judge_predicates(q)
+        d = decided[key]
+        if d.merge and not d.certain and not weighed:
+            return None
+        if key not in recorded:
+            recorded.add(key)
+            entry = _decision_json(c.left, c.right, c.similarity, d)
+            entry["evidence"] = _predicate_evidence(q)
+            report.predicate_decisions.append(entry)
         return _Match(c.left, c.right, d) if d.merge and pair.config.merge_predicates else None
 
     if isinstance(pair.judge, BatchingJudge):
         # Batching judges are asked about every candidate now; `decide` reads the answers.
         pair.judge.prefetch_predicates([question(c.left, c.right, c.similarity) for c in cands])
-    matching = _match(cands, decide, lnames, rnames)
-    if pair.config.structural_operators and pair.config.merge_predicates:
-        sim_of = {
-            (i, j): float(sims[a, b]) for a, i in enumerate(lnames) for b, j in enumerate(rnames)
-        }
-        matches = structural_predicates(
-            pair, matching.matches, lambda a, b: question(a, b, sim_of[(a, b)])
-        )
-        matching = _named(matches, lnames, rnames)
-    report.merged_predicates = len(matching.matches)
-    return matching
+    if not (pair.config.structural_operators and pair.config.merge_predicates):
+        matching = _match(cands, decide, lnames, rnames)
+        report.merged_predicates = len(matching.matches)
+        return matching
+    sim_of = {(i, j): float(sims[a, b]) for a, i in enumerate(lnames) for b, j in enumerate(rnames)}
+
+    def squestion(a: str, b: str) -> PredicateQuestion:
+        return question(a, b, sim_of[(a, b)])
+
+    # Certain name merges first, then structure, and only then the names' weaker evidence for
+    # what is still free (structure beats "one name refines the other"), then structure again.
+    matches = structural_predicates(
+        pair, _match(cands, lambda c: decide(c, False), lnames, rnames).matches, squestion
+    )
+    taken_l, taken_r = {m.left for m in matches}, {m.right for m in matches}
+    rest = [c for c in cands if c.left not in taken_l and c.right not in taken_r]
+    weak = _match(rest, decide, lnames, rnames).matches
+    if weak:
+        matches = structural_predicates(pair, matches + weak, squestion)
+    report.merged_predicates = len(matches)
+    return _named(matches, lnames, rnames)
 
 
 def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
