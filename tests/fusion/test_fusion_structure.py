@@ -313,3 +313,25 @@ def test_structure_is_weighed_before_a_name_that_only_refines() -> None:
     assert on.renames["l"]["in"].name == on.renames["r"]["loadedin"].name
     assert on.renames["r"]["in_town"].name != on.renames["l"]["in"].name
     assert len(on.domain.operators) == 2
+
+
+def test_self_proposals_break_a_tie_by_a_clearly_closer_name() -> None:
+    """`raising` is shown as `lifting` and as `hoisting`, once each, and nothing shows those
+    two as one: no merge, unless one name is clearly closer."""
+    from unidomain.fusion.merge import _self_proposals
+
+    fd = leaf_of(atomic("a", LEFT))  # only its weights are read: every name weighs 1
+    evidence = {
+        ("lifting", "raising"): {(0, 1): [("let_go", "release")]},
+        ("hoisting", "raising"): {(0, 1): [("elevator", "raise")]},
+    }
+    assert _self_proposals(fd, evidence) == {}
+    near = {frozenset(("lifting", "raising")): 0.8}
+
+    def similar(a: str, b: str) -> float:
+        return near.get(frozenset((a, b)), 0.5)
+
+    got = _self_proposals(fd, evidence, similar)
+    assert got == {"raising": ("lifting", (0, 1), "let_go / release")}
+    near[frozenset(("hoisting", "raising"))] = 0.7  # not clearly closer: no merge again
+    assert _self_proposals(fd, evidence, similar) == {}

@@ -915,12 +915,13 @@ def _shown(pairs: list[tuple[str, str]]) -> str:
 
 
 def _self_proposals(
-    fd: FusedDomain, evidence: _Evidence
+    fd: FusedDomain, evidence: _Evidence, similar: Similar | None = None
 ) -> dict[str, tuple[str, tuple[int, ...], str]]:
     """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
     most one merge per predicate per round. A pair shown with two argument orders is dropped;
-    a predicate shown with several partners merges only with the one clearly best shown, or,
-    when its partners are shown to be one as well (copies of one concept), with the first."""
+    a predicate shown with several partners merges only with the one clearly best shown (more
+    operator pairs, or as many and a name clearly closer by `similar`), or, when its partners
+    are shown to be one as well (copies of one concept), with the first."""
     ev = {k: v for k, v in evidence.items() if len(v) == 1}
     support = {k: len(next(iter(v.values()))) for k, v in ev.items()}
     partners: dict[str, set[str]] = {}
@@ -933,6 +934,12 @@ def _self_proposals(
         if not others:
             return True
         if all(support[key] > support[_pair_key(name, o)] for o in others):
+            return True
+        if similar is not None and all(
+            support[key] >= support[_pair_key(name, o)]
+            and similar(*key) >= similar(name, o) + STRUCTURE_NAME_MARGIN
+            for o in others
+        ):
             return True
         mate = key[1] if key[0] == name else key[0]
         return all(_pair_key(mate, o) in ev for o in others)
@@ -1167,7 +1174,7 @@ def self_merge(
         fixed = _fix_orders(fd, evidence, report)
         if fixed is not fd:
             fd, evidence = fixed, _self_evidence(fixed)
-        props = _self_proposals(fd, evidence)
+        props = _self_proposals(fd, evidence, similar)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
         for r, (p, order, shown) in props.items():
