@@ -23,6 +23,8 @@ SAME = [
     ("on", "on_top_of"),
     ("scrunched", "crumpled"),
     ("dirty", "stained"),
+    ("shaken", "shaked"),  # a past participle in -en
+    ("unshaken", "unshaked"),
 ]
 APART = [
     ("is_open", "is_closed", Relation.ANTONYM),

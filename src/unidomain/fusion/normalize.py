@@ -326,7 +326,8 @@ def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
 
 
 def stem(word: str) -> str:
-    """A light stemmer: known words map directly, else strip -ing, -ed, -s (restoring an -e)."""
+    """A light stemmer: known words map directly, else strip -ing, -ed, -en, -s (restoring an
+    -e)."""
     if word in SYNONYMS or word in _BASE_WORDS:
         return word
     candidates: list[str] = []
@@ -342,6 +343,8 @@ def stem(word: str) -> str:
         candidates += [base, word[:-1]]
         if len(base) > 2 and base[-1] == base[-2]:
             candidates.append(base[:-1])
+    if word.endswith("en") and len(word) > 5:  # past participles: shaken, frozen, broken
+        candidates += [word[:-2], word[:-1]]
     if word.endswith("es") and len(word) > 4:
         candidates.append(word[:-2])
     if word.endswith("s") and not word.endswith("ss") and len(word) > 3:
