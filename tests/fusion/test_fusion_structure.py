@@ -140,3 +140,198 @@ def test_self_merge_joins_copies_inside_one_node() -> None:
     for table in merged.renames.values():
         assert all(r.name in merged.domain.predicates for r in table.values())
     assert all(d["evidence"]["within_node"] for d in report.predicate_decisions)
+
+
+COPY = """(define (domain c) (:requirements :strips)
+  (:predicates (gripping ?g ?o) (idle ?g) (loc ?o ?r) (rob_loc ?r))
+  (:action seize :parameters (?g ?o ?r)
+    :precondition (and (loc ?o ?r) (rob_loc ?r) (idle ?g))
+    :effect (and (gripping ?g ?o) (not (loc ?o ?r)) (not (idle ?g)))))"""
+
+
+def test_self_merge_joins_three_copies() -> None:
+    """Three mutually equivalent operators are copies: each has two partners, and the
+    predicate pairs they show (in either direction) agree, so all three become one."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(), StructuralJudge()
+    ab, _ = fuse_pair(leaf_of(atomic("a", LEFT)), leaf_of(atomic("b", RIGHT)), judge, emb, cfg, "n")
+    abc, _ = fuse_pair(ab, leaf_of(atomic("c", COPY)), judge, emb, cfg, "m")
+    assert len(abc.domain.operators) == 3
+    merged = self_merge(abc, TypeSystem(abc.domain.types), NodeReport())
+    assert len(merged.domain.operators) == 1 and len(merged.domain.predicates) == 4
+    (op,) = merged.meta.operators.values()
+    assert sorted(op.sources) == ["a/pick", "b/grab", "c/seize"]
+    # the reordered arguments of `transporting` and `gripping` still line up with `carry`
+    assert merged.renames["b"]["transporting"] == merged.renames["c"]["gripping"]
+
+
+def _kind_leaf(ident: str, kind: str, verb: str) -> str:
+    return f"""(define (domain {ident}) (:requirements :strips)
+  (:predicates ({kind} ?v) (in ?o ?v) (at ?o ?l))
+  (:action {verb} :parameters (?o ?v ?l)
+    :precondition (and ({kind} ?v) (at ?o ?l))
+    :effect (and (in ?o ?v) (not (at ?o ?l)))))"""
+
+
+def test_self_merge_closer_name_keeps_look_alikes_apart() -> None:
+    """Loading a truck and loading a plane coincide once `plane` reads as `truck`; with a
+    clearly closer name for `plane` in the node (`jet`), only names tell them apart."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    # operators kept apart while building the node: the name judge would merge them
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(merge_operators=False), StructuralJudge()
+    t = leaf_of(atomic("t", _kind_leaf("t", "truck", "load_truck")))
+    p = leaf_of(atomic("p", _kind_leaf("p", "plane", "load_plane")))
+    fly = """(define (domain f) (:requirements :strips)
+  (:predicates (jet ?v) (flying ?v))
+  (:action fly :parameters (?v) :precondition (and (jet ?v)) :effect (and (flying ?v))))"""
+    tp, _ = fuse_pair(t, p, judge, emb, cfg, "n")
+    node, _ = fuse_pair(tp, leaf_of(atomic("f", fly)), judge, emb, cfg, "m")
+    ts = TypeSystem(node.domain.types)
+    assert len(node.domain.operators) == 3
+    assert len(self_merge(node, ts, NodeReport()).domain.operators) == 2  # structure alone
+    near = {frozenset(("plane", "jet")): 0.9}
+
+    def similar(a: str, b: str) -> float:
+        return near.get(frozenset((a, b)), 0.3)
+
+    report = NodeReport()
+    kept = self_merge(node, ts, report, similar)
+    assert len(kept.domain.operators) == 3
+    assert {"truck", "plane", "jet"} <= set(kept.domain.predicates)
+    vetoes = [d["evidence"]["veto"] for d in report.predicate_decisions]
+    assert any(v and "closer to jet" in v for v in vetoes)
+
+
+def test_vetoed_look_alike_pairs_are_no_counter_evidence() -> None:
+    """`truck` is shown as `lorry` (drive) and as `plane` (a look-alike load); `jet` is shown as
+    `lorry` (a look-alike unload). Once the names refuse the look-alikes, truck = lorry stands."""
+    from unidomain.fusion.merge import _RIGHT, _induced
+    from unidomain.fusion.structure import Equivalence
+
+    eqs = [
+        Equivalence("drive", "drive2", (((_RIGHT + "truck", "lorry", (0,)),),)),
+        Equivalence("load", "load2", (((_RIGHT + "truck", "plane", (0,)),),)),
+        Equivalence("unload", "unload2", (((_RIGHT + "jet", "lorry", (0,)),),)),
+    ]
+    refused = {("plane", "truck"), ("lorry", "jet")}
+
+    def veto(left: str, right: str, _order: tuple[int, ...]) -> str | None:
+        return "names" if (left, right) in refused else None
+
+    assert "truck" not in _induced(eqs, lambda _a, _b: 0.0)  # without the vetoes: conflicting
+    got = _induced(eqs, lambda _a, _b: 0.0, veto)
+    assert got["truck"][:2] == ("lorry", (0,))
+    assert got["jet"][:2] == ("lorry", (0,))  # kept so that its veto is recorded
+
+
+_ORDER_L = """(define (domain l) (:requirements :strips)
+  (:predicates (after ?c ?f) (free ?c) (spot ?c))
+  (:action shift :parameters (?c ?s ?d)
+    :precondition (and (after ?c ?s) (free ?c) (free ?d))
+    :effect (and (after ?c ?d) (not (after ?c ?s)) (not (free ?d)) (free ?s)))
+  (:action park :parameters (?c ?s)
+    :precondition (and (after ?c ?s) (free ?c))
+    :effect (and (spot ?c) (not (after ?c ?s)) (free ?s))))"""
+_ORDER_R1 = """(define (domain r1) (:requirements :strips)
+  (:predicates (back ?c ?f) (free ?c))
+  (:action slide :parameters (?c ?s ?d)
+    :precondition (and (back ?c ?s) (free ?c) (free ?d))
+    :effect (and (back ?c ?d) (not (back ?c ?s)) (not (free ?d)) (free ?s))))"""
+# the same predicate with its arguments the other way round, and other names for the rest
+_ORDER_R2 = """(define (domain r2) (:requirements :strips)
+  (:predicates (back ?f ?c) (loose ?c) (docked ?c))
+  (:action stow :parameters (?c ?s)
+    :precondition (and (back ?s ?c) (loose ?c))
+    :effect (and (docked ?c) (not (back ?s ?c)) (loose ?s))))"""
+
+
+def test_self_merge_lines_up_a_merge_made_the_wrong_way() -> None:
+    """`back` of r1 and r2 merge by name with the identity order, wrong for r2. Equivalent
+    operators then show back = after one way (slide) and the other way (stow): r2's atoms are
+    lined up again and the merges follow."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(), StructuralJudge()
+    r1, r2 = leaf_of(atomic("r1", _ORDER_R1)), leaf_of(atomic("r2", _ORDER_R2))
+    right, _ = fuse_pair(r1, r2, judge, emb, cfg, "r")
+    assert right.renames["r1"]["back"] == right.renames["r2"]["back"]  # the wrong line-up
+    node, _ = fuse_pair(leaf_of(atomic("l", _ORDER_L)), right, judge, emb, cfg, "n")
+    assert len(node.domain.operators) == 4
+    report = NodeReport()
+    merged = self_merge(node, TypeSystem(node.domain.types), report)
+    assert len(merged.domain.operators) == 2
+    after = merged.renames["l"]["after"]
+    assert merged.renames["r1"]["back"] == after
+    assert merged.renames["r2"]["back"].name == after.name
+    assert merged.renames["r2"]["back"].order == tuple(reversed(after.order))
+    fixes = [d for d in report.predicate_decisions if "reordered_leaves" in d["evidence"]]
+    assert [d["evidence"]["reordered_leaves"] for d in fixes] == [["r2"]]
+
+
+def test_structural_mode_keeps_operators_whose_effects_only_contain_each_other() -> None:
+    """Pouring into a clean container also marks it used; pouring into a used one does not.
+    The name judge merges them (one's effects contain the other's); structure keeps them."""
+    clean = """(define (domain a) (:requirements :strips)
+  (:predicates (full ?c) (clean ?c) (used ?c))
+  (:action pour :parameters (?c) :precondition (and (clean ?c))
+    :effect (and (full ?c) (used ?c) (not (clean ?c)))))"""
+    used = """(define (domain b) (:requirements :strips)
+  (:predicates (full ?c) (used ?c))
+  (:action pour :parameters (?c) :precondition (and (used ?c)) :effect (and (full ?c))))"""
+    a, b = leaf_of(atomic("a", clean)), leaf_of(atomic("b", used))
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    plain, _ = fuse_pair(a, b, judge, emb, FusionConfig(), "n")
+    assert len(plain.domain.operators) == 1
+    on, report = fuse_pair(a, b, judge, emb, FusionConfig(structural_operators=True), "n")
+    assert len(on.domain.operators) == 2
+    assert any("effects differ" in d["reason"] for d in report.operator_decisions)
+
+
+_WEAK_L = """(define (domain l) (:requirements :strips)
+  (:predicates (in ?o ?v) (at ?o ?l))
+  (:action load :parameters (?o ?v ?l)
+    :precondition (and (at ?o ?l)) :effect (and (in ?o ?v) (not (at ?o ?l)))))"""
+_WEAK_R = """(define (domain r) (:requirements :strips)
+  (:predicates (loadedin ?o ?v) (at ?o ?l) (in_town ?l ?t))
+  (:action stow :parameters (?o ?v ?l)
+    :precondition (and (at ?o ?l)) :effect (and (loadedin ?o ?v) (not (at ?o ?l))))
+  (:action drive :parameters (?v ?a ?b ?t)
+    :precondition (and (at ?v ?a) (in_town ?a ?t) (in_town ?b ?t))
+    :effect (and (at ?v ?b) (not (at ?v ?a)))))"""
+
+
+def test_structure_is_weighed_before_a_name_that_only_refines() -> None:
+    """`in` refines into both `loadedin` and `in_town` by name; equivalent operators (load /
+    stow) show which one it is before the weaker name evidence is used."""
+    a, b = leaf_of(atomic("l", _WEAK_L)), leaf_of(atomic("r", _WEAK_R))
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    plain, _ = fuse_pair(a, b, judge, emb, FusionConfig(), "n")
+    assert plain.renames["l"]["in"].name == plain.renames["r"]["in_town"].name  # names alone
+    on, _ = fuse_pair(a, b, judge, emb, FusionConfig(structural_operators=True), "n")
+    assert on.renames["l"]["in"].name == on.renames["r"]["loadedin"].name
+    assert on.renames["r"]["in_town"].name != on.renames["l"]["in"].name
+    assert len(on.domain.operators) == 2
+
+
+def test_self_proposals_break_a_tie_by_a_clearly_closer_name() -> None:
+    """`raising` is shown as `lifting` and as `hoisting`, once each, and nothing shows those
+    two as one: no merge, unless one name is clearly closer."""
+    from unidomain.fusion.merge import _self_proposals
+
+    fd = leaf_of(atomic("a", LEFT))  # only its weights are read: every name weighs 1
+    evidence = {
+        ("lifting", "raising"): {(0, 1): [("let_go", "release")]},
+        ("hoisting", "raising"): {(0, 1): [("elevator", "raise")]},
+    }
+    assert _self_proposals(fd, evidence) == {}
+    near = {frozenset(("lifting", "raising")): 0.8}
+
+    def similar(a: str, b: str) -> float:
+        return near.get(frozenset((a, b)), 0.5)
+
+    got = _self_proposals(fd, evidence, similar)
+    assert got == {"raising": ("lifting", (0, 1), "let_go / release")}
+    near[frozenset(("hoisting", "raising"))] = 0.7  # not clearly closer: no merge again
+    assert _self_proposals(fd, evidence, similar) == {}

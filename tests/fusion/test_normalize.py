@@ -19,9 +19,12 @@ SAME = [
     ("is_open", "opened"),
     ("is_closed", "shut"),
     ("clear", "nothing_on"),
+    ("clear", "nothing_above"),
     ("on", "on_top_of"),
     ("scrunched", "crumpled"),
     ("dirty", "stained"),
+    ("shaken", "shaked"),  # a past participle in -en
+    ("unshaken", "unshaked"),
 ]
 APART = [
     ("is_open", "is_closed", Relation.ANTONYM),
@@ -34,6 +37,14 @@ APART = [
     ("unfolded", "flat", Relation.COMPLEMENT),
     ("in_drawer", "inside", Relation.SUBSET),
     ("holding", "on_table", Relation.DISJOINT),
+    # "nothing held" is not holding: the antonym of a free hand, negated, is that hand
+    ("nothing_held", "hand_empty", Relation.COMPLEMENT),
+    ("nothingheld", "handempty", Relation.COMPLEMENT),
+    # "not full" cancels against "empty"; the objects named still differ
+    ("shaker_unfilled", "blender_empty", Relation.OVERLAP),
+    ("not_open", "closed", Relation.COMPLEMENT),
+    # a number written onto a word tells two parts apart (a `_2` suffix does not: tokens test)
+    ("cocktail_part1", "cocktailPart2", Relation.OVERLAP),
 ]
 
 
@@ -52,6 +63,7 @@ def test_relations(a: str, b: str, rel: Relation) -> None:
 def test_tokens_and_compounds() -> None:
     assert tokens("robotHandEmpty") == ["robot", "hand", "empty"]
     assert tokens("on-table_2") == ["on", "table"]
+    assert tokens("cocktailPart1") == ["cocktail", "part", "1"]
     assert segment("ontable") == ["on", "table"]
     assert segment("handempty") == ["hand", "empty"]
     assert segment("xqzt") == ["xqzt"]

@@ -312,28 +312,49 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             pair.right.weight("p", right),
         )
 
-    def decide(c: Candidate) -> _Match | None:
+    decided: dict[tuple[str, str], Decision] = {}
+    recorded: set[tuple[str, str]] = set()
+
+    def decide(c: Candidate, weighed: bool = True) -> _Match | None:
+        """The judge's decision, recorded once; unless `weighed`, an uncertain merge waits."""
+        key = (c.left, c.right)
         q = question(c.left, c.right, c.similarity)
-        d = pair.judge.judge_predicates(q)
-        entry = _decision_json(c.left, c.right, c.similarity, d)
-        entry["evidence"] = _predicate_evidence(q)
-        report.predicate_decisions.append(entry)
+        if key not in decided:
+            decided[key] = pair.judge.judge_predicates(q)
+        d = decided[key]
+        if d.merge and not d.certain and not weighed:
+            return None
+        if key not in recorded:
+            recorded.add(key)
+            entry = _decision_json(c.left, c.right, c.similarity, d)
+            entry["evidence"] = _predicate_evidence(q)
+            report.predicate_decisions.append(entry)
         return _Match(c.left, c.right, d) if d.merge and pair.config.merge_predicates else None
 
     if isinstance(pair.judge, BatchingJudge):
         # Batching judges are asked about every candidate now; `decide` reads the answers.
         pair.judge.prefetch_predicates([question(c.left, c.right, c.similarity) for c in cands])
-    matching = _match(cands, decide, lnames, rnames)
-    if pair.config.structural_operators and pair.config.merge_predicates:
-        sim_of = {
-            (i, j): float(sims[a, b]) for a, i in enumerate(lnames) for b, j in enumerate(rnames)
-        }
-        matches = structural_predicates(
-            pair, matching.matches, lambda a, b: question(a, b, sim_of[(a, b)])
-        )
-        matching = _named(matches, lnames, rnames)
-    report.merged_predicates = len(matching.matches)
-    return matching
+    if not (pair.config.structural_operators and pair.config.merge_predicates):
+        matching = _match(cands, decide, lnames, rnames)
+        report.merged_predicates = len(matching.matches)
+        return matching
+    sim_of = {(i, j): float(sims[a, b]) for a, i in enumerate(lnames) for b, j in enumerate(rnames)}
+
+    def squestion(a: str, b: str) -> PredicateQuestion:
+        return question(a, b, sim_of[(a, b)])
+
+    # Certain name merges first, then structure, and only then the names' weaker evidence for
+    # what is still free (structure beats "one name refines the other"), then structure again.
+    matches = structural_predicates(
+        pair, _match(cands, lambda c: decide(c, False), lnames, rnames).matches, squestion
+    )
+    taken_l, taken_r = {m.left for m in matches}, {m.right for m in matches}
+    rest = [c for c in cands if c.left not in taken_l and c.right not in taken_r]
+    weak = _match(rest, decide, lnames, rnames).matches
+    if weak:
+        matches = structural_predicates(pair, matches + weak, squestion)
+    report.merged_predicates = len(matches)
+    return _named(matches, lnames, rnames)
 
 
 def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
@@ -392,9 +413,14 @@ def _resolved(eq: Equivalence, sim: Callable[[str, str], float]) -> PredMap:
 
 
 def _induced(
-    eqs: list[Equivalence], sim: Callable[[str, str], float]
+    eqs: list[Equivalence],
+    sim: Callable[[str, str], float],
+    veto: Callable[[str, str, tuple[int, ...]], str | None] | None = None,
 ) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
-    """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped."""
+    """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped.
+
+    A right predicate shown with several left partners keeps those `veto` (left, right,
+    order) does not refuse: a look-alike pair the names refuse is no counter-evidence."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
     first: dict[str, Equivalence] = {}
     for eq in eqs:
@@ -407,14 +433,30 @@ def _induced(
                 key = r[len(_RIGHT) :]
             seen.setdefault(key, set()).add((lname, order))
             first.setdefault(key, eq)
+    refused = {
+        (key, lname, o)
+        for key, shown in seen.items()
+        for lname, o in shown
+        if veto is not None and not key.startswith(_REORDER) and veto(lname, key, o) is not None
+    }
+    for key, shown in seen.items():
+        kept = {(lname, o) for lname, o in shown if (key, lname, o) not in refused}
+        if len(shown) > 1 and len(kept) == 1:
+            seen[key] = kept
     lefts = Counter(
-        next(iter(v))[0] for k, v in seen.items() if len(v) == 1 and not k.startswith(_REORDER)
+        lname
+        for k, v in seen.items()
+        if len(v) == 1 and not k.startswith(_REORDER)
+        for lname, o in v
+        if (k, lname, o) not in refused
     )
     out = {}
     for r, v in sorted(seen.items()):
-        if len(v) == 1 and (r.startswith(_REORDER) or lefts[next(iter(v))[0]] == 1):
-            lname, order = next(iter(v))
-            out[r] = (lname, order, first[r])
+        if len(v) != 1:
+            continue
+        lname, order = next(iter(v))
+        if r.startswith(_REORDER) or (r, lname, order) in refused or lefts[lname] == 1:
+            out[r] = (lname, order, first[r])  # a refused pair is kept to record its veto
     return out
 
 
@@ -481,6 +523,29 @@ def _closer_name(
     return None
 
 
+@dataclass(frozen=True)
+class _StructureVeto:
+    """Why a predicate pair that equivalent operators show is refused (None: not refused):
+    the structural judge's certain refusals, an argument order the types refuse, or (names
+    sharing nothing) a clearly closer unmerged name."""
+
+    pair: _Pair
+    question: Callable[[str, str], PredicateQuestion]
+    unmerged: tuple[frozenset[str], frozenset[str]]
+
+    def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
+        """The refusal of merging right `r` into left `lname` with `order`, or None."""
+        q = self.question(lname, r)
+        veto = StructuralJudge().judge_predicates(q)
+        if veto.certain and not veto.merge:
+            return veto.reason
+        if order not in q.orders:
+            return f"argument order {list(order)} does not fit the types"
+        if relation(q.left_key, q.right_key) is Relation.DISJOINT:
+            return _closer_name(self.pair, lname, r, q.similarity, self.question, self.unmerged)
+        return None
+
+
 def structural_predicates(
     pair: _Pair, matches: list[_Match], question: Callable[[str, str], PredicateQuestion]
 ) -> list[_Match]:
@@ -489,7 +554,6 @@ def structural_predicates(
     Each new pair still passes the structural judge's vetoes (arity, types, negation,
     antonyms, opposite roles): only a certain refusal stops it.
     """
-    veto_judge = StructuralJudge()
     matches = list(matches)
     for _ in range(MAX_STRUCTURE_ROUNDS):
         taken_l = {m.left for m in matches}
@@ -497,24 +561,25 @@ def structural_predicates(
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
         eqs = equivalences(pair.left.domain.operators, rops, lfree, rfree)
         added = 0
-        induced = _induced(eqs, lambda a, b: question(a, b).similarity)
+        veto_of = _StructureVeto(
+            pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
+        )
+        induced = _induced(
+            eqs,
+            lambda a, b: question(a, b).similarity,
+            veto_of,
+        )
         for key, (lname, order, eq) in induced.items():
             if key.startswith(_REORDER):
                 added += _reorder(pair, matches, lname, order, eq, question)
                 continue
             r = key
             q = question(lname, r)
-            veto = veto_judge.judge_predicates(q)
             evidence = {
                 **_predicate_evidence(q),
                 "operators": [eq.left, eq.right],
-                "veto": veto.reason if veto.certain and not veto.merge else None,
+                "veto": veto_of(lname, r, order),
             }
-            if evidence["veto"] is None and order not in q.orders:
-                evidence["veto"] = f"argument order {list(order)} does not fit the types"
-            if evidence["veto"] is None and evidence["names"][2] == Relation.DISJOINT.value:
-                unmerged = lfree, frozenset(n[len(_RIGHT) :] for n in rfree)
-                evidence["veto"] = _closer_name(pair, lname, r, q.similarity, question, unmerged)
             if evidence["veto"] is not None:
                 d = Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + evidence["veto"])
             else:
@@ -648,6 +713,12 @@ def _match_operators(
         kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
         if kinds is not None and d.merge:
             d = Decision(Verdict.SEPARATE, True, "structure", kinds)
+        if pair.config.structural_operators and d.merge and lop.effect != raligned.effect:
+            # Copies of one operator coincide once their predicates are one; effects that only
+            # contain each other are two operators (pour into a clean / a used shaker).
+            d = Decision(
+                Verdict.SEPARATE, False, "structure", f"effects differ ({d.judge}: {d.reason})"
+            )
         entry = _decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         entry["evidence"] = {
@@ -766,50 +837,232 @@ def fuse_pair(
         left.used_sources | right.used_sources,
     )
     if config.structural_operators and config.merge_predicates and config.merge_operators:
-        fused = self_merge(fused, ts, report)
+        fused = self_merge(fused, ts, report, _fused_similarity(pair, preds))
     return fused, report
+
+
+def _fused_similarity(pair: _Pair, preds: _PredicateMerge) -> Similar:
+    """Embedding similarity of two fused predicates, by the declarations they came from (the
+    left one for a merged pair); a name merged away inside the node keeps its survivor's."""
+    vectors: dict[str, Any] = {}
+    for dom, ren in (
+        (pair.right.domain, preds.right_renames),
+        (pair.left.domain, preds.left_renames),
+    ):
+        names = sorted(dom.predicates)
+        rows = pair.embedder.embed([predicate_text(dom.predicates[n]) for n in names])
+        vectors.update({ren[n].name: row for n, row in zip(names, rows, strict=True)})
+
+    def similar(a: str, b: str) -> float:
+        return float(similarity(vectors[a][None, :], vectors[b][None, :])[0, 0])
+
+    return similar
 
 
 def _leaves_of(sources: Iterable[str]) -> frozenset[str]:
     return frozenset(src.split("/", 1)[0] for src in sources)
 
 
-def _self_proposals(fd: FusedDomain) -> dict[str, tuple[str, tuple[int, ...], str, str]]:
-    """Inside one fused domain: predicate r -> (p, order, operator a, operator b) when two
-    operators from disjoint demonstrations coincide once r reads as p. Names that one
-    demonstration uses side by side are two things and never proposed."""
+def _inverse(order: tuple[int, ...]) -> tuple[int, ...]:
+    """The argument order that undoes `order`."""
+    out = [0] * len(order)
+    for i, j in enumerate(order):
+        out[j] = i
+    return tuple(out)
+
+
+# A predicate pair inside one node: (x, y) with x < y, and the order reading y as x.
+_PairKey = tuple[str, str]
+
+
+def _pair_key(a: str, b: str) -> _PairKey:
+    return (a, b) if a < b else (b, a)
+
+
+# Evidence inside a node: predicate pair -> argument order -> (operator using x, using y).
+_Evidence = dict[_PairKey, dict[tuple[int, ...], list[tuple[str, str]]]]
+
+
+def _self_evidence(fd: FusedDomain) -> _Evidence:
+    """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
+    by the argument order reading y as x, each with the operator pairs showing it (the one
+    using x first). Names that one demonstration uses side by side are never shown."""
     dom, meta = fd.domain, fd.meta
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
     names = sorted(dom.operators)
-    found: list[tuple[str, str, PredMap]] = []
+    out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if oleaves[a] & oleaves[b]:
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
-            if maps:
-                found.append((a, b, Equivalence(a, b, tuple(maps)).certain))
-    partners = Counter([a for a, _, _ in found] + [b for _, b, _ in found])
-    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
-    shown_by: dict[str, tuple[str, str]] = {}
-    for a, b, certain in found:
-        if partners[a] != 1 or partners[b] != 1:
-            continue
-        for r, p, order in certain:
-            if r != p and not (pleaves[r] & pleaves[p]):
-                seen.setdefault(r, set()).add((p, order))
-                shown_by.setdefault(r, (a, b))
-    out = {}
-    targets = Counter(next(iter(v))[0] for v in seen.values() if len(v) == 1)
-    for r, v in sorted(seen.items()):
-        if len(v) != 1:
-            continue
-        p, order = next(iter(v))
-        if targets[p] == 1 and p not in seen and r not in targets:
-            out[r] = (p, order, *shown_by[r])
+            if not maps:
+                continue
+            for r, q, order in Equivalence(a, b, tuple(maps)).certain:
+                if r == q or pleaves[r] & pleaves[q]:
+                    continue
+                if q < r:
+                    out.setdefault((q, r), {}).setdefault(order, []).append((a, b))
+                else:
+                    out.setdefault((r, q), {}).setdefault(_inverse(order), []).append((b, a))
     return out
+
+
+def _shown(pairs: list[tuple[str, str]]) -> str:
+    return "; ".join(f"{a} / {b}" for a, b in pairs)
+
+
+def _self_proposals(
+    fd: FusedDomain, evidence: _Evidence, similar: Similar | None = None
+) -> dict[str, tuple[str, tuple[int, ...], str]]:
+    """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
+    most one merge per predicate per round. A pair shown with two argument orders is dropped;
+    a predicate shown with several partners merges only with the one clearly best shown (more
+    operator pairs, or as many and a name clearly closer by `similar`), or, when its partners
+    are shown to be one as well (copies of one concept), with the first."""
+    ev = {k: v for k, v in evidence.items() if len(v) == 1}
+    support = {k: len(next(iter(v.values()))) for k, v in ev.items()}
+    partners: dict[str, set[str]] = {}
+    for x, y in ev:
+        partners.setdefault(x, set()).add(y)
+        partners.setdefault(y, set()).add(x)
+
+    def clear(name: str, key: _PairKey) -> bool:
+        others = partners[name] - set(key)
+        if not others:
+            return True
+        if all(support[key] > support[_pair_key(name, o)] for o in others):
+            return True
+        if similar is not None and all(
+            support[key] >= support[_pair_key(name, o)]
+            and similar(*key) >= similar(name, o) + STRUCTURE_NAME_MARGIN
+            for o in others
+        ):
+            return True
+        mate = key[1] if key[0] == name else key[0]
+        return all(_pair_key(mate, o) in ev for o in others)
+
+    out: dict[str, tuple[str, tuple[int, ...], str]] = {}
+    busy: set[str] = set()
+    for key in sorted(ev, key=lambda k: (-support[k], k)):
+        x, y = key
+        if x in busy or y in busy or not (clear(x, key) and clear(y, key)):
+            continue
+        order, shown = next(iter(ev[key].items()))
+        # y reads as x with `order`; the name with more sources survives.
+        if fd.weight("p", y) > fd.weight("p", x):
+            out[x] = (y, _inverse(order), _shown(shown))
+        else:
+            out[y] = (x, order, _shown(shown))
+        busy |= {x, y}
+    return out
+
+
+@dataclass(frozen=True)
+class _Reorder:
+    """Demonstrations whose atoms of one predicate an earlier merge lined up the other way."""
+
+    predicate: str
+    leaves: frozenset[str]
+    order: tuple[int, ...]  # new args[i] = old args[order[i]]
+    operators: tuple[str, ...]  # the operators rewritten
+    shown: str
+
+
+def _side_leaves(
+    fd: FusedDomain, name: str, pairs: list[tuple[str, str]], side: int
+) -> frozenset[str]:
+    """The demonstrations of `name` behind the operators on one side of some operator pairs."""
+    mine = _leaves_of(fd.meta.predicates[name].sources)
+    return (
+        frozenset().union(*(_leaves_of(fd.meta.operators[p[side]].sources) for p in pairs)) & mine
+    )
+
+
+def _order_fix(
+    fd: FusedDomain, key: _PairKey, shown: dict[tuple[int, ...], list[tuple[str, str]]]
+) -> _Reorder | None:
+    """Two argument orders shown for one pair, each by operators from other demonstrations of
+    one of the two predicates (while the other's demonstrations overlap): an earlier merge of
+    that predicate lined its arguments up one way for some demonstrations and the other way for
+    the rest. The demonstrations behind the order less often shown are lined up again."""
+    (o1, p1), (o2, p2) = sorted(shown.items(), key=lambda kv: (-len(kv[1]), kv[0]))
+    for side, name in enumerate(key):
+        mine, theirs = _side_leaves(fd, name, p1, side), _side_leaves(fd, name, p2, side)
+        other = 1 - side
+        if mine & theirs or not (
+            _side_leaves(fd, key[other], p1, other) & _side_leaves(fd, key[other], p2, other)
+        ):
+            continue
+        # key[1] reads as key[0] with o; make the p2 demonstrations agree with o1.
+        inv1, inv2 = _inverse(o1), _inverse(o2)
+        order = (
+            tuple(inv2[o1[i]] for i in range(len(o1)))
+            if side == 0
+            else tuple(o2[inv1[j]] for j in range(len(o1)))
+        )
+        decl = fd.domain.predicates[name]
+        if any(decl.params[order[i]].type != decl.params[i].type for i in range(len(order))):
+            return None
+        ops = []
+        for oname, op in sorted(fd.domain.operators.items()):
+            if not any(x.predicate == name for x in (*op.precondition, *op.effect)):
+                continue
+            used = _leaves_of(fd.meta.operators[oname].sources) & _leaves_of(
+                fd.meta.predicates[name].sources
+            )
+            if used and used <= theirs:
+                ops.append(oname)
+            elif used & theirs:
+                return None  # one operator mixes both line-ups: nothing to split
+        return _Reorder(name, theirs, order, tuple(ops), _shown(p2))
+    return None
+
+
+def _apply_reorder(fd: FusedDomain, fix: _Reorder) -> FusedDomain:
+    """The predicate's atoms reordered in the named operators and the named demonstrations."""
+    ren = {fix.predicate: Rename(fix.predicate, fix.order)}
+    ops = {
+        n: rename_operator(op, ren) if n in fix.operators else op
+        for n, op in fd.domain.operators.items()
+    }
+    renames = {
+        leaf: {
+            o: (x.then(ren[fix.predicate]) if leaf in fix.leaves and x.name == fix.predicate else x)
+            for o, x in table.items()
+        }
+        for leaf, table in fd.renames.items()
+    }
+    return replace(fd, domain=replace(fd.domain, operators=ops), renames=renames)
+
+
+def _fix_orders(fd: FusedDomain, evidence: _Evidence, report: NodeReport) -> FusedDomain:
+    """Line up again, inside one node, the predicates whose argument order equivalent operators
+    show differently for different demonstrations (each fix recorded as a decision)."""
+    for key, shown in sorted(evidence.items()):
+        if len(shown) != 2:
+            continue
+        fix = _order_fix(fd, key, shown)
+        if fix is None or not fix.operators:
+            continue
+        fd = _apply_reorder(fd, fix)
+        reason = (
+            f"inside the node, argument order {list(fix.order)} for demonstrations "
+            f"{', '.join(sorted(fix.leaves))}: operators {fix.shown} line the arguments up so"
+        )
+        d = Decision(Verdict.MERGE, False, "structure", reason, fix.predicate, fix.order)
+        entry = _decision_json(fix.predicate, fix.predicate, 0.0, d)
+        entry["evidence"] = {
+            "operators": list(fix.operators),
+            "within_node": True,
+            "reordered_leaves": sorted(fix.leaves),
+            "orders_shown": {str(list(o)): _shown(p) for o, p in sorted(shown.items())},
+            "veto": None,
+        }
+        report.predicate_decisions.append(entry)
+    return fd
 
 
 def _apply_self_merge(
@@ -868,16 +1121,63 @@ def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
     return replace(fd, domain=replace(dom, operators=ops), meta=DomainMeta(meta.predicates, ometa))
 
 
-def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDomain:
+Similar = Callable[[str, str], float]
+
+
+def _closer_inside(fd: FusedDomain, p: str, r: str, ts: TypeSystem, similar: Similar) -> str | None:
+    """For names that share no concept, inside one node: a veto when either has a clearly
+    closer name (embedding similarity) among the predicates it could also be (same arity,
+    compatible types, from other demonstrations), as `_closer_name` does for pairs."""
+    preds, meta = fd.domain.predicates, fd.meta.predicates
+    base = similar(p, r)
+    for name, mate in ((r, p), (p, r)):
+        mine = _leaves_of(meta[name].sources)
+        for other in sorted(preds):
+            if other in (p, r) or _leaves_of(meta[other].sources) & mine:
+                continue
+            if not type_orders(preds[name], preds[other], ts.compatible):
+                continue
+            s = similar(name, other)
+            if s >= base + STRUCTURE_NAME_MARGIN:
+                return f"{name} is closer to {other} ({s:.2f}) than to {mate} ({base:.2f})"
+    return None
+
+
+def _self_veto(
+    fd: FusedDomain,
+    q: PredicateQuestion,
+    order: tuple[int, ...],
+    ts: TypeSystem,
+    similar: Similar | None,
+) -> str | None:
+    """Why a merge inside a node is refused: the structural judge's certain refusals, an
+    argument order the types refuse, or (names sharing nothing) a clearly closer name."""
+    veto = StructuralJudge().judge_predicates(q)
+    if veto.certain and not veto.merge:
+        return veto.reason
+    if order not in q.orders:
+        return f"argument order {list(order)} does not fit the types"
+    if similar is not None and relation(q.left_key, q.right_key) is Relation.DISJOINT:
+        return _closer_inside(fd, q.left.name, q.right.name, ts, similar)
+    return None
+
+
+def self_merge(
+    fd: FusedDomain, ts: TypeSystem, report: NodeReport, similar: Similar | None = None
+) -> FusedDomain:
     """Merges inside one fused domain, to a fixpoint: a pair fuses what its sides show, but two
     copies of one concept that came from the same side (their demonstrations shared no
-    operator) are found only here, through equivalent operators. Vetoes as for pairs."""
-    veto_judge = StructuralJudge()
+    operator) are found only here, through equivalent operators. Vetoes as for pairs;
+    `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
     for _ in range(MAX_STRUCTURE_ROUNDS):
-        props = _self_proposals(fd)
+        evidence = _self_evidence(fd)
+        fixed = _fix_orders(fd, evidence, report)
+        if fixed is not fd:
+            fd, evidence = fixed, _self_evidence(fixed)
+        props = _self_proposals(fd, evidence, similar)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
-        for r, (p, order, a, b) in props.items():
+        for r, (p, order, shown) in props.items():
             if p not in fd.domain.predicates or r not in fd.domain.predicates:
                 continue
             lp, rp = fd.domain.predicates[p], fd.domain.predicates[r]
@@ -894,16 +1194,16 @@ def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDoma
                 type_orders(lp, rp, ts.compatible),
                 0.0,
             )
-            veto = veto_judge.judge_predicates(q)
-            vetoed = (veto.certain and not veto.merge) or order not in q.orders
+            veto = _self_veto(fd, q, order, ts, similar)
+            vetoed = veto is not None
             d = (
-                Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + veto.reason)
+                Decision(Verdict.SEPARATE, True, "structure", f"vetoed: {veto}")
                 if vetoed
                 else Decision(
                     Verdict.MERGE,
                     False,
                     "structure",
-                    f"inside the node, operators {a} / {b} coincide once {r} reads as {p}",
+                    f"inside the node, operators {shown} coincide once {r} reads as {p}",
                     p,
                     order,
                 )
@@ -911,9 +1211,9 @@ def self_merge(fd: FusedDomain, ts: TypeSystem, report: NodeReport) -> FusedDoma
             entry = _decision_json(p, r, 0.0, d)
             entry["evidence"] = {
                 **_predicate_evidence(q),
-                "operators": [a, b],
+                "operators": shown.split("; "),
                 "within_node": True,
-                "veto": veto.reason if vetoed else None,
+                "veto": veto,
             }
             report.predicate_decisions.append(entry)
             if not vetoed:

@@ -49,7 +49,9 @@ STOPWORDS = frozenset(
 )
 # Words naming the subject rather than the relation (`robot_holding` = `holding`).
 WEAK = frozenset({"robot", "object", "obj", "item", "thing", "entity", "agent", "target"})
-NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt"})
+# `nothing` / `none` negate what follows (`nothing_held` = not holding); phrases such as
+# `nothing_on` (= clear) are read first.
+NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt", "nothing", "none"})
 
 # Multi-word phrases that mean one concept; applied to token runs before synonyms.
 PHRASES: dict[tuple[str, ...], str] = {
@@ -74,6 +76,9 @@ PHRASES: dict[tuple[str, ...], str] = {
     ("in", "hand"): "hold",
     ("nothing", "on"): "clear",
     ("nothing", "on", "top"): "clear",
+    ("nothing", "above"): "clear",
+    ("nothing", "atop"): "clear",
+    ("nothing", "over"): "clear",
 }
 
 # concept -> words that express it (base forms; inflections are handled by `stem`).
@@ -268,16 +273,23 @@ class NameKey:
 
 
 _CAMEL = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])")
-_SPLIT = re.compile(r"[^A-Za-z]+")
+_SPLIT = re.compile(r"[^A-Za-z0-9]+")
+_RUNS = re.compile(r"[A-Za-z]+|[0-9]+")
 
 
 def raw_tokens(name: str) -> list[str]:
-    """Split a name at separators, digits and camelCase humps; lowercase."""
+    """Split a name at separators, digits and camelCase humps; lowercase. A number written
+    onto a word (`part1`) is a token of its own; one after a separator (`on_table_2`, a
+    uniqueness suffix) is dropped."""
     name = name.lstrip("?")
     parts: list[str] = []
     for chunk in _SPLIT.split(name):
-        if chunk:
-            parts.extend(p.lower() for p in _CAMEL.split(chunk) if p)
+        for k, run in enumerate(_RUNS.findall(chunk)):
+            if run.isdigit():
+                if k > 0:
+                    parts.append(run)
+                continue
+            parts.extend(p.lower() for p in _CAMEL.split(run) if p)
     return parts
 
 
@@ -314,7 +326,8 @@ def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
 
 
 def stem(word: str) -> str:
-    """A light stemmer: known words map directly, else strip -ing, -ed, -s (restoring an -e)."""
+    """A light stemmer: known words map directly, else strip -ing, -ed, -en, -s (restoring an
+    -e)."""
     if word in SYNONYMS or word in _BASE_WORDS:
         return word
     candidates: list[str] = []
@@ -330,6 +343,8 @@ def stem(word: str) -> str:
         candidates += [base, word[:-1]]
         if len(base) > 2 and base[-1] == base[-2]:
             candidates.append(base[:-1])
+    if word.endswith("en") and len(word) > 5:  # past participles: shaken, frozen, broken
+        candidates += [word[:-2], word[:-1]]
     if word.endswith("es") and len(word) > 4:
         candidates.append(word[:-2])
     if word.endswith("s") and not word.endswith("ss") and len(word) > 3:
@@ -394,8 +409,8 @@ def relation(a: NameKey, b: NameKey) -> Relation:
         return Relation.EQUAL if a.negated == b.negated else Relation.NEGATED
     only_a, only_b = a.concepts - b.concepts, b.concepts - a.concepts
     pairs = [frozenset((x, y)) for x in only_a for y in only_b]
-    if a.negated != b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in ANTONYMS:
-        return Relation.COMPLEMENT
+    if a.negated != b.negated and any(p in ANTONYMS for p in pairs):
+        return _negated_antonym(only_a, only_b) if a.negated else _negated_antonym(only_b, only_a)
     if a.negated == b.negated and len(only_a) == 1 and len(only_b) == 1 and pairs[0] in CONVERSES:
         return Relation.CONVERSE
     if any(p in ANTONYMS for p in pairs):
@@ -407,6 +422,18 @@ def relation(a: NameKey, b: NameKey) -> Relation:
     if a.concepts & b.concepts:
         return Relation.OVERLAP
     return Relation.DISJOINT
+
+
+def _negated_antonym(neg: frozenset[str], pos: frozenset[str]) -> Relation:
+    """Extra concepts of a negated name (`neg`) and of a plain one (`pos`) with an antonym pair
+    between them: "not x" is "y" (x, y antonyms), so the pair cancels and the rest decides."""
+    x, y = next((x, y) for x in sorted(neg) for y in sorted(pos) if frozenset((x, y)) in ANTONYMS)
+    rest_neg, rest_pos = neg - {x}, pos - {y}
+    if any(frozenset((u, v)) in ANTONYMS for u in rest_neg for v in rest_pos):
+        return Relation.ANTONYM
+    if not rest_neg or not rest_pos:
+        return Relation.COMPLEMENT
+    return Relation.OVERLAP
 
 
 def humanize(name: str) -> str:
