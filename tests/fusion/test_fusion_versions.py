@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -10,7 +11,7 @@ from fusion_testutil import atomic
 from unidomain.fusion import tree
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree
+from unidomain.fusion.tree import TreeConfig, fuse_tree, node_id, plan_tree
 
 DOM = """(define (domain d{i}) (:requirements :strips)
   (:predicates (holding ?o) (hand_free) (on_table ?o))
@@ -24,10 +25,13 @@ def _atomics() -> list:  # type: ignore[type-arg]
 
 def test_node_ids_change_with_the_package_version(monkeypatch: pytest.MonkeyPatch) -> None:
     cfg = TreeConfig(smoke_test=False)
-    before = [n.id for level in plan_tree(_atomics(), cfg)[1:] for n in level if n.left]
+    merge = json.dumps(cfg.merge_settings(), sort_keys=True)
+    before = node_id("a", "b", merge)
     monkeypatch.setattr(tree, "__version__", "999.0")
-    after = [n.id for level in plan_tree(_atomics(), cfg)[1:] for n in level if n.left]
-    assert before and set(before).isdisjoint(after)
+    after = node_id("a", "b", json.dumps(cfg.merge_settings(), sort_keys=True))
+    assert before != after
+    leaves = [n.id for n in plan_tree(_atomics())[0]]
+    assert leaves == [n.id for n in plan_tree(list(reversed(_atomics())))[0]]
 
 
 def test_resume_after_upgrade_recomputes(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import random
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -50,14 +51,21 @@ def test_fuse_twice_resume_and_shuffle_give_the_same_bytes(tmp_path: Path) -> No
     assert _fuse(SUBSET, tmp_path / "a") == first
 
 
-def test_node_ids_come_from_content_not_order() -> None:
+def test_node_ids_come_from_content_not_order(tmp_path: Path) -> None:
     atomics = load_all(list(SUBSET))
-    levels = plan_tree(atomics, TreeConfig())
-    again = plan_tree(list(reversed(atomics)), TreeConfig())
-    assert [[n.id for n in lv] for lv in levels] == [[n.id for n in lv] for lv in again]
-    other = plan_tree(atomics, TreeConfig(FusionConfig(tau_predicates=0.5)))
-    assert levels[-1][0].id != other[-1][0].id  # settings are part of the ids
-    assert len(levels[-1]) == 1 and len(levels[0]) == 9
+    levels = plan_tree(atomics)
+    again = plan_tree(list(reversed(atomics)))
+    assert [n.id for n in levels[0]] == [n.id for n in again[0]]
+    assert len(levels[-1]) == 1 and len(levels[0]) == 9 and levels[-1][0].id == ""
+    emb, judge = HashEmbedder(), StructuralJudge()
+    cfg = TreeConfig(embedder=emb.model_id, smoke_test=False)
+    first = fuse_tree(atomics, tmp_path / "a", judge, emb, cfg)
+    shuffled = fuse_tree(list(reversed(atomics)), tmp_path / "b", judge, emb, cfg)
+    assert [n.id for n in first.nodes] == [n.id for n in shuffled.nodes]
+    other_cfg = replace(cfg, fusion=FusionConfig(tau_predicates=0.5))
+    other = fuse_tree(atomics, tmp_path / "c", judge, emb, other_cfg)
+    inner = {n.id for n in first.nodes if n.left}
+    assert inner and inner.isdisjoint(n.id for n in other.nodes)  # merge settings are in ids
 
 
 def test_every_node_is_checked_and_tests_still_solve(tmp_path: Path) -> None:

@@ -141,6 +141,8 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
         **result.summary,
         "nodes_computed": result.computed,
         "nodes_resumed": result.resumed,
+        "nodes_rechecked": result.rechecked,
+        "nodes_by_level": result.by_level,
     }
     stats = getattr(getattr(judge, "second", judge), "stats", None)
     if stats is not None:

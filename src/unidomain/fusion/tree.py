@@ -1,9 +1,13 @@
 """Binary-tree fusion: pair domains level by level, write and check every node, resume.
 
 Leaves are sorted by atomic domain id and paired (0,1), (2,3), ... at every level; an odd one
-out moves up unchanged. A node's id is a hash of its children's ids and the fusion settings,
-so a rerun, a resumed run or a run with shuffled inputs builds the same tree and the same
-bytes. A node is complete once its `node.json` exists (written last, atomically).
+out moves up unchanged. Nodes are content-addressed: a node's id is a hash of its children's
+content hashes and the settings that decide merges (never the check settings), and its content
+hash is a hash of what it holds (domain, metadata, leaves, renames). A rerun, a resumed run or a
+run with shuffled inputs builds the same tree and the same bytes; a run after a change reuses
+every node whose inputs and merge settings are unchanged (re-running only its checks when the
+check settings changed). A node is complete once its `node.json` exists (written last,
+atomically).
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ from unidomain.fusion.verify import (
     solve_all,
     used_predicates,
 )
-from unidomain.pddl.model import Plan, Problem
+from unidomain.pddl.model import Plan, PlanStep, Problem
 from unidomain.pddl.reader import read_domain
 from unidomain.pddl.writer import write_domain
 
@@ -51,7 +55,12 @@ SMOKE_AUTO_MAX_LEAVES = 64
 # 2: smoke-test setting and planner in node ids; reused plans recorded.
 # 3: the package version in node ids (a resumed run after an upgrade recomputes its nodes);
 #    decisions record their evidence.
-FORMAT_VERSION = 3
+# 4: content-addressed node ids (children's content hashes and the merge settings only); the
+#    check settings, the content hash and the plans found are stored in node.json.
+FORMAT_VERSION = 4
+# How a node of this run was obtained.
+COMPUTED, RECHECKED, REUSED = "computed", "rechecked", "reused"
+NODE_STATUSES = (COMPUTED, RECHECKED, REUSED)
 
 
 class FusionError(UnidomainError):
@@ -60,7 +69,7 @@ class FusionError(UnidomainError):
 
 @dataclass(frozen=True)
 class TreeConfig:
-    """Settings of a fusion run; everything here is part of every node id."""
+    """Settings of a fusion run: merge settings go into node ids, check settings into checks."""
 
     fusion: FusionConfig = field(default_factory=FusionConfig)
     judge: str = "structural"
@@ -73,22 +82,33 @@ class TreeConfig:
         """Whether the planner smoke test runs after every node."""
         return self.smoke_test if self.smoke_test is not None else leaves <= SMOKE_AUTO_MAX_LEAVES
 
-    def fingerprint(self, leaves: int) -> dict[str, Any]:
-        """The settings that decide a node's content (checks included) in a tree of `leaves`."""
+    def merge_settings(self) -> dict[str, Any]:
+        """The settings that decide what a fusion attempt produces: part of every node id."""
         return {
             "fusion": self.fusion.to_json(),
             "judge": self.judge,
             "embedder": self.embedder,
-            "smoke_test": self.smoke_for(leaves),
-            "planner": self.planner,
             "format": FORMAT_VERSION,
             "code": __version__,
         }
 
+    def fingerprint(self, leaves: int) -> dict[str, Any]:
+        """Every setting that decides a node's content (checks included) in a tree of `leaves`."""
+        return {
+            **self.merge_settings(),
+            "smoke_test": self.smoke_for(leaves),
+            "planner": self.planner,
+        }
+
+
+def check_settings(tests: TestSet | None, planner: str) -> dict[str, Any]:
+    """The settings a node's checks ran with (the planner only matters with the smoke test)."""
+    return {"smoke_test": True, "planner": planner} if tests is not None else {"smoke_test": False}
+
 
 @dataclass
 class TreeNode:
-    """One node of the fusion tree."""
+    """One node of the fusion tree (an inner node's ids are set once its children are done)."""
 
     id: str
     level: int
@@ -96,6 +116,7 @@ class TreeNode:
     left: str | None = None
     right: str | None = None
     atomic: str | None = None  # leaves only
+    children: tuple[TreeNode, TreeNode] | None = field(default=None, repr=False, compare=False)
 
     @property
     def folder_name(self) -> str:
@@ -109,10 +130,32 @@ class TreeResult:
 
     root: FusedDomain
     nodes: list[TreeNode]
-    computed: int
-    resumed: int
+    by_level: list[dict[str, int]]  # per inner level: {"level", "computed", "rechecked", "reused"}
     summary: dict[str, Any]
     tree_path: Path
+
+    def _total(self, status: str) -> int:
+        return sum(level[status] for level in self.by_level)
+
+    @property
+    def computed(self) -> int:
+        """Nodes fused in this run."""
+        return self._total(COMPUTED)
+
+    @property
+    def rechecked(self) -> int:
+        """Nodes read from disk whose checks were re-run under changed check settings."""
+        return self._total(RECHECKED)
+
+    @property
+    def reused(self) -> int:
+        """Nodes read from disk as they were."""
+        return self._total(REUSED)
+
+    @property
+    def resumed(self) -> int:
+        """Nodes read from disk (reused or rechecked)."""
+        return self.reused + self.rechecked
 
     @property
     def tree(self) -> dict[str, Any]:
@@ -199,9 +242,12 @@ def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     return FusedDomain(dom, atomic.meta, (atomic.id,), renames, used_sources)
 
 
-def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[TreeNode]]:
-    """The levels of the tree: leaves sorted by id, then pairs of pairs up to one root."""
-    fp = json.dumps(config.fingerprint(len(atomics)), sort_keys=True)
+def plan_tree(atomics: list[AtomicDomain]) -> list[list[TreeNode]]:
+    """The shape of the tree: leaves sorted by id, then pairs of pairs up to one root.
+
+    Leaf ids are known at once; an inner node's id depends on its children's content, so
+    `node_id` sets it while the tree is fused, level by level.
+    """
     ordered = sorted(atomics, key=lambda a: a.id)
     level = [
         TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id) for i, a in enumerate(ordered)
@@ -210,17 +256,17 @@ def plan_tree(atomics: list[AtomicDomain], config: TreeConfig) -> list[list[Tree
     while len(level) > 1:
         nxt: list[TreeNode] = []
         for i in range(0, len(level) - 1, 2):
-            a, b = level[i], level[i + 1]
-            nxt.append(
-                TreeNode(
-                    _hash("node", a.id, b.id, fp), len(levels), len(nxt), left=a.id, right=b.id
-                )
-            )
+            nxt.append(TreeNode("", len(levels), len(nxt), children=(level[i], level[i + 1])))
         if len(level) % 2:
             nxt.append(level[-1])
         level = nxt
         levels.append(level)
     return levels
+
+
+def node_id(left_content: str, right_content: str, merge_settings: str) -> str:
+    """An inner node's id: its children's content hashes and the merge settings (as JSON)."""
+    return _hash("node", left_content, right_content, merge_settings)
 
 
 def _renames_json(fd: FusedDomain) -> dict[str, Any]:
@@ -230,21 +276,71 @@ def _renames_json(fd: FusedDomain) -> dict[str, Any]:
     }
 
 
-def _save_node(folder: Path, fd: FusedDomain, record: dict[str, Any]) -> None:
-    atomic_write_text(folder / "domain.pddl", write_domain(fd.domain))
-    write_meta(folder / META_FILENAME, fd.meta)
-    atomic_write_json(
-        folder / NODE_FILE,
+def _carried_json(fd: FusedDomain) -> dict[str, Any]:
+    """What a node's parent reads besides the domain and metadata files."""
+    return {
+        "leaves": list(fd.leaves),
+        "renames": _renames_json(fd),
+        "used_sources": sorted(fd.used_sources),
+    }
+
+
+def content_hash(fd: FusedDomain, domain_text: str | None = None) -> str:
+    """The hash of everything a parent node reads from this one (not how it was checked)."""
+    carried = json.dumps(_carried_json(fd), sort_keys=True, ensure_ascii=False)
+    meta = json.dumps(fd.meta.to_json(), sort_keys=True, ensure_ascii=False)
+    text = write_domain(fd.domain) if domain_text is None else domain_text
+    return _hash("content", text, meta, carried)
+
+
+def _plans_json(plans: dict[PlanKey, Plan]) -> list[dict[str, Any]]:
+    return [
         {
-            **record,
-            "leaves": list(fd.leaves),
-            "renames": _renames_json(fd),
-            "used_sources": sorted(fd.used_sources),
-        },
-    )
+            "leaf": leaf,
+            "test": test,
+            "steps": [[st.operator, *st.args] for st in plans[(leaf, test)].steps],
+            "cost": plans[(leaf, test)].cost,
+        }
+        for leaf, test in sorted(plans)
+    ]
 
 
-def _load_node(folder: Path, node: TreeNode) -> tuple[FusedDomain, dict[str, Any]] | None:
+def _plans_from_json(items: list[dict[str, Any]]) -> dict[PlanKey, Plan]:
+    return {
+        (p["leaf"], p["test"]): Plan(
+            tuple(PlanStep(st[0], tuple(st[1:])) for st in p["steps"]), p["cost"]
+        )
+        for p in items
+    }
+
+
+_NOT_RECORDED = ("leaves", "renames", "used_sources", "plans")  # in node.json, not tree.json
+
+
+def _write_node_json(
+    folder: Path, fd: FusedDomain, record: dict[str, Any], plans: dict[PlanKey, Plan]
+) -> None:
+    data = {**record, **_carried_json(fd), "plans": _plans_json(plans)}
+    atomic_write_json(folder / NODE_FILE, data)
+
+
+def _save_node(
+    folder: Path, fd: FusedDomain, record: dict[str, Any], plans: dict[PlanKey, Plan]
+) -> dict[str, Any]:
+    """Write a node's files (node.json last); returns its record with the content hash."""
+    text = write_domain(fd.domain)
+    atomic_write_text(folder / "domain.pddl", text)
+    write_meta(folder / META_FILENAME, fd.meta)
+    record = {**record, "content": content_hash(fd, text)}
+    _write_node_json(folder, fd, record, plans)
+    return record
+
+
+_Stored = tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]
+
+
+def _load_node(folder: Path, node: TreeNode) -> _Stored | None:
+    """A finished node from disk whose files still hash to its recorded content, else None."""
     path = folder / NODE_FILE
     if not path.is_file():
         return None
@@ -261,10 +357,17 @@ def _load_node(folder: Path, node: TreeNode) -> tuple[FusedDomain, dict[str, Any
         fd = FusedDomain(
             domain, meta, tuple(data["leaves"]), renames, frozenset(data["used_sources"])
         )
-    except (OSError, ValueError, KeyError, InputError):
+        plans = _plans_from_json(data["plans"])
+        if content_hash(fd) != data["content"]:
+            return None  # edited by hand or half-written: recomputed
+    except (OSError, ValueError, KeyError, TypeError, IndexError, InputError):
         return None  # a damaged node is recomputed
-    record = {k: v for k, v in data.items() if k not in ("leaves", "renames", "used_sources")}
-    return fd, record
+    record = {k: v for k, v in data.items() if k not in _NOT_RECORDED}
+    return fd, record, plans
+
+
+def _known_plans(node: TreeNode, plans: dict[str, dict[PlanKey, Plan]]) -> dict[PlanKey, Plan]:
+    return {**plans.get(node.left or "", {}), **plans.get(node.right or "", {})}
 
 
 def _fuse_checked(
@@ -276,8 +379,11 @@ def _fuse_checked(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
-) -> tuple[FusedDomain, dict[str, Any]]:
-    """Fuse and check; on a failed check retry without operator merges, then without merges."""
+) -> _Stored:
+    """Fuse and check; on a failed check retry without operator merges, then without merges.
+
+    Returns the fused domain, its record (without the content hash) and the plans found.
+    """
     attempts = [
         ("full", config.fusion),
         ("no_operator_merges", replace(config.fusion, merge_operators=False)),
@@ -286,11 +392,11 @@ def _fuse_checked(
     failures: list[dict[str, Any]] = []
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, f"node-{node.id}")
-        known = {**plans.get(node.left or "", {}), **plans.get(node.right or "", {})}
         found: dict[PlanKey, Plan] = {}
-        check: NodeCheck = check_node(fused, [left, right], tests, config.planner, known, found)
+        check: NodeCheck = check_node(
+            fused, [left, right], tests, config.planner, _known_plans(node, plans), found
+        )
         if check.ok:
-            plans[node.id] = found
             record = {
                 "id": node.id,
                 "level": node.level,
@@ -302,15 +408,53 @@ def _fuse_checked(
                 "failed_attempts": failures,
                 "report": report.to_json(),
                 "checks": check.to_json(),
+                "checked_with": check_settings(tests, config.planner),
                 "predicates": len(fused.domain.predicates),
                 "operators": len(fused.domain.operators),
             }
-            return fused, record
-        failures.append({"mode": label, "problems": check.problems, "report": _brief(report)})
+            return fused, record, found
+        failures.append(
+            {
+                "mode": label,
+                "stage": check.failed_stage,
+                "problems": check.problems,
+                "report": _brief(report),
+            }
+        )
     raise FusionError(
         f"node {node.folder_name}: cannot fuse {node.left} and {node.right} "
         f"consistently: {'; '.join(failures[-1]['problems'][:3])}"
     )
+
+
+def _recheck(
+    stored: _Stored,
+    node: TreeNode,
+    children: list[FusedDomain],
+    config: TreeConfig,
+    tests: TestSet | None,
+    plans: dict[str, dict[PlanKey, Plan]],
+) -> tuple[_Stored, str] | None:
+    """A stored node as this run would make it, and whether it was rechecked; None: refuse.
+
+    Its merges are this run's (same children's content, same merge settings). Checked with
+    other settings, it is what a fresh run makes only if its failed attempts failed the
+    structural checks (which no check setting changes) and its own attempt passes the checks
+    under this run's settings; then only the checks are re-run.
+    """
+    fd, record, node_plans = stored
+    record = {**record, "left": node.left, "right": node.right}  # a child may have a new id
+    wanted = check_settings(tests, config.planner)
+    if record["checked_with"] == wanted:
+        return (fd, record, node_plans), REUSED
+    if any(f["stage"] != "structure" for f in record["failed_attempts"]):
+        return None
+    found: dict[PlanKey, Plan] = {}
+    check = check_node(fd, children, tests, config.planner, _known_plans(node, plans), found)
+    if not check.ok:
+        return None
+    record = {**record, "checks": check.to_json(), "checked_with": wanted}
+    return (fd, record, found), RECHECKED
 
 
 @dataclass
@@ -348,11 +492,10 @@ def _fuse_job(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
-) -> tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]:
+) -> _Stored:
     """One node in a worker process, saved there: the fused domain, its record, its plans."""
-    fd, record = _fuse_checked(node, left, right, judge, embedder, config, tests, plans)
-    _save_node(folder, fd, record)
-    return fd, record, plans.get(node.id, {})
+    fd, record, found = _fuse_checked(node, left, right, judge, embedder, config, tests, plans)
+    return fd, _save_node(folder, fd, record, found), found
 
 
 def _brief(report: NodeReport) -> dict[str, Any]:
@@ -390,6 +533,91 @@ def leaf_tests(
     return good, bad
 
 
+@dataclass
+class _TreeRun:
+    """The state of one run while it climbs the tree: the frontier's domains, content hashes
+    and plans (children are dropped once their parent is done), and what was reused."""
+
+    nodes_dir: Path
+    judge: Judge
+    embedder: Embedder
+    config: TreeConfig
+    tests: TestSet | None
+    spool: _RecordSpool
+    on_node: Callable[[TreeNode, bool], None] | None
+    workers: int
+    fused: dict[str, FusedDomain] = field(default_factory=dict)
+    content: dict[str, str] = field(default_factory=dict)
+    plans: dict[str, dict[PlanKey, Plan]] = field(default_factory=dict)
+    by_level: list[dict[str, int]] = field(default_factory=list)
+    wanted: set[str] = field(default_factory=set)
+
+    def level(self, level: list[TreeNode], depth: int, pool: ProcessPoolExecutor | None) -> None:
+        """Fuse (or resume) the nodes of one level; nodes carried up from below stay as they are."""
+        todo = [n for n in level if n.level == depth]
+        merge = json.dumps(self.config.merge_settings(), sort_keys=True)
+        for node in todo:
+            assert node.children is not None
+            node.left, node.right = (c.id for c in node.children)
+            node.id = node_id(self.content[node.left], self.content[node.right], merge)
+        self.by_level.append({"level": depth, **dict.fromkeys(NODE_STATUSES, 0)})
+        jobs: dict[str, Future[_Stored]] = {}
+        window = JOBS_PER_WORKER * self.workers
+        for k, node in enumerate(todo):
+            if pool is not None and k % window == 0:
+                # a window of jobs at a time: finished results wait in memory
+                jobs = _submit(
+                    pool,
+                    todo[k : k + window],
+                    self.nodes_dir,
+                    self.fused,
+                    self.judge,
+                    self.embedder,
+                    self.config,
+                    self.tests,
+                    self.plans,
+                )
+            self.node(node, jobs.get(node.id))
+
+    def _resume(self, node: TreeNode, folder: Path) -> tuple[_Stored, str] | None:
+        stored = _load_node(folder, node)
+        if stored is None:
+            return None
+        assert node.left is not None and node.right is not None
+        children = [self.fused[node.left], self.fused[node.right]]
+        out = _recheck(stored, node, children, self.config, self.tests, self.plans)
+        if out is not None and (out[0][1], out[0][2]) != (stored[1], stored[2]):
+            _write_node_json(folder, *out[0])  # same domain, new checks or child ids
+        return out
+
+    def node(self, node: TreeNode, job: Future[_Stored] | None) -> None:
+        """One inner node: from a worker, from disk (as it is or rechecked), or fused here."""
+        assert node.left is not None and node.right is not None
+        folder = self.nodes_dir / node.folder_name
+        self.wanted.add(node.folder_name)
+        resumed = None if job is not None else self._resume(node, folder)
+        if resumed is not None:
+            (fd, record, found), status = resumed
+        elif job is not None:
+            (fd, record, found), status = job.result(), COMPUTED  # saved by the worker
+        else:
+            left, right = self.fused[node.left], self.fused[node.right]
+            fd, record, found = _fuse_checked(
+                node, left, right, self.judge, self.embedder, self.config, self.tests, self.plans
+            )
+            record, status = _save_node(folder, fd, record, found), COMPUTED
+        for child in (node.left, node.right):  # children are needed no more
+            self.fused.pop(child, None)
+            self.plans.pop(child, None)
+            self.content.pop(child, None)
+        self.fused[node.id], self.plans[node.id] = fd, found
+        self.content[node.id] = record["content"]
+        self.by_level[-1][status] += 1
+        self.spool.add(record)
+        if self.on_node is not None:
+            self.on_node(node, status != COMPUTED)
+
+
 def fuse_tree(
     atomics: list[AtomicDomain],
     out_dir: Path,
@@ -402,22 +630,24 @@ def fuse_tree(
 ) -> TreeResult:
     """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes.
 
-    With `workers` > 1 the nodes of a level, which are independent, are fused in that many
-    worker processes; the output is byte-identical to a run with one worker (every worker
-    gets the main process's embedding vectors, and results are taken in node order).
+    A node on disk with this run's id (same children's content, same merge settings) is
+    reused; checked under other check settings (smoke test, planner), its checks are re-run
+    first, and it is recomputed if that would change it. With `workers` > 1 the nodes of a
+    level, which are independent, are fused in that many worker processes; the output is
+    byte-identical to a run with one worker (every worker gets the main process's embedding
+    vectors, and results are taken in node order).
     """
     if not atomics:
         raise InputError("nothing to fuse: no atomic domain given")
     out_dir.mkdir(parents=True, exist_ok=True)
-    nodes_dir = out_dir / NODES_DIR
-    levels = plan_tree(atomics, config)
+    levels = plan_tree(atomics)
     by_id = {a.id: a for a in atomics}
     smoke = config.smoke_for(len(atomics))
     tests: TestSet | None = None
     excluded: list[dict[str, Any]] = []
-    plans: dict[str, dict[PlanKey, Plan]] = {}
+    leaf_plans: dict[str, dict[PlanKey, Plan]] = {}
     if smoke:
-        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id), plans, progress)
+        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id), leaf_plans, progress)
     # One batch for every name the tree will meet: a model call per node is mostly overhead.
     embedder.embed(
         sorted(
@@ -425,57 +655,22 @@ def fuse_tree(
             | {operator_text(o) for a in atomics for o in a.domain.operators.values()}
         )
     )
-    fused: dict[str, FusedDomain] = {}
     spool = _RecordSpool(out_dir / f".{TREE_FILE}.records")
-    computed = resumed = 0
-    wanted_folders: set[str] = set()
+    run = _TreeRun(out_dir / NODES_DIR, judge, embedder, config, tests, spool, on_node, workers)
     for node in levels[0]:
         assert node.atomic is not None
-        fused[node.id] = leaf_of(by_id[node.atomic])
-        plans[node.id] = plans.pop(node.atomic, {})
+        run.fused[node.id] = leaf_of(by_id[node.atomic])
+        run.plans[node.id] = leaf_plans.pop(node.atomic, {})
+        run.content[node.id] = node.id  # a leaf's id already hashes its files
     pool = _pool(workers)
     try:
-        for level in levels[1:]:
-            todo = [n for n in level if n.id not in fused]  # others carried up from below
-            jobs: dict[str, Future[_JobResult]] = {}
-            for k, node in enumerate(todo):
-                if pool is not None and k % (JOBS_PER_WORKER * workers) == 0:
-                    # a window of jobs at a time: finished results wait in memory
-                    window = todo[k : k + JOBS_PER_WORKER * workers]
-                    jobs = _submit(
-                        pool, window, nodes_dir, fused, judge, embedder, config, tests, plans
-                    )
-                assert node.left is not None and node.right is not None
-                folder = nodes_dir / node.folder_name
-                wanted_folders.add(node.folder_name)
-                job = jobs.get(node.id)
-                loaded = None if job is not None else _load_node(folder, node)
-                if loaded is not None:
-                    fd, record = loaded
-                    resumed += 1
-                else:
-                    if job is not None:
-                        fd, record, plans[node.id] = job.result()  # saved by the worker
-                    else:
-                        left, right = fused[node.left], fused[node.right]
-                        fd, record = _fuse_checked(
-                            node, left, right, judge, embedder, config, tests, plans
-                        )
-                        _save_node(folder, fd, record)
-                    computed += 1
-                fused[node.id] = fd
-                for child in (node.left, node.right):  # children are needed no more
-                    fused.pop(child, None)
-                    plans.pop(child, None)
-                spool.add(record)
-                if on_node is not None:
-                    on_node(node, loaded is not None)
+        for depth, level in enumerate(levels[1:], start=1):
+            run.level(level, depth, pool)
     finally:
         if pool is not None:
             pool.shutdown()
-    _remove_stale(nodes_dir, wanted_folders)
-    root_node = levels[-1][0]
-    root = fused[root_node.id]
+    _remove_stale(run.nodes_dir, run.wanted)
+    root = run.fused[levels[-1][0].id]
     final = replace(root.domain, name=config.name)
     root = FusedDomain(final, root.meta, root.leaves, root.renames, root.used_sources)
     atomic_write_text(out_dir / "domain.pddl", write_domain(final))
@@ -486,8 +681,7 @@ def fuse_tree(
     return TreeResult(
         root,
         list({n.id: n for n in all_nodes}.values()),
-        computed,
-        resumed,
+        run.by_level,
         head["summary"],
         out_dir / TREE_FILE,
     )
@@ -501,7 +695,6 @@ def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
                 shutil.rmtree(stale)
 
 
-_JobResult = tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]
 JOBS_PER_WORKER = 8  # jobs submitted per worker at a time
 
 
@@ -522,9 +715,9 @@ def _submit(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
-) -> dict[str, Future[_JobResult]]:
+) -> dict[str, Future[_Stored]]:
     """Start these nodes of a level that are not on disk yet in the pool."""
-    jobs: dict[str, Future[_JobResult]] = {}
+    jobs: dict[str, Future[_Stored]] = {}
     if pool is None or len(todo) < 2:
         return jobs
     for node in todo:
@@ -537,7 +730,7 @@ def _submit(
         jobs[node.id] = pool.submit(
             _fuse_job,
             nodes_dir / node.folder_name,
-            node,
+            replace(node, children=None),  # not the whole subtree
             left,
             right,
             judge,

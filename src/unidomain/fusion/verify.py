@@ -33,6 +33,13 @@ class NodeCheck:
         """Whether every check passed."""
         return not self.problems
 
+    @property
+    def failed_stage(self) -> str | None:
+        """Which check failed: "structure" (no planner involved) or "smoke"; None if none."""
+        if self.ok:
+            return None
+        return "smoke" if self.tests else "structure"  # the smoke test runs on sound domains
+
     def to_json(self) -> dict[str, Any]:
         """JSON form."""
         return {"ok": self.ok, "problems": self.problems, "tests": self.tests}
