@@ -101,9 +101,12 @@ class TreeConfig:
         }
 
 
-def check_settings(tests: TestSet | None, planner: str) -> dict[str, Any]:
-    """The settings a node's checks ran with (the planner only matters with the smoke test)."""
-    return {"smoke_test": True, "planner": planner} if tests is not None else {"smoke_test": False}
+def check_settings(tests: TestSet | None, planner: str, tests_key: str) -> dict[str, Any]:
+    """What a node's checks ran with: the smoke test, and with it the planner and a hash of the
+    test problems below the node (`tests_key`)."""
+    if tests is None:
+        return {"smoke_test": False}
+    return {"smoke_test": True, "planner": planner, "tests": tests_key}
 
 
 @dataclass
@@ -379,6 +382,7 @@ def _fuse_checked(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
+    checked_with: dict[str, Any],
 ) -> _Stored:
     """Fuse and check; on a failed check retry without operator merges, then without merges.
 
@@ -408,7 +412,7 @@ def _fuse_checked(
                 "failed_attempts": failures,
                 "report": report.to_json(),
                 "checks": check.to_json(),
-                "checked_with": check_settings(tests, config.planner),
+                "checked_with": checked_with,
                 "predicates": len(fused.domain.predicates),
                 "operators": len(fused.domain.operators),
             }
@@ -434,6 +438,7 @@ def _recheck(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
+    wanted: dict[str, Any],
 ) -> tuple[_Stored, str] | None:
     """A stored node as this run would make it, and whether it was rechecked; None: refuse.
 
@@ -444,7 +449,6 @@ def _recheck(
     """
     fd, record, node_plans = stored
     record = {**record, "left": node.left, "right": node.right}  # a child may have a new id
-    wanted = check_settings(tests, config.planner)
     if record["checked_with"] == wanted:
         return (fd, record, node_plans), REUSED
     if any(f["stage"] != "structure" for f in record["failed_attempts"]):
@@ -492,9 +496,12 @@ def _fuse_job(
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
+    checked_with: dict[str, Any],
 ) -> _Stored:
     """One node in a worker process, saved there: the fused domain, its record, its plans."""
-    fd, record, found = _fuse_checked(node, left, right, judge, embedder, config, tests, plans)
+    fd, record, found = _fuse_checked(
+        node, left, right, judge, embedder, config, tests, plans, checked_with
+    )
     return fd, _save_node(folder, fd, record, found), found
 
 
@@ -535,8 +542,8 @@ def leaf_tests(
 
 @dataclass
 class _TreeRun:
-    """The state of one run while it climbs the tree: the frontier's domains, content hashes
-    and plans (children are dropped once their parent is done), and what was reused."""
+    """The state of one run while it climbs the tree: the frontier's domains, content hashes,
+    test keys and plans (children are dropped once their parent is done), and what was reused."""
 
     nodes_dir: Path
     judge: Judge
@@ -548,9 +555,22 @@ class _TreeRun:
     workers: int
     fused: dict[str, FusedDomain] = field(default_factory=dict)
     content: dict[str, str] = field(default_factory=dict)
+    tests_key: dict[str, str] = field(default_factory=dict)  # hash of the tests below a node
     plans: dict[str, dict[PlanKey, Plan]] = field(default_factory=dict)
     by_level: list[dict[str, int]] = field(default_factory=list)
     wanted: set[str] = field(default_factory=set)
+
+    def add_leaf(self, node: TreeNode, atomic: AtomicDomain, plans: dict[PlanKey, Plan]) -> None:
+        """A leaf: its domain, its content (its id already hashes its files), its tests."""
+        self.fused[node.id] = leaf_of(atomic)
+        self.plans[node.id] = plans
+        self.content[node.id] = node.id
+        names = [name for name, _ in (self.tests or {}).get(atomic.id, [])]
+        self.tests_key[node.id] = _hash("tests", atomic.digest, *names)
+
+    def checked_with(self, node: TreeNode) -> dict[str, Any]:
+        """The check settings this run checks `node` with."""
+        return check_settings(self.tests, self.config.planner, self.tests_key[node.id])
 
     def level(self, level: list[TreeNode], depth: int, pool: ProcessPoolExecutor | None) -> None:
         """Fuse (or resume) the nodes of one level; nodes carried up from below stay as they are."""
@@ -560,24 +580,46 @@ class _TreeRun:
             assert node.children is not None
             node.left, node.right = (c.id for c in node.children)
             node.id = node_id(self.content[node.left], self.content[node.right], merge)
+            self.tests_key[node.id] = _hash(
+                "tests", self.tests_key[node.left], self.tests_key[node.right]
+            )
         self.by_level.append({"level": depth, **dict.fromkeys(NODE_STATUSES, 0)})
         jobs: dict[str, Future[_Stored]] = {}
         window = JOBS_PER_WORKER * self.workers
         for k, node in enumerate(todo):
             if pool is not None and k % window == 0:
                 # a window of jobs at a time: finished results wait in memory
-                jobs = _submit(
-                    pool,
-                    todo[k : k + window],
-                    self.nodes_dir,
-                    self.fused,
-                    self.judge,
-                    self.embedder,
-                    self.config,
-                    self.tests,
-                    self.plans,
-                )
+                jobs = self._submit(pool, todo[k : k + window])
             self.node(node, jobs.get(node.id))
+
+    def _submit(
+        self, pool: ProcessPoolExecutor, window: list[TreeNode]
+    ) -> dict[str, Future[_Stored]]:
+        """Start these nodes of a level that are not on disk yet in the pool."""
+        jobs: dict[str, Future[_Stored]] = {}
+        if len(window) < 2:
+            return jobs
+        for node in window:
+            assert node.left is not None and node.right is not None
+            folder = self.nodes_dir / node.folder_name
+            if (folder / NODE_FILE).is_file():
+                continue  # probably finished: loaded (or recomputed) in order by the caller
+            left, right = self.fused[node.left], self.fused[node.right]
+            known = {k: self.plans[k] for k in (node.left, node.right) if k in self.plans}
+            jobs[node.id] = pool.submit(
+                _fuse_job,
+                folder,
+                replace(node, children=None),  # not the whole subtree
+                left,
+                right,
+                self.judge,
+                _frozen(self.embedder, left, right),
+                self.config,
+                self.tests,
+                known,
+                self.checked_with(node),
+            )
+        return jobs
 
     def _resume(self, node: TreeNode, folder: Path) -> tuple[_Stored, str] | None:
         stored = _load_node(folder, node)
@@ -585,7 +627,8 @@ class _TreeRun:
             return None
         assert node.left is not None and node.right is not None
         children = [self.fused[node.left], self.fused[node.right]]
-        out = _recheck(stored, node, children, self.config, self.tests, self.plans)
+        wanted = self.checked_with(node)
+        out = _recheck(stored, node, children, self.config, self.tests, self.plans, wanted)
         if out is not None and (out[0][1], out[0][2]) != (stored[1], stored[2]):
             _write_node_json(folder, *out[0])  # same domain, new checks or child ids
         return out
@@ -603,13 +646,22 @@ class _TreeRun:
         else:
             left, right = self.fused[node.left], self.fused[node.right]
             fd, record, found = _fuse_checked(
-                node, left, right, self.judge, self.embedder, self.config, self.tests, self.plans
+                node,
+                left,
+                right,
+                self.judge,
+                self.embedder,
+                self.config,
+                self.tests,
+                self.plans,
+                self.checked_with(node),
             )
             record, status = _save_node(folder, fd, record, found), COMPUTED
         for child in (node.left, node.right):  # children are needed no more
             self.fused.pop(child, None)
             self.plans.pop(child, None)
             self.content.pop(child, None)
+            self.tests_key.pop(child, None)
         self.fused[node.id], self.plans[node.id] = fd, found
         self.content[node.id] = record["content"]
         self.by_level[-1][status] += 1
@@ -631,11 +683,11 @@ def fuse_tree(
     """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes.
 
     A node on disk with this run's id (same children's content, same merge settings) is
-    reused; checked under other check settings (smoke test, planner), its checks are re-run
-    first, and it is recomputed if that would change it. With `workers` > 1 the nodes of a
-    level, which are independent, are fused in that many worker processes; the output is
-    byte-identical to a run with one worker (every worker gets the main process's embedding
-    vectors, and results are taken in node order).
+    reused; checked under other check settings (smoke test, planner, test problems), its
+    checks are re-run first, and it is recomputed if that would change it. With `workers` > 1
+    the nodes of a level, which are independent, are fused in that many worker processes; the
+    output is byte-identical to a run with one worker (every worker gets the main process's
+    embedding vectors, and results are taken in node order).
     """
     if not atomics:
         raise InputError("nothing to fuse: no atomic domain given")
@@ -659,9 +711,7 @@ def fuse_tree(
     run = _TreeRun(out_dir / NODES_DIR, judge, embedder, config, tests, spool, on_node, workers)
     for node in levels[0]:
         assert node.atomic is not None
-        run.fused[node.id] = leaf_of(by_id[node.atomic])
-        run.plans[node.id] = leaf_plans.pop(node.atomic, {})
-        run.content[node.id] = node.id  # a leaf's id already hashes its files
+        run.add_leaf(node, by_id[node.atomic], leaf_plans.pop(node.atomic, {}))
     pool = _pool(workers)
     try:
         for depth, level in enumerate(levels[1:], start=1):
@@ -703,43 +753,6 @@ def _pool(workers: int) -> ProcessPoolExecutor | None:
     if workers <= 1:
         return None
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
-
-
-def _submit(
-    pool: ProcessPoolExecutor | None,
-    todo: list[TreeNode],
-    nodes_dir: Path,
-    fused: dict[str, FusedDomain],
-    judge: Judge,
-    embedder: Embedder,
-    config: TreeConfig,
-    tests: TestSet | None,
-    plans: dict[str, dict[PlanKey, Plan]],
-) -> dict[str, Future[_Stored]]:
-    """Start these nodes of a level that are not on disk yet in the pool."""
-    jobs: dict[str, Future[_Stored]] = {}
-    if pool is None or len(todo) < 2:
-        return jobs
-    for node in todo:
-        assert node.left is not None and node.right is not None
-        if (nodes_dir / node.folder_name / NODE_FILE).is_file():
-            continue  # probably finished: loaded (or recomputed) in order by the caller
-        left, right = fused[node.left], fused[node.right]
-        known = {k: plans[k] for k in (node.left, node.right) if k in plans}
-        frozen = _frozen(embedder, left, right)
-        jobs[node.id] = pool.submit(
-            _fuse_job,
-            nodes_dir / node.folder_name,
-            replace(node, children=None),  # not the whole subtree
-            left,
-            right,
-            judge,
-            frozen,
-            config,
-            tests,
-            known,
-        )
-    return jobs
 
 
 def _tree_json(
