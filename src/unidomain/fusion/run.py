@@ -124,7 +124,7 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
     total = max(0, len(atomics) - 1)
     done = 0
 
-    def step(node: TreeNode, _resumed: bool) -> None:
+    def step(node: TreeNode, _status: str) -> None:
         nonlocal done
         done += 1
         run.report(f"level {node.level}", done, total)

@@ -394,8 +394,10 @@ def _fuse_checked(
         ("no_merges", replace(config.fusion, merge_operators=False, merge_predicates=False)),
     ]
     failures: list[dict[str, Any]] = []
+    # Named by the atomic domains below, not by the id: equal content wherever it comes from.
+    name = f"node-{_hash('leaves', *left.leaves, *right.leaves)}"
     for label, fcfg in attempts:
-        fused, report = fuse_pair(left, right, judge, embedder, fcfg, f"node-{node.id}")
+        fused, report = fuse_pair(left, right, judge, embedder, fcfg, name)
         found: dict[PlanKey, Plan] = {}
         check: NodeCheck = check_node(
             fused, [left, right], tests, config.planner, _known_plans(node, plans), found
@@ -551,7 +553,7 @@ class _TreeRun:
     config: TreeConfig
     tests: TestSet | None
     spool: _RecordSpool
-    on_node: Callable[[TreeNode, bool], None] | None
+    on_node: Callable[[TreeNode, str], None] | None
     workers: int
     fused: dict[str, FusedDomain] = field(default_factory=dict)
     content: dict[str, str] = field(default_factory=dict)
@@ -667,7 +669,7 @@ class _TreeRun:
         self.by_level[-1][status] += 1
         self.spool.add(record)
         if self.on_node is not None:
-            self.on_node(node, status != COMPUTED)
+            self.on_node(node, status)
 
 
 def fuse_tree(
@@ -676,7 +678,7 @@ def fuse_tree(
     judge: Judge,
     embedder: Embedder,
     config: TreeConfig,
-    on_node: Callable[[TreeNode, bool], None] | None = None,
+    on_node: Callable[[TreeNode, str], None] | None = None,
     progress: ProgressCallback | None = None,
     workers: int = 1,
 ) -> TreeResult:
@@ -687,7 +689,8 @@ def fuse_tree(
     checks are re-run first, and it is recomputed if that would change it. With `workers` > 1
     the nodes of a level, which are independent, are fused in that many worker processes; the
     output is byte-identical to a run with one worker (every worker gets the main process's
-    embedding vectors, and results are taken in node order).
+    embedding vectors, and results are taken in node order). `on_node(node, status)` is
+    called after every inner node, `status` one of NODE_STATUSES.
     """
     if not atomics:
         raise InputError("nothing to fuse: no atomic domain given")
