@@ -8,7 +8,12 @@ of predicate occurrences across all domains compared, embeddings recomputed per 
 subprocess (time and peak RSS); the naive run stops at a time cap and its total is then
 extrapolated from the pairs it finished (marked as such).
 
-    python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120]
+With --cli the generated domains are written to disk as atomic domain folders and
+`unidomain fuse` itself runs as a subprocess, once per worker count and then once more as a
+resumed rerun of the first output: wall time, the peak RSS of the largest process (the fuse
+process or one of its workers), the speed-up and whether every output file is byte-identical.
+
+    python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120] [--cli]
 """
 
 from __future__ import annotations
@@ -199,7 +204,55 @@ def run_naive(n: int, cap_s: float) -> dict[str, object]:
     }
 
 
-def _child(kind: str, n: int, cap: float) -> dict[str, object]:
+def write_inputs(n: int, folder: Path) -> None:
+    """The `n` generated domains as atomic domain folders under `folder`."""
+    from unidomain.domains import write_domain_folder
+
+    for a in generate(n):
+        write_domain_folder(folder / a.id, a.domain, a.meta)
+
+
+def _tree_digest(root: Path) -> str:
+    """A hash of every file's path and bytes under `root`."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for p in sorted(root.rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def run_cli(inputs: Path, out: Path, workers: int) -> dict[str, object]:
+    """`unidomain fuse` on the folders in `inputs` as a subprocess; its summary and digest."""
+    args = [sys.executable, "-m", "unidomain", "fuse", str(inputs), "-o", str(out)]
+    args += ["--workers", str(workers), "--embedder", "hash", "--no-png", "--json", "-q"]
+    t0 = time.perf_counter()
+    p = subprocess.run(args, capture_output=True, text=True)
+    elapsed = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise SystemExit(f"unidomain fuse exited {p.returncode}: {p.stderr[-2000:]}")
+    summary = json.loads(p.stdout)
+    return {
+        "workers": workers,
+        "time_s": round(elapsed, 2),
+        "output_sha256": _tree_digest(out),
+        "predicates": summary["predicates"],
+        "operators": summary["operators"],
+        "nodes_computed": summary["nodes_computed"],
+        "nodes_reused": summary["nodes_resumed"] - summary["nodes_rechecked"],
+        "nodes_rechecked": summary["nodes_rechecked"],
+    }
+
+
+def _child(kind: str, n: int, cap: float, folder: str | None = None) -> dict[str, object]:
+    if kind.startswith("cli"):  # cli:W (fresh) or cli-resume:W, in folder/out-W
+        assert folder is not None
+        w = int(kind.split(":")[1])
+        out = run_cli(Path(folder) / "in", Path(folder) / f"out-{w}", w)
+        # the fuse process and, through it, its workers: the largest of them
+        out["peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024, 1)
+        return out
     if kind.startswith("ours"):
         out = run_ours(n, int(kind.split(":")[1]) if ":" in kind else 1)
     else:
@@ -226,11 +279,17 @@ def main() -> int:
         "--workers", type=int, nargs="+", default=[1, 2], help="worker counts of ours to compare"
     )
     ap.add_argument("--no-naive", action="store_true", help="only ours")
-    ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--cli", action="store_true", help="run `unidomain fuse` as a subprocess (no naive)"
+    )
+    ap.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        print(json.dumps(_child(args.child[0], int(args.child[1]), float(args.child[2]))))
+        kind, n, cap, *folder = args.child
+        print(json.dumps(_child(kind, int(n), float(cap), *folder)))
         return 0
+    if args.cli:
+        return _main_cli(args.sizes, args.workers)
     for n in args.sizes:
         results = {}
         kinds = [f"ours:{w}" for w in args.workers] + ([] if args.no_naive else ["naive"])
@@ -260,6 +319,46 @@ def main() -> int:
                 f"{' (naive extrapolated)' if naive['extrapolated'] else ''}, "
                 f"peak RSS naive/ours = "
                 f"{float(naive['peak_rss_mb']) / float(ours['peak_rss_mb']):.2f}x"
+            )
+    return 0
+
+
+def _cli_child(kind: str, n: int, folder: Path) -> dict[str, object]:
+    p = subprocess.run(
+        [sys.executable, __file__, "--child", kind, str(n), "0", str(folder)],
+        capture_output=True,
+        text=True,
+    )
+    if p.returncode != 0:
+        raise SystemExit(p.stderr[-2000:])
+    out: dict[str, object] = json.loads(p.stdout.strip().splitlines()[-1])
+    print(f"n={n}: {kind} {json.dumps(out)}", flush=True)
+    return out
+
+
+def _main_cli(sizes: list[int], workers: list[int]) -> int:
+    """`unidomain fuse` per size and worker count, then a resumed rerun; prints the ratios."""
+    for n in sizes:
+        with tempfile.TemporaryDirectory() as tmp:
+            folder = Path(tmp)
+            t0 = time.perf_counter()
+            write_inputs(n, folder / "in")
+            print(f"n={n}: wrote inputs in {time.perf_counter() - t0:.1f} s", flush=True)
+            results = {w: _cli_child(f"cli:{w}", n, folder) for w in workers}
+            resumed = _cli_child(f"cli-resume:{workers[0]}", n, folder)
+            base = results[workers[0]]
+            for w in workers[1:]:
+                print(
+                    f"n={n}: cli {w} workers vs {workers[0]}: speed-up "
+                    f"{float(base['time_s']) / float(results[w]['time_s']):.2f}x, "
+                    "byte-identical output (every file): "
+                    f"{results[w]['output_sha256'] == base['output_sha256']}"
+                )
+            print(
+                f"n={n}: resumed rerun: {resumed['nodes_reused']} nodes reused, "
+                f"{resumed['nodes_computed']} computed, {resumed['time_s']} s; output unchanged: "
+                f"{resumed['output_sha256'] == base['output_sha256']}",
+                flush=True,
             )
     return 0
 

@@ -3,6 +3,7 @@ the others reused, and the output is byte-identical to a fresh run with the new 
 
 from __future__ import annotations
 
+import json
 import shutil
 from dataclasses import replace
 from pathlib import Path
@@ -196,10 +197,14 @@ def test_a_hand_edited_node_is_recomputed(tmp_path: Path) -> None:
     atomics, out = _atomics(4), tmp_path / "run"
     _fuse(atomics, out, _cfg())
     want = _files(out)
-    node = sorted((out / "nodes").iterdir())[0] / "domain.pddl"
+    first, second = sorted((out / "nodes").iterdir())[:2]
+    node = first / "domain.pddl"
     node.write_text(node.read_text().replace("hand_free", "hand_frei"))
+    record = json.loads((second / "node.json").read_text())
+    del record["checked_with"]  # a node.json of another shape
+    (second / "node.json").write_text(json.dumps(record))
     _, statuses = _fuse(atomics, out, _cfg())
-    assert statuses == {(1, 0): "computed", (1, 1): "reused", (2, 0): "reused"}
+    assert statuses == {(1, 0): "computed", (1, 1): "computed", (2, 0): "reused"}
     assert _files(out) == want
 
 

@@ -361,6 +361,10 @@ def _load_node(folder: Path, node: TreeNode) -> _Stored | None:
             domain, meta, tuple(data["leaves"]), renames, frozenset(data["used_sources"])
         )
         plans = _plans_from_json(data["plans"])
+        if not isinstance(data["checked_with"], dict) or any(
+            f["stage"] not in ("structure", "smoke") for f in data["failed_attempts"]
+        ):
+            return None
         if content_hash(fd) != data["content"]:
             return None  # edited by hand or half-written: recomputed
     except (OSError, ValueError, KeyError, TypeError, IndexError, InputError):
