@@ -342,14 +342,14 @@ def _save_node(
 _Stored = tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]
 
 
-def _load_node(folder: Path, node: TreeNode) -> _Stored | None:
+def _load_node(folder: Path, node_id: str) -> _Stored | None:
     """A finished node from disk whose files still hash to its recorded content, else None."""
     path = folder / NODE_FILE
     if not path.is_file():
         return None
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-        if data.get("id") != node.id or data.get("status") != "ok":
+        if data.get("id") != node_id or data.get("status") != "ok":
             return None
         domain = read_domain(folder / "domain.pddl")
         meta = read_meta(folder / META_FILENAME)
@@ -440,7 +440,7 @@ def _fuse_checked(
 def _recheck(
     stored: _Stored,
     node: TreeNode,
-    children: list[FusedDomain],
+    children: Callable[[], list[FusedDomain]],
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
@@ -460,7 +460,8 @@ def _recheck(
     if any(f["stage"] != "structure" for f in record["failed_attempts"]):
         return None
     found: dict[PlanKey, Plan] = {}
-    check = check_node(fd, children, tests, config.planner, _known_plans(node, plans), found)
+    known = _known_plans(node, plans)
+    check = check_node(fd, children(), tests, config.planner, known, found)
     if not check.ok:
         return None
     record = {**record, "checks": check.to_json(), "checked_with": wanted}
@@ -482,33 +483,57 @@ class FrozenEmbedder:
         return np.stack([self.vectors[t] for t in texts])
 
 
-def _frozen(embedder: Embedder, *sides: FusedDomain) -> FrozenEmbedder:
-    """The vectors a node's fusion will ask for: its children's predicate and operator texts."""
-    texts = sorted(
-        {predicate_text(p) for fd in sides for p in fd.domain.predicates.values()}
-        | {operator_text(o) for fd in sides for o in fd.domain.operators.values()}
+def _texts(fd: FusedDomain) -> frozenset[str]:
+    """The predicate and operator texts a parent's fusion embeds."""
+    return frozenset(
+        {predicate_text(p) for p in fd.domain.predicates.values()}
+        | {operator_text(o) for o in fd.domain.operators.values()}
     )
+
+
+def _frozen(embedder: Embedder, *sides: frozenset[str]) -> FrozenEmbedder:
+    """The vectors a node's fusion will ask for: its children's predicate and operator texts."""
+    texts = sorted(frozenset().union(*sides))
     rows = embedder.embed(texts)
     return FrozenEmbedder(embedder.model_id, dict(zip(texts, rows)), int(rows.shape[1]))
+
+
+_Source = FusedDomain | tuple[Path, str]  # in memory, or (folder, id) of a node on disk
+_JobOut = tuple[dict[str, Any], dict[PlanKey, Plan], frozenset[str]]
+
+
+def _resolve(source: _Source) -> FusedDomain:
+    """A child node's domain, read from its folder when it is not in memory."""
+    if isinstance(source, FusedDomain):
+        return source
+    folder, ident = source
+    stored = _load_node(folder, ident)
+    if stored is None:
+        raise FusionError(f"node {folder}: changed on disk during the run")
+    return stored[0]
 
 
 def _fuse_job(
     folder: Path,
     node: TreeNode,
-    left: FusedDomain,
-    right: FusedDomain,
+    left: _Source,
+    right: _Source,
     judge: Judge,
     embedder: FrozenEmbedder,
     config: TreeConfig,
     tests: TestSet | None,
     plans: dict[str, dict[PlanKey, Plan]],
     checked_with: dict[str, Any],
-) -> _Stored:
-    """One node in a worker process, saved there: the fused domain, its record, its plans."""
+) -> _JobOut:
+    """One node in a worker process, saved there: its record, its plans, its texts.
+
+    Children on disk are read here, and the fused domain stays here: the main process keeps
+    only what the next level's jobs need, however large the level.
+    """
     fd, record, found = _fuse_checked(
-        node, left, right, judge, embedder, config, tests, plans, checked_with
+        node, _resolve(left), _resolve(right), judge, embedder, config, tests, plans, checked_with
     )
-    return fd, _save_node(folder, fd, record, found), found
+    return _save_node(folder, fd, record, found), found, _texts(fd)
 
 
 def _brief(report: NodeReport) -> dict[str, Any]:
@@ -559,7 +584,9 @@ class _TreeRun:
     spool: _RecordSpool
     on_node: Callable[[TreeNode, str], None] | None
     workers: int
-    fused: dict[str, FusedDomain] = field(default_factory=dict)
+    fused: dict[str, FusedDomain] = field(default_factory=dict)  # frontier nodes in memory
+    # frontier nodes left on disk (from a worker or a folder): folder and texts to embed
+    on_disk: dict[str, tuple[Path, frozenset[str]]] = field(default_factory=dict)
     content: dict[str, str] = field(default_factory=dict)
     tests_key: dict[str, str] = field(default_factory=dict)  # hash of the tests below a node
     plans: dict[str, dict[PlanKey, Plan]] = field(default_factory=dict)
@@ -573,6 +600,18 @@ class _TreeRun:
         self.content[node.id] = node.id
         names = [name for name, _ in (self.tests or {}).get(atomic.id, [])]
         self.tests_key[node.id] = _hash("tests", atomic.digest, *names)
+
+    def source(self, ident: str) -> _Source:
+        """A frontier node: its domain in memory, or where it is on disk."""
+        return self.fused[ident] if ident in self.fused else (self.on_disk[ident][0], ident)
+
+    def domain(self, ident: str) -> FusedDomain:
+        """A frontier node's domain (read from disk when it is not in memory)."""
+        return _resolve(self.source(ident))
+
+    def texts(self, ident: str) -> frozenset[str]:
+        """A frontier node's predicate and operator texts."""
+        return _texts(self.fused[ident]) if ident in self.fused else self.on_disk[ident][1]
 
     def checked_with(self, node: TreeNode) -> dict[str, Any]:
         """The check settings this run checks `node` with."""
@@ -590,7 +629,7 @@ class _TreeRun:
                 "tests", self.tests_key[node.left], self.tests_key[node.right]
             )
         self.by_level.append({"level": depth, **dict.fromkeys(NODE_STATUSES, 0)})
-        jobs: dict[str, Future[_Stored]] = {}
+        jobs: dict[str, Future[_JobOut]] = {}
         window = JOBS_PER_WORKER * self.workers
         for k, node in enumerate(todo):
             if pool is not None and k % window == 0:
@@ -600,9 +639,9 @@ class _TreeRun:
 
     def _submit(
         self, pool: ProcessPoolExecutor, window: list[TreeNode]
-    ) -> dict[str, Future[_Stored]]:
+    ) -> dict[str, Future[_JobOut]]:
         """Start these nodes of a level that are not on disk yet in the pool."""
-        jobs: dict[str, Future[_Stored]] = {}
+        jobs: dict[str, Future[_JobOut]] = {}
         if len(window) < 2:
             return jobs
         for node in window:
@@ -610,16 +649,15 @@ class _TreeRun:
             folder = self.nodes_dir / node.folder_name
             if (folder / NODE_FILE).is_file():
                 continue  # probably finished: loaded (or recomputed) in order by the caller
-            left, right = self.fused[node.left], self.fused[node.right]
             known = {k: self.plans[k] for k in (node.left, node.right) if k in self.plans}
             jobs[node.id] = pool.submit(
                 _fuse_job,
                 folder,
                 replace(node, children=None),  # not the whole subtree
-                left,
-                right,
+                self.source(node.left),
+                self.source(node.right),
                 self.judge,
-                _frozen(self.embedder, left, right),
+                _frozen(self.embedder, self.texts(node.left), self.texts(node.right)),
                 self.config,
                 self.tests,
                 known,
@@ -628,30 +666,40 @@ class _TreeRun:
         return jobs
 
     def _resume(self, node: TreeNode, folder: Path) -> tuple[_Stored, str] | None:
-        stored = _load_node(folder, node)
+        stored = _load_node(folder, node.id)
         if stored is None:
             return None
         assert node.left is not None and node.right is not None
-        children = [self.fused[node.left], self.fused[node.right]]
+        left, right = node.left, node.right
+
+        def children() -> list[FusedDomain]:
+            return [self.domain(left), self.domain(right)]
+
         wanted = self.checked_with(node)
         out = _recheck(stored, node, children, self.config, self.tests, self.plans, wanted)
         if out is not None and (out[0][1], out[0][2]) != (stored[1], stored[2]):
             _write_node_json(folder, *out[0])  # same domain, new checks or child ids
         return out
 
-    def node(self, node: TreeNode, job: Future[_Stored] | None) -> None:
-        """One inner node: from a worker, from disk (as it is or rechecked), or fused here."""
+    def node(self, node: TreeNode, job: Future[_JobOut] | None) -> None:
+        """One inner node: from a worker, from disk (as it is or rechecked), or fused here.
+
+        Only a node fused here stays in memory; the others are read again from their folder
+        if a parent is fused here, so a resumed or parallel run holds no level in memory.
+        """
         assert node.left is not None and node.right is not None
         folder = self.nodes_dir / node.folder_name
         self.wanted.add(node.folder_name)
         resumed = None if job is not None else self._resume(node, folder)
+        kept: FusedDomain | None = None
         if resumed is not None:
             (fd, record, found), status = resumed
+            texts = _texts(fd)
         elif job is not None:
-            (fd, record, found), status = job.result(), COMPUTED  # saved by the worker
+            (record, found, texts), status = job.result(), COMPUTED  # saved by the worker
         else:
-            left, right = self.fused[node.left], self.fused[node.right]
-            fd, record, found = _fuse_checked(
+            left, right = self.domain(node.left), self.domain(node.right)
+            kept, record, found = _fuse_checked(
                 node,
                 left,
                 right,
@@ -662,13 +710,18 @@ class _TreeRun:
                 self.plans,
                 self.checked_with(node),
             )
-            record, status = _save_node(folder, fd, record, found), COMPUTED
+            record, status = _save_node(folder, kept, record, found), COMPUTED
         for child in (node.left, node.right):  # children are needed no more
             self.fused.pop(child, None)
+            self.on_disk.pop(child, None)
             self.plans.pop(child, None)
             self.content.pop(child, None)
             self.tests_key.pop(child, None)
-        self.fused[node.id], self.plans[node.id] = fd, found
+        if kept is not None:
+            self.fused[node.id] = kept
+        else:
+            self.on_disk[node.id] = (folder, texts)
+        self.plans[node.id] = found
         self.content[node.id] = record["content"]
         self.by_level[-1][status] += 1
         self.spool.add(record)
@@ -726,8 +779,8 @@ def fuse_tree(
     finally:
         if pool is not None:
             pool.shutdown()
+    root = run.domain(levels[-1][0].id)
     _remove_stale(run.nodes_dir, run.wanted)
-    root = run.fused[levels[-1][0].id]
     final = replace(root.domain, name=config.name)
     root = FusedDomain(final, root.meta, root.leaves, root.renames, root.used_sources)
     atomic_write_text(out_dir / "domain.pddl", write_domain(final))
