@@ -192,9 +192,10 @@ class _RecordSpool:
         )
         self.by_judge: dict[str, int] = {}
 
-    def add(self, record: dict[str, Any]) -> None:
-        """Append one record (as json.dumps(indent=2) nests it under "nodes")."""
-        text = json.dumps(record, indent=2, sort_keys=True, ensure_ascii=False)
+    def add(self, record: dict[str, Any], text: str | None = None) -> None:
+        """Append one record (as json.dumps(indent=2) nests it under "nodes"); `text`: the
+        record as `record_text` encodes it, when a worker process did that already."""
+        text = record_text(record) if text is None else text
         self._file.write((",\n" if self.count else "") + "    " + text.replace("\n", "\n    "))
         self.count += 1
         rep = record["report"]
@@ -228,6 +229,11 @@ class _RecordSpool:
             out.write(after + "\n")
         tmp.replace(target)
         self.path.unlink()
+
+
+def record_text(record: dict[str, Any]) -> str:
+    """A node record as tree.json holds it (before nesting)."""
+    return json.dumps(record, indent=2, sort_keys=True, ensure_ascii=False)
 
 
 def _hash(*parts: str) -> str:
@@ -499,7 +505,7 @@ def _frozen(embedder: Embedder, *sides: frozenset[str]) -> FrozenEmbedder:
 
 
 _Source = FusedDomain | tuple[Path, str]  # in memory, or (folder, id) of a node on disk
-_JobOut = tuple[dict[str, Any], dict[PlanKey, Plan], frozenset[str]]
+_JobOut = tuple[dict[str, Any], dict[PlanKey, Plan], frozenset[str], str]
 
 
 def _resolve(source: _Source) -> FusedDomain:
@@ -525,7 +531,7 @@ def _fuse_job(
     plans: dict[str, dict[PlanKey, Plan]],
     checked_with: dict[str, Any],
 ) -> _JobOut:
-    """One node in a worker process, saved there: its record, its plans, its texts.
+    """One node in a worker process, saved there: its record (and its text), plans and texts.
 
     Children on disk are read here, and the fused domain stays here: the main process keeps
     only what the next level's jobs need, however large the level.
@@ -533,7 +539,8 @@ def _fuse_job(
     fd, record, found = _fuse_checked(
         node, _resolve(left), _resolve(right), judge, embedder, config, tests, plans, checked_with
     )
-    return _save_node(folder, fd, record, found), found, _texts(fd)
+    record = _save_node(folder, fd, record, found)
+    return record, found, _texts(fd), record_text(record)
 
 
 def _brief(report: NodeReport) -> dict[str, Any]:
@@ -692,11 +699,12 @@ class _TreeRun:
         self.wanted.add(node.folder_name)
         resumed = None if job is not None else self._resume(node, folder)
         kept: FusedDomain | None = None
+        text: str | None = None  # the record's JSON, when a worker encoded it
         if resumed is not None:
             (fd, record, found), status = resumed
             texts = _texts(fd)
         elif job is not None:
-            (record, found, texts), status = job.result(), COMPUTED  # saved by the worker
+            (record, found, texts, text), status = job.result(), COMPUTED  # saved there
         else:
             left, right = self.domain(node.left), self.domain(node.right)
             kept, record, found = _fuse_checked(
@@ -724,7 +732,7 @@ class _TreeRun:
         self.plans[node.id] = found
         self.content[node.id] = record["content"]
         self.by_level[-1][status] += 1
-        self.spool.add(record)
+        self.spool.add(record, text)
         if self.on_node is not None:
             self.on_node(node, status)
 
