@@ -1,4 +1,4 @@
-"""Fusion quality on two labelled sets: the shipped data/atomic and a generated held-out set.
+"""Fusion quality on labelled sets: the shipped data/atomic, a generated held-out and tune set.
 
 1. Shipped: data/atomic fused as `unidomain fuse` does, scored against the hand-checked truth
    in benchmarks/fusion_quality_shipped_truth.json (which original nodes are one concept).
@@ -8,6 +8,13 @@
    demonstrations and duplicated across them) and writes the truth; each source is fused on
    its own. Sources are split by a fixed rule (sorted ids, even positions "tune", odd
    positions "holdout"): only the tune half may guide changes to the judge.
+3. Extra tune (--extra-tune): `generate_extra_tune` atomizes the EXTRA_TUNE_SOURCES of
+   quality.py (15 IPC, pddlgym and LLM+P domains in neither data/atomic nor the held-out
+   set) the same way, reported per source and as a third half, "extra tune". The synonym list
+   was written for the 12 held-out sources, so many of their words have no alternatives and
+   keep their names; arguments are still permuted, operators split and duplicated across
+   demonstrations and spelling styles changed. --tune-only skips the holdout half entirely
+   (use it while tuning: the holdout is then never fused).
 
 Precision and recall are pairwise over original nodes, per source and per half; argument
 order errors count merged copies of one predicate whose arguments were lined up differently.
@@ -15,6 +22,7 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
+        [--extra-tune] [--tune-only]
 """
 
 from __future__ import annotations
@@ -465,8 +473,8 @@ def _order_errors(root: FusedDomain, nodes: dict[str, Any]) -> int:
     seen: dict[tuple[str, str], set[tuple[int, ...]]] = defaultdict(set)
     for leaf, table in root.renames.items():
         for gen, ren in table.items():
-            node = next((v for k, v in nodes.items() if k == f"{leaf}/{gen}".lower()), None)
-            if node is None:
+            node = nodes.get(f"{leaf}/{gen}".lower())
+            if node is None or node["kind"] != "p":  # an operator may share a predicate's name
                 continue
             composed = tuple(node["order"][i] for i in ren.order)
             seen[(ren.name, node["original"])].add(composed)
@@ -474,43 +482,71 @@ def _order_errors(root: FusedDomain, nodes: dict[str, Any]) -> int:
 
 
 def heldout_set(
-    judge: Any, embedder: Embedder, seed: int, keep: Path | None = None
+    judge: Any,
+    embedder: Embedder,
+    seed: int,
+    keep: Path | None = None,
+    extra: bool = False,
+    tune_only: bool = False,
 ) -> dict[str, Any]:
-    """The generated held-out set: per source and per half, precision and recall."""
-    from unidomain.fusion.quality import generate_heldout
+    """The generated held-out set (and the extra tune set): per source and per half, P and R."""
+    from unidomain.fusion.quality import (
+        EXTRA_TUNE,
+        HELDOUT_SOURCES,
+        TUNE,
+        generate_extra_tune,
+        generate_heldout,
+        half_of,
+    )
 
+    chosen = [s for s, _ in HELDOUT_SOURCES if not tune_only or half_of(s) == TUNE]
     with tempfile.TemporaryDirectory() as tmp:
         out = keep or Path(tmp)
-        truth = generate_heldout(DATA, out, seed)
-        nodes = {k.lower(): v for k, v in truth["nodes"].items()}
-        rows = []
-        totals: dict[str, dict[str, set[tuple[str, str]]]] = defaultdict(lambda: defaultdict(set))
-        for source, info in truth["sources"].items():
-            folders = [out / source / aid for aid in info["atomic_domains"]]
-            res = _fuse_folders(folders, judge, embedder, source.replace(".", "-"))
-            row: dict[str, Any] = {"source": source, "half": info["half"]}
-            for kind, key in (("p", "predicates"), ("o", "operators")):
-                by_orig: dict[str, list[str]] = defaultdict(list)
-                for ref, node in nodes.items():
-                    if node["source"] == source and node["kind"] == kind:
-                        by_orig[node["original"]].append(ref)
-                known = {r for g in by_orig.values() for r in g}
-                pred = _pairs(_fused_groups(res.root, kind, known))
-                act = _pairs(list(by_orig.values()))
-                row[key] = _prf(pred, act)
-                totals[f"{info['half']}:{key}"]["pred"] |= pred
-                totals[f"{info['half']}:{key}"]["act"] |= act
-            row["argument_order_errors"] = _order_errors(res.root, nodes)
-            row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
-            rows.append(row)
-    halves = {
+        truth = generate_heldout(DATA, out / "heldout", seed, chosen)
+        rows, totals = _score_set(truth, out / "heldout", judge, embedder)
+        halves = [TUNE] if tune_only else [TUNE, "holdout"]
+        if extra:
+            xtruth = generate_extra_tune(DATA, out / "extra", seed)
+            xrows, xtotals = _score_set(xtruth, out / "extra", judge, embedder)
+            rows += xrows
+            totals.update(xtotals)
+            halves.append(EXTRA_TUNE)
+    scored = {
         half: {
             key: _prf(totals[f"{half}:{key}"]["pred"], totals[f"{half}:{key}"]["act"])
             for key in ("predicates", "operators")
         }
-        for half in ("tune", "holdout")
+        for half in halves
     }
-    return {"seed": seed, "split_rule": truth["split_rule"], "rows": rows, "halves": halves}
+    return {"seed": seed, "split_rule": truth["split_rule"], "rows": rows, "halves": scored}
+
+
+def _score_set(
+    truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
+) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
+    """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
+    nodes = {k.lower(): v for k, v in truth["nodes"].items()}
+    rows = []
+    totals: dict[str, dict[str, set[tuple[str, str]]]] = defaultdict(lambda: defaultdict(set))
+    for source, info in truth["sources"].items():
+        folders = [out / source / aid for aid in info["atomic_domains"]]
+        res = _fuse_folders(folders, judge, embedder, source.replace(".", "-"))
+        row: dict[str, Any] = {"source": source, "half": info["half"]}
+        for kind, key in (("p", "predicates"), ("o", "operators")):
+            by_orig: dict[str, list[str]] = defaultdict(list)
+            for ref, node in nodes.items():
+                if node["source"] == source and node["kind"] == kind:
+                    by_orig[node["original"]].append(ref)
+            known = {r for g in by_orig.values() for r in g}
+            pred = _pairs(_fused_groups(res.root, kind, known))
+            act = _pairs(list(by_orig.values()))
+            row[key] = _prf(pred, act)
+            totals[f"{info['half']}:{key}"]["pred"] |= pred
+            totals[f"{info['half']}:{key}"]["act"] |= act
+        row["argument_order_errors"] = _order_errors(res.root, nodes)
+        row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
+        rows.append(row)
+    return rows, totals
 
 
 def _short(score: dict[str, Any]) -> str:
@@ -531,6 +567,14 @@ def main() -> int:
     ap.add_argument("--keep", type=Path, help="write the held-out set into this folder")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument(
+        "--extra-tune", action="store_true", help="also score the extra tune set (third half)"
+    )
+    ap.add_argument(
+        "--tune-only",
+        action="store_true",
+        help="fuse only the tune half of the held-out set (and the extra tune set if asked)",
+    )
+    ap.add_argument(
         "--structural-operators",
         action="store_true",
         help="FusionConfig(structural_operators=True): operators by structure, to a fixpoint",
@@ -541,7 +585,11 @@ def main() -> int:
     emb = make_embedder(args.embedder)
     t0 = time.perf_counter()
     shipped = shipped_set(StructuralJudge(), emb)
-    held = heldout_set(StructuralJudge(), emb, args.seed, args.keep) if DATA.is_dir() else None
+    held = (
+        heldout_set(StructuralJudge(), emb, args.seed, args.keep, args.extra_tune, args.tune_only)
+        if DATA.is_dir()
+        else None
+    )
     if args.json:
         print(
             json.dumps(
@@ -569,12 +617,13 @@ def main() -> int:
             print(f"held-out set (generator seed {held['seed']}; {held['split_rule']}):")
             for row in held["rows"]:
                 print(
-                    f"  {row['half']:<7} {row['source']:<17} predicates {_short(row['predicates'])}"
+                    f"  {row['half']:<10} {row['source']:<21} "
+                    f"predicates {_short(row['predicates'])}"
                     f"; operators {_short(row['operators'])}; order errors "
                     f"{row['argument_order_errors']}"
                 )
             for half, score in held["halves"].items():
-                label = "tuned on" if half == "tune" else "never tuned on"
+                label = "never tuned on" if half == "holdout" else "tuned on"
                 print(
                     f"  {half} half ({label}): predicates {_short(score['predicates'])}; "
                     f"operators {_short(score['operators'])}"

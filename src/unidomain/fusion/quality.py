@@ -190,6 +190,30 @@ HELDOUT_SOURCES: tuple[tuple[str, str], ...] = (
     ("ipc-zenotravel", "ipc-downward-benchmarks/zenotravel/domain.pddl"),
 )
 TUNE, HOLDOUT = "tune", "holdout"
+
+# A second, larger tune set: sources in neither data/atomic nor HELDOUT_SOURCES (nor a variant
+# of a held-out source), added after the split above was fixed so that tuning can use more than
+# six domains. HELDOUT_SYNONYMS was written for the twelve sources above, so many words here have
+# no alternative and keep their names; arguments are still permuted, operators split among
+# demonstrations and duplicated, and spelling styles changed. Never part of the holdout.
+EXTRA_TUNE = "extra tune"
+EXTRA_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
+    ("ipc-blocks", "ipc-downward-benchmarks/blocks/domain.pddl"),
+    ("ipc-floortile", "ipc-downward-benchmarks/floortile-opt11-strips/domain.pddl"),
+    ("ipc-grid", "ipc-downward-benchmarks/grid/domain.pddl"),
+    ("ipc-logistics98", "ipc-downward-benchmarks/logistics98/domain.pddl"),
+    ("ipc-movie", "ipc-downward-benchmarks/movie/domain.pddl"),
+    ("ipc-sokoban", "ipc-downward-benchmarks/sokoban-opt08-strips/domain.pddl"),
+    ("ipc-termes", "ipc-downward-benchmarks/termes-opt18-strips/domain.pddl"),
+    ("ipc-tidybot", "ipc-downward-benchmarks/tidybot-opt11-strips/domain.pddl"),
+    ("llmp-manipulation", "llm-plus-p/domains/manipulation/domain.pddl"),
+    ("llmp-tyreworld", "llm-plus-p/domains/tyreworld/domain.pddl"),
+    ("pddlgym-baking", "pddlgym/pddlgym/pddl/baking.pddl"),
+    ("pddlgym-blocks", "pddlgym/pddlgym/pddl/blocks.pddl"),
+    ("pddlgym-doors", "pddlgym/pddlgym/pddl/doors.pddl"),
+    ("pddlgym-easygripper", "pddlgym/pddlgym/pddl/easygripper.pddl"),
+    ("pddlgym-rearrangement", "pddlgym/pddlgym/pddl/rearrangement.pddl"),
+)
 TRUTH_FILE = "truth.json"
 DEFAULT_SEED = 12
 P_SYNONYM = 0.5  # chance that a word with alternatives is replaced
@@ -431,10 +455,26 @@ def generate_heldout(
 
     Returns the truth: seed, each source's half and origin, and every generated node's original.
     """
-    chosen = [(s, p) for s, p in HELDOUT_SOURCES if sources is None or s in sources]
+    chosen = [(s, p, half_of(s)) for s, p in HELDOUT_SOURCES if sources is None or s in sources]
+    rule = "sources sorted by id: even positions tune, odd positions holdout"
+    return _generate(data_root, out, seed, chosen, rule)
+
+
+def generate_extra_tune(
+    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+) -> dict[str, Any]:
+    """Write the extra tune set (EXTRA_TUNE_SOURCES) like the held-out set, all in one half."""
+    chosen = [(s, p, EXTRA_TUNE) for s, p in EXTRA_TUNE_SOURCES if sources is None or s in sources]
+    return _generate(data_root, out, seed, chosen, "extra tune sources: all tune")
+
+
+def _generate(
+    data_root: Path, out: Path, seed: int, chosen: list[tuple[str, str, str]], rule: str
+) -> dict[str, Any]:
+    """Atomize each chosen (source, path, half) into `out` and write `out/truth.json`."""
     truth: dict[str, TruthNode] = {}
     meta_sources: dict[str, Any] = {}
-    for source, relpath in chosen:
+    for source, relpath, half in chosen:
         dom = load_source(data_root, relpath)
         atomics, t = atomize(source, dom, seed)
         for aid, adom, meta, test in atomics:
@@ -448,7 +488,7 @@ def generate_heldout(
             )
         truth.update(t)
         meta_sources[source] = {
-            "half": half_of(source),
+            "half": half,
             "origin": relpath,
             "atomic_domains": [aid for aid, *_ in atomics],
             "predicates": len(dom.predicates),
@@ -456,7 +496,7 @@ def generate_heldout(
         }
     data = {
         "seed": seed,
-        "split_rule": "sources sorted by id: even positions tune, odd positions holdout",
+        "split_rule": rule,
         "sources": meta_sources,
         "nodes": {ref: node.to_json() for ref, node in sorted(truth.items())},
     }
