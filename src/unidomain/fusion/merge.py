@@ -635,22 +635,23 @@ def _static(ops: Iterable[Operator]) -> frozenset[str]:
 
 
 def _kind_clash(left: Operator, right: Operator, static: frozenset[str]) -> str | None:
-    """Why two aligned operators act on different kinds of object: a parameter one requires to
-    be a `p` (static, unary) and the other a `q`, neither requiring the other's."""
+    """Why two aligned operators act on different kinds of object or relation: arguments one
+    requires to be in a static fact `p` and the other in a static `q` (same arity), neither
+    requiring the other's (a truck or a plane; moving up or down a static grid)."""
 
-    def kinds(op: Operator) -> dict[str, set[str]]:
-        out: dict[str, set[str]] = {}
+    def kinds(op: Operator) -> dict[tuple[str, ...], set[str]]:
+        out: dict[tuple[str, ...], set[str]] = {}
         for x in op.precondition:
-            if x.positive and len(x.args) == 1 and x.predicate in static:
-                out.setdefault(x.args[0], set()).add(x.predicate)
+            if x.positive and x.args and x.predicate in static:
+                out.setdefault(tuple(sorted(x.args)), set()).add(x.predicate)
         return out
 
     lk, rk = kinds(left), kinds(right)
-    for param in sorted(set(lk) & set(rk)):
-        if lk[param] - rk[param] and rk[param] - lk[param]:
+    for args in sorted(set(lk) & set(rk)):
+        if lk[args] - rk[args] and rk[args] - lk[args]:
             return (
-                f"{param} is a {'/'.join(sorted(lk[param]))} on the left and a "
-                f"{'/'.join(sorted(rk[param]))} on the right: different kinds of object"
+                f"{' '.join(args)}: {'/'.join(sorted(lk[args]))} on the left and "
+                f"{'/'.join(sorted(rk[args]))} on the right: different kinds of object or relation"
             )
     return None
 
@@ -713,6 +714,21 @@ def _match_operators(
         kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
         if kinds is not None and d.merge:
             d = Decision(Verdict.SEPARATE, True, "structure", kinds)
+        if (
+            pair.config.structural_operators
+            and d.merge
+            and not d.certain
+            and lop.effect == raligned.effect
+            and lop.precondition != raligned.precondition
+        ):
+            # Different skills and different preconditions: identical effects alone are what
+            # look-alike operators share (move up / move down over one grid).
+            d = Decision(
+                Verdict.SEPARATE,
+                False,
+                "structure",
+                f"preconditions differ and the skills do not confirm ({d.judge}: {d.reason})",
+            )
         if pair.config.structural_operators and d.merge and lop.effect != raligned.effect:
             # Copies of one operator coincide once their predicates are one; effects that only
             # contain each other are two operators (pour into a clean / a used shaker).

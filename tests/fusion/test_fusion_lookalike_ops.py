@@ -1,0 +1,85 @@
+"""Structural mode: look-alike operators (moving up or down one static grid) stay apart."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fusion_testutil import atomic
+
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.tree import leaf_of
+
+ON = FusionConfig(structural_operators=True)
+
+
+def _grid(ident: str, relation: str, verb: str) -> str:
+    """A robot stepping from ?x to ?y where the static `relation` ?y ?x holds."""
+    return f"""(define (domain {ident}) (:requirements :strips)
+  (:predicates (robot_at ?p) ({relation} ?a ?b))
+  (:action {verb} :parameters (?x ?y)
+    :precondition (and (robot_at ?x) ({relation} ?y ?x))
+    :effect (and (robot_at ?y) (not (robot_at ?x)))))"""
+
+
+def _fuse(left: str, right: str) -> tuple[int, list[dict[str, object]]]:
+    a, b = leaf_of(atomic("a", left)), leaf_of(atomic("b", right))
+    fused, report = fuse_pair(a, b, StructuralJudge(), make_embedder("hash"), ON, "n")
+    return len(fused.domain.operators), report.operator_decisions
+
+
+def test_binary_static_kinds_keep_same_skill_operators_apart() -> None:
+    """Same verb, identical effects, but one requires `up ?y ?x` and the other `down ?y ?x`
+    (antonyms, never merged): two operators, and the decision says why."""
+    count, decisions = _fuse(_grid("a", "up", "step_up"), _grid("b", "down", "step_down"))
+    assert count == 2
+    reasons = [str(d["reason"]) for d in decisions if d["verdict"] == "separate"]
+    assert any("different kinds of object or relation" in r for r in reasons)
+    assert all("evidence" in d for d in decisions)
+
+
+def test_same_static_relation_still_merges() -> None:
+    count, _ = _fuse(_grid("a", "up", "step_up"), _grid("b", "up", "climb"))
+    assert count == 1
+
+
+def _door(ident: str, state: str, verb: str) -> str:
+    """Entering a room: the door must be in `state` (a fluent another operator changes)."""
+    return f"""(define (domain {ident}) (:requirements :strips)
+  (:predicates (robot_at ?p) ({state} ?d))
+  (:action {verb} :parameters (?x ?y ?d)
+    :precondition (and (robot_at ?x) ({state} ?d))
+    :effect (and (robot_at ?y) (not (robot_at ?x))))
+  (:action toggle_{state} :parameters (?d) :precondition (and ({state} ?d))
+    :effect (and (not ({state} ?d)))))"""
+
+
+def test_identical_effects_with_other_skills_and_preconditions_stay_apart() -> None:
+    """Identical effects, different verbs, different (fluent) preconditions: not one operator."""
+    count, decisions = _fuse(_door("a", "open", "enter"), _door("b", "closed", "barge"))
+    assert count >= 3  # enter, barge and the toggles (the toggles are antonyms)
+    pair = [d for d in decisions if {d["left"], d["right"]} == {"enter", "barge"}]
+    assert pair and pair[0]["verdict"] == "separate"
+    assert "preconditions differ" in str(pair[0]["reason"])
+
+
+def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
+    """The extra tune sources never overlap the held-out ones, all parse, and are one half."""
+    from unidomain.fusion.quality import (
+        EXTRA_TUNE,
+        EXTRA_TUNE_SOURCES,
+        HELDOUT_SOURCES,
+        generate_extra_tune,
+    )
+
+    held = {s for s, _ in HELDOUT_SOURCES} | {p for _, p in HELDOUT_SOURCES}
+    assert not held & ({s for s, _ in EXTRA_TUNE_SOURCES} | {p for _, p in EXTRA_TUNE_SOURCES})
+    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+    if not data.is_dir():
+        pytest.skip("../shared/data not present")
+    truth = generate_extra_tune(data, tmp_path, 1)
+    assert set(truth["sources"]) == {s for s, _ in EXTRA_TUNE_SOURCES}
+    assert {v["half"] for v in truth["sources"].values()} == {EXTRA_TUNE}
+    assert {v["source"] for v in truth["nodes"].values()} == set(truth["sources"])
