@@ -83,3 +83,41 @@ def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
     assert set(truth["sources"]) == {s for s, _ in EXTRA_TUNE_SOURCES}
     assert {v["half"] for v in truth["sources"].values()} == {EXTRA_TUNE}
     assert {v["source"] for v in truth["nodes"].values()} == set(truth["sources"])
+
+
+def test_direction_words_are_antonyms_even_run_together() -> None:
+    from unidomain.fusion.normalize import Relation, name_key, relation
+
+    assert relation(name_key("move_left"), name_key("moveright")) is Relation.ANTONYM
+    assert relation(name_key("grasp-cart-above"), name_key("grasp_cart_below")) is (
+        Relation.ANTONYM
+    )
+    assert relation(name_key("go_north"), name_key("go-south")) is Relation.ANTONYM
+
+
+def test_antonym_operator_names_stay_apart_however_alike() -> None:
+    """step_left and step_right over one static relation coincide as written: only the
+    names tell the two directions apart, and they are antonyms."""
+    count, decisions = _fuse(_grid("a", "adj", "step_left"), _grid("b", "adj", "step_right"))
+    assert count == 2
+    pair = [d for d in decisions if {d["left"], d["right"]} == {"step_left", "step_right"}]
+    assert pair and pair[0]["verdict"] == "separate"
+    assert "antonym operator names" in str(pair[0]["reason"])
+    assert "evidence" in pair[0]
+
+
+def test_self_merge_skips_antonym_operators() -> None:
+    """Inside one node, step_left and step_right (disjoint demonstrations) are equal as
+    written, but antonyms: they stay two operators."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    off = FusionConfig(merge_operators=False)
+    a = leaf_of(atomic("a", _grid("a", "adj", "step_left")))
+    b = leaf_of(atomic("b", _grid("b", "adj", "step_right")))
+    node, _ = fuse_pair(a, b, judge, emb, off, "n")
+    assert len(node.domain.operators) == 2
+    report = NodeReport()
+    kept = self_merge(node, TypeSystem(node.domain.types), report)
+    assert len(kept.domain.operators) == 2
+    assert not any(d["verdict"] == "merge" for d in report.operator_decisions)

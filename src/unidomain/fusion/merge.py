@@ -559,7 +559,11 @@ def structural_predicates(
         taken_l = {m.left for m in matches}
         rops, rfree = _provisional(pair, matches)
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
-        eqs = equivalences(pair.left.domain.operators, rops, lfree, rfree)
+        eqs = [
+            e
+            for e in equivalences(pair.left.domain.operators, rops, lfree, rfree)
+            if not antonym_names(e.left, e.right, pair.vocab)
+        ]
         added = 0
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
@@ -656,6 +660,12 @@ def _kind_clash(left: Operator, right: Operator, static: frozenset[str]) -> str 
     return None
 
 
+def antonym_names(a: str, b: str, vocab: frozenset[str] = frozenset()) -> bool:
+    """Whether two operator names are antonyms (move up / move down, go left / go right):
+    operators named so are two, however alike their structure (structural mode only)."""
+    return relation(name_key(a, vocab), name_key(b, vocab)) is Relation.ANTONYM
+
+
 def _match_operators(
     pair: _Pair, lops: dict[str, Operator], rops: dict[str, Operator]
 ) -> _Matching[_OperatorMatch]:
@@ -712,6 +722,12 @@ def _match_operators(
         contra = list(oq.contradictions)
         d = pair.judge.judge_operators(oq)
         kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
+        if (
+            kinds is None
+            and pair.config.structural_operators
+            and antonym_names(c.left, c.right, pair.vocab)
+        ):
+            kinds = f"antonym operator names ({c.left} vs {c.right})"
         if kinds is not None and d.merge:
             d = Decision(Verdict.SEPARATE, True, "structure", kinds)
         if (
@@ -911,7 +927,7 @@ def _self_evidence(fd: FusedDomain) -> _Evidence:
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if oleaves[a] & oleaves[b]:
+            if oleaves[a] & oleaves[b] or antonym_names(a, b):
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
@@ -1110,6 +1126,8 @@ def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
     for a in sorted(dom.operators):
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
+                continue
+            if antonym_names(a, b):
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):

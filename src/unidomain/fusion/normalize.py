@@ -166,6 +166,10 @@ ANTONYMS = frozenset(
         ("pick", "place"),
         ("inside", "outside"),
         ("stack", "unstack"),
+        ("left", "right"),
+        ("north", "south"),
+        ("east", "west"),
+        ("above", "under"),
     ]
 )
 # Antonyms that are converse relations: (on ?a ?b) is (under ?b ?a).
@@ -243,6 +247,13 @@ _BASE_WORDS = frozenset(
         "stack",
         "drop",
         "grab",
+        "left",
+        "right",
+        "above",
+        "north",
+        "south",
+        "east",
+        "west",
     }
 )
 
