@@ -33,7 +33,7 @@ def _fuse(left: str, right: str) -> tuple[int, list[dict[str, object]]]:
 def test_binary_static_kinds_keep_same_skill_operators_apart() -> None:
     """Same verb, identical effects, but one requires `up ?y ?x` and the other `down ?y ?x`
     (antonyms, never merged): two operators, and the decision says why."""
-    count, decisions = _fuse(_grid("a", "up", "step_up"), _grid("b", "down", "step_down"))
+    count, decisions = _fuse(_grid("a", "up", "step_x"), _grid("b", "down", "step_y"))
     assert count == 2
     reasons = [str(d["reason"]) for d in decisions if d["verdict"] == "separate"]
     assert any("different kinds of object or relation" in r for r in reasons)

@@ -666,6 +666,46 @@ def antonym_names(a: str, b: str, vocab: frozenset[str] = frozenset()) -> bool:
     return relation(name_key(a, vocab), name_key(b, vocab)) is Relation.ANTONYM
 
 
+def _structural_refusal(
+    pair: _Pair,
+    lop: Operator,
+    raligned: Operator,
+    static: frozenset[str],
+    d: Decision,
+) -> Decision:
+    """Structural mode: the judge's merge `d` of two aligned operators, or why they stay two
+    (antonym names, different static kinds, identical effects with other skills and
+    preconditions, effects that only contain each other)."""
+    lname, rname = lop.name, raligned.name
+    if antonym_names(lname, rname, pair.vocab):
+        return Decision(
+            Verdict.SEPARATE, True, "structure", f"antonym operator names ({lname} vs {rname})"
+        )
+    kinds = _kind_clash(lop, raligned, static)
+    if kinds is not None:
+        return Decision(Verdict.SEPARATE, True, "structure", kinds)
+    if (
+        not d.certain
+        and lop.effect == raligned.effect
+        and lop.precondition != raligned.precondition
+    ):
+        # Different skills and different preconditions: identical effects alone are what
+        # look-alike operators share (move up / move down over one grid).
+        return Decision(
+            Verdict.SEPARATE,
+            False,
+            "structure",
+            f"preconditions differ and the skills do not confirm ({d.judge}: {d.reason})",
+        )
+    if lop.effect != raligned.effect:
+        # Copies of one operator coincide once their predicates are one; effects that only
+        # contain each other are two operators (pour into a clean / a used shaker).
+        return Decision(
+            Verdict.SEPARATE, False, "structure", f"effects differ ({d.judge}: {d.reason})"
+        )
+    return d
+
+
 def _match_operators(
     pair: _Pair, lops: dict[str, Operator], rops: dict[str, Operator]
 ) -> _Matching[_OperatorMatch]:
@@ -721,36 +761,8 @@ def _match_operators(
         lop, rop, al, raligned = oq.left, oq.right, oq.alignment, oq.right_aligned
         contra = list(oq.contradictions)
         d = pair.judge.judge_operators(oq)
-        kinds = _kind_clash(lop, raligned, static) if pair.config.structural_operators else None
-        if (
-            kinds is None
-            and pair.config.structural_operators
-            and antonym_names(c.left, c.right, pair.vocab)
-        ):
-            kinds = f"antonym operator names ({c.left} vs {c.right})"
-        if kinds is not None and d.merge:
-            d = Decision(Verdict.SEPARATE, True, "structure", kinds)
-        if (
-            pair.config.structural_operators
-            and d.merge
-            and not d.certain
-            and lop.effect == raligned.effect
-            and lop.precondition != raligned.precondition
-        ):
-            # Different skills and different preconditions: identical effects alone are what
-            # look-alike operators share (move up / move down over one grid).
-            d = Decision(
-                Verdict.SEPARATE,
-                False,
-                "structure",
-                f"preconditions differ and the skills do not confirm ({d.judge}: {d.reason})",
-            )
-        if pair.config.structural_operators and d.merge and lop.effect != raligned.effect:
-            # Copies of one operator coincide once their predicates are one; effects that only
-            # contain each other are two operators (pour into a clean / a used shaker).
-            d = Decision(
-                Verdict.SEPARATE, False, "structure", f"effects differ ({d.judge}: {d.reason})"
-            )
+        if pair.config.structural_operators and d.merge:
+            d = _structural_refusal(pair, lop, raligned, static, d)
         entry = _decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         entry["evidence"] = {
