@@ -49,8 +49,8 @@ def fuse(
     workers: int = typer.Option(
         _DEFAULTS.workers,
         "--workers",
-        help="Tree mode: fuse the independent nodes of each level in this many worker "
-        "processes (output byte-identical to 1; needs --judge structural).",
+        help="Tree mode: fuse in this many processes, each reading its own atomic domains "
+        "and fusing whole subtrees (output byte-identical to 1; needs --judge structural).",
     ),
     structural_operators: bool = typer.Option(
         _FUSION.structural_operators,

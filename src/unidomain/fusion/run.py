@@ -17,11 +17,11 @@ from unidomain.console import ProgressCallback
 from unidomain.domains.meta import DomainMeta, write_meta
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text, check_writable_folder
-from unidomain.fusion.atomic import AtomicDomain, load_all
+from unidomain.fusion.atomic import AtomicDomain, discover, load_all
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
 from unidomain.fusion.merge import FusionConfig
-from unidomain.fusion.tree import TreeConfig, TreeNode, fuse_tree
+from unidomain.fusion.tree import Leaf, TreeConfig, TreeNode, fuse_tree
 from unidomain.pddl.model import Domain
 from unidomain.pddl.names import is_pddl_name
 from unidomain.pddl.writer import write_domain
@@ -46,7 +46,7 @@ class FuseConfig:
     llm: str | None = None  # LLM backend spec; None: the configured one
     llm_config_file: Path | None = None  # TOML settings file; None: $UNIDOMAIN_CONFIG
     embedding_cache: Path | None = None
-    workers: int = 1  # tree mode: independent nodes of a level fused in this many processes
+    workers: int = 1  # tree mode: subtrees fused in this many processes, each reading its own
 
 
 @dataclass
@@ -109,10 +109,18 @@ def _write_flat(out: Path, domain: Domain, meta: DomainMeta, info: dict[str, Any
     atomic_write_json(out / "tree.json", info)
 
 
-def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None) -> ModeResult:
+def _read(run: FusionRun, folders: list[Path]) -> list[AtomicDomain]:
+    """The atomic domains in these folders."""
+    run.report("reading atomic domains", 0, 0)
+    return load_all(list(folders))
+
+
+def _tree_mode(run: FusionRun, folders: list[Path], judge: Judge | None) -> ModeResult:
     """binary-tree fusion"""
     assert judge is not None
     cfg = run.config
+    # With workers, each worker reads the domains of its own subtrees.
+    atomics: list[Leaf] = list(folders) if cfg.workers > 1 else list(_read(run, folders))
     emb = run.embedder()
     tree_cfg = TreeConfig(
         cfg.fusion,
@@ -121,7 +129,7 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
         smoke_test=cfg.smoke_test,
         name=cfg.name,
     )
-    total = max(0, len(atomics) - 1)
+    total = max(0, len(folders) - 1)
     done = 0
 
     def step(node: TreeNode, _status: str) -> None:
@@ -153,8 +161,9 @@ def _tree_mode(run: FusionRun, atomics: list[AtomicDomain], judge: Judge | None)
     return summary, result.root.domain, result.root.meta
 
 
-def _union_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+def _union_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> ModeResult:
     """naive union: identical nodes merged, clashing names suffixed"""
+    atomics = _read(run, folders)
     fd = naive_union(atomics, run.config.name)
     ids = sorted(a.id for a in atomics)
     _write_flat(run.out, fd.domain, fd.meta, {"mode": "union", "atomic_domains": ids})
@@ -166,16 +175,18 @@ def _union_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | Non
     return summary, fd.domain, fd.meta
 
 
-def _none_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+def _none_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> ModeResult:
     """the single atomic domain closest to --task"""
+    atomics = _read(run, folders)
     assert run.config.task is not None
     best = no_fusion(atomics, run.config.task, run.embedder())
     _write_flat(run.out, best.domain, best.meta, {"mode": "none", "chosen": best.id})
     return {"mode": "none", "chosen": best.id}, best.domain, best.meta
 
 
-def _oneshot_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | None) -> ModeResult:
+def _oneshot_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> ModeResult:
     """one LLM merge of everything"""
+    atomics = _read(run, folders)
     dom, meta = one_shot(atomics, run.client(), run.config.name)
     ids = sorted(a.id for a in atomics)
     _write_flat(run.out, dom, meta, {"mode": "oneshot", "atomic_domains": ids})
@@ -187,7 +198,7 @@ def _oneshot_mode(run: FusionRun, atomics: list[AtomicDomain], _judge: Judge | N
     return summary, dom, meta
 
 
-Mode = Callable[[FusionRun, list[AtomicDomain], "Judge | None"], ModeResult]
+Mode = Callable[[FusionRun, list[Path], "Judge | None"], ModeResult]
 
 # name -> mode; `fuse --mode` offers exactly these (help: the docstrings).
 MODES: dict[str, Mode] = {
@@ -291,10 +302,9 @@ def run_fusion(
             warm = getattr(emb, "warm_up", None)
             if callable(warm):
                 warm()  # the model loads while the domains are read and their tests solved
-        run.report("reading atomic domains", 0, 0)
-        atomics = load_all(list(inputs))
+        folders = discover(list(inputs))
         out.mkdir(parents=True, exist_ok=True)
-        summary, domain, meta = mode(run, atomics, judge)
+        summary, domain, meta = mode(run, folders, judge)
         annotation = annotator(run, domain, meta)
         if annotation is not None:
             summary["annotation"] = annotation

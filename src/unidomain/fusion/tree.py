@@ -14,22 +14,18 @@ from __future__ import annotations
 
 import hashlib
 import json
-import multiprocessing
 import shutil
-from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from unidomain import __version__
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
-from unidomain.fusion.atomic import AtomicDomain
+from unidomain.fusion.atomic import AtomicDomain, load_atomic
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
@@ -52,6 +48,7 @@ from unidomain.pddl.writer import write_domain
 NODE_FILE = "node.json"
 TREE_FILE = "tree.json"
 NODES_DIR = "nodes"
+SPOOL_DIR = f".{TREE_FILE}.records"  # node records while the run lasts
 SMOKE_AUTO_MAX_LEAVES = 64
 # 2: smoke-test setting and planner in node ids; reused plans recorded.
 # 3: the package version in node ids (a resumed run after an upgrade recomputes its nodes);
@@ -170,67 +167,126 @@ class TreeResult:
 
 
 _NODES_PLACEHOLDER = "@@unidomain-tree-nodes@@"
+_COUNTED = (
+    "predicate_questions",
+    "predicate_merges",
+    "operator_questions",
+    "operator_merges",
+    "certain_decisions",
+    "rejected_unions",
+    "fallback_nodes",
+)
+
+
+@dataclass
+class SpoolSegment:
+    """Records of consecutive nodes of one level, in one file of the spool folder."""
+
+    level: int
+    first: int  # index of the first node
+    path: Path
+    count: int = 0
+
+
+@dataclass
+class SpoolPart:
+    """What one process spooled: its segments and the counts the summary needs."""
+
+    segments: list[SpoolSegment]
+    counts: dict[str, int]
+    by_judge: dict[str, int]
 
 
 class _RecordSpool:
-    """Node records streamed to a file as they are made, in tree.json's own layout, with the
-    counts the summary needs; memory stays flat however many nodes the tree has."""
+    """Node records streamed to files as they are made, in tree.json's own layout, with the
+    counts the summary needs; memory stays flat however many nodes the tree has.
 
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        self._file = path.open("w", encoding="utf-8")
-        self.count = 0
-        self.counts: dict[str, int] = dict.fromkeys(
-            (
-                "predicate_questions",
-                "predicate_merges",
-                "operator_questions",
-                "operator_merges",
-                "certain_decisions",
-                "rejected_unions",
-                "fallback_nodes",
-            ),
-            0,
-        )
-        self.by_judge: dict[str, int] = {}
+    Each process (the main one and every worker) writes its own segments into one folder;
+    tree.json takes them in (level, index) order, the order a one-process run makes them in.
+    """
+
+    def __init__(self, folder: Path, tag: str) -> None:
+        self.folder = folder
+        self.tag = tag
+        self._file: Any = None
+        self.part = SpoolPart([], dict.fromkeys(_COUNTED, 0), {})
 
     def add(self, record: dict[str, Any], text: str | None = None) -> None:
         """Append one record (as json.dumps(indent=2) nests it under "nodes"); `text`: the
-        record as `record_text` encodes it, when a worker process did that already."""
+        record as `record_text` encodes it, when that was done already."""
         text = record_text(record) if text is None else text
-        self._file.write((",\n" if self.count else "") + "    " + text.replace("\n", "\n    "))
-        self.count += 1
-        rep = record["report"]
+        level, index = record["level"], record["index"]
+        seg = self.part.segments[-1] if self.part.segments else None
+        if seg is None or seg.level != level or seg.first + seg.count != index:
+            self.close()
+            seg = SpoolSegment(level, index, self.folder / f"{self.tag}-{level:02d}-{index:05d}")
+            self.part.segments.append(seg)
+            self._file = seg.path.open("w", encoding="utf-8")
+        self._file.write((",\n" if seg.count else "") + "    " + text.replace("\n", "\n    "))
+        seg.count += 1
+        self._count(record)
+
+    def _count(self, record: dict[str, Any]) -> None:
+        counts, rep = self.part.counts, record["report"]
         decisions = rep["predicate_decisions"] + rep["operator_decisions"]
-        self.counts["predicate_questions"] += len(rep["predicate_decisions"])
-        self.counts["operator_questions"] += len(rep["operator_decisions"])
-        self.counts["predicate_merges"] += rep["merged_predicates"]
-        self.counts["operator_merges"] += rep["merged_operators"]
-        self.counts["certain_decisions"] += sum(1 for d in decisions if d["certain"])
-        self.counts["rejected_unions"] += len(rep["rejected_unions"])
-        self.counts["fallback_nodes"] += record["mode"] != "full"
+        counts["predicate_questions"] += len(rep["predicate_decisions"])
+        counts["operator_questions"] += len(rep["operator_decisions"])
+        counts["predicate_merges"] += rep["merged_predicates"]
+        counts["operator_merges"] += rep["merged_operators"]
+        counts["certain_decisions"] += sum(1 for d in decisions if d["certain"])
+        counts["rejected_unions"] += len(rep["rejected_unions"])
+        counts["fallback_nodes"] += record["mode"] != "full"
         for d in decisions:
-            self.by_judge[d["judge"]] = self.by_judge.get(d["judge"], 0) + 1
+            self.part.by_judge[d["judge"]] = self.part.by_judge.get(d["judge"], 0) + 1
+
+    def close(self) -> None:
+        """Close the segment being written."""
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+    def absorb(self, other: SpoolPart) -> None:
+        """Take over what another process spooled into the same folder."""
+        self.part.segments.extend(other.segments)
+        for key, value in other.counts.items():
+            self.part.counts[key] += value
+        for judge, value in other.by_judge.items():
+            self.part.by_judge[judge] = self.part.by_judge.get(judge, 0) + value
+
+    @property
+    def count(self) -> int:
+        """Records spooled (by every process absorbed)."""
+        return sum(seg.count for seg in self.part.segments)
 
     def write_tree(self, target: Path, head: dict[str, Any]) -> None:
         """Write tree.json (head with the records under "nodes") atomically, streaming."""
-        self._file.close()
+        self.close()
         text = json.dumps(
             {**head, "nodes": _NODES_PLACEHOLDER}, indent=2, sort_keys=True, ensure_ascii=False
         )
         before, after = text.split(f'"{_NODES_PLACEHOLDER}"')
         tmp = target.with_name(f".{target.name}.tmp")
-        with tmp.open("w", encoding="utf-8") as out, self.path.open(encoding="utf-8") as spool:
+        segments = sorted(self.part.segments, key=lambda seg: (seg.level, seg.first))
+        with tmp.open("w", encoding="utf-8") as out:
             out.write(before)
-            if self.count:
-                out.write("[\n")
-                shutil.copyfileobj(spool, out)
-                out.write("\n  ]")
-            else:
-                out.write("[]")
-            out.write(after + "\n")
+            out.write("[\n" if segments else "[]")
+            for k, seg in enumerate(segments):
+                out.write(",\n" if k else "")
+                with seg.path.open(encoding="utf-8") as spool:
+                    shutil.copyfileobj(spool, out)
+            out.write(("\n  ]" if segments else "") + after + "\n")
         tmp.replace(target)
-        self.path.unlink()
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def _fresh_folder(path: Path) -> Path:
+    """An empty folder at `path` (what a crashed run left there is removed)."""
+    if path.is_dir():
+        shutil.rmtree(path)
+    else:
+        path.unlink(missing_ok=True)
+    path.mkdir(parents=True)
+    return path
 
 
 def record_text(record: dict[str, Any]) -> str:
@@ -253,16 +309,24 @@ def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     return FusedDomain(dom, atomic.meta, (atomic.id,), renames, used_sources)
 
 
-def plan_tree(atomics: list[AtomicDomain]) -> list[list[TreeNode]]:
+def leaf_id(atomic: AtomicDomain) -> str:
+    """A leaf's id: its atomic domain's id and a hash of its files."""
+    return _hash("leaf", atomic.id, atomic.digest)
+
+
+def plan_tree(atomics: Sequence[AtomicDomain]) -> list[list[TreeNode]]:
     """The shape of the tree: leaves sorted by id, then pairs of pairs up to one root.
 
     Leaf ids are known at once; an inner node's id depends on its children's content, so
     `node_id` sets it while the tree is fused, level by level.
     """
     ordered = sorted(atomics, key=lambda a: a.id)
-    level = [
-        TreeNode(_hash("leaf", a.id, a.digest), 0, i, atomic=a.id) for i, a in enumerate(ordered)
-    ]
+    return plan_levels([TreeNode(leaf_id(a), 0, i, atomic=a.id) for i, a in enumerate(ordered)])
+
+
+def plan_levels(leaves: list[TreeNode]) -> list[list[TreeNode]]:
+    """The levels above these leaves (in order): (0,1), (2,3), ...; an odd one out moves up."""
+    level = leaves
     levels = [level]
     while len(level) > 1:
         nxt: list[TreeNode] = []
@@ -273,6 +337,25 @@ def plan_tree(atomics: list[AtomicDomain]) -> list[list[TreeNode]]:
         level = nxt
         levels.append(level)
     return levels
+
+
+def by_depth(nodes: Iterable[TreeNode]) -> list[list[TreeNode]]:
+    """Inner nodes grouped by level, lowest first, each level in index order."""
+    levels: dict[int, dict[int, TreeNode]] = {}
+    for node in nodes:  # a node carried up is listed at several levels: taken once
+        if node.children is not None:
+            levels.setdefault(node.level, {})[node.index] = node
+    return [[levels[d][i] for i in sorted(levels[d])] for d in sorted(levels)]
+
+
+def subtree(root: TreeNode) -> Iterator[TreeNode]:
+    """Every node below `root`, `root` included."""
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        yield node
+        if node.children is not None:
+            stack.extend(node.children)
 
 
 def node_id(left_content: str, right_content: str, merge_settings: str) -> str:
@@ -381,10 +464,6 @@ def _load_node(folder: Path, node_id: str) -> _Stored | None:
     return fd, record, plans
 
 
-def _known_plans(node: TreeNode, plans: dict[str, dict[PlanKey, Plan]]) -> dict[PlanKey, Plan]:
-    return {**plans.get(node.left or "", {}), **plans.get(node.right or "", {})}
-
-
 def _fuse_checked(
     node: TreeNode,
     left: FusedDomain,
@@ -393,12 +472,13 @@ def _fuse_checked(
     embedder: Embedder,
     config: TreeConfig,
     tests: TestSet | None,
-    plans: dict[str, dict[PlanKey, Plan]],
+    known: dict[PlanKey, Plan],
     checked_with: dict[str, Any],
 ) -> _Stored:
     """Fuse and check; on a failed check retry without operator merges, then without merges.
 
-    Returns the fused domain, its record (without the content hash) and the plans found.
+    Returns the fused domain, its record (without the content hash) and the plans found;
+    `known`: the plans found below, reused where they still solve.
     """
     attempts = [
         ("full", config.fusion),
@@ -411,9 +491,7 @@ def _fuse_checked(
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, name)
         found: dict[PlanKey, Plan] = {}
-        check: NodeCheck = check_node(
-            fused, [left, right], tests, config.planner, _known_plans(node, plans), found
-        )
+        check: NodeCheck = check_node(fused, [left, right], tests, config.planner, known, found)
         if check.ok:
             record = {
                 "id": node.id,
@@ -451,7 +529,7 @@ def _recheck(
     children: Callable[[], list[FusedDomain]],
     config: TreeConfig,
     tests: TestSet | None,
-    plans: dict[str, dict[PlanKey, Plan]],
+    known: dict[PlanKey, Plan],
     wanted: dict[str, Any],
 ) -> tuple[_Stored, str] | None:
     """A stored node as this run would make it, and whether it was rechecked; None: refuse.
@@ -468,7 +546,6 @@ def _recheck(
     if any(f["stage"] != "structure" for f in record["failed_attempts"]):
         return None
     found: dict[PlanKey, Plan] = {}
-    known = _known_plans(node, plans)
     check = check_node(fd, children(), tests, config.planner, known, found)
     if not check.ok:
         return None
@@ -476,38 +553,15 @@ def _recheck(
     return (fd, record, found), RECHECKED
 
 
-@dataclass
-class FrozenEmbedder:
-    """Vectors computed in the main process, for a worker: same numbers, no model to load."""
-
-    model_id: str
-    vectors: dict[str, np.ndarray]
-    dim: int
-
-    def embed(self, texts: Sequence[str]) -> np.ndarray:
-        """One stored row per text."""
-        if not texts:
-            return np.zeros((0, self.dim), dtype=np.float32)
-        return np.stack([self.vectors[t] for t in texts])
-
-
-def _texts(fd: FusedDomain) -> frozenset[str]:
-    """The predicate and operator texts a parent's fusion embeds."""
-    return frozenset(
-        {predicate_text(p) for p in fd.domain.predicates.values()}
-        | {operator_text(o) for o in fd.domain.operators.values()}
+def leaf_texts(atomics: Iterable[AtomicDomain]) -> list[str]:
+    """Every predicate and operator text of these domains, sorted: the tree's one batch."""
+    return sorted(
+        {predicate_text(p) for a in atomics for p in a.domain.predicates.values()}
+        | {operator_text(o) for a in atomics for o in a.domain.operators.values()}
     )
 
 
-def _frozen(embedder: Embedder, *sides: frozenset[str]) -> FrozenEmbedder:
-    """The vectors a node's fusion will ask for: its children's predicate and operator texts."""
-    texts = sorted(frozenset().union(*sides))
-    rows = embedder.embed(texts)
-    return FrozenEmbedder(embedder.model_id, dict(zip(texts, rows)), int(rows.shape[1]))
-
-
 _Source = FusedDomain | tuple[Path, str]  # in memory, or (folder, id) of a node on disk
-_JobOut = tuple[dict[str, Any], dict[PlanKey, Plan], frozenset[str], str]
 
 
 def _resolve(source: _Source) -> FusedDomain:
@@ -519,30 +573,6 @@ def _resolve(source: _Source) -> FusedDomain:
     if stored is None:
         raise FusionError(f"node {folder}: changed on disk during the run")
     return stored[0]
-
-
-def _fuse_job(
-    folder: Path,
-    node: TreeNode,
-    left: _Source,
-    right: _Source,
-    judge: Judge,
-    embedder: FrozenEmbedder,
-    config: TreeConfig,
-    tests: TestSet | None,
-    plans: dict[str, dict[PlanKey, Plan]],
-    checked_with: dict[str, Any],
-) -> _JobOut:
-    """One node in a worker process, saved there: its record (and its text), plans and texts.
-
-    Children on disk are read here, and the fused domain stays here: the main process keeps
-    only what the next level's jobs need, however large the level.
-    """
-    fd, record, found = _fuse_checked(
-        node, _resolve(left), _resolve(right), judge, embedder, config, tests, plans, checked_with
-    )
-    record = _save_node(folder, fd, record, found)
-    return record, found, _texts(fd), record_text(record)
 
 
 def _brief(report: NodeReport) -> dict[str, Any]:
@@ -581,9 +611,20 @@ def leaf_tests(
 
 
 @dataclass
+class Frontier:
+    """A finished node its parent will read: its domain (in memory or on disk), its content
+    hash, a hash of the test problems below it, and the plans found for those."""
+
+    source: _Source
+    content: str
+    tests_key: str
+    plans: dict[PlanKey, Plan]
+
+
+@dataclass
 class _TreeRun:
-    """The state of one run while it climbs the tree: the frontier's domains, content hashes,
-    test keys and plans (children are dropped once their parent is done), and what was reused."""
+    """The state of one process while it climbs (part of) the tree: the frontier's finished
+    nodes, each dropped once its parent is done."""
 
     nodes_dir: Path
     judge: Judge
@@ -592,90 +633,29 @@ class _TreeRun:
     tests: TestSet | None
     spool: _RecordSpool
     on_node: Callable[[TreeNode, str], None] | None
-    workers: int
-    fused: dict[str, FusedDomain] = field(default_factory=dict)  # frontier nodes in memory
-    # frontier nodes left on disk (from a worker or a folder): folder and texts to embed
-    on_disk: dict[str, tuple[Path, frozenset[str]]] = field(default_factory=dict)
-    content: dict[str, str] = field(default_factory=dict)
-    tests_key: dict[str, str] = field(default_factory=dict)  # hash of the tests below a node
-    plans: dict[str, dict[PlanKey, Plan]] = field(default_factory=dict)
-    by_level: list[dict[str, int]] = field(default_factory=list)
-    wanted: set[str] = field(default_factory=set)
+    frontier: dict[str, Frontier] = field(default_factory=dict)
 
     def add_leaf(self, node: TreeNode, atomic: AtomicDomain, plans: dict[PlanKey, Plan]) -> None:
         """A leaf: its domain, its content (its id already hashes its files), its tests."""
-        self.fused[node.id] = leaf_of(atomic)
-        self.plans[node.id] = plans
-        self.content[node.id] = node.id
         own = (self.tests or {}).get(atomic.id)
         names = [name for name, _ in own.problems] if own is not None else []
-        self.tests_key[node.id] = _hash("tests", atomic.digest, *names)
-
-    def source(self, ident: str) -> _Source:
-        """A frontier node: its domain in memory, or where it is on disk."""
-        return self.fused[ident] if ident in self.fused else (self.on_disk[ident][0], ident)
+        tests_key = _hash("tests", atomic.digest, *names)
+        self.frontier[node.id] = Frontier(leaf_of(atomic), node.id, tests_key, plans)
 
     def domain(self, ident: str) -> FusedDomain:
         """A frontier node's domain (read from disk when it is not in memory)."""
-        return _resolve(self.source(ident))
+        return _resolve(self.frontier[ident].source)
 
-    def texts(self, ident: str) -> frozenset[str]:
-        """A frontier node's predicate and operator texts."""
-        return _texts(self.fused[ident]) if ident in self.fused else self.on_disk[ident][1]
-
-    def checked_with(self, node: TreeNode) -> dict[str, Any]:
-        """The check settings this run checks `node` with."""
-        return check_settings(self.tests, self.config.planner, self.tests_key[node.id])
-
-    def level(self, level: list[TreeNode], depth: int, pool: ProcessPoolExecutor | None) -> None:
-        """Fuse (or resume) the nodes of one level; nodes carried up from below stay as they are."""
-        todo = [n for n in level if n.level == depth]
+    def climb(self, levels: list[list[TreeNode]]) -> None:
+        """Fuse (or resume) these inner nodes, level by level, each level in index order."""
         merge = json.dumps(self.config.merge_settings(), sort_keys=True)
-        for node in todo:
-            assert node.children is not None
-            node.left, node.right = (c.id for c in node.children)
-            node.id = node_id(self.content[node.left], self.content[node.right], merge)
-            self.tests_key[node.id] = _hash(
-                "tests", self.tests_key[node.left], self.tests_key[node.right]
-            )
-        self.by_level.append({"level": depth, **dict.fromkeys(NODE_STATUSES, 0)})
-        jobs: dict[str, Future[_JobOut]] = {}
-        window = JOBS_PER_WORKER * self.workers
-        for k, node in enumerate(todo):
-            if pool is not None and k % window == 0:
-                # a window of jobs at a time: finished results wait in memory
-                jobs = self._submit(pool, todo[k : k + window])
-            self.node(node, jobs.get(node.id))
+        for level in levels:
+            for node in level:
+                self.node(node, merge)
 
-    def _submit(
-        self, pool: ProcessPoolExecutor, window: list[TreeNode]
-    ) -> dict[str, Future[_JobOut]]:
-        """Start these nodes of a level that are not on disk yet in the pool."""
-        jobs: dict[str, Future[_JobOut]] = {}
-        if len(window) < 2:
-            return jobs
-        for node in window:
-            assert node.left is not None and node.right is not None
-            folder = self.nodes_dir / node.folder_name
-            if (folder / NODE_FILE).is_file():
-                continue  # probably finished: loaded (or recomputed) in order by the caller
-            known = {k: self.plans[k] for k in (node.left, node.right) if k in self.plans}
-            jobs[node.id] = pool.submit(
-                _fuse_job,
-                folder,
-                replace(node, children=None),  # not the whole subtree
-                self.source(node.left),
-                self.source(node.right),
-                self.judge,
-                _frozen(self.embedder, self.texts(node.left), self.texts(node.right)),
-                self.config,
-                self.tests,
-                known,
-                self.checked_with(node),
-            )
-        return jobs
-
-    def _resume(self, node: TreeNode, folder: Path) -> tuple[_Stored, str] | None:
+    def _resume(
+        self, node: TreeNode, folder: Path, wanted: dict[str, Any], known: dict[PlanKey, Plan]
+    ) -> tuple[_Stored, str] | None:
         stored = _load_node(folder, node.id)
         if stored is None:
             return None
@@ -685,63 +665,79 @@ class _TreeRun:
         def children() -> list[FusedDomain]:
             return [self.domain(left), self.domain(right)]
 
-        wanted = self.checked_with(node)
-        out = _recheck(stored, node, children, self.config, self.tests, self.plans, wanted)
+        out = _recheck(stored, node, children, self.config, self.tests, known, wanted)
         if out is not None and (out[0][1], out[0][2]) != (stored[1], stored[2]):
             _write_node_json(folder, *out[0])  # same domain, new checks or child ids
         return out
 
-    def node(self, node: TreeNode, job: Future[_JobOut] | None) -> None:
-        """One inner node: from a worker, from disk (as it is or rechecked), or fused here.
+    def node(self, node: TreeNode, merge: str) -> None:
+        """One inner node: from disk (as it is or rechecked), or fused here.
 
-        Only a node fused here stays in memory; the others are read again from their folder
-        if a parent is fused here, so a resumed or parallel run holds no level in memory.
+        Only a node fused here stays in memory; a node read from disk is read again from its
+        folder if its parent is fused, so a resumed run holds no level in memory.
         """
-        assert node.left is not None and node.right is not None
+        assert node.children is not None
+        node.left, node.right = (c.id for c in node.children)
+        lf, rf = self.frontier[node.left], self.frontier[node.right]
+        node.id = node_id(lf.content, rf.content, merge)
+        tests_key = _hash("tests", lf.tests_key, rf.tests_key)
+        wanted = check_settings(self.tests, self.config.planner, tests_key)
+        known = {**lf.plans, **rf.plans}
         folder = self.nodes_dir / node.folder_name
-        self.wanted.add(node.folder_name)
-        resumed = None if job is not None else self._resume(node, folder)
-        kept: FusedDomain | None = None
-        text: str | None = None  # the record's JSON, when a worker encoded it
+        resumed = self._resume(node, folder, wanted, known)
+        source: _Source = (folder, node.id)
         if resumed is not None:
-            (fd, record, found), status = resumed
-            texts = _texts(fd)
-        elif job is not None:
-            (record, found, texts, text), status = job.result(), COMPUTED  # saved there
+            (_, record, found), status = resumed
         else:
-            left, right = self.domain(node.left), self.domain(node.right)
-            kept, record, found = _fuse_checked(
-                node,
-                left,
-                right,
-                self.judge,
-                self.embedder,
-                self.config,
-                self.tests,
-                self.plans,
-                self.checked_with(node),
+            left, right = _resolve(lf.source), _resolve(rf.source)
+            fused, record, found = _fuse_checked(
+                node, left, right, self.judge, self.embedder, self.config, self.tests, known, wanted
             )
-            record, status = _save_node(folder, kept, record, found), COMPUTED
-        for child in (node.left, node.right):  # children are needed no more
-            self.fused.pop(child, None)
-            self.on_disk.pop(child, None)
-            self.plans.pop(child, None)
-            self.content.pop(child, None)
-            self.tests_key.pop(child, None)
-        if kept is not None:
-            self.fused[node.id] = kept
-        else:
-            self.on_disk[node.id] = (folder, texts)
-        self.plans[node.id] = found
-        self.content[node.id] = record["content"]
-        self.by_level[-1][status] += 1
-        self.spool.add(record, text)
+            record, status, source = _save_node(folder, fused, record, found), COMPUTED, fused
+        del self.frontier[node.left], self.frontier[node.right]  # needed no more
+        self.frontier[node.id] = Frontier(source, record["content"], tests_key, found)
+        self.spool.add(record)
         if self.on_node is not None:
             self.on_node(node, status)
 
 
+class _Tally:
+    """Nodes of this run by level and status; passes every node on to the caller."""
+
+    def __init__(self, depth: int, on_node: Callable[[TreeNode, str], None] | None) -> None:
+        self.by_level = [
+            {"level": d, **dict.fromkeys(NODE_STATUSES, 0)} for d in range(1, depth + 1)
+        ]
+        self.on_node = on_node
+
+    def add(self, node: TreeNode, status: str) -> None:
+        """Count one finished inner node."""
+        self.by_level[node.level - 1][status] += 1
+        if self.on_node is not None:
+            self.on_node(node, status)
+
+
+Leaf = AtomicDomain | Path  # an atomic domain read already, or its folder
+
+
+def leaf_name(leaf: Leaf) -> str:
+    """A leaf's atomic domain id (a folder's name is the id of the domain in it)."""
+    return leaf.id if isinstance(leaf, AtomicDomain) else leaf.name
+
+
+def read_leaf(leaf: Leaf) -> AtomicDomain:
+    """A leaf's atomic domain, read from its folder if need be."""
+    return leaf if isinstance(leaf, AtomicDomain) else load_atomic(leaf)
+
+
+def input_sizes(atomics: Iterable[AtomicDomain]) -> tuple[int, int]:
+    """Predicates and operators of these atomic domains, in total."""
+    sizes = [(len(a.domain.predicates), len(a.domain.operators)) for a in atomics]
+    return sum(p for p, _ in sizes), sum(o for _, o in sizes)
+
+
 def fuse_tree(
-    atomics: list[AtomicDomain],
+    atomics: Sequence[Leaf],
     out_dir: Path,
     judge: Judge,
     embedder: Embedder,
@@ -750,59 +746,67 @@ def fuse_tree(
     progress: ProgressCallback | None = None,
     workers: int = 1,
 ) -> TreeResult:
-    """Fuse atomic domains into one meta-domain in `out_dir`; resumes finished nodes.
+    """Fuse atomic domains (read already, or their folders) into one meta-domain in `out_dir`;
+    resumes finished nodes.
 
     A node on disk with this run's id (same children's content, same merge settings) is
     reused; checked under other check settings (smoke test, planner, test problems), its
     checks are re-run first, and it is recomputed if that would change it. With `workers` > 1
-    the nodes of a level, which are independent, are fused in that many worker processes; the
-    output is byte-identical to a run with one worker (every worker gets the main process's
-    embedding vectors, and results are taken in node order). `on_node(node, status)` is
-    called after every inner node, `status` one of NODE_STATUSES.
+    each worker process reads its own leaves and fuses whole subtrees (see
+    `unidomain.fusion.subtrees`); the output is byte-identical to a run with one worker.
+    `on_node(node, status)` is called after every inner node, `status` one of NODE_STATUSES.
     """
+    from unidomain.fusion import subtrees  # it builds on this module
+
     if not atomics:
         raise InputError("nothing to fuse: no atomic domain given")
     out_dir.mkdir(parents=True, exist_ok=True)
-    levels = plan_tree(atomics)
-    by_id = {a.id: a for a in atomics}
-    smoke = config.smoke_for(len(atomics))
+    leaves: list[Leaf] = sorted(atomics, key=leaf_name)
+    levels = plan_levels([TreeNode("", 0, i, atomic=leaf_name(x)) for i, x in enumerate(leaves)])
+    split = subtrees.split(levels, workers)
+    smoke = config.smoke_for(len(leaves))
+    read: list[AtomicDomain] = []
+    if smoke or split is None:  # this process needs every domain
+        read = [read_leaf(leaf) for leaf in leaves]
+        leaves = list(read)
+        for node, atomic in zip(levels[0], read):
+            node.id = leaf_id(atomic)
     tests: TestSet | None = None
     excluded: list[dict[str, Any]] = []
     leaf_plans: dict[str, dict[PlanKey, Plan]] = {}
     if smoke:
-        tests, excluded = leaf_tests(sorted(atomics, key=lambda a: a.id), leaf_plans, progress)
-    # One batch for every name the tree will meet: a model call per node is mostly overhead.
-    embedder.embed(
-        sorted(
-            {predicate_text(p) for a in atomics for p in a.domain.predicates.values()}
-            | {operator_text(o) for a in atomics for o in a.domain.operators.values()}
-        )
-    )
-    spool = _RecordSpool(out_dir / f".{TREE_FILE}.records")
-    run = _TreeRun(out_dir / NODES_DIR, judge, embedder, config, tests, spool, on_node, workers)
-    for node in levels[0]:
-        assert node.atomic is not None
-        run.add_leaf(node, by_id[node.atomic], leaf_plans.pop(node.atomic, {}))
-    pool = _pool(workers)
-    try:
-        for depth, level in enumerate(levels[1:], start=1):
-            run.level(level, depth, pool)
-    finally:
-        if pool is not None:
-            pool.shutdown()
+        tests, excluded = leaf_tests(read, leaf_plans, progress)
+    spool = _RecordSpool(_fresh_folder(out_dir / SPOOL_DIR), "main")
+    tally = _Tally(len(levels) - 1, on_node)
+    run = _TreeRun(out_dir / NODES_DIR, judge, embedder, config, tests, spool, tally.add)
+    if split is None:
+        # One batch for every name the tree will meet: a model call per node is mostly overhead.
+        embedder.embed(leaf_texts(read))
+        for node, atomic in zip(levels[0], read):
+            run.add_leaf(node, atomic, leaf_plans.pop(atomic.id, {}))
+        sizes = input_sizes(read)
+        above = [node for level in levels[1:] for node in level]
+    else:
+        sizes = subtrees.fuse_subtrees(run, levels, split, leaves, leaf_plans, progress)
+        above = split.top
+    run.climb(by_depth(above))
+    inner = [n for level in by_depth(n for level in levels for n in level) for n in level]
+    for node in inner:  # the nodes a worker fused got their ids from its reports
+        assert node.children is not None
+        node.left, node.right = (c.id for c in node.children)
     root = run.domain(levels[-1][0].id)
-    _remove_stale(run.nodes_dir, run.wanted)
+    _remove_stale(run.nodes_dir, {n.folder_name for n in inner})
     final = replace(root.domain, name=config.name)
     root = FusedDomain(final, root.meta, root.leaves, root.renames, root.used_sources)
     atomic_write_text(out_dir / "domain.pddl", write_domain(final))
     write_meta(out_dir / META_FILENAME, root.meta)
-    head = _tree_json(levels, spool, config, atomics, root, smoke, excluded)
+    head = _tree_json(levels, spool, config, sizes, root, smoke, excluded)
     spool.write_tree(out_dir / TREE_FILE, head)
     all_nodes = [n for level in levels for n in level]
     return TreeResult(
         root,
         list({n.id: n for n in all_nodes}.values()),
-        run.by_level,
+        tally.by_level,
         head["summary"],
         out_dir / TREE_FILE,
     )
@@ -816,31 +820,23 @@ def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
                 shutil.rmtree(stale)
 
 
-JOBS_PER_WORKER = 8  # jobs submitted per worker at a time
-
-
-def _pool(workers: int) -> ProcessPoolExecutor | None:
-    """Worker processes (spawned: no state inherited from threads of the main process)."""
-    if workers <= 1:
-        return None
-    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
-
-
 def _tree_json(
     levels: list[list[TreeNode]],
     spool: _RecordSpool,
     config: TreeConfig,
-    atomics: list[AtomicDomain],
+    sizes: tuple[int, int],
     root: FusedDomain,
     smoke: bool,
     excluded: list[dict[str, Any]],
 ) -> dict[str, Any]:
-    """tree.json without its "nodes" (the spool holds those)."""
-    c = spool.counts
+    """tree.json without its "nodes" (the spool holds those); `sizes`: the inputs'
+    predicates and operators."""
+    c = spool.part.counts
+    leaf_count = len(levels[0])
     summary = {
-        "atomic_domains": len(atomics),
-        "input_predicates": sum(len(a.domain.predicates) for a in atomics),
-        "input_operators": sum(len(a.domain.operators) for a in atomics),
+        "atomic_domains": leaf_count,
+        "input_predicates": sizes[0],
+        "input_operators": sizes[1],
         "predicates": len(root.domain.predicates),
         "operators": len(root.domain.operators),
         "predicate_questions": c["predicate_questions"],
@@ -848,7 +844,7 @@ def _tree_json(
         "operator_questions": c["operator_questions"],
         "operator_merges": c["operator_merges"],
         "certain_decisions": c["certain_decisions"],
-        "decisions_by_judge": dict(sorted(spool.by_judge.items())),
+        "decisions_by_judge": dict(sorted(spool.part.by_judge.items())),
         "rejected_unions": c["rejected_unions"],
         "fallback_nodes": c["fallback_nodes"],
         "smoke_test": smoke,
@@ -857,7 +853,7 @@ def _tree_json(
     leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
     return {
         "config": {
-            **config.fingerprint(len(atomics)),
+            **config.fingerprint(leaf_count),
             "smoke_test": smoke,
             "planner": config.planner,
             "name": config.name,
