@@ -209,6 +209,7 @@ class _RecordSpool:
         self.folder = folder
         self.tag = tag
         self._file: Any = None
+        self._current: SpoolSegment | None = None  # the segment being written
         self.part = SpoolPart([], dict.fromkeys(_COUNTED, 0), {})
 
     def add(self, record: dict[str, Any], text: str | None = None) -> None:
@@ -216,12 +217,12 @@ class _RecordSpool:
         record as `record_text` encodes it, when that was done already."""
         text = record_text(record) if text is None else text
         level, index = record["level"], record["index"]
-        seg = self.part.segments[-1] if self.part.segments else None
+        seg = self._current
         if seg is None or seg.level != level or seg.first + seg.count != index:
             self.close()
             seg = SpoolSegment(level, index, self.folder / f"{self.tag}-{level:02d}-{index:05d}")
             self.part.segments.append(seg)
-            self._file = seg.path.open("w", encoding="utf-8")
+            self._file, self._current = seg.path.open("w", encoding="utf-8"), seg
         self._file.write((",\n" if seg.count else "") + "    " + text.replace("\n", "\n    "))
         seg.count += 1
         self._count(record)
@@ -243,7 +244,7 @@ class _RecordSpool:
         """Close the segment being written."""
         if self._file is not None:
             self._file.close()
-            self._file = None
+            self._file = self._current = None
 
     def absorb(self, other: SpoolPart) -> None:
         """Take over what another process spooled into the same folder."""
