@@ -9,9 +9,10 @@ subprocess (time and peak RSS); the naive run stops at a time cap and its total 
 extrapolated from the pairs it finished (marked as such).
 
 With --cli the generated domains are written to disk as atomic domain folders and
-`unidomain fuse` itself runs as a subprocess, once per worker count and then once more as a
-resumed rerun of the first output: wall time, the peak RSS of the largest process (the fuse
-process or one of its workers), the speed-up and whether every output file is byte-identical.
+`unidomain fuse` itself runs as a subprocess, once per worker count and then once more per
+worker count as a resumed rerun of that output: wall time, the peak RSS of the largest process
+(the fuse process or one of its workers), the load average around the run (other processes
+share the cores), the speed-up and whether every output file is byte-identical.
 
     python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120] [--cli]
 """
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import random
 import resource
 import subprocess
@@ -227,9 +229,11 @@ def run_cli(inputs: Path, out: Path, workers: int) -> dict[str, object]:
     """`unidomain fuse` on the folders in `inputs` as a subprocess; its summary and digest."""
     args = [sys.executable, "-m", "unidomain", "fuse", str(inputs), "-o", str(out)]
     args += ["--workers", str(workers), "--embedder", "hash", "--no-png", "--json", "-q"]
+    load_before = os.getloadavg()[0]
     t0 = time.perf_counter()
     p = subprocess.run(args, capture_output=True, text=True)
     elapsed = time.perf_counter() - t0
+    load_after = os.getloadavg()[0]
     if p.returncode != 0:
         raise SystemExit(f"unidomain fuse exited {p.returncode}: {p.stderr[-2000:]}")
     summary = json.loads(p.stdout)
@@ -242,6 +246,8 @@ def run_cli(inputs: Path, out: Path, workers: int) -> dict[str, object]:
         "nodes_computed": summary["nodes_computed"],
         "nodes_reused": summary["nodes_resumed"] - summary["nodes_rechecked"],
         "nodes_rechecked": summary["nodes_rechecked"],
+        # other processes share the cores: the 1-minute load average before and after
+        "load_1m": [round(load_before, 2), round(load_after, 2)],
     }
 
 
@@ -345,7 +351,7 @@ def _main_cli(sizes: list[int], workers: list[int]) -> int:
             write_inputs(n, folder / "in")
             print(f"n={n}: wrote inputs in {time.perf_counter() - t0:.1f} s", flush=True)
             results = {w: _cli_child(f"cli:{w}", n, folder) for w in workers}
-            resumed = _cli_child(f"cli-resume:{workers[0]}", n, folder)
+            resumed = {w: _cli_child(f"cli-resume:{w}", n, folder) for w in workers}
             base = results[workers[0]]
             for w in workers[1:]:
                 print(
@@ -354,12 +360,13 @@ def _main_cli(sizes: list[int], workers: list[int]) -> int:
                     "byte-identical output (every file): "
                     f"{results[w]['output_sha256'] == base['output_sha256']}"
                 )
-            print(
-                f"n={n}: resumed rerun: {resumed['nodes_reused']} nodes reused, "
-                f"{resumed['nodes_computed']} computed, {resumed['time_s']} s; output unchanged: "
-                f"{resumed['output_sha256'] == base['output_sha256']}",
-                flush=True,
-            )
+            for w, again in resumed.items():
+                print(
+                    f"n={n}: resumed rerun with {w} workers: {again['nodes_reused']} nodes "
+                    f"reused, {again['nodes_computed']} computed, {again['time_s']} s; output "
+                    f"unchanged: {again['output_sha256'] == base['output_sha256']}",
+                    flush=True,
+                )
     return 0
 
 
