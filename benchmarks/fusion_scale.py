@@ -256,8 +256,11 @@ def _child(kind: str, n: int, cap: float, folder: str | None = None) -> dict[str
         assert folder is not None
         w = int(kind.split(":")[1])
         out = run_cli(Path(folder) / "in", Path(folder) / f"out-{w}", w)
-        # the fuse process and, through it, its workers: the largest of them
-        out["peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024, 1)
+        # the fuse process and, through it, its workers: the largest of them, and their CPU
+        # time in total (equal for 1 and 2 workers when the work is split without overhead)
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        out["peak_rss_mb"] = round(usage.ru_maxrss / 1024, 1)
+        out["cpu_s"] = round(usage.ru_utime + usage.ru_stime, 1)
         return out
     if kind.startswith("ours"):
         out = run_ours(n, int(kind.split(":")[1]) if ":" in kind else 1)

@@ -246,6 +246,8 @@ class _Workers:
             msg: tuple[Any, ...] = w.conn.recv()
         except (EOFError, OSError):
             self._ended(w)
+        except Exception as exc:  # e.g. an exception class that cannot be rebuilt here
+            raise WorkerError(f"{w.name(self.ranges)} sent what cannot be read: {exc}") from exc
         if msg[0] == "error":
             self._raise(w, msg[1], msg[2])
         return msg
