@@ -523,6 +523,17 @@ def _closer_name(
     return None
 
 
+def _certain_veto(q: PredicateQuestion, order: tuple[int, ...]) -> str | None:
+    """The refusals every merge that structure shows must pass (pairs and inside a node): the
+    structural judge's certain refusals, and an argument order the types refuse."""
+    veto = StructuralJudge().judge_predicates(q)
+    if veto.certain and not veto.merge:
+        return veto.reason
+    if order not in q.orders:
+        return f"argument order {list(order)} does not fit the types"
+    return None
+
+
 @dataclass(frozen=True)
 class _StructureVeto:
     """Why a predicate pair that equivalent operators show is refused (None: not refused):
@@ -536,11 +547,9 @@ class _StructureVeto:
     def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
         """The refusal of merging right `r` into left `lname` with `order`, or None."""
         q = self.question(lname, r)
-        veto = StructuralJudge().judge_predicates(q)
-        if veto.certain and not veto.merge:
-            return veto.reason
-        if order not in q.orders:
-            return f"argument order {list(order)} does not fit the types"
+        refused = _certain_veto(q, order)
+        if refused is not None:
+            return refused
         if relation(q.left_key, q.right_key) is Relation.DISJOINT:
             return _closer_name(self.pair, lname, r, q.similarity, self.question, self.unmerged)
         return None
@@ -1198,11 +1207,9 @@ def _self_veto(
 ) -> str | None:
     """Why a merge inside a node is refused: the structural judge's certain refusals, an
     argument order the types refuse, or (names sharing nothing) a clearly closer name."""
-    veto = StructuralJudge().judge_predicates(q)
-    if veto.certain and not veto.merge:
-        return veto.reason
-    if order not in q.orders:
-        return f"argument order {list(order)} does not fit the types"
+    refused = _certain_veto(q, order)
+    if refused is not None:
+        return refused
     if similar is not None and relation(q.left_key, q.right_key) is Relation.DISJOINT:
         return _closer_inside(fd, q.left.name, q.right.name, ts, similar)
     return None
