@@ -21,6 +21,7 @@ from unidomain.fusion.judges import (
     _pick_name,
     type_orders,
 )
+from unidomain.fusion.lineups import Observation, line_up
 from unidomain.fusion.normalize import NameKey, Relation, name_key, raw_tokens, relation
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
@@ -936,24 +937,32 @@ def _pair_key(a: str, b: str) -> _PairKey:
 _Evidence = dict[_PairKey, dict[tuple[int, ...], list[tuple[str, str]]]]
 
 
-def _self_evidence(fd: FusedDomain) -> _Evidence:
+def _self_evidence(fd: FusedDomain, same: dict[str, list[Observation]] | None = None) -> _Evidence:
     """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
     by the argument order reading y as x, each with the operator pairs showing it (the one
-    using x first). Names that one demonstration uses side by side are never shown."""
+    using x first). Names that one demonstration uses side by side are never shown. `same`
+    collects, per merged predicate, how such operator pairs line up its arguments."""
     dom, meta = fd.domain, fd.meta
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
+    vocab = _vocab(dom)
+    static = _static(dom.operators.values())
     names = sorted(dom.operators)
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if oleaves[a] & oleaves[b] or antonym_names(a, b):
+            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab):
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
                 continue
             for r, q, order in Equivalence(a, b, tuple(maps)).certain:
+                # turning a static relation around mirrors an action (up / down a ladder
+                # of levels): only operators whose names agree show its line-up
+                shows_line_up = r not in static or _related_names(a, b, vocab)
+                if r == q and same is not None and len(order) > 1 and shows_line_up:
+                    same.setdefault(r, []).append(Observation(a, b, order))
                 if r == q or pleaves[r] & pleaves[q]:
                     continue
                 if q < r:
@@ -961,6 +970,12 @@ def _self_evidence(fd: FusedDomain) -> _Evidence:
                 else:
                     out.setdefault((r, q), {}).setdefault(_inverse(order), []).append((b, a))
     return out
+
+
+def _related_names(a: str, b: str, vocab: frozenset[str]) -> bool:
+    """Whether two operator names say the same once normalized (a name that only refines the
+    other is not enough: `put_down` normalizes to the bare verb)."""
+    return relation(name_key(a, vocab), name_key(b, vocab)) is Relation.EQUAL
 
 
 def _shown(pairs: list[tuple[str, str]]) -> str:
@@ -1091,14 +1106,31 @@ def _apply_reorder(fd: FusedDomain, fix: _Reorder) -> FusedDomain:
     return replace(fd, domain=replace(fd.domain, operators=ops), renames=renames)
 
 
-def _fix_orders(fd: FusedDomain, evidence: _Evidence, report: NodeReport) -> FusedDomain:
+# (predicate, demonstration) pairs already lined up again inside the node: never twice, so
+# that two fixes reading contradicting evidence cannot undo each other round after round
+_Settled = set[tuple[str, str]]
+
+
+def _settle(settled: _Settled, predicate: str, leaves: frozenset[str]) -> bool:
+    """Whether none of these demonstrations' line-ups of the predicate was fixed yet (and
+    mark them fixed)."""
+    keys = {(predicate, leaf) for leaf in leaves}
+    if keys & settled:
+        return False
+    settled |= keys
+    return True
+
+
+def _fix_orders(
+    fd: FusedDomain, evidence: _Evidence, report: NodeReport, settled: _Settled
+) -> FusedDomain:
     """Line up again, inside one node, the predicates whose argument order equivalent operators
     show differently for different demonstrations (each fix recorded as a decision)."""
     for key, shown in sorted(evidence.items()):
         if len(shown) != 2:
             continue
         fix = _order_fix(fd, key, shown)
-        if fix is None or not fix.operators:
+        if fix is None or not fix.operators or not _settle(settled, fix.predicate, fix.leaves):
             continue
         fd = _apply_reorder(fd, fix)
         reason = (
@@ -1115,6 +1147,45 @@ def _fix_orders(fd: FusedDomain, evidence: _Evidence, report: NodeReport) -> Fus
             "veto": None,
         }
         report.predicate_decisions.append(entry)
+    return fd
+
+
+def _fix_line_ups(
+    fd: FusedDomain, same: dict[str, list[Observation]], report: NodeReport, settled: _Settled
+) -> FusedDomain:
+    """Line up again, inside one node, a merged predicate whose argument order equivalent
+    operators from different demonstrations show differently (a name merge had to guess it)."""
+    for name, observed in sorted(same.items()):
+        decl = fd.domain.predicates[name]
+        mine = _leaves_of(fd.meta.predicates[name].sources)
+        users = {
+            oname: _leaves_of(fd.meta.operators[oname].sources) & mine
+            for oname, op in fd.domain.operators.items()
+            if any(x.predicate == name for x in (*op.precondition, *op.effect))
+        }
+        for fix in line_up(len(decl.params), users, observed) or []:
+            if any(decl.params[fix.order[i]].type != p.type for i, p in enumerate(decl.params)):
+                continue
+            if not _settle(settled, name, fix.leaves):
+                continue
+            shown = _shown([(o.left, o.right) for o in observed if o.order != fix.order][:3])
+            fd = _apply_reorder(fd, _Reorder(name, fix.leaves, fix.order, fix.operators, shown))
+            reason = (
+                f"inside the node, argument order {list(fix.order)} for demonstrations "
+                f"{', '.join(sorted(fix.leaves))}: equivalent operators line the arguments up so"
+            )
+            d = Decision(Verdict.MERGE, False, "structure", reason, name, fix.order)
+            entry = _decision_json(name, name, 0.0, d)
+            entry["evidence"] = {
+                "operators": list(fix.operators),
+                "within_node": True,
+                "reordered_leaves": sorted(fix.leaves),
+                "orders_shown": sorted(
+                    {f"{o.left} / {o.right}: {list(o.order)}" for o in observed}
+                ),
+                "veto": None,
+            }
+            report.predicate_decisions.append(entry)
     return fd
 
 
@@ -1144,11 +1215,12 @@ def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
     dom, meta = fd.domain, fd.meta
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     ops, ometa = dict(dom.operators), dict(meta.operators)
+    vocab = _vocab(dom)
     for a in sorted(dom.operators):
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
                 continue
-            if antonym_names(a, b):
+            if antonym_names(a, b, vocab):
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):
@@ -1222,9 +1294,12 @@ def self_merge(
     copies of one concept that came from the same side (their demonstrations shared no
     operator) are found only here, through equivalent operators. Vetoes as for pairs;
     `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
+    settled: _Settled = set()
     for _ in range(MAX_STRUCTURE_ROUNDS):
-        evidence = _self_evidence(fd)
-        fixed = _fix_orders(fd, evidence, report)
+        same: dict[str, list[Observation]] = {}
+        evidence = _self_evidence(fd, same)
+        fixed = _fix_line_ups(fd, same, report, settled)
+        fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
             fd, evidence = fixed, _self_evidence(fixed)
         props = _self_proposals(fd, evidence, similar)

@@ -1,0 +1,159 @@
+"""Argument line-ups of one merged predicate, solved from equivalent operators (lineups.py)."""
+
+from __future__ import annotations
+
+import itertools
+import random
+
+import pytest
+from fusion_testutil import atomic
+
+from unidomain.fusion import merge
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.lineups import Observation, identity, inverse, line_up, then
+from unidomain.fusion.merge import FusionConfig, NodeReport, TypeSystem, fuse_pair, self_merge
+from unidomain.fusion.tree import leaf_of
+
+
+def _rewrite(args: tuple[str, ...], order: tuple[int, ...]) -> tuple[str, ...]:
+    return tuple(args[order[k]] for k in range(len(order)))
+
+
+def test_then_composes_two_rewrites() -> None:
+    args = ("a", "b", "c")
+    for first, second in itertools.product(itertools.permutations(range(3)), repeat=2):
+        assert _rewrite(_rewrite(args, first), second) == _rewrite(args, then(first, second))
+        assert _rewrite(_rewrite(args, first), inverse(first)) == args
+
+
+def test_the_smaller_group_is_lined_up_again() -> None:
+    ops = {"stack": frozenset({"a", "b"}), "unstack_a": frozenset({"a"}), "unstack_c": {"c"}}
+    fixes = line_up(
+        2,
+        {k: frozenset(v) for k, v in ops.items()},
+        [Observation("unstack_a", "unstack_c", (1, 0))],
+    )
+    assert fixes is not None and len(fixes) == 1
+    assert fixes[0].leaves == {"c"} and fixes[0].operators == ("unstack_c",)
+    assert fixes[0].order == (1, 0)
+
+
+def test_contradicting_or_uninformative_observations_fix_nothing() -> None:
+    ops = {"x": frozenset({"a"}), "y": frozenset({"b"}), "z": frozenset({"c"})}
+    contradicting = [
+        Observation("x", "y", (1, 0)),
+        Observation("y", "z", (1, 0)),
+        Observation("x", "z", (1, 0)),
+    ]
+    assert line_up(2, ops, contradicting) is None
+    assert line_up(2, ops, [Observation("x", "y", (0, 1))]) is None
+    # an operator the predicate's demonstrations do not use is no evidence
+    assert line_up(2, ops, [Observation("x", "w", (1, 0))]) is None
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_random_line_ups_are_all_brought_to_one(seed: int) -> None:
+    """Each demonstration writes a ternary predicate in its own order; observations between
+    random operator pairs follow from those orders. After the rewrites every operator of a
+    connected group writes the predicate the same way."""
+    rng = random.Random(seed)
+    truth = ("x", "y", "z")
+    perms = list(itertools.permutations(range(3)))
+    leaves = [f"d{i}" for i in range(6)]
+    written = {leaf: rng.choice(perms) for leaf in leaves}  # leaf writes truth as so
+    ops = {f"op{i}": frozenset({leaf}) for i, leaf in enumerate(leaves)}
+    args = {f"op{i}": _rewrite(truth, written[leaf]) for i, leaf in enumerate(leaves)}
+    obs = []
+    for a, b in itertools.combinations(sorted(ops), 2):
+        if rng.random() < 0.5:
+            continue
+        # the order that rewrites b's atom into a's
+        order = next(p for p in perms if _rewrite(args[b], p) == args[a])
+        obs.append(Observation(a, b, order))
+    fixes = line_up(3, ops, obs) or []
+    after = dict(args)
+    for fix in fixes:
+        for op in fix.operators:
+            after[op] = _rewrite(after[op], fix.order)
+    for o in obs:
+        assert after[o.left] == after[o.right]
+    if not any(o.order != identity(3) for o in obs):
+        assert fixes == []
+
+
+_STACKER = """(define (domain a) (:requirements :strips)
+  (:predicates (on ?x ?y) (holding ?x) (clear ?x) (handempty))
+  (:action stack :parameters (?x ?y)
+    :precondition (and (holding ?x) (clear ?y))
+    :effect (and (on ?x ?y) (clear ?x) (handempty) (not (holding ?x)) (not (clear ?y))))
+  (:action unstack :parameters (?x ?y)
+    :precondition (and (on ?x ?y) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (on ?x ?y)) (not (clear ?x))
+      (not (handempty)))))"""
+_STACK_ONLY = _STACKER.replace("(domain a)", "(domain b)").split("  (:action unstack")[0] + ")"
+# the same unstack, written with `on` the other way round
+_UNSTACK_SWAPPED = """(define (domain c) (:requirements :strips)
+  (:predicates (on ?y ?x) (holding ?x) (clear ?x) (handempty))
+  (:action unstack :parameters (?x ?y)
+    :precondition (and (on ?y ?x) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (on ?y ?x)) (not (clear ?x))
+      (not (handempty)))))"""
+
+
+def test_self_merge_lines_up_one_predicate_a_name_merge_guessed() -> None:
+    """b and c share no operator, so `on` merges by name as written (wrong for c). Inside the
+    node with a, unstack of a and of c coincide only with `on` turned around: c's atoms are
+    lined up again, and the two unstack operators become one."""
+    emb, cfg, judge = make_embedder("hash"), FusionConfig(), StructuralJudge()
+    b, c = leaf_of(atomic("b", _STACK_ONLY)), leaf_of(atomic("c", _UNSTACK_SWAPPED))
+    right, _ = fuse_pair(b, c, judge, emb, cfg, "r")
+    assert right.renames["b"]["on"] == right.renames["c"]["on"]  # the guess
+    node, _ = fuse_pair(leaf_of(atomic("a", _STACKER)), right, judge, emb, cfg, "n")
+    report = NodeReport()
+    merged = self_merge(node, TypeSystem(node.domain.types), report)
+    assert sorted(merged.domain.operators) == ["stack", "unstack"]
+    on_a = merged.renames["a"]["on"]
+    assert merged.renames["b"]["on"] == on_a
+    assert merged.renames["c"]["on"].order == tuple(reversed(on_a.order))
+    fixes = [d for d in report.predicate_decisions if d["evidence"].get("reordered_leaves")]
+    assert len(fixes) == 1 and fixes[0]["evidence"]["reordered_leaves"] in (["b"], ["c"])
+
+
+@pytest.mark.parametrize(("other", "shown"), [("lower", False), ("raise", True)])
+def test_a_static_relation_turned_around_needs_agreeing_names(other: str, shown: bool) -> None:
+    """Going up a ladder of levels and going down it differ only in which way `next` is read:
+    operators whose names differ show no line-up of a static relation; the same name does."""
+    up = """(define (domain u) (:requirements :strips)
+  (:predicates (level ?l) (next ?a ?b))
+  (:action raise :parameters (?l ?m)
+    :precondition (and (level ?l) (next ?l ?m)) :effect (and (level ?m) (not (level ?l)))))"""
+    down = up.replace("(domain u)", "(domain d)").replace("raise", other)
+    down = down.replace("(next ?l ?m)", "(next ?m ?l)")
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(merge_operators=False)
+    node, _ = fuse_pair(leaf_of(atomic("u", up)), leaf_of(atomic("d", down)), judge, emb, cfg, "n")
+    assert len(node.domain.operators) == 2
+    same: dict[str, list[Observation]] = {}
+    merge._self_evidence(node, same)
+    assert ("next" in same) is shown
+
+
+@pytest.mark.parametrize(("name", "shown"), [("get_right", False), ("get_up", True)])
+def test_run_together_antonym_names_give_no_evidence_inside_a_node(name: str, shown: bool) -> None:
+    """`getleft` and `get_right` are antonyms once the node's own words split `getleft`:
+    their look-alike structure shows nothing about `at` / `glowing`."""
+    left = """(define (domain a) (:requirements :strips)
+  (:predicates (at ?p) (west ?p ?q))
+  (:action getleft :parameters (?p ?q)
+    :precondition (and (at ?p) (west ?q ?p)) :effect (and (at ?q) (not (at ?p)))))"""
+    right = """(define (domain b) (:requirements :strips)
+  (:predicates (glowing ?p) (west ?p ?q))
+  (:action NAME :parameters (?p ?q)
+    :precondition (and (glowing ?p) (west ?p ?q)) :effect (and (glowing ?q) (not (glowing ?p)))))"""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(merge_operators=False)
+    a, b = leaf_of(atomic("a", left)), leaf_of(atomic("b", right.replace("NAME", name)))
+    node, _ = fuse_pair(a, b, judge, emb, cfg, "n")
+    assert {"at", "glowing"} <= set(node.domain.predicates)
+    assert (("at", "glowing") in merge._self_evidence(node)) is shown
