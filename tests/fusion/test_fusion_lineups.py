@@ -157,3 +157,38 @@ def test_run_together_antonym_names_give_no_evidence_inside_a_node(name: str, sh
     node, _ = fuse_pair(a, b, judge, emb, cfg, "n")
     assert {"at", "glowing"} <= set(node.domain.predicates)
     assert (("at", "glowing") in merge._self_evidence(node)) is shown
+
+
+@pytest.mark.parametrize(("right_name", "refused"), [("clean", False), ("shiny", True)])
+def test_role_conflicts_do_not_refuse_equal_names_that_operators_show(
+    right_name: str, refused: bool
+) -> None:
+    """Roles come from operator verbs: `scrub` adds `clean` on one side and deletes it on the
+    other (a domain using the verb loosely). Name judging refuses on that; a pair equivalent
+    operators show is refused only when the names differ too."""
+    from unidomain.fusion.judges import PredicateQuestion, type_orders
+    from unidomain.fusion.normalize import name_key
+    from unidomain.fusion.roles import PredicateRoles
+
+    left = """(define (domain l) (:requirements :strips) (:predicates (clean ?c))
+  (:action scrub :parameters (?c) :precondition (and) :effect (clean ?c)))"""
+    right = """(define (domain r) (:requirements :strips) (:predicates (NAME ?c))
+  (:action scrub :parameters (?c) :precondition (NAME ?c) :effect (not (NAME ?c))))"""
+    ld = atomic("l", left).domain
+    rd = atomic("r", right.replace("NAME", right_name)).domain
+    lp, rp = ld.predicates["clean"], rd.predicates[right_name]
+    q = PredicateQuestion(
+        lp,
+        rp,
+        name_key("clean"),
+        name_key(right_name),
+        PredicateRoles(frozenset({("scrub", "add")}), used=True),
+        PredicateRoles(frozenset({("scrub", "del"), ("scrub", "pre")}), used=True),
+        frozenset(),
+        frozenset(),
+        type_orders(lp, rp, TypeSystem({}).compatible),
+        0.5,
+    )
+    assert "opposite roles" in (StructuralJudge.refusal(q) or "")
+    shown = StructuralJudge.refusal(q, shown_by_operators=True)
+    assert (shown is not None) is refused

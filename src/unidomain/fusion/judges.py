@@ -150,7 +150,7 @@ class StructuralJudge:
         """Merge two predicates or keep them apart."""
         rel = relation(q.left_key, q.right_key)
         agree, conflicts = role_agreement(q.left_roles, q.right_roles)
-        refusal = self._refusal(q, rel, agree, conflicts)
+        refusal = self.refusal(q)
         if refusal is not None:
             return Decision(Verdict.SEPARATE, True, self.name, refusal)
         identity = tuple(range(q.left.arity))
@@ -173,9 +173,16 @@ class StructuralJudge:
         return Decision(verdict, certain, self.name, why + note, name, order)
 
     @staticmethod
-    def _refusal(q: PredicateQuestion, rel: Relation, agree: int, conflicts: int) -> str | None:
-        """Why two predicates certainly differ, or None when the evidence must be weighed."""
+    def refusal(q: PredicateQuestion, shown_by_operators: bool = False) -> str | None:
+        """Why two predicates certainly differ, or None when the evidence must be weighed.
+
+        `shown_by_operators`: equivalent operators show the pair. Roles come from the verbs of
+        operator names, which domains use loosely; against equal names and operators that
+        coincide, opposite roles do not refuse.
+        """
         left, right = q.left, q.right
+        rel = relation(q.left_key, q.right_key)
+        agree, conflicts = role_agreement(q.left_roles, q.right_roles)
         if left.arity != right.arity:
             return f"arity {left.arity} vs {right.arity}"
         if not q.orders:
@@ -186,7 +193,7 @@ class StructuralJudge:
             return f"antonyms ({q.left_key} vs {q.right_key})"
         if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
             return "an operator adds one and deletes the other: opposites"
-        if conflicts and not agree:
+        if conflicts and not agree and not (shown_by_operators and rel is Relation.EQUAL):
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         identity = tuple(range(left.arity))
         if rel is Relation.CONVERSE and all(o == identity for o in q.orders):

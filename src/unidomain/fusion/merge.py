@@ -527,9 +527,9 @@ def _closer_name(
 def _certain_veto(q: PredicateQuestion, order: tuple[int, ...]) -> str | None:
     """The refusals every merge that structure shows must pass (pairs and inside a node): the
     structural judge's certain refusals, and an argument order the types refuse."""
-    veto = StructuralJudge().judge_predicates(q)
-    if veto.certain and not veto.merge:
-        return veto.reason
+    refused = StructuralJudge.refusal(q, shown_by_operators=True)
+    if refused is not None:
+        return refused
     if order not in q.orders:
         return f"argument order {list(order)} does not fit the types"
     return None
