@@ -58,6 +58,12 @@ def fuse(
         help="Merge operators that coincide up to renaming, and the predicates they show "
         "to be one, to a fixpoint (off by default: it changes the shipped meta-domain).",
     ),
+    thesaurus: bool = typer.Option(
+        _FUSION.thesaurus,
+        "--thesaurus/--no-thesaurus",
+        help="With --structural-operators: WordNet relates predicate names (lorry ~ truck) "
+        "and keeps kinds apart that only their words separate (truck / airplane).",
+    ),
     smoke_test: bool | None = typer.Option(
         None,
         "--smoke-test/--no-smoke-test",
@@ -90,7 +96,9 @@ def fuse(
         judge=judge,
         annotate=annotate,
         embedder=embedder,
-        fusion=FusionConfig(tau_p, tau_o, structural_operators=structural_operators),
+        fusion=FusionConfig(
+            tau_p, tau_o, structural_operators=structural_operators, thesaurus=thesaurus
+        ),
         smoke_test=smoke_test,
         name=name,
         task=task,

@@ -20,7 +20,13 @@ from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from unidomain.fusion.normalize import NameKey, Relation, relation
 from unidomain.fusion.operators import Alignment
-from unidomain.fusion.roles import PredicateRoles, position_similarity, role_agreement
+from unidomain.fusion.roles import (
+    PRE,
+    PRE_NOT,
+    PredicateRoles,
+    position_similarity,
+    role_agreement,
+)
 from unidomain.fusion.skills import verb_class
 from unidomain.llm.errors import StructuredOutputError
 from unidomain.pddl.model import Operator, Predicate
@@ -85,6 +91,8 @@ class PredicateQuestion:
     similarity: float
     left_weight: int = 1
     right_weight: int = 1
+    link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
+    apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
 
 
 @dataclass(frozen=True)
@@ -129,6 +137,11 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
         for p in perms
         if all(compatible(left.params[i].type, right.params[p[i]].type) for i in range(n))
     )
+
+
+def _static(roles: PredicateRoles) -> bool:
+    """Whether no operator changes the predicate (only required, or unused)."""
+    return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
 
 
 def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
@@ -195,6 +208,10 @@ class StructuralJudge:
             return "an operator adds one and deletes the other: opposites"
         if conflicts and not agree and not (shown_by_operators and rel is Relation.EQUAL):
             return f"opposite roles under the same skills ({conflicts} conflicts)"
+        if q.apart and left.arity == 1 and _static(q.left_roles) and _static(q.right_roles):
+            # kinds (`(truck ?t)`, `(airplane ?a)`) play the same roles by design: only the
+            # words tell them apart
+            return f"kinds the thesaurus tells apart ({q.apart})"
         identity = tuple(range(left.arity))
         if rel is Relation.CONVERSE and all(o == identity for o in q.orders):
             return (
@@ -233,6 +250,8 @@ class StructuralJudge:
                 else "one name negates the other's antonym"
             )
             return Verdict.MERGE, False, f"{how} {keys}, roles agree ({agree})"
+        if q.link and conflicts == 0 and agree and rel in (Relation.OVERLAP, Relation.DISJOINT):
+            return Verdict.MERGE, False, f"the thesaurus relates the names ({q.link})"
         if self._same_roles(q, order, conflicts):
             why = f"unrelated names {keys} but the same roles under the same skills ({agree})"
             return Verdict.MERGE, False, why

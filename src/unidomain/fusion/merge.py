@@ -41,6 +41,7 @@ from unidomain.fusion.structure import (
     equivalences,
     is_plain,
 )
+from unidomain.fusion.thesaurus import load_thesaurus, name_link, names_apart
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -55,6 +56,14 @@ class FusionConfig:
     # Operators by structure (issue 12): equivalent operators merge whatever their names and
     # make their predicates one, to a fixpoint. Off by default: on, it changes data/meta.
     structural_operators: bool = False
+    # With structural_operators: WordNet (fusion/thesaurus.py) relates names (lorry ~ truck)
+    # and tells kinds apart (truck / airplane).
+    thesaurus: bool = True
+
+    @property
+    def uses_thesaurus(self) -> bool:
+        """Whether fusion asks the thesaurus (only structural mode does)."""
+        return self.structural_operators and self.thesaurus
 
     def to_json(self) -> dict[str, Any]:
         """JSON form (part of every node id; a setting at its default is left out, so the
@@ -67,6 +76,7 @@ class FusionConfig:
         }
         if self.structural_operators:
             out["structural_operators"] = True
+            out["thesaurus"] = load_thesaurus().version if self.thesaurus else None
         return out
 
 
@@ -311,6 +321,7 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             sim,
             pair.left.weight("p", left),
             pair.right.weight("p", right),
+            *_words(pair.config, left, right, pair.vocab),
         )
 
     decided: dict[tuple[str, str], Decision] = {}
@@ -358,6 +369,19 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     return _named(matches, lnames, rnames)
 
 
+def _words(
+    config: FusionConfig, a: str, b: str, vocab: frozenset[str]
+) -> tuple[str | None, str | None]:
+    """(link, apart): what the thesaurus says about two names, when fusion asks it."""
+    if not config.uses_thesaurus or relation(name_key(a, vocab), name_key(b, vocab)) not in (
+        Relation.OVERLAP,
+        Relation.DISJOINT,
+    ):
+        return None, None
+    th = load_thesaurus()
+    return name_link(th, a, b, vocab), names_apart(th, a, b, vocab)
+
+
 def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
     """What a predicate decision could see: arity, types, names, roles (for tree.json)."""
     agree, conflicts = role_agreement(q.left_roles, q.right_roles)
@@ -368,6 +392,8 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
         "roles_agree": agree,
         "roles_conflict": conflicts,
         "opposites": q.right_key in q.left_opposites or q.left_key in q.right_opposites,
+        **({"thesaurus_link": q.link} if q.link else {}),
+        **({"thesaurus_apart": q.apart} if q.apart else {}),
     }
 
 
@@ -891,7 +917,7 @@ def fuse_pair(
         left.used_sources | right.used_sources,
     )
     if config.structural_operators and config.merge_predicates and config.merge_operators:
-        fused = self_merge(fused, ts, report, _fused_similarity(pair, preds))
+        fused = self_merge(fused, ts, report, _fused_similarity(pair, preds), config)
     return fused, report
 
 
@@ -1288,7 +1314,11 @@ def _self_veto(
 
 
 def self_merge(
-    fd: FusedDomain, ts: TypeSystem, report: NodeReport, similar: Similar | None = None
+    fd: FusedDomain,
+    ts: TypeSystem,
+    report: NodeReport,
+    similar: Similar | None = None,
+    config: FusionConfig | None = None,
 ) -> FusedDomain:
     """Merges inside one fused domain, to a fixpoint: a pair fuses what its sides show, but two
     copies of one concept that came from the same side (their demonstrations shared no
@@ -1321,6 +1351,9 @@ def self_merge(
                 frozenset(name_key(o) for o in roles[r].opposites),
                 type_orders(lp, rp, ts.compatible),
                 0.0,
+                1,
+                1,
+                *(_words(config, p, r, _vocab(fd.domain)) if config else (None, None)),
             )
             veto = _self_veto(fd, q, order, ts, similar)
             vetoed = veto is not None

@@ -393,25 +393,39 @@ def tokens(name: str, vocab: Iterable[str] = ()) -> list[str]:
 
 def name_key(name: str, vocab: Iterable[str] = ()) -> NameKey:
     """The normalized key of a name: concepts after phrases, stems and synonyms, plus negation."""
+    words, negated = _concept_words(name, tuple(vocab))
+    return NameKey(frozenset(words), negated)
+
+
+def concept_words(name: str, vocab: Iterable[str] = ()) -> dict[str, frozenset[str]]:
+    """Each concept of a name's key with the words of the name that gave it (`loaded_van`:
+    full <- loaded, van <- van), for looking the words up elsewhere."""
+    return _concept_words(name, tuple(vocab))[0]
+
+
+def _concept_words(name: str, vocab: tuple[str, ...]) -> tuple[dict[str, frozenset[str]], bool]:
     toks = _apply_phrases(tokens(name, vocab))
     negated = False
-    concepts: set[str] = set()
+    words: dict[str, set[str]] = {}
     for tok in toks:
         if tok in NEGATIONS:
             negated = not negated
             continue
+        surface = tok
         if tok.startswith("un") and len(tok) > 4 and tok not in SYNONYMS:
             rest = stem(tok[2:])
             if rest in SYNONYMS or rest in _BASE_WORDS:
                 negated = not negated
-                tok = rest
+                tok = surface = rest
         word = stem(tok)
         if word in STOPWORDS or word in WEAK:
             continue
-        concepts.add(SYNONYMS.get(word, word))
-    if not concepts:  # a name of only weak words (`robot`) keeps them
-        concepts = {SYNONYMS.get(stem(t), stem(t)) for t in toks if t not in NEGATIONS}
-    return NameKey(frozenset(concepts), negated)
+        words.setdefault(SYNONYMS.get(word, word), set()).add(surface)
+    if not words:  # a name of only weak words (`robot`) keeps them
+        for t in toks:
+            if t not in NEGATIONS:
+                words.setdefault(SYNONYMS.get(stem(t), stem(t)), set()).add(t)
+    return {c: frozenset(w) for c, w in words.items()}, negated
 
 
 def relation(a: NameKey, b: NameKey) -> Relation:

@@ -1,0 +1,169 @@
+"""The WordNet thesaurus (fusion/thesaurus.py) and what fusion does with it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fusion_testutil import atomic
+
+from unidomain.errors import InputError
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import PredicateQuestion, StructuralJudge, type_orders
+from unidomain.fusion.merge import FusionConfig, TypeSystem, fuse_pair
+from unidomain.fusion.normalize import name_key
+from unidomain.fusion.roles import PredicateRoles
+from unidomain.fusion.thesaurus import (
+    load_thesaurus,
+    name_link,
+    names_apart,
+    read_thesaurus,
+)
+from unidomain.fusion.tree import leaf_of
+
+# name -> (words, [(pointer symbol, target name)]): a tiny noun WordNet
+_NOUNS = {
+    "vehicle": (["vehicle"], []),
+    "motor": (["motor_vehicle"], [("@", "vehicle")]),
+    "truck": (["truck", "motortruck"], [("@", "motor")]),
+    "lorry": (["lorry", "camion"], [("@", "truck")]),
+    "craft": (["craft"], []),
+    "aircraft": (["aircraft"], [("@", "craft")]),
+    "airplane": (["airplane", "aeroplane", "plane"], [("@", "aircraft")]),
+}
+
+
+def _write_wordnet(folder: Path, newline: str) -> None:
+    """WordNet database files for _NOUNS; offsets count bytes with "\\n" line ends, so a
+    copy written with "\\r\\n" has offsets that no longer are byte positions."""
+    folder.mkdir(parents=True)
+    header = "  1 a license line\n"
+    names = list(_NOUNS)
+
+    def line(name: str, offsets: dict[str, int]) -> str:
+        words, links = _NOUNS[name]
+        ws = " ".join(f"{w} 0" for w in words)
+        ps = " ".join(f"{sym} {offsets[t]:08d} n 0000" for sym, t in links)
+        return f"{offsets[name]:08d} 06 n {len(words):02x} {ws} {len(links):03d} {ps} | gloss\n"
+
+    offsets = dict.fromkeys(names, 0)
+    at = len(header)
+    for name in names:
+        offsets[name] = at
+        at += len(line(name, offsets))
+    data = header + "".join(line(n, offsets) for n in names)
+    (folder / "data.noun").write_bytes(data.replace("\n", newline).encode())
+    index = {w: offsets[n] for n in names for w in _NOUNS[n][0]}
+    rows = [f"{w} n 1 0 1 0 {off:08d}\n" for w, off in sorted(index.items())]
+    (folder / "index.noun").write_text(header + "".join(rows))
+    for pos in ("verb", "adj"):
+        (folder / f"index.{pos}").write_text(header)
+        (folder / f"data.{pos}").write_text(header)
+    (folder / "noun.exc").write_text("lorries lorry\n")
+
+
+@pytest.mark.parametrize("newline", ["\n", "\r\n"])
+def test_a_small_wordnet_relates_kinds_of_things(tmp_path: Path, newline: str) -> None:
+    folder = tmp_path / "wordnet-9.9"
+    _write_wordnet(folder, newline)
+    th = read_thesaurus(folder)
+    assert th.version == "wordnet-9.9"
+    assert th.related("truck", "lorry") and th.related("lorries", "motortruck")
+    assert th.related("plane", "airplane")  # one synset
+    assert not th.related("truck", "airplane")
+    assert th.distant("truck", "airplane") and not th.distant("lorry", "vehicle")
+    assert not th.distant("truck", "zeppelin")  # an unknown word is never distant
+    assert name_link(th, "in_lorry", "inside_truck") == "lorry ~ truck"
+    assert names_apart(th, "load_truck", "load_airplane") == "truck / airplane"
+
+
+def test_a_folder_that_is_not_wordnet_is_an_input_error(tmp_path: Path) -> None:
+    (tmp_path / "index.noun").write_text("truck n x\n")
+    with pytest.raises(InputError, match="not a WordNet database folder"):
+        read_thesaurus(tmp_path)
+
+
+def test_the_installed_wordnet() -> None:
+    th = load_thesaurus()
+    assert th.related("truck", "lorry") and th.related("jet", "airplane")
+    assert th.related("drink", "beverage") and th.related("decant", "pour")
+    assert th.distant("truck", "airplane") and not th.distant("city", "town")
+    assert not th.known("at") and not th.known("zzyzx")  # short and unknown words
+
+
+def _kind_question(roles: tuple[str, ...], arity: int = 1) -> PredicateQuestion:
+    params = " ".join(f"?x{i}" for i in range(arity))
+    ld = atomic("l", f"(define (domain l) (:predicates (truck {params})))").domain
+    rd = atomic("r", f"(define (domain r) (:predicates (airplane {params})))").domain
+    lp, rp = ld.predicates["truck"], rd.predicates["airplane"]
+    profile = frozenset(("load", r) for r in roles)
+    return PredicateQuestion(
+        lp,
+        rp,
+        name_key("truck"),
+        name_key("airplane"),
+        PredicateRoles(profile, used=True),
+        PredicateRoles(profile, used=True),
+        frozenset(),
+        frozenset(),
+        type_orders(lp, rp, TypeSystem({}).compatible),
+        0.5,
+        apart="truck / airplane",
+    )
+
+
+def test_kinds_the_thesaurus_tells_apart_are_refused() -> None:
+    assert "kinds the thesaurus tells apart" in (
+        StructuralJudge.refusal(_kind_question(("pre",))) or ""
+    )
+    assert StructuralJudge.refusal(_kind_question(("pre", "add"))) is None  # not a kind
+    assert StructuralJudge.refusal(_kind_question(("pre",), arity=2)) is None
+
+
+_LOADS = """(define (domain DOM) (:requirements :strips)
+  (:predicates (KIND ?v) (at ?x ?l) (in ?x ?v))
+  (:action load_KIND :parameters (?x ?v ?l)
+    :precondition (and (KIND ?v) (at ?x ?l) (at ?v ?l))
+    :effect (and (in ?x ?v) (not (at ?x ?l)))))"""
+
+
+@pytest.mark.parametrize(("thesaurus", "merged"), [(True, False), (False, True)])
+def test_structure_alone_does_not_make_a_truck_a_plane(thesaurus: bool, merged: bool) -> None:
+    """Loading a truck and loading an airplane coincide once `truck` reads as `airplane`:
+    structure alone would merge the kinds; the thesaurus keeps them apart."""
+    cfg = FusionConfig(structural_operators=True, thesaurus=thesaurus)
+    left = leaf_of(atomic("a", _LOADS.replace("DOM", "a").replace("KIND", "truck")))
+    right = leaf_of(atomic("b", _LOADS.replace("DOM", "b").replace("KIND", "airplane")))
+    node, report = fuse_pair(left, right, StructuralJudge(), make_embedder("hash"), cfg, "n")
+    assert ("airplane" in node.domain.predicates) is not merged
+    assert (len(node.domain.operators) == 1) is merged
+    assert ("thesaurus" in cfg.to_json()) and (cfg.to_json()["thesaurus"] is not None) is thesaurus
+    if not merged:
+        vetoes = [d for d in report.predicate_decisions if "tells apart" in d["reason"]]
+        assert vetoes and vetoes[0]["evidence"]["thesaurus_apart"] == "truck / airplane"
+
+
+@pytest.mark.parametrize(("roles", "merge"), [(("pre",), True), ((), False)])
+def test_names_the_thesaurus_links_merge_when_their_roles_agree(
+    roles: tuple[str, ...], merge: bool
+) -> None:
+    ld = atomic("l", "(define (domain l) (:predicates (in_truck ?x ?v)))").domain
+    rd = atomic("r", "(define (domain r) (:predicates (inside_lorry ?x ?v)))").domain
+    lp, rp = ld.predicates["in_truck"], rd.predicates["inside_lorry"]
+    profile = frozenset(("load", r) for r in roles)
+    q = PredicateQuestion(
+        lp,
+        rp,
+        name_key("in_truck"),
+        name_key("inside_lorry"),
+        PredicateRoles(profile, used=True),
+        PredicateRoles(profile, used=True),
+        frozenset(),
+        frozenset(),
+        type_orders(lp, rp, TypeSystem({}).compatible),
+        0.2,
+        link="truck ~ lorry",
+    )
+    d = StructuralJudge().judge_predicates(q)
+    assert d.merge is merge and not d.certain
+    assert ("thesaurus relates" in d.reason) is merge
