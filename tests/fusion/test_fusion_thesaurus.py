@@ -143,21 +143,27 @@ def test_structure_alone_does_not_make_a_truck_a_plane(thesaurus: bool, merged: 
         assert vetoes and vetoes[0]["evidence"]["thesaurus_apart"] == "truck / airplane"
 
 
-@pytest.mark.parametrize(("roles", "merge"), [(("pre",), True), ((), False)])
-def test_names_the_thesaurus_links_merge_when_their_roles_agree(
-    roles: tuple[str, ...], merge: bool
+@pytest.mark.parametrize(
+    ("left_roles", "right_roles", "merge"),
+    [
+        ({("load", "pre")}, {("load", "pre")}, True),  # roles agree
+        ({("load", "add")}, {("stow", "add")}, False),  # nothing in common
+        ({("load", "pre")}, {("stow", "pre")}, True),  # kinds: only required, never changed
+    ],
+)
+def test_names_the_thesaurus_links_merge_when_their_roles_agree_or_they_are_kinds(
+    left_roles: set[tuple[str, str]], right_roles: set[tuple[str, str]], merge: bool
 ) -> None:
     ld = atomic("l", "(define (domain l) (:predicates (in_truck ?x ?v)))").domain
     rd = atomic("r", "(define (domain r) (:predicates (inside_lorry ?x ?v)))").domain
     lp, rp = ld.predicates["in_truck"], rd.predicates["inside_lorry"]
-    profile = frozenset(("load", r) for r in roles)
     q = PredicateQuestion(
         lp,
         rp,
         name_key("in_truck"),
         name_key("inside_lorry"),
-        PredicateRoles(profile, used=True),
-        PredicateRoles(profile, used=True),
+        PredicateRoles(frozenset(left_roles), used=True),
+        PredicateRoles(frozenset(right_roles), used=True),
         frozenset(),
         frozenset(),
         type_orders(lp, rp, TypeSystem({}).compatible),

@@ -250,7 +250,13 @@ class StructuralJudge:
                 else "one name negates the other's antonym"
             )
             return Verdict.MERGE, False, f"{how} {keys}, roles agree ({agree})"
-        if q.link and conflicts == 0 and agree and rel in (Relation.OVERLAP, Relation.DISJOINT):
+        kinds = _static(q.left_roles) and _static(q.right_roles)
+        if (
+            q.link
+            and not conflicts
+            and (agree or kinds)
+            and rel in (Relation.OVERLAP, Relation.DISJOINT)
+        ):
             return Verdict.MERGE, False, f"the thesaurus relates the names ({q.link})"
         if self._same_roles(q, order, conflicts):
             why = f"unrelated names {keys} but the same roles under the same skills ({agree})"
