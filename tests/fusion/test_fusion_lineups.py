@@ -192,3 +192,24 @@ def test_role_conflicts_do_not_refuse_equal_names_that_operators_show(
     assert "opposite roles" in (StructuralJudge.refusal(q) or "")
     shown = StructuralJudge.refusal(q, shown_by_operators=True)
     assert (shown is not None) is refused
+
+
+def test_ordinals_number_one_thing_alike() -> None:
+    from unidomain.fusion.normalize import Relation, name_key, relation
+
+    vocab = frozenset({"cocktail", "part"})
+    for a, b in [("cocktail_part1", "cocktailfirstpart"), ("part2", "second_part")]:
+        assert relation(name_key(a, vocab), name_key(b, vocab)) is Relation.EQUAL
+    assert relation(name_key("part1"), name_key("part2")) is not Relation.EQUAL
+
+
+def test_of_two_maps_names_pick_the_one_pairing_alike_names() -> None:
+    """Mixing two ingredients fits `part1 -> first_part` and `part1 -> second_part` alike
+    (the ingredients are interchangeable); the names tell which is meant."""
+    right = merge._RIGHT
+    straight = ((right + "part1", "first_part", (0, 1)), (right + "part2", "second_part", (0, 1)))
+    crossed = ((right + "part1", "second_part", (0, 1)), (right + "part2", "first_part", (0, 1)))
+    assert merge._by_names((crossed, straight), frozenset()) == straight
+    tie = ((right + "x", "first_part", (0, 1)), (right + "y", "second_part", (0, 1)))
+    other = ((right + "x", "second_part", (0, 1)), (right + "y", "first_part", (0, 1)))
+    assert merge._by_names((tie, other), frozenset()) is None

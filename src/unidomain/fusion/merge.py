@@ -422,9 +422,29 @@ def _provisional(pair: _Pair, matches: list[_Match]) -> tuple[dict[str, Operator
     return {n: rename_operator(op, ren) for n, op in rd.operators.items()}, frozenset(free)
 
 
-def _resolved(eq: Equivalence, sim: Callable[[str, str], float]) -> PredMap:
+def _by_names(maps: tuple[PredMap, ...], vocab: frozenset[str]) -> PredMap | None:
+    """Of several predicate maps, the one pairing the most names that say the same once
+    normalized (`part1` / `first_part`), when no other pairs as many; else None."""
+
+    def agreeing(m: PredMap) -> int:
+        return sum(
+            1
+            for r, lname, _ in m
+            if r != lname
+            and relation(name_key(r.removeprefix(_RIGHT), vocab), name_key(lname, vocab))
+            in (Relation.EQUAL, Relation.SUBSET)
+        )
+
+    scored = sorted(((agreeing(m), m) for m in maps), key=lambda x: -x[0])
+    return scored[0][1] if scored[0][0] > scored[1][0] else None
+
+
+def _resolved(
+    eq: Equivalence, sim: Callable[[str, str], float], vocab: frozenset[str] | None = None
+) -> PredMap:
     """The predicate pairs an equivalence shows: those all its maps agree on, and of the
-    rest, the map whose pairs' names are most alike when it is clearly ahead."""
+    rest, the map whose pairs' names are most alike when it is clearly ahead (embedding
+    similarity, then, given `vocab`, normalized names)."""
     if len(eq.maps) == 1:
         return eq.maps[0]
     scored = sorted(
@@ -436,13 +456,15 @@ def _resolved(eq: Equivalence, sim: Callable[[str, str], float]) -> PredMap:
     )
     if scored[0][0] - scored[1][0] >= STRUCTURE_TIE_MARGIN:
         return scored[0][1]
-    return eq.certain
+    named = _by_names(eq.maps, vocab) if vocab is not None else None
+    return eq.certain if named is None else named
 
 
 def _induced(
     eqs: list[Equivalence],
     sim: Callable[[str, str], float],
     veto: Callable[[str, str, tuple[int, ...]], str | None] | None = None,
+    vocab: frozenset[str] | None = None,
 ) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
     """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped.
 
@@ -451,7 +473,7 @@ def _induced(
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
     first: dict[str, Equivalence] = {}
     for eq in eqs:
-        for r, lname, order in _resolved(eq, sim):
+        for r, lname, order in _resolved(eq, sim, vocab):
             if not r.startswith(_RIGHT):
                 if order == tuple(range(len(order))):
                     continue  # a shared predicate, lined up as merged
@@ -604,11 +626,7 @@ def structural_predicates(
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
         )
-        induced = _induced(
-            eqs,
-            lambda a, b: question(a, b).similarity,
-            veto_of,
-        )
+        induced = _induced(eqs, lambda a, b: question(a, b).similarity, veto_of, pair.vocab)
         for key, (lname, order, eq) in induced.items():
             if key.startswith(_REORDER):
                 added += _reorder(pair, matches, lname, order, eq, question)
@@ -983,7 +1001,9 @@ def _self_evidence(fd: FusedDomain, same: dict[str, list[Observation]] | None = 
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
                 continue
-            for r, q, order in Equivalence(a, b, tuple(maps)).certain:
+            eq = Equivalence(a, b, tuple(maps))
+            shown = (_by_names(eq.maps, vocab) if len(maps) > 1 else None) or eq.certain
+            for r, q, order in shown:
                 # turning a static relation around mirrors an action (up / down a ladder
                 # of levels): only operators whose names agree show its line-up
                 shows_line_up = r not in static or _related_names(a, b, vocab)

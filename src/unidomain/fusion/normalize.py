@@ -139,6 +139,11 @@ _CONCEPTS: dict[str, tuple[str, ...]] = {
     "graspable": ("graspable", "pickable", "pickupable", "liftable", "grabbable"),
     "openable": ("openable",),
     "movable": ("movable", "moveable", "pushable"),
+    # ordinals: `part1` and `first_part` number one thing alike
+    "1": ("1", "first", "one"),
+    "2": ("2", "second", "two"),
+    "3": ("3", "third", "three"),
+    "4": ("4", "fourth", "four"),
 }
 SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
 
