@@ -173,3 +173,27 @@ def test_names_the_thesaurus_links_merge_when_their_roles_agree_or_they_are_kind
     d = StructuralJudge().judge_predicates(q)
     assert d.merge is merge and not d.certain
     assert ("thesaurus relates" in d.reason) is merge
+
+
+@pytest.mark.parametrize(("thesaurus", "operators"), [(True, 2), (False, 1)])
+def test_operators_wordnet_calls_antonyms_stay_two(thesaurus: bool, operators: int) -> None:
+    """Raising and lowering along a ladder of levels coincide once `next` is read the other
+    way; WordNet lists raise / lower as antonyms, so they stay two operators."""
+    up = """(define (domain u) (:requirements :strips)
+  (:predicates (level ?l) (next ?a ?b))
+  (:action raise :parameters (?l ?m)
+    :precondition (and (level ?l) (next ?l ?m)) :effect (and (level ?m) (not (level ?l)))))"""
+    down = up.replace("(domain u)", "(domain d)").replace("raise", "lower")
+    down = down.replace("(next ?l ?m)", "(next ?m ?l)")
+    cfg = FusionConfig(structural_operators=True, thesaurus=thesaurus)
+    node, _ = fuse_pair(
+        leaf_of(atomic("u", up)),
+        leaf_of(atomic("d", down)),
+        StructuralJudge(),
+        make_embedder("hash"),
+        cfg,
+        "n",
+    )
+    assert len(node.domain.operators) == operators
+    th = load_thesaurus()
+    assert th.opposite("raise", "lower") and not th.opposite("raise", "lift")

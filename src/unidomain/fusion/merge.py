@@ -41,7 +41,7 @@ from unidomain.fusion.structure import (
     equivalences,
     is_plain,
 )
-from unidomain.fusion.thesaurus import load_thesaurus, name_link, names_apart
+from unidomain.fusion.thesaurus import load_thesaurus, name_link, names_apart, names_opposed
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -620,7 +620,7 @@ def structural_predicates(
         eqs = [
             e
             for e in equivalences(pair.left.domain.operators, rops, lfree, rfree)
-            if not antonym_names(e.left, e.right, pair.vocab)
+            if not antonym_names(e.left, e.right, pair.vocab, pair.config.uses_thesaurus)
         ]
         added = 0
         veto_of = _StructureVeto(
@@ -714,10 +714,15 @@ def _kind_clash(left: Operator, right: Operator, static: frozenset[str]) -> str 
     return None
 
 
-def antonym_names(a: str, b: str, vocab: frozenset[str] = frozenset()) -> bool:
-    """Whether two operator names are antonyms (move up / move down, go left / go right):
-    operators named so are two, however alike their structure (structural mode only)."""
-    return relation(name_key(a, vocab), name_key(b, vocab)) is Relation.ANTONYM
+def antonym_names(
+    a: str, b: str, vocab: frozenset[str] = frozenset(), thesaurus: bool = False
+) -> bool:
+    """Whether two operator names are antonyms (move up / move down, go left / go right; with
+    `thesaurus`, also the antonyms WordNet lists: raise / lower): operators named so are two,
+    however alike their structure (structural mode only)."""
+    if relation(name_key(a, vocab), name_key(b, vocab)) is Relation.ANTONYM:
+        return True
+    return thesaurus and names_opposed(load_thesaurus(), a, b, vocab) is not None
 
 
 def _structural_refusal(
@@ -731,7 +736,7 @@ def _structural_refusal(
     (antonym names, different static kinds, identical effects with other skills and
     preconditions, effects that only contain each other)."""
     lname, rname = lop.name, raligned.name
-    if antonym_names(lname, rname, pair.vocab):
+    if antonym_names(lname, rname, pair.vocab, pair.config.uses_thesaurus):
         return Decision(
             Verdict.SEPARATE, True, "structure", f"antonym operator names ({lname} vs {rname})"
         )
@@ -981,7 +986,9 @@ def _pair_key(a: str, b: str) -> _PairKey:
 _Evidence = dict[_PairKey, dict[tuple[int, ...], list[tuple[str, str]]]]
 
 
-def _self_evidence(fd: FusedDomain, same: dict[str, list[Observation]] | None = None) -> _Evidence:
+def _self_evidence(
+    fd: FusedDomain, same: dict[str, list[Observation]] | None = None, thesaurus: bool = False
+) -> _Evidence:
     """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
     by the argument order reading y as x, each with the operator pairs showing it (the one
     using x first). Names that one demonstration uses side by side are never shown. `same`
@@ -996,7 +1003,7 @@ def _self_evidence(fd: FusedDomain, same: dict[str, list[Observation]] | None = 
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab):
+            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus):
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
@@ -1256,7 +1263,9 @@ def _apply_self_merge(
     )
 
 
-def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
+def _merge_equal_operators(
+    fd: FusedDomain, report: NodeReport, thesaurus: bool = False
+) -> FusedDomain:
     """Operators from disjoint demonstrations that are now equal as written become one."""
     dom, meta = fd.domain, fd.meta
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
@@ -1266,7 +1275,7 @@ def _merge_equal_operators(fd: FusedDomain, report: NodeReport) -> FusedDomain:
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
                 continue
-            if antonym_names(a, b, vocab):
+            if antonym_names(a, b, vocab, thesaurus):
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):
@@ -1347,11 +1356,12 @@ def self_merge(
     settled: _Settled = set()
     for _ in range(MAX_STRUCTURE_ROUNDS):
         same: dict[str, list[Observation]] = {}
-        evidence = _self_evidence(fd, same)
+        thesaurus = config is not None and config.uses_thesaurus
+        evidence = _self_evidence(fd, same, thesaurus)
         fixed = _fix_line_ups(fd, same, report, settled)
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
-            fd, evidence = fixed, _self_evidence(fixed)
+            fd, evidence = fixed, _self_evidence(fixed, thesaurus=thesaurus)
         props = _self_proposals(fd, evidence, similar)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
@@ -1401,7 +1411,7 @@ def self_merge(
                 fd = _apply_self_merge(fd, r, p, order, ts)
                 report.merged_predicates += 1
                 done += 1
-        fd = _merge_equal_operators(fd, report)
+        fd = _merge_equal_operators(fd, report, thesaurus)
         if not done:
             break
     return fd

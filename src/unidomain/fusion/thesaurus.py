@@ -42,6 +42,7 @@ _RULES = {
 _WORD = re.compile(r"^[a-z][a-z_-]*$")
 
 Synset = tuple[str, int]  # (part of speech, byte offset in its data file)
+_Entry = tuple[frozenset[str], tuple[Synset, ...], tuple[Synset, ...]]
 
 
 def data_folder() -> Path:
@@ -63,7 +64,7 @@ class Thesaurus:
     version: str
     senses: dict[str, dict[str, tuple[int, ...]]]  # pos -> lemma -> synset offsets
     exceptions: dict[str, dict[str, tuple[str, ...]]]  # pos -> inflected form -> lemmas
-    _synsets: dict[Synset, tuple[frozenset[str], tuple[Synset, ...]]] = field(default_factory=dict)
+    _synsets: dict[Synset, _Entry] = field(default_factory=dict)
     _lines: dict[str, dict[int, int]] = field(default_factory=dict)
 
     def lemmas(self, word: str, pos: str) -> list[str]:
@@ -94,8 +95,9 @@ class Thesaurus:
         """Whether WordNet has the word (in some inflection)."""
         return bool(self.synsets(word))
 
-    def _synset(self, key: Synset) -> tuple[frozenset[str], tuple[Synset, ...]]:
-        """A synset's words and the synsets it links to (hypernyms, similar adjectives)."""
+    def _synset(self, key: Synset) -> _Entry:
+        """A synset's words, the synsets it links to (hypernyms, similar adjectives) and the
+        synsets its antonyms are in."""
         if key not in self._synsets:
             pos, offset = key
             with (self.folder / f"data.{_POS[pos]}").open("rb") as f:
@@ -142,6 +144,19 @@ class Thesaurus:
         truck and an airplane; a jet is an aircraft, a city and a town are municipalities)."""
         return bool(self.synsets(a) and self.synsets(b)) and not (self.family(a) & self.family(b))
 
+    def opposite(self, a: str, b: str) -> bool:
+        """Whether WordNet lists the words (a frequent sense, or the adjective it is similar
+        to) as antonyms: up / down, raise / lower, load / unload."""
+
+        def heads(word: str) -> set[Synset]:
+            keys = set(self.synsets(word))
+            return keys | {n for k in keys if k[0] == "a" for n in self._synset(k)[1]}
+
+        ha, hb = heads(a), heads(b)
+        return any(set(self._synset(k)[2]) & hb for k in ha) or any(
+            set(self._synset(k)[2]) & ha for k in hb
+        )
+
     def related(self, a: str, b: str) -> bool:
         """Whether two different words name the same thing, or one a kind of the other."""
         sa, sb = self.synsets(a), self.synsets(b)
@@ -150,18 +165,21 @@ class Thesaurus:
         return bool(sa & sb or sa & self.neighbourhood(b) or sb & self.neighbourhood(a))
 
 
-def _parse_synset(line: str) -> tuple[frozenset[str], tuple[Synset, ...]]:
-    """One line of a WordNet data file: (its words, the synsets its links point to)."""
+def _parse_synset(line: str) -> _Entry:
+    """One line of a WordNet data file: its words, linked synsets and antonyms' synsets."""
     parts = line.split(" | ", 1)[0].split()
     count = int(parts[3], 16)
     words = frozenset(parts[4 + 2 * i].lower() for i in range(count))
     k = 4 + 2 * count
-    links = []
+    links, antonyms = [], []
     for i in range(int(parts[k])):
         symbol, offset, pos = parts[k + 1 + 4 * i : k + 4 + 4 * i]
+        target = ("a" if pos in "as" else pos, int(offset))
         if symbol in _LINKS:
-            links.append(("a" if pos in "as" else pos, int(offset)))
-    return words, tuple(links)
+            links.append(target)
+        elif symbol == "!":
+            antonyms.append(target)
+    return words, tuple(links), tuple(antonyms)
 
 
 def _read_index(path: Path) -> dict[str, tuple[int, ...]]:
@@ -248,3 +266,13 @@ def names_apart(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset
     if not all(th.distant(x, y) for x in xs for y in ys):
         return None
     return f"{'+'.join(xs)} / {'+'.join(ys)}"
+
+
+def names_opposed(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> str | None:
+    """The antonyms WordNet finds between two names (`raise / lower`), or None."""
+    sides = _leftovers(a, b, vocab)
+    if sides is None:
+        return None
+    xs = sorted(w for group in sides[0] for w in group)
+    ys = sorted(w for group in sides[1] for w in group)
+    return next((f"{x} / {y}" for x in xs for y in ys if th.opposite(x, y)), None)
