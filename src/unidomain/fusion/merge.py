@@ -423,19 +423,24 @@ def _provisional(pair: _Pair, matches: list[_Match]) -> tuple[dict[str, Operator
 
 
 def _by_names(maps: tuple[PredMap, ...], vocab: frozenset[str]) -> PredMap | None:
-    """Of several predicate maps, the one pairing the most names that say the same once
-    normalized (`part1` / `first_part`), when no other pairs as many; else None."""
+    """Of several predicate maps, the one whose pairs share the most name concepts once
+    normalized (`drink_part1` / `cocktail_first_part` share part and 1, `cocktail_second_part`
+    only part), when no other shares as many; else None. Antonym or negated pairs count
+    against a map."""
 
-    def agreeing(m: PredMap) -> int:
-        return sum(
-            1
-            for r, lname, _ in m
-            if r != lname
-            and relation(name_key(r.removeprefix(_RIGHT), vocab), name_key(lname, vocab))
-            in (Relation.EQUAL, Relation.SUBSET)
-        )
+    def shared(m: PredMap) -> int:
+        total = 0
+        for r, lname, _ in m:
+            if r == lname:
+                continue
+            a, b = name_key(r.removeprefix(_RIGHT), vocab), name_key(lname, vocab)
+            if relation(a, b) in (Relation.ANTONYM, Relation.NEGATED, Relation.CONVERSE):
+                total -= 1
+            else:
+                total += len(a.concepts & b.concepts)
+        return total
 
-    scored = sorted(((agreeing(m), m) for m in maps), key=lambda x: -x[0])
+    scored = sorted(((shared(m), m) for m in maps), key=lambda x: -x[0])
     return scored[0][1] if scored[0][0] > scored[1][0] else None
 
 
