@@ -66,6 +66,7 @@ class Thesaurus:
     exceptions: dict[str, dict[str, tuple[str, ...]]]  # pos -> inflected form -> lemmas
     _synsets: dict[Synset, _Entry] = field(default_factory=dict)
     _lines: dict[str, dict[int, int]] = field(default_factory=dict)
+    _families: dict[tuple[str, int], frozenset[Synset]] = field(default_factory=dict)
 
     def lemmas(self, word: str, pos: str) -> list[str]:
         """The base forms of `word` as part of speech `pos` (WordNet's own rules)."""
@@ -132,12 +133,15 @@ class Thesaurus:
 
     def family(self, word: str, depth: int = FAMILY_DEPTH) -> frozenset[Synset]:
         """Every sense of a word and what each links to, up to `depth` steps."""
-        out = set(self.synsets(word, None))
-        frontier = set(out)
-        for _ in range(depth):
-            frontier = {n for key in frontier for n in self._synset(key)[1]} - out
-            out |= frontier
-        return frozenset(out)
+        key = (word, depth)
+        if key not in self._families:
+            out = set(self.synsets(word, None))
+            frontier = set(out)
+            for _ in range(depth):
+                frontier = {n for k in frontier for n in self._synset(k)[1]} - out
+                out |= frontier
+            self._families[key] = frozenset(out)
+        return self._families[key]
 
     def distant(self, a: str, b: str) -> bool:
         """Whether two known words share nothing in any sense within FAMILY_DEPTH links (a
