@@ -62,10 +62,15 @@ def test_node_ids_come_from_content_not_order(tmp_path: Path) -> None:
     first = fuse_tree(atomics, tmp_path / "a", judge, emb, cfg)
     shuffled = fuse_tree(list(reversed(atomics)), tmp_path / "b", judge, emb, cfg)
     assert [n.id for n in first.nodes] == [n.id for n in shuffled.nodes]
-    other_cfg = replace(cfg, fusion=FusionConfig(tau_predicates=0.5))
+    other_cfg = replace(cfg, fusion=FusionConfig(merge_operators=False))
     other = fuse_tree(atomics, tmp_path / "c", judge, emb, other_cfg)
     inner = {n.id for n in first.nodes if n.left}
     assert inner and inner.isdisjoint(n.id for n in other.nodes)  # merge settings are in ids
+    # The thresholds are not (a node records the ranges it holds under): the level-1 nodes,
+    # whose children are the same leaves, keep their ids.
+    tau_cfg = replace(cfg, fusion=FusionConfig(tau_predicates=0.5))
+    tau = fuse_tree(atomics, tmp_path / "d", judge, emb, tau_cfg)
+    assert [n.id for n in first.nodes if n.level == 1] == [n.id for n in tau.nodes if n.level == 1]
 
 
 def test_every_node_is_checked_and_tests_still_solve(tmp_path: Path) -> None:

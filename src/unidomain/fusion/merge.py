@@ -27,9 +27,11 @@ from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
     Candidate,
     Rename,
+    TauRange,
     candidate_pairs,
     merged_declaration,
     rename_operator,
+    tau_range,
     unique_names,
 )
 from unidomain.fusion.roles import domain_roles, role_agreement
@@ -109,6 +111,10 @@ class NodeReport:
     merged_predicates: int = 0
     merged_operators: int = 0
     candidate_pairs: int = 0  # pairs proposed (what a judge asked about every pair would see)
+    # The thresholds that propose the same pairs at every step (not in to_json: tree.py keeps
+    # them, met over a node's attempts, to reuse the node under another threshold).
+    tau_predicates: TauRange = field(default_factory=TauRange)
+    tau_operators: TauRange = field(default_factory=TauRange)
 
     def to_json(self) -> dict[str, Any]:
         """JSON form."""
@@ -303,7 +309,11 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
         pair.embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
         pair.embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
     )
-    cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_predicates, lkeys, rkeys)
+    tau = pair.config.tau_predicates
+    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
+    report.tau_predicates = report.tau_predicates.meet(
+        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
+    )
     report.candidate_pairs += len(cands)
 
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
@@ -772,7 +782,11 @@ def _match_operators(
         pair.embedder.embed([operator_text(lops[n]) for n in lnames]),
         pair.embedder.embed([operator_text(rops[n]) for n in rnames]),
     )
-    cands = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
+    tau = pair.config.tau_operators
+    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
+    report.tau_operators = report.tau_operators.meet(
+        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
+    )
     structural: set[tuple[str, str]] = set()
     if pair.config.structural_operators:
         structural = {

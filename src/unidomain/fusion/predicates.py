@@ -135,10 +135,25 @@ def candidate_pairs(
     out: list[Candidate] = []
     if not left or not right:
         return out
-    chosen: set[tuple[int, int]] = set()
+    chosen = _by_name(left, right, keys_left, keys_right)
     if tau is not None:
-        rows, cols = np.nonzero(sims >= tau)
-        chosen = set(zip(rows.tolist(), cols.tolist()))
+        chosen |= sims >= tau
+    rows, cols = np.nonzero(chosen)
+    for i, j in zip(rows.tolist(), cols.tolist()):
+        ln, rn = left[i], right[j]
+        out.append(Candidate(ln, rn, float(sims[i, j]), ln == rn, keys_left[ln] == keys_right[rn]))
+    out.sort(key=Candidate.rank_key)
+    return out
+
+
+def _by_name(
+    left: list[str],
+    right: list[str],
+    keys_left: Mapping[str, object],
+    keys_right: Mapping[str, object],
+) -> np.ndarray:
+    """Which pairs are candidates whatever the threshold: equal names or equal keys."""
+    out = np.zeros((len(left), len(right)), dtype=bool)
     right_index = {n: j for j, n in enumerate(right)}
     by_key: dict[object, list[int]] = {}
     for j, n in enumerate(right):
@@ -146,14 +161,92 @@ def candidate_pairs(
     for i, n in enumerate(left):
         same = right_index.get(n)
         if same is not None:
-            chosen.add((i, same))
-        for j in by_key.get(keys_left[n], []):
-            chosen.add((i, j))
-    for i, j in chosen:
-        ln, rn = left[i], right[j]
-        out.append(Candidate(ln, rn, float(sims[i, j]), ln == rn, keys_left[ln] == keys_right[rn]))
-    out.sort(key=Candidate.rank_key)
+            out[i, same] = True
+        out[i, by_key.get(keys_left[n], [])] = True
     return out
+
+
+@dataclass(frozen=True)
+class TauRange:
+    """The thresholds under which `candidate_pairs` proposed what it did: every tau with
+    `below` < tau <= `above` (compared as `candidate_pairs` compares, similarities as `dtype`),
+    and None (no pair by similarity) exactly when no pair was taken by similarity.
+
+    `below`: the highest similarity of a pair left out for being under the threshold (None:
+    none was); `above`: the lowest similarity of a pair taken for reaching it (None: none was).
+    Pairs with equal names or keys are candidates under every threshold and bound nothing.
+    """
+
+    below: float | None = None
+    above: float | None = None
+    dtype: str = "float32"  # the similarities' type (a threshold is compared to it as such)
+
+    def _reaches(self, similarity: float, tau: float) -> bool:
+        """Whether a similarity of this range passes threshold `tau` in `candidate_pairs`."""
+        return bool((np.array([similarity], dtype=self.dtype) >= tau)[0])
+
+    def admits(self, tau: float | None) -> bool:
+        """Whether `candidate_pairs` proposes the same pairs under `tau`."""
+        if tau is None:
+            return self.above is None
+        return (self.below is None or not self._reaches(self.below, tau)) and (
+            self.above is None or self._reaches(self.above, tau)
+        )
+
+    def meet(self, other: TauRange) -> TauRange:
+        """The thresholds both ranges admit."""
+        if self.below is self.above is None:
+            return other
+        if other.below is other.above is None:
+            return self
+        if self.dtype != other.dtype:
+            raise ValueError(f"similarities of two types: {self.dtype} and {other.dtype}")
+        below = max((b for b in (self.below, other.below) if b is not None), default=None)
+        above = min((a for a in (self.above, other.above) if a is not None), default=None)
+        return TauRange(below, above, self.dtype)
+
+    def to_json(self) -> dict[str, object]:
+        """`{"below", "above", "dtype"}` (null: unbounded)."""
+        return {"below": self.below, "above": self.above, "dtype": self.dtype}
+
+    @classmethod
+    def from_json(cls, value: Mapping[str, object]) -> TauRange:
+        """Inverse of `to_json`."""
+        return cls(
+            _bound(value["below"]), _bound(value["above"]), str(np.dtype(str(value["dtype"])))
+        )
+
+
+def _bound(value: object) -> float | None:
+    """A stored threshold bound (null or a number)."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"a threshold bound must be a number or null, not {value!r}")
+    return float(value)
+
+
+def tau_range(
+    left: list[str],
+    right: list[str],
+    sims: np.ndarray,
+    tau: float | None,
+    keys_left: Mapping[str, object],
+    keys_right: Mapping[str, object],
+) -> TauRange:
+    """The thresholds under which `candidate_pairs` with these arguments proposes exactly the
+    pairs it proposes under `tau`."""
+    dtype = str(sims.dtype)
+    if not left or not right:
+        return TauRange(dtype=dtype)
+    free = ~_by_name(left, right, keys_left, keys_right) & ~np.isnan(sims)
+    taken = sims >= tau if tau is not None else np.zeros(sims.shape, dtype=bool)
+    out, kept = sims[free & ~taken], sims[free & taken]
+    return TauRange(
+        float(out.max()) if out.size else None,
+        float(kept.min()) if kept.size else None,
+        dtype,
+    )
 
 
 def unique_names(

@@ -2,12 +2,15 @@
 
 Leaves are sorted by atomic domain id and paired (0,1), (2,3), ... at every level; an odd one
 out moves up unchanged. Nodes are content-addressed: a node's id is a hash of its children's
-content hashes and the settings that decide merges (never the check settings), and its content
-hash is a hash of what it holds (domain, metadata, leaves, renames). A rerun, a resumed run or a
-run with shuffled inputs builds the same tree and the same bytes; a run after a change reuses
-every node whose inputs and merge settings are unchanged (re-running only its checks when the
-check settings changed). A node is complete once its `node.json` exists (written last,
-atomically).
+content hashes and the settings that decide merges (never the check settings, nor the
+similarity thresholds), and its content hash is a hash of what it holds (domain, metadata,
+leaves, renames). A rerun, a resumed run or a run with shuffled inputs builds the same tree and
+the same bytes; a run after a change reuses every node whose inputs and merge settings are
+unchanged (re-running only its checks when the check settings changed). The thresholds τp and τo
+only decide which pairs are candidates: a node records the range of each under which every
+candidate list of its fusion (every attempt) comes out the same, and is reused under any
+threshold inside its ranges, recomputed under one outside. A node is complete once its
+`node.json` exists (written last, atomically).
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from unidomain.fusion.atomic import AtomicDomain, load_atomic
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
-from unidomain.fusion.predicates import Rename
+from unidomain.fusion.predicates import Rename, TauRange
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,
@@ -56,7 +59,11 @@ SMOKE_AUTO_MAX_LEAVES = 64
 # 4: content-addressed node ids (children's content hashes and the merge settings only); the
 #    check settings, the content hash and the plans found are stored in node.json; smoke tests
 #    judge each leaf's view (preconditions a leaf could not have stated are left out).
-FORMAT_VERSION = 4
+# 5: the similarity thresholds left out of node ids; node.json records the threshold ranges
+#    under which its candidate pairs stay the same (`tau_ranges`).
+FORMAT_VERSION = 5
+# Per kind of candidate pair, the FusionConfig threshold a node's recorded range constrains.
+TAU_SETTINGS = {"predicates": "tau_predicates", "operators": "tau_operators"}
 # How a node of this run was obtained.
 COMPUTED, RECHECKED, REUSED = "computed", "rechecked", "reused"
 NODE_STATUSES = (COMPUTED, RECHECKED, REUSED)
@@ -82,9 +89,11 @@ class TreeConfig:
         return self.smoke_test if self.smoke_test is not None else leaves <= SMOKE_AUTO_MAX_LEAVES
 
     def merge_settings(self) -> dict[str, Any]:
-        """The settings that decide what a fusion attempt produces: part of every node id."""
+        """The settings that decide what a fusion attempt produces, but the similarity
+        thresholds (a node records the ranges it holds under): part of every node id."""
+        fusion = {k: v for k, v in self.fusion.to_json().items() if k not in TAU_SETTINGS.values()}
         return {
-            "fusion": self.fusion.to_json(),
+            "fusion": fusion,
             "judge": self.judge,
             "embedder": self.embedder,
             "format": FORMAT_VERSION,
@@ -92,9 +101,11 @@ class TreeConfig:
         }
 
     def fingerprint(self, leaves: int) -> dict[str, Any]:
-        """Every setting that decides a node's content (checks included) in a tree of `leaves`."""
+        """Every setting that decides a node's content (checks and thresholds included) in a
+        tree of `leaves`."""
         return {
             **self.merge_settings(),
+            "fusion": self.fusion.to_json(),
             "smoke_test": self.smoke_for(leaves),
             "planner": self.planner,
         }
@@ -453,6 +464,7 @@ def _load_node(folder: Path, node_id: str) -> _Stored | None:
             domain, meta, tuple(data["leaves"]), renames, frozenset(data["used_sources"])
         )
         plans = _plans_from_json(data["plans"])
+        _tau_ranges(data)  # a node.json without them is of another shape
         if not isinstance(data["checked_with"], dict) or any(
             f["stage"] not in ("structure", "smoke") for f in data["failed_attempts"]
         ):
@@ -489,8 +501,10 @@ def _fuse_checked(
     failures: list[dict[str, Any]] = []
     # Named by the atomic domains below, not by the id: equal content wherever it comes from.
     name = f"node-{_hash('leaves', *left.leaves, *right.leaves)}"
+    ranges = dict.fromkeys(TAU_SETTINGS, TauRange())  # over every attempt made
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, name)
+        ranges = {k: r.meet(getattr(report, TAU_SETTINGS[k])) for k, r in ranges.items()}
         found: dict[PlanKey, Plan] = {}
         check: NodeCheck = check_node(fused, [left, right], tests, config.planner, known, found)
         if check.ok:
@@ -504,6 +518,7 @@ def _fuse_checked(
                 "mode": label,
                 "failed_attempts": failures,
                 "report": report.to_json(),
+                "tau_ranges": {k: r.to_json() for k, r in ranges.items()},
                 "checks": check.to_json(),
                 "checked_with": checked_with,
                 "predicates": len(fused.domain.predicates),
@@ -535,12 +550,15 @@ def _recheck(
 ) -> tuple[_Stored, str] | None:
     """A stored node as this run would make it, and whether it was rechecked; None: refuse.
 
-    Its merges are this run's (same children's content, same merge settings). Checked with
+    Its merges are this run's (same children's content, same merge settings) if this run's
+    thresholds lie in its recorded ranges (every candidate list the same). Checked with
     other settings, it is what a fresh run makes only if its failed attempts failed the
     structural checks (which no check setting changes) and its own attempt passes the checks
     under this run's settings; then only the checks are re-run.
     """
     fd, record, node_plans = stored
+    if not tau_admits(record, config.fusion):
+        return None
     record = {**record, "left": node.left, "right": node.right}  # a child may have a new id
     if record["checked_with"] == wanted:
         return (fd, record, node_plans), REUSED
@@ -552,6 +570,17 @@ def _recheck(
         return None
     record = {**record, "checks": check.to_json(), "checked_with": wanted}
     return (fd, record, found), RECHECKED
+
+
+def _tau_ranges(record: dict[str, Any]) -> dict[str, TauRange]:
+    """A node record's threshold ranges, by kind of candidate pair."""
+    return {kind: TauRange.from_json(record["tau_ranges"][kind]) for kind in TAU_SETTINGS}
+
+
+def tau_admits(record: dict[str, Any], fusion: FusionConfig) -> bool:
+    """Whether a stored node's candidate pairs are the ones `fusion`'s thresholds propose."""
+    ranges = _tau_ranges(record)
+    return all(ranges[kind].admits(getattr(fusion, attr)) for kind, attr in TAU_SETTINGS.items())
 
 
 def leaf_texts(atomics: Iterable[AtomicDomain]) -> list[str]:
