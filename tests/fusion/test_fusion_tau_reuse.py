@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 from fusion_testutil import SHIPPED_ATOMIC
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -19,9 +20,10 @@ from unidomain.fusion import tree
 from unidomain.fusion.atomic import AtomicDomain, load_all
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.merge import FusionConfig, NodeReport
 from unidomain.fusion.predicates import Candidate, TauRange, candidate_pairs, tau_range
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree
+from unidomain.fusion.verify import NodeCheck
 
 Pos = tuple[int, int]
 SHIPPED = sorted(p for p in SHIPPED_ATOMIC.iterdir() if p.is_dir())
@@ -89,7 +91,7 @@ def test_a_threshold_inside_every_range_reuses_every_node(tmp_path: Path) -> Non
     assert [lv["reused"] for lv in res.by_level] == [4, 2, 1] and res.computed == 0
     assert _files(out / "nodes") == before  # the very nodes, ranges and all
     assert _files(out) == _files(_fresh(atomics, tmp_path / "fresh", cfg).tree_path.parent)
-    # The same thresholds written in the stored node ids: τ is not part of them.
+    # The same node ids under the new thresholds: τ is not part of them.
     assert [n.id for n in res.nodes] == [n.id for n in first.nodes]
 
 
@@ -145,6 +147,81 @@ def test_no_threshold_is_a_value_of_its_own(tmp_path: Path) -> None:
         )
         assert _files(out) == _files(fresh_out)
         previous = res
+
+
+def test_structural_mode_reuses_by_ranges_too(tmp_path: Path) -> None:
+    atomics, out = load_all(SHIPPED[16:24]), tmp_path / "run"
+    structural = FusionConfig(structural_operators=True)
+    cfg = replace(_cfg(), fusion=structural)
+    first, _ = _fuse(atomics, out, cfg)
+    old = _records(first)
+    inside = replace(
+        structural,
+        tau_predicates=_inside(_ranges(first, "predicates")),
+        tau_operators=_inside(_ranges(first, "operators")),
+    )
+    _, statuses = _fuse(atomics, out, replace(cfg, fusion=inside))
+    assert set(statuses.values()) == {"reused"}
+    outside = replace(cfg, fusion=replace(structural, tau_operators=0.4))
+    fresh = _records(_fresh(atomics, tmp_path / "fresh", outside))
+    refused, new_ids = _expected_recomputed(old, fresh, outside.fusion)
+    assert refused and refused != set(old)
+    _, statuses = _fuse(atomics, out, outside)
+    assert {pos for pos, s in statuses.items() if s == "computed"} == refused | new_ids
+    assert _files(out) == _files(tmp_path / "fresh")
+
+
+def test_the_ranges_hold_for_every_attempt_a_node_made(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A node whose merges fail its checks is fused again without them; under another τ a
+    failed attempt could pass, so a node's ranges are met over all its attempts."""
+    real_check, real_fuse = tree.check_node, tree.fuse_pair
+
+    def check(fused, children, *args, **kwargs) -> NodeCheck:  # type: ignore[no-untyped-def]
+        out: NodeCheck = real_check(fused, children, *args, **kwargs)
+        for kind in ("predicates", "operators"):
+            if len(getattr(fused.domain, kind)) < sum(
+                len(getattr(c.domain, kind)) for c in children
+            ):
+                out.problems.append(f"{kind} were merged")  # a structural check stand-in
+        return out
+
+    # Here every attempt of a node sees the same candidates (operator texts do not change
+    # with the predicates' names), so the first attempt's range stands in for a narrower one.
+    narrow = TauRange(0.29, 0.31)
+    reports: list[NodeReport] = []
+
+    def fuse(left, right, judge, embedder, fcfg, name):  # type: ignore[no-untyped-def]
+        fused, report = real_fuse(left, right, judge, embedder, fcfg, name)
+        if fcfg.merge_operators:
+            report.tau_operators = report.tau_operators.meet(narrow)
+        reports.append(report)
+        return fused, report
+
+    monkeypatch.setattr(tree, "check_node", check)
+    monkeypatch.setattr(tree, "fuse_pair", fuse)
+    atomics, out = load_all(SHIPPED[:8]), tmp_path / "run"
+    first, _ = _fuse(atomics, out, _cfg())
+    nodes = first.tree["nodes"]
+    assert [n["mode"] for n in nodes] == ["no_merges"] * 7 and len(reports) == 3 * 7
+    last_admits: set[Pos] = set()  # nodes whose last attempt alone would admit τo = 0.32
+    for k, node in enumerate(nodes):
+        attempts = reports[3 * k : 3 * k + 3]
+        for kind in ("predicates", "operators"):
+            ranges = [getattr(r, f"tau_{kind}") for r in attempts]
+            met = ranges[0].meet(ranges[1]).meet(ranges[2])
+            assert TauRange.from_json(node["tau_ranges"][kind]) == met
+        if attempts[2].tau_operators.admits(0.32):
+            last_admits.add((node["level"], node["index"]))
+    assert last_admits
+    new_cfg = _cfg(0.3, 0.32)
+    fresh = _records(_fresh(atomics, tmp_path / "fresh", new_cfg))
+    refused, new_ids = _expected_recomputed(_records(first), fresh, new_cfg.fusion)
+    assert last_admits <= refused
+    _, statuses = _fuse(atomics, out, new_cfg)
+    assert {p for p, s in statuses.items() if s == "computed"} == refused | new_ids
+    assert _files(out) == _files(tmp_path / "fresh")
 
 
 def test_the_fuse_summary_counts_nodes_reused_under_another_threshold(tmp_path: Path) -> None:
