@@ -68,8 +68,9 @@ class FusionConfig:
         return self.structural_operators and self.thesaurus
 
     def to_json(self) -> dict[str, Any]:
-        """JSON form (part of every node id; a setting at its default is left out, so the
-        ids of runs from before it existed stay valid)."""
+        """JSON form (recorded in tree.json; all but the thresholds are part of every node
+        id). A switch at its default is left out, so the ids of runs from before it existed
+        stay valid."""
         out: dict[str, Any] = {
             "tau_predicates": self.tau_predicates,
             "tau_operators": self.tau_operators,
