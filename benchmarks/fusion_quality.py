@@ -22,7 +22,10 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--tune-only]
+        [--extra-tune] [--tune-only] [--no-thesaurus] [--seeds 1,2,3]
+
+--seeds prints every half for each seed and the means over the seeds (the split by source
+is fixed, so the same sources are held out at every seed; only the renaming changes).
 """
 
 from __future__ import annotations
@@ -579,10 +582,22 @@ def main() -> int:
         action="store_true",
         help="FusionConfig(structural_operators=True): operators by structure, to a fixpoint",
     )
+    ap.add_argument(
+        "--no-thesaurus", action="store_true", help="structural mode without WordNet (ablation)"
+    )
+    ap.add_argument(
+        "--seeds",
+        help="comma-separated generator seeds: one line per seed and half, then the means "
+        "(replaces the per-source table)",
+    )
     args = ap.parse_args()
     global FUSION
-    FUSION = FusionConfig(structural_operators=args.structural_operators)
+    FUSION = FusionConfig(
+        structural_operators=args.structural_operators, thesaurus=not args.no_thesaurus
+    )
     emb = make_embedder(args.embedder)
+    if args.seeds:
+        return over_seeds(args, emb)
     t0 = time.perf_counter()
     shipped = shipped_set(StructuralJudge(), emb)
     held = (
@@ -630,6 +645,30 @@ def main() -> int:
                 )
     if args.legacy:
         legacy(args, emb)
+    return 0
+
+
+def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
+    """The held-out (and extra tune) halves for several generator seeds, and their means."""
+    seeds = [int(x) for x in args.seeds.split(",") if x.strip()]
+    if not DATA.is_dir():
+        print(f"{DATA} not found: no held-out set")
+        return 1
+    print(f"structural judge, no LLM ({emb.model_id}), {FUSION.to_json()}, seeds {seeds}")
+    sums: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for seed in seeds:
+        held = heldout_set(StructuralJudge(), emb, seed, None, args.extra_tune, args.tune_only)
+        for half, score in held["halves"].items():
+            print(
+                f"  seed {seed:>3} {half:<10} predicates {_short(score['predicates'])}; "
+                f"operators {_short(score['operators'])}"
+            )
+            for key in ("predicates", "operators"):
+                sums[half][f"{key} P"].append(score[key]["precision"])
+                sums[half][f"{key} R"].append(score[key]["recall"])
+    for half, cols in sums.items():
+        means = ", ".join(f"{k} {sum(v) / len(v):.3f}" for k, v in cols.items())
+        print(f"  mean over {len(seeds)} seeds, {half}: {means}")
     return 0
 
 
