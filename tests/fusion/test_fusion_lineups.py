@@ -159,13 +159,11 @@ def test_run_together_antonym_names_give_no_evidence_inside_a_node(name: str, sh
     assert (("at", "glowing") in merge._self_evidence(node)) is shown
 
 
-@pytest.mark.parametrize(("right_name", "refused"), [("clean", False), ("shiny", True)])
-def test_role_conflicts_do_not_refuse_equal_names_that_operators_show(
-    right_name: str, refused: bool
-) -> None:
+@pytest.mark.parametrize("right_name", ["clean", "shiny"])
+def test_role_conflicts_do_not_refuse_a_pair_that_operators_show(right_name: str) -> None:
     """Roles come from operator verbs: `scrub` adds `clean` on one side and deletes it on the
-    other (a domain using the verb loosely). Name judging refuses on that; a pair equivalent
-    operators show is refused only when the names differ too."""
+    other (one verb for mirrored actions). Name judging refuses on that; a pair equivalent
+    operators show is not refused for it."""
     from unidomain.fusion.judges import PredicateQuestion, type_orders
     from unidomain.fusion.normalize import name_key
     from unidomain.fusion.roles import PredicateRoles
@@ -190,8 +188,7 @@ def test_role_conflicts_do_not_refuse_equal_names_that_operators_show(
         0.5,
     )
     assert "opposite roles" in (StructuralJudge.refusal(q) or "")
-    shown = StructuralJudge.refusal(q, shown_by_operators=True)
-    assert (shown is not None) is refused
+    assert StructuralJudge.refusal(q, shown_by_operators=True) is None
 
 
 def test_ordinals_number_one_thing_alike() -> None:

@@ -190,8 +190,9 @@ class StructuralJudge:
         """Why two predicates certainly differ, or None when the evidence must be weighed.
 
         `shown_by_operators`: equivalent operators show the pair. Roles come from the verbs of
-        operator names, which domains use loosely; against equal names and operators that
-        coincide, opposite roles do not refuse.
+        operator names, and one verb often covers mirrored actions (moving a car to the curb
+        adds `at_curb`, moving it off deletes it), so two demonstrations with one each look
+        opposite; against operators that coincide, opposite roles do not refuse.
         """
         left, right = q.left, q.right
         rel = relation(q.left_key, q.right_key)
@@ -206,7 +207,7 @@ class StructuralJudge:
             return f"antonyms ({q.left_key} vs {q.right_key})"
         if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
             return "an operator adds one and deletes the other: opposites"
-        if conflicts and not agree and not (shown_by_operators and rel is Relation.EQUAL):
+        if conflicts and not agree and not shown_by_operators:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         if q.apart and left.arity == 1 and _static(q.left_roles) and _static(q.right_roles):
             # kinds (`(truck ?t)`, `(airplane ?a)`) play the same roles by design: only the
