@@ -9,9 +9,11 @@ index gives, or found once when a copy changed the line endings): the maintained
 readers download their data at run time or refuse paths outside their own data folder, and
 users may have no internet.
 
-Two words are related when a frequent sense of one shares a synset with a frequent sense of
-the other, or is its direct hypernym, or (adjectives) is "similar to" it. Only content words
-of three letters or more are looked up: prepositions and function words are the normalizer's.
+Two words are *related* when a frequent sense of one shares a synset with a frequent sense of
+the other, or is its direct hypernym, or (adjectives) is "similar to" it; *distant* when no
+sense of either comes within FAMILY_DEPTH links of a sense of the other; *opposite* when
+WordNet lists them as antonyms. Only content words of three letters or more are looked up:
+prepositions and function words are the normalizer's.
 """
 
 from __future__ import annotations
