@@ -21,7 +21,7 @@ from unidomain.fusion.judges import (
     _pick_name,
     type_orders,
 )
-from unidomain.fusion.lineups import Observation, line_up
+from unidomain.fusion.lineups import Observation, inverse, line_up
 from unidomain.fusion.normalize import NameKey, Relation, name_key, raw_tokens, relation
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
@@ -986,14 +986,6 @@ def _leaves_of(sources: Iterable[str]) -> frozenset[str]:
     return frozenset(src.split("/", 1)[0] for src in sources)
 
 
-def _inverse(order: tuple[int, ...]) -> tuple[int, ...]:
-    """The argument order that undoes `order`."""
-    out = [0] * len(order)
-    for i, j in enumerate(order):
-        out[j] = i
-    return tuple(out)
-
-
 # A predicate pair inside one node: (x, y) with x < y, and the order reading y as x.
 _PairKey = tuple[str, str]
 
@@ -1041,7 +1033,7 @@ def _self_evidence(
                 if q < r:
                     out.setdefault((q, r), {}).setdefault(order, []).append((a, b))
                 else:
-                    out.setdefault((r, q), {}).setdefault(_inverse(order), []).append((b, a))
+                    out.setdefault((r, q), {}).setdefault(inverse(order), []).append((b, a))
     return out
 
 
@@ -1094,7 +1086,7 @@ def _self_proposals(
         order, shown = next(iter(ev[key].items()))
         # y reads as x with `order`; the name with more sources survives.
         if fd.weight("p", y) > fd.weight("p", x):
-            out[x] = (y, _inverse(order), _shown(shown))
+            out[x] = (y, inverse(order), _shown(shown))
         else:
             out[y] = (x, order, _shown(shown))
         busy |= {x, y}
@@ -1138,14 +1130,13 @@ def _order_fix(
         ):
             continue
         # key[1] reads as key[0] with o; make the p2 demonstrations agree with o1.
-        inv1, inv2 = _inverse(o1), _inverse(o2)
+        inv1, inv2 = inverse(o1), inverse(o2)
         order = (
             tuple(inv2[o1[i]] for i in range(len(o1)))
             if side == 0
             else tuple(o2[inv1[j]] for j in range(len(o1)))
         )
-        decl = fd.domain.predicates[name]
-        if any(decl.params[order[i]].type != decl.params[i].type for i in range(len(order))):
+        if not _fits_types(fd.domain.predicates[name], order):
             return None
         ops = []
         for oname, op in sorted(fd.domain.operators.items()):
@@ -1206,21 +1197,32 @@ def _fix_orders(
         if fix is None or not fix.operators or not _settle(settled, fix.predicate, fix.leaves):
             continue
         fd = _apply_reorder(fd, fix)
-        reason = (
-            f"inside the node, argument order {list(fix.order)} for demonstrations "
-            f"{', '.join(sorted(fix.leaves))}: operators {fix.shown} line the arguments up so"
-        )
-        d = Decision(Verdict.MERGE, False, "structure", reason, fix.predicate, fix.order)
-        entry = _decision_json(fix.predicate, fix.predicate, 0.0, d)
-        entry["evidence"] = {
-            "operators": list(fix.operators),
-            "within_node": True,
-            "reordered_leaves": sorted(fix.leaves),
-            "orders_shown": {str(list(o)): _shown(p) for o, p in sorted(shown.items())},
-            "veto": None,
-        }
-        report.predicate_decisions.append(entry)
+        orders = {str(list(o)): _shown(p) for o, p in sorted(shown.items())}
+        _record_reorder(report, fix, f"operators {fix.shown}", orders)
     return fd
+
+
+def _fits_types(decl: Predicate, order: tuple[int, ...]) -> bool:
+    """Whether reading the predicate's arguments in `order` keeps every argument's type."""
+    return all(decl.params[order[i]].type == decl.params[i].type for i in range(len(order)))
+
+
+def _record_reorder(report: NodeReport, fix: _Reorder, shown_by: str, orders: Any) -> None:
+    """A line-up fixed inside a node, as a decision with its evidence (for tree.json)."""
+    reason = (
+        f"inside the node, argument order {list(fix.order)} for demonstrations "
+        f"{', '.join(sorted(fix.leaves))}: {shown_by} line the arguments up so"
+    )
+    d = Decision(Verdict.MERGE, False, "structure", reason, fix.predicate, fix.order)
+    entry = _decision_json(fix.predicate, fix.predicate, 0.0, d)
+    entry["evidence"] = {
+        "operators": list(fix.operators),
+        "within_node": True,
+        "reordered_leaves": sorted(fix.leaves),
+        "orders_shown": orders,
+        "veto": None,
+    }
+    report.predicate_decisions.append(entry)
 
 
 def _fix_line_ups(
@@ -1237,28 +1239,13 @@ def _fix_line_ups(
             if any(x.predicate == name for x in (*op.precondition, *op.effect))
         }
         for fix in line_up(len(decl.params), users, observed) or []:
-            if any(decl.params[fix.order[i]].type != p.type for i, p in enumerate(decl.params)):
-                continue
-            if not _settle(settled, name, fix.leaves):
+            if not _fits_types(decl, fix.order) or not _settle(settled, name, fix.leaves):
                 continue
             shown = _shown([(o.left, o.right) for o in observed if o.order != fix.order][:3])
-            fd = _apply_reorder(fd, _Reorder(name, fix.leaves, fix.order, fix.operators, shown))
-            reason = (
-                f"inside the node, argument order {list(fix.order)} for demonstrations "
-                f"{', '.join(sorted(fix.leaves))}: equivalent operators line the arguments up so"
-            )
-            d = Decision(Verdict.MERGE, False, "structure", reason, name, fix.order)
-            entry = _decision_json(name, name, 0.0, d)
-            entry["evidence"] = {
-                "operators": list(fix.operators),
-                "within_node": True,
-                "reordered_leaves": sorted(fix.leaves),
-                "orders_shown": sorted(
-                    {f"{o.left} / {o.right}: {list(o.order)}" for o in observed}
-                ),
-                "veto": None,
-            }
-            report.predicate_decisions.append(entry)
+            reorder = _Reorder(name, fix.leaves, fix.order, fix.operators, shown)
+            fd = _apply_reorder(fd, reorder)
+            orders = sorted({f"{o.left} / {o.right}: {list(o.order)}" for o in observed})
+            _record_reorder(report, reorder, "equivalent operators", orders)
     return fd
 
 
