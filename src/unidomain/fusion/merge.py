@@ -1361,9 +1361,9 @@ def self_merge(
     operator) are found only here, through equivalent operators. Vetoes as for pairs;
     `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
     settled: _Settled = set()
+    thesaurus = config is not None and config.uses_thesaurus
     for _ in range(MAX_STRUCTURE_ROUNDS):
         same: dict[str, list[Observation]] = {}
-        thesaurus = config is not None and config.uses_thesaurus
         evidence = _self_evidence(fd, same, thesaurus)
         fixed = _fix_line_ups(fd, same, report, settled)
         fixed = _fix_orders(fixed, evidence, report, settled)
@@ -1390,7 +1390,12 @@ def self_merge(
                 0.0,
                 1,
                 1,
-                *(_words(config, p, r, _vocab(fd.domain)) if config else (None, None)),
+                # the node's words change with every merge: read them only when asked for
+                *(
+                    _words(config, p, r, _vocab(fd.domain))
+                    if config and thesaurus
+                    else (None, None)
+                ),
             )
             veto = _self_veto(fd, q, order, ts, similar)
             vetoed = veto is not None
