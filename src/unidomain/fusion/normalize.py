@@ -402,10 +402,11 @@ def name_key(name: str, vocab: Iterable[str] = ()) -> NameKey:
     return NameKey(frozenset(words), negated)
 
 
-def concept_words(name: str, vocab: Iterable[str] = ()) -> dict[str, frozenset[str]]:
+def concept_words(name: str, vocab: Iterable[str] = ()) -> tuple[dict[str, frozenset[str]], bool]:
     """Each concept of a name's key with the words of the name that gave it (`loaded_van`:
-    full <- loaded, van <- van), for looking the words up elsewhere."""
-    return _concept_words(name, tuple(vocab))[0]
+    full <- loaded, van <- van), for looking the words up elsewhere; and whether the name is
+    negated (as in its `name_key`)."""
+    return _concept_words(name, tuple(vocab))
 
 
 def _concept_words(name: str, vocab: tuple[str, ...]) -> tuple[dict[str, frozenset[str]], bool]:
