@@ -25,8 +25,11 @@ def domain(text: str) -> Domain:
     return res.model
 
 
-def judge_pair(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
-    """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`."""
+def judge_pair(
+    left: Domain, right: Domain, lname: str, rname: str, strict: bool = False
+) -> Decision:
+    """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`
+    (`strict`: as structural mode asks, refinements need an agreeing role)."""
     ts = TypeSystem({**left.types, **right.types})
     lr, rr = domain_roles(left), domain_roles(right)
     lp, rp = left.predicates[lname], right.predicates[rname]
@@ -41,6 +44,7 @@ def judge_pair(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
         frozenset(name_key(o) for o in rr[rname].opposites),
         type_orders(lp, rp, ts.compatible),
         0.5,
+        strict_refinements=strict,
     )
     return StructuralJudge().judge_predicates(q)
 

@@ -18,7 +18,7 @@ from typing import Any, Protocol, TypeVar, runtime_checkable
 
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
-from unidomain.fusion.normalize import NameKey, Relation, relation
+from unidomain.fusion.normalize import ANTONYMS, NameKey, Relation, name_key, relation
 from unidomain.fusion.operators import Alignment
 from unidomain.fusion.roles import (
     PRE,
@@ -93,6 +93,8 @@ class PredicateQuestion:
     right_weight: int = 1
     link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
+    # structural mode: a refinement that adds a type or state word needs an agreeing role
+    strict_refinements: bool = False
 
 
 @dataclass(frozen=True)
@@ -142,6 +144,32 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
 def _static(roles: PredicateRoles) -> bool:
     """Whether no operator changes the predicate (only required, or unused)."""
     return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
+
+
+def _qualifier(q: PredicateQuestion) -> str | None:
+    """What the longer name adds that changes the meaning, or None: a word naming one of its
+    own argument types that the other's arguments lack (`cart_pos (?c - cart ...)` is about
+    carts, `object_pos` is not, even where the types allow both), or a state word that has
+    an opposite (`shaker_empty_level` is not `shaker_level`; `resting_on` is `on`)."""
+    small, large = (
+        (q.left, q.right)
+        if len(q.left_key.concepts) < len(q.right_key.concepts)
+        else (q.right, q.left)
+    )
+    lkey, skey = (q.right_key, q.left_key) if large is q.right else (q.left_key, q.right_key)
+    extra = lkey.concepts - skey.concepts
+
+    def typed(p: Predicate) -> frozenset[str]:
+        return frozenset(c for t in {x.type for x in p.params} for c in name_key(t).concepts)
+
+    own_types = extra & (typed(large) - typed(small))
+    if own_types:
+        return f"a type of its own ({', '.join(sorted(own_types))})"
+    states = sorted(c for c in extra if c in _STATE_CONCEPTS)
+    return f"a state word ({', '.join(states)})" if states else None
+
+
+_STATE_CONCEPTS = frozenset(c for pair in ANTONYMS for c in pair)
 
 
 def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
@@ -243,6 +271,10 @@ class StructuralJudge:
                 why = f"converse names {keys} with swapped arguments, as their roles show"
                 return Verdict.MERGE, False, why
             why = f"converse names {keys} and the roles do not show swapped arguments"
+            return Verdict.SEPARATE, False, why
+        qualifier = _qualifier(q) if q.strict_refinements and rel is Relation.SUBSET else None
+        if qualifier is not None and not agree:
+            why = f"one name refines the other by {qualifier} {keys} and no role agrees"
             return Verdict.SEPARATE, False, why
         if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
             how = (

@@ -333,6 +333,7 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             pair.left.weight("p", left),
             pair.right.weight("p", right),
             *_words(pair.config, left, right, pair.vocab),
+            strict_refinements=pair.config.structural_operators,
         )
 
     decided: dict[tuple[str, str], Decision] = {}
@@ -484,20 +485,21 @@ def _induced(
 ) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
     """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped.
 
+    A merged predicate is lined up again only when every equivalence that shows its line-up
+    shows the same other order.
+
     A right predicate shown with several left partners keeps those `veto` (left, right,
     order) does not refuse: a look-alike pair the names refuse is no counter-evidence."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
     first: dict[str, Equivalence] = {}
     for eq in eqs:
         for r, lname, order in _resolved(eq, sim, vocab):
-            if not r.startswith(_RIGHT):
-                if order == tuple(range(len(order))):
-                    continue  # a shared predicate, lined up as merged
-                key = _REORDER + r  # a shared predicate whose merge order looks wrong
-            else:
-                key = r[len(_RIGHT) :]
+            # a shared predicate: operators that line it up as merged count as well, so that
+            # one pair showing another order does not outvote them
+            key = r[len(_RIGHT) :] if r.startswith(_RIGHT) else _REORDER + r
             seen.setdefault(key, set()).add((lname, order))
-            first.setdefault(key, eq)
+            if not key.startswith(_REORDER) or order != tuple(range(len(order))):
+                first.setdefault(key, eq)
     refused = {
         (key, lname, o)
         for key, shown in seen.items()
@@ -520,6 +522,8 @@ def _induced(
         if len(v) != 1:
             continue
         lname, order = next(iter(v))
+        if r.startswith(_REORDER) and order == tuple(range(len(order))):
+            continue  # lined up as merged
         if r.startswith(_REORDER) or (r, lname, order) in refused or lefts[lname] == 1:
             out[r] = (lname, order, first[r])  # a refused pair is kept to record its veto
     return out
@@ -1396,6 +1400,7 @@ def self_merge(
                     if config and thesaurus
                     else (None, None)
                 ),
+                strict_refinements=True,
             )
             veto = _self_veto(fd, q, order, ts, similar)
             vetoed = veto is not None

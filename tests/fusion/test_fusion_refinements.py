@@ -1,0 +1,100 @@
+"""Refinements in structural mode: a longer name that adds a type or state word is another
+predicate unless a role agrees (`cart_pos` is not `object_pos`, `resting_on` is `on`)."""
+
+from __future__ import annotations
+
+import pytest
+from fusion_testutil import atomic, domain, judge_pair
+
+from unidomain.fusion.embeddings import make_embedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.tree import leaf_of
+
+
+def _one(pred: str, types: str = "", op: str = "") -> str:
+    return f"""(define (domain d) (:requirements :strips :typing)
+  (:types {types})
+  (:predicates {pred})
+  {op})"""
+
+
+@pytest.mark.parametrize(
+    ("left", "right", "types", "strict_merges", "why"),
+    [
+        # cart is a type of cart_pos's own; object_pos is about any object
+        (
+            "(cart_pos ?c - cart ?x - xc)",
+            "(object_pos ?o - object ?x - xc)",
+            "cart xc",
+            False,
+            "a type of its own (cart)",
+        ),
+        # empty has an opposite (full): an empty level is another fact than a level
+        (
+            "(shaker_empty_level ?s - shaker ?l - level)",
+            "(shaker_level ?s - shaker ?l - level)",
+            "shaker level",
+            False,
+            "a state word (free)",
+        ),
+        # resting adds nothing that changes the meaning
+        ("(resting_on ?a - block ?b - block)", "(on ?a - block ?b - block)", "block", True, ""),
+        # pot is a type of both: the name says no more than the types
+        ("(lid_on_pot ?l - lid ?p - pot)", "(on_pot ?l - lid ?p - pot)", "lid pot", True, ""),
+    ],
+)
+def test_refinements_by_a_type_or_state_word_need_an_agreeing_role(
+    left: str, right: str, types: str, strict_merges: bool, why: str
+) -> None:
+    lname, rname = left[1:].split()[0], right[1:].split()[0]
+    ld, rd = domain(_one(left, types)), domain(_one(right, types))
+    assert judge_pair(ld, rd, lname, rname).merge  # default mode keeps its rule
+    d = judge_pair(ld, rd, lname, rname, strict=True)
+    assert d.merge is strict_merges
+    assert why in d.reason
+
+
+def test_an_agreeing_role_lets_a_typed_refinement_merge() -> None:
+    op = """(:action pick_up :parameters (?c - {t} ?x - xc)
+    :precondition ({p} ?c ?x) :effect (and (not ({p} ?c ?x)) (held ?c)))"""
+    ld = domain(
+        _one(
+            "(cart_pos ?c - cart ?x - xc) (held ?c - cart)",
+            "cart xc",
+            op.format(t="cart", p="cart_pos"),
+        )
+    )
+    rd = domain(
+        _one(
+            "(object_pos ?o - object ?x - xc) (held ?o - object)",
+            "cart xc",
+            op.format(t="object", p="object_pos"),
+        )
+    )
+    d = judge_pair(ld, rd, "cart_pos", "object_pos", strict=True)
+    assert d.merge, d.reason
+
+
+_LEVELS = """(define (domain {d}) (:requirements :strips :typing)
+  (:types level)
+  (:predicates (at ?l - level) (above ?a - level ?b - level) (spring ?l - level))
+  (:action hop :parameters (?f - level ?t - level)
+    :precondition (and (at ?f) (spring ?f) (above ?t ?f)) :effect (and (not (at ?f)) (at ?t)))
+  (:action {name} :parameters (?f - level ?t - level)
+    :precondition (and (at ?f) ({rel})) :effect (and (not (at ?f)) (at ?t))))"""
+
+
+def test_one_mirrored_pair_does_not_turn_a_merged_relation_around() -> None:
+    """Both sides write `above` alike. `climb` of one side and `descend` of the other look
+    alike once `above` is turned around, but `hop` / `hop` shows it lined up as merged: the
+    relation stays as it is, the hops become one and climbing stays apart from descending."""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True, thesaurus=False)
+    a = leaf_of(atomic("a", _LEVELS.format(d="a", name="climb", rel="above ?t ?f")))
+    b = leaf_of(atomic("b", _LEVELS.format(d="b", name="descend", rel="above ?f ?t")))
+    node, report = fuse_pair(a, b, judge, emb, cfg, "n")
+    assert node.renames["a"]["above"] == node.renames["b"]["above"]
+    ops = sorted(sorted(i.sources) for i in node.meta.operators.values())
+    assert ops == [["a/climb"], ["a/hop", "b/hop"], ["b/descend"]]
+    assert not [d for d in report.predicate_decisions if "line the arguments up" in d["reason"]]
