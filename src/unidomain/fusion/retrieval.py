@@ -64,10 +64,14 @@ class OperatorIndex:
             return []
         scores = similarity(embedder.embed(list(queries)), self.matrix)
         best = top_k(scores, k)
-        return [
-            [(*self.rows[j], round(float(scores[i, j]), 4)) for j in best[i]]
-            for i in range(len(queries))
-        ]
+        out: list[list[tuple[str, str, float]]] = []
+        for i in range(len(queries)):
+            hits = []
+            for j in best[i]:
+                aid, name = self.rows[j]
+                hits.append((aid, name, round(float(scores[i, j]), 4)))
+            out.append(hits)
+        return out
 
 
 @dataclass
