@@ -21,7 +21,13 @@ from unidomain.fusion.atomic import AtomicDomain, load_all
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig, NodeReport
-from unidomain.fusion.predicates import Candidate, TauRange, candidate_pairs, tau_range
+from unidomain.fusion.predicates import (
+    STORED_DIGITS,
+    Candidate,
+    TauRange,
+    candidate_pairs,
+    tau_range,
+)
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree
 from unidomain.fusion.verify import NodeCheck
 
@@ -211,7 +217,8 @@ def test_the_ranges_hold_for_every_attempt_a_node_made(
         for kind in ("predicates", "operators"):
             ranges = [getattr(r, f"tau_{kind}") for r in attempts]
             met = ranges[0].meet(ranges[1]).meet(ranges[2])
-            assert TauRange.from_json(node["tau_ranges"][kind]) == met
+            tau = getattr(FusionConfig(), f"tau_{kind}")
+            assert node["tau_ranges"][kind] == met.to_json(tau)
         if attempts[2].tau_operators.admits(0.32):
             last_admits.add((node["level"], node["index"]))
     assert last_admits
@@ -294,12 +301,18 @@ def test_the_range_is_exactly_the_thresholds_that_give_the_same_candidates(
     results = []
     for left, right, sims, keys in (first, second):
         r = tau_range(left, right, sims, tau, keys, keys)
-        assert TauRange.from_json(json.loads(json.dumps(r.to_json()))) == r
         assert r.admits(tau)
+        # stored: rounded inwards, never admitting more, and still admitting tau
+        stored = TauRange.from_json(json.loads(json.dumps(r.to_json(tau))))
+        assert stored.admits(tau)
+        for mine, exact in ((stored.below, r.below), (stored.above, r.above)):
+            assert (mine is None) == (exact is None)
+            assert mine is None or exact is None or abs(mine - exact) <= 10**-STORED_DIGITS
         want = _key(candidate_pairs(left, right, sims, tau, keys, keys))
         for probe in _probes(sims, r):
             same = _key(candidate_pairs(left, right, sims, probe, keys, keys)) == want
             assert r.admits(probe) == same, (probe, r)
+            assert not stored.admits(probe) or same, (probe, stored)
         if r.below is not None:  # just outside: the highest similarity left out comes in
             assert _key(candidate_pairs(left, right, sims, r.below, keys, keys)) != want
         if r.above is not None:  # just outside: the lowest one taken drops out

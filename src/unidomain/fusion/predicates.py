@@ -7,6 +7,7 @@ differently (`(under ?b ?a)` as `(on ?a ?b)`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, replace
 
@@ -205,9 +206,23 @@ class TauRange:
         above = min((a for a in (self.above, other.above) if a is not None), default=None)
         return TauRange(below, above, self.dtype)
 
-    def to_json(self) -> dict[str, object]:
-        """`{"below", "above", "dtype"}` (null: unbounded)."""
-        return {"below": self.below, "above": self.above, "dtype": self.dtype}
+    def to_json(self, keep: float | None = None) -> dict[str, object]:
+        """`{"below", "above", "dtype"}` (null: unbounded), narrowed to STORED_DIGITS decimals.
+
+        Embedding libraries' releases move similarities in the 7th decimal; bounds rounded
+        inwards stay byte-identical across them and admit only thresholds the exact range
+        admits (a few at its very edges are given up). A bound too close to `keep` (the
+        threshold the range was computed under) stays exact, so that `keep` stays admitted."""
+        below, above = self.below, self.above
+        if below is not None:
+            rounded = math.ceil(below * _SCALE) / _SCALE
+            if keep is None or not self._reaches(rounded, keep):
+                below = rounded
+        if above is not None:
+            rounded = math.floor(above * _SCALE) / _SCALE
+            if keep is None or self._reaches(rounded, keep):
+                above = rounded
+        return {"below": below, "above": above, "dtype": self.dtype}
 
     @classmethod
     def from_json(cls, value: Mapping[str, object]) -> TauRange:
@@ -215,6 +230,10 @@ class TauRange:
         return cls(
             _bound(value["below"]), _bound(value["above"]), str(np.dtype(str(value["dtype"])))
         )
+
+
+STORED_DIGITS = 3
+_SCALE = 10**STORED_DIGITS
 
 
 def _bound(value: object) -> float | None:

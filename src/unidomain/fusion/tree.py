@@ -518,7 +518,9 @@ def _fuse_checked(
                 "mode": label,
                 "failed_attempts": failures,
                 "report": report.to_json(),
-                "tau_ranges": {k: r.to_json() for k, r in ranges.items()},
+                "tau_ranges": {
+                    k: r.to_json(getattr(config.fusion, TAU_SETTINGS[k])) for k, r in ranges.items()
+                },
                 "checks": check.to_json(),
                 "checked_with": checked_with,
                 "predicates": len(fused.domain.predicates),
