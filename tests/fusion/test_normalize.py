@@ -25,6 +25,8 @@ SAME = [
     ("dirty", "stained"),
     ("shaken", "shaked"),  # a past participle in -en
     ("unshaken", "unshaked"),
+    ("above", "over"),  # heights: floors, levels
+    ("above", "higher"),
 ]
 APART = [
     ("is_open", "is_closed", Relation.ANTONYM),
@@ -34,6 +36,8 @@ APART = [
     ("on_table", "on_rack", Relation.OVERLAP),
     ("turned_on", "turned_off", Relation.ANTONYM),
     ("on", "below", Relation.CONVERSE),
+    ("over", "under", Relation.ANTONYM),
+    ("on", "over", Relation.DISJOINT),
     ("unfolded", "flat", Relation.COMPLEMENT),
     ("in_drawer", "inside", Relation.SUBSET),
     ("holding", "on_table", Relation.DISJOINT),

@@ -102,7 +102,9 @@ _CONCEPTS: dict[str, tuple[str, ...]] = {
     "full": ("full", "filled", "loaded"),
     "occupied": ("occupied", "busy"),
     "in": ("in", "inside", "within", "into", "contained", "inner", "contain", "contains"),
-    "on": ("on", "onto", "atop", "upon", "over"),
+    "on": ("on", "onto", "atop", "upon"),
+    # `over` is a relation between heights (`over ?f1 ?f2` of floors), as `above` is
+    "above": ("above", "over", "higher"),
     "under": ("under", "below", "beneath", "underneath"),
     "at": ("at", "located", "location", "position", "positioned", "placed_at"),
     "open": ("open", "opened", "ajar"),
