@@ -55,9 +55,12 @@ def test_refinements_by_a_type_or_state_word_need_an_agreeing_role(
     assert why in d.reason
 
 
-def test_an_agreeing_role_lets_a_typed_refinement_merge() -> None:
+@pytest.mark.parametrize(("effect", "merges"), [("(not ({p} ?c ?x))", True), ("", False)])
+def test_agreeing_roles_let_a_typed_refinement_merge(effect: str, merges: bool) -> None:
+    """Picking up requires the position and deletes it on both sides: two roles agree. One
+    agreeing role (the precondition alone) is not enough."""
     op = """(:action pick_up :parameters (?c - {t} ?x - xc)
-    :precondition ({p} ?c ?x) :effect (and (not ({p} ?c ?x)) (held ?c)))"""
+    :precondition ({p} ?c ?x) :effect (and EFFECT (held ?c)))""".replace("EFFECT", effect)
     ld = domain(
         _one(
             "(cart_pos ?c - cart ?x - xc) (held ?c - cart)",
@@ -73,7 +76,7 @@ def test_an_agreeing_role_lets_a_typed_refinement_merge() -> None:
         )
     )
     d = judge_pair(ld, rd, "cart_pos", "object_pos", strict=True)
-    assert d.merge, d.reason
+    assert d.merge is merges, d.reason
 
 
 _LEVELS = """(define (domain {d}) (:requirements :strips :typing)

@@ -93,7 +93,7 @@ class PredicateQuestion:
     right_weight: int = 1
     link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
-    # structural mode: a refinement that adds a type or state word needs an agreeing role
+    # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
 
 
@@ -178,6 +178,7 @@ def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
 
 
 MIN_SHARED_ROLES = 3
+MIN_QUALIFIED_ROLES = 2  # roles that must agree for a refinement by a type or state word
 MIN_POSITION_SIMILARITY = 0.3
 SPATIAL_CONCEPTS = frozenset({"in", "on", "under", "at", "near", "inside"})
 
@@ -273,8 +274,8 @@ class StructuralJudge:
             why = f"converse names {keys} and the roles do not show swapped arguments"
             return Verdict.SEPARATE, False, why
         qualifier = _qualifier(q) if q.strict_refinements and rel is Relation.SUBSET else None
-        if qualifier is not None and not agree:
-            why = f"one name refines the other by {qualifier} {keys} and no role agrees"
+        if qualifier is not None and agree < MIN_QUALIFIED_ROLES:
+            why = f"one name refines the other by {qualifier} {keys}, roles agree ({agree})"
             return Verdict.SEPARATE, False, why
         if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
             how = (
