@@ -586,6 +586,11 @@ def main() -> int:
         "--no-thesaurus", action="store_true", help="structural mode without WordNet (ablation)"
     )
     ap.add_argument(
+        "--no-contrasts",
+        action="store_true",
+        help="structural mode without the contrasts learned from the demonstrations (ablation)",
+    )
+    ap.add_argument(
         "--seeds",
         help="comma-separated generator seeds: one line per seed and half, then the means "
         "(replaces the per-source table)",
@@ -593,7 +598,9 @@ def main() -> int:
     args = ap.parse_args()
     global FUSION
     FUSION = FusionConfig(
-        structural_operators=args.structural_operators, thesaurus=not args.no_thesaurus
+        structural_operators=args.structural_operators,
+        thesaurus=not args.no_thesaurus,
+        contrasts=not args.no_contrasts,
     )
     emb = make_embedder(args.embedder)
     if args.seeds:

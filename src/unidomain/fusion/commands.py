@@ -64,6 +64,12 @@ def fuse(
         help="With --structural-operators: WordNet relates predicate names (lorry ~ truck) "
         "and keeps kinds apart that only their words separate (truck / airplane).",
     ),
+    contrasts: bool = typer.Option(
+        _FUSION.contrasts,
+        "--contrasts/--no-contrasts",
+        help="With --structural-operators: concepts that look-alike actions of one "
+        "demonstration tell apart (sample soil / sample rock) are never merged anywhere.",
+    ),
     smoke_test: bool | None = typer.Option(
         None,
         "--smoke-test/--no-smoke-test",
@@ -97,7 +103,11 @@ def fuse(
         annotate=annotate,
         embedder=embedder,
         fusion=FusionConfig(
-            tau_p, tau_o, structural_operators=structural_operators, thesaurus=thesaurus
+            tau_p,
+            tau_o,
+            structural_operators=structural_operators,
+            thesaurus=thesaurus,
+            contrasts=contrasts,
         ),
         smoke_test=smoke_test,
         name=name,

@@ -95,6 +95,7 @@ class PredicateQuestion:
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
     # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
+    contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
 
 
 @dataclass(frozen=True)
@@ -236,6 +237,8 @@ class StructuralJudge:
             return f"antonyms ({q.left_key} vs {q.right_key})"
         if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
             return "an operator adds one and deletes the other: opposites"
+        if q.contrast is not None:
+            return f"a demonstration tells the names apart ({q.contrast})"
         if conflicts and not agree and not shown_by_operators:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         if q.apart and left.arity == 1 and _static(q.left_roles) and _static(q.right_roles):

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Generic, TypeVar
 
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
+from unidomain.fusion.contrasts import Contrasts
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
@@ -22,7 +23,13 @@ from unidomain.fusion.judges import (
     type_orders,
 )
 from unidomain.fusion.lineups import Observation, inverse, line_up
-from unidomain.fusion.normalize import NameKey, Relation, name_key, raw_tokens, relation
+from unidomain.fusion.normalize import (
+    NameKey,
+    Relation,
+    name_key,
+    relation,
+    written_apart,
+)
 from unidomain.fusion.operators import align, full_mapping, mapped, union
 from unidomain.fusion.predicates import (
     Candidate,
@@ -61,11 +68,20 @@ class FusionConfig:
     # With structural_operators: WordNet (fusion/thesaurus.py) relates names (lorry ~ truck)
     # and tells kinds apart (truck / airplane).
     thesaurus: bool = True
+    # With structural_operators: concepts some demonstration names side by side (soil and
+    # rock) are never merged (fusion/contrasts.py). `fuse_tree` learns them over all leaves.
+    contrasts: bool = True
+    learned: Contrasts = field(default_factory=Contrasts, compare=False, repr=False)
 
     @property
     def uses_thesaurus(self) -> bool:
         """Whether fusion asks the thesaurus (only structural mode does)."""
         return self.structural_operators and self.thesaurus
+
+    @property
+    def told_apart(self) -> Contrasts | None:
+        """The learned contrasts fusion respects, or None (only structural mode has them)."""
+        return self.learned if self.structural_operators and self.contrasts else None
 
     def to_json(self) -> dict[str, Any]:
         """JSON form (recorded in tree.json; all but the thresholds are part of every node
@@ -80,6 +96,7 @@ class FusionConfig:
         if self.structural_operators:
             out["structural_operators"] = True
             out["thesaurus"] = load_thesaurus().version if self.thesaurus else None
+            out["contrasts"] = self.learned.digest() if self.contrasts else None
         return out
 
 
@@ -187,13 +204,7 @@ def merge_types(left: dict[str, str], right: dict[str, str]) -> tuple[dict[str, 
 
 def _vocab(*domains: Domain) -> frozenset[str]:
     """Words that appear separated in some name: they help split run-together names."""
-    words: set[str] = set()
-    for d in domains:
-        for name in [*d.predicates, *d.operators, *d.types]:
-            toks = raw_tokens(name)
-            if len(toks) > 1:
-                words.update(t for t in toks if len(t) > 1)
-    return frozenset(words)
+    return written_apart(n for d in domains for n in [*d.predicates, *d.operators, *d.types])
 
 
 def _skills(meta: DomainMeta) -> dict[str, Skill | None]:
@@ -334,6 +345,7 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             pair.right.weight("p", right),
             *_words(pair.config, left, right, pair.vocab),
             strict_refinements=pair.config.structural_operators,
+            contrast=_contrast(pair.config, lkeys[left], rkeys[right]),
         )
 
     decided: dict[tuple[str, str], Decision] = {}
@@ -394,6 +406,12 @@ def _words(
     return name_link(th, a, b, vocab), names_apart(th, a, b, vocab)
 
 
+def _contrast(config: FusionConfig, a: NameKey, b: NameKey) -> str | None:
+    """How the learned contrasts tell two names apart, when fusion respects them."""
+    told_apart = config.told_apart
+    return told_apart.between(a, b) if told_apart is not None else None
+
+
 def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
     """What a predicate decision could see: arity, types, names, roles (for tree.json)."""
     agree, conflicts = role_agreement(q.left_roles, q.right_roles)
@@ -406,6 +424,7 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
         "opposites": q.right_key in q.left_opposites or q.left_key in q.right_opposites,
         **({"thesaurus_link": q.link} if q.link else {}),
         **({"thesaurus_apart": q.apart} if q.apart else {}),
+        **({"told_apart": q.contrast} if q.contrast else {}),
     }
 
 
@@ -640,7 +659,9 @@ def structural_predicates(
         eqs = [
             e
             for e in equivalences(pair.left.domain.operators, rops, lfree, rfree)
-            if not antonym_names(e.left, e.right, pair.vocab, pair.config.uses_thesaurus)
+            if not antonym_names(
+                e.left, e.right, pair.vocab, pair.config.uses_thesaurus, pair.config.told_apart
+            )
         ]
         added = 0
         veto_of = _StructureVeto(
@@ -735,14 +756,31 @@ def _kind_clash(left: Operator, right: Operator, static: frozenset[str]) -> str 
 
 
 def antonym_names(
-    a: str, b: str, vocab: frozenset[str] = frozenset(), thesaurus: bool = False
+    a: str,
+    b: str,
+    vocab: frozenset[str] = frozenset(),
+    thesaurus: bool = False,
+    told_apart: Contrasts | None = None,
 ) -> bool:
-    """Whether two operator names are antonyms (move up / move down, go left / go right; with
-    `thesaurus`, also the antonyms WordNet lists: raise / lower): operators named so are two,
-    however alike their structure (structural mode only)."""
-    if relation(name_key(a, vocab), name_key(b, vocab)) is Relation.ANTONYM:
-        return True
-    return thesaurus and names_opposed(load_thesaurus(), a, b, vocab) is not None
+    """Whether two operator names say two things: antonyms (move up / move down, go left /
+    go right; with `thesaurus`, also the antonyms WordNet lists: raise / lower) or, given
+    `told_apart`, concepts a demonstration tells apart (sample soil / sample rock). Operators
+    named so are two, however alike their structure (structural mode only)."""
+    return _opposed_names(a, b, vocab, thesaurus, told_apart) is not None
+
+
+def _opposed_names(
+    a: str, b: str, vocab: frozenset[str], thesaurus: bool, told_apart: Contrasts | None
+) -> str | None:
+    """Why two operator names say two things (see `antonym_names`), or None."""
+    ka, kb = name_key(a, vocab), name_key(b, vocab)
+    if relation(ka, kb) is Relation.ANTONYM:
+        return f"antonym operator names ({a} vs {b})"
+    if thesaurus and (opposed := names_opposed(load_thesaurus(), a, b, vocab)) is not None:
+        return f"antonym operator names ({a} vs {b}: {opposed})"
+    if told_apart is not None and (seen := told_apart.between(ka, kb)) is not None:
+        return f"a demonstration tells the operator names apart ({seen})"
+    return None
 
 
 def _structural_refusal(
@@ -756,10 +794,10 @@ def _structural_refusal(
     (antonym names, different static kinds, identical effects with other skills and
     preconditions, effects that only contain each other)."""
     lname, rname = lop.name, raligned.name
-    if antonym_names(lname, rname, pair.vocab, pair.config.uses_thesaurus):
-        return Decision(
-            Verdict.SEPARATE, True, "structure", f"antonym operator names ({lname} vs {rname})"
-        )
+    cfg = pair.config
+    opposed = _opposed_names(lname, rname, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
+    if opposed is not None:
+        return Decision(Verdict.SEPARATE, True, "structure", opposed)
     kinds = _kind_clash(lop, raligned, static)
     if kinds is not None:
         return Decision(Verdict.SEPARATE, True, "structure", kinds)
@@ -1003,7 +1041,10 @@ _Evidence = dict[_PairKey, dict[tuple[int, ...], list[tuple[str, str]]]]
 
 
 def _self_evidence(
-    fd: FusedDomain, same: dict[str, list[Observation]] | None = None, thesaurus: bool = False
+    fd: FusedDomain,
+    same: dict[str, list[Observation]] | None = None,
+    thesaurus: bool = False,
+    told_apart: Contrasts | None = None,
 ) -> _Evidence:
     """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
     by the argument order reading y as x, each with the operator pairs showing it (the one
@@ -1019,7 +1060,7 @@ def _self_evidence(
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus):
+            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus, told_apart):
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
@@ -1275,7 +1316,10 @@ def _apply_self_merge(
 
 
 def _merge_equal_operators(
-    fd: FusedDomain, report: NodeReport, thesaurus: bool = False
+    fd: FusedDomain,
+    report: NodeReport,
+    thesaurus: bool = False,
+    told_apart: Contrasts | None = None,
 ) -> FusedDomain:
     """Operators from disjoint demonstrations that are now equal as written become one."""
     dom, meta = fd.domain, fd.meta
@@ -1286,7 +1330,7 @@ def _merge_equal_operators(
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
                 continue
-            if antonym_names(a, b, vocab, thesaurus):
+            if antonym_names(a, b, vocab, thesaurus, told_apart):
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):
@@ -1366,13 +1410,14 @@ def self_merge(
     `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
     settled: _Settled = set()
     thesaurus = config is not None and config.uses_thesaurus
+    told_apart = config.told_apart if config is not None else None
     for _ in range(MAX_STRUCTURE_ROUNDS):
         same: dict[str, list[Observation]] = {}
-        evidence = _self_evidence(fd, same, thesaurus)
+        evidence = _self_evidence(fd, same, thesaurus, told_apart)
         fixed = _fix_line_ups(fd, same, report, settled)
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
-            fd, evidence = fixed, _self_evidence(fixed, thesaurus=thesaurus)
+            fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart)
         props = _self_proposals(fd, evidence, similar)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
@@ -1401,6 +1446,7 @@ def self_merge(
                     else (None, None)
                 ),
                 strict_refinements=True,
+                contrast=_contrast(config, lk, rk) if config is not None else None,
             )
             veto = _self_veto(fd, q, order, ts, similar)
             vetoed = veto is not None
@@ -1428,7 +1474,7 @@ def self_merge(
                 fd = _apply_self_merge(fd, r, p, order, ts)
                 report.merged_predicates += 1
                 done += 1
-        fd = _merge_equal_operators(fd, report, thesaurus)
+        fd = _merge_equal_operators(fd, report, thesaurus, told_apart)
         if not done:
             break
     return fd

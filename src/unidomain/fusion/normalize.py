@@ -295,6 +295,17 @@ _SPLIT = re.compile(r"[^A-Za-z0-9]+")
 _RUNS = re.compile(r"[A-Za-z]+|[0-9]+")
 
 
+def written_apart(names: Iterable[str]) -> frozenset[str]:
+    """Words that appear separated in some of these names: they help split run-together names
+    (`getleft` once `get_right` is seen)."""
+    words: set[str] = set()
+    for name in names:
+        toks = raw_tokens(name)
+        if len(toks) > 1:
+            words.update(t for t in toks if len(t) > 1)
+    return frozenset(words)
+
+
 def raw_tokens(name: str) -> list[str]:
     """Split a name at separators, digits and camelCase humps; lowercase. A number written
     onto a word (`part1`) is a token of its own; one after a separator (`on_table_2`, a

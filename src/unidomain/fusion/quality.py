@@ -213,6 +213,15 @@ EXTRA_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
     ("pddlgym-doors", "pddlgym/pddlgym/pddl/doors.pddl"),
     ("pddlgym-easygripper", "pddlgym/pddlgym/pddl/easygripper.pddl"),
     ("pddlgym-rearrangement", "pddlgym/pddlgym/pddl/rearrangement.pddl"),
+    # added in session 5 (a satellite-like rover, obfuscated names, a one-action grid)
+    ("ipc-visitall", "ipc-downward-benchmarks/visitall-opt11-strips/domain.pddl"),
+    (
+        "formalizer-mystery-blocks",
+        "llm-as-pddl-formalizer/data/textual_mystery_blocksworld/Mystery_BlocksWorld-100_PDDL/"
+        "domain.pddl",
+    ),
+    ("planetarium-floortile", "planetarium/planetarium/domains/floor-tile.pddl"),
+    ("planetarium-rover", "planetarium/planetarium/domains/rover.pddl"),
 )
 TRUTH_FILE = "truth.json"
 DEFAULT_SEED = 12

@@ -29,6 +29,7 @@ from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.atomic import AtomicDomain, load_atomic
+from unidomain.fusion.contrasts import Contrasts, learn_contrasts
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
@@ -44,7 +45,7 @@ from unidomain.fusion.verify import (
     solve_all,
     used_predicates,
 )
-from unidomain.pddl.model import Plan, PlanStep
+from unidomain.pddl.model import Domain, Plan, PlanStep
 from unidomain.pddl.reader import read_domain
 from unidomain.pddl.writer import write_domain
 
@@ -803,6 +804,8 @@ def fuse_tree(
         leaves = list(read)
         for node, atomic in zip(levels[0], read):
             node.id = leaf_id(atomic)
+    if config.fusion.told_apart is not None:
+        config = replace(config, fusion=replace(config.fusion, learned=_contrasts(leaves, read)))
     tests: TestSet | None = None
     excluded: list[dict[str, Any]] = []
     leaf_plans: dict[str, dict[PlanKey, Plan]] = {}
@@ -844,6 +847,17 @@ def fuse_tree(
     )
 
 
+def _contrasts(leaves: Sequence[Leaf], read: Sequence[AtomicDomain]) -> Contrasts:
+    """What every atomic domain tells apart (those not read yet are read one at a time)."""
+
+    def domains() -> Iterator[tuple[str, Domain]]:
+        for leaf in read or leaves:
+            atomic = leaf if isinstance(leaf, AtomicDomain) else read_leaf(leaf)
+            yield atomic.id, atomic.domain
+
+    return learn_contrasts(domains())
+
+
 def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
     """Remove node folders of earlier runs with other inputs: they would mislead a reader."""
     if nodes_dir.is_dir():
@@ -883,6 +897,7 @@ def _tree_json(
         "tests_excluded": excluded,
     }
     leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
+    told_apart = config.fusion.told_apart
     return {
         "config": {
             **config.fingerprint(leaf_count),
@@ -890,6 +905,7 @@ def _tree_json(
             "planner": config.planner,
             "name": config.name,
         },
+        **({"contrasts": told_apart.to_json()} if told_apart is not None else {}),
         "leaves": leaves,
         "levels": [[n.id for n in level] for level in levels],
         "root": levels[-1][0].id,
