@@ -51,10 +51,6 @@ def test_look_alike_actions_side_by_side_teach_their_concepts() -> None:
         # the predicates alone: a domain may call one thing a truck here and a van there
         """(define (domain d) (:requirements :strips)
           (:predicates (at_soil_sample ?w) (at_rock_sample ?w)))""",
-        # one-word names differ in everything they say
-        """(define (domain d) (:requirements :strips) (:predicates (at ?w) (in ?w))
-          (:action go :parameters (?w) :precondition (at ?w) :effect (not (at ?w)))
-          (:action enter :parameters (?w) :precondition (in ?w) :effect (not (in ?w))))""",
         # antonyms are known already
         """(define (domain d) (:requirements :strips) (:predicates (left_of ?w) (right_of ?w))
           (:action go_left :parameters (?w) :precondition (left_of ?w) :effect (not (left_of ?w)))
@@ -64,6 +60,19 @@ def test_look_alike_actions_side_by_side_teach_their_concepts() -> None:
 )
 def test_names_alone_teach_nothing(text: str) -> None:
     assert domain_contrasts("d", domain(text)) == {}
+
+
+def test_one_word_look_alike_actions_teach_their_names() -> None:
+    """`pitched` / `folded` (another author's up / down) share no word; that they coincide
+    structurally in one domain is what makes them two."""
+    text = """(define (domain d) (:requirements :strips :typing) (:types f)
+      (:predicates (at ?f - f) (over ?a - f ?b - f))
+      (:action pitched :parameters (?a - f ?b - f)
+        :precondition (and (at ?a) (over ?b ?a)) :effect (and (not (at ?a)) (at ?b)))
+      (:action folded :parameters (?a - f ?b - f)
+        :precondition (and (at ?a) (over ?a ?b)) :effect (and (not (at ?a)) (at ?b))))"""
+    learned = domain_contrasts("d", domain(text))
+    assert learned == {frozenset({"pitch", "fold"}): "folded / pitched in d"}
 
 
 def test_a_learned_contrast_tells_names_apart_in_any_spelling() -> None:

@@ -56,13 +56,12 @@ class Contrasts:
 
 
 def _one_apart(a: NameKey, b: NameKey) -> frozenset[str] | None:
-    """The two concepts two names differ in, when they share a concept, have the same
-    negation and differ in exactly one concept each (and those are not antonyms)."""
+    """The two concepts two names differ in, when they have the same negation and differ in
+    exactly one concept each (and those are not antonyms): `sample_soil` / `sample_rock`,
+    and also one-word names (`up` / `down` as renamed by another author)."""
     only_a, only_b = a.concepts - b.concepts, b.concepts - a.concepts
     if a.negated != b.negated or len(only_a) != 1 or len(only_b) != 1:
         return None
-    if not a.concepts & b.concepts:
-        return None  # two one-word names (at, in) differ in everything they say
     pair = only_a | only_b
     return None if pair in ANTONYMS else pair
 
