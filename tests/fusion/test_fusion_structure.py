@@ -174,15 +174,16 @@ def _kind_leaf(ident: str, kind: str, verb: str) -> str:
     :effect (and (in ?o ?v) (not (at ?o ?l)))))"""
 
 
-def test_self_merge_closer_name_keeps_look_alikes_apart() -> None:
-    """Loading a truck and loading a plane coincide once `plane` reads as `truck`; with a
-    clearly closer name for `plane` in the node (`jet`), only names tell them apart."""
+def test_self_merge_keeps_look_alike_kinds_apart_by_the_thesaurus_not_a_closer_name() -> None:
+    """Loading a truck and loading an airplane coincide once `airplane` reads as `truck`. A clearly
+    closer name in the node (`jet`) no longer vetoes inside a node (as often it is another
+    copy of the same concept: consumed / used / dirtied); the thesaurus tells the kinds apart."""
     from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
 
     # operators kept apart while building the node: the name judge would merge them
     emb, cfg, judge = make_embedder("hash"), FusionConfig(merge_operators=False), StructuralJudge()
     t = leaf_of(atomic("t", _kind_leaf("t", "truck", "load_truck")))
-    p = leaf_of(atomic("p", _kind_leaf("p", "plane", "load_plane")))
+    p = leaf_of(atomic("p", _kind_leaf("p", "airplane", "load_airplane")))
     fly = """(define (domain f) (:requirements :strips)
   (:predicates (jet ?v) (flying ?v))
   (:action fly :parameters (?v) :precondition (and (jet ?v)) :effect (and (flying ?v))))"""
@@ -190,18 +191,19 @@ def test_self_merge_closer_name_keeps_look_alikes_apart() -> None:
     node, _ = fuse_pair(tp, leaf_of(atomic("f", fly)), judge, emb, cfg, "m")
     ts = TypeSystem(node.domain.types)
     assert len(node.domain.operators) == 3
-    assert len(self_merge(node, ts, NodeReport()).domain.operators) == 2  # structure alone
-    near = {frozenset(("plane", "jet")): 0.9}
+    near = {frozenset(("airplane", "jet")): 0.9}
 
     def similar(a: str, b: str) -> float:
         return near.get(frozenset((a, b)), 0.3)
 
+    assert len(self_merge(node, ts, NodeReport(), similar).domain.operators) == 2
     report = NodeReport()
-    kept = self_merge(node, ts, report, similar)
+    structural = FusionConfig(structural_operators=True)
+    kept = self_merge(node, ts, report, similar, structural)
     assert len(kept.domain.operators) == 3
-    assert {"truck", "plane", "jet"} <= set(kept.domain.predicates)
+    assert {"truck", "airplane"} <= set(kept.domain.predicates)
     vetoes = [d["evidence"]["veto"] for d in report.predicate_decisions]
-    assert any(v and "closer to jet" in v for v in vetoes)
+    assert any(v and "kinds the thesaurus tells apart" in v for v in vetoes), vetoes
 
 
 def test_vetoed_look_alike_pairs_are_no_counter_evidence() -> None:

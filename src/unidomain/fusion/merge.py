@@ -1361,42 +1361,6 @@ def _merge_equal_operators(
 Similar = Callable[[str, str], float]
 
 
-def _closer_inside(fd: FusedDomain, p: str, r: str, ts: TypeSystem, similar: Similar) -> str | None:
-    """For names that share no concept, inside one node: a veto when either has a clearly
-    closer name (embedding similarity) among the predicates it could also be (same arity,
-    compatible types, from other demonstrations), as `_closer_name` does for pairs."""
-    preds, meta = fd.domain.predicates, fd.meta.predicates
-    base = similar(p, r)
-    for name, mate in ((r, p), (p, r)):
-        mine = _leaves_of(meta[name].sources)
-        for other in sorted(preds):
-            if other in (p, r) or _leaves_of(meta[other].sources) & mine:
-                continue
-            if not type_orders(preds[name], preds[other], ts.compatible):
-                continue
-            s = similar(name, other)
-            if s >= base + STRUCTURE_NAME_MARGIN:
-                return f"{name} is closer to {other} ({s:.2f}) than to {mate} ({base:.2f})"
-    return None
-
-
-def _self_veto(
-    fd: FusedDomain,
-    q: PredicateQuestion,
-    order: tuple[int, ...],
-    ts: TypeSystem,
-    similar: Similar | None,
-) -> str | None:
-    """Why a merge inside a node is refused: the structural judge's certain refusals, an
-    argument order the types refuse, or (names sharing nothing) a clearly closer name."""
-    refused = _certain_veto(q, order)
-    if refused is not None:
-        return refused
-    if similar is not None and relation(q.left_key, q.right_key) is Relation.DISJOINT:
-        return _closer_inside(fd, q.left.name, q.right.name, ts, similar)
-    return None
-
-
 def self_merge(
     fd: FusedDomain,
     ts: TypeSystem,
@@ -1406,8 +1370,9 @@ def self_merge(
 ) -> FusedDomain:
     """Merges inside one fused domain, to a fixpoint: a pair fuses what its sides show, but two
     copies of one concept that came from the same side (their demonstrations shared no
-    operator) are found only here, through equivalent operators. Vetoes as for pairs;
-    `similar` (predicate names -> embedding similarity) adds the closer-name veto."""
+    operator) are found only here, through equivalent operators. The certain vetoes of pairs
+    hold; `similar` (predicate names -> embedding similarity) only decides between partners
+    shown equally often."""
     settled: _Settled = set()
     thesaurus = config is not None and config.uses_thesaurus
     told_apart = config.told_apart if config is not None else None
@@ -1448,7 +1413,9 @@ def self_merge(
                 strict_refinements=True,
                 contrast=_contrast(config, lk, rk) if config is not None else None,
             )
-            veto = _self_veto(fd, q, order, ts, similar)
+            # (no closer-name veto inside a node: the closer name is as often another copy
+            # of the same concept, consumed / used / dirtied; measured on the tune sets)
+            veto = _certain_veto(q, order)
             vetoed = veto is not None
             d = (
                 Decision(Verdict.SEPARATE, True, "structure", f"vetoed: {veto}")
