@@ -45,6 +45,7 @@ STOPWORDS = frozenset(
         "and",
         "by",
         "for",
+        "than",
     }
 )
 # Words naming the subject rather than the relation (`robot_holding` = `holding`).
