@@ -169,4 +169,22 @@ def union(
         cost,
     )
     before = set(contradictions(left)) | set(contradictions(right_mapped))
-    return merged, [c for c in contradictions(merged) if c not in before]
+    flaws = [c for c in contradictions(merged) if c not in before]
+    return merged, flaws + _turned_around(left, right_mapped)
+
+
+def _turned_around(left: Operator, right: Operator) -> list[str]:
+    """Binary atoms one operator requires and the other requires turned around, where neither
+    requires both: the two disagree on which way the relation reads (mirrored actions, or a
+    line-up guessed wrongly), and their union would require it both ways."""
+
+    def required(op: Operator) -> set[Atom]:
+        return {x.atom for x in op.precondition if x.positive and len(x.atom.args) == 2}
+
+    lreq, rreq = required(left), required(right)
+    out = []
+    for atom in sorted(lreq - rreq, key=Atom.sort_key):
+        back = Atom(atom.predicate, (atom.args[1], atom.args[0]))
+        if atom.args[0] != atom.args[1] and back in rreq - lreq:
+            out.append(f"one requires {atom}, the other {back}: the union requires both")
+    return out
