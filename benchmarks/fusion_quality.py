@@ -9,9 +9,10 @@
    its own. Sources are split by a fixed rule (sorted ids, even positions "tune", odd
    positions "holdout"): only the tune half may guide changes to the judge.
 3. Extra tune (--extra-tune): `generate_extra_tune` atomizes the EXTRA_TUNE_SOURCES of
-   quality.py (15 IPC, pddlgym and LLM+P domains in neither data/atomic nor the held-out
-   set) the same way, reported per source and as a third half, "extra tune". The synonym list
-   was written for the 12 held-out sources, so many of their words have no alternatives and
+   quality.py (19 IPC, pddlgym, LLM+P, planetarium and formalizer domains in neither
+   data/atomic nor the held-out set; four were added in session 5) the same way, reported
+   per source and as a third half, "extra tune". The synonym list was written for the 12
+   held-out sources, so many of their words have no alternatives and
    keep their names; arguments are still permuted, operators split and duplicated across
    demonstrations and spelling styles changed. --tune-only skips the holdout half entirely
    (use it while tuning: the holdout is then never fused).
@@ -22,10 +23,13 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--tune-only] [--no-thesaurus] [--seeds 1,2,3]
+        [--extra-tune] [--tune-only] [--no-thesaurus] [--no-contrasts] [--seeds 1,2,3]
 
---seeds prints every half for each seed and the means over the seeds (the split by source
-is fixed, so the same sources are held out at every seed; only the renaming changes).
+--seeds prints every half for each seed, the means over the seeds of the pooled pairwise
+scores, and the means of the per-source means (every source weighs the same: pooled pairs are
+dominated by the sources with the most copies of one predicate, such as ipc-tidybot). The
+split by source is fixed, so the same sources are held out at every seed; only the renaming
+changes. --no-contrasts and --no-thesaurus are ablations of the structural mode.
 """
 
 from __future__ import annotations
@@ -663,6 +667,7 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
         return 1
     print(f"structural judge, no LLM ({emb.model_id}), {FUSION.to_json()}, seeds {seeds}")
     sums: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    macro: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     for seed in seeds:
         held = heldout_set(StructuralJudge(), emb, seed, None, args.extra_tune, args.tune_only)
         for half, score in held["halves"].items():
@@ -673,10 +678,29 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
             for key in ("predicates", "operators"):
                 sums[half][f"{key} P"].append(score[key]["precision"])
                 sums[half][f"{key} R"].append(score[key]["recall"])
+        for half, cols in _per_source_means(held["rows"]).items():
+            for k, v in cols.items():
+                macro[half][k].append(v)
     for half, cols in sums.items():
         means = ", ".join(f"{k} {sum(v) / len(v):.3f}" for k, v in cols.items())
         print(f"  mean over {len(seeds)} seeds, {half}: {means}")
+    for half, cols in macro.items():
+        means = ", ".join(f"{k} {sum(v) / len(v):.3f}" for k, v in cols.items())
+        print(f"  mean over {len(seeds)} seeds of the per-source means, {half}: {means}")
     return 0
+
+
+def _per_source_means(rows: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """Per half, the mean over its sources of each source's P and R (every source weighs
+    the same, however many pairs it has; a source without pairs of a kind is left out)."""
+    out: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for row in rows:
+        for key in ("predicates", "operators"):
+            score = row[key]
+            if score["actual"] or score["predicted"]:
+                out[row["half"]][f"{key} P"].append(score["precision"])
+                out[row["half"]][f"{key} R"].append(score["recall"])
+    return {h: {k: sum(v) / len(v) for k, v in cols.items()} for h, cols in out.items()}
 
 
 def legacy(args: argparse.Namespace, emb: Embedder) -> None:
