@@ -170,7 +170,8 @@ def test_a_union_requiring_a_relation_both_ways_is_a_flaw(right_args: str, flawe
     :effect (and (not (at ?a)) (at ?b))))"""
     left = domain(text.replace("ARGS", "?a ?b")).operators["go"]
     right = domain(text.replace("ARGS", right_args)).operators["go"]
-    merged, flaws = union(left, right, "go", lambda a, _b: a)
+    assert union(left, right, "go", lambda a, _b: a)[1] == []  # the default mode's union
+    merged, flaws = union(left, right, "go", lambda a, _b: a, turned_around=True)
     assert bool(flaws) is flawed
     if flawed:
         assert flaws == [
@@ -179,4 +180,4 @@ def test_a_union_requiring_a_relation_both_ways_is_a_flaw(right_args: str, flawe
         assert len([x for x in merged.precondition if x.predicate == "left_of"]) == 2
     # requiring both ways already on one side is not the union's doing
     both = domain(text.replace("(left_of ARGS)", "(left_of ?a ?b) (left_of ?b ?a)")).operators["go"]
-    assert union(both, right, "go", lambda a, _b: a)[1] == []
+    assert union(both, right, "go", lambda a, _b: a, turned_around=True)[1] == []

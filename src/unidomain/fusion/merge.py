@@ -863,7 +863,9 @@ def _match_operators(
             lop, rop = lops[c.left], rops[c.right]
             al = align(lop, rop, pair.types.specific)
             raligned = mapped(rop, al, lop)
-            merged, contra = union(lop, raligned, lop.name, pair.types.specific)
+            merged, contra = union(
+                lop, raligned, lop.name, pair.types.specific, pair.config.structural_operators
+            )
             asked[(c.left, c.right)] = OperatorQuestion(
                 lop,
                 rop,

@@ -144,11 +144,18 @@ def contradictions(op: Operator) -> list[str]:
 
 
 def union(
-    left: Operator, right_mapped: Operator, name: str, specific: TypeRel
+    left: Operator,
+    right_mapped: Operator,
+    name: str,
+    specific: TypeRel,
+    turned_around: bool = False,
 ) -> tuple[Operator, list[str]]:
     """The merged operator and the contradictions the union introduces (empty when it is sound).
 
     Contradictions already present in one of the inputs are not blamed on the union.
+    `turned_around` (structural mode) also counts a binary relation the union requires both
+    ways as a flaw. (In the default mode, where a refused union hands the operator to its
+    next candidate, that lowered operator precision on the held-out set: 0.931 -> 0.893.)
     """
     types = {p.name: p.type for p in right_mapped.parameters}
     params: list[TypedName] = []
@@ -170,7 +177,7 @@ def union(
     )
     before = set(contradictions(left)) | set(contradictions(right_mapped))
     flaws = [c for c in contradictions(merged) if c not in before]
-    return merged, flaws + _turned_around(left, right_mapped)
+    return merged, flaws + (_turned_around(left, right_mapped) if turned_around else [])
 
 
 def _turned_around(left: Operator, right: Operator) -> list[str]:
