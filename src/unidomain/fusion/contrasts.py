@@ -93,9 +93,13 @@ def domain_contrasts(ident: str, dom: Domain) -> dict[frozenset[str], str]:
 
 
 def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
-    """Every concept pair some (id, domain) tells apart; the example kept is the first by id."""
-    found: dict[frozenset[str], str] = {}
-    for ident, dom in sorted(domains, key=lambda x: x[0]):
+    """Every concept pair some (id, domain) tells apart; the example kept is the first by id.
+
+    The domains are read as they come (one at a time: a tree of 10,000 leaves read from
+    disk is never held whole), keeping per pair only the example of the smallest id."""
+    found: dict[frozenset[str], tuple[str, str]] = {}
+    for ident, dom in domains:
         for pair, example in domain_contrasts(ident, dom).items():
-            found.setdefault(pair, example)
-    return Contrasts(dict(sorted(found.items(), key=lambda kv: sorted(kv[0]))))
+            if pair not in found or ident < found[pair][0]:
+                found[pair] = (ident, example)
+    return Contrasts({p: found[p][1] for p in sorted(found, key=sorted)})

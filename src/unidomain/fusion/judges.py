@@ -147,17 +147,18 @@ def _static(roles: PredicateRoles) -> bool:
     return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
 
 
+# Concepts with an opposite: a word for one of them states a state (empty, clean, up).
+_STATE_CONCEPTS = frozenset(c for pair in ANTONYMS for c in pair)
+
+
 def _qualifier(q: PredicateQuestion) -> str | None:
     """What the longer name adds that changes the meaning, or None: a word naming one of its
     own argument types that the other's arguments lack (`cart_pos (?c - cart ...)` is about
     carts, `object_pos` is not, even where the types allow both), or a state word that has
     an opposite (`shaker_empty_level` is not `shaker_level`; `resting_on` is `on`)."""
-    small, large = (
-        (q.left, q.right)
-        if len(q.left_key.concepts) < len(q.right_key.concepts)
-        else (q.right, q.left)
+    (small, skey), (large, lkey) = sorted(
+        ((q.left, q.left_key), (q.right, q.right_key)), key=lambda side: len(side[1].concepts)
     )
-    lkey, skey = (q.right_key, q.left_key) if large is q.right else (q.left_key, q.right_key)
     extra = lkey.concepts - skey.concepts
 
     def typed(p: Predicate) -> frozenset[str]:
@@ -168,9 +169,6 @@ def _qualifier(q: PredicateQuestion) -> str | None:
         return f"a type of its own ({', '.join(sorted(own_types))})"
     states = sorted(c for c in extra if c in _STATE_CONCEPTS)
     return f"a state word ({', '.join(states)})" if states else None
-
-
-_STATE_CONCEPTS = frozenset(c for pair in ANTONYMS for c in pair)
 
 
 def _pick_name(left: str, right: str, lw: int, rw: int) -> str:
