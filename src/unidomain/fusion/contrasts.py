@@ -5,6 +5,11 @@ two demonstrations with one each give no hint which is which. A demonstration th
 side by side does: `at_soil_sample` and `at_rock_sample` in one domain differ in one concept
 only, so soil and rock are two things in this corpus, and no merge may make them one anywhere
 in the tree. Antonyms (left / right) are known already and not learned again.
+
+Contrasts also mark *mirrored shapes*: an operator shape (its predicates' places, names
+aside) that two operators named apart share somewhere in the corpus (move up / move down over
+one `above`, get cheese / get chips). Two operators of such a shape fit each other under some
+predicate matching whatever they mean, so their structure says nothing about which is which.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from dataclasses import dataclass, field
 
 from unidomain.fusion.normalize import ANTONYMS, NameKey, name_key, written_apart
 from unidomain.fusion.structure import equivalence
-from unidomain.pddl.model import Domain
+from unidomain.pddl.model import Domain, Operator
 
 
 @dataclass(frozen=True)
@@ -24,9 +29,13 @@ class Contrasts:
     """Concept pairs some demonstration tells apart, each with the first example seen."""
 
     pairs: Mapping[frozenset[str], str] = field(default_factory=dict)
+    mirrored: Mapping[str, str] = field(default_factory=dict)  # shape -> two names apart
+    words: frozenset[str] = frozenset()  # words some name of the corpus writes apart
+    # mirrored shape -> the concept pairs that tell its look-alikes apart (up / down, ...)
+    telling: Mapping[str, tuple[tuple[str, str], ...]] = field(default_factory=dict)
 
     def __bool__(self) -> bool:
-        return bool(self.pairs)
+        return bool(self.pairs or self.mirrored)
 
     def __hash__(self) -> int:
         return hash(self.digest())
@@ -47,12 +56,71 @@ class Contrasts:
     def digest(self) -> str:
         """A short hash of the pairs (part of node ids: other pairs, other merges)."""
         text = "\n".join(sorted("|".join(sorted(p)) for p in self.pairs))
+        if self.mirrored:
+            text += "\nmirrored\n" + "\n".join(sorted(self.mirrored))
+        if self.words:
+            text += "\nwords\n" + " ".join(sorted(self.words))
+        for shape, pairs in sorted(self.telling.items()):
+            text += "\n" + shape + " " + " ".join(f"{x}/{y}" for x, y in pairs)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def to_json(self) -> list[dict[str, str]]:
         """Sorted `{"concepts", "example"}` rows (for tree.json)."""
         rows = [{"concepts": " / ".join(sorted(p)), "example": e} for p, e in self.pairs.items()]
         return sorted(rows, key=lambda r: r["concepts"])
+
+    def mirror_of(self, op: Operator) -> str | None:
+        """The two operators named apart that share `op`'s shape (`up / down`), or None."""
+        return self.mirrored.get(operator_shape(op))
+
+    def undecided(self, op: Operator, own: NameKey, other: NameKey) -> str | None:
+        """Whether two names (`op`'s own and another operator's) leave open which of `op`'s
+        look-alikes the other is: they differ in a concept that tells look-alikes of `op`'s
+        shape apart, or neither has any such concept (`struck` / `right` where up, down,
+        left and right all look alike). Returns the look-alikes' example, or None when the
+        names settle it (both say `washed`, where washed / used tells the look-alikes apart)
+        or the shape is not mirrored."""
+        shape = operator_shape(op)
+        pairs = self.telling.get(shape)
+        if not pairs:
+            return None
+        some = False
+        for x, y in pairs:
+            sides = (x in own.concepts, y in own.concepts)
+            if sides != (x in other.concepts, y in other.concepts):
+                return self.mirrored[shape]
+            some = some or any(sides)
+        return None if some else self.mirrored[shape]
+
+    def splitting(self, tokens: Iterable[str]) -> frozenset[str]:
+        """The corpus words inside these run-together tokens (`unloadplane` holds unload and
+        plane when some name writes them apart): what it takes to split them as the corpus
+        does, without carrying the whole corpus vocabulary into every name comparison."""
+        out: set[str] = set()
+        for tok in tokens:
+            if len(tok) < 6 or tok in self.words:
+                continue
+            for i in range(len(tok) - 2):
+                for j in range(i + 3, min(len(tok), i + 16) + 1):
+                    if tok[i:j] in self.words:
+                        out.add(tok[i:j])
+        return frozenset(out)
+
+
+def operator_shape(op: Operator) -> str:
+    """An operator's form with its own names left out: its parameter types and, per
+    predicate, the types it takes (in sorted order: argument order is a predicate's own
+    choice) and its places (precondition, add, delete, negated precondition). Operators that
+    coincide under some renaming of predicates and parameters have the same shape."""
+    types = {p.name: p.type for p in op.parameters}
+    places: dict[str, list[str]] = {}
+    kinds: dict[str, str] = {}
+    for section, lits in (("p", op.precondition), ("e", op.effect)):
+        for x in lits:
+            places.setdefault(x.predicate, []).append(section + ("+" if x.positive else "-"))
+            kinds[x.predicate] = ",".join(sorted(types.get(a, "=") for a in x.args))
+    rows = sorted(f"({kinds[n]}){','.join(sorted(v))}" for n, v in places.items())
+    return ",".join(sorted(types.values())) + "|" + ";".join(rows)
 
 
 def _one_apart(a: NameKey, b: NameKey) -> frozenset[str] | None:
@@ -92,14 +160,48 @@ def domain_contrasts(ident: str, dom: Domain) -> dict[frozenset[str], str]:
     return out
 
 
+def _mirror(keys: set[NameKey], pairs: Iterable[frozenset[str]]) -> list[tuple[str, str, str]]:
+    """The concept pairs (of `pairs` or the antonyms) that tell some two of these names
+    apart, sorted, each as (concept, concept, an example: two names it tells apart)."""
+    having: dict[str, list[NameKey]] = {}
+    for k in keys:
+        for c in k.concepts:
+            having.setdefault(c, []).append(k)
+    out = []
+    for pair in sorted({*ANTONYMS, *pairs}, key=sorted):
+        x, y = sorted(pair)
+        with_x = sorted((k for k in having.get(x, ()) if y not in k.concepts), key=str)
+        with_y = sorted((k for k in having.get(y, ()) if x not in k.concepts), key=str)
+        if with_x and with_y:
+            out.append((x, y, f"{with_x[0]} / {with_y[0]}"))
+    return out
+
+
 def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
-    """Every concept pair some (id, domain) tells apart; the example kept is the first by id.
+    """Every concept pair some (id, domain) tells apart, and the mirrored operator shapes;
+    the example kept is the first by id.
 
     The domains are read as they come (one at a time: a tree of 10,000 leaves read from
-    disk is never held whole), keeping per pair only the example of the smallest id."""
+    disk is never held whole), keeping per pair only the example of the smallest id, and per
+    operator shape the distinct normalized names."""
     found: dict[frozenset[str], tuple[str, str]] = {}
+    shapes: dict[str, set[NameKey]] = {}
+    words: set[str] = set()
     for ident, dom in domains:
         for pair, example in domain_contrasts(ident, dom).items():
             if pair not in found or ident < found[pair][0]:
                 found[pair] = (ident, example)
-    return Contrasts({p: found[p][1] for p in sorted(found, key=sorted)})
+        vocab = written_apart([*dom.predicates, *dom.operators, *dom.types])
+        words |= vocab
+        for name, op in dom.operators.items():
+            shape = operator_shape(op)
+            shapes.setdefault(shape, set()).add(name_key(name, vocab))
+    mirrored: dict[str, str] = {}
+    telling: dict[str, tuple[tuple[str, str], ...]] = {}
+    for shape, keys in sorted(shapes.items()):
+        if len(keys) > 1 and (apart := _mirror(keys, found)):
+            mirrored[shape] = apart[0][2]
+            telling[shape] = tuple((x, y) for x, y, _ in apart)
+    pairs = {p: found[p][1] for p in sorted(found, key=sorted)}
+    corpus_words = frozenset(w for w in words if len(w) >= 3)
+    return Contrasts(pairs, mirrored, corpus_words, telling)

@@ -27,6 +27,7 @@ from unidomain.fusion.normalize import (
     NameKey,
     Relation,
     name_key,
+    raw_tokens,
     relation,
     written_apart,
 )
@@ -202,9 +203,14 @@ def merge_types(left: dict[str, str], right: dict[str, str]) -> tuple[dict[str, 
     return out, notes
 
 
-def _vocab(*domains: Domain) -> frozenset[str]:
-    """Words that appear separated in some name: they help split run-together names."""
-    return written_apart(n for d in domains for n in [*d.predicates, *d.operators, *d.types])
+def _vocab(*domains: Domain, corpus: Contrasts | None = None) -> frozenset[str]:
+    """Words that appear separated in some name: they help split run-together names. Given
+    the `corpus` contrasts, also the corpus words the run-together names hold."""
+    names = [n for d in domains for n in [*d.predicates, *d.operators, *d.types]]
+    own = written_apart(names)
+    if corpus is None:
+        return own
+    return own | corpus.splitting(t for n in names for t in raw_tokens(n) if t not in own)
 
 
 def _skills(meta: DomainMeta) -> dict[str, Skill | None]:
@@ -501,6 +507,7 @@ def _induced(
     sim: Callable[[str, str], float],
     veto: Callable[[str, str, tuple[int, ...]], str | None] | None = None,
     vocab: frozenset[str] | None = None,
+    affinity: Callable[[str, str], int] | None = None,
 ) -> dict[str, tuple[str, tuple[int, ...], Equivalence]]:
     """right predicate -> (left predicate, order, the equivalence showing it); conflicts dropped.
 
@@ -508,17 +515,27 @@ def _induced(
     shows the same other order.
 
     A right predicate shown with several left partners keeps those `veto` (left, right,
-    order) does not refuse: a look-alike pair the names refuse is no counter-evidence."""
+    order) does not refuse: a look-alike pair the names refuse is no counter-evidence. Given
+    `affinity` (see `equivalences`), it also keeps the one shown by operators whose names
+    agree better than those of every other showing pair: mirrored operators (move up / move
+    down over one `above`) fit either line-up, and then only the names tell which is which."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
-    first: dict[str, Equivalence] = {}
+    # (key, left, order) -> the best name affinity of the pairs showing it, and the first
+    # pair showing it so
+    support: dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]] = {}
     for eq in eqs:
+        named = affinity(eq.left, eq.right) if affinity is not None else 0
         for r, lname, order in _resolved(eq, sim, vocab):
             # a shared predicate: operators that line it up as merged count as well, so that
             # one pair showing another order does not outvote them
             key = r[len(_RIGHT) :] if r.startswith(_RIGHT) else _REORDER + r
             seen.setdefault(key, set()).add((lname, order))
-            if not key.startswith(_REORDER) or order != tuple(range(len(order))):
-                first.setdefault(key, eq)
+            if (key, lname, order) not in support or support[(key, lname, order)][0] < named:
+                support[(key, lname, order)] = (named, eq)
+    for key, shown in seen.items():
+        named_best = _best_named(key, shown, support)
+        if named_best is not None:
+            seen[key] = {named_best}
     refused = {
         (key, lname, o)
         for key, shown in seen.items()
@@ -544,8 +561,24 @@ def _induced(
         if r.startswith(_REORDER) and order == tuple(range(len(order))):
             continue  # lined up as merged
         if r.startswith(_REORDER) or (r, lname, order) in refused or lefts[lname] == 1:
-            out[r] = (lname, order, first[r])  # a refused pair is kept to record its veto
+            # a refused pair is kept to record its veto
+            out[r] = (lname, order, support[(r, lname, order)][1])
     return out
+
+
+def _best_named(
+    key: str,
+    shown: set[tuple[str, tuple[int, ...]]],
+    support: dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]],
+) -> tuple[str, tuple[int, ...]] | None:
+    """Of several (left, order) a predicate is shown with, the one shown by operators whose
+    names agree (affinity > 0) better than those showing any other; None if none is."""
+    if len(shown) < 2:
+        return None
+    score = {x: support[(key, x[0], x[1])][0] for x in shown}
+    ranked = sorted(shown, key=lambda x: (-score[x], x))
+    best = score[ranked[0]]
+    return ranked[0] if best > 0 and score[ranked[1]] < best else None
 
 
 def _reorder(
@@ -652,22 +685,26 @@ def structural_predicates(
     antonyms, opposite roles): only a certain refusal stops it.
     """
     matches = list(matches)
+    affinity = _pair_affinity(pair)
     for _ in range(MAX_STRUCTURE_ROUNDS):
         taken_l = {m.left for m in matches}
         rops, rfree = _provisional(pair, matches)
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
         eqs = [
             e
-            for e in equivalences(pair.left.domain.operators, rops, lfree, rfree)
+            for e in equivalences(pair.left.domain.operators, rops, lfree, rfree, affinity)
             if not antonym_names(
                 e.left, e.right, pair.vocab, pair.config.uses_thesaurus, pair.config.told_apart
             )
+            and _pair_mirror(pair, pair.left.domain.operators[e.left], rops[e.right]) is None
         ]
         added = 0
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
         )
-        induced = _induced(eqs, lambda a, b: question(a, b).similarity, veto_of, pair.vocab)
+        induced = _induced(
+            eqs, lambda a, b: question(a, b).similarity, veto_of, pair.vocab, affinity
+        )
         for key, (lname, order, eq) in induced.items():
             if key.startswith(_REORDER):
                 added += _reorder(pair, matches, lname, order, eq, question)
@@ -783,6 +820,58 @@ def _opposed_names(
     return None
 
 
+def _name_affinity(
+    vocab: frozenset[str], thesaurus: bool, told_apart: Contrasts | None
+) -> Callable[[str, str], int]:
+    """How alike two operator names are, for telling look-alike operators apart: 3 the same
+    concepts, 2 linked by the thesaurus, 1 sharing a concept, 0 unrelated, -1 opposed."""
+
+    def affinity(a: str, b: str) -> int:
+        if _opposed_names(a, b, vocab, thesaurus, told_apart) is not None:
+            return -1
+        ka, kb = name_key(a, vocab), name_key(b, vocab)
+        rel = relation(ka, kb)
+        if rel is Relation.EQUAL:
+            return 3
+        if thesaurus and name_link(load_thesaurus(), a, b, vocab) is not None:
+            return 2
+        if rel in (Relation.SUBSET, Relation.OVERLAP):
+            return 1
+        return 0
+
+    return affinity
+
+
+def _pair_affinity(pair: _Pair) -> Callable[[str, str], int]:
+    """`_name_affinity` with a fusion pair's vocabulary and settings."""
+    cfg = pair.config
+    return _name_affinity(pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
+
+
+def _unnamed_mirror(
+    a: Operator, b: Operator, vocab: frozenset[str], thesaurus: bool, told_apart: Contrasts | None
+) -> str | None:
+    """Why two operators' structure is no evidence that they are one (None: it is): their
+    shape is mirrored in the corpus (see `fusion/contrasts.py`), their names leave open which
+    look-alike is which, and they neither say the same nor link through the thesaurus
+    (structural mode, with contrasts)."""
+    if told_apart is None:
+        return None
+    ka, kb = name_key(a.name, vocab), name_key(b.name, vocab)
+    seen = told_apart.undecided(a, ka, kb) or told_apart.undecided(b, kb, ka)
+    if seen is None or relation(ka, kb) not in (Relation.DISJOINT, Relation.OVERLAP):
+        return None
+    if thesaurus and name_link(load_thesaurus(), a.name, b.name, vocab) is not None:
+        return None
+    return f"look-alike operators ({seen} have this shape) whose names do not say which is which"
+
+
+def _pair_mirror(pair: _Pair, a: Operator, b: Operator) -> str | None:
+    """`_unnamed_mirror` with a fusion pair's vocabulary and settings."""
+    cfg = pair.config
+    return _unnamed_mirror(a, b, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
+
+
 def _structural_refusal(
     pair: _Pair,
     lop: Operator,
@@ -796,6 +885,8 @@ def _structural_refusal(
     lname, rname = lop.name, raligned.name
     cfg = pair.config
     opposed = _opposed_names(lname, rname, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
+    if opposed is None:
+        opposed = _pair_mirror(pair, lop, raligned)
     if opposed is not None:
         return Decision(Verdict.SEPARATE, True, "structure", opposed)
     kinds = _kind_clash(lop, raligned, static)
@@ -983,7 +1074,8 @@ def fuse_pair(
     types, notes = merge_types(ld.types, rd.types)
     report.notes += notes
     ts = TypeSystem(types)
-    pair = _Pair(left, right, judge, embedder, config, ts, _vocab(ld, rd), report)
+    vocab = _vocab(ld, rd, corpus=config.told_apart)
+    pair = _Pair(left, right, judge, embedder, config, ts, vocab, report)
     preds = _merge_predicates(pair)
     ops, ometa = _merge_operators(pair, preds)
     constants = _merge_constants(ld, rd, ts, report.notes)
@@ -1056,13 +1148,16 @@ def _self_evidence(
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
-    vocab = _vocab(dom)
+    vocab = _vocab(dom, corpus=told_apart)
     static = _static(dom.operators.values())
     names = sorted(dom.operators)
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus, told_apart):
+                continue
+            ops = dom.operators
+            if _unnamed_mirror(ops[a], ops[b], vocab, thesaurus, told_apart) is not None:
                 continue
             maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
             if not maps:
@@ -1327,7 +1422,7 @@ def _merge_equal_operators(
     dom, meta = fd.domain, fd.meta
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     ops, ometa = dict(dom.operators), dict(meta.operators)
-    vocab = _vocab(dom)
+    vocab = _vocab(dom, corpus=told_apart)
     for a in sorted(dom.operators):
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
@@ -1408,7 +1503,7 @@ def self_merge(
                 1,
                 # the node's words change with every merge: read them only when asked for
                 *(
-                    _words(config, p, r, _vocab(fd.domain))
+                    _words(config, p, r, _vocab(fd.domain, corpus=told_apart))
                     if config and thesaurus
                     else (None, None)
                 ),

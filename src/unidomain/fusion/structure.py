@@ -12,7 +12,7 @@ predicates are one (a fixpoint: the caller merges them, rewrites, and looks agai
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from unidomain.pddl.model import EQUALITY, Literal, Operator
@@ -181,11 +181,15 @@ def equivalences(
     right_ops: dict[str, Operator],
     left_free: frozenset[str],
     right_free: frozenset[str],
+    affinity: Callable[[str, str], int] | None = None,
 ) -> list[Equivalence]:
     """Operator pairs that coincide, each operator in at most one unambiguous pair.
 
     A pair counts only when neither operator has another equivalent partner: two look-alike
     operators on one side (load a truck, load a plane) give no evidence about which is which.
+    Given `affinity` (how alike two operator names are: higher is closer, 0 unrelated), an
+    operator with several partners keeps the one whose name is closer than every rival's,
+    when it is related at all: `paint_up` finds `paint_up`, not its mirror `paint_down`.
     """
     pairs: dict[tuple[str, str], tuple[PredMap, ...]] = {}
     for ln, lop in sorted(left_ops.items()):
@@ -195,18 +199,23 @@ def equivalences(
             maps = equivalence(lop, rop, left_free, right_free)
             if maps:
                 pairs[(ln, rn)] = tuple(maps)
-    involved = list(pairs)
-    lcount = _count(ln for ln, _ in involved)
-    rcount = _count(rn for _, rn in involved)
-    return [
-        Equivalence(ln, rn, pm)
-        for (ln, rn), pm in sorted(pairs.items())
-        if lcount[ln] == 1 and rcount[rn] == 1
-    ]
+    lpart: dict[str, list[str]] = {}
+    rpart: dict[str, list[str]] = {}
+    for ln, rn in pairs:
+        lpart.setdefault(ln, []).append(rn)
+        rpart.setdefault(rn, []).append(ln)
 
+    def unambiguous(ln: str, rn: str) -> bool:
+        if len(lpart[ln]) == 1 and len(rpart[rn]) == 1:
+            return True
+        if affinity is None:
+            return False
+        best = affinity(ln, rn)
+        return (
+            best > 0
+            and all(affinity(ln, x) < best for x in lpart[ln] if x != rn)
+            and all(affinity(y, rn) < best for y in rpart[rn] if y != ln)
+        )
 
-def _count(names: Iterable[str]) -> dict[str, int]:
-    out: dict[str, int] = {}
-    for n in names:
-        out[n] = out.get(n, 0) + 1
-    return out
+    kept = sorted(k for k in pairs if unambiguous(*k))
+    return [Equivalence(ln, rn, pairs[(ln, rn)]) for ln, rn in kept]
