@@ -19,7 +19,7 @@ import itertools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
-from unidomain.fusion.normalize import ANTONYMS, NameKey, name_key, written_apart
+from unidomain.fusion.normalize import ANTONYMS, NameKey, name_key, raw_tokens, written_apart
 from unidomain.fusion.structure import equivalence
 from unidomain.pddl.model import Domain, Operator
 
@@ -98,7 +98,13 @@ class Contrasts:
         does, without carrying the whole corpus vocabulary into every name comparison."""
         out: set[str] = set()
         for tok in tokens:
-            if len(tok) < 6 or tok in self.words:
+            if tok in self.words:
+                continue
+            for head, tail in ((tok[:-1], tok[-1:]), (tok[:1], tok[1:])):
+                # a letter run onto a word (`sumy`), both written apart elsewhere (`sum_y`)
+                if min(len(head), len(tail)) == 1 and head in self.words and tail in self.words:
+                    out.update((head, tail))
+            if len(tok) < 6:
                 continue
             for i in range(len(tok) - 2):
                 for j in range(i + 3, min(len(tok), i + 16) + 1):
@@ -187,12 +193,15 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
     found: dict[frozenset[str], tuple[str, str]] = {}
     shapes: dict[str, set[NameKey]] = {}
     words: set[str] = set()
+    letters: set[str] = set()  # single letters some name writes apart (`sum_y`)
     for ident, dom in domains:
         for pair, example in domain_contrasts(ident, dom).items():
             if pair not in found or ident < found[pair][0]:
                 found[pair] = (ident, example)
-        vocab = written_apart([*dom.predicates, *dom.operators, *dom.types])
+        names = [*dom.predicates, *dom.operators, *dom.types]
+        vocab = written_apart(names)
         words |= vocab
+        letters.update(t for n in names if len(ts := raw_tokens(n)) > 1 for t in ts if len(t) == 1)
         for name, op in dom.operators.items():
             shape = operator_shape(op)
             shapes.setdefault(shape, set()).add(name_key(name, vocab))
@@ -203,5 +212,5 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
             mirrored[shape] = apart[0][2]
             telling[shape] = tuple((x, y) for x, y, _ in apart)
     pairs = {p: found[p][1] for p in sorted(found, key=sorted)}
-    corpus_words = frozenset(w for w in words if len(w) >= 3)
+    corpus_words = frozenset({*(w for w in words if len(w) >= 3), *letters})
     return Contrasts(pairs, mirrored, corpus_words, telling)

@@ -866,6 +866,30 @@ def _unnamed_mirror(
     return f"look-alike operators ({seen} have this shape) whose names do not say which is which"
 
 
+def _sources_opposed(
+    a: OperatorInfo | None,
+    b: OperatorInfo | None,
+    vocab: frozenset[str],
+    thesaurus: bool,
+    told_apart: Contrasts | None,
+) -> str | None:
+    """Why two merged operators are two after all: some name one was merged from and some
+    name the other was merged from say two things (`base_up` inside one, `base-down` inside
+    the other, whatever names they go by now). None otherwise."""
+    if a is None or b is None:
+        return None
+    names_a = sorted({s.split("/", 1)[-1] for s in a.sources})
+    names_b = sorted({s.split("/", 1)[-1] for s in b.sources})
+    if len(names_a) * len(names_b) <= 1:
+        return None  # the current names were asked about already
+    for x in names_a:
+        for y in names_b:
+            opposed = _opposed_names(x, y, vocab, thesaurus, told_apart)
+            if opposed is not None:
+                return f"merged from names that say two things: {opposed}"
+    return None
+
+
 def _pair_mirror(pair: _Pair, a: Operator, b: Operator) -> str | None:
     """`_unnamed_mirror` with a fusion pair's vocabulary and settings."""
     cfg = pair.config
@@ -887,6 +911,14 @@ def _structural_refusal(
     opposed = _opposed_names(lname, rname, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
     if opposed is None:
         opposed = _pair_mirror(pair, lop, raligned)
+    if opposed is None and cfg.told_apart is not None:
+        opposed = _sources_opposed(
+            pair.left.meta.operators.get(lname),
+            pair.right.meta.operators.get(rname),
+            pair.vocab,
+            cfg.uses_thesaurus,
+            cfg.told_apart,
+        )
     if opposed is not None:
         return Decision(Verdict.SEPARATE, True, "structure", opposed)
     kinds = _kind_clash(lop, raligned, static)
@@ -1431,6 +1463,8 @@ def _merge_equal_operators(
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):
+                continue
+            if _sources_opposed(ometa[a], ometa[b], vocab, thesaurus, told_apart) is not None:
                 continue
             ia, ib = ometa[a], ometa[b]
             keep, drop = (b, a) if len(ib.sources) > len(ia.sources) else (a, b)

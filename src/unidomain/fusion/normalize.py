@@ -327,7 +327,8 @@ def segment(token: str, vocab: Iterable[str] = ()) -> list[str]:
     """Split a run-together compound (`ontable` -> on, table) into known words, if possible.
 
     Dynamic programming over the fewest pieces; every piece must be a known word of two or
-    more letters. A token that is itself known, or cannot be split, is returned whole.
+    more letters, or a single letter `vocab` lists. A token that is itself known, or cannot
+    be split, is returned whole.
     """
     words = _BASE_WORDS | frozenset(vocab)
     if token in words or len(token) < 4:
@@ -342,11 +343,13 @@ def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
     best: list[tuple[str, ...] | None] = [None] * (n + 1)
     best[0] = ()
     for end in range(1, n + 1):
-        for start in range(max(0, end - 16), end - 1):
+        for start in range(max(0, end - 16), end):
             prev = best[start]
             piece = token[start:end]
             if prev is None or piece not in words:
                 continue
+            if len(piece) == 1 and piece not in extra:
+                continue  # a letter only where the vocabulary names it (`sum_y` -> `sumy`)
             cand = (*prev, piece)
             cur = best[end]
             if cur is None or len(cand) < len(cur):
