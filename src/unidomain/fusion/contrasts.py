@@ -19,7 +19,15 @@ import itertools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
-from unidomain.fusion.normalize import ANTONYMS, NameKey, name_key, raw_tokens, written_apart
+from unidomain.fusion.normalize import (
+    ANTONYMS,
+    NameKey,
+    name_key,
+    raw_tokens,
+    stem,
+    tokens,
+    written_apart,
+)
 from unidomain.fusion.structure import equivalence
 from unidomain.pddl.model import Domain, Operator
 
@@ -113,6 +121,17 @@ class Contrasts:
         return frozenset(out)
 
 
+_POLES = frozenset(w for pair in ANTONYMS for w in pair)
+
+
+def marked_key(name: str, vocab: frozenset[str]) -> NameKey:
+    """A name's key with the antonym words it says kept as concepts even where a phrase
+    absorbed them (`put_down` normalizes to place; a mirror of `put_up` still says down)."""
+    key = name_key(name, vocab)
+    poles = {w for w in (stem(t) for t in tokens(name, vocab)) if w in _POLES}
+    return NameKey(key.concepts | poles, key.negated) if poles - key.concepts else key
+
+
 def operator_shape(op: Operator) -> str:
     """An operator's form with its own names left out: its parameter types and, per
     predicate, the types it takes (in sorted order: argument order is a predicate's own
@@ -204,7 +223,7 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
         letters.update(t for n in names if len(ts := raw_tokens(n)) > 1 for t in ts if len(t) == 1)
         for name, op in dom.operators.items():
             shape = operator_shape(op)
-            shapes.setdefault(shape, set()).add(name_key(name, vocab))
+            shapes.setdefault(shape, set()).add(marked_key(name, vocab))
     mirrored: dict[str, str] = {}
     telling: dict[str, tuple[tuple[str, str], ...]] = {}
     for shape, keys in sorted(shapes.items()):

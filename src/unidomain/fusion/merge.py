@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Generic, TypeVar
 
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.fusion.contrasts import Contrasts
+from unidomain.fusion.contrasts import Contrasts, marked_key
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
@@ -817,6 +817,12 @@ def _opposed_names(
         return f"antonym operator names ({a} vs {b}: {opposed})"
     if told_apart is not None and (seen := told_apart.between(ka, kb)) is not None:
         return f"a demonstration tells the operator names apart ({seen})"
+    if told_apart is not None and (ka, kb) != (
+        ma := marked_key(a, vocab),
+        mb := marked_key(b, vocab),
+    ):
+        if relation(ma, mb) is Relation.ANTONYM:
+            return f"antonym operator names ({a} vs {b}, as written)"
     return None
 
 
@@ -857,7 +863,7 @@ def _unnamed_mirror(
     (structural mode, with contrasts)."""
     if told_apart is None:
         return None
-    ka, kb = name_key(a.name, vocab), name_key(b.name, vocab)
+    ka, kb = marked_key(a.name, vocab), marked_key(b.name, vocab)
     seen = told_apart.undecided(a, ka, kb) or told_apart.undecided(b, kb, ka)
     if seen is None or relation(ka, kb) not in (Relation.DISJOINT, Relation.OVERLAP):
         return None
