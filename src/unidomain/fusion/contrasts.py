@@ -18,6 +18,7 @@ import hashlib
 import itertools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from unidomain.fusion.normalize import (
     ANTONYMS,
@@ -76,6 +77,17 @@ class Contrasts:
         """Sorted `{"concepts", "example"}` rows (for tree.json)."""
         rows = [{"concepts": " / ".join(sorted(p)), "example": e} for p, e in self.pairs.items()]
         return sorted(rows, key=lambda r: r["concepts"])
+
+    def mirrored_json(self) -> list[dict[str, Any]]:
+        """Sorted `{"shape", "told_apart_by", "example"}` rows (for tree.json)."""
+        return [
+            {
+                "shape": shape,
+                "told_apart_by": [f"{x} / {y}" for x, y in self.telling.get(shape, ())],
+                "example": example,
+            }
+            for shape, example in sorted(self.mirrored.items())
+        ]
 
     def mirror_of(self, op: Operator) -> str | None:
         """The two operators named apart that share `op`'s shape (`up / down`), or None."""
@@ -185,21 +197,36 @@ def domain_contrasts(ident: str, dom: Domain) -> dict[frozenset[str], str]:
     return out
 
 
-def _mirror(keys: set[NameKey], pairs: Iterable[frozenset[str]]) -> list[tuple[str, str, str]]:
-    """The concept pairs (of `pairs` or the antonyms) that tell some two of these names
-    apart, sorted, each as (concept, concept, an example: two names it tells apart)."""
+def _mirror(
+    keys: set[NameKey], partners: Mapping[str, frozenset[str]]
+) -> list[tuple[str, str, str]]:
+    """The concept pairs (`partners`: concept -> the concepts it is told apart from) that
+    tell some two of these names apart, sorted, each as (concept, concept, an example: two
+    names it tells apart)."""
     having: dict[str, list[NameKey]] = {}
     for k in keys:
         for c in k.concepts:
             having.setdefault(c, []).append(k)
     out = []
-    for pair in sorted({*ANTONYMS, *pairs}, key=sorted):
-        x, y = sorted(pair)
-        with_x = sorted((k for k in having.get(x, ()) if y not in k.concepts), key=str)
-        with_y = sorted((k for k in having.get(y, ()) if x not in k.concepts), key=str)
-        if with_x and with_y:
-            out.append((x, y, f"{with_x[0]} / {with_y[0]}"))
+    for x in sorted(having):
+        for y in sorted(partners.get(x, ())):
+            if x >= y or y not in having:
+                continue
+            with_x = sorted((k for k in having[x] if y not in k.concepts), key=str)
+            with_y = sorted((k for k in having[y] if x not in k.concepts), key=str)
+            if with_x and with_y:
+                out.append((x, y, f"{with_x[0]} / {with_y[0]}"))
     return out
+
+
+def _partners(pairs: Iterable[frozenset[str]]) -> dict[str, frozenset[str]]:
+    """concept -> the concepts some pair tells it apart from."""
+    out: dict[str, set[str]] = {}
+    for pair in pairs:
+        x, y = sorted(pair)
+        out.setdefault(x, set()).add(y)
+        out.setdefault(y, set()).add(x)
+    return {c: frozenset(v) for c, v in out.items()}
 
 
 def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
@@ -226,8 +253,9 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
             shapes.setdefault(shape, set()).add(marked_key(name, vocab))
     mirrored: dict[str, str] = {}
     telling: dict[str, tuple[tuple[str, str], ...]] = {}
+    partners = _partners([*ANTONYMS, *found])
     for shape, keys in sorted(shapes.items()):
-        if len(keys) > 1 and (apart := _mirror(keys, found)):
+        if len(keys) > 1 and (apart := _mirror(keys, partners)):
             mirrored[shape] = apart[0][2]
             telling[shape] = tuple((x, y) for x, y, _ in apart)
     pairs = {p: found[p][1] for p in sorted(found, key=sorted)}

@@ -817,11 +817,9 @@ def _opposed_names(
         return f"antonym operator names ({a} vs {b}: {opposed})"
     if told_apart is not None and (seen := told_apart.between(ka, kb)) is not None:
         return f"a demonstration tells the operator names apart ({seen})"
-    if told_apart is not None and (ka, kb) != (
-        ma := marked_key(a, vocab),
-        mb := marked_key(b, vocab),
-    ):
-        if relation(ma, mb) is Relation.ANTONYM:
+    if told_apart is not None:
+        ma, mb = marked_key(a, vocab), marked_key(b, vocab)
+        if (ma, mb) != (ka, kb) and relation(ma, mb) is Relation.ANTONYM:
             return f"antonym operator names ({a} vs {b}, as written)"
     return None
 

@@ -906,6 +906,11 @@ def _tree_json(
             "name": config.name,
         },
         **({"contrasts": told_apart.to_json()} if told_apart is not None else {}),
+        **(
+            {"mirrored_shapes": told_apart.mirrored_json()}
+            if told_apart is not None and told_apart.mirrored
+            else {}
+        ),
         "leaves": leaves,
         "levels": [[n.id for n in level] for level in levels],
         "root": levels[-1][0].id,
