@@ -24,7 +24,6 @@ from unidomain.fusion.normalize import (
     ANTONYMS,
     NameKey,
     name_key,
-    raw_tokens,
     stem,
     tokens,
     written_apart,
@@ -38,10 +37,10 @@ class Contrasts:
     """Concept pairs some demonstration tells apart, each with the first example seen."""
 
     pairs: Mapping[frozenset[str], str] = field(default_factory=dict)
-    mirrored: Mapping[str, str] = field(default_factory=dict)  # shape -> two names apart
+    # mirrored shape -> (two names told apart, the concept pairs that tell its look-alikes
+    # apart: up / down, ...)
+    mirrored: Mapping[str, tuple[str, tuple[tuple[str, str], ...]]] = field(default_factory=dict)
     words: frozenset[str] = frozenset()  # words some name of the corpus writes apart
-    # mirrored shape -> the concept pairs that tell its look-alikes apart (up / down, ...)
-    telling: Mapping[str, tuple[tuple[str, str], ...]] = field(default_factory=dict)
 
     def __bool__(self) -> bool:
         return bool(self.pairs or self.mirrored)
@@ -69,7 +68,7 @@ class Contrasts:
             text += "\nmirrored\n" + "\n".join(sorted(self.mirrored))
         if self.words:
             text += "\nwords\n" + " ".join(sorted(self.words))
-        for shape, pairs in sorted(self.telling.items()):
+        for shape, (_, pairs) in sorted(self.mirrored.items()):
             text += "\n" + shape + " " + " ".join(f"{x}/{y}" for x, y in pairs)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -83,15 +82,16 @@ class Contrasts:
         return [
             {
                 "shape": shape,
-                "told_apart_by": [f"{x} / {y}" for x, y in self.telling.get(shape, ())],
+                "told_apart_by": [f"{x} / {y}" for x, y in pairs],
                 "example": example,
             }
-            for shape, example in sorted(self.mirrored.items())
+            for shape, (example, pairs) in sorted(self.mirrored.items())
         ]
 
     def mirror_of(self, op: Operator) -> str | None:
         """The two operators named apart that share `op`'s shape (`up / down`), or None."""
-        return self.mirrored.get(operator_shape(op))
+        seen = self.mirrored.get(operator_shape(op))
+        return seen[0] if seen is not None else None
 
     def undecided(self, op: Operator, own: NameKey, other: NameKey) -> str | None:
         """Whether two names (`op`'s own and another operator's) leave open which of `op`'s
@@ -100,17 +100,17 @@ class Contrasts:
         left and right all look alike). Returns the look-alikes' example, or None when the
         names settle it (both say `washed`, where washed / used tells the look-alikes apart)
         or the shape is not mirrored."""
-        shape = operator_shape(op)
-        pairs = self.telling.get(shape)
-        if not pairs:
+        seen = self.mirrored.get(operator_shape(op))
+        if seen is None:
             return None
+        example, pairs = seen
         some = False
         for x, y in pairs:
             sides = (x in own.concepts, y in own.concepts)
             if sides != (x in other.concepts, y in other.concepts):
-                return self.mirrored[shape]
+                return example
             some = some or any(sides)
-        return None if some else self.mirrored[shape]
+        return None if some else example
 
     def splitting(self, tokens: Iterable[str]) -> frozenset[str]:
         """The corpus words inside these run-together tokens (`unloadplane` holds unload and
@@ -171,13 +171,17 @@ def _one_apart(a: NameKey, b: NameKey) -> frozenset[str] | None:
     return None if pair in ANTONYMS else pair
 
 
-def domain_contrasts(ident: str, dom: Domain) -> dict[frozenset[str], str]:
+def domain_contrasts(
+    ident: str, dom: Domain, vocab: frozenset[str] | None = None
+) -> dict[frozenset[str], str]:
     """The concept pairs one domain tells apart: two of its operators that coincide once
     their predicates are renamed (look-alike actions) and whose names differ in one concept
     (sample_soil / sample_rock), and the predicates that renaming pairs off whose names differ
     so (at_soil_sample / at_rock_sample). Names alone teach nothing: a domain may well call
-    one thing a truck here and a van there."""
-    vocab = written_apart([*dom.predicates, *dom.operators, *dom.types])
+    one thing a truck here and a van there. `vocab`: the domain's words written apart, when
+    the caller has them already."""
+    if vocab is None:
+        vocab = written_apart([*dom.predicates, *dom.operators, *dom.types])
     keys = {n: name_key(n, vocab) for n in [*dom.predicates, *dom.operators]}
     every = frozenset(dom.predicates)
     out: dict[frozenset[str], str] = {}
@@ -241,23 +245,21 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
     words: set[str] = set()
     letters: set[str] = set()  # single letters some name writes apart (`sum_y`)
     for ident, dom in domains:
-        for pair, example in domain_contrasts(ident, dom).items():
+        spelled = written_apart([*dom.predicates, *dom.operators, *dom.types], shortest=1)
+        vocab = frozenset(w for w in spelled if len(w) > 1)
+        for pair, example in domain_contrasts(ident, dom, vocab).items():
             if pair not in found or ident < found[pair][0]:
                 found[pair] = (ident, example)
-        names = [*dom.predicates, *dom.operators, *dom.types]
-        vocab = written_apart(names)
         words |= vocab
-        letters.update(t for n in names if len(ts := raw_tokens(n)) > 1 for t in ts if len(t) == 1)
+        letters.update(w for w in spelled if len(w) == 1)
         for name, op in dom.operators.items():
             shape = operator_shape(op)
             shapes.setdefault(shape, set()).add(marked_key(name, vocab))
-    mirrored: dict[str, str] = {}
-    telling: dict[str, tuple[tuple[str, str], ...]] = {}
+    mirrored: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}
     partners = _partners([*ANTONYMS, *found])
     for shape, keys in sorted(shapes.items()):
         if len(keys) > 1 and (apart := _mirror(keys, partners)):
-            mirrored[shape] = apart[0][2]
-            telling[shape] = tuple((x, y) for x, y, _ in apart)
+            mirrored[shape] = (apart[0][2], tuple((x, y) for x, y, _ in apart))
     pairs = {p: found[p][1] for p in sorted(found, key=sorted)}
     corpus_words = frozenset({*(w for w in words if len(w) >= 3), *letters})
-    return Contrasts(pairs, mirrored, corpus_words, telling)
+    return Contrasts(pairs, mirrored, corpus_words)

@@ -1186,17 +1186,16 @@ def _self_evidence(
     allp = frozenset(dom.predicates)
     vocab = _vocab(dom, corpus=told_apart)
     static = _static(dom.operators.values())
-    names = sorted(dom.operators)
+    ops = dom.operators
+    names = sorted(ops)
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
             if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus, told_apart):
                 continue
-            ops = dom.operators
-            if _unnamed_mirror(ops[a], ops[b], vocab, thesaurus, told_apart) is not None:
-                continue
-            maps = equivalence(dom.operators[a], dom.operators[b], allp, allp)
-            if not maps:
+            maps = equivalence(ops[a], ops[b], allp, allp)
+            # the mirror check reads both names and shapes: only for operators that coincide
+            if not maps or _unnamed_mirror(ops[a], ops[b], vocab, thesaurus, told_apart):
                 continue
             eq = Equivalence(a, b, tuple(maps))
             shown = (_by_names(eq.maps, vocab) if len(maps) > 1 else None) or eq.certain

@@ -296,14 +296,14 @@ _SPLIT = re.compile(r"[^A-Za-z0-9]+")
 _RUNS = re.compile(r"[A-Za-z]+|[0-9]+")
 
 
-def written_apart(names: Iterable[str]) -> frozenset[str]:
-    """Words that appear separated in some of these names: they help split run-together names
-    (`getleft` once `get_right` is seen)."""
+def written_apart(names: Iterable[str], shortest: int = 2) -> frozenset[str]:
+    """Words of `shortest` letters or more that appear separated in some of these names: they
+    help split run-together names (`getleft` once `get_right` is seen)."""
     words: set[str] = set()
     for name in names:
         toks = raw_tokens(name)
         if len(toks) > 1:
-            words.update(t for t in toks if len(t) > 1)
+            words.update(t for t in toks if len(t) >= shortest)
     return frozenset(words)
 
 
