@@ -93,6 +93,11 @@ class Contrasts:
         seen = self.mirrored.get(operator_shape(op))
         return seen[0] if seen is not None else None
 
+    def telling(self, op: Operator) -> tuple[tuple[str, str], ...]:
+        """The concept pairs that tell look-alikes of `op`'s shape apart (() if none)."""
+        seen = self.mirrored.get(operator_shape(op))
+        return seen[1] if seen is not None else ()
+
     def undecided(self, op: Operator, own: NameKey, other: NameKey) -> str | None:
         """Whether two names (`op`'s own and another operator's) leave open which of `op`'s
         look-alikes the other is: they differ in a concept that tells look-alikes of `op`'s

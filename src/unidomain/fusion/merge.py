@@ -26,6 +26,7 @@ from unidomain.fusion.lineups import Observation, inverse, line_up
 from unidomain.fusion.normalize import (
     NameKey,
     Relation,
+    concept_words,
     name_key,
     raw_tokens,
     relation,
@@ -51,7 +52,13 @@ from unidomain.fusion.structure import (
     equivalences,
     is_plain,
 )
-from unidomain.fusion.thesaurus import load_thesaurus, name_link, names_apart, names_opposed
+from unidomain.fusion.thesaurus import (
+    load_thesaurus,
+    name_link,
+    names_apart,
+    names_opposed,
+    leaning,
+)
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
 
@@ -865,9 +872,47 @@ def _unnamed_mirror(
     seen = told_apart.undecided(a, ka, kb) or told_apart.undecided(b, kb, ka)
     if seen is None or relation(ka, kb) not in (Relation.DISJOINT, Relation.OVERLAP):
         return None
-    if thesaurus and name_link(load_thesaurus(), a.name, b.name, vocab) is not None:
-        return None
+    if thesaurus:
+        if name_link(load_thesaurus(), a.name, b.name, vocab) is not None:
+            return None
+        kb2 = _telling_named(a, ka, b.name, kb, vocab, told_apart.telling(a))
+        ka2 = _telling_named(b, kb, a.name, ka, vocab, told_apart.telling(b))
+        for x, y in ((ka, kb2), (ka2, kb)):
+            if told_apart.undecided(a, x, y) is None and told_apart.undecided(b, y, x) is None:
+                return None
     return f"look-alike operators ({seen} have this shape) whose names do not say which is which"
+
+
+def _telling_named(
+    a: Operator,
+    ka: NameKey,
+    other: str,
+    kb: NameKey,
+    vocab: frozenset[str],
+    pairs: tuple[tuple[str, str], ...],
+) -> NameKey:
+    """`kb` (the key of the name `other`) with each concept it has and `ka` lacks replaced
+    by the telling concept of `ka` it names rather than that concept's counterpart, through
+    the thesaurus: against `load_truck` / `load_airplane`, `put_into_lorry` says truck."""
+    th = load_thesaurus()
+    own, _ = concept_words(a.name, vocab)
+    theirs, _ = concept_words(other, vocab)
+    concepts = set(kb.concepts)
+    for mine, rival in sorted({*pairs, *((y, x) for x, y in pairs)}):
+        if mine not in ka.concepts or rival in ka.concepts or mine in concepts:
+            continue
+        # the concept of `other` that names `mine`: the one surest, when no other is as sure
+        mine_words = own.get(mine, frozenset({mine}))
+        sure = {
+            c: leaning(th, theirs.get(c, frozenset({c})), mine_words, {rival})
+            for c in sorted(concepts - ka.concepts)
+        }
+        best = max(sure.values(), default=0)
+        found = [c for c, v in sure.items() if v == best]
+        if best > 0 and len(found) == 1:
+            concepts.discard(found[0])
+            concepts.add(mine)
+    return NameKey(frozenset(concepts), kb.negated)
 
 
 def _sources_opposed(

@@ -21,6 +21,7 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -257,6 +258,21 @@ def name_link(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()
         if len(found) == len(links):
             return ", ".join(f"{x} ~ {y}" for x, y in found)
     return None
+
+
+def leaning(th: Thesaurus, words: Iterable[str], x: Iterable[str], y: Iterable[str]) -> int:
+    """How surely `words` name the thing `x` names rather than the one `y` names: 2 related
+    to some word of x and to none of y (lorry: a truck, not an airplane), 1 distant from
+    every word of y and one link from some word of x in a rarer sense (a van is no
+    airplane, and one sense of van is a kind of truck), 0 neither."""
+    ws, xs, ys = sorted(words), sorted(x), sorted(y)
+    if not ws or not xs or not ys:
+        return 0
+    if any(th.related(w, v) for w in ws for v in xs):
+        return 0 if any(th.related(w, v) for w in ws for v in ys) else 2
+    far_y = all(th.distant(w, v) for w in ws for v in ys)
+    near_x = any(th.family(w, 1) & th.family(v, 1) for w in ws for v in xs)
+    return 1 if far_y and near_x else 0
 
 
 def names_apart(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> str | None:
