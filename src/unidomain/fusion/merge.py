@@ -53,11 +53,11 @@ from unidomain.fusion.structure import (
     is_plain,
 )
 from unidomain.fusion.thesaurus import (
+    leaning,
     load_thesaurus,
     name_link,
     names_apart,
     names_opposed,
-    leaning,
 )
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 

@@ -80,6 +80,7 @@ PHRASES: dict[tuple[str, ...], str] = {
     ("nothing", "above"): "clear",
     ("nothing", "atop"): "clear",
     ("nothing", "over"): "clear",
+    ("other", "than"): "not",  # at other than two hours: not at two hours
 }
 
 # concept -> words that express it (base forms; inflections are handled by `stem`).
@@ -149,6 +150,7 @@ _CONCEPTS: dict[str, tuple[str, ...]] = {
     "4": ("4", "fourth", "four"),
 }
 SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
+
 
 # Concepts that exclude each other: a predicate named with one is never the other.
 ANTONYMS = frozenset(
