@@ -66,6 +66,7 @@ def test_one_sided_pairs_are_kept_apart_without_a_call() -> None:
         "skipped_one_sided": 1,
         "asked": old.passed_on - 1,
         "unusable_answers": 0,
+        "lookalikes_asked": 0,  # default mode: no look-alike questions
     }
     (skipped,) = [d for d in decisions if d["left"] == "dirty"]
     assert skipped["judge"] == "structural" and skipped["verdict"] == "separate"

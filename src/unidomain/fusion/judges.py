@@ -111,6 +111,9 @@ class OperatorQuestion:
     similarity: float
     left_weight: int = 1
     right_weight: int = 1
+    # structural mode: why their structure is no evidence (look-alikes, such as move up /
+    # move down, whose names leave open which is which); names or a model must decide
+    lookalike: str | None = None
 
 
 class Judge(Protocol):
@@ -341,6 +344,8 @@ class StructuralJudge:
                 "aligned parameters have different types (a union would narrow "
                 f"them): {', '.join(narrowed)}",
             )
+        if q.lookalike is not None:
+            return Decision(Verdict.SEPARATE, False, self.name, q.lookalike)
         name = _pick_name(left.name, q.right.name, q.left_weight, q.right_weight)
         if eff_l == eff_r and aligned_all:
             if vl == vr:
@@ -487,6 +492,15 @@ class BatchingJudge(Protocol):
 
     def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
         """Ask about these operator pairs now; `judge_operators` reads the answers later."""
+        ...
+
+
+@runtime_checkable
+class LookalikeJudge(Protocol):
+    """A judge with a second opinion on look-alike operators that structure cannot tell apart."""
+
+    def lookalikes(self, qs: Sequence[OperatorQuestion]) -> list[Decision]:
+        """One decision per operator pair, in order (merge: they are one action)."""
         ...
 
 
@@ -711,6 +725,44 @@ class LLMJudge:
             lambda answer: self._operator_decision(q, answer),
         )
 
+    @staticmethod
+    def _lookalike_prompt(q: OperatorQuestion) -> str:
+        return load_prompt("fusion_judge_lookalikes.txt").format(
+            left=operator_text(q.left, True),
+            right=operator_text(q.right_aligned, True),
+        )
+
+    def prefetch_lookalikes(self, qs: Sequence[OperatorQuestion]) -> None:
+        """Ask about these look-alike operator pairs in batches; `judge_lookalike` reads them."""
+        self._prefetch(
+            "lookalikes",
+            qs,
+            self._lookalike_prompt,
+            self._operator_item,
+            lambda q, raw: self._operator_decision(q, OperatorAnswer.model_validate(raw)),
+        )
+
+    def lookalike_unusable(self, q: OperatorQuestion) -> str | None:
+        """Why the batch answer about this look-alike pair could not be used, or None."""
+        return self._unusable.get(
+            self._memo_key("fusion_judge.lookalikes", self._lookalike_prompt(q))
+        )
+
+    def judge_lookalike(self, q: OperatorQuestion) -> Decision:
+        """Ask the model whether two look-alike operators (structure fits, names leave it
+        open) are one action (a batch answer, when there is one)."""
+        self.stats.operator_questions += 1
+        prompt = self._lookalike_prompt(q)
+        batched = self._batched_decision("lookalikes", prompt)
+        if batched is not None:
+            return batched
+        return self._ask(
+            "fusion_judge.lookalikes",
+            prompt,
+            OperatorAnswer,
+            lambda answer: self._operator_decision(q, answer),
+        )
+
     def _operator_decision(self, q: OperatorQuestion, answer: OperatorAnswer) -> Decision:
         comment = answer.comment.strip() or "(no comment)"
         if not answer.merge:
@@ -781,6 +833,8 @@ def operator_signals(q: OperatorQuestion) -> Signals:
         con.append("aligned parameters of different types")
     if q.contradictions:
         con.append(f"{len(q.contradictions)} contradictions in the union")
+    if q.lookalike is not None:
+        con.append("look-alike operators whose names do not say which is which")
     return tuple(pro), tuple(con)
 
 
@@ -803,6 +857,7 @@ class CascadeJudge:
     one_sided: int = 0  # uncertain, but evidence on one side only: not asked
     passed_on: int = 0  # asked of the second judge
     fallbacks: int = 0  # asked, but the batch answer was unusable: structural decision kept
+    lookalikes_asked: int = 0  # look-alike operator pairs asked about as predicate evidence
 
     def counts(self) -> dict[str, int]:
         """How the pairs were decided: structurally, one-sided without a call, asked."""
@@ -811,7 +866,27 @@ class CascadeJudge:
             "skipped_one_sided": self.one_sided,
             "asked": self.passed_on,
             "unusable_answers": self.fallbacks,
+            "lookalikes_asked": self.lookalikes_asked,
         }
+
+    def lookalikes(self, qs: Sequence[OperatorQuestion]) -> list[Decision]:
+        """The second judge's decision on each look-alike operator pair (structure fits, the
+        names do not say which is which), asked in batches: a merge makes their structure
+        evidence that their predicates are one. An unusable answer keeps them apart."""
+        out = []
+        if not isinstance(self.second, LLMJudge):
+            return [self.second.judge_operators(q) for q in qs]
+        self.second.prefetch_lookalikes(qs)
+        for q in qs:
+            self.lookalikes_asked += 1
+            why = self.second.lookalike_unusable(q)
+            if why is not None:
+                self.fallbacks += 1
+                reason = f"{q.lookalike} [LLM answer unusable: {why}]"
+                out.append(Decision(Verdict.SEPARATE, False, "structure", reason))
+            else:
+                out.append(self.second.judge_lookalike(q))
+        return out
 
     def _asks(self, d: Decision, signals: Callable[[], Signals]) -> tuple[bool, str]:
         """(whether the second judge is asked, the one-sided evidence when it is not)."""
@@ -881,7 +956,9 @@ class CascadeJudge:
     def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
         """Batch the questions the second judge will be asked (the first decides the rest)."""
         if isinstance(self.second, LLMJudge):
-            self.second.prefetch_operators(self._to_ask(qs, self._operator_route))
+            asked = self._to_ask(qs, self._operator_route)
+            self.second.prefetch_operators([q for q in asked if q.lookalike is None])
+            self.second.prefetch_lookalikes([q for q in asked if q.lookalike is not None])
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
@@ -895,6 +972,10 @@ class CascadeJudge:
         """Merge two operators or keep them apart (a contradictory union is never merged)."""
         first = self.first.judge_operators(q)
         d = self._route(first, lambda: operator_signals(q))
+        if isinstance(self.second, LLMJudge) and q.lookalike is not None:
+            if d is None:
+                d = self._unusable(first, self.second.lookalike_unusable(q))
+            return d if d is not None else self.second.judge_lookalike(q)
         if d is None and isinstance(self.second, LLMJudge):
             d = self._unusable(first, self.second.operators_unusable(q))
         return d if d is not None else self.second.judge_operators(q)

@@ -15,6 +15,7 @@ from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
     Judge,
+    LookalikeJudge,
     OperatorQuestion,
     PredicateQuestion,
     StructuralJudge,
@@ -240,6 +241,9 @@ class _Pair:
     types: TypeSystem
     vocab: frozenset[str]
     report: NodeReport
+    # look-alike operator pairs (left, right) a second judge was asked about while matching
+    # predicates, and whether it took them for one action (not asked again for operators)
+    lookalikes: dict[tuple[str, str], Decision] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -693,18 +697,29 @@ def structural_predicates(
     """
     matches = list(matches)
     affinity = _pair_affinity(pair)
+    answers = pair.lookalikes  # look-alike pairs asked about, over all rounds
+    ask = _lookalike_asker(pair, answers)
     for _ in range(MAX_STRUCTURE_ROUNDS):
         taken_l = {m.left for m in matches}
         rops, rfree = _provisional(pair, matches)
         lfree = frozenset(n for n in pair.left.domain.predicates if n not in taken_l)
+        lops = pair.left.domain.operators
         eqs = [
             e
-            for e in equivalences(pair.left.domain.operators, rops, lfree, rfree, affinity)
+            for e in equivalences(lops, rops, lfree, rfree, affinity, ask)
             if not antonym_names(
                 e.left, e.right, pair.vocab, pair.config.uses_thesaurus, pair.config.told_apart
             )
-            and _pair_mirror(pair, pair.left.domain.operators[e.left], rops[e.right]) is None
         ]
+        unnamed = [
+            e
+            for e in eqs
+            if (e.left, e.right) not in answers
+            and _pair_mirror(pair, lops[e.left], rops[e.right]) is not None
+        ]
+        if unnamed:
+            allowed = ask([(e.left, e.right) for e in unnamed]) if ask is not None else set()
+            eqs = [e for e in eqs if e not in unnamed or (e.left, e.right) in allowed]
         added = 0
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
@@ -945,6 +960,35 @@ def _pair_mirror(pair: _Pair, a: Operator, b: Operator) -> str | None:
     return _unnamed_mirror(a, b, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
 
 
+def _lookalike_asker(
+    pair: _Pair, answers: dict[tuple[str, str], Decision]
+) -> Callable[[list[tuple[str, str]]], set[tuple[str, str]]] | None:
+    """With a judge that has a second opinion on look-alike operators (`--judge llm`): a
+    function from (left, right) operator names to the pairs it takes for one action, each
+    asked about once (as written in its own domain; `answers` keeps what was said). None
+    otherwise: structure and names alone decide."""
+    judge = pair.judge
+    if not isinstance(judge, LookalikeJudge):
+        return None
+    lops, rops = pair.left.domain.operators, pair.right.domain.operators
+    why = "operators that coincide once predicates are matched, which the names do not tell apart"
+
+    def ask(pairs: list[tuple[str, str]]) -> set[tuple[str, str]]:
+        new = [k for k in pairs if k not in answers]
+        qs = [
+            replace(_operator_question(pair, lops[a], rops[b], 0.0, False), lookalike=why)
+            for a, b in new
+        ]
+        for (a, b), d in zip(new, judge.lookalikes(qs) if qs else [], strict=True):
+            answers[(a, b)] = d
+            entry = _decision_json(a, b, 0.0, d)
+            entry["evidence"] = {"lookalike": True, "asked_as": "predicate evidence"}
+            pair.report.operator_decisions.append(entry)
+        return {k for k in pairs if answers[k].merge}
+
+    return ask
+
+
 def _structural_refusal(
     pair: _Pair,
     lop: Operator,
@@ -958,8 +1002,6 @@ def _structural_refusal(
     lname, rname = lop.name, raligned.name
     cfg = pair.config
     opposed = _opposed_names(lname, rname, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
-    if opposed is None:
-        opposed = _pair_mirror(pair, lop, raligned)
     if opposed is None and cfg.told_apart is not None:
         opposed = _sources_opposed(
             pair.left.meta.operators.get(lname),
@@ -993,6 +1035,33 @@ def _structural_refusal(
             Verdict.SEPARATE, False, "structure", f"effects differ ({d.judge}: {d.reason})"
         )
     return d
+
+
+def _operator_question(
+    pair: _Pair, lop: Operator, rop: Operator, sim: float, lookalikes: bool
+) -> OperatorQuestion:
+    """The question whether a left and a right operator are one: the right aligned to the
+    left, their union and its contradictions; with `lookalikes`, whether they are look-alikes
+    their names do not tell apart (the judge must then decide on more than structure)."""
+    al = align(lop, rop, pair.types.specific)
+    raligned = mapped(rop, al, lop)
+    structural = pair.config.structural_operators
+    merged, contra = union(lop, raligned, lop.name, pair.types.specific, structural)
+    q = OperatorQuestion(
+        lop,
+        rop,
+        raligned,
+        al,
+        merged,
+        tuple(contra),
+        sim,
+        pair.left.weight("o", lop.name),
+        pair.right.weight("o", rop.name),
+        _pair_mirror(pair, lop, raligned) if lookalikes else None,
+    )
+    if q.lookalike is not None and (lop.name, rop.name) in pair.lookalikes:
+        return replace(q, lookalike=None)  # asked already: the answer stands (see decide)
+    return q
 
 
 def _match_operators(
@@ -1032,22 +1101,8 @@ def _match_operators(
 
     def question(c: Candidate) -> OperatorQuestion:
         if (c.left, c.right) not in asked:
-            lop, rop = lops[c.left], rops[c.right]
-            al = align(lop, rop, pair.types.specific)
-            raligned = mapped(rop, al, lop)
-            merged, contra = union(
-                lop, raligned, lop.name, pair.types.specific, pair.config.structural_operators
-            )
-            asked[(c.left, c.right)] = OperatorQuestion(
-                lop,
-                rop,
-                raligned,
-                al,
-                merged,
-                tuple(contra),
-                c.similarity,
-                pair.left.weight("o", c.left),
-                pair.right.weight("o", c.right),
+            asked[(c.left, c.right)] = _operator_question(
+                pair, lops[c.left], rops[c.right], c.similarity, pair.config.structural_operators
             )
         return asked[(c.left, c.right)]
 
@@ -1055,7 +1110,8 @@ def _match_operators(
         oq = question(c)
         lop, rop, al, raligned = oq.left, oq.right, oq.alignment, oq.right_aligned
         contra = list(oq.contradictions)
-        d = pair.judge.judge_operators(oq)
+        earlier = pair.lookalikes.get((c.left, c.right))
+        d = pair.judge.judge_operators(oq) if earlier is None else earlier
         if pair.config.structural_operators and d.merge:
             d = _structural_refusal(pair, lop, raligned, static, d)
         entry = _decision_json(c.left, c.right, c.similarity, d)
@@ -1084,7 +1140,8 @@ def _match_operators(
         return _OperatorMatch(c.left, c.right, d, raligned, full_mapping(al.mapping(), lop, rop))
 
     if isinstance(pair.judge, BatchingJudge):
-        pair.judge.prefetch_operators([question(c) for c in cands])
+        fresh = [c for c in cands if (c.left, c.right) not in pair.lookalikes]
+        pair.judge.prefetch_operators([question(c) for c in fresh])
     matching = _match(cands, decide, lnames, rnames)
     report.merged_operators = len(matching.matches)
     return matching

@@ -12,6 +12,7 @@ predicates are one (a fixpoint: the caller merges them, rewrites, and looks agai
 from __future__ import annotations
 
 import itertools
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -182,6 +183,7 @@ def equivalences(
     left_free: frozenset[str],
     right_free: frozenset[str],
     affinity: Callable[[str, str], int] | None = None,
+    ask: Callable[[list[tuple[str, str]]], set[tuple[str, str]]] | None = None,
 ) -> list[Equivalence]:
     """Operator pairs that coincide, each operator in at most one unambiguous pair.
 
@@ -190,6 +192,8 @@ def equivalences(
     Given `affinity` (how alike two operator names are: higher is closer, 0 unrelated), an
     operator with several partners keeps the one whose name is closer than every rival's,
     when it is related at all: `paint_up` finds `paint_up`, not its mirror `paint_down`.
+    Given `ask` (a second opinion: the pairs it takes for one action), the pairs still
+    ambiguous are put to it, and those it accepts count when they pair off one to one.
     """
     pairs: dict[tuple[str, str], tuple[PredMap, ...]] = {}
     for ln, lop in sorted(left_ops.items()):
@@ -218,4 +222,14 @@ def equivalences(
         )
 
     kept = sorted(k for k in pairs if unambiguous(*k))
+    if ask is not None:
+        taken = {x for k in kept for x in (("l", k[0]), ("r", k[1]))}
+        open_pairs = [k for k in sorted(pairs) if k not in kept]
+        open_pairs = [
+            k for k in open_pairs if ("l", k[0]) not in taken and ("r", k[1]) not in taken
+        ]
+        accepted = ask(open_pairs) if open_pairs else set()
+        lcount = Counter(ln for ln, _ in accepted)
+        rcount = Counter(rn for _, rn in accepted)
+        kept = sorted([*kept, *(k for k in accepted if lcount[k[0]] == rcount[k[1]] == 1)])
     return [Equivalence(ln, rn, pairs[(ln, rn)]) for ln, rn in kept]

@@ -1,0 +1,173 @@
+"""`--judge llm` in structural mode: look-alike operators whose names leave open which is which
+go to the model, batched, and its answer decides both the operators and their predicates."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from fusion_testutil import atomic
+
+from unidomain.fusion.atomic import AtomicDomain
+from unidomain.fusion.contrasts import Contrasts, learn_contrasts, marked_key
+from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
+from unidomain.fusion.merge import FusedDomain, FusionConfig, _unnamed_mirror, fuse_pair
+from unidomain.fusion.tree import leaf_of
+from unidomain.llm.scripted import Reply, Script
+from unidomain.pddl.model import Operator
+
+fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+
+_TENT = """(:action {name} :parameters (?p - person ?t - tent ?l - place)
+    :precondition (and (at_person ?p ?l) (at_tent ?t ?l) ({before} ?t))
+    :effect (and ({after} ?t) (not ({before} ?t))))"""
+
+
+def _tents(ident: str, up: str, down: str, raise_op: str, lower_op: str) -> AtomicDomain:
+    """A hiker who puts a tent up (`raise_op`: `down` becomes `up`) and takes it down."""
+    ops = (
+        _TENT.format(name=raise_op, before=down, after=up),
+        _TENT.format(name=lower_op, before=up, after=down),
+    )
+    text = f"""(define (domain {ident}) (:requirements :strips :typing)
+  (:types person tent place)
+  (:predicates (at_person ?p - person ?l - place) (at_tent ?t - tent ?l - place)
+    ({up} ?t - tent) ({down} ?t - tent))
+  {ops[0]}
+  {ops[1]})"""
+    return atomic(ident, text)
+
+
+# Another author's tent: `pitch` and `strike` are what one does to a tent, which no lexicon
+# entry or frequent WordNet sense relates to up and down.
+LEFT = _tents("a", "up", "down", "put_up", "put_down")
+RIGHT = _tents("b", "pitched", "struck", "pitch_shelter", "strike_shelter")
+_SAME = {("put_up", "pitch_shelter"), ("put_down", "strike_shelter")}
+_PAIR = re.compile(
+    r"Pair (\d+)\nAction from model A:\s*\(:action (\S+).*?model B:\s*\(:action (\S+)", re.S
+)
+
+
+class TentExpert(Script):
+    """Answers like a chatty model that knows tents: a pitched tent is up, a struck one down.
+    A batch reply is a fenced list with a trailing comma; a single reply is prose then JSON."""
+
+    def next_reply(self, stage: str | None, text: str) -> Reply | None:
+        """One answer to a `fusion_judge` prompt."""
+        del stage
+        pairs = _PAIR.findall(text)
+        if pairs:
+            rows = [
+                {
+                    "pair": int(i),
+                    "merge": (a, b) in _SAME,
+                    "name": a if (a, b) in _SAME else "",
+                    "comment": "pitching a tent puts it up" if (a, b) in _SAME else "opposite",
+                }
+                for i, a, b in pairs
+            ]
+            body = json.dumps(rows, indent=1)[:-2] + ",\n]"
+            return Reply.answer(f"Sure! Going through them:\n```json\n{body}\n```")
+        m = re.search(r"model A:\s*\(:action (\S+).*?model B:\s*\(:action (\S+)", text, re.S)
+        same = m is not None and (m.group(1), m.group(2)) in _SAME
+        return Reply.answer(
+            f'I think so.\n{{"merge": {json.dumps(same)}, "name": "", "comment": "."}}'
+        )
+
+
+def _fuse(judge: object) -> tuple[FusedDomain, object]:
+    learned = learn_contrasts([("a", LEFT.domain), ("b", RIGHT.domain)])
+    cfg = FusionConfig(structural_operators=True, learned=learned)
+    return fuse_pair(leaf_of(LEFT), leaf_of(RIGHT), judge, HashEmbedder(), cfg, "m")  # type: ignore[arg-type]
+
+
+def _groups(fused: FusedDomain, kind: str) -> set[frozenset[str]]:
+    table = fused.meta.predicates if kind == "p" else fused.meta.operators
+    return {frozenset(s.split("/")[-1] for s in info.sources) for info in table.values()}
+
+
+def test_structure_alone_keeps_unnamed_lookalikes_apart() -> None:
+    fused, report = _fuse(StructuralJudge())
+    assert len(fused.domain.operators) == 4 and len(fused.domain.predicates) == 6
+    reasons = {d["reason"] for d in report.operator_decisions}  # type: ignore[attr-defined]
+    assert any("look-alike operators" in r for r in reasons)
+
+
+def test_the_model_settles_lookalikes_in_one_batch(tmp_path: Path) -> None:
+    with fakeserver.fake_openai_server(TentExpert()) as server:
+        client = fakeserver.client_for(server, tmp_path / "cache")
+        llm = LLMJudge(client, batch_size=8)
+        judge = CascadeJudge(StructuralJudge(), llm, mixed_only=True)
+        fused, report = _fuse(judge)
+        client.close()
+        prompts = [r.text for r in server.chat_requests]
+    assert _groups(fused, "o") == {
+        frozenset({"put_up", "pitch_shelter"}),
+        frozenset({"put_down", "strike_shelter"}),
+    }
+    assert {frozenset({"up", "pitched"}), frozenset({"down", "struck"})} <= _groups(fused, "p")
+    # the four look-alike pairs went out together, as predicate evidence, in one call
+    batches = [p for p in prompts if "Pair 4\n" in p and "look-alike" in p]
+    assert len(batches) == 1 and "Pair 5\n" not in batches[0]
+    assert judge.counts()["lookalikes_asked"] == 4
+    assert llm.stats.llm_calls == len(prompts) == 1  # and the operators are not asked again
+    assert llm.stats.batch_unusable == 0
+    asked = [d for d in report.operator_decisions if d.get("evidence", {}).get("lookalike")]  # type: ignore[attr-defined]
+    assert sorted((d["left"], d["right"], d["verdict"]) for d in asked) == [
+        ("put_down", "pitch_shelter", "separate"),
+        ("put_down", "strike_shelter", "merge"),
+        ("put_up", "pitch_shelter", "merge"),
+        ("put_up", "strike_shelter", "separate"),
+    ]
+
+
+def test_an_unusable_batch_keeps_lookalikes_apart(tmp_path: Path) -> None:
+    with fakeserver.fake_openai_server() as server:
+        server.add("I am not sure what you mean by look-alike.", repeat_last=True)
+        client = fakeserver.client_for(server, tmp_path / "cache")
+        judge = CascadeJudge(StructuralJudge(), LLMJudge(client, batch_size=8), mixed_only=True)
+        fused, _ = _fuse(judge)
+        client.close()
+    assert len(fused.domain.operators) == 4
+    assert judge.counts()["unusable_answers"] >= 4
+
+
+def _ops(text: str) -> dict[str, Operator]:
+    return atomic("x", text).domain.operators
+
+
+_LOAD = """(:action {name} :parameters (?o - obj ?v - obj ?l - obj)
+    :precondition (and ({kind} ?v) (pkg ?o) (at ?o ?l) (at ?v ?l))
+    :effect (and (in ?o ?v) (not (at ?o ?l))))"""
+
+
+def _loader(ident: str, ops: dict[str, str]) -> str:
+    body = "\n  ".join(_LOAD.format(name=n, kind=k) for n, k in ops.items())
+    kinds = " ".join(f"({k} ?x)" for k in sorted(set(ops.values())))
+    return f"""(define (domain {ident}) (:requirements :strips)
+  (:predicates (pkg ?x) (at ?x ?y) (in ?x ?y) {kinds})
+  {body})"""
+
+
+@pytest.mark.parametrize(
+    ("name", "settled"),
+    [
+        ("put_into_lorry", True),  # lorry: a truck (WordNet), not an airplane
+        ("load_van", True),  # van: no airplane, and one sense of van is a truck
+        ("load_jet", False),  # a jet is an airplane: the truck's mirror
+        ("stow_thing", False),  # says neither
+    ],
+)
+def test_the_thesaurus_says_which_lookalike_a_name_means(name: str, settled: bool) -> None:
+    corpus = _loader("l", {"load_truck": "truck", "load_airplane": "airplane"})
+    told = learn_contrasts([("l", atomic("l", corpus).domain)])
+    assert told.telling(_ops(corpus)["load_truck"]) == (("airplane", "truck"),)
+    truck = _ops(corpus)["load_truck"]
+    other = _ops(_loader("r", {name: "kind"}))[name]
+    refused = _unnamed_mirror(truck, other, frozenset(), True, told)
+    assert (refused is None) is settled
+    assert _unnamed_mirror(truck, other, frozenset(), False, told) is not None  # no thesaurus
+    assert isinstance(told, Contrasts) and marked_key(name, frozenset()).concepts
