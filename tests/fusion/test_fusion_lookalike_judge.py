@@ -171,3 +171,46 @@ def test_the_thesaurus_says_which_lookalike_a_name_means(name: str, settled: boo
     assert (refused is None) is settled
     assert _unnamed_mirror(truck, other, frozenset(), False, told) is not None  # no thesaurus
     assert isinstance(told, Contrasts) and marked_key(name, frozenset()).concepts
+
+
+_STACK = """(define (domain {ident}) (:requirements :strips :typing) (:types block)
+  (:predicates (holding ?x - block) (clear ?x - block) ({decl}))
+  (:action stack :parameters (?x - block ?y - block)
+    :precondition (and (holding ?x) (clear ?y))
+    :effect (and {lit} (clear ?x) (not (holding ?x)) (not (clear ?y)))))"""
+
+
+@pytest.mark.parametrize(("answered", "order"), [(None, (1, 0)), ([0, 1], (0, 1))])
+def test_a_merge_without_an_argument_order_takes_the_one_roles_fit(
+    answered: list[int] | None, order: tuple[int, ...]
+) -> None:
+    """`below ?b ?a` is `above ?a ?b` read the other way round: the stacked block is its
+    second argument. A model that merges them and gives no order gets the order the roles
+    show; one it gives stands."""
+    from unidomain.fusion.judges import PredicateAnswer, PredicateQuestion, type_orders
+    from unidomain.fusion.merge import TypeSystem
+    from unidomain.fusion.normalize import name_key
+    from unidomain.fusion.roles import domain_roles
+
+    left = atomic(
+        "l", _STACK.format(ident="l", decl="above ?a - block ?b - block", lit="(above ?x ?y)")
+    )
+    right = atomic(
+        "r", _STACK.format(ident="r", decl="below ?b - block ?a - block", lit="(below ?y ?x)")
+    )
+    lp, rp = left.domain.predicates["above"], right.domain.predicates["below"]
+    q = PredicateQuestion(
+        lp,
+        rp,
+        name_key("above"),
+        name_key("below"),
+        domain_roles(left.domain)["above"],
+        domain_roles(right.domain)["below"],
+        frozenset(),
+        frozenset(),
+        type_orders(lp, rp, TypeSystem({}).compatible),
+        0.4,
+    )
+    answer = PredicateAnswer(merge=True, name="above", argument_order=answered, comment="same")
+    d = LLMJudge(client=None)._predicate_decision(q, answer)  # type: ignore[arg-type]
+    assert d.merge and d.order == order

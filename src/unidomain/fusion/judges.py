@@ -663,7 +663,14 @@ class LLMJudge:
                 f"{comment} [merge refused: arities or argument types differ]",
             )
         identity = tuple(range(q.left.arity))
-        order = tuple(answer.argument_order) if answer.argument_order is not None else identity
+        if answer.argument_order is not None:
+            order = tuple(answer.argument_order)
+        else:
+            # no order given: the one the predicates' roles in their operators fit best
+            order = max(
+                q.orders,
+                key=lambda o: (position_similarity(q.left_roles, q.right_roles, o), o == identity),
+            )
         notes = []
         if order not in q.orders:
             self.stats.invalid_answers += 1
