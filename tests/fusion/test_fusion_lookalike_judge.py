@@ -214,3 +214,51 @@ def test_a_merge_without_an_argument_order_takes_the_one_roles_fit(
     answer = PredicateAnswer(merge=True, name="above", argument_order=answered, comment="same")
     d = LLMJudge(client=None)._predicate_decision(q, answer)  # type: ignore[arg-type]
     assert d.merge and d.order == order
+
+
+_WALK = """(:action {name} :parameters (?p - person ?a - place ?b - place)
+    :precondition (and ({at} ?p ?a) (trail ?a ?b))
+    :effect (and ({at} ?p ?b) (not ({at} ?p ?a))))"""
+
+
+def _camper(ident: str, at: str, up: str, down: str, raise_op: str, walk_op: str) -> AtomicDomain:
+    """A hiker who walks (`walk_op`) and puts a tent up, where `at` says where people are."""
+    tent = _TENT.format(name=raise_op, before=down, after=up).replace("at_person", at)
+    text = f"""(define (domain {ident}) (:requirements :strips :typing)
+  (:types person tent place)
+  (:predicates ({at} ?p - person ?l - place) (at_tent ?t - tent ?l - place)
+    (trail ?a - place ?b - place) ({up} ?t - tent) ({down} ?t - tent))
+  {tent}
+  {_WALK.format(name=walk_op, at=at)})"""
+    return atomic(ident, text)
+
+
+class Skeptic(Script):
+    """A model that takes no two look-alikes for one action (a fenced list, chatter around)."""
+
+    def next_reply(self, stage: str | None, text: str) -> Reply | None:
+        """`merge: false` for every pair of the prompt."""
+        del stage
+        rows = [
+            {"pair": int(i), "merge": False, "comment": "no"} for i, _, _ in _PAIR.findall(text)
+        ]
+        return Reply.answer(f"Here you go:\n```json\n{json.dumps({'answers': rows})}\n```\nBye")
+
+
+def test_a_lookalike_the_model_refused_is_no_evidence_in_later_rounds(tmp_path: Path) -> None:
+    """Round 1 merges where people are (the walks coincide) and asks about the tents; round 2
+    finds the tents coinciding again: the model's no still holds."""
+    left = _camper("a", "at_person", "up", "down", "put_up", "walk")
+    right = _camper("b", "stands_on", "pitched", "struck", "pitch_shelter", "hike")
+    corpus = [("a", left.domain), ("b", right.domain), ("c", LEFT.domain)]
+    cfg = FusionConfig(structural_operators=True, learned=learn_contrasts(corpus))
+    with fakeserver.fake_openai_server(Skeptic()) as server:
+        client = fakeserver.client_for(server, tmp_path / "cache")
+        judge = CascadeJudge(StructuralJudge(), LLMJudge(client, batch_size=8), mixed_only=True)
+        fused, _ = fuse_pair(leaf_of(left), leaf_of(right), judge, HashEmbedder(), cfg, "m")
+        client.close()
+    assert frozenset({"at_person", "stands_on"}) in _groups(fused, "p")
+    assert frozenset({"walk", "hike"}) in _groups(fused, "o")
+    assert judge.counts()["lookalikes_asked"] == 1
+    assert not any({"up", "pitched"} <= g for g in _groups(fused, "p"))
+    assert not any({"put_up", "pitch_shelter"} <= g for g in _groups(fused, "o"))

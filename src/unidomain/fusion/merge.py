@@ -717,9 +717,9 @@ def structural_predicates(
             if (e.left, e.right) not in answers
             and _pair_mirror(pair, lops[e.left], rops[e.right]) is not None
         ]
-        if unnamed:
-            allowed = ask([(e.left, e.right) for e in unnamed]) if ask is not None else set()
-            eqs = [e for e in eqs if e not in unnamed or (e.left, e.right) in allowed]
+        if unnamed and ask is not None:
+            ask([(e.left, e.right) for e in unnamed])
+        eqs = [e for e in eqs if _counts(e, answers, unnamed)]
         added = 0
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
@@ -958,6 +958,15 @@ def _pair_mirror(pair: _Pair, a: Operator, b: Operator) -> str | None:
     """`_unnamed_mirror` with a fusion pair's vocabulary and settings."""
     cfg = pair.config
     return _unnamed_mirror(a, b, pair.vocab, cfg.uses_thesaurus, cfg.told_apart)
+
+
+def _counts(
+    e: Equivalence, answers: dict[tuple[str, str], Decision], unnamed: list[Equivalence]
+) -> bool:
+    """Whether an operator equivalence is predicate evidence: a second judge asked about it
+    took it for one action, or nobody asked and it is no look-alike the names leave open."""
+    asked = answers.get((e.left, e.right))
+    return asked.merge if asked is not None else e not in unnamed
 
 
 def _lookalike_asker(
