@@ -47,6 +47,8 @@ APART = [
     # "not full" cancels against "empty"; the objects named still differ
     ("shaker_unfilled", "blender_empty", Relation.OVERLAP),
     ("not_open", "closed", Relation.COMPLEMENT),
+    # "other than" negates what follows: at other than two hours is not at two hours
+    ("counter_at_other_than_two_hours", "counter-at-two-hours", Relation.NEGATED),
     # a number written onto a word tells two parts apart (a `_2` suffix does not: tokens test)
     ("cocktail_part1", "cocktailPart2", Relation.OVERLAP),
 ]
