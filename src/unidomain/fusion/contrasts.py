@@ -18,6 +18,7 @@ import hashlib
 import itertools
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 from unidomain.fusion.normalize import (
@@ -141,6 +142,7 @@ class Contrasts:
 _POLES = frozenset(w for pair in ANTONYMS for w in pair)
 
 
+@lru_cache(maxsize=1 << 15)
 def marked_key(name: str, vocab: frozenset[str]) -> NameKey:
     """A name's key with the antonym words it says kept as concepts even where a phrase
     absorbed them (`put_down` normalizes to place; a mirror of `put_up` still says down)."""

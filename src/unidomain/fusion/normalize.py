@@ -417,7 +417,7 @@ def tokens(name: str, vocab: Iterable[str] = ()) -> list[str]:
 
 def name_key(name: str, vocab: Iterable[str] = ()) -> NameKey:
     """The normalized key of a name: concepts after phrases, stems and synonyms, plus negation."""
-    words, negated = _concept_words(name, tuple(vocab))
+    words, negated = _concept_words(name, _frozen(vocab))
     return NameKey(frozenset(words), negated)
 
 
@@ -425,10 +425,18 @@ def concept_words(name: str, vocab: Iterable[str] = ()) -> tuple[dict[str, froze
     """Each concept of a name's key with the words of the name that gave it (`loaded_van`:
     full <- loaded, van <- van), for looking the words up elsewhere; and whether the name is
     negated (as in its `name_key`)."""
-    return _concept_words(name, tuple(vocab))
+    words, negated = _concept_words(name, _frozen(vocab))
+    return dict(words), negated
 
 
-def _concept_words(name: str, vocab: tuple[str, ...]) -> tuple[dict[str, frozenset[str]], bool]:
+def _frozen(vocab: Iterable[str]) -> frozenset[str]:
+    return vocab if isinstance(vocab, frozenset) else frozenset(vocab)
+
+
+# Fusion asks about the same names with the same vocabulary over and over (a frozenset hashes
+# once); the answer is shared, so callers copy before changing it.
+@lru_cache(maxsize=1 << 15)
+def _concept_words(name: str, vocab: frozenset[str]) -> tuple[dict[str, frozenset[str]], bool]:
     toks = _apply_phrases(tokens(name, vocab))
     negated = False
     words: dict[str, set[str]] = {}

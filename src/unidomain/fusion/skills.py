@@ -7,6 +7,7 @@ the object of put_down the one that stops being held, and so on.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Protocol
 
 from unidomain.domains.meta import Skill
@@ -80,6 +81,7 @@ _VERB_WORDS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = (
 _ROBOT_WORDS = frozenset({"robot", "arm", "gripper", "hand", "agent", "manipulator"})
 
 
+@lru_cache(maxsize=1 << 14)
 def verb_of(name: str) -> str | None:
     """The primitive skill an operator name means, or None (navigation, slicing, ...)."""
     raw = raw_tokens(name)
@@ -104,6 +106,7 @@ def _match_verb(raw: list[str]) -> str | None:
     return None
 
 
+@lru_cache(maxsize=1 << 14)
 def verb_class(name: str) -> str:
     """A coarse class of an operator name for role profiles: its skill, or its first word."""
     verb = verb_of(name)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -70,6 +70,15 @@ class Thesaurus:
     _synsets: dict[Synset, _Entry] = field(default_factory=dict)
     _lines: dict[str, dict[int, int]] = field(default_factory=dict)
     _families: dict[tuple[str, int], frozenset[Synset]] = field(default_factory=dict)
+    _senses: dict[tuple[str, int | None], frozenset[Synset]] = field(default_factory=dict)
+    _pairs: dict[tuple[str, str, str], bool] = field(default_factory=dict)  # (test, a, b)
+
+    def _memo(self, test: str, a: str, b: str, compute: Callable[[], bool]) -> bool:
+        key = (test, a, b)
+        found = self._pairs.get(key)
+        if found is None:
+            found = self._pairs[key] = compute()
+        return found
 
     def lemmas(self, word: str, pos: str) -> list[str]:
         """The base forms of `word` as part of speech `pos` (WordNet's own rules)."""
@@ -86,14 +95,18 @@ class Thesaurus:
     def synsets(self, word: str, senses: int | None = MAX_SENSES) -> frozenset[Synset]:
         """The first `senses` senses of a word (None: all) in every part of speech, most
         frequent first ({} for a word WordNet lacks)."""
+        key = (word, senses)
+        found = self._senses.get(key)
+        if found is not None:
+            return found
         word = word.lower()
-        if len(word) < MIN_LENGTH or not _WORD.match(word):
-            return frozenset()
         out: set[Synset] = set()
-        for pos in _POS:
-            for lemma in self.lemmas(word, pos):
-                out.update((pos, off) for off in self.senses[pos][lemma][:senses])
-        return frozenset(out)
+        if len(word) >= MIN_LENGTH and _WORD.match(word):
+            for pos in _POS:
+                for lemma in self.lemmas(word, pos):
+                    out.update((pos, off) for off in self.senses[pos][lemma][:senses])
+        self._senses[key] = frozen = frozenset(out)
+        return frozen
 
     def known(self, word: str) -> bool:
         """Whether WordNet has the word (in some inflection)."""
@@ -149,11 +162,21 @@ class Thesaurus:
     def distant(self, a: str, b: str) -> bool:
         """Whether two known words share nothing in any sense within FAMILY_DEPTH links (a
         truck and an airplane; a jet is an aircraft, a city and a town are municipalities)."""
-        return bool(self.synsets(a) and self.synsets(b)) and not (self.family(a) & self.family(b))
+        return self._memo(
+            "distant",
+            a,
+            b,
+            lambda: (
+                bool(self.synsets(a) and self.synsets(b)) and not (self.family(a) & self.family(b))
+            ),
+        )
 
     def opposite(self, a: str, b: str) -> bool:
         """Whether WordNet lists the words (a frequent sense, or the adjective it is similar
         to) as antonyms: up / down, raise / lower, load / unload."""
+        return self._memo("opposite", a, b, lambda: self._opposite(a, b))
+
+    def _opposite(self, a: str, b: str) -> bool:
 
         def heads(word: str) -> set[Synset]:
             keys = set(self.synsets(word))
@@ -166,6 +189,9 @@ class Thesaurus:
 
     def related(self, a: str, b: str) -> bool:
         """Whether two different words name the same thing, or one a kind of the other."""
+        return self._memo("related", a, b, lambda: self._related(a, b))
+
+    def _related(self, a: str, b: str) -> bool:
         sa, sb = self.synsets(a), self.synsets(b)
         if not sa or not sb:
             return False
