@@ -24,6 +24,7 @@ from typing import Any
 from unidomain.fusion.normalize import (
     ANTONYMS,
     NameKey,
+    forget_names,
     name_key,
     stem,
     tokens,
@@ -151,6 +152,12 @@ def marked_key(name: str, vocab: frozenset[str]) -> NameKey:
     return NameKey(key.concepts | poles, key.negated) if poles - key.concepts else key
 
 
+def forget_keys() -> None:
+    """Drop the remembered name keys and marked keys (see `normalize.forget_names`)."""
+    marked_key.cache_clear()
+    forget_names()
+
+
 def operator_shape(op: Operator) -> str:
     """An operator's form with its own names left out: its parameter types and, per
     predicate, the types it takes (in sorted order: argument order is a predicate's own
@@ -262,6 +269,7 @@ def learn_contrasts(domains: Iterable[tuple[str, Domain]]) -> Contrasts:
         for name, op in dom.operators.items():
             shape = operator_shape(op)
             shapes.setdefault(shape, set()).add(marked_key(name, vocab))
+        forget_keys()  # the next domain has another vocabulary
     mirrored: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}
     partners = _partners([*ANTONYMS, *found])
     for shape, keys in sorted(shapes.items()):

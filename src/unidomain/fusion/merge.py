@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Generic, TypeVar
 
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.fusion.contrasts import Contrasts, marked_key
+from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
@@ -1216,6 +1216,7 @@ def fuse_pair(
     name: str,
 ) -> tuple[FusedDomain, NodeReport]:
     """Fuse two domains into one named `name`; deterministic for the same inputs."""
+    forget_keys()  # name keys remembered for the last node: another vocabulary
     report = NodeReport()
     ld, rd = left.domain, right.domain
     types, notes = merge_types(ld.types, rd.types)

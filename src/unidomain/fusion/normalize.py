@@ -429,6 +429,12 @@ def concept_words(name: str, vocab: Iterable[str] = ()) -> tuple[dict[str, froze
     return dict(words), negated
 
 
+def forget_names() -> None:
+    """Drop the remembered name keys (each holds its vocabulary alive: fusion forgets them
+    at every node, whose vocabulary is new, so memory stays bounded over 10,000 nodes)."""
+    _concept_words.cache_clear()
+
+
 def _frozen(vocab: Iterable[str]) -> frozenset[str]:
     return vocab if isinstance(vocab, frozenset) else frozenset(vocab)
 
