@@ -630,24 +630,32 @@ class LLMJudge:
             lambda q, raw: self._predicate_decision(q, PredicateAnswer.model_validate(raw)),
         )
 
+    def _unusable_answer(self, kind: str, prompt: str) -> str | None:
+        return self._unusable.get(self._memo_key(f"fusion_judge.{kind}", prompt))
+
+    def _judge(
+        self,
+        kind: str,
+        prompt: str,
+        schema: type[_AnswerT],
+        decide: Callable[[_AnswerT], Decision],
+    ) -> Decision:
+        """The batch answer to this prompt when there is one, else one (memoized) call."""
+        batched = self._batched_decision(kind, prompt)
+        if batched is not None:
+            return batched
+        return self._ask(f"fusion_judge.{kind}", prompt, schema, decide)
+
     def predicates_unusable(self, q: PredicateQuestion) -> str | None:
         """Why the batch answer about this predicate pair could not be used, or None."""
-        return self._unusable.get(
-            self._memo_key("fusion_judge.predicates", self._predicate_prompt(q))
-        )
+        return self._unusable_answer("predicates", self._predicate_prompt(q))
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Ask the model whether two predicates are one (a batch answer, when there is one)."""
         self.stats.predicate_questions += 1
         prompt = self._predicate_prompt(q)
-        batched = self._batched_decision("predicates", prompt)
-        if batched is not None:
-            return batched
-        return self._ask(
-            "fusion_judge.predicates",
-            prompt,
-            PredicateAnswer,
-            lambda answer: self._predicate_decision(q, answer),
+        return self._judge(
+            "predicates", prompt, PredicateAnswer, lambda a: self._predicate_decision(q, a)
         )
 
     def _predicate_decision(self, q: PredicateQuestion, answer: PredicateAnswer) -> Decision:
@@ -714,22 +722,14 @@ class LLMJudge:
 
     def operators_unusable(self, q: OperatorQuestion) -> str | None:
         """Why the batch answer about this operator pair could not be used, or None."""
-        return self._unusable.get(
-            self._memo_key("fusion_judge.operators", self._operator_prompt(q))
-        )
+        return self._unusable_answer("operators", self._operator_prompt(q))
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Ask the model whether two operators are one (a batch answer, when there is one)."""
         self.stats.operator_questions += 1
         prompt = self._operator_prompt(q)
-        batched = self._batched_decision("operators", prompt)
-        if batched is not None:
-            return batched
-        return self._ask(
-            "fusion_judge.operators",
-            prompt,
-            OperatorAnswer,
-            lambda answer: self._operator_decision(q, answer),
+        return self._judge(
+            "operators", prompt, OperatorAnswer, lambda a: self._operator_decision(q, a)
         )
 
     @staticmethod
@@ -751,23 +751,15 @@ class LLMJudge:
 
     def lookalike_unusable(self, q: OperatorQuestion) -> str | None:
         """Why the batch answer about this look-alike pair could not be used, or None."""
-        return self._unusable.get(
-            self._memo_key("fusion_judge.lookalikes", self._lookalike_prompt(q))
-        )
+        return self._unusable_answer("lookalikes", self._lookalike_prompt(q))
 
     def judge_lookalike(self, q: OperatorQuestion) -> Decision:
         """Ask the model whether two look-alike operators (structure fits, names leave it
         open) are one action (a batch answer, when there is one)."""
         self.stats.operator_questions += 1
         prompt = self._lookalike_prompt(q)
-        batched = self._batched_decision("lookalikes", prompt)
-        if batched is not None:
-            return batched
-        return self._ask(
-            "fusion_judge.lookalikes",
-            prompt,
-            OperatorAnswer,
-            lambda answer: self._operator_decision(q, answer),
+        return self._judge(
+            "lookalikes", prompt, OperatorAnswer, lambda a: self._operator_decision(q, a)
         )
 
     def _operator_decision(self, q: OperatorQuestion, answer: OperatorAnswer) -> Decision:
