@@ -90,14 +90,19 @@ class Contrasts:
             for shape, (example, pairs) in sorted(self.mirrored.items())
         ]
 
+    def lookalikes(self, op: Operator) -> tuple[str, tuple[tuple[str, str], ...]] | None:
+        """`op`'s shape's entry when it is mirrored: two names told apart, and the concept
+        pairs that tell its look-alikes apart; None otherwise."""
+        return self.mirrored.get(operator_shape(op))
+
     def mirror_of(self, op: Operator) -> str | None:
         """The two operators named apart that share `op`'s shape (`up / down`), or None."""
-        seen = self.mirrored.get(operator_shape(op))
+        seen = self.lookalikes(op)
         return seen[0] if seen is not None else None
 
     def telling(self, op: Operator) -> tuple[tuple[str, str], ...]:
         """The concept pairs that tell look-alikes of `op`'s shape apart (() if none)."""
-        seen = self.mirrored.get(operator_shape(op))
+        seen = self.lookalikes(op)
         return seen[1] if seen is not None else ()
 
     def undecided(self, op: Operator, own: NameKey, other: NameKey) -> str | None:
@@ -107,17 +112,7 @@ class Contrasts:
         left and right all look alike). Returns the look-alikes' example, or None when the
         names settle it (both say `washed`, where washed / used tells the look-alikes apart)
         or the shape is not mirrored."""
-        seen = self.mirrored.get(operator_shape(op))
-        if seen is None:
-            return None
-        example, pairs = seen
-        some = False
-        for x, y in pairs:
-            sides = (x in own.concepts, y in own.concepts)
-            if sides != (x in other.concepts, y in other.concepts):
-                return example
-            some = some or any(sides)
-        return None if some else example
+        return undecided_in(self.lookalikes(op), own, other)
 
     def splitting(self, tokens: Iterable[str]) -> frozenset[str]:
         """The corpus words inside these run-together tokens (`unloadplane` holds unload and
@@ -138,6 +133,23 @@ class Contrasts:
                     if tok[i:j] in self.words:
                         out.add(tok[i:j])
         return frozenset(out)
+
+
+def undecided_in(
+    seen: tuple[str, tuple[tuple[str, str], ...]] | None, own: NameKey, other: NameKey
+) -> str | None:
+    """`Contrasts.undecided` given the shape's entry (`Contrasts.lookalikes`), for callers
+    that ask about several names for one operator."""
+    if seen is None:
+        return None
+    example, pairs = seen
+    some = False
+    for x, y in pairs:
+        sides = (x in own.concepts, y in own.concepts)
+        if sides != (x in other.concepts, y in other.concepts):
+            return example
+        some = some or any(sides)
+    return None if some else example
 
 
 _POLES = frozenset(w for pair in ANTONYMS for w in pair)

@@ -717,7 +717,7 @@ class LLMJudge:
             qs,
             self._operator_prompt,
             self._operator_item,
-            lambda q, raw: self._operator_decision(q, OperatorAnswer.model_validate(raw)),
+            self._operator_answer,
         )
 
     def operators_unusable(self, q: OperatorQuestion) -> str | None:
@@ -746,7 +746,7 @@ class LLMJudge:
             qs,
             self._lookalike_prompt,
             self._operator_item,
-            lambda q, raw: self._operator_decision(q, OperatorAnswer.model_validate(raw)),
+            self._operator_answer,
         )
 
     def lookalike_unusable(self, q: OperatorQuestion) -> str | None:
@@ -761,6 +761,9 @@ class LLMJudge:
         return self._judge(
             "lookalikes", prompt, OperatorAnswer, lambda a: self._operator_decision(q, a)
         )
+
+    def _operator_answer(self, q: OperatorQuestion, raw: dict[str, Any]) -> Decision:
+        return self._operator_decision(q, OperatorAnswer.model_validate(raw))
 
     def _operator_decision(self, q: OperatorQuestion, answer: OperatorAnswer) -> Decision:
         comment = answer.comment.strip() or "(no comment)"
@@ -872,12 +875,12 @@ class CascadeJudge:
         """The second judge's decision on each look-alike operator pair (structure fits, the
         names do not say which is which), asked in batches: a merge makes their structure
         evidence that their predicates are one. An unusable answer keeps them apart."""
-        out = []
+        self.lookalikes_asked += len(qs)
         if not isinstance(self.second, LLMJudge):
             return [self.second.judge_operators(q) for q in qs]
         self.second.prefetch_lookalikes(qs)
+        out = []
         for q in qs:
-            self.lookalikes_asked += 1
             why = self.second.lookalike_unusable(q)
             if why is not None:
                 self.fallbacks += 1

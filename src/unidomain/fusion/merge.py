@@ -8,7 +8,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Generic, TypeVar
 
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key
+from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key, undecided_in
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
 from unidomain.fusion.judges import (
@@ -712,14 +712,14 @@ def structural_predicates(
             )
         ]
         unnamed = [
-            e
+            (e.left, e.right)
             for e in eqs
             if (e.left, e.right) not in answers
             and _pair_mirror(pair, lops[e.left], rops[e.right]) is not None
         ]
         if unnamed and ask is not None:
-            ask([(e.left, e.right) for e in unnamed])
-        eqs = [e for e in eqs if _counts(e, answers, unnamed)]
+            ask(unnamed)
+        eqs = [e for e in eqs if _counts(e, answers, set(unnamed))]
         added = 0
         veto_of = _StructureVeto(
             pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
@@ -884,17 +884,21 @@ def _unnamed_mirror(
     if told_apart is None:
         return None
     ka, kb = marked_key(a.name, vocab), marked_key(b.name, vocab)
-    seen = told_apart.undecided(a, ka, kb) or told_apart.undecided(b, kb, ka)
+    sa, sb = told_apart.lookalikes(a), told_apart.lookalikes(b)  # shapes looked up once
+
+    def undecided(x: NameKey, y: NameKey) -> str | None:
+        return undecided_in(sa, x, y) or undecided_in(sb, y, x)
+
+    seen = undecided(ka, kb)
     if seen is None or relation(ka, kb) not in (Relation.DISJOINT, Relation.OVERLAP):
         return None
     if thesaurus:
         if name_link(load_thesaurus(), a.name, b.name, vocab) is not None:
             return None
-        kb2 = _telling_named(a, ka, b.name, kb, vocab, told_apart.telling(a))
-        ka2 = _telling_named(b, kb, a.name, ka, vocab, told_apart.telling(b))
-        for x, y in ((ka, kb2), (ka2, kb)):
-            if told_apart.undecided(a, x, y) is None and told_apart.undecided(b, y, x) is None:
-                return None
+        kb2 = _telling_named(a, ka, b.name, kb, vocab, sa[1] if sa else ())
+        ka2 = _telling_named(b, kb, a.name, ka, vocab, sb[1] if sb else ())
+        if undecided(ka, kb2) is None or undecided(ka2, kb) is None:
+            return None
     return f"look-alike operators ({seen} have this shape) whose names do not say which is which"
 
 
@@ -961,12 +965,12 @@ def _pair_mirror(pair: _Pair, a: Operator, b: Operator) -> str | None:
 
 
 def _counts(
-    e: Equivalence, answers: dict[tuple[str, str], Decision], unnamed: list[Equivalence]
+    e: Equivalence, answers: dict[tuple[str, str], Decision], unnamed: set[tuple[str, str]]
 ) -> bool:
     """Whether an operator equivalence is predicate evidence: a second judge asked about it
     took it for one action, or nobody asked and it is no look-alike the names leave open."""
     asked = answers.get((e.left, e.right))
-    return asked.merge if asked is not None else e not in unnamed
+    return asked.merge if asked is not None else (e.left, e.right) not in unnamed
 
 
 def _lookalike_asker(
@@ -1056,7 +1060,7 @@ def _operator_question(
     raligned = mapped(rop, al, lop)
     structural = pair.config.structural_operators
     merged, contra = union(lop, raligned, lop.name, pair.types.specific, structural)
-    q = OperatorQuestion(
+    return OperatorQuestion(
         lop,
         rop,
         raligned,
@@ -1066,11 +1070,11 @@ def _operator_question(
         sim,
         pair.left.weight("o", lop.name),
         pair.right.weight("o", rop.name),
-        _pair_mirror(pair, lop, raligned) if lookalikes else None,
+        # a pair asked about while matching predicates keeps that answer (see decide)
+        _pair_mirror(pair, lop, raligned)
+        if lookalikes and (lop.name, rop.name) not in pair.lookalikes
+        else None,
     )
-    if q.lookalike is not None and (lop.name, rop.name) in pair.lookalikes:
-        return replace(q, lookalike=None)  # asked already: the answer stands (see decide)
-    return q
 
 
 def _match_operators(

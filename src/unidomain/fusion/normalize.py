@@ -151,7 +151,6 @@ _CONCEPTS: dict[str, tuple[str, ...]] = {
 }
 SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
 
-
 # Concepts that exclude each other: a predicate named with one is never the other.
 ANTONYMS = frozenset(
     frozenset(p)

@@ -223,10 +223,9 @@ def equivalences(
 
     kept = sorted(k for k in pairs if unambiguous(*k))
     if ask is not None:
-        taken = {x for k in kept for x in (("l", k[0]), ("r", k[1]))}
-        open_pairs = [k for k in sorted(pairs) if k not in kept]
+        taken_l, taken_r = {ln for ln, _ in kept}, {rn for _, rn in kept}
         open_pairs = [
-            k for k in open_pairs if ("l", k[0]) not in taken and ("r", k[1]) not in taken
+            (ln, rn) for ln, rn in sorted(pairs) if ln not in taken_l and rn not in taken_r
         ]
         accepted = ask(open_pairs) if open_pairs else set()
         lcount = Counter(ln for ln, _ in accepted)

@@ -289,8 +289,9 @@ def name_link(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()
 def leaning(th: Thesaurus, words: Iterable[str], x: Iterable[str], y: Iterable[str]) -> int:
     """How surely `words` name the thing `x` names rather than the one `y` names: 2 related
     to some word of x and to none of y (lorry: a truck, not an airplane), 1 distant from
-    every word of y and one link from some word of x in a rarer sense (a van is no
-    airplane, and one sense of van is a kind of truck), 0 neither."""
+    every word of y and within one link of some word of x in any sense: a sense of one is,
+    or shares a direct hypernym with, a sense of the other (a van is no airplane, and one
+    sense of van is a kind of truck), 0 neither."""
     ws, xs, ys = sorted(words), sorted(x), sorted(y)
     if not ws or not xs or not ys:
         return 0
