@@ -16,6 +16,10 @@
    keep their names; arguments are still permuted, operators split and duplicated across
    demonstrations and spelling styles changed. --tune-only skips the holdout half entirely
    (use it while tuning: the holdout is then never fused).
+4. Renamed tune (--renamed-tune): `generate_renamed_tune` atomizes the extra tune sources (and
+   sliding tiles) again, renamed with a second synonym list written in session 8 for their words
+   (RENAMED_TUNE_SYNONYMS), so that nearly every word may change as in the held-out set. It is
+   the tune-side image of the holdout's difficulty, a fourth half, "renamed tune".
 
 Precision and recall are pairwise over original nodes, per source and per half; argument
 order errors count merged copies of one predicate whose arguments were lined up differently.
@@ -23,7 +27,7 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--tune-only] [--no-thesaurus] [--no-contrasts] [--seeds 1,2,3]
+        [--extra-tune] [--renamed-tune] [--tune-only] [--no-thesaurus] [--no-contrasts] [--seeds 1,2,3]
 
 --seeds prints every half for each seed, the means over the seeds of the pooled pairwise
 scores, and the means of the per-source means (every source weighs the same: pooled pairs are
@@ -495,14 +499,18 @@ def heldout_set(
     keep: Path | None = None,
     extra: bool = False,
     tune_only: bool = False,
+    renamed: bool = False,
 ) -> dict[str, Any]:
-    """The generated held-out set (and the extra tune set): per source and per half, P and R."""
+    """The generated held-out set (and the extra and renamed tune sets): per source and per
+    half, P and R."""
     from unidomain.fusion.quality import (
         EXTRA_TUNE,
         HELDOUT_SOURCES,
+        RENAMED_TUNE,
         TUNE,
         generate_extra_tune,
         generate_heldout,
+        generate_renamed_tune,
         half_of,
     )
 
@@ -518,6 +526,12 @@ def heldout_set(
             rows += xrows
             totals.update(xtotals)
             halves.append(EXTRA_TUNE)
+        if renamed:
+            rtruth = generate_renamed_tune(DATA, out / "renamed", seed)
+            rrows, rtotals = _score_set(rtruth, out / "renamed", judge, embedder)
+            rows += rrows
+            totals.update(rtotals)
+            halves.append(RENAMED_TUNE)
     scored = {
         half: {
             key: _prf(totals[f"{half}:{key}"]["pred"], totals[f"{half}:{key}"]["act"])
@@ -577,6 +591,11 @@ def main() -> int:
         "--extra-tune", action="store_true", help="also score the extra tune set (third half)"
     )
     ap.add_argument(
+        "--renamed-tune",
+        action="store_true",
+        help="also score the renamed tune set (the extra tune sources with every word renamable)",
+    )
+    ap.add_argument(
         "--tune-only",
         action="store_true",
         help="fuse only the tune half of the held-out set (and the extra tune set if asked)",
@@ -612,7 +631,15 @@ def main() -> int:
     t0 = time.perf_counter()
     shipped = shipped_set(StructuralJudge(), emb)
     held = (
-        heldout_set(StructuralJudge(), emb, args.seed, args.keep, args.extra_tune, args.tune_only)
+        heldout_set(
+            StructuralJudge(),
+            emb,
+            args.seed,
+            args.keep,
+            args.extra_tune,
+            args.tune_only,
+            args.renamed_tune,
+        )
         if DATA.is_dir()
         else None
     )
@@ -643,7 +670,7 @@ def main() -> int:
             print(f"held-out set (generator seed {held['seed']}; {held['split_rule']}):")
             for row in held["rows"]:
                 print(
-                    f"  {row['half']:<10} {row['source']:<21} "
+                    f"  {row['half']:<12} {row['source']:<21} "
                     f"predicates {_short(row['predicates'])}"
                     f"; operators {_short(row['operators'])}; order errors "
                     f"{row['argument_order_errors']}"
@@ -669,7 +696,15 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
     sums: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     macro: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     for seed in seeds:
-        held = heldout_set(StructuralJudge(), emb, seed, None, args.extra_tune, args.tune_only)
+        held = heldout_set(
+            StructuralJudge(),
+            emb,
+            seed,
+            None,
+            args.extra_tune,
+            args.tune_only,
+            args.renamed_tune,
+        )
         for half, score in held["halves"].items():
             print(
                 f"  seed {seed:>3} {half:<10} predicates {_short(score['predicates'])}; "

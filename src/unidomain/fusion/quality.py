@@ -348,6 +348,15 @@ EXTRA_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
     ("planetarium-floortile", "planetarium/planetarium/domains/floor-tile.pddl"),
     ("planetarium-rover", "planetarium/planetarium/domains/rover.pddl"),
 )
+# The renamed tune set: the extra tune sources (and sliding tiles, added with it) renamed with
+# RENAMED_TUNE_SYNONYMS as well, so that, as in the held-out set, nearly every word of a name
+# may change. It shows on tune sources what the extra tune set hides: names that share nothing.
+RENAMED_TUNE = "renamed tune"
+RENAMED_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
+    *EXTRA_TUNE_SOURCES,
+    ("ipc-sliding-tiles", "ipc2016-unsolvability/domains/FINAL/sliding-tiles/domain.pddl"),
+)
+RENAMED_SYNONYMS: dict[str, tuple[str, ...]] = {**RENAMED_TUNE_SYNONYMS, **HELDOUT_SYNONYMS}
 TRUTH_FILE = "truth.json"
 DEFAULT_SEED = 12
 P_SYNONYM = 0.5  # chance that a word with alternatives is replaced
@@ -366,11 +375,13 @@ def _words(name: str) -> list[str]:
     return [w for w in re.split(r"[-_]", name.lower()) if w]
 
 
-def respell(name: str, rng: random.Random) -> str:
+def respell(
+    name: str, rng: random.Random, synonyms: dict[str, tuple[str, ...]] = HELDOUT_SYNONYMS
+) -> str:
     """Another author's name for `name`: synonyms for some words, then one spelling style."""
     words: list[str] = []
     for w in _words(name):
-        alts = HELDOUT_SYNONYMS.get(w)
+        alts = synonyms.get(w)
         if alts and rng.random() < P_SYNONYM:
             words.extend(_words(rng.choice(alts)))
         else:
@@ -477,6 +488,7 @@ class _Atomizer:
     source: str
     dom: Domain
     rng: random.Random
+    synonyms: dict[str, tuple[str, ...]] = field(default_factory=lambda: HELDOUT_SYNONYMS)
     truth: dict[str, TruthNode] = field(default_factory=dict)
 
     def predicate_map(self, used: list[str]) -> dict[str, tuple[str, tuple[int, ...]]]:
@@ -489,7 +501,7 @@ class _Atomizer:
             if arity >= 2 and self.rng.random() < P_PERMUTE:
                 perms = [q for q in itertools.permutations(range(arity)) if q != order]
                 order = self.rng.choice(perms)
-            name = respell(p, self.rng)
+            name = respell(p, self.rng, self.synonyms)
             if name.lower() in taken:
                 name = p
             taken.add(name.lower())
@@ -505,9 +517,10 @@ class _Atomizer:
         if len(params) >= 2 and self.rng.random() < P_SHUFFLE:
             self.rng.shuffle(params)
         vmap = {
-            p.name: f"?{_words(respell(p.name[1:], self.rng))[0]}{i}" for i, p in enumerate(params)
+            p.name: f"?{_words(respell(p.name[1:], self.rng, self.synonyms))[0]}{i}"
+            for i, p in enumerate(params)
         }
-        name = respell(o, self.rng)
+        name = respell(o, self.rng, self.synonyms)
         if name.lower() in taken:
             name = o
         taken.add(name.lower())
@@ -558,11 +571,21 @@ class _Atomizer:
 Atomic = tuple[str, Domain, DomainMeta, "Problem | None"]
 
 
-def atomize(source: str, dom: Domain, seed: int) -> tuple[list[Atomic], dict[str, TruthNode]]:
-    """The atomic domains of one source (id, domain, metadata, test) and the truth of each node."""
+def atomize(
+    source: str, dom: Domain, seed: int, synonyms: dict[str, tuple[str, ...]] | None = None
+) -> tuple[list[Atomic], dict[str, TruthNode]]:
+    """The atomic domains of one source (id, domain, metadata, test) and the truth of each node.
+
+    `synonyms` None is the held-out list with the generator's first random stream; another list
+    also draws another stream, so a source renamed with it is not the same draw renamed.
+    """
     dom = _strip_costs(dom)
-    rng = random.Random(f"{seed}:{source}")
-    az = _Atomizer(source, dom, rng)
+    if synonyms is None:
+        rng = random.Random(f"{seed}:{source}")
+        az = _Atomizer(source, dom, rng)
+    else:
+        rng = random.Random(f"{seed}:{source}:renamed")
+        az = _Atomizer(source, dom, rng, synonyms)
     out = []
     for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
         adom, meta, test = az.atomic(k, group)
@@ -602,15 +625,31 @@ def generate_extra_tune(
     return _generate(data_root, out, seed, chosen, "extra tune sources: all tune")
 
 
+def generate_renamed_tune(
+    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+) -> dict[str, Any]:
+    """Write the renamed tune set: RENAMED_TUNE_SOURCES renamed with both synonym lists."""
+    chosen = [
+        (s, p, RENAMED_TUNE) for s, p in RENAMED_TUNE_SOURCES if sources is None or s in sources
+    ]
+    rule = "extra tune sources renamed with both synonym lists: all tune"
+    return _generate(data_root, out, seed, chosen, rule, RENAMED_SYNONYMS)
+
+
 def _generate(
-    data_root: Path, out: Path, seed: int, chosen: list[tuple[str, str, str]], rule: str
+    data_root: Path,
+    out: Path,
+    seed: int,
+    chosen: list[tuple[str, str, str]],
+    rule: str,
+    synonyms: dict[str, tuple[str, ...]] | None = None,
 ) -> dict[str, Any]:
     """Atomize each chosen (source, path, half) into `out` and write `out/truth.json`."""
     truth: dict[str, TruthNode] = {}
     meta_sources: dict[str, Any] = {}
     for source, relpath, half in chosen:
         dom = load_source(data_root, relpath)
-        atomics, t = atomize(source, dom, seed)
+        atomics, t = atomize(source, dom, seed, synonyms)
         for aid, adom, meta, test in atomics:
             names = ", ".join(sorted(adom.operators))
             write_domain_folder(
