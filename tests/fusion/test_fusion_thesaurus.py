@@ -109,6 +109,7 @@ def _kind_question(roles: tuple[str, ...], arity: int = 1) -> PredicateQuestion:
         type_orders(lp, rp, TypeSystem({}).compatible),
         0.5,
         apart="truck / airplane",
+        kinds=True,
     )
 
 

@@ -93,6 +93,7 @@ class PredicateQuestion:
     right_weight: int = 1
     link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
+    kinds: bool = False  # the words told apart name kinds of things (nouns: truck, airplane)
     # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
     contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
@@ -242,7 +243,13 @@ class StructuralJudge:
             return f"a demonstration tells the names apart ({q.contrast})"
         if conflicts and not agree and not shown_by_operators:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
-        if q.apart and left.arity == 1 and _static(q.left_roles) and _static(q.right_roles):
+        if (
+            q.apart
+            and q.kinds
+            and left.arity == 1
+            and _static(q.left_roles)
+            and _static(q.right_roles)
+        ):
             # kinds (`(truck ?t)`, `(airplane ?a)`) play the same roles by design: only the
             # words tell them apart
             return f"kinds the thesaurus tells apart ({q.apart})"

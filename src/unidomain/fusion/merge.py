@@ -57,6 +57,7 @@ from unidomain.fusion.thesaurus import (
     leaning,
     load_thesaurus,
     name_link,
+    kind_words,
     names_apart,
     names_opposed,
 )
@@ -412,15 +413,16 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
 
 def _words(
     config: FusionConfig, a: str, b: str, vocab: frozenset[str]
-) -> tuple[str | None, str | None]:
-    """(link, apart): what the thesaurus says about two names, when fusion asks it."""
+) -> tuple[str | None, str | None, bool]:
+    """(link, apart, kinds): what the thesaurus says about two names, when fusion asks it."""
     if not config.uses_thesaurus or relation(name_key(a, vocab), name_key(b, vocab)) not in (
         Relation.OVERLAP,
         Relation.DISJOINT,
     ):
-        return None, None
+        return None, None, False
     th = load_thesaurus()
-    return name_link(th, a, b, vocab), names_apart(th, a, b, vocab)
+    apart = names_apart(th, a, b, vocab)
+    return name_link(th, a, b, vocab), apart, apart is not None and kind_words(th, a, b, vocab)
 
 
 def _contrast(config: FusionConfig, a: NameKey, b: NameKey) -> str | None:
@@ -1658,7 +1660,7 @@ def self_merge(
                 *(
                     _words(config, p, r, _vocab(fd.domain, corpus=told_apart))
                     if config and thesaurus
-                    else (None, None)
+                    else (None, None, False)
                 ),
                 strict_refinements=True,
                 contrast=_contrast(config, lk, rk) if config is not None else None,

@@ -108,6 +108,19 @@ class Thesaurus:
         self._senses[key] = frozen = frozenset(out)
         return frozen
 
+    def noun_like(self, word: str) -> bool:
+        """Whether a word names a kind of thing: WordNet has it as a noun with more senses
+        than as an adjective (`plane`, `jet` yes; `idle`, `sound`, `intact`, `parked` no).
+        The sense counts stand in for frequency: this WordNet's index tags no senses."""
+        word = word.lower()
+        if len(word) < MIN_LENGTH or not _WORD.match(word):
+            return False
+
+        def senses(pos: str) -> int:
+            return max((len(self.senses[pos][x]) for x in self.lemmas(word, pos)), default=0)
+
+        return senses("n") > senses("a")
+
     def known(self, word: str) -> bool:
         """Whether WordNet has the word (in some inflection)."""
         return bool(self.synsets(word))
@@ -315,6 +328,16 @@ def names_apart(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset
     if not all(th.distant(x, y) for x in xs for y in ys):
         return None
     return f"{'+'.join(xs)} / {'+'.join(ys)}"
+
+
+def kind_words(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> bool:
+    """Whether every word only one of two names has names a kind of thing (`truck` /
+    `airplane`, not `parked` / `stopped`): only kinds are told apart by distance in WordNet,
+    whose adjectives and participles are linked too sparsely for a distance to mean much."""
+    sides = _leftovers(a, b, vocab)
+    if sides is None or not sides[0] or not sides[1]:
+        return False
+    return all(th.noun_like(w) for side in sides for group in side for w in group)
 
 
 def names_opposed(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> str | None:
