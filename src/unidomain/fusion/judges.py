@@ -94,6 +94,7 @@ class PredicateQuestion:
     link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
     kinds: bool = False  # the words told apart name kinds of things (nouns: truck, airplane)
+    opposed: str | None = None  # antonyms a thesaurus finds between the names (`slack / tight`)
     # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
     contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
@@ -237,6 +238,8 @@ class StructuralJudge:
             return f"one name negates the other ({q.left_key} vs {q.right_key})"
         if rel is Relation.ANTONYM:
             return f"antonyms ({q.left_key} vs {q.right_key})"
+        if q.opposed is not None:
+            return f"antonyms the thesaurus knows ({q.opposed})"
         if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
             return "an operator adds one and deletes the other: opposites"
         if q.contrast is not None:

@@ -413,16 +413,18 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
 
 def _words(
     config: FusionConfig, a: str, b: str, vocab: frozenset[str]
-) -> tuple[str | None, str | None, bool]:
-    """(link, apart, kinds): what the thesaurus says about two names, when fusion asks it."""
+) -> tuple[str | None, str | None, bool, str | None]:
+    """(link, apart, kinds, opposed): what the thesaurus says about two names, when fusion
+    asks it."""
     if not config.uses_thesaurus or relation(name_key(a, vocab), name_key(b, vocab)) not in (
         Relation.OVERLAP,
         Relation.DISJOINT,
     ):
-        return None, None, False
+        return None, None, False, None
     th = load_thesaurus()
     apart = names_apart(th, a, b, vocab)
-    return name_link(th, a, b, vocab), apart, apart is not None and kind_words(th, a, b, vocab)
+    kinds = apart is not None and kind_words(th, a, b, vocab)
+    return name_link(th, a, b, vocab), apart, kinds, names_opposed(th, a, b, vocab)
 
 
 def _contrast(config: FusionConfig, a: NameKey, b: NameKey) -> str | None:
@@ -443,6 +445,7 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
         "opposites": q.right_key in q.left_opposites or q.left_key in q.right_opposites,
         **({"thesaurus_link": q.link} if q.link else {}),
         **({"thesaurus_apart": q.apart} if q.apart else {}),
+        **({"thesaurus_opposed": q.opposed} if q.opposed else {}),
         **({"told_apart": q.contrast} if q.contrast else {}),
     }
 
@@ -1660,7 +1663,7 @@ def self_merge(
                 *(
                     _words(config, p, r, _vocab(fd.domain, corpus=told_apart))
                     if config and thesaurus
-                    else (None, None, False)
+                    else (None, None, False, None)
                 ),
                 strict_refinements=True,
                 contrast=_contrast(config, lk, rk) if config is not None else None,

@@ -191,13 +191,16 @@ class Thesaurus:
 
     def _opposite(self, a: str, b: str) -> bool:
 
-        def heads(word: str) -> set[Synset]:
-            keys = set(self.synsets(word))
+        def heads(word: str, senses: int | None = MAX_SENSES) -> set[Synset]:
+            keys = set(self.synsets(word, senses))
             return keys | {n for k in keys if k[0] == "a" for n in self._synset(k)[1]}
 
+        # a frequent sense of one against any sense of the other: `tight` (frequent) is the
+        # antonym of a rarer sense of `loose`, which has a dozen
         ha, hb = heads(a), heads(b)
-        return any(set(self._synset(k)[2]) & hb for k in ha) or any(
-            set(self._synset(k)[2]) & ha for k in hb
+        ha_all, hb_all = heads(a, None), heads(b, None)
+        return any(set(self._synset(k)[2]) & hb_all for k in ha) or any(
+            set(self._synset(k)[2]) & ha_all for k in hb
         )
 
     def related(self, a: str, b: str) -> bool:
