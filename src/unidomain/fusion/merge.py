@@ -54,12 +54,13 @@ from unidomain.fusion.structure import (
     is_plain,
 )
 from unidomain.fusion.thesaurus import (
+    kind_words,
     leaning,
     load_thesaurus,
     name_link,
-    kind_words,
     names_apart,
     names_opposed,
+    splitting,
 )
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
@@ -212,14 +213,19 @@ def merge_types(left: dict[str, str], right: dict[str, str]) -> tuple[dict[str, 
     return out, notes
 
 
-def _vocab(*domains: Domain, corpus: Contrasts | None = None) -> frozenset[str]:
+def _vocab(
+    *domains: Domain, corpus: Contrasts | None = None, thesaurus: bool = False
+) -> frozenset[str]:
     """Words that appear separated in some name: they help split run-together names. Given
-    the `corpus` contrasts, also the corpus words the run-together names hold."""
+    the `corpus` contrasts, also the corpus words the run-together names hold; with the
+    `thesaurus`, the WordNet words of run-together names nothing else splits (`coatup`)."""
     names = [n for d in domains for n in [*d.predicates, *d.operators, *d.types]]
     own = written_apart(names)
-    if corpus is None:
-        return own
-    return own | corpus.splitting(t for n in names for t in raw_tokens(n) if t not in own)
+    if corpus is not None:
+        own |= corpus.splitting(t for n in names for t in raw_tokens(n) if t not in own)
+    if thesaurus:
+        own |= splitting(load_thesaurus(), {t for n in names for t in raw_tokens(n)}, own)
+    return own
 
 
 def _skills(meta: DomainMeta) -> dict[str, Skill | None]:
@@ -1231,7 +1237,7 @@ def fuse_pair(
     types, notes = merge_types(ld.types, rd.types)
     report.notes += notes
     ts = TypeSystem(types)
-    vocab = _vocab(ld, rd, corpus=config.told_apart)
+    vocab = _vocab(ld, rd, corpus=config.told_apart, thesaurus=config.uses_thesaurus)
     pair = _Pair(left, right, judge, embedder, config, ts, vocab, report)
     preds = _merge_predicates(pair)
     ops, ometa = _merge_operators(pair, preds)
@@ -1305,7 +1311,7 @@ def _self_evidence(
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
-    vocab = _vocab(dom, corpus=told_apart)
+    vocab = _vocab(dom, corpus=told_apart, thesaurus=thesaurus)
     static = _static(dom.operators.values())
     ops = dom.operators
     names = sorted(ops)
@@ -1578,7 +1584,7 @@ def _merge_equal_operators(
     dom, meta = fd.domain, fd.meta
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     ops, ometa = dict(dom.operators), dict(meta.operators)
-    vocab = _vocab(dom, corpus=told_apart)
+    vocab = _vocab(dom, corpus=told_apart, thesaurus=thesaurus)
     for a in sorted(dom.operators):
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
@@ -1661,7 +1667,7 @@ def self_merge(
                 1,
                 # the node's words change with every merge: read them only when asked for
                 *(
-                    _words(config, p, r, _vocab(fd.domain, corpus=told_apart))
+                    _words(config, p, r, _vocab(fd.domain, corpus=told_apart, thesaurus=True))
                     if config and thesaurus
                     else (None, None, False, None)
                 ),

@@ -324,6 +324,11 @@ def raw_tokens(name: str) -> list[str]:
     return parts
 
 
+def base_word(word: str) -> bool:
+    """Whether the normalizer knows a word on its own (robot vocabulary, function words)."""
+    return word in _BASE_WORDS
+
+
 def segment(token: str, vocab: Iterable[str] = ()) -> list[str]:
     """Split a run-together compound (`ontable` -> on, table) into known words, if possible.
 
