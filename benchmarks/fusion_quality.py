@@ -27,7 +27,8 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--renamed-tune] [--tune-only] [--no-thesaurus] [--no-contrasts] [--seeds 1,2,3]
+        [--extra-tune] [--renamed-tune] [--tune-only] [--no-thesaurus] [--no-contrasts]
+        [--seeds 1,2,3]
 
 --seeds prints every half for each seed, the means over the seeds of the pooled pairwise
 scores, and the means of the per-source means (every source weighs the same: pooled pairs are

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -14,10 +15,13 @@ from unidomain.fusion.merge import FusionConfig, TypeSystem, fuse_pair
 from unidomain.fusion.normalize import name_key
 from unidomain.fusion.roles import PredicateRoles
 from unidomain.fusion.thesaurus import (
+    kind_words,
     load_thesaurus,
     name_link,
     names_apart,
+    names_opposed,
     read_thesaurus,
+    splitting,
 )
 from unidomain.fusion.tree import leaf_of
 
@@ -91,6 +95,59 @@ def test_the_installed_wordnet() -> None:
     assert not th.known("at") and not th.known("zzyzx")  # short and unknown words
 
 
+@pytest.mark.parametrize(
+    ("word", "kind"),
+    [("truck", True), ("plane", True), ("jet", True), ("ball", True), ("parked", False),
+     ("idle", False), ("intact", False), ("capable", False), ("undo", False), ("zzyzx", False)],
+)  # fmt: skip
+def test_only_nouns_name_kinds(word: str, kind: bool) -> None:
+    """A noun with more senses than its adjective names a kind; states and verbs do not."""
+    assert load_thesaurus().noun_like(word) is kind
+
+
+def test_kind_words_need_every_distinct_word_to_be_a_kind() -> None:
+    th = load_thesaurus()
+    assert kind_words(th, "in_truck", "in_airplane")
+    assert not kind_words(th, "parked", "stopped")  # states: WordNet distance means little
+    assert not kind_words(th, "at_truck", "at_truck")  # nothing distinct
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "opposed"),
+    [("loose", "tight", True), ("slack", "tight", True), ("open", "closed", True),
+     ("lorry", "truck", False), ("free", "vacant", False), ("loaded", "full", False)],
+)  # fmt: skip
+def test_antonyms_count_a_frequent_sense_against_any_sense(a: str, b: str, opposed: bool) -> None:
+    """`tight` (frequent) is WordNet's antonym of a rare sense of `loose`: still antonyms."""
+    th = load_thesaurus()
+    assert th.opposite(a, b) is opposed and th.opposite(b, a) is opposed
+    assert (names_opposed(th, f"nut_{a}", f"nut_{b}") is not None) is opposed
+
+
+def test_predicates_wordnet_calls_antonyms_are_refused() -> None:
+    q = replace(_kind_question(("pre", "add")), opposed="slack / tight")
+    assert "antonyms the thesaurus knows (slack / tight)" in (StructuralJudge.refusal(q) or "")
+
+
+@pytest.mark.parametrize(
+    ("token", "pieces"),
+    [("coatup", {"coat", "up"}), ("spraystarboard", {"spray", "starboard"}),
+     ("bothas", {"bot", "has"}), ("haverockanalysis", {"have", "rock", "analysis"}),
+     ("planet", set()), ("zzyzxqq", set())],
+)  # fmt: skip
+def test_wordnet_splits_run_together_names(token: str, pieces: set[str]) -> None:
+    """Fewest WordNet words, then the longest shortest one; a WordNet word stays whole."""
+    assert splitting(load_thesaurus(), [token], frozenset()) == pieces
+
+
+def test_a_token_the_names_already_split_is_left_to_them() -> None:
+    """`basepos` is base + pos where the names write `base_pos`; WordNet alone would have
+    chosen bas + epos."""
+    th = load_thesaurus()
+    assert splitting(th, ["basepos"], frozenset({"base", "pos"})) == frozenset()
+    assert splitting(th, ["basepos"], frozenset()) != frozenset({"base", "pos"})
+
+
 def _kind_question(roles: tuple[str, ...], arity: int = 1) -> PredicateQuestion:
     params = " ".join(f"?x{i}" for i in range(arity))
     ld = atomic("l", f"(define (domain l) (:predicates (truck {params})))").domain
@@ -119,6 +176,8 @@ def test_kinds_the_thesaurus_tells_apart_are_refused() -> None:
     )
     assert StructuralJudge.refusal(_kind_question(("pre", "add"))) is None  # not a kind
     assert StructuralJudge.refusal(_kind_question(("pre",), arity=2)) is None
+    # states the thesaurus calls distant are no kinds: their words decide nothing
+    assert StructuralJudge.refusal(replace(_kind_question(("pre",)), kinds=False)) is None
 
 
 _LOADS = """(define (domain DOM) (:requirements :strips)

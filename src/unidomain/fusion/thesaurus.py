@@ -339,9 +339,10 @@ MAX_PIECES = 3  # words a run-together token is split into at most
 
 def splitting(th: Thesaurus, tokens: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
     """The words inside run-together tokens that neither WordNet nor the vocabulary knows
-    (`coatup`: coat, up; `gofolded`: go, folded): what the normalizer needs to split them.
-    Each piece is a WordNet word of three letters or more or a word the normalizer knows;
-    fewest pieces win, then the longest shortest piece (`bothas`: bot + has, not both + as)."""
+    (`coatup`: coat, up; `spraystarboard`: spray, starboard): what the normalizer needs to
+    split them. Each piece is a WordNet word of three letters or more or a word the
+    normalizer knows; fewest pieces win, then the longest shortest piece (`bothas`: bot +
+    has, not both + as)."""
     out: set[str] = set()
     for tok in tokens:
         # a token the vocabulary already splits is split as the names write it (`basepos`:
