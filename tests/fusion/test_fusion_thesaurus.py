@@ -21,6 +21,7 @@ from unidomain.fusion.thesaurus import (
     names_apart,
     names_opposed,
     read_thesaurus,
+    refining_kinds,
     splitting,
 )
 from unidomain.fusion.tree import leaf_of
@@ -257,3 +258,40 @@ def test_operators_wordnet_calls_antonyms_stay_two(thesaurus: bool, operators: i
     assert len(node.domain.operators) == operators
     th = load_thesaurus()
     assert th.opposite("raise", "lower") and not th.opposite("raise", "lift")
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "kinds"),
+    [("in_municipality", "in", "municipality"), ("on", "on_table", "table"),
+     ("located_at", "at", None), ("in_city", "at_city", None)],
+)  # fmt: skip
+def test_refining_kinds_are_the_nouns_a_longer_name_adds(a: str, b: str, kinds: str | None) -> None:
+    assert refining_kinds(load_thesaurus(), a, b) == kinds
+
+
+@pytest.mark.parametrize(("refined_by", "merged"), [("city", False), (None, True)])
+def test_a_name_refined_by_a_kind_needs_agreeing_roles(
+    refined_by: str | None, merged: bool
+) -> None:
+    """`in_city ?l ?c` is no `in ?p ?t` for their names alone when the longer adds a kind of
+    thing: untyped domains name their kinds in predicates."""
+    ld = atomic("l", "(define (domain l) (:predicates (in ?x ?y)))").domain
+    rd = atomic("r", "(define (domain r) (:predicates (in_city ?x ?y)))").domain
+    lp, rp = ld.predicates["in"], rd.predicates["in_city"]
+    q = PredicateQuestion(
+        lp,
+        rp,
+        name_key("in"),
+        name_key("in_city"),
+        PredicateRoles(frozenset(), used=True),
+        PredicateRoles(frozenset(), used=True),
+        frozenset(),
+        frozenset(),
+        type_orders(lp, rp, TypeSystem({}).compatible),
+        0.6,
+        strict_refinements=True,
+        refined_by=refined_by,
+    )
+    d = StructuralJudge().judge_predicates(q)
+    assert d.merge is merged
+    assert ("a kind of thing (city)" in d.reason) is not merged

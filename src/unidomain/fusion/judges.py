@@ -95,6 +95,8 @@ class PredicateQuestion:
     apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
     kinds: bool = False  # the words told apart name kinds of things (nouns: truck, airplane)
     opposed: str | None = None  # antonyms a thesaurus finds between the names (`slack / tight`)
+    # the kinds of things the longer of two names adds (`in_city` / `in`: city), per a thesaurus
+    refined_by: str | None = None
     # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
     contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
@@ -172,6 +174,9 @@ def _qualifier(q: PredicateQuestion) -> str | None:
     own_types = extra & (typed(large) - typed(small))
     if own_types:
         return f"a type of its own ({', '.join(sorted(own_types))})"
+    if q.refined_by is not None:
+        # untyped domains name their kinds in predicates (`in_city ?l ?c` is not `in ?p ?t`)
+        return f"a kind of thing ({q.refined_by})"
     states = sorted(c for c in extra if c in _STATE_CONCEPTS)
     return f"a state word ({', '.join(states)})" if states else None
 

@@ -60,6 +60,7 @@ from unidomain.fusion.thesaurus import (
     name_link,
     names_apart,
     names_opposed,
+    refining_kinds,
     splitting,
 )
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
@@ -419,18 +420,20 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
 
 def _words(
     config: FusionConfig, a: str, b: str, vocab: frozenset[str]
-) -> tuple[str | None, str | None, bool, str | None]:
-    """(link, apart, kinds, opposed): what the thesaurus says about two names, when fusion
-    asks it."""
-    if not config.uses_thesaurus or relation(name_key(a, vocab), name_key(b, vocab)) not in (
-        Relation.OVERLAP,
-        Relation.DISJOINT,
-    ):
-        return None, None, False, None
+) -> tuple[str | None, str | None, bool, str | None, str | None]:
+    """(link, apart, kinds, opposed, refined_by): what the thesaurus says about two names,
+    when fusion asks it."""
+    if not config.uses_thesaurus:
+        return None, None, False, None, None
+    rel = relation(name_key(a, vocab), name_key(b, vocab))
     th = load_thesaurus()
+    if rel is Relation.SUBSET:
+        return None, None, False, None, refining_kinds(th, a, b, vocab)
+    if rel not in (Relation.OVERLAP, Relation.DISJOINT):
+        return None, None, False, None, None
     apart = names_apart(th, a, b, vocab)
     kinds = apart is not None and kind_words(th, a, b, vocab)
-    return name_link(th, a, b, vocab), apart, kinds, names_opposed(th, a, b, vocab)
+    return name_link(th, a, b, vocab), apart, kinds, names_opposed(th, a, b, vocab), None
 
 
 def _contrast(config: FusionConfig, a: NameKey, b: NameKey) -> str | None:
@@ -1669,7 +1672,7 @@ def self_merge(
                 *(
                     _words(config, p, r, _vocab(fd.domain, corpus=told_apart, thesaurus=True))
                     if config and thesaurus
-                    else (None, None, False, None)
+                    else (None, None, False, None, None)
                 ),
                 strict_refinements=True,
                 contrast=_contrast(config, lk, rk) if config is not None else None,

@@ -391,6 +391,20 @@ def kind_words(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset(
     return all(th.noun_like(w) for side in sides for group in side for w in group)
 
 
+def refining_kinds(
+    th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()
+) -> str | None:
+    """The words the longer of two names adds when every one names a kind of thing
+    (`in_municipality` / `in`: municipality), or None."""
+    sides = _leftovers(a, b, vocab)
+    if sides is None or (sides[0] and sides[1]):
+        return None
+    words = sorted(w for side in sides for group in side for w in group)
+    if not words or not all(th.noun_like(w) for w in words):
+        return None
+    return "+".join(words)
+
+
 def names_opposed(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> str | None:
     """The antonyms WordNet finds between two names (`raise / lower`), or None."""
     sides = _leftovers(a, b, vocab)
