@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from unidomain.fusion.normalize import Relation, name_key, relation, segment, tokens
+from unidomain.fusion.normalize import Relation, name_key, relation, segment, stem, tokens
 
 SAME = [
     ("on_table", "ontable"),
@@ -75,3 +75,13 @@ def test_tokens_and_compounds() -> None:
     assert segment("xqzt") == ["xqzt"]
     # A domain's own separated words help split its run-together names.
     assert segment("sinkbasin", {"sink", "basin"}) == ["sink", "basin"]
+
+
+@pytest.mark.parametrize(
+    ("word", "stemmed"),
+    [("leftward", "left"), ("upwards", "up"), ("backward", "back"), ("forward", "forward"),
+     ("toward", "toward"), ("reward", "reward"), ("steward", "steward")],
+)  # fmt: skip
+def test_a_direction_with_ward_is_the_direction(word: str, stemmed: str) -> None:
+    """`move_leftward` is `move_left`; words that only end in -ward keep it."""
+    assert stem(word) == stemmed

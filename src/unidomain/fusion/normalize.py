@@ -364,6 +364,16 @@ def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
     return found if found is not None and len(found) > 1 else (token,)
 
 
+_DIRECTIONS = frozenset({"left", "right", "up", "down", "back", "east", "west", "north", "south"})
+
+
+def _direction(word: str) -> str | None:
+    """The direction a -ward(s) word names (leftward, upwards), not `toward`, `forward`."""
+    base = word.removesuffix("s")
+    direction = base.removesuffix("ward")
+    return direction if direction != base and direction in _DIRECTIONS else None
+
+
 def stem(word: str) -> str:
     """A light stemmer: known words map directly, else strip -ing, -ed, -en, -s (restoring an
     -e)."""
@@ -388,10 +398,8 @@ def stem(word: str) -> str:
         candidates.append(word[:-2])
     if word.endswith("s") and not word.endswith("ss") and len(word) > 3:
         candidates.append(word[:-1])
-    for cand in candidates:
-        if cand in SYNONYMS or cand in _BASE_WORDS:
-            return cand
-    return candidates[0] if candidates else word
+    known = (c for c in candidates if c in SYNONYMS or c in _BASE_WORDS)
+    return _direction(word) or next(known, candidates[0] if candidates else word)
 
 
 def _apply_phrases(tokens: list[str]) -> list[str]:
