@@ -85,3 +85,10 @@ def test_tokens_and_compounds() -> None:
 def test_a_direction_with_ward_is_the_direction(word: str, stemmed: str) -> None:
     """`move_leftward` is `move_left`; words that only end in -ward keep it."""
     assert stem(word) == stemmed
+
+
+def test_loosen_and_tighten_are_antonyms() -> None:
+    """Mirrored operators (tyreworld's loosen / tighten) fit each other with the predicates
+    swapped; only the antonym names keep them two."""
+    assert relation(name_key("loosen"), name_key("tighten")) is Relation.ANTONYM
+    assert relation(name_key("nut_loose"), name_key("nut-tight")) is Relation.ANTONYM

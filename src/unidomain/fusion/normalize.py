@@ -179,6 +179,7 @@ ANTONYMS = frozenset(
         ("north", "south"),
         ("east", "west"),
         ("above", "under"),
+        ("tight", "loose"),
     ]
 )
 # Antonyms that are converse relations: (on ?a ?b) is (under ?b ?a).
@@ -188,6 +189,7 @@ CONVERSES = frozenset(frozenset(p) for p in [("on", "under"), ("in", "around")])
 _BASE_WORDS = frozenset(
     set(SYNONYMS)
     | set(_CONCEPTS)
+    | {w for pair in ANTONYMS for w in pair}
     | STOPWORDS
     | WEAK
     | NEGATIONS
