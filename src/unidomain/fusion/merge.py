@@ -689,6 +689,8 @@ class _StructureVeto:
     pair: _Pair
     question: Callable[[str, str], PredicateQuestion]
     unmerged: tuple[frozenset[str], frozenset[str]]
+    # (left, right) pairs operators of the same name show: no look-alikes, whatever is closer
+    named: frozenset[tuple[str, str]] = frozenset()
 
     def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
         """The refusal of merging right `r` into left `lname` with `order`, or None."""
@@ -696,6 +698,8 @@ class _StructureVeto:
         refused = _certain_veto(q, order)
         if refused is not None:
             return refused
+        if (lname, r) in self.named:
+            return None
         if relation(q.left_key, q.right_key) is Relation.DISJOINT:
             return _closer_name(self.pair, lname, r, q.similarity, self.question, self.unmerged)
         return None
@@ -735,12 +739,20 @@ def structural_predicates(
             ask(unnamed)
         eqs = [e for e in eqs if _counts(e, answers, set(unnamed))]
         added = 0
+
+        def sim(a: str, b: str) -> float:
+            return question(a, b).similarity
+
+        named = frozenset(
+            (lname, r.removeprefix(_RIGHT))
+            for e in eqs
+            if affinity(e.left, e.right) == SAME_NAME
+            for r, lname, _ in _resolved(e, sim, pair.vocab)
+        )
         veto_of = _StructureVeto(
-            pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree))
+            pair, question, (lfree, frozenset(n[len(_RIGHT) :] for n in rfree)), named
         )
-        induced = _induced(
-            eqs, lambda a, b: question(a, b).similarity, veto_of, pair.vocab, affinity
-        )
+        induced = _induced(eqs, sim, veto_of, pair.vocab, affinity)
         for key, (lname, order, eq) in induced.items():
             if key.startswith(_REORDER):
                 added += _reorder(pair, matches, lname, order, eq, question)
@@ -860,6 +872,9 @@ def _opposed_names(
     return None
 
 
+SAME_NAME = 3  # the name affinity of operator names with the same concepts
+
+
 def _name_affinity(
     vocab: frozenset[str], thesaurus: bool, told_apart: Contrasts | None
 ) -> Callable[[str, str], int]:
@@ -872,7 +887,7 @@ def _name_affinity(
         ka, kb = name_key(a, vocab), name_key(b, vocab)
         rel = relation(ka, kb)
         if rel is Relation.EQUAL:
-            return 3
+            return SAME_NAME
         if thesaurus and name_link(load_thesaurus(), a, b, vocab) is not None:
             return 2
         if rel in (Relation.SUBSET, Relation.OVERLAP):
