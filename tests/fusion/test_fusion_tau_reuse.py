@@ -327,3 +327,14 @@ def test_the_range_is_exactly_the_thresholds_that_give_the_same_candidates(
             for left, right, sims, keys, want in results
         )
         assert met.admits(probe) == same, (probe, met)
+
+
+@pytest.mark.parametrize(
+    ("below", "stored"), [(0.29969137907, 0.2997), (0.29969143867, 0.2997), (0.2412, 0.242)]
+)
+def test_a_bound_close_to_the_threshold_takes_more_decimals(below: float, stored: float) -> None:
+    """0.29969 rounded up to 3 decimals is 0.3, which would shut out tau 0.3 itself; one
+    more decimal keeps it admitted and stays the same when a release moves the 7th decimal."""
+    r = TauRange(below, None)
+    out = TauRange.from_json(r.to_json(0.3))
+    assert out.below == stored and out.admits(0.3)

@@ -211,17 +211,15 @@ class TauRange:
 
         Embedding libraries' releases move similarities in the 7th decimal; bounds rounded
         inwards stay byte-identical across them and admit only thresholds the exact range
-        admits (a few at its very edges are given up). A bound too close to `keep` (the
-        threshold the range was computed under) stays exact, so that `keep` stays admitted."""
+        admits (a few at its very edges are given up). A bound close to `keep` (the threshold
+        the range was computed under) takes as many more decimals, up to MAX_STORED_DIGITS,
+        as it needs for `keep` to stay admitted (0.29969 under 0.3: 0.2997), and stays exact
+        only closer than that."""
         below, above = self.below, self.above
         if below is not None:
-            rounded = math.ceil(below * _SCALE) / _SCALE
-            if keep is None or not self._reaches(rounded, keep):
-                below = rounded
+            below = _inward(below, math.ceil, lambda r: keep is None or not self._reaches(r, keep))
         if above is not None:
-            rounded = math.floor(above * _SCALE) / _SCALE
-            if keep is None or self._reaches(rounded, keep):
-                above = rounded
+            above = _inward(above, math.floor, lambda r: keep is None or self._reaches(r, keep))
         return {"below": below, "above": above, "dtype": self.dtype}
 
     @classmethod
@@ -233,7 +231,20 @@ class TauRange:
 
 
 STORED_DIGITS = 3
-_SCALE = 10**STORED_DIGITS
+MAX_STORED_DIGITS = 6  # releases move similarities in the 7th decimal
+
+
+def _inward(
+    bound: float, direction: Callable[[float], int], fits: Callable[[float], bool]
+) -> float:
+    """`bound` rounded (`direction`: ceil or floor) to the fewest decimals, from
+    STORED_DIGITS to MAX_STORED_DIGITS, that `fits`; the exact bound when none does."""
+    for digits in range(STORED_DIGITS, MAX_STORED_DIGITS + 1):
+        scale = 10**digits
+        rounded = direction(bound * scale) / scale
+        if fits(rounded):
+            return rounded
+    return bound
 
 
 def _bound(value: object) -> float | None:

@@ -212,7 +212,11 @@ class Thesaurus:
         sa, sb = self.synsets(a), self.synsets(b)
         if not sa or not sb:
             return False
-        return bool(sa & sb or sa & self.neighbourhood(b) or sb & self.neighbourhood(a))
+        if sa & sb or sa & self.neighbourhood(b) or sb & self.neighbourhood(a):
+            return True
+        # a frequent sense of one that is a rarer sense of the other: `tighten` is one sense
+        # of `fasten`, which has more frequent ones
+        return bool(sa & self.synsets(b, None) or sb & self.synsets(a, None))
 
 
 def _parse_synset(line: str) -> _Entry:
