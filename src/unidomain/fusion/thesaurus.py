@@ -212,11 +212,7 @@ class Thesaurus:
         sa, sb = self.synsets(a), self.synsets(b)
         if not sa or not sb:
             return False
-        if sa & sb or sa & self.neighbourhood(b) or sb & self.neighbourhood(a):
-            return True
-        # a frequent sense of one that is a rarer sense of the other: `tighten` is one sense
-        # of `fasten`, which has more frequent ones
-        return bool(sa & self.synsets(b, None) or sb & self.synsets(a, None))
+        return bool(sa & sb or sa & self.neighbourhood(b) or sb & self.neighbourhood(a))
 
 
 def _parse_synset(line: str) -> _Entry:
