@@ -85,6 +85,44 @@ def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
     assert {v["source"] for v in truth["nodes"].values()} == set(truth["sources"])
 
 
+def test_renamed_tune_set_renames_what_the_extra_set_keeps(tmp_path: Path) -> None:
+    """The renamed tune set holds no held-out source, uses its own random stream, and
+    renames words only the second synonym list has (`stack`, `paint`), which the extra tune
+    set keeps; the first list wins where both have a word."""
+    from unidomain.fusion.quality import (
+        HELDOUT_SOURCES,
+        HELDOUT_SYNONYMS,
+        RENAMED_SYNONYMS,
+        RENAMED_TUNE,
+        RENAMED_TUNE_SOURCES,
+        RENAMED_TUNE_SYNONYMS,
+        generate_extra_tune,
+        generate_renamed_tune,
+    )
+
+    held = {s for s, _ in HELDOUT_SOURCES} | {p for _, p in HELDOUT_SOURCES}
+    assert not held & ({s for s, _ in RENAMED_TUNE_SOURCES} | {p for _, p in RENAMED_TUNE_SOURCES})
+    assert all(RENAMED_SYNONYMS[w] == alts for w, alts in HELDOUT_SYNONYMS.items())
+    assert set(RENAMED_SYNONYMS) == set(HELDOUT_SYNONYMS) | set(RENAMED_TUNE_SYNONYMS)
+    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+    if not data.is_dir():
+        pytest.skip("../shared/data not present")
+    sources = ["ipc-blocks", "ipc-floortile"]
+    renamed = generate_renamed_tune(data, tmp_path / "r", 3, sources)
+    extra = generate_extra_tune(data, tmp_path / "e", 3, sources)
+    assert {v["half"] for v in renamed["sources"].values()} == {RENAMED_TUNE}
+
+    def names(truth: dict[str, object], original: str) -> set[str]:
+        nodes = truth["nodes"]
+        assert isinstance(nodes, dict)
+        return {r.split("/")[-1].lower() for r, n in nodes.items() if n["original"] == original}
+
+    assert names(extra, "stack") == {"stack"}
+    assert not any(w in n for n in names(extra, "paint-up") for w in ("coat", "spray", "colour"))
+    assert names(renamed, "stack") - {"stack"}  # pile, place_on, heap
+    assert renamed == generate_renamed_tune(data, tmp_path / "r2", 3, sources)  # deterministic
+
+
 def test_direction_words_are_antonyms_even_run_together() -> None:
     from unidomain.fusion.normalize import Relation, name_key, relation
 
