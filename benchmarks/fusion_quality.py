@@ -521,18 +521,15 @@ def heldout_set(
         truth = generate_heldout(DATA, out / "heldout", seed, chosen)
         rows, totals = _score_set(truth, out / "heldout", judge, embedder)
         halves = [TUNE] if tune_only else [TUNE, "holdout"]
-        if extra:
-            xtruth = generate_extra_tune(DATA, out / "extra", seed)
-            xrows, xtotals = _score_set(xtruth, out / "extra", judge, embedder)
-            rows += xrows
-            totals.update(xtotals)
-            halves.append(EXTRA_TUNE)
-        if renamed:
-            rtruth = generate_renamed_tune(DATA, out / "renamed", seed)
-            rrows, rtotals = _score_set(rtruth, out / "renamed", judge, embedder)
-            rows += rrows
-            totals.update(rtotals)
-            halves.append(RENAMED_TUNE)
+        more = [(extra, generate_extra_tune, "extra", EXTRA_TUNE)]
+        more.append((renamed, generate_renamed_tune, "renamed", RENAMED_TUNE))
+        for wanted, generate, folder, half in more:
+            if wanted:
+                xtruth = generate(DATA, out / folder, seed)
+                xrows, xtotals = _score_set(xtruth, out / folder, judge, embedder)
+                rows += xrows
+                totals.update(xtotals)
+                halves.append(half)
     scored = {
         half: {
             key: _prf(totals[f"{half}:{key}"]["pred"], totals[f"{half}:{key}"]["act"])
