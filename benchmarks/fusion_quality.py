@@ -521,8 +521,10 @@ def heldout_set(
         truth = generate_heldout(DATA, out / "heldout", seed, chosen)
         rows, totals = _score_set(truth, out / "heldout", judge, embedder)
         halves = [TUNE] if tune_only else [TUNE, "holdout"]
-        more = [(extra, generate_extra_tune, "extra", EXTRA_TUNE)]
-        more.append((renamed, generate_renamed_tune, "renamed", RENAMED_TUNE))
+        more = [
+            (extra, generate_extra_tune, "extra", EXTRA_TUNE),
+            (renamed, generate_renamed_tune, "renamed", RENAMED_TUNE),
+        ]
         for wanted, generate, folder, half in more:
             if wanted:
                 xtruth = generate(DATA, out / folder, seed)

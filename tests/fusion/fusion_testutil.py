@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 from pathlib import Path
+from typing import Any
 
 from unidomain.fusion.atomic import AtomicDomain, default_meta
 from unidomain.fusion.judges import Decision, PredicateQuestion, StructuralJudge, type_orders
@@ -26,10 +27,11 @@ def domain(text: str) -> Domain:
 
 
 def judge_pair(
-    left: Domain, right: Domain, lname: str, rname: str, strict: bool = False
+    left: Domain, right: Domain, lname: str, rname: str, strict: bool = False, **fields: Any
 ) -> Decision:
     """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`
-    (`strict`: as structural mode asks, refinements need an agreeing role)."""
+    (`strict`: as structural mode asks, refinements need an agreeing role; `fields`: more
+    PredicateQuestion fields, such as what a thesaurus says)."""
     ts = TypeSystem({**left.types, **right.types})
     lr, rr = domain_roles(left), domain_roles(right)
     lp, rp = left.predicates[lname], right.predicates[rname]
@@ -45,6 +47,7 @@ def judge_pair(
         type_orders(lp, rp, ts.compatible),
         0.5,
         strict_refinements=strict,
+        **fields,
     )
     return StructuralJudge().judge_predicates(q)
 

@@ -65,21 +65,28 @@ def test_identical_effects_with_other_skills_and_preconditions_stay_apart() -> N
     assert "preconditions differ" in str(pair[0]["reason"])
 
 
-def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
-    """The extra tune sources never overlap the held-out ones, all parse, and are one half."""
-    from unidomain.fusion.quality import (
-        EXTRA_TUNE,
-        EXTRA_TUNE_SOURCES,
-        HELDOUT_SOURCES,
-        generate_extra_tune,
-    )
+def _apart_from_heldout(sources: tuple[tuple[str, str], ...]) -> None:
+    """No source id or domain file of `sources` is one of the held-out set's."""
+    from unidomain.fusion.quality import HELDOUT_SOURCES
 
     held = {s for s, _ in HELDOUT_SOURCES} | {p for _, p in HELDOUT_SOURCES}
-    assert not held & ({s for s, _ in EXTRA_TUNE_SOURCES} | {p for _, p in EXTRA_TUNE_SOURCES})
+    assert not held & ({s for s, _ in sources} | {p for _, p in sources})
+
+
+def _shared_data() -> Path:
+    """../shared/data, or skip the test without it."""
     data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
     if not data.is_dir():
         pytest.skip("../shared/data not present")
-    truth = generate_extra_tune(data, tmp_path, 1)
+    return data
+
+
+def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
+    """The extra tune sources never overlap the held-out ones, all parse, and are one half."""
+    from unidomain.fusion.quality import EXTRA_TUNE, EXTRA_TUNE_SOURCES, generate_extra_tune
+
+    _apart_from_heldout(EXTRA_TUNE_SOURCES)
+    truth = generate_extra_tune(_shared_data(), tmp_path, 1)
     assert set(truth["sources"]) == {s for s, _ in EXTRA_TUNE_SOURCES}
     assert {v["half"] for v in truth["sources"].values()} == {EXTRA_TUNE}
     assert {v["source"] for v in truth["nodes"].values()} == set(truth["sources"])
@@ -90,7 +97,6 @@ def test_renamed_tune_set_renames_what_the_extra_set_keeps(tmp_path: Path) -> No
     renames words only the second synonym list has (`stack`, `paint`), which the extra tune
     set keeps; the first list wins where both have a word."""
     from unidomain.fusion.quality import (
-        HELDOUT_SOURCES,
         HELDOUT_SYNONYMS,
         RENAMED_SYNONYMS,
         RENAMED_TUNE,
@@ -100,13 +106,10 @@ def test_renamed_tune_set_renames_what_the_extra_set_keeps(tmp_path: Path) -> No
         generate_renamed_tune,
     )
 
-    held = {s for s, _ in HELDOUT_SOURCES} | {p for _, p in HELDOUT_SOURCES}
-    assert not held & ({s for s, _ in RENAMED_TUNE_SOURCES} | {p for _, p in RENAMED_TUNE_SOURCES})
+    _apart_from_heldout(RENAMED_TUNE_SOURCES)
     assert all(RENAMED_SYNONYMS[w] == alts for w, alts in HELDOUT_SYNONYMS.items())
     assert set(RENAMED_SYNONYMS) == set(HELDOUT_SYNONYMS) | set(RENAMED_TUNE_SYNONYMS)
-    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
-    if not data.is_dir():
-        pytest.skip("../shared/data not present")
+    data = _shared_data()
     sources = ["ipc-blocks", "ipc-floortile"]
     renamed = generate_renamed_tune(data, tmp_path / "r", 3, sources)
     extra = generate_extra_tune(data, tmp_path / "e", 3, sources)

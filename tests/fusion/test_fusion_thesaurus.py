@@ -6,7 +6,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from fusion_testutil import atomic
+from fusion_testutil import atomic, judge_pair
 
 from unidomain.errors import InputError
 from unidomain.fusion.embeddings import make_embedder
@@ -277,21 +277,6 @@ def test_a_name_refined_by_a_kind_needs_agreeing_roles(
     thing: untyped domains name their kinds in predicates."""
     ld = atomic("l", "(define (domain l) (:predicates (in ?x ?y)))").domain
     rd = atomic("r", "(define (domain r) (:predicates (in_city ?x ?y)))").domain
-    lp, rp = ld.predicates["in"], rd.predicates["in_city"]
-    q = PredicateQuestion(
-        lp,
-        rp,
-        name_key("in"),
-        name_key("in_city"),
-        PredicateRoles(frozenset(), used=True),
-        PredicateRoles(frozenset(), used=True),
-        frozenset(),
-        frozenset(),
-        type_orders(lp, rp, TypeSystem({}).compatible),
-        0.6,
-        strict_refinements=True,
-        refined_by=refined_by,
-    )
-    d = StructuralJudge().judge_predicates(q)
+    d = judge_pair(ld, rd, "in", "in_city", strict=True, refined_by=refined_by)
     assert d.merge is merged
     assert ("a kind of thing (city)" in d.reason) is not merged

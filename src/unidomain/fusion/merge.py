@@ -222,10 +222,13 @@ def _vocab(
     `thesaurus`, the WordNet words of run-together names nothing else splits (`coatup`)."""
     names = [n for d in domains for n in [*d.predicates, *d.operators, *d.types]]
     own = written_apart(names)
+    if corpus is None and not thesaurus:
+        return own
+    toks = {t for n in names for t in raw_tokens(n)}
     if corpus is not None:
-        own |= corpus.splitting(t for n in names for t in raw_tokens(n) if t not in own)
+        own |= corpus.splitting(t for t in toks if t not in own)
     if thesaurus:
-        own |= splitting(load_thesaurus(), {t for n in names for t in raw_tokens(n)}, own)
+        own |= splitting(load_thesaurus(), toks, own)
     return own
 
 

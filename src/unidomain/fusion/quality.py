@@ -580,12 +580,8 @@ def atomize(
     also draws another stream, so a source renamed with it is not the same draw renamed.
     """
     dom = _strip_costs(dom)
-    if synonyms is None:
-        rng = random.Random(f"{seed}:{source}")
-        az = _Atomizer(source, dom, rng)
-    else:
-        rng = random.Random(f"{seed}:{source}:renamed")
-        az = _Atomizer(source, dom, rng, synonyms)
+    rng = random.Random(f"{seed}:{source}" + ("" if synonyms is None else ":renamed"))
+    az = _Atomizer(source, dom, rng, HELDOUT_SYNONYMS if synonyms is None else synonyms)
     out = []
     for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
         adom, meta, test = az.atomic(k, group)

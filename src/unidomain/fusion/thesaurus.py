@@ -122,6 +122,36 @@ class Thesaurus:
 
         return senses("n") > senses("a")
 
+    def pieces(self, tok: str) -> tuple[str, ...]:
+        """The WordNet words a run-together token WordNet lacks is made of (`coatup`: coat,
+        up), at most MAX_PIECES: fewest pieces, then the longest shortest piece; () when it
+        is a word itself or no split exists."""
+        if len(tok) < 5 or not _WORD.match(tok) or self.known(tok):
+            return ()
+        if tok not in self._splits:
+            self._splits[tok] = self._split(tok)
+        return self._splits[tok]
+
+    def _split(self, tok: str) -> tuple[str, ...]:
+        def word(piece: str) -> bool:
+            return base_word(piece) or (len(piece) >= MIN_LENGTH and self.known(piece))
+
+        # best[i]: (pieces, -shortest piece, the pieces) of the best split of tok[:i]
+        best: list[tuple[int, int, tuple[str, ...]] | None] = [None] * (len(tok) + 1)
+        best[0] = (0, 0, ())
+        for end in range(2, len(tok) + 1):
+            for start in range(max(0, end - 16), end - 1):
+                prev, piece = best[start], tok[start:end]
+                if prev is None or prev[0] >= MAX_PIECES or not word(piece):
+                    continue
+                shortest = min(len(piece), -prev[1]) if prev[2] else len(piece)
+                cand = (prev[0] + 1, -shortest, (*prev[2], piece))
+                cur = best[end]
+                if cur is None or cand[:2] < cur[:2]:
+                    best[end] = cand
+        found = best[-1]
+        return found[2] if found is not None and found[0] > 1 else ()
+
     def known(self, word: str) -> bool:
         """Whether WordNet has the word (in some inflection)."""
         return bool(self.synsets(word))
@@ -348,37 +378,8 @@ def splitting(th: Thesaurus, tokens: Iterable[str], vocab: frozenset[str]) -> fr
         # a token the vocabulary already splits is split as the names write it (`basepos`:
         # base + pos, not WordNet's bas + epos)
         if tok not in vocab and not base_word(tok) and len(segment(tok, vocab)) == 1:
-            out.update(_pieces(th, tok))
+            out.update(th.pieces(tok))
     return frozenset(out)
-
-
-def _pieces(th: Thesaurus, tok: str) -> tuple[str, ...]:
-    if len(tok) < 5 or not _WORD.match(tok) or th.known(tok):
-        return ()
-    if tok in th._splits:
-        return th._splits[tok]
-
-    def word(piece: str) -> bool:
-        return base_word(piece) or (len(piece) >= MIN_LENGTH and th.known(piece))
-
-    n = len(tok)
-    # best[i]: (pieces, -shortest piece) of the best split of tok[:i]
-    best: list[tuple[int, int, tuple[str, ...]] | None] = [None] * (n + 1)
-    best[0] = (0, 0, ())
-    for end in range(2, n + 1):
-        for start in range(max(0, end - 16), end - 1):
-            prev = best[start]
-            piece = tok[start:end]
-            if prev is None or prev[0] >= MAX_PIECES or not word(piece):
-                continue
-            shortest = min(-prev[1] if prev[2] else len(piece), len(piece))
-            cand = (prev[0] + 1, -shortest, (*prev[2], piece))
-            if best[end] is None or cand[:2] < best[end][:2]:  # type: ignore[index]
-                best[end] = cand
-    found = best[n]
-    pieces = found[2] if found is not None and found[0] > 1 else ()
-    th._splits[tok] = pieces
-    return pieces
 
 
 def kind_words(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> bool:
