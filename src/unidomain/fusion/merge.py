@@ -351,6 +351,12 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     )
     tau = pair.config.tau_predicates
     cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
+    spoken: dict[tuple[str, str], tuple[str, str]] = {}
+    if pair.config.structural_operators:
+        spoken = _shared_names(
+            _known_as(pair.left, lnames, pair.vocab), _known_as(pair.right, rnames, pair.vocab)
+        )
+        cands = _with_shared_names(cands, spoken, lnames, rnames, sims)
     report.tau_predicates = report.tau_predicates.meet(
         tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
     )
@@ -358,11 +364,14 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
 
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
         lp, rp = ld.predicates[left], rd.predicates[right]
+        # the names the two groups share, if any, speak for them (see _shared_names)
+        lsaid, rsaid = spoken.get((left, right), (left, right))
+        lkey, rkey = name_key(lsaid, pair.vocab), name_key(rsaid, pair.vocab)
         return PredicateQuestion(
             lp,
             rp,
-            lkeys[left],
-            rkeys[right],
+            lkey,
+            rkey,
             lroles[left],
             rroles[right],
             frozenset(lkeys[o] for o in lroles[left].opposites),
@@ -371,9 +380,9 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             sim,
             pair.left.weight("p", left),
             pair.right.weight("p", right),
-            *_words(pair.config, left, right, pair.vocab),
+            *_words(pair.config, lsaid, rsaid, pair.vocab),
             strict_refinements=pair.config.structural_operators,
-            contrast=_contrast(pair.config, lkeys[left], rkeys[right]),
+            contrast=_contrast(pair.config, lkey, rkey),
         )
 
     decided: dict[tuple[str, str], Decision] = {}
@@ -384,7 +393,15 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
         key = (c.left, c.right)
         q = question(c.left, c.right, c.similarity)
         if key not in decided:
-            decided[key] = pair.judge.judge_predicates(q)
+            d = pair.judge.judge_predicates(q)
+            if key in spoken and d.merge and d.certain:
+                # a name shared below is weaker evidence than a current name: structure first
+                d = replace(
+                    d,
+                    certain=False,
+                    reason=f"{d.reason}, as named below ({' / '.join(spoken[key])})",
+                )
+            decided[key] = d
         d = decided[key]
         if d.merge and not d.certain and not weighed:
             return None
@@ -419,6 +436,69 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
         matches = structural_predicates(pair, matches + weak, squestion)
     report.merged_predicates = len(matches)
     return _named(matches, lnames, rnames)
+
+
+def _known_as(
+    fd: FusedDomain, names: list[str], vocab: frozenset[str]
+) -> dict[str, dict[NameKey, str]]:
+    """Every name each predicate had in the atomic domains below (its sources), by key."""
+    out: dict[str, dict[NameKey, str]] = {}
+    for n in names:
+        info = fd.meta.predicates.get(n)
+        keys: dict[NameKey, str] = {}
+        # the current name first: its key leads
+        for said in [n, *sorted({s.split("/", 1)[-1] for s in (info.sources if info else [])})]:
+            keys.setdefault(name_key(said, vocab), said)
+        out[n] = keys
+    return out
+
+
+def _shared_names(
+    left: dict[str, dict[NameKey, str]], right: dict[str, dict[NameKey, str]]
+) -> dict[tuple[str, str], tuple[str, str]]:
+    """Pairs of predicates whose current names differ but which some demonstrations on both
+    sides named alike: (left, right) -> the two names to judge them by.
+
+    A fused node names a merged group after one of its members; the other side may have
+    named the same group after another (`agent_has` here, `robot-has` there, each group
+    holding both), and the current names alone would look like two concepts.
+    """
+    by_key: dict[NameKey, list[str]] = {}
+    for r, keys in right.items():
+        for k in keys:
+            by_key.setdefault(k, []).append(r)
+    out: dict[tuple[str, str], tuple[str, str]] = {}
+    for lname, lkeys in left.items():
+        for k in sorted(lkeys, key=lambda k: lkeys[k]):
+            for r in by_key.get(k, []):
+                rkeys = right[r]
+                if next(iter(lkeys)) == next(iter(rkeys)) or (lname, r) in out:
+                    continue
+                out[(lname, r)] = (lkeys[k], rkeys[k])
+    return out
+
+
+def _with_shared_names(
+    cands: list[Candidate],
+    spoken: dict[tuple[str, str], tuple[str, str]],
+    lnames: list[str],
+    rnames: list[str],
+    sims: Any,
+) -> list[Candidate]:
+    """The candidates, with pairs that share a name (see _shared_names) ranked as equal keys."""
+    if not spoken:
+        return cands
+    li = {n: i for i, n in enumerate(lnames)}
+    ri = {n: j for j, n in enumerate(rnames)}
+    seen = {(c.left, c.right) for c in cands}
+    out = [replace(c, same_key=True) if (c.left, c.right) in spoken else c for c in cands]
+    out += [
+        Candidate(a, b, float(sims[li[a], ri[b]]), False, True)
+        for a, b in sorted(spoken)
+        if (a, b) not in seen
+    ]
+    out.sort(key=Candidate.rank_key)
+    return out
 
 
 def _words(
