@@ -101,3 +101,25 @@ def test_one_mirrored_pair_does_not_turn_a_merged_relation_around() -> None:
     ops = sorted(sorted(i.sources) for i in node.meta.operators.values())
     assert ops == [["a/climb"], ["a/hop", "b/hop"], ["b/descend"]]
     assert not [d for d in report.predicate_decisions if "line the arguments up" in d["reason"]]
+
+
+_HAS = """(define (domain {d}) (:requirements :strips :typing)
+  (:types robot color)
+  (:predicates ({p} ?r - robot ?c - color)))"""
+
+
+@pytest.mark.parametrize(("below", "merges"), [(["l/agent_has", "x/robot_has"], True), ([], False)])
+def test_groups_that_share_a_name_below_are_judged_by_it(below: list[str], merges: bool) -> None:
+    """Left named its group `agent_has` after one member; another member was `robot_has`,
+    the right side's name. By their current names the thesaurus tells robot from agent."""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    left = leaf_of(atomic("l", _HAS.format(d="l", p="agent_has")))
+    if below:
+        left.meta.predicates["agent_has"].sources = below
+    right = leaf_of(atomic("r", _HAS.format(d="r", p="robot_has")))
+    node, report = fuse_pair(left, right, judge, emb, cfg, "n")
+    assert (len(node.domain.predicates) == 1) is merges
+    (d,) = [d for d in report.predicate_decisions if d["right"] == "robot_has"]
+    assert d["verdict"] == ("merge" if merges else "separate")
+    assert ("as named below (robot_has / robot_has)" in d["reason"]) is merges
