@@ -327,9 +327,10 @@ def test_requests_per_minute_spaces_request_starts(
     asyncio.run(batch())
     assert time.monotonic() - started >= 0.6
     starts = sorted(r.at for r in fake_server.chat_requests)
-    # Without the limit all four arrive within milliseconds; with it, 0.2 s apart (less the
-    # jitter of a loaded machine on when each one reaches the server).
-    assert len(starts) == 4 and starts[-1] - starts[0] >= 0.45
+    # Without the limit all four arrive within milliseconds; with it, the fourth leaves the
+    # client 0.6 s after the first did, so it reaches the (in-process) server no sooner. The
+    # first arrival may itself be late on a loaded machine: measure from the batch's start.
+    assert len(starts) == 4 and starts[-1] - started >= 0.6
 
 
 def test_rate_schedule_is_shared_and_exact() -> None:
