@@ -111,6 +111,10 @@ def test_kind_words_need_every_distinct_word_to_be_a_kind() -> None:
     assert kind_words(th, "in_truck", "in_airplane")
     assert not kind_words(th, "parked", "stopped")  # states: WordNet distance means little
     assert not kind_words(th, "at_truck", "at_truck")  # nothing distinct
+    # nouns too, and distant in WordNet, but the skill lexicon has both for picking up
+    assert th.noun_like("grab") and th.noun_like("grasp") and th.distant("grab", "grasp")
+    assert not kind_words(th, "grab", "grasp")
+    assert kind_words(th, "grab_truck", "grasp_airplane")  # a kind still tells these apart
 
 
 @pytest.mark.parametrize(
