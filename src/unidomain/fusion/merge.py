@@ -542,7 +542,7 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
     }
 
 
-MAX_STRUCTURE_ROUNDS = 8
+MAX_STRUCTURE_ROUNDS = 32
 # Two predicate maps fit equivalent operators equally: the one whose pairs' embedding
 # similarities sum higher by this margin wins (similarity as one signal, never alone).
 STRUCTURE_TIE_MARGIN = 0.1
@@ -1453,15 +1453,24 @@ def _shown(pairs: list[tuple[str, str]]) -> str:
 
 
 def _self_proposals(
-    fd: FusedDomain, evidence: _Evidence, similar: Similar | None = None
+    fd: FusedDomain,
+    evidence: _Evidence,
+    similar: Similar | None = None,
+    vocab: frozenset[str] | None = None,
 ) -> dict[str, tuple[str, tuple[int, ...], str]]:
     """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
     most one merge per predicate per round. A pair shown with two argument orders is dropped;
     a predicate shown with several partners merges only with the one clearly best shown (more
-    operator pairs, or as many and a name clearly closer by `similar`), or, when its partners
-    are shown to be one as well (copies of one concept), with the first."""
+    operator pairs, or as many and a name clearly closer by `similar`; given `vocab`, the only
+    one shown by operators whose names say the same), or, when its partners are shown to be
+    one as well (copies of one concept), with the first."""
     ev = {k: v for k, v in evidence.items() if len(v) == 1}
     support = {k: len(next(iter(v.values()))) for k, v in ev.items()}
+    named = {
+        k
+        for k, v in ev.items()
+        if vocab is not None and any(_related_names(a, b, vocab) for a, b in next(iter(v.values())))
+    }
     partners: dict[str, set[str]] = {}
     for x, y in ev:
         partners.setdefault(x, set()).add(y)
@@ -1472,6 +1481,8 @@ def _self_proposals(
         if not others:
             return True
         if all(support[key] > support[_pair_key(name, o)] for o in others):
+            return True
+        if key in named and not any(_pair_key(name, o) in named for o in others):
             return True
         if similar is not None and all(
             support[key] >= support[_pair_key(name, o)]
@@ -1745,7 +1756,9 @@ def self_merge(
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
             fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart)
-        props = _self_proposals(fd, evidence, similar)
+        props = _self_proposals(
+            fd, evidence, similar, _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
+        )
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
         for r, (p, order, shown) in props.items():
