@@ -22,6 +22,7 @@ from unidomain.fusion.thesaurus import (
     names_opposed,
     read_thesaurus,
     refining_kinds,
+    refining_states,
     splitting,
 )
 from unidomain.fusion.tree import leaf_of
@@ -284,3 +285,37 @@ def test_a_name_refined_by_a_kind_needs_agreeing_roles(
     d = judge_pair(ld, rd, "in", "in_city", strict=True, refined_by=refined_by)
     assert d.merge is merged
     assert ("a kind of thing (city)" in d.reason) is not merged
+
+
+@pytest.mark.parametrize(
+    ("word", "state"),
+    [("bare", True), ("unfilled", True), ("dirty", True), ("resting", False),
+     ("located", False), ("top", False), ("truck", False), ("zzyzx", False)],
+)  # fmt: skip
+def test_state_words_are_adjectives_with_an_opposite(word: str, state: bool) -> None:
+    """Mostly an adjective, and WordNet opposes a frequent sense to another."""
+    assert load_thesaurus().state_with_opposite(word) is state
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "states"),
+    [("shaker_bare_level", "shaker_level", "bare"), ("resting_on", "on", None),
+     ("bare_level", "unfilled_level", None)],
+)  # fmt: skip
+def test_refining_states_are_what_a_longer_name_adds(a: str, b: str, states: str | None) -> None:
+    assert refining_states(load_thesaurus(), a, b) == states
+
+
+@pytest.mark.parametrize(("refined_state", "merged"), [("bare", False), (None, True)])
+def test_a_name_refined_by_an_opposed_state_needs_agreeing_roles(
+    refined_state: str | None, merged: bool
+) -> None:
+    """`shaker_bare_level` is another fact than `shaker_level` unless roles say otherwise."""
+    text = "(define (domain {d}) (:types shaker level) (:predicates ({p} ?s - shaker ?l - level)))"
+    ld = atomic("l", text.format(d="l", p="shaker_level")).domain
+    rd = atomic("r", text.format(d="r", p="shaker_bare_level")).domain
+    d = judge_pair(
+        ld, rd, "shaker_level", "shaker_bare_level", strict=True, refined_state=refined_state
+    )
+    assert d.merge is merged
+    assert ("a state word the thesaurus opposes (bare)" in d.reason) is not merged

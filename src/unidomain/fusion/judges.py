@@ -97,6 +97,8 @@ class PredicateQuestion:
     opposed: str | None = None  # antonyms a thesaurus finds between the names (`slack / tight`)
     # the kinds of things the longer of two names adds (`in_city` / `in`: city), per a thesaurus
     refined_by: str | None = None
+    # the state words WordNet opposes that the longer of two names adds (`shaker_bare_level`)
+    refined_state: str | None = None
     # structural mode: a refinement that adds a type or state word needs agreeing roles
     strict_refinements: bool = False
     contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
@@ -162,7 +164,8 @@ def _qualifier(q: PredicateQuestion) -> str | None:
     """What the longer name adds that changes the meaning, or None: a word naming one of its
     own argument types that the other's arguments lack (`cart_pos (?c - cart ...)` is about
     carts, `object_pos` is not, even where the types allow both), or a state word that has
-    an opposite (`shaker_empty_level` is not `shaker_level`; `resting_on` is `on`)."""
+    an opposite, in the lexicon or, given one, the thesaurus (`shaker_empty_level` is not
+    `shaker_level`; `resting_on` is `on`)."""
     (small, skey), (large, lkey) = sorted(
         ((q.left, q.left_key), (q.right, q.right_key)), key=lambda side: len(side[1].concepts)
     )
@@ -178,7 +181,11 @@ def _qualifier(q: PredicateQuestion) -> str | None:
         # untyped domains name their kinds in predicates (`in_city ?l ?c` is not `in ?p ?t`)
         return f"a kind of thing ({q.refined_by})"
     states = sorted(c for c in extra if c in _STATE_CONCEPTS)
-    return f"a state word ({', '.join(states)})" if states else None
+    if states:
+        return f"a state word ({', '.join(states)})"
+    if q.refined_state is not None:
+        return f"a state word the thesaurus opposes ({q.refined_state})"
+    return None
 
 
 def _pick_name(left: str, right: str, lw: int, rw: int) -> str:

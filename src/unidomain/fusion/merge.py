@@ -61,6 +61,7 @@ from unidomain.fusion.thesaurus import (
     names_apart,
     names_opposed,
     refining_kinds,
+    refining_states,
     splitting,
 )
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
@@ -503,20 +504,21 @@ def _with_shared_names(
 
 def _words(
     config: FusionConfig, a: str, b: str, vocab: frozenset[str]
-) -> tuple[str | None, str | None, bool, str | None, str | None]:
-    """(link, apart, kinds, opposed, refined_by): what the thesaurus says about two names,
-    when fusion asks it."""
+) -> tuple[str | None, str | None, bool, str | None, str | None, str | None]:
+    """(link, apart, kinds, opposed, refined_by, refined_state): what the thesaurus says
+    about two names, when fusion asks it."""
     if not config.uses_thesaurus:
-        return None, None, False, None, None
+        return None, None, False, None, None, None
     rel = relation(name_key(a, vocab), name_key(b, vocab))
     th = load_thesaurus()
     if rel is Relation.SUBSET:
-        return None, None, False, None, refining_kinds(th, a, b, vocab)
+        kinds_added = refining_kinds(th, a, b, vocab)
+        return None, None, False, None, kinds_added, refining_states(th, a, b, vocab)
     if rel not in (Relation.OVERLAP, Relation.DISJOINT):
-        return None, None, False, None, None
+        return None, None, False, None, None, None
     apart = names_apart(th, a, b, vocab)
     kinds = apart is not None and kind_words(th, a, b, vocab)
-    return name_link(th, a, b, vocab), apart, kinds, names_opposed(th, a, b, vocab), None
+    return name_link(th, a, b, vocab), apart, kinds, names_opposed(th, a, b, vocab), None, None
 
 
 def _contrast(config: FusionConfig, a: NameKey, b: NameKey) -> str | None:
@@ -539,10 +541,12 @@ def _predicate_evidence(q: PredicateQuestion) -> dict[str, Any]:
         **({"thesaurus_apart": q.apart} if q.apart else {}),
         **({"thesaurus_opposed": q.opposed} if q.opposed else {}),
         **({"told_apart": q.contrast} if q.contrast else {}),
+        **({"refined_by": q.refined_by} if q.refined_by else {}),
+        **({"refined_state": q.refined_state} if q.refined_state else {}),
     }
 
 
-MAX_STRUCTURE_ROUNDS = 32
+MAX_STRUCTURE_ROUNDS = 8
 # Two predicate maps fit equivalent operators equally: the one whose pairs' embedding
 # similarities sum higher by this margin wins (similarity as one signal, never alone).
 STRUCTURE_TIE_MARGIN = 0.1
@@ -1783,7 +1787,7 @@ def self_merge(
                 *(
                     _words(config, p, r, _vocab(fd.domain, corpus=told_apart, thesaurus=True))
                     if config and thesaurus
-                    else (None, None, False, None, None)
+                    else (None, None, False, None, None, None)
                 ),
                 strict_refinements=True,
                 contrast=_contrast(config, lk, rk) if config is not None else None,

@@ -123,6 +123,27 @@ class Thesaurus:
 
         return senses("n") > senses("a")
 
+    def state_with_opposite(self, word: str) -> bool:
+        """Whether a word is mostly an adjective (more senses than as a noun or a verb) and a
+        frequent adjective sense has an antonym (`bare` / `clothed`, `unfilled` / `filled`)."""
+        word = word.lower()
+        if len(word) < MIN_LENGTH or not _WORD.match(word):
+            return False
+
+        def senses(pos: str) -> list[int]:
+            return max(
+                (list(self.senses[pos][x]) for x in self.lemmas(word, pos)), key=len, default=[]
+            )
+
+        adj = senses("a")
+        if len(adj) <= max(len(senses("n")), len(senses("v"))):
+            return False
+        for off in adj[:MAX_SENSES]:
+            entry = self._synset(("a", off))
+            if entry[2] or any(self._synset(n)[2] for n in entry[1] if n[0] == "a"):
+                return True
+        return False
+
     def pieces(self, tok: str) -> tuple[str, ...]:
         """The WordNet words a run-together token WordNet lacks is made of (`coatup`: coat,
         up), at most MAX_PIECES: fewest pieces, then the longest shortest piece; () when it
@@ -409,6 +430,19 @@ def refining_kinds(
     if not words or not all(th.noun_like(w) for w in words):
         return None
     return "+".join(words)
+
+
+def refining_states(
+    th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()
+) -> str | None:
+    """The words the longer of two names adds when one is a state word WordNet opposes to
+    another (`shaker_bare_level` / `shaker_level`: bare, as against covered), or None."""
+    sides = _leftovers(a, b, vocab)
+    if sides is None or (sides[0] and sides[1]):
+        return None
+    words = sorted(w for side in sides for group in side for w in group)
+    found = [w for w in words if th.state_with_opposite(w)]
+    return "+".join(found) if found else None
 
 
 def names_opposed(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()) -> str | None:
