@@ -123,3 +123,36 @@ def test_groups_that_share_a_name_below_are_judged_by_it(below: list[str], merge
     (d,) = [d for d in report.predicate_decisions if d["right"] == "robot_has"]
     assert d["verdict"] == ("merge" if merges else "separate")
     assert ("as named below (robot_has / robot_has)" in d["reason"]) is merges
+
+
+_HOLD = """(define (domain {d}) (:requirements :strips :typing)
+  (:types robot color)
+  (:predicates ({p} ?r - robot ?c - color) (ready ?r - robot))
+  (:action {op} :parameters (?r - robot ?c - color)
+    :precondition (ready ?r) :effect ({effect})))"""
+
+
+@pytest.mark.parametrize(("below", "merges"), [(["x/robot_has"], True), ([], False)])
+def test_copies_inside_a_node_named_alike_below_merge(below: list[str], merges: bool) -> None:
+    """Inside one node, `agent_has` (one of its demonstrations wrote `robot_has`) and
+    `robot-has` come from disjoint demonstrations and no operators show them one: the name
+    they share below does."""
+    from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
+
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    a = leaf_of(
+        atomic("a", _HOLD.format(d="a", p="agent_has", op="take", effect="agent_has ?r ?c"))
+    )
+    b = leaf_of(
+        atomic("b", _HOLD.format(d="b", p="robot-has", op="drop", effect="not (robot-has ?r ?c)"))
+    )
+    node, _ = fuse_pair(a, b, judge, emb, cfg, "n")
+    assert {"agent_has", "robot-has"} <= set(node.domain.predicates)
+    node.meta.predicates["agent_has"].sources += below
+    report = NodeReport()
+    merged = self_merge(node, TypeSystem(node.domain.types), report, None, cfg)
+    assert ("robot-has" not in merged.domain.predicates) is merges
+    assert merged.renames["b"]["robot-has"].name == ("agent_has" if merges else "robot-has")
+    named = [d for d in report.predicate_decisions if "named alike below" in d["reason"]]
+    assert len(named) == int(merges)

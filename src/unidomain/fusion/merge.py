@@ -355,7 +355,9 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     spoken: dict[tuple[str, str], tuple[str, str]] = {}
     if pair.config.structural_operators:
         spoken = _shared_names(
-            _known_as(pair.left, lnames, pair.vocab), _known_as(pair.right, rnames, pair.vocab)
+            _known_as(pair.left, lnames, pair.vocab),
+            _known_as(pair.right, rnames, pair.vocab),
+            _names_opposed(pair.config, pair.vocab),
         )
         cands = _with_shared_names(cands, spoken, lnames, rnames, sims)
     report.tau_predicates = report.tau_predicates.meet(
@@ -454,8 +456,26 @@ def _known_as(
     return out
 
 
+def _names_opposed(config: FusionConfig, vocab: frozenset[str]) -> Callable[[str, str], bool]:
+    """Whether two names say opposite things (antonyms, WordNet's, or told apart)."""
+
+    def opposed(a: str, b: str) -> bool:
+        return antonym_names(a, b, vocab, config.uses_thesaurus, config.told_apart)
+
+    return opposed
+
+
+def _at_odds(
+    left: dict[NameKey, str], right: dict[NameKey, str], opposed: Callable[[str, str], bool]
+) -> bool:
+    """Whether some name one group had below says the opposite of one the other had."""
+    return any(opposed(a, b) for a in left.values() for b in right.values())
+
+
 def _shared_names(
-    left: dict[str, dict[NameKey, str]], right: dict[str, dict[NameKey, str]]
+    left: dict[str, dict[NameKey, str]],
+    right: dict[str, dict[NameKey, str]],
+    opposed: Callable[[str, str], bool],
 ) -> dict[tuple[str, str], tuple[str, str]]:
     """Pairs of predicates whose current names differ but which some demonstrations on both
     sides named alike: (left, right) -> the two names to judge them by.
@@ -475,6 +495,8 @@ def _shared_names(
                 rkeys = right[r]
                 if next(iter(lkeys)) == next(iter(rkeys)) or (lname, r) in out:
                     continue
+                if _at_odds(lkeys, rkeys, opposed):
+                    continue  # named alike by some, opposite by others: no evidence
                 out[(lname, r)] = (lkeys[k], rkeys[k])
     return out
 
@@ -1513,6 +1535,40 @@ def _self_proposals(
     return out
 
 
+def _self_named(
+    fd: FusedDomain, vocab: frozenset[str], opposed: Callable[[str, str], bool]
+) -> list[tuple[str, str, str, str]]:
+    """Inside one fused domain: pairs (x, y, x's name, y's name) of predicates from disjoint
+    demonstrations, of one arity, that some demonstrations named alike (see _shared_names):
+    one concept whose copies the one-to-one matching of a pair kept apart."""
+    dom, meta = fd.domain, fd.meta
+    # static relations are left to structure: their copies are as often converses and
+    # mirrors (right / left of, up / down), lined up either way
+    static = _static(dom.operators.values())
+    names = sorted(n for n in dom.predicates if n not in static)
+    known = _known_as(fd, names, vocab)
+    leaves = {n: _leaves_of(meta.predicates[n].sources) for n in names if n in meta.predicates}
+    by_key: dict[NameKey, list[str]] = {}
+    for n in names:
+        for k in known[n]:
+            by_key.setdefault(k, []).append(n)
+    out: dict[tuple[str, str], tuple[str, str]] = {}
+    for k, group in sorted(by_key.items(), key=lambda kv: str(kv[0])):
+        for i, x in enumerate(group):
+            for y in group[i + 1 :]:
+                if (
+                    (x, y) in out
+                    or dom.predicates[x].arity != dom.predicates[y].arity
+                    or x not in leaves
+                    or y not in leaves
+                    or leaves[x] & leaves[y]
+                    or _at_odds(known[x], known[y], opposed)
+                ):
+                    continue
+                out[(x, y)] = (known[x][k], known[y][k])
+    return [(x, y, a, b) for (x, y), (a, b) in sorted(out.items())]
+
+
 @dataclass(frozen=True)
 class _Reorder:
     """Demonstrations whose atoms of one predicate an earlier merge lined up the other way."""
@@ -1820,10 +1876,80 @@ def self_merge(
                 fd = _apply_self_merge(fd, r, p, order, ts)
                 report.merged_predicates += 1
                 done += 1
+        if config is not None and config.structural_operators:
+            busy = set(props) | {p for p, _, _ in props.values()}
+            fd, named = _merge_self_named(fd, ts, report, config, busy)
+            done += named
         fd = _merge_equal_operators(fd, report, thesaurus, told_apart)
         if not done:
             break
     return fd
+
+
+def _merge_self_named(
+    fd: FusedDomain,
+    ts: TypeSystem,
+    report: NodeReport,
+    config: FusionConfig,
+    busy: set[str],
+) -> tuple[FusedDomain, int]:
+    """Merge inside the node what _self_named finds and the structural judge merges when
+    asked by those names, at most one merge per predicate (none of `busy`): the node and
+    how many merged."""
+    told_apart = config.told_apart
+    vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=config.uses_thesaurus)
+    roles = domain_roles(fd.domain, _skills(fd.meta))
+    judge = StructuralJudge()
+    done = 0
+    for x, y, xsaid, ysaid in _self_named(fd, vocab, _names_opposed(config, vocab)):
+        if x in busy or y in busy:
+            continue
+        if x not in fd.domain.predicates or y not in fd.domain.predicates:
+            continue
+        lp, rp = fd.domain.predicates[x], fd.domain.predicates[y]
+        lk, rk = name_key(xsaid, vocab), name_key(ysaid, vocab)
+        q = PredicateQuestion(
+            lp,
+            rp,
+            lk,
+            rk,
+            roles[x],
+            roles[y],
+            frozenset(name_key(o, vocab) for o in roles[x].opposites),
+            frozenset(name_key(o, vocab) for o in roles[y].opposites),
+            type_orders(lp, rp, ts.compatible),
+            0.0,
+            fd.weight("p", x),
+            fd.weight("p", y),
+            *_words(config, xsaid, ysaid, vocab),
+            strict_refinements=True,
+            contrast=_contrast(config, lk, rk),
+        )
+        d = judge.judge_predicates(q)
+        if not d.merge or d.order is None:
+            continue
+        keep, drop, order = (
+            (y, x, inverse(d.order)) if fd.weight("p", y) > fd.weight("p", x) else (x, y, d.order)
+        )
+        entry = _decision_json(
+            keep,
+            drop,
+            0.0,
+            replace(
+                d,
+                certain=False,
+                judge="structure",
+                reason=f"inside the node, named alike below ({xsaid} / {ysaid}): {d.reason}",
+                name=keep,
+            ),
+        )
+        entry["evidence"] = {**_predicate_evidence(q), "within_node": True, "veto": None}
+        report.predicate_decisions.append(entry)
+        fd = _apply_self_merge(fd, drop, keep, order, ts)
+        report.merged_predicates += 1
+        busy |= {x, y}
+        done += 1
+    return fd, done
 
 
 def _merge_pred_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:
