@@ -1816,9 +1816,8 @@ def self_merge(
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
             fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart)
-        props = _self_proposals(
-            fd, evidence, similar, _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
-        )
+        vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
+        props = _self_proposals(fd, evidence, similar, vocab)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
         for r, (p, order, shown) in props.items():
@@ -1878,7 +1877,9 @@ def self_merge(
                 done += 1
         if config is not None and config.structural_operators:
             busy = set(props) | {p for p, _, _ in props.values()}
-            fd, named = _merge_self_named(fd, ts, report, config, busy)
+            if done:  # the node's words change with every merge
+                vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
+            fd, named = _merge_self_named(fd, ts, report, config, busy, vocab)
             done += named
         fd = _merge_equal_operators(fd, report, thesaurus, told_apart)
         if not done:
@@ -1892,12 +1893,11 @@ def _merge_self_named(
     report: NodeReport,
     config: FusionConfig,
     busy: set[str],
+    vocab: frozenset[str],
 ) -> tuple[FusedDomain, int]:
     """Merge inside the node what _self_named finds and the structural judge merges when
     asked by those names, at most one merge per predicate (none of `busy`): the node and
     how many merged."""
-    told_apart = config.told_apart
-    vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=config.uses_thesaurus)
     roles = domain_roles(fd.domain, _skills(fd.meta))
     judge = StructuralJudge()
     done = 0
