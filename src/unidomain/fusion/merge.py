@@ -1931,9 +1931,10 @@ def _merge_self_named(
         keep, drop, order = (
             (y, x, inverse(d.order)) if fd.weight("p", y) > fd.weight("p", x) else (x, y, d.order)
         )
+        # recorded as asked (x, y, d.order reading y as x), named after the one kept
         entry = _decision_json(
-            keep,
-            drop,
+            x,
+            y,
             0.0,
             replace(
                 d,
