@@ -456,6 +456,15 @@ def _known_as(
     return out
 
 
+def _by_key(known: dict[str, dict[NameKey, str]]) -> dict[NameKey, list[str]]:
+    """Name key -> the predicates that had a name with it below, in `known`'s order."""
+    out: dict[NameKey, list[str]] = {}
+    for n, keys in known.items():
+        for k in keys:
+            out.setdefault(k, []).append(n)
+    return out
+
+
 def _names_opposed(config: FusionConfig, vocab: frozenset[str]) -> Callable[[str, str], bool]:
     """Whether two names say opposite things (antonyms, WordNet's, or told apart)."""
 
@@ -484,10 +493,7 @@ def _shared_names(
     named the same group after another (`agent_has` here, `robot-has` there, each group
     holding both), and the current names alone would look like two concepts.
     """
-    by_key: dict[NameKey, list[str]] = {}
-    for r, keys in right.items():
-        for k in keys:
-            by_key.setdefault(k, []).append(r)
+    by_key = _by_key(right)
     out: dict[tuple[str, str], tuple[str, str]] = {}
     for lname, lkeys in left.items():
         for k in sorted(lkeys, key=lambda k: lkeys[k]):
@@ -1429,6 +1435,7 @@ def _self_evidence(
     same: dict[str, list[Observation]] | None = None,
     thesaurus: bool = False,
     told_apart: Contrasts | None = None,
+    vocab: frozenset[str] | None = None,
 ) -> _Evidence:
     """Predicate pairs (x < y) that equivalent operators from disjoint demonstrations show,
     by the argument order reading y as x, each with the operator pairs showing it (the one
@@ -1438,7 +1445,8 @@ def _self_evidence(
     pleaves = {n: _leaves_of(meta.predicates[n].sources) for n in dom.predicates}
     oleaves = {n: _leaves_of(meta.operators[n].sources) for n in dom.operators}
     allp = frozenset(dom.predicates)
-    vocab = _vocab(dom, corpus=told_apart, thesaurus=thesaurus)
+    if vocab is None:
+        vocab = _vocab(dom, corpus=told_apart, thesaurus=thesaurus)
     static = _static(dom.operators.values())
     ops = dom.operators
     names = sorted(ops)
@@ -1548,12 +1556,8 @@ def _self_named(
     names = sorted(n for n in dom.predicates if n not in static)
     known = _known_as(fd, names, vocab)
     leaves = {n: _leaves_of(meta.predicates[n].sources) for n in names if n in meta.predicates}
-    by_key: dict[NameKey, list[str]] = {}
-    for n in names:
-        for k in known[n]:
-            by_key.setdefault(k, []).append(n)
     out: dict[tuple[str, str], tuple[str, str]] = {}
-    for k, group in sorted(by_key.items(), key=lambda kv: str(kv[0])):
+    for k, group in sorted(_by_key(known).items(), key=lambda kv: str(kv[0])):
         for i, x in enumerate(group):
             for y in group[i + 1 :]:
                 if (
@@ -1811,12 +1815,13 @@ def self_merge(
     told_apart = config.told_apart if config is not None else None
     for _ in range(MAX_STRUCTURE_ROUNDS):
         same: dict[str, list[Observation]] = {}
-        evidence = _self_evidence(fd, same, thesaurus, told_apart)
+        # line-up fixes reorder arguments, never rename: one vocabulary serves the round
+        vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
+        evidence = _self_evidence(fd, same, thesaurus, told_apart, vocab)
         fixed = _fix_line_ups(fd, same, report, settled)
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
-            fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart)
-        vocab = _vocab(fd.domain, corpus=told_apart, thesaurus=thesaurus)
+            fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart, vocab)
         props = _self_proposals(fd, evidence, similar, vocab)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
@@ -1902,9 +1907,7 @@ def _merge_self_named(
     judge = StructuralJudge()
     done = 0
     for x, y, xsaid, ysaid in _self_named(fd, vocab, _names_opposed(config, vocab)):
-        if x in busy or y in busy:
-            continue
-        if x not in fd.domain.predicates or y not in fd.domain.predicates:
+        if x in busy or y in busy:  # busy holds every name merged away this round
             continue
         lp, rp = fd.domain.predicates[x], fd.domain.predicates[y]
         lk, rk = name_key(xsaid, vocab), name_key(ysaid, vocab)

@@ -117,11 +117,18 @@ class Thesaurus:
         word = word.lower()
         if len(word) < MIN_LENGTH or not _WORD.match(word):
             return False
+        return len(self._offsets(word, "n")) > len(self._offsets(word, "a"))
 
-        def senses(pos: str) -> int:
-            return max((len(self.senses[pos][x]) for x in self.lemmas(word, pos)), default=0)
+    def _offsets(self, word: str, pos: str) -> tuple[int, ...]:
+        """The synset offsets of a word's lemma with the most senses as part of speech `pos`
+        (most frequent first; () when it has none)."""
+        return max((self.senses[pos][x] for x in self.lemmas(word, pos)), key=len, default=())
 
-        return senses("n") > senses("a")
+    def _with_heads(self, keys: Iterable[Synset]) -> set[Synset]:
+        """Synsets and, for adjectives, the head adjectives they are similar to (WordNet lists
+        antonyms on the heads: `bare` is similar to `unclothed`, whose antonym is `clothed`)."""
+        keys = set(keys)
+        return keys | {n for k in keys if k[0] == "a" for n in self._synset(k)[1]}
 
     def state_with_opposite(self, word: str) -> bool:
         """Whether a word is mostly an adjective (more senses than as a noun or a verb) and a
@@ -129,20 +136,11 @@ class Thesaurus:
         word = word.lower()
         if len(word) < MIN_LENGTH or not _WORD.match(word):
             return False
-
-        def senses(pos: str) -> list[int]:
-            return max(
-                (list(self.senses[pos][x]) for x in self.lemmas(word, pos)), key=len, default=[]
-            )
-
-        adj = senses("a")
-        if len(adj) <= max(len(senses("n")), len(senses("v"))):
+        adj = self._offsets(word, "a")
+        if len(adj) <= max(len(self._offsets(word, "n")), len(self._offsets(word, "v"))):
             return False
-        for off in adj[:MAX_SENSES]:
-            entry = self._synset(("a", off))
-            if entry[2] or any(self._synset(n)[2] for n in entry[1] if n[0] == "a"):
-                return True
-        return False
+        heads = self._with_heads(("a", off) for off in adj[:MAX_SENSES])
+        return any(self._synset(k)[2] for k in heads)
 
     def pieces(self, tok: str) -> tuple[str, ...]:
         """The WordNet words a run-together token WordNet lacks is made of (`coatup`: coat,
@@ -245,8 +243,7 @@ class Thesaurus:
     def _opposite(self, a: str, b: str) -> bool:
 
         def heads(word: str, senses: int | None = MAX_SENSES) -> set[Synset]:
-            keys = set(self.synsets(word, senses))
-            return keys | {n for k in keys if k[0] == "a" for n in self._synset(k)[1]}
+            return self._with_heads(self.synsets(word, senses))
 
         # a frequent sense of one against any sense of the other: `tight` (frequent) is the
         # antonym of a rarer sense of `loose`, which has a dozen
@@ -418,15 +415,21 @@ def kind_words(th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset(
     return all(th.noun_like(w) for side in sides for group in side for w in group)
 
 
+def _added(a: str, b: str, vocab: frozenset[str]) -> list[str]:
+    """The words behind the concepts the longer of two names adds, sorted ([] when each
+    has a concept of its own, or negation differs)."""
+    sides = _leftovers(a, b, vocab)
+    if sides is None or (sides[0] and sides[1]):
+        return []
+    return sorted(w for side in sides for group in side for w in group)
+
+
 def refining_kinds(
     th: Thesaurus, a: str, b: str, vocab: frozenset[str] = frozenset()
 ) -> str | None:
     """The words the longer of two names adds when every one names a kind of thing
     (`in_municipality` / `in`: municipality), or None."""
-    sides = _leftovers(a, b, vocab)
-    if sides is None or (sides[0] and sides[1]):
-        return None
-    words = sorted(w for side in sides for group in side for w in group)
+    words = _added(a, b, vocab)
     if not words or not all(th.noun_like(w) for w in words):
         return None
     return "+".join(words)
@@ -437,11 +440,7 @@ def refining_states(
 ) -> str | None:
     """The words the longer of two names adds when one is a state word WordNet opposes to
     another (`shaker_bare_level` / `shaker_level`: bare, as against covered), or None."""
-    sides = _leftovers(a, b, vocab)
-    if sides is None or (sides[0] and sides[1]):
-        return None
-    words = sorted(w for side in sides for group in side for w in group)
-    found = [w for w in words if th.state_with_opposite(w)]
+    found = [w for w in _added(a, b, vocab) if th.state_with_opposite(w)]
     return "+".join(found) if found else None
 
 
