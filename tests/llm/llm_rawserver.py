@@ -39,11 +39,17 @@ def _read_request(conn: socket.socket) -> bytes:
 
 
 def response(status: int, body: bytes, *, length: int | None = None) -> bytes:
-    """An HTTP/1.1 response with a JSON content type (and `length` as Content-Length)."""
+    """An HTTP/1.1 response with a JSON content type (and `length` as Content-Length).
+
+    It says `Connection: close` because the server closes every connection after one answer;
+    without it the client may send its next request on a connection the server is closing,
+    and gets a reset (a race, seen once in CI).
+    """
     reason = {200: "OK", 500: "Internal Server Error"}.get(status, "Status")
     head = (
         f"HTTP/1.1 {status} {reason}\r\nContent-Type: application/json\r\n"
-        f"Content-Length: {len(body) if length is None else length}\r\n\r\n"
+        f"Content-Length: {len(body) if length is None else length}\r\n"
+        "Connection: close\r\n\r\n"
     )
     return head.encode() + body
 
