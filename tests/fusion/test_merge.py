@@ -181,3 +181,45 @@ def test_a_union_requiring_a_relation_both_ways_is_a_flaw(right_args: str, flawe
     # requiring both ways already on one side is not the union's doing
     both = domain(text.replace("(left_of ARGS)", "(left_of ?a ?b) (left_of ?b ?a)")).operators["go"]
     assert union(both, right, "go", lambda a, _b: a, turned_around=True)[1] == []
+
+
+LARGE_PICK = """(define (domain d) (:requirements :strips :typing)
+  (:types xc yc xrel yrel robot cart item)
+  (:predicates (base-pos ?r - robot ?x - xc ?y - yc) (cart-pos ?c - cart ?x - xc ?y - yc)
+    (sum-x ?x - xc ?d - xrel ?s - xc) (sum-y ?y - yc ?d - yrel ?s - yc)
+    (rel ?r - robot ?dx - xrel ?dy - yrel) (on-cart ?o - item ?c - cart)
+    (holding ?r - robot ?o - item) (free ?r - robot))
+  (:action get :parameters (PARAMS)
+    :precondition (and (base-pos ?r ?x ?y) (rel ?r ?gx ?gy) (sum-x ?x ?gx ?cx)
+      (sum-y ?y ?gy ?cy) (cart-pos ?c ?cx ?cy) (on-cart ?o ?c) (free ?r))
+    :effect (and (holding ?r ?o) (not (free ?r)) (not (on-cart ?o ?c)))))"""
+
+
+def test_large_operators_are_aligned_by_their_atoms_not_by_position() -> None:
+    """Nine parameters, four of two coordinate types (tidybot's get-from-cart), listed in
+    another order and named otherwise on the right: pairing them by position puts the
+    robot's x on the cart's x, and the union would require every position atom twice."""
+    import re
+
+    from unidomain.fusion.operators import align, mapped, union
+
+    params = (
+        "?r - robot ?x - xc ?y - yc ?gx - xrel ?gy - yrel ?o - item ?c - cart ?cx - xc ?cy - yc"
+    )
+    shuffled = (
+        "?cx - xc ?o - item ?y - yc ?cy - yc ?x - xc ?gx - xrel ?gy - yrel ?r - robot ?c - cart"
+    )
+    left = domain(LARGE_PICK.replace("PARAMS", params)).operators["get"]
+    # names that cannot help: ?x becomes ?v_x, and so on
+    right_text = re.sub(r"\?(\w+)", r"?v_\1", LARGE_PICK.replace("PARAMS", shuffled))
+    right = domain(right_text).operators["get"]
+
+    def same(a: str, b: str) -> str | None:
+        return a if a == b else None
+
+    al = align(left, right, same)
+    assert al.mapping() == {f"?v_{p.name[1:]}": p.name for p in left.parameters}
+    assert al.shared == len(left.precondition) + len(left.effect)
+    merged, flaws = union(left, mapped(right, al, left), "get", same)
+    assert flaws == []
+    assert (merged.precondition, merged.effect) == (left.precondition, left.effect)

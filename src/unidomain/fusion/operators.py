@@ -18,6 +18,7 @@ TypeRel = Callable[[str, str], str | None]  # more specific common type, or None
 
 # Exhaustive alignment above this many parameters is too slow; a greedy one is used instead.
 _EXHAUSTIVE_LIMIT = 4
+_ALIGN_STEPS = 20000  # literal-search steps for larger operators (< 1 ms a pair on the quality sets)
 
 
 @dataclass(frozen=True)
@@ -93,9 +94,101 @@ def align(left: Operator, right: Operator, specific: TypeRel) -> Alignment:
             pick = next((o for o in opts if o is not None and o not in chosen), None)
             chosen.append(pick)
         consider(tuple(chosen))
+        # the greedy choice pairs parameters by position, which for nine coordinates of two
+        # types is a guess; the literal search below pairs them by the atoms they occur in
+        bound = _literal_binding(left, right, specific)
+        consider(tuple(_completed(bound, rparams, options)))
     assert best is not None
     pairs = best[1]
     return Alignment(pairs, _score(left_lits, right, full_mapping(dict(pairs), left, right)))
+
+
+def _completed(
+    bound: dict[str, str], rparams: list[TypedName], options: list[list[str | None]]
+) -> list[str | None]:
+    """A choice per right parameter: its binding, else the first free compatible option."""
+    taken = set(bound.values())
+    out: list[str | None] = []
+    for rp, opts in zip(rparams, options):
+        pick = bound.get(rp.name)
+        if pick is None:
+            pick = next((o for o in opts if o is not None and o not in taken), None)
+            if pick is not None:
+                taken.add(pick)
+        out.append(pick)
+    return out
+
+
+@dataclass
+class _LiteralSearch:
+    """Branch and bound over right literals, each matching a left literal of the same
+    section, sign and predicate (binding right parameters to compatible left ones, one to
+    one) or none; keeps the binding under which the most literals match."""
+
+    todo: list[tuple[Literal, list[tuple[int, Literal]]]]  # right literal, numbered left ones
+    ltypes: dict[str, str]
+    rtypes: dict[str, str]
+    specific: TypeRel
+    best: tuple[int, dict[str, str]] = (-1, {})
+    steps: int = 0
+
+    def bind(self, rlit: Literal, llit: Literal, binding: dict[str, str]) -> dict[str, str] | None:
+        """`binding` extended so that `rlit` becomes `llit`, or None."""
+        out = dict(binding)
+        used = set(out.values())
+        for r, lname in zip(rlit.args, llit.args):
+            if r not in self.rtypes or lname not in self.ltypes:
+                if r != lname:  # constants match only themselves
+                    return None
+                continue
+            if r in out:
+                if out[r] != lname:
+                    return None
+                continue
+            if lname in used or self.specific(self.ltypes[lname], self.rtypes[r]) is None:
+                return None
+            out[r] = lname
+            used.add(lname)
+        return out
+
+    def run(self, i: int, used: frozenset[int], binding: dict[str, str], score: int) -> None:
+        """Extend a partial binding from right literal `i` on."""
+        self.steps += 1
+        if score + len(self.todo) - i <= self.best[0] or self.steps > _ALIGN_STEPS:
+            return
+        if i == len(self.todo):
+            self.best = (score, binding)
+            return
+        rlit, cands = self.todo[i]
+        for k, llit in cands:
+            if k not in used:
+                bound = self.bind(rlit, llit, binding)
+                if bound is not None:
+                    self.run(i + 1, used | {k}, bound, score + 1)
+        self.run(i + 1, used, binding, score)
+
+
+def _literal_binding(left: Operator, right: Operator, specific: TypeRel) -> dict[str, str]:
+    """Right parameter -> left parameter making the most literals coincide (the most
+    constrained right literals first; the best found within _ALIGN_STEPS steps)."""
+    by_key: dict[tuple[str, bool, str, int], list[tuple[int, Literal]]] = {}
+    lefts = sorted(_literal_set(left), key=lambda x: (x[0], x[1].sort_key()))
+    for k, (sec, lit) in enumerate(lefts):
+        by_key.setdefault((sec, lit.positive, lit.predicate, len(lit.args)), []).append((k, lit))
+    todo = []
+    for sec, lit in sorted(_literal_set(right), key=lambda x: (x[0], x[1].sort_key())):
+        cands = by_key.get((sec, lit.positive, lit.predicate, len(lit.args)), [])
+        if cands:
+            todo.append((lit, cands))
+    todo.sort(key=lambda t: len(t[1]))
+    search = _LiteralSearch(
+        todo,
+        {p.name: p.type for p in left.parameters},
+        {p.name: p.type for p in right.parameters},
+        specific,
+    )
+    search.run(0, frozenset(), {}, 0)
+    return search.best[1]
 
 
 def full_mapping(mapping: dict[str, str], left: Operator, right: Operator) -> dict[str, str]:
