@@ -158,18 +158,23 @@ def test_copies_inside_a_node_named_alike_below_merge(below: list[str], merges: 
     assert len(named) == int(merges)
 
 
-def test_static_relations_named_alike_below_are_left_to_structure() -> None:
-    """Static relations (never in an effect) are not merged inside a node by a shared name:
-    their copies are as often converses and mirrors (`right` / `left of` read both ways)."""
+@pytest.mark.parametrize(("second", "merges"), [("robot", False), ("color", True)])
+def test_static_relations_named_alike_below_are_left_to_structure(
+    second: str, merges: bool
+) -> None:
+    """Static relations (never in an effect) whose arguments could trade places are not
+    merged inside a node by a shared name: their copies are as often converses and mirrors
+    (`right` / `left of` read both ways). When the types fix the order (a robot has a
+    colour), the copies are one fluent these demonstrations happen never to change."""
     from unidomain.fusion.merge import NodeReport, TypeSystem, self_merge
 
     emb, judge = make_embedder("hash"), StructuralJudge()
     cfg = FusionConfig(structural_operators=True)
     text = """(define (domain {d}) (:requirements :strips :typing)
   (:types robot color)
-  (:predicates ({p} ?r - robot ?c - color) (ready ?r - robot))
-  (:action {op} :parameters (?r - robot ?c - color)
-    :precondition ({p} ?r ?c) :effect {effect}))"""
+  (:predicates ({p} ?r - robot ?c - SECOND) (ready ?r - robot))
+  (:action {op} :parameters (?r - robot ?c - SECOND)
+    :precondition ({p} ?r ?c) :effect {effect}))""".replace("SECOND", second)
     a = leaf_of(atomic("a", text.format(d="a", p="agent_has", op="take", effect="(ready ?r)")))
     b = leaf_of(
         atomic("b", text.format(d="b", p="robot-has", op="drop", effect="(not (ready ?r))"))
@@ -179,5 +184,6 @@ def test_static_relations_named_alike_below_are_left_to_structure() -> None:
     node.meta.predicates["agent_has"].sources += ["x/robot_has"]
     report = NodeReport()
     kept = self_merge(node, TypeSystem(node.domain.types), report, None, cfg)
-    assert {"agent_has", "robot-has"} <= set(kept.domain.predicates)
-    assert not [d for d in report.predicate_decisions if "named alike below" in d["reason"]]
+    assert ({"agent_has", "robot-has"} <= set(kept.domain.predicates)) is not merges
+    named = [d for d in report.predicate_decisions if "named alike below" in d["reason"]]
+    assert len(named) == int(merges)

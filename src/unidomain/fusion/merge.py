@@ -1551,8 +1551,11 @@ def _self_named(
     one concept whose copies the one-to-one matching of a pair kept apart."""
     dom, meta = fd.domain, fd.meta
     # static relations are left to structure: their copies are as often converses and
-    # mirrors (right / left of, up / down), lined up either way
-    static = _static(dom.operators.values())
+    # mirrors (right / left of, up / down), lined up either way. A static predicate whose
+    # arguments' types fix their order cannot be turned around: its copies are one fluent
+    # that these demonstrations happen never to change (`robot_has` a colour)
+    ts = TypeSystem(dom.types)
+    static = {n for n in _static(dom.operators.values()) if _turnable(dom.predicates[n], ts)}
     names = sorted(n for n in dom.predicates if n not in static)
     known = _known_as(fd, names, vocab)
     leaves = {n: _leaves_of(meta.predicates[n].sources) for n in names if n in meta.predicates}
@@ -1571,6 +1574,12 @@ def _self_named(
                     continue
                 out[(x, y)] = (known[x][k], known[y][k])
     return [(x, y, a, b) for (x, y), (a, b) in sorted(out.items())]
+
+
+def _turnable(decl: Predicate, ts: TypeSystem) -> bool:
+    """Whether two of a predicate's arguments could trade places (compatible types)."""
+    types = [p.type for p in decl.params]
+    return any(ts.compatible(a, b) for i, a in enumerate(types) for b in types[i + 1 :])
 
 
 @dataclass(frozen=True)
