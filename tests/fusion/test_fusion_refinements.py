@@ -3,6 +3,8 @@ predicate unless a role agrees (`cart_pos` is not `object_pos`, `resting_on` is 
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import pytest
 from fusion_testutil import atomic, domain, judge_pair
 
@@ -187,3 +189,52 @@ def test_static_relations_named_alike_below_are_left_to_structure(
     assert ({"agent_has", "robot-has"} <= set(kept.domain.predicates)) is not merges
     named = [d for d in report.predicate_decisions if "named alike below" in d["reason"]]
     assert len(named) == int(merges)
+
+
+class _WordEmbedder:
+    """Vectors chosen per word (names are the first word of an embedded text): `undo` is
+    close to `vacant` and far from `open`, as sentence embeddings put them."""
+
+    model_id = "words-test"
+    VECTORS: ClassVar[dict[str, tuple[float, float, float]]] = {
+        "open": (1.0, 0.0, 0.0),
+        "undo": (0.3, 0.95, 0.0),
+        "vacant": (0.0, 1.0, 0.0),
+    }
+
+    def embed(self, texts: list[str]):  # type: ignore[no-untyped-def]
+        import numpy as np
+
+        rows = []
+        for t in texts:
+            word = t.split()[0]
+            rows.append(self.VECTORS.get(word, (0.0, 0.0, 1.0)))
+        out = np.array(rows, dtype=np.float32)
+        return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize(("vacant_type", "merges"), [("hub", True), ("box", False)])
+def test_a_closer_name_vetoes_only_a_rival_used_with_the_same_kinds(
+    vacant_type: str, merges: bool
+) -> None:
+    """`undo` (untyped, another author's word for open) shares no concept with `open`;
+    equivalent operators (fetch / bring) show them one. A name closer to `undo` (`vacant`) vetoes
+    that only when it could stand for the same objects: used with hubs, never boxes, it
+    cannot be what `undo` says of a box. (Inside the node the two merge either way.)"""
+    base = """(define (domain {d}) (:requirements :strips :typing)
+  (:types box hub thing)
+  (:predicates ({p} ?x) (vacant ?x) (in ?t ?x) (have ?t))
+  (:action fetch :parameters (?t - thing ?b - box)
+    :precondition (and (in ?t ?b) ({p} ?b)) :effect (and (have ?t) (not (in ?t ?b)))){extra})"""
+    extra = """
+  (:action mount :parameters (?t - thing ?h - VT)
+    :precondition (and (have ?t) (vacant ?h)) :effect (and (not (have ?t)) (not (vacant ?h))))"""
+    a = leaf_of(atomic("a", base.format(d="a", p="open", extra=extra.replace("VT", vacant_type))))
+    right = base.format(d="b", p="undo", extra="").replace(" (vacant ?x)", "")
+    b = leaf_of(atomic("b", right.replace("fetch", "bring")))
+    cfg = FusionConfig(structural_operators=True)
+    _, report = fuse_pair(a, b, StructuralJudge(), _WordEmbedder(), cfg, "n")  # type: ignore[arg-type]
+    reasons = [d["reason"] for d in report.predicate_decisions if d["right"] == "undo"]
+    shown = "equivalent operators fetch / bring use them in the same places"
+    assert (shown in reasons) is merges
+    assert any("undo is closer to vacant" in r for r in reasons) is not merges

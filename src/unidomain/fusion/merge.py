@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
@@ -770,18 +771,50 @@ def _closer_name(
     """For names that share no concept: a veto when either has a clearly closer name (by
     embedding similarity, same arity, not merged yet) on the other side: look-alike operators
     (load a truck, load a plane) fit each other, and then only the names tell them apart."""
-    arity = pair.left.domain.predicates[lname].arity
+    ld, rd = pair.left.domain, pair.right.domain
+    arity = ld.predicates[lname].arity
+    lused, rused = _used_types(ld, lname), _used_types(rd, rname)
     for other in sorted(unmerged[1]):
-        if other != rname and pair.right.domain.predicates[other].arity == arity:
+        if other != rname and rd.predicates[other].arity == arity:
             s = question(lname, other).similarity
-            if s >= sim + STRUCTURE_NAME_MARGIN:
+            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(lused, _used_types(rd, other), pair):
                 return f"{lname} is closer to {other} ({s:.2f}) than to {rname} ({sim:.2f})"
     for other in sorted(unmerged[0]):
-        if other != lname and pair.left.domain.predicates[other].arity == arity:
+        if other != lname and ld.predicates[other].arity == arity:
             s = question(other, rname).similarity
-            if s >= sim + STRUCTURE_NAME_MARGIN:
+            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(_used_types(ld, other), rused, pair):
                 return f"{rname} is closer to {other} ({s:.2f}) than to {lname} ({sim:.2f})"
     return None
+
+
+UsedTypes = tuple[frozenset[str], ...]
+
+
+def _used_types(dom: Domain, name: str) -> UsedTypes:
+    """Per argument of a predicate, the types of the operator parameters it takes there
+    (what an untyped declaration such as `(open ?x)` leaves unsaid: a container)."""
+    decl = dom.predicates[name]
+    out: list[set[str]] = [set() for _ in decl.params]
+    for op in dom.operators.values():
+        types = {p.name: p.type for p in op.parameters}
+        for x in (*op.precondition, *op.effect):
+            if x.predicate == name and len(x.args) == len(out):
+                for i, a in enumerate(x.args):
+                    if a in types:
+                        out[i].add(types[a])
+    return tuple(frozenset(t) for t in out)
+
+
+def _may_meet(a: UsedTypes, b: UsedTypes, pair: _Pair) -> bool:
+    """Whether two predicates' arguments could stand for the same objects: at every
+    position (in some argument order) some type one takes is compatible with one the other
+    takes, or a side takes none there."""
+
+    def fits(xs: frozenset[str], ys: frozenset[str]) -> bool:
+        return not xs or not ys or any(pair.types.compatible(x, y) for x in xs for y in ys)
+
+    orders = itertools.permutations(range(len(a))) if len(a) <= 4 else [range(len(a))]
+    return any(all(fits(a[i], b[j]) for i, j in enumerate(order)) for order in orders)
 
 
 def _certain_veto(q: PredicateQuestion, order: tuple[int, ...]) -> str | None:
