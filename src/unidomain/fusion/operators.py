@@ -18,7 +18,9 @@ TypeRel = Callable[[str, str], str | None]  # more specific common type, or None
 
 # Exhaustive alignment above this many parameters is too slow; a greedy one is used instead.
 _EXHAUSTIVE_LIMIT = 4
-_ALIGN_STEPS = 20000  # literal-search steps for larger operators (< 1 ms a pair on the quality sets)
+_ALIGN_STEPS = (
+    20000  # literal-search steps for larger operators (< 1 ms a pair on the quality sets)
+)
 
 
 @dataclass(frozen=True)
