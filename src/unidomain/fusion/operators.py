@@ -16,11 +16,10 @@ from unidomain.pddl.model import Atom, Literal, Operator, TypedName
 
 TypeRel = Callable[[str, str], str | None]  # more specific common type, or None if unrelated
 
-# Exhaustive alignment above this many parameters is too slow; a greedy one is used instead.
+# Exhaustive alignment above this many parameters is too slow; larger operators are aligned
+# by a bounded search over their literals (under 1 ms a pair on the quality sets).
 _EXHAUSTIVE_LIMIT = 4
-_ALIGN_STEPS = (
-    20000  # literal-search steps for larger operators (< 1 ms a pair on the quality sets)
-)
+_ALIGN_STEPS = 20000
 
 
 @dataclass(frozen=True)
