@@ -238,3 +238,47 @@ def test_a_closer_name_vetoes_only_a_rival_used_with_the_same_kinds(
     shown = "equivalent operators fetch / bring use them in the same places"
     assert (shown in reasons) is merges
     assert any("undo is closer to vacant" in r for r in reasons) is not merges
+
+
+MOVE_CAR = """(define (domain {d}) (:requirements :strips :typing)
+  (:types car)
+  (:predicates ({p} ?c - car) (parked ?c - car))
+  (:action move_car :parameters (?c - car)
+    :precondition (parked ?c) :effect {effect}){extra})"""
+
+
+@pytest.mark.parametrize(
+    ("right_name", "second", "merges"),
+    [("at_curb", False, True), ("by_kerb", False, False), ("at_curb", True, False)],
+)
+def test_one_role_conflict_does_not_refuse_names_that_say_the_same(
+    right_name: str, second: bool, merges: bool
+) -> None:
+    """One verb covers mirrored actions: moving a car to the curb adds `at_curb`, moving it
+    off deletes it, so two demonstrations with one each look opposite. Against one name
+    that is one conflict and no refusal; two conflicts, or names that differ, still refuse."""
+    left = domain(MOVE_CAR.format(d="a", p="at_curb", effect="(at_curb ?c)", extra=""))
+    extra = """
+  (:action park_car :parameters (?c - car) :precondition (parked ?c)
+    :effect (and (not (parked ?c)) ({p} ?c)))"""
+    right = domain(
+        MOVE_CAR.format(
+            d="b",
+            p=right_name,
+            effect=f"(not ({right_name} ?c))",
+            extra=extra.format(p=right_name) if second else "",
+        )
+    )
+    if second:  # the left parks onto the curb: a second skill whose roles are opposite
+        left = domain(
+            MOVE_CAR.format(
+                d="a",
+                p="at_curb",
+                effect="(at_curb ?c)",
+                extra=extra.format(p="at_curb").replace("(at_curb ?c)))", "(not (at_curb ?c))))"),
+            )
+        )
+    d = judge_pair(left, right, "at_curb", right_name)
+    assert d.merge is merges, d.reason
+    if merges:
+        assert not d.certain and "1 role conflicts" in d.reason

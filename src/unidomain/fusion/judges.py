@@ -256,7 +256,10 @@ class StructuralJudge:
             return "an operator adds one and deletes the other: opposites"
         if q.contrast is not None:
             return f"a demonstration tells the names apart ({q.contrast})"
-        if conflicts and not agree and not shown_by_operators:
+        # one conflict is what one verb for mirrored actions makes (see above): against
+        # names that say the same, it is no refusal
+        alike = rel is Relation.EQUAL and conflicts == 1
+        if conflicts and not agree and not shown_by_operators and not alike:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         if (
             q.apart
