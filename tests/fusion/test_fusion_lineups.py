@@ -162,8 +162,8 @@ def test_run_together_antonym_names_give_no_evidence_inside_a_node(name: str, sh
 @pytest.mark.parametrize("right_name", ["clean", "shiny"])
 def test_role_conflicts_do_not_refuse_a_pair_that_operators_show(right_name: str) -> None:
     """Roles come from operator verbs: `scrub` adds `clean` on one side and deletes it on the
-    other (one verb for mirrored actions). Name judging refuses on that; a pair equivalent
-    operators show is not refused for it."""
+    other (one verb for mirrored actions). Name judging refuses on that unless the names say
+    the same; a pair equivalent operators show is not refused for it."""
     from unidomain.fusion.judges import PredicateQuestion, type_orders
     from unidomain.fusion.normalize import name_key
     from unidomain.fusion.roles import PredicateRoles
@@ -187,7 +187,11 @@ def test_role_conflicts_do_not_refuse_a_pair_that_operators_show(right_name: str
         type_orders(lp, rp, TypeSystem({}).compatible),
         0.5,
     )
-    assert "opposite roles" in (StructuralJudge.refusal(q) or "")
+    refused = StructuralJudge.refusal(q)
+    if right_name == "clean":  # against names that say the same, one conflict is no refusal
+        assert refused is None
+    else:
+        assert "opposite roles" in (refused or "")
     assert StructuralJudge.refusal(q, shown_by_operators=True) is None
 
 

@@ -21,6 +21,8 @@ from pydantic import BaseModel, Field, ValidationError, model_validator
 from unidomain.fusion.normalize import ANTONYMS, NameKey, Relation, name_key, relation
 from unidomain.fusion.operators import Alignment
 from unidomain.fusion.roles import (
+    ADD,
+    DEL,
     PRE,
     PRE_NOT,
     PredicateRoles,
@@ -151,6 +153,12 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
     )
 
 
+def _effect_conflict(q: PredicateQuestion) -> bool:
+    """Whether some verb adds one of the two predicates and deletes the other."""
+    a, b = q.left_roles.profile, q.right_roles.profile
+    return any((verb, DEL if role == ADD else ADD) in b for verb, role in a if role in (ADD, DEL))
+
+
 def _static(roles: PredicateRoles) -> bool:
     """Whether no operator changes the predicate (only required, or unused)."""
     return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
@@ -256,9 +264,9 @@ class StructuralJudge:
             return "an operator adds one and deletes the other: opposites"
         if q.contrast is not None:
             return f"a demonstration tells the names apart ({q.contrast})"
-        # one conflict is what one verb for mirrored actions makes (see above): against
-        # names that say the same, it is no refusal
-        alike = rel is Relation.EQUAL and conflicts == 1
+        # one effect conflict is what one verb for mirrored actions makes (see above):
+        # against names that say the same, it is no refusal
+        alike = rel is Relation.EQUAL and conflicts == 1 and _effect_conflict(q)
         if conflicts and not agree and not shown_by_operators and not alike:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         if (
