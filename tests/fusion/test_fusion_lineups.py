@@ -120,10 +120,22 @@ def test_self_merge_lines_up_one_predicate_a_name_merge_guessed() -> None:
     assert len(fixes) == 1 and fixes[0]["evidence"]["reordered_leaves"] in (["b"], ["c"])
 
 
-@pytest.mark.parametrize(("other", "shown"), [("lower", False), ("raise", True)])
-def test_a_static_relation_turned_around_needs_agreeing_names(other: str, shown: bool) -> None:
+@pytest.mark.parametrize(
+    ("other", "thesaurus", "shown"),
+    [
+        ("lower", False, False),
+        ("raise", False, True),
+        ("hoist", False, False),
+        ("hoist", True, True),
+        ("bump", True, False),
+    ],
+)
+def test_a_static_relation_turned_around_needs_agreeing_names(
+    other: str, thesaurus: bool, shown: bool
+) -> None:
     """Going up a ladder of levels and going down it differ only in which way `next` is read:
-    operators whose names differ show no line-up of a static relation; the same name does."""
+    operators whose names differ show no line-up of a static relation; the same name does,
+    and so (with the thesaurus) does a name WordNet makes say the same (hoist ~ raise)."""
     up = """(define (domain u) (:requirements :strips)
   (:predicates (level ?l) (next ?a ?b))
   (:action raise :parameters (?l ?m)
@@ -135,7 +147,7 @@ def test_a_static_relation_turned_around_needs_agreeing_names(other: str, shown:
     node, _ = fuse_pair(leaf_of(atomic("u", up)), leaf_of(atomic("d", down)), judge, emb, cfg, "n")
     assert len(node.domain.operators) == 2
     same: dict[str, list[Observation]] = {}
-    merge._self_evidence(node, same)
+    merge._self_evidence(node, same, thesaurus)
     assert ("next" in same) is shown
 
 

@@ -1497,7 +1497,7 @@ def _self_evidence(
             for r, q, order in shown:
                 # turning a static relation around mirrors an action (up / down a ladder
                 # of levels): only operators whose names agree show its line-up
-                shows_line_up = r not in static or _related_names(a, b, vocab)
+                shows_line_up = r not in static or _related_names(a, b, vocab, thesaurus)
                 if r == q and same is not None and len(order) > 1 and shows_line_up:
                     same.setdefault(r, []).append(Observation(a, b, order))
                 if r == q or pleaves[r] & pleaves[q]:
@@ -1509,10 +1509,13 @@ def _self_evidence(
     return out
 
 
-def _related_names(a: str, b: str, vocab: frozenset[str]) -> bool:
+def _related_names(a: str, b: str, vocab: frozenset[str], thesaurus: bool = False) -> bool:
     """Whether two operator names say the same once normalized (a name that only refines the
-    other is not enough: `put_down` normalizes to the bare verb)."""
-    return relation(name_key(a, vocab), name_key(b, vocab)) is Relation.EQUAL
+    other is not enough: `put_down` normalizes to the bare verb), or, given `thesaurus`,
+    through WordNet (`get_right` / `obtain_right`)."""
+    if relation(name_key(a, vocab), name_key(b, vocab)) is Relation.EQUAL:
+        return True
+    return thesaurus and name_link(load_thesaurus(), a, b, vocab) is not None
 
 
 def _shown(pairs: list[tuple[str, str]]) -> str:
@@ -1524,6 +1527,7 @@ def _self_proposals(
     evidence: _Evidence,
     similar: Similar | None = None,
     vocab: frozenset[str] | None = None,
+    thesaurus: bool = False,
 ) -> dict[str, tuple[str, tuple[int, ...], str]]:
     """Inside one fused domain: predicate r -> (p, order, the operator pairs showing it), at
     most one merge per predicate per round. A pair shown with two argument orders is dropped;
@@ -1536,7 +1540,8 @@ def _self_proposals(
     named = {
         k
         for k, v in ev.items()
-        if vocab is not None and any(_related_names(a, b, vocab) for a, b in next(iter(v.values())))
+        if vocab is not None
+        and any(_related_names(a, b, vocab, thesaurus) for a, b in next(iter(v.values())))
     }
     partners: dict[str, set[str]] = {}
     for x, y in ev:
@@ -1864,7 +1869,7 @@ def self_merge(
         fixed = _fix_orders(fixed, evidence, report, settled)
         if fixed is not fd:
             fd, evidence = fixed, _self_evidence(fixed, None, thesaurus, told_apart, vocab)
-        props = _self_proposals(fd, evidence, similar, vocab)
+        props = _self_proposals(fd, evidence, similar, vocab, thesaurus)
         roles = domain_roles(fd.domain, _skills(fd.meta))
         done = 0
         for r, (p, order, shown) in props.items():
