@@ -282,3 +282,32 @@ def test_one_role_conflict_does_not_refuse_names_that_say_the_same(
     assert d.merge is merges, d.reason
     if merges:
         assert not d.certain and "1 role conflicts" in d.reason
+
+
+@pytest.mark.parametrize("structural", [True, False])
+def test_untyped_predicates_are_lined_up_by_the_types_their_operators_use(
+    structural: bool,
+) -> None:
+    """`(loose ?x ?y)` is declared untyped on both sides; one side's operators use it for a
+    nut and a hub, the other's for a hub and a nut. No operator pair shows the line-up, so
+    the name merge reads the arguments in the order the operators' types fit (structural
+    mode; the default mode keeps the declared order)."""
+    left = """(define (domain a) (:requirements :strips :typing) (:types nut hub)
+  (:predicates (loose ?x ?y) (have ?x))
+  (:action loosen :parameters (?n - nut ?h - hub)
+    :precondition (have ?n) :effect (loose ?n ?h)))"""
+    right = """(define (domain b) (:requirements :strips :typing) (:types nut hub)
+  (:predicates (loose ?x ?y) (done ?x))
+  (:action check :parameters (?h - hub ?n - nut)
+    :precondition (loose ?h ?n) :effect (done ?h)))"""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=structural)
+    node, _ = fuse_pair(
+        leaf_of(atomic("a", left)), leaf_of(atomic("b", right)), judge, emb, cfg, "n"
+    )
+    assert node.renames["a"]["loose"].order == (0, 1)
+    assert node.renames["b"]["loose"].order == ((1, 0) if structural else (0, 1))
+    check = node.domain.operators["check"]
+    assert (
+        check.precondition == {lit for lit in check.precondition if lit.args == ("?n", "?h")}
+    ) is structural

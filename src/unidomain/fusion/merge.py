@@ -366,8 +366,12 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     )
     report.candidate_pairs += len(cands)
 
+    # structural mode: argument orders narrowed by how the operators use the predicates
+    uses = (_uses(ld), _uses(rd)) if pair.config.structural_operators else None
+
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
         lp, rp = ld.predicates[left], rd.predicates[right]
+        orders = _orders_by_use(pair, lp, rp, uses)
         # the names the two groups share, if any, speak for them (see _shared_names)
         lsaid, rsaid = spoken.get((left, right), (left, right))
         lkey, rkey = name_key(lsaid, pair.vocab), name_key(rsaid, pair.vocab)
@@ -380,7 +384,7 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
             rroles[right],
             frozenset(lkeys[o] for o in lroles[left].opposites),
             frozenset(rkeys[o] for o in rroles[right].opposites),
-            type_orders(lp, rp, pair.types.compatible),
+            orders,
             sim,
             pair.left.weight("p", left),
             pair.right.weight("p", right),
@@ -773,16 +777,16 @@ def _closer_name(
     (load a truck, load a plane) fit each other, and then only the names tell them apart."""
     ld, rd = pair.left.domain, pair.right.domain
     arity = ld.predicates[lname].arity
-    lused, rused = _used_types(ld, lname), _used_types(rd, rname)
+    lu, ru = _uses(ld), _uses(rd)
     for other in sorted(unmerged[1]):
         if other != rname and rd.predicates[other].arity == arity:
             s = question(lname, other).similarity
-            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(lused, _used_types(rd, other), pair):
+            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(lu[lname], ru[other], pair):
                 return f"{lname} is closer to {other} ({s:.2f}) than to {rname} ({sim:.2f})"
     for other in sorted(unmerged[0]):
         if other != lname and ld.predicates[other].arity == arity:
             s = question(other, rname).similarity
-            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(_used_types(ld, other), rused, pair):
+            if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(lu[other], ru[rname], pair):
                 return f"{rname} is closer to {other} ({s:.2f}) than to {lname} ({sim:.2f})"
     return None
 
@@ -790,31 +794,55 @@ def _closer_name(
 UsedTypes = tuple[frozenset[str], ...]
 
 
-def _used_types(dom: Domain, name: str) -> UsedTypes:
-    """Per argument of a predicate, the types of the operator parameters it takes there
+def _uses(dom: Domain) -> dict[str, UsedTypes]:
+    """Per predicate and argument, the types of the operator parameters it takes there
     (what an untyped declaration such as `(open ?x)` leaves unsaid: a container)."""
-    decl = dom.predicates[name]
-    out: list[set[str]] = [set() for _ in decl.params]
+    out = {n: [set[str]() for _ in d.params] for n, d in dom.predicates.items()}
     for op in dom.operators.values():
         types = {p.name: p.type for p in op.parameters}
         for x in (*op.precondition, *op.effect):
-            if x.predicate == name and len(x.args) == len(out):
-                for i, a in enumerate(x.args):
+            slots = out.get(x.predicate)
+            if slots is not None and len(x.args) == len(slots):
+                for slot, a in zip(slots, x.args):
                     if a in types:
-                        out[i].add(types[a])
-    return tuple(frozenset(t) for t in out)
+                        slot.add(types[a])
+    return {n: tuple(frozenset(t) for t in v) for n, v in out.items()}
+
+
+def _fits_use(a: UsedTypes, b: UsedTypes, order: Iterable[int], ts: TypeSystem) -> bool:
+    """Whether argument i of one predicate and argument order[i] of another are used with
+    compatible types at every position (or one side is never used there)."""
+
+    def fits(xs: frozenset[str], ys: frozenset[str]) -> bool:
+        return not xs or not ys or any(ts.compatible(x, y) for x in xs for y in ys)
+
+    return all(fits(a[i], b[j]) for i, j in enumerate(order))
 
 
 def _may_meet(a: UsedTypes, b: UsedTypes, pair: _Pair) -> bool:
     """Whether two predicates' arguments could stand for the same objects: at every
     position (in some argument order) some type one takes is compatible with one the other
     takes, or a side takes none there."""
-
-    def fits(xs: frozenset[str], ys: frozenset[str]) -> bool:
-        return not xs or not ys or any(pair.types.compatible(x, y) for x in xs for y in ys)
-
     orders = itertools.permutations(range(len(a))) if len(a) <= 4 else [range(len(a))]
-    return any(all(fits(a[i], b[j]) for i, j in enumerate(order)) for order in orders)
+    return any(_fits_use(a, b, order, pair.types) for order in orders)
+
+
+def _orders_by_use(
+    pair: _Pair,
+    lp: Predicate,
+    rp: Predicate,
+    uses: tuple[dict[str, UsedTypes], dict[str, UsedTypes]] | None,
+) -> tuple[tuple[int, ...], ...]:
+    """The argument orders the declared types allow, narrowed, given `uses` (see `_uses`), to
+    those the operators' types fit when some do (`(loose ?x ?y)` declared untyped, used with
+    a nut and a hub here and a hub and a nut there, reads turned around); all of them when
+    none does (a predicate used for trucks here and packages there is still one)."""
+    orders = type_orders(lp, rp, pair.types.compatible)
+    if uses is None or len(orders) < 2:
+        return orders
+    a, b = uses[0][lp.name], uses[1][rp.name]
+    fitting = tuple(o for o in orders if _fits_use(a, b, o, pair.types))
+    return fitting or orders
 
 
 def _certain_veto(q: PredicateQuestion, order: tuple[int, ...]) -> str | None:
