@@ -176,7 +176,9 @@ def test_static_relations_named_alike_below_are_left_to_structure(
   (:types robot color)
   (:predicates ({p} ?r - robot ?c - SECOND) (ready ?r - robot))
   (:action {op} :parameters (?r - robot ?c - SECOND)
-    :precondition ({p} ?r ?c) :effect {effect}))""".replace("SECOND", second)
+    :precondition (and ({p} ?r ?c) (not (= ?r ?c))) :effect {effect}))""".replace(
+        "SECOND", second
+    )  # the equality is static too, and declared nowhere
     a = leaf_of(atomic("a", text.format(d="a", p="agent_has", op="take", effect="(ready ?r)")))
     b = leaf_of(
         atomic("b", text.format(d="b", p="robot-has", op="drop", effect="(not (ready ?r))"))

@@ -1621,7 +1621,11 @@ def _self_named(
     # arguments' types fix their order cannot be turned around: its copies are one fluent
     # that these demonstrations happen never to change (`robot_has` a colour)
     ts = TypeSystem(dom.types)
-    static = {n for n in _static(dom.operators.values()) if _turnable(dom.predicates[n], ts)}
+    static = {
+        n
+        for n in _static(dom.operators.values())
+        if n not in dom.predicates or _turnable(dom.predicates[n], ts)  # `=` is not declared
+    }
     names = sorted(n for n in dom.predicates if n not in static)
     known = _known_as(fd, names, vocab)
     leaves = {n: _leaves_of(meta.predicates[n].sources) for n in names if n in meta.predicates}
