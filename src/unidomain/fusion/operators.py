@@ -9,7 +9,7 @@ or makes both `p` and `(not p)` is rejected and reported, never written.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from unidomain.pddl.model import Atom, Literal, Operator, TypedName
@@ -120,6 +120,34 @@ def _completed(
     return out
 
 
+def extend_binding(
+    pairs: Iterable[tuple[str, str]],
+    binding: dict[str, str],
+    rtypes: dict[str, str],
+    ltypes: dict[str, str],
+    fits: Callable[[str, str], bool],
+) -> dict[str, str] | None:
+    """`binding` (right parameter -> left parameter, one to one) extended by the argument
+    pairs (right, left), or None when they contradict it. Constants match only themselves;
+    `fits(right type, left type)` says which types may meet."""
+    out = dict(binding)
+    used = set(out.values())
+    for r, lname in pairs:
+        if r not in rtypes or lname not in ltypes:
+            if r != lname:
+                return None
+            continue
+        if r in out:
+            if out[r] != lname:
+                return None
+            continue
+        if lname in used or not fits(rtypes[r], ltypes[lname]):
+            return None
+        out[r] = lname
+        used.add(lname)
+    return out
+
+
 @dataclass
 class _LiteralSearch:
     """Branch and bound over right literals, each matching a left literal of the same
@@ -135,22 +163,13 @@ class _LiteralSearch:
 
     def bind(self, rlit: Literal, llit: Literal, binding: dict[str, str]) -> dict[str, str] | None:
         """`binding` extended so that `rlit` becomes `llit`, or None."""
-        out = dict(binding)
-        used = set(out.values())
-        for r, lname in zip(rlit.args, llit.args):
-            if r not in self.rtypes or lname not in self.ltypes:
-                if r != lname:  # constants match only themselves
-                    return None
-                continue
-            if r in out:
-                if out[r] != lname:
-                    return None
-                continue
-            if lname in used or self.specific(self.ltypes[lname], self.rtypes[r]) is None:
-                return None
-            out[r] = lname
-            used.add(lname)
-        return out
+        return extend_binding(
+            zip(rlit.args, llit.args),
+            binding,
+            self.rtypes,
+            self.ltypes,
+            lambda r, lt: self.specific(lt, r) is not None,
+        )
 
     def run(self, i: int, used: frozenset[int], binding: dict[str, str], score: int) -> None:
         """Extend a partial binding from right literal `i` on."""

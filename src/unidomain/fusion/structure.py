@@ -16,6 +16,7 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from unidomain.fusion.operators import extend_binding
 from unidomain.pddl.model import EQUALITY, Literal, Operator
 
 # Literal-by-literal search: at most this many steps per operator pair (beyond: ambiguous),
@@ -79,23 +80,8 @@ class _Search:
         params: dict[str, str],
     ) -> dict[str, str] | None:
         """`params` extended so that right args reordered by `order` become `largs`, or None."""
-        out = dict(params)
-        used = set(out.values())
-        for k, i in enumerate(order):
-            r, lname = rargs[i], largs[k]
-            if r not in self.rtypes or lname not in self.ltypes:
-                if r != lname:  # constants match only themselves
-                    return None
-                continue
-            if r in out:
-                if out[r] != lname:
-                    return None
-                continue
-            if lname in used or self.ltypes[lname] != self.rtypes[r]:
-                return None
-            out[r] = lname
-            used.add(lname)
-        return out
+        pairs = ((rargs[i], largs[k]) for k, i in enumerate(order))
+        return extend_binding(pairs, params, self.rtypes, self.ltypes, str.__eq__)
 
     def orders(
         self, rlit: Literal, llit: Literal, preds: dict[str, tuple[str, tuple[int, ...]]]
