@@ -28,6 +28,7 @@ from unidomain.fusion.roles import (
     PredicateRoles,
     position_similarity,
     role_agreement,
+    role_conflicts,
 )
 from unidomain.fusion.skills import verb_class
 from unidomain.llm.errors import StructuredOutputError
@@ -154,9 +155,10 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
 
 
 def _effect_conflict(q: PredicateQuestion) -> bool:
-    """Whether some verb adds one of the two predicates and deletes the other."""
-    a, b = q.left_roles.profile, q.right_roles.profile
-    return any((verb, DEL if role == ADD else ADD) in b for verb, role in a if role in (ADD, DEL))
+    """Whether the two predicates' only role conflict is one verb adding one and deleting
+    the other (see `role_conflicts`)."""
+    found = role_conflicts(q.left_roles, q.right_roles)
+    return len(found) == 1 and found[0][1] in (ADD, DEL)
 
 
 def _static(roles: PredicateRoles) -> bool:
@@ -266,7 +268,7 @@ class StructuralJudge:
             return f"a demonstration tells the names apart ({q.contrast})"
         # one effect conflict is what one verb for mirrored actions makes (see above):
         # against names that say the same, it is no refusal
-        alike = rel is Relation.EQUAL and conflicts == 1 and _effect_conflict(q)
+        alike = rel is Relation.EQUAL and _effect_conflict(q)
         if conflicts and not agree and not shown_by_operators and not alike:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
         if (

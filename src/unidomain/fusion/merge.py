@@ -242,6 +242,9 @@ def _decision_json(left: str, right: str, sim: float, d: Decision) -> dict[str, 
     return {"left": left, "right": right, "similarity": round(sim, 4), **d.to_json()}
 
 
+UsedTypes = tuple[frozenset[str], ...]  # per argument, the parameter types it takes
+
+
 @dataclass(frozen=True)
 class _Pair:
     """The two domains being fused and what every step of the fusion shares."""
@@ -257,6 +260,15 @@ class _Pair:
     # look-alike operator pairs (left, right) a second judge was asked about while matching
     # predicates, and whether it took them for one action (not asked again for operators)
     lookalikes: dict[tuple[str, str], Decision] = field(default_factory=dict)
+    # per side (0 left, 1 right), the types each predicate's arguments take (see _uses),
+    # collected once when first asked for
+    used: dict[int, dict[str, UsedTypes]] = field(default_factory=dict)
+
+    def uses(self, side: int) -> dict[str, UsedTypes]:
+        """`_uses` of the left (0) or right (1) domain, computed once per pair."""
+        if side not in self.used:
+            self.used[side] = _uses((self.left, self.right)[side].domain)
+        return self.used[side]
 
 
 @dataclass(frozen=True)
@@ -366,12 +378,9 @@ def _match_predicates(pair: _Pair) -> _Matching[_Match]:
     )
     report.candidate_pairs += len(cands)
 
-    # structural mode: argument orders narrowed by how the operators use the predicates
-    uses = (_uses(ld), _uses(rd)) if pair.config.structural_operators else None
-
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
         lp, rp = ld.predicates[left], rd.predicates[right]
-        orders = _orders_by_use(pair, lp, rp, uses)
+        orders = _orders_by_use(pair, lp, rp)
         # the names the two groups share, if any, speak for them (see _shared_names)
         lsaid, rsaid = spoken.get((left, right), (left, right))
         lkey, rkey = name_key(lsaid, pair.vocab), name_key(rsaid, pair.vocab)
@@ -777,7 +786,7 @@ def _closer_name(
     (load a truck, load a plane) fit each other, and then only the names tell them apart."""
     ld, rd = pair.left.domain, pair.right.domain
     arity = ld.predicates[lname].arity
-    lu, ru = _uses(ld), _uses(rd)
+    lu, ru = pair.uses(0), pair.uses(1)
     for other in sorted(unmerged[1]):
         if other != rname and rd.predicates[other].arity == arity:
             s = question(lname, other).similarity
@@ -789,9 +798,6 @@ def _closer_name(
             if s >= sim + STRUCTURE_NAME_MARGIN and _may_meet(lu[other], ru[rname], pair):
                 return f"{rname} is closer to {other} ({s:.2f}) than to {lname} ({sim:.2f})"
     return None
-
-
-UsedTypes = tuple[frozenset[str], ...]
 
 
 def _uses(dom: Domain) -> dict[str, UsedTypes]:
@@ -827,20 +833,15 @@ def _may_meet(a: UsedTypes, b: UsedTypes, pair: _Pair) -> bool:
     return any(_fits_use(a, b, order, pair.types) for order in orders)
 
 
-def _orders_by_use(
-    pair: _Pair,
-    lp: Predicate,
-    rp: Predicate,
-    uses: tuple[dict[str, UsedTypes], dict[str, UsedTypes]] | None,
-) -> tuple[tuple[int, ...], ...]:
-    """The argument orders the declared types allow, narrowed, given `uses` (see `_uses`), to
-    those the operators' types fit when some do (`(loose ?x ?y)` declared untyped, used with
-    a nut and a hub here and a hub and a nut there, reads turned around); all of them when
-    none does (a predicate used for trucks here and packages there is still one)."""
+def _orders_by_use(pair: _Pair, lp: Predicate, rp: Predicate) -> tuple[tuple[int, ...], ...]:
+    """The argument orders the declared types allow; in structural mode narrowed to those
+    the operators' types fit (see `_uses`) when some do (`(loose ?x ?y)` declared untyped,
+    used with a nut and a hub here and a hub and a nut there, reads turned around); all of
+    them when none does (a predicate used for trucks here and packages there is still one)."""
     orders = type_orders(lp, rp, pair.types.compatible)
-    if uses is None or len(orders) < 2:
+    if not pair.config.structural_operators or len(orders) < 2:
         return orders
-    a, b = uses[0][lp.name], uses[1][rp.name]
+    a, b = pair.uses(0)[lp.name], pair.uses(1)[rp.name]
     fitting = tuple(o for o in orders if _fits_use(a, b, o, pair.types))
     return fitting or orders
 

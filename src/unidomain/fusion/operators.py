@@ -161,15 +161,14 @@ class _LiteralSearch:
     best: tuple[int, dict[str, str]] = (-1, {})
     steps: int = 0
 
+    def fits(self, rtype: str, ltype: str) -> bool:
+        """Whether a right and a left parameter type may meet."""
+        return self.specific(ltype, rtype) is not None
+
     def bind(self, rlit: Literal, llit: Literal, binding: dict[str, str]) -> dict[str, str] | None:
         """`binding` extended so that `rlit` becomes `llit`, or None."""
-        return extend_binding(
-            zip(rlit.args, llit.args),
-            binding,
-            self.rtypes,
-            self.ltypes,
-            lambda r, lt: self.specific(lt, r) is not None,
-        )
+        pairs = zip(rlit.args, llit.args)
+        return extend_binding(pairs, binding, self.rtypes, self.ltypes, self.fits)
 
     def run(self, i: int, used: frozenset[int], binding: dict[str, str], score: int) -> None:
         """Extend a partial binding from right literal `i` on."""

@@ -142,10 +142,13 @@ def role_agreement(a: PredicateRoles, b: PredicateRoles) -> tuple[int, int]:
     A conflict is a verb under which one predicate plays a role and the other the opposite
     role (one is added where the other is deleted), each role unique to its side.
     """
-    agree = len(a.profile & b.profile)
+    return len(a.profile & b.profile), len(role_conflicts(a, b))
+
+
+def role_conflicts(a: PredicateRoles, b: PredicateRoles) -> list[tuple[str, str]]:
+    """The conflicts `role_agreement` counts, as (verb, the role `a` plays), sorted."""
     only_a, only_b = a.profile - b.profile, b.profile - a.profile
-    conflicts = sum(1 for verb, role in only_a if (verb, OPPOSITE_ROLE[role]) in only_b)
-    return agree, conflicts
+    return sorted((verb, role) for verb, role in only_a if (verb, OPPOSITE_ROLE[role]) in only_b)
 
 
 def position_similarity(a: PredicateRoles, b: PredicateRoles, order: tuple[int, ...]) -> float:
