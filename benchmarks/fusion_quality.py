@@ -35,6 +35,8 @@ scores, and the means of the per-source means (every source weighs the same: poo
 dominated by the sources with the most copies of one predicate, such as ipc-tidybot). The
 split by source is fixed, so the same sources are held out at every seed; only the renaming
 changes. --no-contrasts and --no-thesaurus are ablations of the structural mode.
+--given-predicates is a diagnostic, not a score: the same draws with every predicate kept as
+its source writes it, so the operator errors left are the operator matching's own.
 """
 
 from __future__ import annotations
@@ -501,9 +503,11 @@ def heldout_set(
     extra: bool = False,
     tune_only: bool = False,
     renamed: bool = False,
+    given_predicates: bool = False,
 ) -> dict[str, Any]:
     """The generated held-out set (and the extra and renamed tune sets): per source and per
-    half, P and R."""
+    half, P and R. `given_predicates`: the same draws with the predicates as the sources write
+    them (see `quality.atomize`)."""
     from unidomain.fusion.quality import (
         EXTRA_TUNE,
         HELDOUT_SOURCES,
@@ -518,7 +522,7 @@ def heldout_set(
     chosen = [s for s, _ in HELDOUT_SOURCES if not tune_only or half_of(s) == TUNE]
     with tempfile.TemporaryDirectory() as tmp:
         out = keep or Path(tmp)
-        truth = generate_heldout(DATA, out / "heldout", seed, chosen)
+        truth = generate_heldout(DATA, out / "heldout", seed, chosen, given_predicates)
         rows, totals = _score_set(truth, out / "heldout", judge, embedder)
         halves = [TUNE] if tune_only else [TUNE, "holdout"]
         more = [
@@ -527,7 +531,7 @@ def heldout_set(
         ]
         for wanted, generate, folder, half in more:
             if wanted:
-                xtruth = generate(DATA, out / folder, seed)
+                xtruth = generate(DATA, out / folder, seed, None, given_predicates)
                 xrows, xtotals = _score_set(xtruth, out / folder, judge, embedder)
                 rows += xrows
                 totals.update(xtotals)
@@ -614,6 +618,13 @@ def main() -> int:
         help="structural mode without the contrasts learned from the demonstrations (ablation)",
     )
     ap.add_argument(
+        "--given-predicates",
+        action="store_true",
+        help="generated sets with every predicate as its source writes it (names and argument "
+        "orders; operators still renamed): the operator errors predicate matching does not "
+        "explain",
+    )
+    ap.add_argument(
         "--seeds",
         help="comma-separated generator seeds: one line per seed and half, then the means "
         "(replaces the per-source table)",
@@ -639,6 +650,7 @@ def main() -> int:
             args.extra_tune,
             args.tune_only,
             args.renamed_tune,
+            args.given_predicates,
         )
         if DATA.is_dir()
         else None
@@ -704,6 +716,7 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
             args.extra_tune,
             args.tune_only,
             args.renamed_tune,
+            args.given_predicates,
         )
         for half, score in held["halves"].items():
             print(

@@ -162,3 +162,46 @@ def test_self_merge_skips_antonym_operators() -> None:
     kept = self_merge(node, TypeSystem(node.domain.types), report)
     assert len(kept.domain.operators) == 2
     assert not any(d["verdict"] == "merge" for d in report.operator_decisions)
+
+
+def test_given_predicates_keep_the_draw_but_not_the_renaming(tmp_path: Path) -> None:
+    """`given_predicates` makes the same demonstrations with the same operator names, every
+    predicate as its source declares it (name, argument order), so that operator errors left
+    are the operator matching's own."""
+    from unidomain.fusion.quality import generate_renamed_tune
+    from unidomain.pddl.reader import read_domain
+
+    data = _shared_data()
+    sources = ["ipc-floortile"]
+    full = generate_renamed_tune(data, tmp_path / "f", 2, sources)
+    given = generate_renamed_tune(data, tmp_path / "g", 2, sources, given_predicates=True)
+    assert given["given_predicates"] is True and "given_predicates" not in full
+
+    def split(truth: dict[str, object], kind: str) -> dict[str, object]:
+        nodes = truth["nodes"]
+        assert isinstance(nodes, dict)
+        return {r: n for r, n in nodes.items() if n["kind"] == kind}
+
+    assert split(given, "o") == split(full, "o")  # same demonstrations, same operator names
+    gp, fp = split(given, "p"), split(full, "p")
+    assert all(r.split("/")[-1] == n["original"] for r, n in gp.items())
+    assert all(n["order"] == sorted(n["order"]) for n in gp.values())
+    # the full draw renamed or permuted some of the same predicates
+    assert any(
+        r.split("/")[-1] != n["original"] or n["order"] != sorted(n["order"]) for r, n in fp.items()
+    )
+    source = read_domain(data / full["sources"]["ipc-floortile"]["origin"])
+    ops = split(given, "o")
+    for leaf in given["sources"]["ipc-floortile"]["atomic_domains"]:
+        dom = read_domain(tmp_path / "g" / "ipc-floortile" / leaf / "domain.pddl")
+        other = read_domain(tmp_path / "f" / "ipc-floortile" / leaf / "domain.pddl")
+        wanted = {
+            lit.predicate
+            for r, n in ops.items()
+            if r.split("/")[0] == leaf
+            for lit in source.operators[str(n["original"])].literals()
+        }
+        assert set(dom.predicates) == wanted
+        assert len(other.predicates) == len(wanted)
+        for name, pred in dom.predicates.items():
+            assert pred.types == source.predicates[name].types

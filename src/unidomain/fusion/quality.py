@@ -490,6 +490,7 @@ class _Atomizer:
     rng: random.Random
     synonyms: dict[str, tuple[str, ...]] = field(default_factory=lambda: HELDOUT_SYNONYMS)
     truth: dict[str, TruthNode] = field(default_factory=dict)
+    given_predicates: bool = False  # keep predicates' names and argument orders (see atomize)
 
     def predicate_map(self, used: list[str]) -> dict[str, tuple[str, tuple[int, ...]]]:
         """Original predicate -> (generated name, argument order), names distinct."""
@@ -505,7 +506,8 @@ class _Atomizer:
             if name.lower() in taken:
                 name = p
             taken.add(name.lower())
-            out[p] = (name, order)
+            # the draws above happen either way, so operators are renamed as in the full set
+            out[p] = (p, tuple(range(arity))) if self.given_predicates else (name, order)
         return out
 
     def operator(
@@ -572,16 +574,24 @@ Atomic = tuple[str, Domain, DomainMeta, "Problem | None"]
 
 
 def atomize(
-    source: str, dom: Domain, seed: int, synonyms: dict[str, tuple[str, ...]] | None = None
+    source: str,
+    dom: Domain,
+    seed: int,
+    synonyms: dict[str, tuple[str, ...]] | None = None,
+    given_predicates: bool = False,
 ) -> tuple[list[Atomic], dict[str, TruthNode]]:
     """The atomic domains of one source (id, domain, metadata, test) and the truth of each node.
 
     `synonyms` None is the held-out list with the generator's first random stream; another list
     also draws another stream, so a source renamed with it is not the same draw renamed.
+    `given_predicates`: the same draw with every predicate kept as the source names and orders
+    it (operators still renamed, split and shuffled): operator errors that remain are the
+    operator matching's own, not the predicate matching's.
     """
     dom = _strip_costs(dom)
     rng = random.Random(f"{seed}:{source}" + ("" if synonyms is None else ":renamed"))
     az = _Atomizer(source, dom, rng, HELDOUT_SYNONYMS if synonyms is None else synonyms)
+    az.given_predicates = given_predicates
     out = []
     for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
         adom, meta, test = az.atomic(k, group)
@@ -602,7 +612,11 @@ def load_source(data_root: Path, relpath: str) -> Domain:
 
 
 def generate_heldout(
-    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+    data_root: Path,
+    out: Path,
+    seed: int = DEFAULT_SEED,
+    sources: list[str] | None = None,
+    given_predicates: bool = False,
 ) -> dict[str, Any]:
     """Write the held-out set: `out/<source>/<atomic id>/` folders and `out/truth.json`.
 
@@ -610,26 +624,35 @@ def generate_heldout(
     """
     chosen = [(s, p, half_of(s)) for s, p in HELDOUT_SOURCES if sources is None or s in sources]
     rule = "sources sorted by id: even positions tune, odd positions holdout"
-    return _generate(data_root, out, seed, chosen, rule)
+    return _generate(data_root, out, seed, chosen, rule, given_predicates=given_predicates)
 
 
 def generate_extra_tune(
-    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+    data_root: Path,
+    out: Path,
+    seed: int = DEFAULT_SEED,
+    sources: list[str] | None = None,
+    given_predicates: bool = False,
 ) -> dict[str, Any]:
     """Write the extra tune set (EXTRA_TUNE_SOURCES) like the held-out set, all in one half."""
     chosen = [(s, p, EXTRA_TUNE) for s, p in EXTRA_TUNE_SOURCES if sources is None or s in sources]
-    return _generate(data_root, out, seed, chosen, "extra tune sources: all tune")
+    rule = "extra tune sources: all tune"
+    return _generate(data_root, out, seed, chosen, rule, given_predicates=given_predicates)
 
 
 def generate_renamed_tune(
-    data_root: Path, out: Path, seed: int = DEFAULT_SEED, sources: list[str] | None = None
+    data_root: Path,
+    out: Path,
+    seed: int = DEFAULT_SEED,
+    sources: list[str] | None = None,
+    given_predicates: bool = False,
 ) -> dict[str, Any]:
     """Write the renamed tune set: RENAMED_TUNE_SOURCES renamed with both synonym lists."""
     chosen = [
         (s, p, RENAMED_TUNE) for s, p in RENAMED_TUNE_SOURCES if sources is None or s in sources
     ]
     rule = "extra tune sources renamed with both synonym lists: all tune"
-    return _generate(data_root, out, seed, chosen, rule, RENAMED_SYNONYMS)
+    return _generate(data_root, out, seed, chosen, rule, RENAMED_SYNONYMS, given_predicates)
 
 
 def _generate(
@@ -639,13 +662,14 @@ def _generate(
     chosen: list[tuple[str, str, str]],
     rule: str,
     synonyms: dict[str, tuple[str, ...]] | None = None,
+    given_predicates: bool = False,
 ) -> dict[str, Any]:
     """Atomize each chosen (source, path, half) into `out` and write `out/truth.json`."""
     truth: dict[str, TruthNode] = {}
     meta_sources: dict[str, Any] = {}
     for source, relpath, half in chosen:
         dom = load_source(data_root, relpath)
-        atomics, t = atomize(source, dom, seed, synonyms)
+        atomics, t = atomize(source, dom, seed, synonyms, given_predicates)
         for aid, adom, meta, test in atomics:
             names = ", ".join(sorted(adom.operators))
             write_domain_folder(
@@ -666,6 +690,7 @@ def _generate(
     data = {
         "seed": seed,
         "split_rule": rule,
+        **({"given_predicates": True} if given_predicates else {}),
         "sources": meta_sources,
         "nodes": {ref: node.to_json() for ref, node in sorted(truth.items())},
     }
