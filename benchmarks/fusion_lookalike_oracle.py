@@ -45,12 +45,13 @@ class OracleModel(TruthModel):
     """The scripted judge of fusion_llm_calls, answering from one generated source's truth: two
     names are one when every node so named in the source is one original node."""
 
-    def __init__(self, nodes: dict[str, Any], source: str) -> None:
+    def __init__(self, nodes: dict[str, dict[str, Any]], source: str) -> None:
         super().__init__({"predicates": {}, "operators": {}})
         seen: dict[tuple[str, str], set[str]] = defaultdict(set)
-        for ref, node in nodes.items():
-            if node["source"] == source:
-                seen[(node["kind"], ref.split("/", 1)[1].lower())].add(node["original"])
+        for kind, table in nodes.items():
+            for ref, node in table.items():
+                if node["source"] == source:
+                    seen[(kind, ref.split("/", 1)[1].lower())].add(node["original"])
         # a name two originals share is one of neither: never merged by the oracle
         self.group = {k: next(iter(v)) if len(v) == 1 else f"?{k}" for k, v in seen.items()}
 
@@ -80,12 +81,12 @@ def _judges(client: Any) -> tuple[CascadeJudge, LLMJudge]:
     return CascadeJudge(StructuralJudge(), llm, mixed_only=True), llm
 
 
-def _score(res: Any, nodes: dict[str, Any], source: str) -> dict[str, Any]:
+def _score(res: Any, nodes: dict[str, dict[str, Any]], source: str) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for kind, key in KINDS:
         by_orig: dict[str, list[str]] = defaultdict(list)
-        for ref, node in nodes.items():
-            if node["source"] == source and node["kind"] == kind:
+        for ref, node in nodes[kind].items():
+            if node["source"] == source:
                 by_orig[node["original"]].append(ref)
         known = {r for g in by_orig.values() for r in g}
         out[key] = (
@@ -102,6 +103,7 @@ def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
         generate_extra_tune,
         generate_heldout,
         half_of,
+        truth_by_kind,
     )
 
     fq.FUSION = FusionConfig(structural_operators=True)
@@ -116,7 +118,7 @@ def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
             else:
                 chosen = [s for s, _ in HELDOUT_SOURCES if half_of(s) == half]
                 truth = generate_heldout(fq.DATA, out, seed, chosen)
-            nodes = {k.lower(): v for k, v in truth["nodes"].items()}
+            nodes = truth_by_kind(truth)
             for source, info in truth["sources"].items():
                 folders = [out / source / aid for aid in info["atomic_domains"]]
                 name = source.replace(".", "-")

@@ -483,12 +483,13 @@ def shipped_set(judge: Any, embedder: Embedder) -> dict[str, Any]:
 
 
 def _order_errors(root: FusedDomain, nodes: dict[str, Any]) -> int:
-    """Merged pairs of one original predicate whose arguments were lined up wrongly."""
+    """Merged pairs of one original predicate whose arguments were lined up wrongly
+    (`nodes`: the predicates' truth, by lowercase reference)."""
     seen: dict[tuple[str, str], set[tuple[int, ...]]] = defaultdict(set)
     for leaf, table in root.renames.items():
         for gen, ren in table.items():
             node = nodes.get(f"{leaf}/{gen}".lower())
-            if node is None or node["kind"] != "p":  # an operator may share a predicate's name
+            if node is None:
                 continue
             composed = tuple(node["order"][i] for i in ren.order)
             seen[(ren.name, node["original"])].add(composed)
@@ -550,7 +551,9 @@ def _score_set(
     truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
 ) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
     """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
-    nodes = {k.lower(): v for k, v in truth["nodes"].items()}
+    from unidomain.fusion.quality import truth_by_kind
+
+    nodes = truth_by_kind(truth)
     rows = []
     totals: dict[str, dict[str, set[tuple[str, str]]]] = defaultdict(lambda: defaultdict(set))
     for source, info in truth["sources"].items():
@@ -559,8 +562,8 @@ def _score_set(
         row: dict[str, Any] = {"source": source, "half": info["half"]}
         for kind, key in (("p", "predicates"), ("o", "operators")):
             by_orig: dict[str, list[str]] = defaultdict(list)
-            for ref, node in nodes.items():
-                if node["source"] == source and node["kind"] == kind:
+            for ref, node in nodes[kind].items():
+                if node["source"] == source:
                     by_orig[node["original"]].append(ref)
             known = {r for g in by_orig.values() for r in g}
             pred = _pairs(_fused_groups(res.root, kind, known))
@@ -568,7 +571,7 @@ def _score_set(
             row[key] = _prf(pred, act)
             totals[f"{info['half']}:{key}"]["pred"] |= pred
             totals[f"{info['half']}:{key}"]["act"] |= act
-        row["argument_order_errors"] = _order_errors(res.root, nodes)
+        row["argument_order_errors"] = _order_errors(res.root, nodes["p"])
         row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
         rows.append(row)
     return rows, totals

@@ -205,3 +205,25 @@ def test_given_predicates_keep_the_draw_but_not_the_renaming(tmp_path: Path) -> 
         assert len(other.predicates) == len(wanted)
         for name, pred in dom.predicates.items():
             assert pred.types == source.predicates[name].types
+
+
+def test_predicates_an_operator_shares_a_name_with_stay_in_the_truth(tmp_path: Path) -> None:
+    """Truth references are names, and floortile's demonstrations call an action and a
+    relation alike (`down`); the operator's entry takes `nodes`, the predicate's is kept
+    apart, and `truth_by_kind` scores both."""
+    from unidomain.fusion.quality import generate_extra_tune, truth_by_kind
+    from unidomain.pddl.reader import read_domain
+
+    out = tmp_path / "e"
+    truth = generate_extra_tune(_shared_data(), out, 1, ["ipc-floortile"])
+    shared = set()
+    for leaf in truth["sources"]["ipc-floortile"]["atomic_domains"]:
+        dom = read_domain(out / "ipc-floortile" / leaf / "domain.pddl")
+        shared |= {f"{leaf}/{n}".lower() for n in set(dom.predicates) & set(dom.operators)}
+    assert shared  # the draw has such names
+    hidden = {r.lower(): n for r, n in truth["shadowed_predicates"].items()}
+    assert set(hidden) == shared and {n["kind"] for n in hidden.values()} == {"p"}
+    by_kind = truth_by_kind(truth)
+    assert shared <= set(by_kind["p"]) and shared <= set(by_kind["o"])
+    assert all(by_kind["o"][r]["kind"] == "o" for r in shared)
+    assert len(by_kind["p"]) + len(by_kind["o"]) == len(truth["nodes"]) + len(hidden)

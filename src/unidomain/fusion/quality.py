@@ -490,6 +490,8 @@ class _Atomizer:
     rng: random.Random
     synonyms: dict[str, tuple[str, ...]] = field(default_factory=lambda: HELDOUT_SYNONYMS)
     truth: dict[str, TruthNode] = field(default_factory=dict)
+    # predicates whose reference an operator of the same name in the same domain took
+    shadowed: dict[str, TruthNode] = field(default_factory=dict)
     given_predicates: bool = False  # keep predicates' names and argument orders (see atomize)
 
     def predicate_map(self, used: list[str]) -> dict[str, tuple[str, tuple[int, ...]]]:
@@ -556,7 +558,10 @@ class _Atomizer:
         for o in group:
             op = self.operator(o, pmap, taken)
             ops[op.name] = op
-            self.truth[source_ref(aid, op.name)] = TruthNode("o", self.source, o)
+            ref = source_ref(aid, op.name)
+            if ref in self.truth:  # a predicate of that name: its node stays in the truth
+                self.shadowed[ref] = self.truth[ref]
+            self.truth[ref] = TruthNode("o", self.source, o)
         adom = Domain(
             aid.replace(".", "-"),
             self.dom.requirements,
@@ -579,8 +584,9 @@ def atomize(
     seed: int,
     synonyms: dict[str, tuple[str, ...]] | None = None,
     given_predicates: bool = False,
-) -> tuple[list[Atomic], dict[str, TruthNode]]:
-    """The atomic domains of one source (id, domain, metadata, test) and the truth of each node.
+) -> tuple[list[Atomic], dict[str, TruthNode], dict[str, TruthNode]]:
+    """The atomic domains of one source (id, domain, metadata, test), the truth of each node
+    and, apart, the truth of predicates an operator of the same name shadows in `nodes`.
 
     `synonyms` None is the held-out list with the generator's first random stream; another list
     also draws another stream, so a source renamed with it is not the same draw renamed.
@@ -596,7 +602,19 @@ def atomize(
     for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
         adom, meta, test = az.atomic(k, group)
         out.append((f"{source}-{k:02d}", adom, meta, test))
-    return out, az.truth
+    return out, az.truth, az.shadowed
+
+
+def truth_by_kind(truth: dict[str, Any]) -> dict[str, dict[str, dict[str, Any]]]:
+    """A generated set's truth nodes per kind ("p", "o"), keyed by lowercase reference: the
+    `nodes` map, where an operator's entry wins a name it shares with a predicate, and the
+    `shadowed_predicates` that keeps those predicates."""
+    out: dict[str, dict[str, dict[str, Any]]] = {"p": {}, "o": {}}
+    for ref, node in truth["nodes"].items():
+        out[node["kind"]][ref.lower()] = node
+    for ref, node in truth.get("shadowed_predicates", {}).items():
+        out["p"][ref.lower()] = node
+    return out
 
 
 def load_source(data_root: Path, relpath: str) -> Domain:
@@ -666,10 +684,11 @@ def _generate(
 ) -> dict[str, Any]:
     """Atomize each chosen (source, path, half) into `out` and write `out/truth.json`."""
     truth: dict[str, TruthNode] = {}
+    shadowed: dict[str, TruthNode] = {}
     meta_sources: dict[str, Any] = {}
     for source, relpath, half in chosen:
         dom = load_source(data_root, relpath)
-        atomics, t = atomize(source, dom, seed, synonyms, given_predicates)
+        atomics, t, hidden = atomize(source, dom, seed, synonyms, given_predicates)
         for aid, adom, meta, test in atomics:
             names = ", ".join(sorted(adom.operators))
             write_domain_folder(
@@ -680,6 +699,7 @@ def _generate(
                 tests=[("task_01.pddl", test)] if test is not None else [],
             )
         truth.update(t)
+        shadowed.update(hidden)
         meta_sources[source] = {
             "half": half,
             "origin": relpath,
@@ -693,6 +713,11 @@ def _generate(
         **({"given_predicates": True} if given_predicates else {}),
         "sources": meta_sources,
         "nodes": {ref: node.to_json() for ref, node in sorted(truth.items())},
+        **(
+            {"shadowed_predicates": {r: n.to_json() for r, n in sorted(shadowed.items())}}
+            if shadowed
+            else {}
+        ),
     }
     atomic_write_json(out / TRUTH_FILE, data)
     return data
