@@ -10,7 +10,7 @@ what it costs in calls; it says nothing about how well a real model answers.
 
 The held-out half prints pooled numbers only (no per-source rows): it is not for tuning.
 
-    python benchmarks/fusion_lookalike_oracle.py [--half tune|extra|holdout] [--seeds 1,2]
+    python benchmarks/fusion_lookalike_oracle.py [--half tune|extra|renamed|holdout] [--seeds 1,2]
 """
 
 from __future__ import annotations
@@ -102,6 +102,7 @@ def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
         HELDOUT_SOURCES,
         generate_extra_tune,
         generate_heldout,
+        generate_renamed_tune,
         half_of,
         truth_by_kind,
     )
@@ -115,6 +116,8 @@ def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
             out = Path(tmp) / "set"
             if half == "extra":
                 truth = generate_extra_tune(fq.DATA, out, seed)
+            elif half == "renamed":
+                truth = generate_renamed_tune(fq.DATA, out, seed)
             else:
                 chosen = [s for s, _ in HELDOUT_SOURCES if half_of(s) == half]
                 truth = generate_heldout(fq.DATA, out, seed, chosen)
@@ -161,7 +164,7 @@ def _cell(score: dict[str, Any]) -> str:
 def main() -> int:
     """Run both judges over the chosen half and print them side by side."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--half", choices=("tune", "extra", "holdout"), default="tune")
+    ap.add_argument("--half", choices=("tune", "extra", "renamed", "holdout"), default="tune")
     ap.add_argument("--seeds", default="1,2", help="generator seeds, comma-separated")
     ap.add_argument("--embedder", default="auto")
     args = ap.parse_args()

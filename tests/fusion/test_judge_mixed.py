@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from fusion_testutil import atomic
 from test_llm_judge import A, B
 
@@ -82,3 +84,56 @@ def test_registry_cascade_asks_mixed_pairs_only() -> None:
 
     judge = JUDGES["llm"](Source())
     assert isinstance(judge, CascadeJudge) and judge.mixed_only
+
+
+def _stepping(ident: str, args: str) -> str:
+    """A robot stepping up a static `above` relation, written `(above <args>)`."""
+    return f"""(define (domain {ident}) (:requirements :strips :typing) (:types cell robot)
+  (:predicates (robot_at ?r - robot ?c - cell) (above ?a ?b - cell))
+  (:action climb :parameters (?r - robot ?from ?to - cell)
+    :precondition (and (robot_at ?r ?from) (above {args}))
+    :effect (and (robot_at ?r ?to) (not (robot_at ?r ?from)))))"""
+
+
+def test_a_guessed_line_up_of_static_relations_is_asked_about() -> None:
+    """Two demonstrations write one static relation either way round (`above ?to ?from`,
+    `above ?from ?to`); the same name merges them, but which way they line up is a guess
+    (several orders fit the types, and roles read off look-alike actions point both ways).
+    The structural judge alone is certain; the `--judge llm` cascade asks (a second judge can
+    read the line-up off the declarations), and not about a relation whose types fix it."""
+    left = leaf_of(atomic("a", _stepping("a", "?to ?from")))
+    right = leaf_of(atomic("b", _stepping("b", "?from ?to")))
+    cfg = FusionConfig(structural_operators=True)
+    _, report = fuse_pair(left, right, StructuralJudge(), HashEmbedder(), cfg, "s")
+    (above,) = [d for d in report.predicate_decisions if d["left"] == "above"]
+    assert above["certain"] is True and above["judge"] == "structural"
+    for mixed_only, wanted in ((True, [("above", "above")]), (False, [])):
+        rec = Recorder()
+        judge = CascadeJudge(StructuralJudge(), rec, mixed_only=mixed_only)
+        fuse_pair(left, right, judge, HashEmbedder(), cfg, "c")
+        # robot_at's types fix its order: never asked; the old cascade trusts the name
+        assert [a for a in rec.asked if a[0] in ("above", "robot_at")] == wanted
+    reasons = predicate_signals_of(left, right, "above")
+    assert any("argument order a guess" in c for c in reasons[1])
+    assert not predicate_signals_of(left, right, "robot_at")[1]
+
+
+def predicate_signals_of(left: Any, right: Any, name: str) -> tuple[tuple[str, ...], ...]:
+    """The cascade's signals for the pair (`name`, `name`), caught as the cascade asks."""
+    from unidomain.fusion import judges
+
+    caught: dict[str, tuple[tuple[str, ...], ...]] = {}
+    real = judges.predicate_signals
+
+    def spy(q: PredicateQuestion) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        out = real(q)
+        caught.setdefault(q.left.name, out)
+        return out
+
+    judges.predicate_signals = spy  # type: ignore[assignment]
+    try:
+        judge = CascadeJudge(StructuralJudge(), Recorder(), mixed_only=True)
+        fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(structural_operators=True), "x")
+    finally:
+        judges.predicate_signals = real  # type: ignore[assignment]
+    return caught.get(name, ((), ()))

@@ -166,6 +166,15 @@ def _static(roles: PredicateRoles) -> bool:
     return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
 
 
+def order_guessed(q: PredicateQuestion) -> str | None:
+    """Why the argument line-up of two static relations is a guess, or None: several orders
+    fit the types, and their operators' company cannot tell (moving up and moving down use
+    one `above` either way round, so roles read off mirrored actions point both ways)."""
+    if len(q.orders) < 2 or not (_static(q.left_roles) and _static(q.right_roles)):
+        return None
+    return f"argument order a guess ({len(q.orders)} orders fit the types of static relations)"
+
+
 # Concepts with an opposite: a word for one of them states a state (empty, clean, up).
 _STATE_CONCEPTS = frozenset(c for pair in ANTONYMS for c in pair)
 
@@ -834,6 +843,9 @@ def predicate_signals(q: PredicateQuestion) -> Signals:
         pro.append(f"{agree} shared roles")
     if conflicts:
         con.append(f"{conflicts} role conflicts")
+    guess = order_guessed(q)
+    if guess is not None:
+        con.append(guess)
     if rel is Relation.CONVERSE and q.orders:
         identity = tuple(range(q.left.arity))
         swapped = max(
@@ -977,8 +989,17 @@ class CascadeJudge:
                 taken_r.add(q.right.name)
         return asked
 
-    def _predicate_route(self, q: PredicateQuestion) -> tuple[Decision, bool]:
+    def _first_predicates(self, q: PredicateQuestion) -> Decision:
+        """The first judge's decision; with `mixed_only`, a merge whose argument line-up is a
+        guess (see `order_guessed`) is not certain: the second judge can read the line-up off
+        the two declarations and their operators."""
         d = self.first.judge_predicates(q)
+        if self.mixed_only and d.merge and d.certain and order_guessed(q) is not None:
+            return replace(d, certain=False)
+        return d
+
+    def _predicate_route(self, q: PredicateQuestion) -> tuple[Decision, bool]:
+        d = self._first_predicates(q)
         return d, self._asks(d, lambda: predicate_signals(q))[0]
 
     def _operator_route(self, q: OperatorQuestion) -> tuple[Decision, bool]:
@@ -999,7 +1020,7 @@ class CascadeJudge:
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
-        first = self.first.judge_predicates(q)
+        first = self._first_predicates(q)
         d = self._route(first, lambda: predicate_signals(q))
         if d is None and isinstance(self.second, LLMJudge):
             d = self._unusable(first, self.second.predicates_unusable(q))
