@@ -90,11 +90,7 @@ def align(left: Operator, right: Operator, specific: TypeRel) -> Alignment:
         for choice in itertools.product(*options):
             consider(choice)
     else:
-        chosen: list[str | None] = []
-        for opts in options:
-            pick = next((o for o in opts if o is not None and o not in chosen), None)
-            chosen.append(pick)
-        consider(tuple(chosen))
+        consider(tuple(_completed({}, rparams, options)))  # greedy, by position
         # the greedy choice pairs parameters by position, which for nine coordinates of two
         # types is a guess; the literal search below pairs them by the atoms they occur in
         bound = _literal_binding(left, right, specific)

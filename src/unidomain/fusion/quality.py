@@ -596,8 +596,8 @@ def atomize(
     """
     dom = _strip_costs(dom)
     rng = random.Random(f"{seed}:{source}" + ("" if synonyms is None else ":renamed"))
-    az = _Atomizer(source, dom, rng, HELDOUT_SYNONYMS if synonyms is None else synonyms)
-    az.given_predicates = given_predicates
+    words = HELDOUT_SYNONYMS if synonyms is None else synonyms
+    az = _Atomizer(source, dom, rng, words, given_predicates=given_predicates)
     out = []
     for k, group in enumerate(_demonstrations(sorted(dom.operators), dom, rng)):
         adom, meta, test = az.atomic(k, group)
