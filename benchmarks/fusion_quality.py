@@ -544,6 +544,8 @@ def heldout_set(
         }
         for half in halves
     }
+    for half in halves:
+        scored[half]["operators_by_shape"] = _by_shape(totals[f"{half}:operators"])
     return {"seed": seed, "split_rule": truth["split_rule"], "rows": rows, "halves": scored}
 
 
@@ -551,7 +553,7 @@ def _score_set(
     truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
 ) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
     """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
-    from unidomain.fusion.quality import truth_by_kind
+    from unidomain.fusion.quality import load_source, lookalike_operators, truth_by_kind
 
     nodes = truth_by_kind(truth)
     rows = []
@@ -571,10 +573,32 @@ def _score_set(
             row[key] = _prf(pred, act)
             totals[f"{info['half']}:{key}"]["pred"] |= pred
             totals[f"{info['half']}:{key}"]["act"] |= act
+            if kind == "o":
+                # the breakdown by shape: pairs of operators with a look-alike in their source
+                looks = lookalike_operators(load_source(DATA, info["origin"]))
+                alike = {pr for pr in act if nodes["o"][pr[0]]["original"] in looks}
+                totals[f"{info['half']}:{key}"]["act_lookalike"] |= alike
+                totals[f"{info['half']}:{key}"]["pred_hit"] |= pred & act
         row["argument_order_errors"] = _order_errors(res.root, nodes["p"])
         row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
         rows.append(row)
     return rows, totals
+
+
+def _by_shape(total: dict[str, set[tuple[str, str]]]) -> dict[str, dict[str, Any]]:
+    """Operator recall apart for pairs whose operator has a look-alike in its source domain
+    (`quality.lookalike_operators`: structure cannot tell them apart once static relations'
+    names say nothing) and for the rest: where the misses are, not another target."""
+    act, alike, hit = total["act"], total["act_lookalike"], total["pred_hit"]
+    out = {}
+    for part, pairs in (("unique shape", act - alike), ("look-alike", alike)):
+        tp = len(hit & pairs)
+        out[part] = {
+            "recall": round(tp / len(pairs), 4) if pairs else 1.0,
+            "tp": tp,
+            "actual": len(pairs),
+        }
+    return out
 
 
 def _short(score: dict[str, Any]) -> str:
@@ -696,6 +720,14 @@ def main() -> int:
                     f"  {half} half ({label}): predicates {_short(score['predicates'])}; "
                     f"operators {_short(score['operators'])}"
                 )
+                shape = score["operators_by_shape"]
+                print(
+                    "    operator recall by shape: "
+                    + "; ".join(
+                        f"{part} {v['recall']:.3f} ({v['tp']}/{v['actual']})"
+                        for part, v in shape.items()
+                    )
+                )
     if args.legacy:
         legacy(args, emb)
     return 0
@@ -710,6 +742,7 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
     print(f"structural judge, no LLM ({emb.model_id}), {FUSION.to_json()}, seeds {seeds}")
     sums: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     macro: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    shapes: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     for seed in seeds:
         held = heldout_set(
             StructuralJudge(),
@@ -726,9 +759,20 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
                 f"  seed {seed:>3} {half:<10} predicates {_short(score['predicates'])}; "
                 f"operators {_short(score['operators'])}"
             )
+            shape = score["operators_by_shape"]
+            print(
+                f"  seed {seed:>3} {half:<10} operator recall by shape: "
+                + "; ".join(
+                    f"{part} {v['recall']:.3f} ({v['tp']}/{v['actual']})"
+                    for part, v in shape.items()
+                )
+            )
             for key in ("predicates", "operators"):
                 sums[half][f"{key} P"].append(score[key]["precision"])
                 sums[half][f"{key} R"].append(score[key]["recall"])
+            for part, v in shape.items():
+                if v["actual"]:
+                    shapes[half][part].append(v["recall"])
         for half, cols in _per_source_means(held["rows"]).items():
             for k, v in cols.items():
                 macro[half][k].append(v)
@@ -738,6 +782,9 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
     for half, cols in macro.items():
         means = ", ".join(f"{k} {sum(v) / len(v):.3f}" for k, v in cols.items())
         print(f"  mean over {len(seeds)} seeds of the per-source means, {half}: {means}")
+    for half, cols in shapes.items():
+        means = ", ".join(f"{k} {sum(v) / len(v):.3f} ({len(v)} seeds)" for k, v in cols.items())
+        print(f"  mean operator recall by shape, {half}: {means}")
     return 0
 
 

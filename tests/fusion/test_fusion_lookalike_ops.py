@@ -10,7 +10,10 @@ from fusion_testutil import atomic
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.quality import load_source, lookalike_operators
 from unidomain.fusion.tree import leaf_of
+from unidomain.pddl.model import Domain
+from unidomain.pddl.reader import parse_domain
 
 ON = FusionConfig(structural_operators=True)
 
@@ -227,3 +230,50 @@ def test_predicates_an_operator_shares_a_name_with_stay_in_the_truth(tmp_path: P
     assert shared <= set(by_kind["p"]) and shared <= set(by_kind["o"])
     assert all(by_kind["o"][r]["kind"] == "o" for r in shared)
     assert len(by_kind["p"]) + len(by_kind["o"]) == len(truth["nodes"]) + len(hidden)
+
+
+def _domain(text: str) -> Domain:
+    res = parse_domain(text, "t.pddl")
+    assert isinstance(res.model, Domain) and res.ok
+    return res.model
+
+
+def test_lookalike_operators_are_mirrors_through_a_static_relation() -> None:
+    """up / down over one `above` (arguments turned around) and two `step`s over two binary
+    static relations of one type are look-alikes; an operator whose unary type-like fact or
+    fluent differs is not, nor is one with a different parameter type."""
+    dom = _domain("""(define (domain lift) (:requirements :typing)
+  (:types floor box)
+  (:predicates (at ?f - floor) (above ?a ?b - floor) (beside ?a ?b - floor)
+               (heavy ?b - box) (light ?b - box) (held ?b - box) (lit ?f - floor))
+  (:action up :parameters (?x ?y - floor)
+    :precondition (and (at ?x) (above ?y ?x)) :effect (and (at ?y) (not (at ?x))))
+  (:action down :parameters (?y ?x - floor)
+    :precondition (and (above ?y ?x) (at ?y)) :effect (and (not (at ?y)) (at ?x)))
+  (:action slide :parameters (?x ?y - floor)
+    :precondition (and (at ?x) (beside ?x ?y)) :effect (and (at ?y) (not (at ?x))))
+  (:action light-on :parameters (?x ?y - floor)
+    :precondition (and (at ?x) (above ?y ?x)) :effect (and (lit ?y)))
+  (:action grab-heavy :parameters (?b - box)
+    :precondition (heavy ?b) :effect (held ?b))
+  (:action grab-light :parameters (?b - box)
+    :precondition (light ?b) :effect (held ?b)))""")
+    assert lookalike_operators(dom) == {
+        "down": ("slide", "up"),
+        "slide": ("down", "up"),
+        "up": ("down", "slide"),
+    }
+
+
+def test_lookalike_operators_of_real_domains() -> None:
+    """Floortile's moves and paints mirror each other through up / right; logistics' loads
+    differ in a unary type-like fact (truck / airplane) and have none."""
+    data = _shared_data()
+    floor = lookalike_operators(
+        load_source(data, "planetarium/planetarium/domains/floor-tile.pddl")
+    )
+    assert floor["up"] == ("down", "left", "right")
+    assert floor["paint-up"] == ("paint-down", "paint-left", "paint-right")
+    assert "change-color" not in floor
+    logistics = "ipc-downward-benchmarks/logistics00/domain.pddl"
+    assert lookalike_operators(load_source(data, logistics)) == {}
