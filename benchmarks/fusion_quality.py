@@ -553,7 +553,8 @@ def _score_set(
     truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
 ) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
     """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
-    from unidomain.fusion.quality import load_source, lookalike_operators, truth_by_kind
+    from unidomain.fusion.quality import load_source, truth_by_kind
+    from unidomain.fusion.symmetry import lookalike_operators
 
     nodes = truth_by_kind(truth)
     rows = []
@@ -587,8 +588,8 @@ def _score_set(
 
 def _by_shape(total: dict[str, set[tuple[str, str]]]) -> dict[str, dict[str, Any]]:
     """Operator recall apart for pairs whose operator has a look-alike in its source domain
-    (`quality.lookalike_operators`: structure cannot tell them apart once static relations'
-    names say nothing) and for the rest: where the misses are, not another target."""
+    (`symmetry.lookalike_operators`: structure cannot tell them apart once predicate names
+    say nothing) and for the rest: where the misses are, not another target."""
     act, alike, hit = total["act"], total["act_lookalike"], total["pred_hit"]
     out = {}
     for part, pairs in (("unique shape", act - alike), ("look-alike", alike)):

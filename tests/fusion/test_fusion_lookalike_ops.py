@@ -10,7 +10,8 @@ from fusion_testutil import atomic
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig, fuse_pair
-from unidomain.fusion.quality import load_source, lookalike_operators
+from unidomain.fusion.quality import load_source
+from unidomain.fusion.symmetry import lookalike_operators
 from unidomain.fusion.tree import leaf_of
 from unidomain.pddl.model import Domain
 from unidomain.pddl.reader import parse_domain
@@ -238,36 +239,48 @@ def _domain(text: str) -> Domain:
     return res.model
 
 
-def test_lookalike_operators_are_mirrors_through_a_static_relation() -> None:
-    """up / down over one `above` (arguments turned around) and two `step`s over two binary
-    static relations of one type are look-alikes; an operator whose unary type-like fact or
-    fluent differs is not, nor is one with a different parameter type."""
-    dom = _domain("""(define (domain lift) (:requirements :typing)
+_LIFT = """(define (domain lift) (:requirements :typing)
   (:types floor box)
-  (:predicates (at ?f - floor) (above ?a ?b - floor) (beside ?a ?b - floor)
-               (heavy ?b - box) (light ?b - box) (held ?b - box) (lit ?f - floor))
+  (:predicates (at ?f - floor) (above ?a ?b - floor) (heavy ?b - box) (light ?b - box)
+               (held ?b - box) (lit ?f - floor))
   (:action up :parameters (?x ?y - floor)
     :precondition (and (at ?x) (above ?y ?x)) :effect (and (at ?y) (not (at ?x))))
   (:action down :parameters (?y ?x - floor)
     :precondition (and (above ?y ?x) (at ?y)) :effect (and (not (at ?y)) (at ?x)))
-  (:action slide :parameters (?x ?y - floor)
-    :precondition (and (at ?x) (beside ?x ?y)) :effect (and (at ?y) (not (at ?x))))
-  (:action light-on :parameters (?x ?y - floor)
-    :precondition (and (at ?x) (above ?y ?x)) :effect (and (lit ?y)))
   (:action grab-heavy :parameters (?b - box)
     :precondition (heavy ?b) :effect (held ?b))
   (:action grab-light :parameters (?b - box)
-    :precondition (light ?b) :effect (held ?b)))""")
-    assert lookalike_operators(dom) == {
-        "down": ("slide", "up"),
-        "slide": ("down", "up"),
-        "up": ("down", "slide"),
+    :precondition (light ?b) :effect (held ?b))
+  EXTRA)"""
+
+
+def test_lookalike_operators_mirror_each_other_with_names_blind() -> None:
+    """up / down read one `above` in the two orders; grab-heavy / grab-light require two
+    interchangeable type-like facts: with predicate names blind, each pair is alike."""
+    assert lookalike_operators(_domain(_LIFT.replace("EXTRA", ""))) == {
+        "down": ("up",),
+        "up": ("down",),
+        "grab-heavy": ("grab-light",),
+        "grab-light": ("grab-heavy",),
     }
 
 
+def test_one_operator_can_break_a_mirror_for_the_whole_domain() -> None:
+    """An operator that reads `above` one way only (light the floor above) tells its two
+    argument positions apart, and with them up from down; a second `heavy` user does the same
+    for the grabs."""
+    extra = """(:action light-on :parameters (?x ?y - floor)
+    :precondition (and (at ?x) (above ?y ?x)) :effect (lit ?y))
+  (:action drop-heavy :parameters (?b - box)
+    :precondition (and (heavy ?b) (held ?b)) :effect (not (held ?b)))"""
+    assert lookalike_operators(_domain(_LIFT.replace("EXTRA", extra))) == {}
+
+
 def test_lookalike_operators_of_real_domains() -> None:
-    """Floortile's moves and paints mirror each other through up / right; logistics' loads
-    differ in a unary type-like fact (truck / airplane) and have none."""
+    """Floortile's four moves and four paints mirror each other; rover's rock and soil
+    families are interchangeable; logistics' loads differ in type-like facts that other
+    operators tell apart (a truck drives in a city, an airplane flies between airports);
+    termes' moves up and down are told apart by the blocks placed, which read `succ` one way."""
     data = _shared_data()
     floor = lookalike_operators(
         load_source(data, "planetarium/planetarium/domains/floor-tile.pddl")
@@ -275,5 +288,14 @@ def test_lookalike_operators_of_real_domains() -> None:
     assert floor["up"] == ("down", "left", "right")
     assert floor["paint-up"] == ("paint-down", "paint-left", "paint-right")
     assert "change-color" not in floor
+    rover = lookalike_operators(load_source(data, "planetarium/planetarium/domains/rover.pddl"))
+    assert rover == {
+        "communicate_rock_data": ("communicate_soil_data",),
+        "communicate_soil_data": ("communicate_rock_data",),
+        "sample_rock": ("sample_soil",),
+        "sample_soil": ("sample_rock",),
+    }
+    termes = "ipc-downward-benchmarks/termes-opt18-strips/domain.pddl"
+    assert lookalike_operators(load_source(data, termes)) == {}
     logistics = "ipc-downward-benchmarks/logistics00/domain.pddl"
     assert lookalike_operators(load_source(data, logistics)) == {}

@@ -359,7 +359,6 @@ RENAMED_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
 RENAMED_SYNONYMS: dict[str, tuple[str, ...]] = {**RENAMED_TUNE_SYNONYMS, **HELDOUT_SYNONYMS}
 TRUTH_FILE = "truth.json"
 DEFAULT_SEED = 12
-MAX_SHAPE_PARAMETERS = 9  # blind_shape tries every order of same-type parameters
 P_SYNONYM = 0.5  # chance that a word with alternatives is replaced
 P_PERMUTE = 0.35  # chance that a predicate of arity >= 2 lists its arguments in another order
 P_SHUFFLE = 0.5  # chance that an operator lists its parameters in another order
@@ -604,76 +603,6 @@ def atomize(
         adom, meta, test = az.atomic(k, group)
         out.append((f"{source}-{k:02d}", adom, meta, test))
     return out, az.truth, az.shadowed
-
-
-# One atom of a blind shape: (section, positive, predicate or static signature, arguments).
-_BlindAtom = tuple[str, bool, str, tuple[str, ...]]
-
-
-def _blind_atoms(
-    op: Operator, index: dict[str, int], static: frozenset[str], dom: Domain
-) -> tuple[_BlindAtom, ...]:
-    """The operator's literals with parameters as positions; a static relation (arity two or
-    more; type-like unary facts keep their names) shows only its argument types, and its
-    arguments as a set when they share one type."""
-
-    def term(t: str) -> str:
-        return f"#{index[t]}" if t in index else t
-
-    out: list[_BlindAtom] = []
-    for section, lits in (("pre", op.precondition), ("eff", op.effect)):
-        for lit in lits:
-            args = tuple(term(a) for a in lit.args)
-            name = lit.predicate
-            decl = dom.predicates.get(name)
-            if name in static and decl is not None and len(decl.params) > 1:
-                types = tuple(p.type for p in decl.params)
-                name = "static(" + ",".join(types) + ")"
-                if len(set(types)) == 1:
-                    args = tuple(sorted(args))
-            elif name == EQUALITY:
-                args = tuple(sorted(args))
-            out.append((section, lit.positive, name, args))
-    return tuple(sorted(out))
-
-
-def blind_shape(op: Operator, static: frozenset[str], dom: Domain) -> tuple[Any, ...]:
-    """A key equal for two operators of `dom` exactly when they coincide up to parameter
-    renaming once its static relations (`static`) are blind to their names and, for arguments
-    of one type, to their order: the look-alikes that mirror each other (up / down over one
-    `above`, paint-left / paint-right)."""
-    by_type: dict[str, list[str]] = {}
-    for p in op.parameters:
-        by_type.setdefault(p.type, []).append(p.name)
-    groups = [by_type[t] for t in sorted(by_type)]
-    types = tuple(t for t in sorted(by_type) for _ in by_type[t])
-    best: tuple[_BlindAtom, ...] | None = None
-    # parameters are renamed within their type only: the order of types is fixed by sorting
-    for orders in itertools.product(*(itertools.permutations(g) for g in groups)):
-        names = [n for order in orders for n in order]
-        atoms = _blind_atoms(op, {n: i for i, n in enumerate(names)}, static, dom)
-        if best is None or atoms < best:
-            best = atoms
-    return (types, best)
-
-
-def lookalike_operators(dom: Domain) -> dict[str, tuple[str, ...]]:
-    """Each operator of `dom` that has look-alikes (see `blind_shape`), with them: operators
-    that structure alone cannot tell apart once the static relations' names say nothing."""
-    static = frozenset(x.predicate for op in dom.operators.values() for x in op.precondition) - {
-        x.predicate for op in dom.operators.values() for x in op.effect
-    }
-    shapes: dict[tuple[Any, ...], list[str]] = {}
-    for name, op in sorted(dom.operators.items()):
-        if len(op.parameters) > MAX_SHAPE_PARAMETERS:
-            continue  # too many orders to try; counted as having no look-alike
-        shapes.setdefault(blind_shape(op, static, dom), []).append(name)
-    return {
-        n: tuple(m for m in group if m != n)
-        for group in shapes.values()
-        if len(group) > 1
-        for n in group
-    }
 
 
 def truth_by_kind(truth: dict[str, Any]) -> dict[str, dict[str, dict[str, Any]]]:
