@@ -9,11 +9,13 @@ import pytest
 from fusion_testutil import atomic
 
 from unidomain.fusion import merge
+from unidomain.fusion.contrasts import learn_contrasts
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.lineups import Observation, identity, inverse, line_up, then
 from unidomain.fusion.merge import FusionConfig, NodeReport, TypeSystem, fuse_pair, self_merge
 from unidomain.fusion.tree import leaf_of
+from unidomain.pddl.reader import parse_domain
 
 
 def _rewrite(args: tuple[str, ...], order: tuple[int, ...]) -> tuple[str, ...]:
@@ -148,6 +150,41 @@ def test_a_static_relation_turned_around_needs_agreeing_names(
     assert len(node.domain.operators) == 2
     same: dict[str, list[Observation]] = {}
     merge._self_evidence(node, same, thesaurus)
+    assert ("next" in same) is shown
+
+
+_LADDER = """(define (domain u) (:requirements :strips)
+  (:predicates (level ?l) (next ?a ?b))
+  (:action raise :parameters (?l ?m)
+    :precondition (and (level ?l) (next ?l ?m)) :effect (and (level ?m) (not (level ?l)))))"""
+
+
+@pytest.mark.parametrize(("mirrored", "shown"), [(False, True), (True, False)])
+def test_a_corpus_without_the_mirror_lets_other_names_show_a_line_up(
+    mirrored: bool, shown: bool
+) -> None:
+    """`raise` and `bump` read `next` in two orders. When the corpus has no demonstration
+    with two operators named apart in that shape, turning `next` around mirrors nothing it
+    knows, so the pair shows the line-up; a demonstration with raise and lower side by side
+    marks the shape mirrored, and then only agreeing names may show it."""
+    down = _LADDER.replace("(domain u)", "(domain d)").replace("raise", "bump")
+    down = down.replace("(next ?l ?m)", "(next ?m ?l)")
+    corpus = [("u", parse_domain(_LADDER, "u").model), ("d", parse_domain(down, "d").model)]
+    if mirrored:
+        both = _LADDER.replace("(domain u)", "(domain m)").replace(
+            "(not (level ?l)))))",
+            "(not (level ?l))))\n  (:action lower :parameters (?l ?m) :precondition (and "
+            "(level ?m) (next ?l ?m)) :effect (and (level ?l) (not (level ?m)))))",
+        )
+        corpus.append(("m", parse_domain(both, "m").model))
+    told_apart = learn_contrasts(corpus)
+    assert (told_apart.mirror_of(corpus[0][1].operators["raise"]) is not None) is mirrored
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(merge_operators=False)
+    u, d = leaf_of(atomic("u", _LADDER)), leaf_of(atomic("d", down))
+    node, _ = fuse_pair(u, d, judge, emb, cfg, "n")
+    same: dict[str, list[Observation]] = {}
+    merge._self_evidence(node, same, False, told_apart)
     assert ("next" in same) is shown
 
 

@@ -1525,8 +1525,13 @@ def _self_evidence(
             shown = (_by_names(eq.maps, vocab) if len(maps) > 1 else None) or eq.certain
             for r, q, order in shown:
                 # turning a static relation around mirrors an action (up / down a ladder
-                # of levels): only operators whose names agree show its line-up
-                shows_line_up = r not in static or _related_names(a, b, vocab, thesaurus)
+                # of levels): only operators whose names agree show its line-up, unless the
+                # corpus mirrors neither operator's shape (barman's levels, poured one way)
+                shows_line_up = (
+                    r not in static
+                    or _related_names(a, b, vocab, thesaurus)
+                    or _unmirrored(told_apart, ops[a], ops[b])
+                )
                 if r == q and same is not None and len(order) > 1 and shows_line_up:
                     same.setdefault(r, []).append(Observation(a, b, order))
                 if r == q or pleaves[r] & pleaves[q]:
@@ -1536,6 +1541,15 @@ def _self_evidence(
                 else:
                     out.setdefault((r, q), {}).setdefault(inverse(order), []).append((b, a))
     return out
+
+
+def _unmirrored(told_apart: Contrasts | None, a: Operator, b: Operator) -> bool:
+    """Whether the corpus was read for mirrored shapes and shows neither operator's."""
+    return (
+        told_apart is not None
+        and told_apart.lookalikes(a) is None
+        and told_apart.lookalikes(b) is None
+    )
 
 
 def _related_names(a: str, b: str, vocab: frozenset[str], thesaurus: bool = False) -> bool:
