@@ -579,7 +579,6 @@ def _score_set(
                 looks = lookalike_operators(load_source(DATA, info["origin"]))
                 alike = {pr for pr in act if nodes["o"][pr[0]]["original"] in looks}
                 totals[f"{info['half']}:{key}"]["act_lookalike"] |= alike
-                totals[f"{info['half']}:{key}"]["pred_hit"] |= pred & act
         row["argument_order_errors"] = _order_errors(res.root, nodes["p"])
         row["nodes"] = f"{info['predicates']} predicates, {info['operators']} operators"
         rows.append(row)
@@ -590,16 +589,19 @@ def _by_shape(total: dict[str, set[tuple[str, str]]]) -> dict[str, dict[str, Any
     """Operator recall apart for pairs whose operator has a look-alike in its source domain
     (`symmetry.lookalike_operators`: structure cannot tell them apart once predicate names
     say nothing) and for the rest: where the misses are, not another target."""
-    act, alike, hit = total["act"], total["act_lookalike"], total["pred_hit"]
+    act, alike = total["act"], total["act_lookalike"]
     out = {}
     for part, pairs in (("unique shape", act - alike), ("look-alike", alike)):
-        tp = len(hit & pairs)
-        out[part] = {
-            "recall": round(tp / len(pairs), 4) if pairs else 1.0,
-            "tp": tp,
-            "actual": len(pairs),
-        }
+        score = _prf(total["pred"] & pairs, pairs)  # precision means nothing on a part
+        out[part] = {k: score[k] for k in ("recall", "tp", "actual")}
     return out
+
+
+def _shape_line(shape: dict[str, dict[str, Any]]) -> str:
+    """`_by_shape` as one line: recall and counts per part."""
+    return "; ".join(
+        f"{part} {v['recall']:.3f} ({v['tp']}/{v['actual']})" for part, v in shape.items()
+    )
 
 
 def _short(score: dict[str, Any]) -> str:
@@ -721,14 +723,7 @@ def main() -> int:
                     f"  {half} half ({label}): predicates {_short(score['predicates'])}; "
                     f"operators {_short(score['operators'])}"
                 )
-                shape = score["operators_by_shape"]
-                print(
-                    "    operator recall by shape: "
-                    + "; ".join(
-                        f"{part} {v['recall']:.3f} ({v['tp']}/{v['actual']})"
-                        for part, v in shape.items()
-                    )
-                )
+                print(f"    operator recall by shape: {_shape_line(score['operators_by_shape'])}")
     if args.legacy:
         legacy(args, emb)
     return 0
@@ -761,13 +756,7 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
                 f"operators {_short(score['operators'])}"
             )
             shape = score["operators_by_shape"]
-            print(
-                f"  seed {seed:>3} {half:<10} operator recall by shape: "
-                + "; ".join(
-                    f"{part} {v['recall']:.3f} ({v['tp']}/{v['actual']})"
-                    for part, v in shape.items()
-                )
-            )
+            print(f"  seed {seed:>3} {half:<10} operator recall by shape: {_shape_line(shape)}")
             for key in ("predicates", "operators"):
                 sums[half][f"{key} P"].append(score[key]["precision"])
                 sums[half][f"{key} R"].append(score[key]["recall"])
