@@ -20,6 +20,10 @@
    sliding tiles) again, renamed with a second synonym list written in session 8 for their words
    (RENAMED_TUNE_SYNONYMS), so that nearly every word may change as in the held-out set. It is
    the tune-side image of the holdout's difficulty, a fourth half, "renamed tune".
+5. Structure tune (--structure-tune): `generate_structure_tune` atomizes six sources shaped like
+   the held-out ones (paired variants of one action, many static relations, long parameter
+   lists of one type, grounded names) that no other set uses, renamed with a third list written
+   in session 13 before any run on them and the two lists above, a fifth half.
 
 Precision and recall are pairwise over original nodes, per source and per half; argument
 order errors count merged copies of one predicate whose arguments were lined up differently.
@@ -27,8 +31,8 @@ The generator's seed is printed with the results. --legacy also runs the first l
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
     python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--renamed-tune] [--tune-only] [--no-thesaurus] [--no-contrasts]
-        [--seeds 1,2,3]
+        [--extra-tune] [--renamed-tune] [--structure-tune] [--tune-only] [--no-thesaurus]
+        [--no-contrasts] [--seeds 1,2,3]
 
 --seeds prints every half for each seed, the means over the seeds of the pooled pairwise
 scores, and the means of the per-source means (every source weighs the same: pooled pairs are
@@ -505,6 +509,7 @@ def heldout_set(
     tune_only: bool = False,
     renamed: bool = False,
     given_predicates: bool = False,
+    structure: bool = False,
 ) -> dict[str, Any]:
     """The generated held-out set (and the extra and renamed tune sets): per source and per
     half, P and R. `given_predicates`: the same draws with the predicates as the sources write
@@ -513,10 +518,12 @@ def heldout_set(
         EXTRA_TUNE,
         HELDOUT_SOURCES,
         RENAMED_TUNE,
+        STRUCTURE_TUNE,
         TUNE,
         generate_extra_tune,
         generate_heldout,
         generate_renamed_tune,
+        generate_structure_tune,
         half_of,
     )
 
@@ -529,6 +536,7 @@ def heldout_set(
         more = [
             (extra, generate_extra_tune, "extra", EXTRA_TUNE),
             (renamed, generate_renamed_tune, "renamed", RENAMED_TUNE),
+            (structure, generate_structure_tune, "structure", STRUCTURE_TUNE),
         ]
         for wanted, generate, folder, half in more:
             if wanted:
@@ -630,6 +638,11 @@ def main() -> int:
         help="also score the renamed tune set (the extra tune sources with every word renamable)",
     )
     ap.add_argument(
+        "--structure-tune",
+        action="store_true",
+        help="also score the structure tune set (sources shaped like the held-out ones)",
+    )
+    ap.add_argument(
         "--tune-only",
         action="store_true",
         help="fuse only the tune half of the held-out set (and the extra tune set if asked)",
@@ -681,6 +694,7 @@ def main() -> int:
             args.tune_only,
             args.renamed_tune,
             args.given_predicates,
+            args.structure_tune,
         )
         if DATA.is_dir()
         else None
@@ -749,6 +763,7 @@ def over_seeds(args: argparse.Namespace, emb: Embedder) -> int:
             args.tune_only,
             args.renamed_tune,
             args.given_predicates,
+            args.structure_tune,
         )
         for half, score in held["halves"].items():
             print(

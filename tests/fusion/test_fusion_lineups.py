@@ -263,3 +263,30 @@ def test_of_two_maps_names_pick_the_one_pairing_alike_names() -> None:
     tie = ((right + "x", "first_part", (0, 1)), (right + "y", "second_part", (0, 1)))
     other = ((right + "x", "second_part", (0, 1)), (right + "y", "first_part", (0, 1)))
     assert merge._by_names((tie, other), frozenset()) is None
+
+
+_APART = """(define (domain {d}) (:requirements :strips :equality)
+  (:predicates (at ?x ?l) (road ?a ?b) (here ?l))
+  (:action {name} :parameters ({params})
+    :precondition (and (at ?x ?a) (road ?a ?b) (not (= ?a ?b)))
+    :effect (and (at ?x ?b) (not (at ?x ?a)))))"""
+
+
+def test_equality_in_equivalent_operators_is_no_line_up() -> None:
+    """Operators from different demonstrations that coincide and both say (not (= ?a ?b)):
+    equality is built in and symmetric, it has no declaration nor a line-up to fix (the self
+    merge crashed with KeyError '=')."""
+    one = _APART.format(d="one", name="go", params="?x ?a ?b")
+    two = _APART.format(d="two", name="go", params="?b ?a ?x").replace("(= ?a ?b)", "(= ?b ?a)")
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(merge_operators=False)
+    node, _ = fuse_pair(leaf_of(atomic("u", one)), leaf_of(atomic("d", two)), judge, emb, cfg, "n")
+    assert len(node.domain.operators) == 2
+    same: dict[str, list[Observation]] = {}
+    merge._self_evidence(node, same, False)
+    assert "=" not in same
+    structural = FusionConfig(structural_operators=True)
+    merged = self_merge(node, TypeSystem(node.domain.types), NodeReport(), config=structural)
+    assert "=" not in merged.domain.predicates
+    for op in merged.domain.operators.values():
+        assert any(x.predicate == "=" and not x.positive for x in op.precondition)

@@ -1,4 +1,5 @@
-"""Node ids carry the package version: a resumed run after an upgrade recomputes its nodes."""
+"""Node ids carry the package version and a digest of the fusion code: a resumed run after an
+upgrade, or after any code change between releases, recomputes its nodes."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
-from unidomain.fusion import tree
+from unidomain.fusion import behaviour, tree
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.tree import TreeConfig, fuse_tree, node_id, plan_tree
@@ -68,3 +69,57 @@ def test_workers_setting_is_checked_before_any_work(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="needs --judge structural"):
         run_fusion([tmp_path], tmp_path / "o", FuseConfig(workers=2, judge="llm"))
     assert not (tmp_path / "o").exists()
+
+
+CODE = '''"""A module."""
+
+def merge(a, b):
+    """Merge."""
+    # the rule
+    return a + b
+'''
+
+
+@pytest.mark.parametrize(
+    ("edited", "same"),
+    [
+        (CODE.replace("# the rule", "# a reworded comment"), True),
+        (CODE.replace('"""Merge."""', '"""Merge two things."""'), True),
+        (CODE.replace("return a + b", "return  (a + b)"), True),
+        (CODE.replace("return a + b", "return b + a"), False),
+        (CODE.replace('"""Merge."""\n', ""), True),
+        (CODE + "\nLIMIT = 3\n", False),
+    ],
+)
+def test_the_code_digest_sees_code_not_comments(edited: str, same: bool) -> None:
+    before = behaviour.source_digest([("fusion/m.py", CODE), ("pddl/x.py", "X = 1\n")])
+    after = behaviour.source_digest([("fusion/m.py", edited), ("pddl/x.py", "X = 1\n")])
+    assert (before == after) is same
+
+
+def test_the_code_digest_covers_every_fusion_module() -> None:
+    digest = behaviour.behaviour_digest()
+    assert len(digest) == 16 and TreeConfig().merge_settings()["behaviour"] == digest
+    root = Path(tree.__file__).parents[1]
+    files = [
+        (p.relative_to(root).as_posix(), p.read_text())
+        for pkg in behaviour.BEHAVIOUR_PACKAGES
+        for p in (root / pkg).rglob("*.py")
+        if p.relative_to(root).as_posix() not in behaviour.NOT_BEHAVIOUR
+    ]
+    assert {"fusion/merge.py", "pddl/writer.py"} <= {rel for rel, _ in files}
+    assert behaviour.source_digest(files) == digest
+    edited = [(r, t + "\nX_ = 1\n" if r == "fusion/merge.py" else t) for r, t in files]
+    assert behaviour.source_digest(edited) != digest
+
+
+def test_resume_after_a_code_change_recomputes(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = TreeConfig(embedder=emb.model_id, smoke_test=False)
+    first = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
+    monkeypatch.setattr(tree, "behaviour_digest", lambda: "0123456789abcdef")
+    changed = fuse_tree(_atomics(), tmp_path, judge, emb, cfg)
+    assert changed.computed == 2 and changed.resumed == 0
+    assert {n.id for n in first.nodes if n.left}.isdisjoint(n.id for n in changed.nodes)

@@ -1524,6 +1524,8 @@ def _self_evidence(
             eq = Equivalence(a, b, tuple(maps))
             shown = (_by_names(eq.maps, vocab) if len(maps) > 1 else None) or eq.certain
             for r, q, order in shown:
+                if r not in dom.predicates:  # equality: symmetric, built in, never lined up
+                    continue
                 # turning a static relation around mirrors an action (up / down a ladder
                 # of levels): only operators whose names agree show its line-up, unless the
                 # corpus mirrors neither operator's shape (barman's levels, poured one way)

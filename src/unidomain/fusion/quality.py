@@ -296,6 +296,51 @@ RENAMED_TUNE_SYNONYMS: dict[str, tuple[str, ...]] = {
     "dec": ("decrease", "minus_one"),
 }
 
+# A third list, written on 2026-12-24 from the names of the structure tune sources below alone,
+# before any fusion result on that set was seen, for the words neither list above has an entry
+# for. Frozen like the others: tuning must not edit it.
+STRUCTURE_TUNE_SYNONYMS: dict[str, tuple[str, ...]] = {
+    # relations and states
+    "attacks": ("assails", "threatens", "menaces"),
+    "eats": ("devours", "feeds_on", "preys_on"),
+    "fears": ("dreads", "afraid_of", "scared_of"),
+    "orbits": ("circles", "revolves_around"),
+    "locale": ("whereabouts", "haunt"),
+    "food": ("nourishment", "edible", "victual"),
+    "pleasure": ("delight", "joy", "enjoyment"),
+    "smaller": ("tinier", "narrower", "less_wide"),
+    "compatible": ("matching", "fits_with", "stackable_with"),
+    "storearea": ("storage_spot", "bay", "slot"),
+    "transitarea": ("transit_zone", "corridor", "passage"),
+    "whole": ("uncut", "entire", "unsliced"),
+    "sliced": ("diced", "chopped", "cut_up"),
+    "workspace": ("work_area", "cutting_board", "station"),
+    "can": ("able", "may"),
+    "is": ("currently", "now"),
+    "normal": ("regular", "standard", "usual"),
+    "updated": ("refreshed", "current", "synced"),
+    "yes": ("true", "positive"),
+    "no": ("false", "negative"),
+    "endof": ("end_of", "after_all"),
+    "desired": ("wanted", "required", "target"),
+    "satisfied": ("met", "fulfilled", "achieved"),
+    "less": ("fewer", "below", "under"),
+    "lte": ("at_most", "le", "not_above"),
+    "size": ("capacity", "volume", "bulk"),
+    "sum": ("total", "sum_of", "added"),
+    "count": ("tally", "number", "quantity"),
+    "bag": ("sack", "pouch", "multiset"),
+    # actions
+    "drink": ("sip", "imbibe", "quaff"),
+    "cut": ("chop", "sever", "carve"),
+    "slice": ("dice", "chop_up", "cut_up"),
+    "go": ("head", "proceed", "walk"),
+    "out": ("outside", "exit", "away"),
+    "act": ("action", "step", "do_it"),
+    "wait": ("pause", "idle", "hold_on"),
+    "to": ("into", "towards", "onto"),
+}
+
 # ---------------------------------------------------------------------------------------------
 # The generator (written after the synonym list above; the list is its only vocabulary).
 
@@ -357,6 +402,36 @@ RENAMED_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
     ("ipc-sliding-tiles", "ipc2016-unsolvability/domains/FINAL/sliding-tiles/domain.pddl"),
 )
 RENAMED_SYNONYMS: dict[str, tuple[str, ...]] = {**RENAMED_TUNE_SYNONYMS, **HELDOUT_SYNONYMS}
+# The structure tune set, added in session 13: sources with the kind of structure the held-out
+# sources have (from their domain files, never from results): one action in paired variants
+# (bag-barman's cocktail pours, like childsnack's gluten-free serves), many static relations per
+# operator (mystery's food chains, storage's areas, bag-gripper's counting), long parameter lists
+# of one type, and grounded names that differ only in digits (psr). None is in data/atomic, and
+# none is a variant of a held-out source (bag-barman and bag-gripper vary tune sources). Renamed
+# with all three synonym lists.
+STRUCTURE_TUNE = "structure tune"
+STRUCTURE_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
+    ("ipc-bag-barman", "ipc2016-unsolvability/domains/FINAL/bag-barman/dom01.pddl"),
+    ("ipc-bag-gripper", "ipc2016-unsolvability/domains/FINAL/bag-gripper/domain.pddl"),
+    (
+        "ipc-mystery",
+        "ipc-potassco/ipc-1998/domains/mystery-prime-round-1-strips/additional-notes/"
+        "domain-source-2.pddl",
+    ),
+    ("ipc-psr-small", "ipc-downward-benchmarks/psr-small/p01-domain.pddl"),
+    ("ipc-storage", "ipc-downward-benchmarks/storage/domain.pddl"),
+    ("prodg-cooking", "vilain-prodg/data/cooking/domain.pddl"),
+)
+# Text edits that bring a source into our PDDL subset before it is parsed (storage types one
+# argument `(either storearea crate)`; both are surfaces, the least common supertype).
+SOURCE_EDITS: dict[str, tuple[tuple[str, str], ...]] = {
+    "ipc-downward-benchmarks/storage/domain.pddl": (("(either storearea crate)", "surface"),),
+}
+STRUCTURE_SYNONYMS: dict[str, tuple[str, ...]] = {
+    **STRUCTURE_TUNE_SYNONYMS,
+    **RENAMED_TUNE_SYNONYMS,
+    **HELDOUT_SYNONYMS,
+}
 TRUTH_FILE = "truth.json"
 DEFAULT_SEED = 12
 P_SYNONYM = 0.5  # chance that a word with alternatives is replaced
@@ -520,10 +595,11 @@ class _Atomizer:
         params = list(op.parameters)
         if len(params) >= 2 and self.rng.random() < P_SHUFFLE:
             self.rng.shuffle(params)
-        vmap = {
-            p.name: f"?{_words(respell(p.name[1:], self.rng, self.synonyms))[0]}{i}"
-            for i, p in enumerate(params)
-        }
+        vmap: dict[str, str] = {}
+        for i, p in enumerate(params):
+            var = f"?{_words(respell(p.name[1:], self.rng, self.synonyms))[0]}{i}"
+            # ?l1 at position 1 and ?l at position 11 would both be ?l11
+            vmap[p.name] = var if var not in vmap.values() else f"{var}_{i}"
         name = respell(o, self.rng, self.synonyms)
         if name.lower() in taken:
             name = o
@@ -622,7 +698,12 @@ def load_source(data_root: Path, relpath: str) -> Domain:
     path = data_root / relpath
     if not path.is_file():
         raise InputError(f"{path}: held-out source domain not found")
-    res = parse_domain(read_text(path), str(path))
+    text = read_text(path)
+    for old, new in SOURCE_EDITS.get(relpath, ()):
+        if old not in text:
+            raise InputError(f"{path}: expected {old!r} to edit into our PDDL subset")
+        text = text.replace(old, new)
+    res = parse_domain(text, str(path))
     if not isinstance(res.model, Domain) or not res.ok:
         first = next((d for d in res.diagnostics if d.is_error), None)
         raise InputError(f"{path}: not in our PDDL subset: {first.message if first else '?'}")
@@ -671,6 +752,21 @@ def generate_renamed_tune(
     ]
     rule = "extra tune sources renamed with both synonym lists: all tune"
     return _generate(data_root, out, seed, chosen, rule, RENAMED_SYNONYMS, given_predicates)
+
+
+def generate_structure_tune(
+    data_root: Path,
+    out: Path,
+    seed: int = DEFAULT_SEED,
+    sources: list[str] | None = None,
+    given_predicates: bool = False,
+) -> dict[str, Any]:
+    """Write the structure tune set: STRUCTURE_TUNE_SOURCES renamed with all three lists."""
+    chosen = [
+        (s, p, STRUCTURE_TUNE) for s, p in STRUCTURE_TUNE_SOURCES if sources is None or s in sources
+    ]
+    rule = "sources shaped like the held-out ones, renamed with all three synonym lists: all tune"
+    return _generate(data_root, out, seed, chosen, rule, STRUCTURE_SYNONYMS, given_predicates)
 
 
 def _generate(

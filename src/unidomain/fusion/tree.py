@@ -2,15 +2,15 @@
 
 Leaves are sorted by atomic domain id and paired (0,1), (2,3), ... at every level; an odd one
 out moves up unchanged. Nodes are content-addressed: a node's id is a hash of its children's
-content hashes and the settings that decide merges (never the check settings, nor the
-similarity thresholds), and its content hash is a hash of what it holds (domain, metadata,
-leaves, renames). A rerun, a resumed run or a run with shuffled inputs builds the same tree and
-the same bytes; a run after a change reuses every node whose inputs and merge settings are
-unchanged (re-running only its checks when the check settings changed). The thresholds τp and τo
-only decide which pairs are candidates: a node records the range of each under which every
-candidate list of its fusion (every attempt) comes out the same, and is reused under any
-threshold inside its ranges, recomputed under one outside. A node is complete once its
-`node.json` exists (written last, atomically).
+content hashes, the settings that decide merges (never the check settings, nor the similarity
+thresholds) and a digest of the fusion code, and its content hash is a hash of what it holds
+(domain, metadata, leaves, renames). A rerun, a resumed run or a run with shuffled inputs builds
+the same tree and the same bytes; a run after a change reuses every node whose inputs, merge
+settings and code are unchanged (re-running only its checks when the check settings changed).
+The thresholds τp and τo only decide which pairs are candidates: a node records the range of
+each under which every candidate list of its fusion (every attempt) comes out the same, and is
+reused under any threshold inside its ranges, recomputed under one outside. A node is complete
+once its `node.json` exists (written last, atomically).
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.atomic import AtomicDomain, load_atomic
+from unidomain.fusion.behaviour import behaviour_digest
 from unidomain.fusion.contrasts import Contrasts, learn_contrasts
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
@@ -62,7 +63,9 @@ SMOKE_AUTO_MAX_LEAVES = 64
 #    judge each leaf's view (preconditions a leaf could not have stated are left out).
 # 5: the similarity thresholds left out of node ids; node.json records the threshold ranges
 #    under which its candidate pairs stay the same (`tau_ranges`).
-FORMAT_VERSION = 5
+# 6: a digest of the fusion code in node ids (`behaviour`): a resumed run after any code change
+#    recomputes its nodes, not only after a release.
+FORMAT_VERSION = 6
 # Per kind of candidate pair, the FusionConfig threshold a node's recorded range constrains.
 TAU_SETTINGS = {"predicates": "tau_predicates", "operators": "tau_operators"}
 # How a node of this run was obtained.
@@ -99,6 +102,7 @@ class TreeConfig:
             "embedder": self.embedder,
             "format": FORMAT_VERSION,
             "code": __version__,
+            "behaviour": behaviour_digest(),
         }
 
     def fingerprint(self, leaves: int) -> dict[str, Any]:
