@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from fusion_testutil import atomic, domain
 
 from unidomain.fusion.embeddings import make_embedder
@@ -337,3 +338,32 @@ def test_self_proposals_break_a_tie_by_a_clearly_closer_name() -> None:
     assert got == {"raising": ("lifting", (0, 1), "let_go / release")}
     near[frozenset(("hoisting", "raising"))] = 0.7  # not clearly closer: no merge again
     assert _self_proposals(fd, evidence, similar) == {}
+
+
+_SLICE = """(define (domain {d}) (:requirements :strips)
+  (:predicates (whole ?v) (sliced ?v) (holding ?t) (at ?v ?l) ({place} ?l))
+  (:action {name} :parameters (?v ?t ?l)
+    :precondition (and (whole ?v) (holding ?t) (at ?v ?l) ({place} ?l))
+    :effect (and (sliced ?v) (not (whole ?v)))))"""
+
+
+@pytest.mark.parametrize(
+    ("left_op", "right_op", "merged"),
+    [("slice", "slice", True), ("slice_veg", "slice-veg", True), ("slice", "chop", False)],
+)
+def test_operators_of_one_name_show_kinds_the_thesaurus_tells_apart(
+    left_op: str, right_op: str, merged: bool
+) -> None:
+    """Slicing at a `station` and slicing at a `workspace`: the thesaurus calls them different
+    kinds of place, which alone keeps kinds apart (truck / airplane play the same roles by
+    design). Operators of one name that coincide once the two read as one say the action needs
+    the same place; operators of other names do not overrule the thesaurus."""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    a = leaf_of(atomic("a", _SLICE.format(d="a", name=left_op, place="is_station")))
+    b = leaf_of(atomic("b", _SLICE.format(d="b", name=right_op, place="is_workspace")))
+    node, report = fuse_pair(a, b, judge, emb, cfg, "n")
+    assert (len(node.domain.operators) == 1) is merged
+    assert ({"is_station", "is_workspace"} <= set(node.domain.predicates)) is not merged
+    vetoes = [str(d["evidence"].get("veto")) for d in report.predicate_decisions]
+    assert any("kinds the thesaurus tells apart" in v for v in vetoes) is not merged

@@ -51,6 +51,11 @@ APART = [
     ("counter_at_other_than_two_hours", "counter-at-two-hours", Relation.NEGATED),
     # a number written onto a word tells two parts apart (a `_2` suffix does not: tokens test)
     ("cocktail_part1", "cocktailPart2", Relation.OVERLAP),
+    # one word each side besides the negation: nearly the same name, negated
+    ("not_sealed_cb1", "closed_cb1", Relation.NEGATED),
+    ("not_holding", "holding_block_with_left_hand", Relation.NEGATED),
+    # two or more words each side: different names, one negated; nothing certain
+    ("ball_lte_total", "orb_not_above_total", Relation.OVERLAP),
 ]
 
 

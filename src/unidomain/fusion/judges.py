@@ -250,13 +250,18 @@ class StructuralJudge:
         return Decision(verdict, certain, self.name, why + note, name, order)
 
     @staticmethod
-    def refusal(q: PredicateQuestion, shown_by_operators: bool = False) -> str | None:
+    def refusal(
+        q: PredicateQuestion, shown_by_operators: bool = False, same_named: bool = False
+    ) -> str | None:
         """Why two predicates certainly differ, or None when the evidence must be weighed.
 
         `shown_by_operators`: equivalent operators show the pair. Roles come from the verbs of
         operator names, and one verb often covers mirrored actions (moving a car to the curb
         adds `at_curb`, moving it off deletes it), so two demonstrations with one each look
         opposite; against operators that coincide, opposite roles do not refuse.
+        `same_named`: operators of one name show the pair (slice needs a `station` here and a
+        `workspace` there): the thesaurus's kinds do not refuse it, the action says which
+        kind of place or thing it needs.
         """
         left, right = q.left, q.right
         rel = relation(q.left_key, q.right_key)
@@ -283,6 +288,7 @@ class StructuralJudge:
         if (
             q.apart
             and q.kinds
+            and not same_named
             and left.arity == 1
             and _static(q.left_roles)
             and _static(q.right_roles)

@@ -846,10 +846,13 @@ def _orders_by_use(pair: _Pair, lp: Predicate, rp: Predicate) -> tuple[tuple[int
     return fitting or orders
 
 
-def _certain_veto(q: PredicateQuestion, order: tuple[int, ...]) -> str | None:
+def _certain_veto(
+    q: PredicateQuestion, order: tuple[int, ...], same_named: bool = False
+) -> str | None:
     """The refusals every merge that structure shows must pass (pairs and inside a node): the
-    structural judge's certain refusals, and an argument order the types refuse."""
-    refused = StructuralJudge.refusal(q, shown_by_operators=True)
+    structural judge's certain refusals, and an argument order the types refuse.
+    `same_named`: operators of one name show the pair (see `StructuralJudge.refusal`)."""
+    refused = StructuralJudge.refusal(q, shown_by_operators=True, same_named=same_named)
     if refused is not None:
         return refused
     if order not in q.orders:
@@ -872,7 +875,7 @@ class _StructureVeto:
     def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
         """The refusal of merging right `r` into left `lname` with `order`, or None."""
         q = self.question(lname, r)
-        refused = _certain_veto(q, order)
+        refused = _certain_veto(q, order, (lname, r) in self.named)
         if refused is not None:
             return refused
         if (lname, r) in self.named:

@@ -493,7 +493,10 @@ def relation(a: NameKey, b: NameKey) -> Relation:
         return Relation.CONVERSE
     if any(p in ANTONYMS for p in pairs):
         return Relation.ANTONYM
-    if a.negated != b.negated and (a.concepts & b.concepts):
+    # "not x" against "x y": the negation of nearly the same name; when each side has two or
+    # more words of its own (ball+lte+total / not above+orb+total) the names say different
+    # things, one of them negated, and nothing certain follows
+    if a.negated != b.negated and (a.concepts & b.concepts) and min(len(only_a), len(only_b)) < 2:
         return Relation.NEGATED
     if not only_a or not only_b:
         return Relation.SUBSET
