@@ -367,3 +367,41 @@ def test_operators_of_one_name_show_kinds_the_thesaurus_tells_apart(
     assert ({"is_station", "is_workspace"} <= set(node.domain.predicates)) is not merged
     vetoes = [str(d["evidence"].get("veto")) for d in report.predicate_decisions]
     assert any("kinds the thesaurus tells apart" in v for v in vetoes) is not merged
+
+
+_APART_GO = """(define (domain {d}) (:requirements :strips :equality)
+  (:predicates (at ?x ?l) (road ?a ?b) ({safe} ?l))
+  (:action {name} :parameters (?x ?y ?a ?b)
+    :precondition (and (at ?x ?a) (at ?y ?a) (road ?a ?b) ({safe} ?a) {eq})
+    :effect (and (at ?x ?b) (not (at ?x ?a)))))"""
+
+
+@pytest.mark.parametrize(
+    ("left_eq", "right_eq"),
+    [
+        ("", ""),
+        ("(not (= ?x ?y))", "(not (= ?x ?y))"),
+        ("(not (= ?x ?y))", "(not (= ?y ?x))"),
+        ("(= ?x ?y)", "(= ?y ?x)"),
+    ],
+)
+@pytest.mark.parametrize("right_name", ["go", "travel"])
+def test_operators_with_equality_are_compared_by_structure(
+    left_eq: str, right_eq: str, right_name: str
+) -> None:
+    """An operator that says two of its parameters differ is compared like any other (it was
+    skipped), and equality is symmetric: (= ?y ?x) is (= ?x ?y), never a line-up to fix nor
+    a relation the union requires both ways. The operators coincide once `secure` reads as
+    `safe`, so both merge, with one equality literal."""
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    a = _APART_GO.format(d="a", name="go", safe="safe", eq=left_eq)
+    b = _APART_GO.format(d="b", name=right_name, safe="secure", eq=right_eq)
+    left, right = domain(a), domain(b)
+    free_l, free_r = frozenset({"safe"}), frozenset({"secure"})
+    maps = equivalence(left.operators["go"], right.operators[right_name], free_l, free_r)
+    assert maps and all("=" not in (r, lname) for m in maps for r, lname, _ in m)
+    node, _ = fuse_pair(leaf_of(atomic("a", a)), leaf_of(atomic("b", b)), judge, emb, cfg, "n")
+    assert sorted(node.domain.predicates) == ["at", "road", "safe"]
+    (op,) = node.domain.operators.values()
+    assert len([x for x in op.precondition if x.predicate == "="]) == (1 if left_eq else 0)

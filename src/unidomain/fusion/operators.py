@@ -12,7 +12,7 @@ import itertools
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
-from unidomain.pddl.model import Atom, Literal, Operator, TypedName
+from unidomain.pddl.model import EQUALITY, Atom, Literal, Operator, TypedName
 
 TypeRel = Callable[[str, str], str | None]  # more specific common type, or None if unrelated
 
@@ -279,7 +279,7 @@ def union(
     merged = Operator(
         name,
         tuple(params),
-        left.precondition | right_mapped.precondition,
+        left.precondition | _new_equalities(left.precondition, right_mapped.precondition),
         left.effect | right_mapped.effect,
         cost,
     )
@@ -288,13 +288,30 @@ def union(
     return merged, flaws + (_turned_around(left, right_mapped) if turned_around else [])
 
 
+def _new_equalities(left: frozenset[Literal], right: frozenset[Literal]) -> frozenset[Literal]:
+    """`right` without the equalities `left` states turned around ((= ?b ?a) is (= ?a ?b))."""
+
+    def swapped(x: Literal) -> Literal:
+        return Literal(Atom(EQUALITY, (x.atom.args[1], x.atom.args[0])), x.positive)
+
+    return frozenset(
+        x
+        for x in right
+        if x.predicate != EQUALITY or len(x.atom.args) != 2 or swapped(x) not in left
+    )
+
+
 def _turned_around(left: Operator, right: Operator) -> list[str]:
     """Binary atoms one operator requires and the other requires turned around, where neither
     requires both: the two disagree on which way the relation reads (mirrored actions, or a
     line-up guessed wrongly), and their union would require it both ways."""
 
     def required(op: Operator) -> set[Atom]:
-        return {x.atom for x in op.precondition if x.positive and len(x.atom.args) == 2}
+        return {
+            x.atom
+            for x in op.precondition
+            if x.positive and len(x.atom.args) == 2 and x.predicate != EQUALITY
+        }
 
     lreq, rreq = required(left), required(right)
     out = []

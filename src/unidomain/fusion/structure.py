@@ -88,6 +88,9 @@ class _Search:
     ) -> list[tuple[int, ...]]:
         """Argument orders under which `rlit` may become `llit`, given the predicates bound."""
         n = len(rlit.args)
+        if EQUALITY in (rlit.predicate, llit.predicate):
+            # built in and symmetric: (= ?a ?b) is (= ?b ?a), and it is never renamed
+            return [(0, 1), (1, 0)] if rlit.predicate == llit.predicate and n == 2 else []
         fixed = rlit.predicate not in self.right_free
         if fixed != (llit.predicate not in self.left_free):
             return []
@@ -127,7 +130,7 @@ class _Search:
                 if bound is None:
                     continue
                 np = preds
-                if rlit.predicate not in preds:
+                if rlit.predicate not in preds and rlit.predicate != EQUALITY:
                     np = {**preds, rlit.predicate: (llit.predicate, order)}
                 self.run(i + 1, used | {j}, bound, np)
 
@@ -183,8 +186,6 @@ def equivalences(
     """
     pairs: dict[tuple[str, str], tuple[PredMap, ...]] = {}
     for ln, lop in sorted(left_ops.items()):
-        if any(x.predicate == EQUALITY for x in lop.precondition):
-            continue
         for rn, rop in sorted(right_ops.items()):
             maps = equivalence(lop, rop, left_free, right_free)
             if maps:
