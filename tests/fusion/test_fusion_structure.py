@@ -405,3 +405,66 @@ def test_operators_with_equality_are_compared_by_structure(
     assert sorted(node.domain.predicates) == ["at", "road", "safe"]
     (op,) = node.domain.operators.values()
     assert len([x for x in op.precondition if x.predicate == "="]) == (1 if left_eq else 0)
+
+
+_TOGETHER = """(define (domain {d}) (:requirements :strips :typing)
+  (:types couple person place)
+  (:predicates ({partners}) (at ?p - person ?l - place) ({next} ?a - place ?b - place))
+  (:action {name} :parameters ({params})
+    :precondition (and ({partners_atom}) (at ?p1 ?from) (at ?p2 ?from) ({next} ?from ?to))
+    :effect (and (at ?p1 ?to) (at ?p2 ?to) (not (at ?p1 ?from)) (not (at ?p2 ?from)))))"""
+
+
+@pytest.mark.parametrize("with_asymmetric_user", [False, True])
+def test_a_relation_on_two_parameters_treated_alike_is_shown_in_either_order(
+    with_asymmetric_user: bool,
+) -> None:
+    """Two persons walking together: the operators coincide with `companions` read as
+    `partners` in two orders (the persons can swap), so no map is certain, yet every map
+    pairs the same predicates. The pair is shown (it was not, and the operators stayed
+    apart). When another operator pair shows one of those orders, that order is taken."""
+    left = _TOGETHER.format(
+        d="l",
+        partners="partners ?c - couple ?a - person ?b - person",
+        next="next",
+        name="walk_together",
+        params="?c - couple ?p1 - person ?p2 - person ?from - place ?to - place",
+        partners_atom="partners ?c ?p1 ?p2",
+    )
+    right = _TOGETHER.format(
+        d="r",
+        partners="companions ?a - person ?c - couple ?b - person",
+        next="following",
+        name="stroll_together",
+        params="?p2 - person ?to - place ?c - couple ?p1 - person ?from - place",
+        partners_atom="companions ?p2 ?c ?p1",
+    )
+    if with_asymmetric_user:  # a proposal: ?a asks ?b, so the order of the persons matters
+        asks = """  (:action propose :parameters (?c - couple ?a - person ?b - person ?l - place)
+    :precondition (and ({atom}) (at ?a ?l) (at ?b ?l)) :effect (and (not (at ?a ?l)))))"""
+        left = left[: left.rindex(")")] + "\n" + asks.format(atom="partners ?c ?a ?b")
+        right = right[: right.rindex(")")] + "\n" + asks.format(atom="companions ?a ?c ?b")
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    l_dom, r_dom = domain(left), domain(right)
+    free_l, free_r = frozenset({"partners", "next"}), frozenset({"companions", "following"})
+    (eq,) = [
+        e
+        for e in equivalences(l_dom.operators, r_dom.operators, free_l, free_r)
+        if e.left == "walk_together"
+    ]
+    assert len(eq.maps) == 2 and ("companions", "partners") not in {
+        (r, x) for r, x, _ in eq.certain
+    }
+    assert [(r, x) for r, x, _ in eq.order_only()] == [("companions", "partners")]
+    node, _ = fuse_pair(
+        leaf_of(atomic("l", left)), leaf_of(atomic("r", right)), judge, emb, cfg, "n"
+    )
+    assert sorted(node.domain.predicates) == ["at", "next", "partners"]
+    assert (
+        "walk_together" in node.domain.operators and "stroll_together" not in node.domain.operators
+    )
+    if with_asymmetric_user:
+        # the proposal fixed the order: ?a (first person) stays first
+        assert node.renames["r"]["companions"].order == (1, 0, 2)
+        assert sorted(node.domain.operators) == ["propose", "walk_together"]

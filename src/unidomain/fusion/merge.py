@@ -656,6 +656,49 @@ def _resolved(
     return eq.certain if named is None else named
 
 
+def _shown_pairs(
+    eqs: list[Equivalence],
+    sim: Callable[[str, str], float],
+    vocab: frozenset[str] | None,
+    affinity: Callable[[str, str], int] | None,
+) -> tuple[
+    dict[str, set[tuple[str, tuple[int, ...]]]],
+    dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]],
+]:
+    """For `_induced`: key -> every (left, order) the equivalences show, and per (key, left,
+    order) the best name affinity of the pairs showing it with the first pair showing it so
+    (key: a right predicate's name, or `_REORDER` + a shared one)."""
+    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
+    # (key, left, order) -> the best name affinity of the pairs showing it, and the first
+    # pair showing it so
+    support: dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]] = {}
+    # pairs shown in any of several orders (see `Equivalence.order_only`): placed after the
+    # pairs shown in one order, in the order those show when it is one of theirs
+    loose: list[tuple[str, str, frozenset[tuple[int, ...]], int, Equivalence]] = []
+
+    def show(key: str, lname: str, order: tuple[int, ...], named: int, eq: Equivalence) -> None:
+        seen.setdefault(key, set()).add((lname, order))
+        if (key, lname, order) not in support or support[(key, lname, order)][0] < named:
+            support[(key, lname, order)] = (named, eq)
+
+    for eq in eqs:
+        named = affinity(eq.left, eq.right) if affinity is not None else 0
+        resolved = _resolved(eq, sim, vocab)
+        for r, lname, order in resolved:
+            # a shared predicate: operators that line it up as merged count as well, so that
+            # one pair showing another order does not outvote them
+            key = r[len(_RIGHT) :] if r.startswith(_RIGHT) else _REORDER + r
+            show(key, lname, order, named, eq)
+        done = {r for r, _, _ in resolved}
+        for r, lname, orders in eq.order_only():
+            if r.startswith(_RIGHT) and r not in done:
+                loose.append((r[len(_RIGHT) :], lname, orders, named, eq))
+    for key, lname, orders, named, eq in loose:
+        fits = sorted(o for left, o in seen.get(key, ()) if left == lname and o in orders)
+        show(key, lname, fits[0] if fits else min(orders), named, eq)
+    return seen, support
+
+
 def _induced(
     eqs: list[Equivalence],
     sim: Callable[[str, str], float],
@@ -673,19 +716,7 @@ def _induced(
     `affinity` (see `equivalences`), it also keeps the one shown by operators whose names
     agree better than those of every other showing pair: mirrored operators (move up / move
     down over one `above`) fit either line-up, and then only the names tell which is which."""
-    seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
-    # (key, left, order) -> the best name affinity of the pairs showing it, and the first
-    # pair showing it so
-    support: dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]] = {}
-    for eq in eqs:
-        named = affinity(eq.left, eq.right) if affinity is not None else 0
-        for r, lname, order in _resolved(eq, sim, vocab):
-            # a shared predicate: operators that line it up as merged count as well, so that
-            # one pair showing another order does not outvote them
-            key = r[len(_RIGHT) :] if r.startswith(_RIGHT) else _REORDER + r
-            seen.setdefault(key, set()).add((lname, order))
-            if (key, lname, order) not in support or support[(key, lname, order)][0] < named:
-                support[(key, lname, order)] = (named, eq)
+    seen, support = _shown_pairs(eqs, sim, vocab, affinity)
     for key, shown in seen.items():
         named_best = _best_named(key, shown, support)
         if named_best is not None:

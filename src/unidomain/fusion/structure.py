@@ -50,6 +50,24 @@ class Equivalence:
             common &= set(m)
         return tuple(sorted(common))
 
+    def order_only(self) -> tuple[tuple[str, str, frozenset[tuple[int, ...]]], ...]:
+        """When the maps pair the same predicates and differ only in argument orders, the
+        pairs whose order varies, each with every order shown: two parameters the operators
+        treat alike (two persons walking together) let a relation on them read either way,
+        and any of those orders makes the operators coincide. Empty otherwise."""
+        if len(self.maps) < 2:
+            return ()
+        pairs = {tuple((r, lname) for r, lname, _ in m) for m in self.maps}
+        if len(pairs) != 1:
+            return ()
+        orders: dict[tuple[str, str], set[tuple[int, ...]]] = {}
+        for m in self.maps:
+            for r, lname, o in m:
+                orders.setdefault((r, lname), set()).add(o)
+        return tuple(
+            (r, lname, frozenset(os)) for (r, lname), os in sorted(orders.items()) if len(os) > 1
+        )
+
 
 def _sections(op: Operator) -> list[tuple[str, Literal]]:
     return [("pre", x) for x in op.precondition] + [("eff", x) for x in op.effect]
