@@ -290,3 +290,63 @@ def test_equality_in_equivalent_operators_is_no_line_up() -> None:
     assert "=" not in merged.domain.predicates
     for op in merged.domain.operators.values():
         assert any(x.predicate == "=" and not x.positive for x in op.precondition)
+
+
+def test_orders_where_lists_typed_orders_at_any_arity() -> None:
+    """Types prune the orders of a five-argument predicate to the few that fit, identity
+    first and in lexicographic order; without constraints the list stops at the limit."""
+    from itertools import permutations
+
+    from unidomain.fusion.lineups import MAX_ORDERS, orders_where
+
+    left = ("shot", "object", "object", "object", "snum")
+    right = ("object", "shot", "snum", "object", "object")
+    got = orders_where(5, lambda k, j: left[k] == right[j])
+    want = [p for p in permutations(range(5)) if all(left[k] == right[p[k]] for k in range(5))]
+    assert got == want and len(got) == 6 and got[0] == (1, 0, 3, 4, 2)
+
+    def anything(k: int, j: int) -> bool:
+        return k >= 0 and j >= 0
+
+    assert orders_where(3, anything) == list(permutations(range(3)))
+    assert len(orders_where(7, anything)) == MAX_ORDERS
+    assert orders_where(4, lambda k, j: j != 0 or k < 0) == []
+
+
+_COUNTER = """(define (domain {d}) (:requirements :strips :typing)
+  (:types shot snum hand)
+  (:predicates ({count} {count_params}) (holding ?h - hand ?s - shot) (less ?a - snum ?b - snum))
+  (:action {name} :parameters (?h - hand ?s - shot ?x - object ?y - object ?z - object
+      ?n - snum ?m - snum)
+    :precondition (and (holding ?h ?s) ({count_atom_n}) (less ?m ?n))
+    :effect (and (not ({count_atom_n})) ({count_atom_m}))))"""
+
+
+def test_a_five_argument_predicate_written_in_another_order_is_matched() -> None:
+    """A counter of five arguments (a shot, three properties, a number), written in another
+    argument order by another demonstration: the operators coincide once the orders are
+    lined up, which the search tried only as written beyond four arguments."""
+    left = _COUNTER.format(
+        d="l",
+        count="count_shot",
+        count_params="?s - shot ?a - object ?b - object ?c - object ?n - snum",
+        name="empty_shot",
+        count_atom_n="count_shot ?s ?x ?y ?z ?n",
+        count_atom_m="count_shot ?s ?x ?y ?z ?m",
+    )
+    right = _COUNTER.format(
+        d="r",
+        count="tally_glass",
+        count_params="?a - object ?s - shot ?n - snum ?b - object ?c - object",
+        name="bare_glass",
+        count_atom_n="tally_glass ?x ?s ?n ?y ?z",
+        count_atom_m="tally_glass ?x ?s ?m ?y ?z",
+    )
+    emb, judge = make_embedder("hash"), StructuralJudge()
+    cfg = FusionConfig(structural_operators=True)
+    node, _ = fuse_pair(
+        leaf_of(atomic("l", left)), leaf_of(atomic("r", right)), judge, emb, cfg, "n"
+    )
+    assert sorted(node.domain.predicates) == ["count_shot", "holding", "less"]
+    assert sorted(node.domain.operators) == ["empty_shot"]
+    assert node.renames["r"]["tally_glass"].order == (1, 0, 3, 4, 2)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import enum
 import hashlib
-import itertools
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -18,6 +17,7 @@ from typing import Any, Protocol, TypeVar, runtime_checkable
 
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
+from unidomain.fusion.lineups import orders_where
 from unidomain.fusion.normalize import ANTONYMS, NameKey, Relation, name_key, relation
 from unidomain.fusion.operators import Alignment
 from unidomain.fusion.roles import (
@@ -37,7 +37,6 @@ from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
 
 # Above this arity only the identity argument order is considered.
-_MAX_PERMUTED_ARITY = 4
 
 
 class Verdict(str, enum.Enum):
@@ -144,13 +143,8 @@ def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tup
     n = left.arity
     if n != right.arity:
         return ()
-    perms = (
-        list(itertools.permutations(range(n))) if n <= _MAX_PERMUTED_ARITY else [tuple(range(n))]
-    )
     return tuple(
-        p
-        for p in perms
-        if all(compatible(left.params[i].type, right.params[p[i]].type) for i in range(n))
+        orders_where(n, lambda i, j: compatible(left.params[i].type, right.params[j].type))
     )
 
 

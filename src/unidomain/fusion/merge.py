@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
@@ -24,7 +23,7 @@ from unidomain.fusion.judges import (
     _pick_name,
     type_orders,
 )
-from unidomain.fusion.lineups import Observation, inverse, line_up
+from unidomain.fusion.lineups import Observation, inverse, line_up, orders_where
 from unidomain.fusion.normalize import (
     NameKey,
     Relation,
@@ -860,8 +859,13 @@ def _may_meet(a: UsedTypes, b: UsedTypes, pair: _Pair) -> bool:
     """Whether two predicates' arguments could stand for the same objects: at every
     position (in some argument order) some type one takes is compatible with one the other
     takes, or a side takes none there."""
-    orders = itertools.permutations(range(len(a))) if len(a) <= 4 else [range(len(a))]
-    return any(_fits_use(a, b, order, pair.types) for order in orders)
+    ts = pair.types
+
+    def fits(i: int, j: int) -> bool:
+        xs, ys = a[i], b[j]
+        return not xs or not ys or any(ts.compatible(x, y) for x in xs for y in ys)
+
+    return bool(orders_where(len(a), fits, limit=1))
 
 
 def _orders_by_use(pair: _Pair, lp: Predicate, rp: Predicate) -> tuple[tuple[int, ...], ...]:

@@ -16,6 +16,7 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from unidomain.fusion.lineups import orders_where
 from unidomain.fusion.operators import extend_binding
 from unidomain.pddl.model import EQUALITY, Literal, Operator
 
@@ -119,9 +120,14 @@ class _Search:
             return [known[1]] if known[0] == llit.predicate else []
         if not fixed and llit.predicate in {v[0] for v in preds.values()}:
             return []
-        if n > _MAX_PERMUTED_ARITY:
-            return [tuple(range(n))]
-        return list(itertools.permutations(range(n)))
+        if n <= _MAX_PERMUTED_ARITY:
+            return list(itertools.permutations(range(n)))
+
+        def fits(k: int, i: int) -> bool:  # parameters of different types never meet
+            r, x = rlit.args[i], llit.args[k]
+            return r not in self.rtypes or x not in self.ltypes or self.rtypes[r] == self.ltypes[x]
+
+        return orders_where(n, fits)
 
     def run(
         self,
