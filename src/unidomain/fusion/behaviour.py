@@ -26,17 +26,27 @@ NOT_BEHAVIOUR = frozenset({"fusion/quality.py"})
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:
-    """`tree` with the docstring of the module and of every class and function removed."""
-    for node in ast.walk(tree):
+    """`tree` with the docstring of the module and of every class and function removed
+    (statements only are visited: expressions hold no definitions)."""
+    stack: list[ast.AST] = [tree]
+    while stack:
+        node = stack.pop()
+        body = getattr(node, "body", None)
         if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef):
-            body = node.body
+            assert isinstance(body, list)
             if (
                 body
                 and isinstance(body[0], ast.Expr)
                 and isinstance(body[0].value, ast.Constant)
                 and isinstance(body[0].value.value, str)
             ):
-                node.body = body[1:] or [ast.Pass()]
+                node.body = body = body[1:] or [ast.Pass()]
+        for name in ("body", "orelse", "finalbody", "handlers", "cases"):
+            part = getattr(node, name, None)
+            if isinstance(part, list):
+                stack.extend(x for x in part if isinstance(x, ast.stmt | ast.excepthandler))
+            if name == "cases" and isinstance(part, list):
+                stack.extend(part)
     return tree
 
 
