@@ -726,47 +726,45 @@ def generate_heldout(
     return _generate(data_root, out, seed, chosen, rule, given_predicates=given_predicates)
 
 
-def generate_extra_tune(
-    data_root: Path,
-    out: Path,
-    seed: int = DEFAULT_SEED,
-    sources: list[str] | None = None,
-    given_predicates: bool = False,
-) -> dict[str, Any]:
-    """Write the extra tune set (EXTRA_TUNE_SOURCES) like the held-out set, all in one half."""
-    chosen = [(s, p, EXTRA_TUNE) for s, p in EXTRA_TUNE_SOURCES if sources is None or s in sources]
-    rule = "extra tune sources: all tune"
-    return _generate(data_root, out, seed, chosen, rule, given_predicates=given_predicates)
+@dataclass(frozen=True)
+class TuneSet:
+    """A generated set all in one tune half: its sources, split rule and synonym list."""
+
+    half: str
+    sources: tuple[tuple[str, str], ...]
+    rule: str
+    synonyms: dict[str, tuple[str, ...]] | None = None
+
+    def generate(
+        self,
+        data_root: Path,
+        out: Path,
+        seed: int = DEFAULT_SEED,
+        sources: list[str] | None = None,
+        given_predicates: bool = False,
+    ) -> dict[str, Any]:
+        """Write the set (the chosen `sources`, or all) into `out` with its truth."""
+        chosen = [(s, p, self.half) for s, p in self.sources if sources is None or s in sources]
+        return _generate(data_root, out, seed, chosen, self.rule, self.synonyms, given_predicates)
 
 
-def generate_renamed_tune(
-    data_root: Path,
-    out: Path,
-    seed: int = DEFAULT_SEED,
-    sources: list[str] | None = None,
-    given_predicates: bool = False,
-) -> dict[str, Any]:
-    """Write the renamed tune set: RENAMED_TUNE_SOURCES renamed with both synonym lists."""
-    chosen = [
-        (s, p, RENAMED_TUNE) for s, p in RENAMED_TUNE_SOURCES if sources is None or s in sources
-    ]
-    rule = "extra tune sources renamed with both synonym lists: all tune"
-    return _generate(data_root, out, seed, chosen, rule, RENAMED_SYNONYMS, given_predicates)
-
-
-def generate_structure_tune(
-    data_root: Path,
-    out: Path,
-    seed: int = DEFAULT_SEED,
-    sources: list[str] | None = None,
-    given_predicates: bool = False,
-) -> dict[str, Any]:
-    """Write the structure tune set: STRUCTURE_TUNE_SOURCES renamed with all three lists."""
-    chosen = [
-        (s, p, STRUCTURE_TUNE) for s, p in STRUCTURE_TUNE_SOURCES if sources is None or s in sources
-    ]
-    rule = "sources shaped like the held-out ones, renamed with all three synonym lists: all tune"
-    return _generate(data_root, out, seed, chosen, rule, STRUCTURE_SYNONYMS, given_predicates)
+# the extra tune set is renamed with the held-out list (most of its words have no entry)
+EXTRA_TUNE_SET = TuneSet(EXTRA_TUNE, EXTRA_TUNE_SOURCES, "extra tune sources: all tune")
+RENAMED_TUNE_SET = TuneSet(
+    RENAMED_TUNE,
+    RENAMED_TUNE_SOURCES,
+    "extra tune sources renamed with both synonym lists: all tune",
+    RENAMED_SYNONYMS,
+)
+STRUCTURE_TUNE_SET = TuneSet(
+    STRUCTURE_TUNE,
+    STRUCTURE_TUNE_SOURCES,
+    "sources shaped like the held-out ones, renamed with all three synonym lists: all tune",
+    STRUCTURE_SYNONYMS,
+)
+generate_extra_tune = EXTRA_TUNE_SET.generate
+generate_renamed_tune = RENAMED_TUNE_SET.generate
+generate_structure_tune = STRUCTURE_TUNE_SET.generate
 
 
 def _generate(
