@@ -130,6 +130,36 @@ def test_renamed_tune_set_renames_what_the_extra_set_keeps(tmp_path: Path) -> No
     assert renamed == generate_renamed_tune(data, tmp_path / "r2", 3, sources)  # deterministic
 
 
+def test_structure_tune_set_is_apart_and_its_parameters_distinct(tmp_path: Path) -> None:
+    """The structure tune set holds no source of the other sets, edits storage into our
+    subset, writes parseable demonstrations whose parameters never share a name (bag-barman's
+    ?l1 and ?l at positions 1 and 11 once both became ?l11), and is deterministic."""
+    from unidomain.fusion.quality import (
+        RENAMED_TUNE_SOURCES,
+        SOURCE_EDITS,
+        STRUCTURE_TUNE,
+        STRUCTURE_TUNE_SOURCES,
+        generate_structure_tune,
+    )
+    from unidomain.pddl.reader import read_domain
+
+    _apart_from_heldout(STRUCTURE_TUNE_SOURCES)
+    others = {p for _, p in RENAMED_TUNE_SOURCES}
+    assert not others & {p for _, p in STRUCTURE_TUNE_SOURCES}
+    assert set(SOURCE_EDITS) <= {p for _, p in STRUCTURE_TUNE_SOURCES}
+    data = _shared_data()
+    sources = ["ipc-bag-barman", "ipc-storage"]
+    truth = generate_structure_tune(data, tmp_path / "s", 3, sources)
+    assert set(truth["sources"]) == set(sources)
+    assert {v["half"] for v in truth["sources"].values()} == {STRUCTURE_TUNE}
+    assert truth["sources"]["ipc-bag-barman"]["operators"] == 26
+    for path in (tmp_path / "s").rglob("domain.pddl"):
+        for op in read_domain(path).operators.values():
+            names = [p.name for p in op.parameters]
+            assert len(names) == len(set(names)), (path, op.name)
+    assert truth == generate_structure_tune(data, tmp_path / "s2", 3, sources)
+
+
 def test_direction_words_are_antonyms_even_run_together() -> None:
     from unidomain.fusion.normalize import Relation, name_key, relation
 
