@@ -255,3 +255,29 @@ def test_a_failed_cache_write_does_not_lose_the_answer(
     assert "could not store an LLM answer" in caplog.text
     blocker.execute("ROLLBACK")
     assert cache.get("k") is None
+
+
+def test_statements_that_need_a_lock_wait_for_it(tmp_path: Path) -> None:
+    """SQLite refuses some lock requests at once ("database is locked") instead of waiting
+    its busy timeout, as when several processes create one cache together; those statements
+    are retried until the lock is free, and other errors still raise."""
+    import threading
+    import time
+
+    from unidomain.llm.cache import _execute_waiting
+
+    path = tmp_path / "c.sqlite"
+    holder = sqlite3.connect(path, isolation_level=None, check_same_thread=False)
+    holder.execute("BEGIN EXCLUSIVE")
+    waiter = sqlite3.connect(path, timeout=0, isolation_level=None)  # no busy handler
+    with pytest.raises(sqlite3.OperationalError, match="locked"):
+        waiter.execute("CREATE TABLE t (x)")
+    threading.Timer(0.3, lambda: holder.execute("COMMIT")).start()
+    t0 = time.monotonic()
+    _execute_waiting(waiter, "CREATE TABLE t (x)")
+    assert time.monotonic() - t0 >= 0.2
+    assert waiter.execute("SELECT name FROM sqlite_master").fetchall() == [("t",)]
+    with pytest.raises(sqlite3.OperationalError, match="syntax"):
+        _execute_waiting(waiter, "CREATE TABLE (")
+    holder.close()
+    waiter.close()

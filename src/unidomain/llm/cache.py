@@ -86,6 +86,33 @@ def check_cache(path: Path, mode: CacheMode) -> None:
         )
 
 
+LOCK_TIMEOUT = 60.0  # seconds a connection waits for another process's lock
+
+
+def _execute_waiting(conn: sqlite3.Connection, sql: str) -> None:
+    """Run one statement that may need a write lock, waiting out other processes.
+
+    SQLite answers "database is locked" at once, without its busy timeout, when waiting
+    could deadlock: a connection that read the file asks for a write lock another process
+    holds, as when several batch jobs start together on one new cache and each switches it
+    to WAL and creates the table. The statement is retried here up to LOCK_TIMEOUT (WAL is
+    stored in the file, and the table is created if missing, so a retry is harmless).
+    """
+    deadline = time.monotonic() + LOCK_TIMEOUT
+    delay = 0.01
+    while True:
+        try:
+            conn.execute(sql).fetchall()
+            return
+        except sqlite3.OperationalError as exc:
+            if "locked" not in str(exc) and "busy" not in str(exc):
+                raise
+            if time.monotonic() + delay > deadline:
+                raise
+            time.sleep(delay)
+            delay = min(delay * 2, 0.5)
+
+
 class ResponseCache:
     """request key -> answer, in one SQLite file; `mode` decides whether it is read or written."""
 
@@ -121,22 +148,23 @@ class ResponseCache:
             ) from None
         try:
             conn = sqlite3.connect(
-                self.path, timeout=60.0, isolation_level=None, check_same_thread=False
+                self.path, timeout=LOCK_TIMEOUT, isolation_level=None, check_same_thread=False
             )
-            conn.execute("PRAGMA journal_mode=WAL")
+            _execute_waiting(conn, "PRAGMA journal_mode=WAL")
         except sqlite3.OperationalError as exc:
             raise InputError(
                 f"{self.path}: cannot open the LLM cache for writing ({exc}); on a read-only "
                 "folder use --cache-mode read-only (or replay)"
             ) from None
         conn.execute("PRAGMA synchronous=NORMAL")
-        conn.execute(
+        _execute_waiting(
+            conn,
             "CREATE TABLE IF NOT EXISTS answers ("
             " key TEXT PRIMARY KEY, kind TEXT NOT NULL, model TEXT NOT NULL,"
             " stage TEXT NOT NULL, prompt_id TEXT NOT NULL, request TEXT NOT NULL,"
-            " answer TEXT NOT NULL, created_at REAL NOT NULL)"
+            " answer TEXT NOT NULL, created_at REAL NOT NULL)",
         )
-        conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
+        _execute_waiting(conn, f"PRAGMA user_version={SCHEMA_VERSION}")
         return conn
 
     def _open_read_only(self) -> sqlite3.Connection:
@@ -153,7 +181,7 @@ class ResponseCache:
 
     def _query_ready(self, uri: str) -> sqlite3.Connection:
         conn = sqlite3.connect(
-            uri, uri=True, timeout=60.0, isolation_level=None, check_same_thread=False
+            uri, uri=True, timeout=LOCK_TIMEOUT, isolation_level=None, check_same_thread=False
         )
         try:
             conn.execute("SELECT count(*) FROM answers").fetchone()
