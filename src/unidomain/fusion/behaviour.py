@@ -44,9 +44,8 @@ def _without_docstrings(tree: ast.Module) -> ast.Module:
         for name in ("body", "orelse", "finalbody", "handlers", "cases"):
             part = getattr(node, name, None)
             if isinstance(part, list):
-                stack.extend(x for x in part if isinstance(x, ast.stmt | ast.excepthandler))
-            if name == "cases" and isinstance(part, list):
-                stack.extend(part)
+                kinds = ast.stmt | ast.excepthandler | ast.match_case
+                stack.extend(x for x in part if isinstance(x, kinds))
     return tree
 
 

@@ -36,8 +36,6 @@ from unidomain.pddl.model import Operator, Predicate
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
 
-# Above this arity only the identity argument order is considered.
-
 
 class Verdict(str, enum.Enum):
     """A judge's answer about a candidate pair."""

@@ -668,8 +668,6 @@ def _shown_pairs(
     order) the best name affinity of the pairs showing it with the first pair showing it so
     (key: a right predicate's name, or `_REORDER` + a shared one)."""
     seen: dict[str, set[tuple[str, tuple[int, ...]]]] = {}
-    # (key, left, order) -> the best name affinity of the pairs showing it, and the first
-    # pair showing it so
     support: dict[tuple[str, str, tuple[int, ...]], tuple[int, Equivalence]] = {}
     # pairs shown in any of several orders (see `Equivalence.order_only`): placed after the
     # pairs shown in one order, in the order those show when it is one of theirs
@@ -845,27 +843,23 @@ def _uses(dom: Domain) -> dict[str, UsedTypes]:
     return {n: tuple(frozenset(t) for t in v) for n, v in out.items()}
 
 
+def _types_meet(xs: frozenset[str], ys: frozenset[str], ts: TypeSystem) -> bool:
+    """Whether one argument used with types `xs` and one used with `ys` may be one object
+    (some pair compatible, or a side never used there)."""
+    return not xs or not ys or any(ts.compatible(x, y) for x in xs for y in ys)
+
+
 def _fits_use(a: UsedTypes, b: UsedTypes, order: Iterable[int], ts: TypeSystem) -> bool:
     """Whether argument i of one predicate and argument order[i] of another are used with
     compatible types at every position (or one side is never used there)."""
-
-    def fits(xs: frozenset[str], ys: frozenset[str]) -> bool:
-        return not xs or not ys or any(ts.compatible(x, y) for x in xs for y in ys)
-
-    return all(fits(a[i], b[j]) for i, j in enumerate(order))
+    return all(_types_meet(a[i], b[j], ts) for i, j in enumerate(order))
 
 
 def _may_meet(a: UsedTypes, b: UsedTypes, pair: _Pair) -> bool:
     """Whether two predicates' arguments could stand for the same objects: at every
     position (in some argument order) some type one takes is compatible with one the other
     takes, or a side takes none there."""
-    ts = pair.types
-
-    def fits(i: int, j: int) -> bool:
-        xs, ys = a[i], b[j]
-        return not xs or not ys or any(ts.compatible(x, y) for x in xs for y in ys)
-
-    return bool(orders_where(len(a), fits, limit=1))
+    return bool(orders_where(len(a), lambda i, j: _types_meet(a[i], b[j], pair.types), limit=1))
 
 
 def _orders_by_use(pair: _Pair, lp: Predicate, rp: Predicate) -> tuple[tuple[int, ...], ...]:
@@ -1562,8 +1556,6 @@ def _self_evidence(
             eq = Equivalence(a, b, tuple(maps))
             shown = (_by_names(eq.maps, vocab) if len(maps) > 1 else None) or eq.certain
             for r, q, order in shown:
-                if r not in dom.predicates:  # equality: symmetric, built in, never lined up
-                    continue
                 # turning a static relation around mirrors an action (up / down a ladder
                 # of levels): only operators whose names agree show its line-up, unless the
                 # corpus mirrors neither operator's shape (barman's levels, poured one way)

@@ -11,7 +11,6 @@ predicates are one (a fixpoint: the caller merges them, rewrites, and looks agai
 
 from __future__ import annotations
 
-import itertools
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,7 +23,6 @@ from unidomain.pddl.model import EQUALITY, Literal, Operator
 # and at most this many distinct predicate maps collected.
 MAX_STEPS = 20000
 MAX_MAPS = 8
-_MAX_PERMUTED_ARITY = 4
 
 # (right pred, left pred, order), sorted; shared predicates appear as (p, p, order)
 PredMap = tuple[tuple[str, str, tuple[int, ...]], ...]
@@ -120,10 +118,10 @@ class _Search:
             return [known[1]] if known[0] == llit.predicate else []
         if not fixed and llit.predicate in {v[0] for v in preds.values()}:
             return []
-        if n <= _MAX_PERMUTED_ARITY:
-            return list(itertools.permutations(range(n)))
 
-        def fits(k: int, i: int) -> bool:  # parameters of different types never meet
+        # parameters of different types never meet (bind_args refuses those orders anyway;
+        # pruning them here lets any arity be tried)
+        def fits(k: int, i: int) -> bool:
             r, x = rlit.args[i], llit.args[k]
             return r not in self.rtypes or x not in self.ltypes or self.rtypes[r] == self.ltypes[x]
 
