@@ -177,12 +177,17 @@ def operator_shape(op: Operator) -> str:
     coincide under some renaming of predicates and parameters have the same shape."""
     types = {p.name: p.type for p in op.parameters}
     places: dict[str, list[str]] = {}
-    kinds: dict[str, str] = {}
+    kinds: dict[str, set[str]] = {}
     for section, lits in (("p", op.precondition), ("e", op.effect)):
         for x in lits:
             places.setdefault(x.predicate, []).append(section + ("+" if x.positive else "-"))
-            kinds[x.predicate] = ",".join(sorted(types.get(a, "=") for a in x.args))
-    rows = sorted(f"({kinds[n]}){','.join(sorted(v))}" for n, v in places.items())
+            kinds.setdefault(x.predicate, set()).add(
+                ",".join(sorted(types.get(a, "=") for a in x.args))
+            )
+    # every use's types, sorted: literals are a frozenset, whose order varies by process
+    rows = sorted(
+        f"({'/'.join(sorted(kinds[n]))}){','.join(sorted(v))}" for n, v in places.items()
+    )
     return ",".join(sorted(types.values())) + "|" + ";".join(rows)
 
 

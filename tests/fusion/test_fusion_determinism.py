@@ -1,0 +1,80 @@
+"""Fusion is a function of its inputs: the same demonstrations give the same bytes in any
+process, whatever Python's string-hash seed (which orders the literals of an operator)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from fusion_testutil import domain
+
+from unidomain.fusion.contrasts import operator_shape
+
+_CARRY = """(define (domain c) (:requirements :strips :typing) (:types hand cup shelf)
+  (:predicates (holds ?a ?b - object) (free ?h - hand))
+  (:action carry :parameters (?h - hand ?c - cup ?s - shelf)
+    :precondition (and (holds ?h ?c) (free ?h))
+    :effect (and (not (holds ?h ?c)) (holds ?s ?c))))"""
+
+
+def test_an_operator_shape_keeps_every_use_of_a_predicate() -> None:
+    """`holds` is used over (hand, cup) and over (shelf, cup): the shape says both, not
+    whichever literal a frozenset happened to list last."""
+    shape = operator_shape(domain(_CARRY).operators["carry"])
+    assert "(cup,hand/cup,shelf)" in shape
+
+
+_FUSE = """
+import hashlib, sys
+from pathlib import Path
+from unidomain.fusion.atomic import load_all
+from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.tree import TreeConfig, fuse_tree
+
+src, out = Path(sys.argv[1]), Path(sys.argv[2])
+leaves = load_all([str(p) for p in sorted(src.iterdir()) if p.is_dir()])
+cfg = TreeConfig(FusionConfig(structural_operators=True), judge="structural",
+                 embedder="hash", smoke_test=False, name="d")
+fuse_tree(leaves, out, StructuralJudge(), HashEmbedder(), cfg)
+for name in ("domain.pddl", "tree.json"):
+    print(name, hashlib.sha256((out / name).read_bytes()).hexdigest())
+"""
+
+
+def test_fusion_does_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
+    """Generated bag-barman demonstrations (seed 6 of the structure tune set: their mirrored
+    operator shapes once varied with the hash seed) fuse to identical bytes in processes
+    with different PYTHONHASHSEED."""
+    from unidomain.fusion.quality import generate_structure_tune
+
+    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+    if not data.is_dir():
+        pytest.skip("../shared/data not present")
+    generate_structure_tune(data, tmp_path / "s", 6, ["ipc-bag-barman"])
+    digests = []
+    for seed in ("0", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        p = subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                _FUSE,
+                str(tmp_path / "s" / "ipc-bag-barman"),
+                str(tmp_path / seed),
+            ],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=False,
+        )
+        assert p.returncode == 0, p.stderr[-2000:]
+        digests.append(p.stdout)
+    assert digests[0] == digests[1]
+    assert "domain.pddl" in digests[0]
+    assert hashlib.sha256(b"").hexdigest() not in digests[0]
