@@ -17,6 +17,7 @@ from typing import Any, Protocol, TypeVar, runtime_checkable
 
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
+from unidomain.fusion.identifiers import identifiers_differ
 from unidomain.fusion.lineups import orders_where
 from unidomain.fusion.normalize import ANTONYMS, NameKey, Relation, name_key, relation
 from unidomain.fusion.operators import Alignment
@@ -262,6 +263,8 @@ class StructuralJudge:
             return f"arity {left.arity} vs {right.arity}"
         if not q.orders:
             return f"argument types {left.types} and {right.types} are incompatible"
+        if (apart := identifiers_differ(left.name, right.name, nullary=not left.arity)) is not None:
+            return f"names of different objects: {apart}"
         if rel is Relation.NEGATED:
             return f"one name negates the other ({q.left_key} vs {q.right_key})"
         if rel is Relation.ANTONYM:

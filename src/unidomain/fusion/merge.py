@@ -11,6 +11,7 @@ from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skil
 from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key, undecided_in
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
+from unidomain.fusion.identifiers import identifiers_differ
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
@@ -1070,6 +1071,8 @@ def _opposed_names(
     ka, kb = name_key(a, vocab), name_key(b, vocab)
     if relation(ka, kb) is Relation.ANTONYM:
         return f"antonym operator names ({a} vs {b})"
+    if (apart := identifiers_differ(a, b)) is not None:
+        return f"operator names of different objects: {apart}"
     if thesaurus and (opposed := names_opposed(load_thesaurus(), a, b, vocab)) is not None:
         return f"antonym operator names ({a} vs {b}: {opposed})"
     if told_apart is not None and (seen := told_apart.between(ka, kb)) is not None:
