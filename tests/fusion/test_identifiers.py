@@ -79,3 +79,18 @@ def test_operator_names_of_different_objects_are_opposed() -> None:
     opposed = _opposed_names("close_sd1", "close_sd2", frozenset(), False, None)
     assert opposed is not None and "different objects" in opposed
     assert _opposed_names("close_sd1", "seal-sd1", frozenset(), False, None) is None
+
+
+def test_run_together_coded_names_split_like_separated_ones() -> None:
+    """`notshutsd2` reads as `not_shut_sd2` does, negation included, once the code's pieces
+    are vocabulary; a number makes no name `written apart` (`notshutsd2` taught the
+    splitter the word `notshutsd`, which then stayed whole)."""
+    from unidomain.fusion.identifiers import code_pieces
+    from unidomain.fusion.normalize import name_key, written_apart
+
+    assert "notshutsd" not in written_apart(["notshutsd2"])
+    vocab = code_pieces(["notshutsd2", "updatedcb1", "cocktail-part1"], frozenset({"sd"}))
+    assert {"not", "shut", "sd", "updated", "cb"} <= vocab
+    assert "part" not in vocab
+    assert name_key("notshutsd2", vocab) == name_key("not_shut_sd2", vocab)
+    assert name_key("notshutsd2", vocab).negated

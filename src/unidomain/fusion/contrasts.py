@@ -185,9 +185,7 @@ def operator_shape(op: Operator) -> str:
                 ",".join(sorted(types.get(a, "=") for a in x.args))
             )
     # every use's types, sorted: literals are a frozenset, whose order varies by process
-    rows = sorted(
-        f"({'/'.join(sorted(kinds[n]))}){','.join(sorted(v))}" for n, v in places.items()
-    )
+    rows = sorted(f"({'/'.join(sorted(kinds[n]))}){','.join(sorted(v))}" for n, v in places.items())
     return ",".join(sorted(types.values())) + "|" + ";".join(rows)
 
 

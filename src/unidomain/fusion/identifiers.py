@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from functools import lru_cache
 
-from unidomain.fusion.normalize import base_word
+from unidomain.fusion.normalize import base_word, segment
 from unidomain.fusion.thesaurus import load_thesaurus
 
 _SPLIT = re.compile(r"[^A-Za-z0-9]+")
@@ -69,3 +70,30 @@ def identifiers_differ(a: str, b: str, nullary: bool = False) -> str | None:
             if not any(d == e and _same_code(cx, cy) for cy, e in ys):
                 return f"different objects ({cx}{d} in {x}, none in {y})"
     return None
+
+
+def code_pieces(names: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
+    """The words and the code of run-together coded names (`notshutsd2`: not, shut, sd;
+    `updatedcb1`: updated, cb), for the vocabulary that splits names: so that `notshutsd2`
+    reads as `not_shut_sd2` does, negation included. The code is a two- or three-letter
+    non-word tail after words WordNet or the vocabulary knows; a name that does not split so
+    adds nothing."""
+    th = load_thesaurus()
+
+    def known(piece: str) -> bool:
+        return piece in vocab or is_word(piece)
+
+    out: set[str] = set()
+    for name in names:
+        for code, _ in identifiers(name):
+            for n in (2, 3):
+                head, tail = code[:-n], code[-n:]
+                if len(head) < 2 or is_word(tail):
+                    continue
+                pieces = segment(head, vocab)
+                if len(pieces) == 1 and not known(head):
+                    pieces = list(th.pieces(head))
+                if pieces and all(known(p) for p in pieces):
+                    out.update((*pieces, tail))
+                    break
+    return frozenset(out)

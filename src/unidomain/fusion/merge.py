@@ -11,7 +11,7 @@ from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skil
 from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key, undecided_in
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
-from unidomain.fusion.identifiers import identifiers_differ
+from unidomain.fusion.identifiers import code_pieces, identifiers_differ
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
@@ -231,6 +231,7 @@ def _vocab(
         own |= corpus.splitting(t for t in toks if t not in own)
     if thesaurus:
         own |= splitting(load_thesaurus(), toks, own)
+        own |= code_pieces(names, own)
     return own
 
 
