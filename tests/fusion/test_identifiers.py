@@ -83,14 +83,16 @@ def test_operator_names_of_different_objects_are_opposed() -> None:
 
 def test_run_together_coded_names_split_like_separated_ones() -> None:
     """`notshutsd2` reads as `not_shut_sd2` does, negation included, once the code's pieces
-    are vocabulary; a number makes no name `written apart` (`notshutsd2` taught the
-    splitter the word `notshutsd`, which then stayed whole)."""
+    replace the code in the vocabulary (the number made `notshutsd` look written apart, and
+    a known word is never split); `cocktailpart1` holds no code and keeps its words."""
     from unidomain.fusion.identifiers import code_pieces
     from unidomain.fusion.normalize import name_key, written_apart
 
-    assert "notshutsd" not in written_apart(["notshutsd2"])
-    vocab = code_pieces(["notshutsd2", "updatedcb1", "cocktail-part1"], frozenset({"sd"}))
-    assert {"not", "shut", "sd", "updated", "cb"} <= vocab
-    assert "part" not in vocab
+    names = ["notshutsd2", "updatedcb1", "cocktailpart1", "shut_sd2"]
+    assert "notshutsd" in written_apart(names)
+    vocab = code_pieces(names, written_apart(names))
+    assert "notshutsd" not in vocab
+    assert {"not", "shut", "sd", "updated", "cb", "cocktailpart"} <= vocab
     assert name_key("notshutsd2", vocab) == name_key("not_shut_sd2", vocab)
     assert name_key("notshutsd2", vocab).negated
+    assert identifiers("cocktailpart1") == () and identifiers("sealsd1") == (("sealsd", "1"),)

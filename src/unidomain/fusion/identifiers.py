@@ -25,15 +25,25 @@ def is_word(token: str) -> bool:
 def identifiers(name: str) -> tuple[tuple[str, str], ...]:
     """(code, digits) of each number written onto a code in `name`, sorted: `sd1` in
     `not_closed_sd1`, (`closedsd`, `2`) in `closedsd2`. A number on a word (`part1`, `done0`
-    for `done_0`) or after a separator (`on_table_2`) is an ordinal or a uniqueness suffix,
-    no object."""
+    for `done_0`, `cocktailpart1`) or after a separator (`on_table_2`) is an ordinal or a
+    uniqueness suffix, no object."""
     found = set()
     for chunk in _SPLIT.split(name.lstrip("?")):
         for m in _CODED.finditer(chunk):
             code = m.group(1).lower()
-            if code and not is_word(code):
+            if code and not is_word(code) and not _words(code):
                 found.add((code, m.group(2).lstrip("0") or "0"))
     return tuple(sorted(found))
+
+
+def _words(letters: str) -> bool:
+    """Whether run-together letters are words only (`cocktailpart`), no code. WordNet
+    splits codes too (`sealsd`: sea, lsd), so the last piece must be a word the normalizer
+    knows or one of four letters or more: codes are short."""
+    pieces = segment(letters)
+    if len(pieces) == 1:
+        pieces = list(load_thesaurus().pieces(letters))
+    return bool(pieces) and (base_word(pieces[-1]) or len(pieces[-1]) >= 4)
 
 
 def _tail(a: str, b: str) -> int:
@@ -73,27 +83,28 @@ def identifiers_differ(a: str, b: str, nullary: bool = False) -> str | None:
 
 
 def code_pieces(names: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
-    """The words and the code of run-together coded names (`notshutsd2`: not, shut, sd;
-    `updatedcb1`: updated, cb), for the vocabulary that splits names: so that `notshutsd2`
-    reads as `not_shut_sd2` does, negation included. The code is a two- or three-letter
-    non-word tail after words WordNet or the vocabulary knows; a name that does not split so
-    adds nothing."""
+    """`vocab` (words written apart in `names`) with run-together codes split: the words and
+    the code of `notshutsd2` (not, shut, sd; `updatedcb1`: updated, cb) in place of
+    `notshutsd`, which the number made look written apart, so that `notshutsd2` reads as
+    `not_shut_sd2` does, negation included. The code is a two- or three-letter non-word
+    tail after words WordNet or the vocabulary knows; a code that does not split so stays."""
     th = load_thesaurus()
+    out = set(vocab)
 
     def known(piece: str) -> bool:
         return piece in vocab or is_word(piece)
 
-    out: set[str] = set()
     for name in names:
         for code, _ in identifiers(name):
             for n in (2, 3):
                 head, tail = code[:-n], code[-n:]
                 if len(head) < 2 or is_word(tail):
                     continue
-                pieces = segment(head, vocab)
+                pieces = segment(head, vocab - {code})
                 if len(pieces) == 1 and not known(head):
                     pieces = list(th.pieces(head))
                 if pieces and all(known(p) for p in pieces):
+                    out.discard(code)
                     out.update((*pieces, tail))
                     break
     return frozenset(out)

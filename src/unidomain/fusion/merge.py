@@ -231,7 +231,8 @@ def _vocab(
         own |= corpus.splitting(t for t in toks if t not in own)
     if thesaurus:
         own |= splitting(load_thesaurus(), toks, own)
-        own |= code_pieces(names, own)
+        # a code run onto words (`notshutsd2`) is no word of its own: its pieces are
+        own = code_pieces(names, own)
     return own
 
 

@@ -304,8 +304,7 @@ def written_apart(names: Iterable[str], shortest: int = 2) -> frozenset[str]:
     help split run-together names (`getleft` once `get_right` is seen)."""
     words: set[str] = set()
     for name in names:
-        # a number is no word: `notshutsd2` writes nothing apart
-        toks = [t for t in raw_tokens(name) if not t.isdigit()]
+        toks = raw_tokens(name)
         if len(toks) > 1:
             words.update(t for t in toks if len(t) >= shortest)
     return frozenset(words)
