@@ -167,7 +167,8 @@ BLOCKS_DOMAIN = """```pddl
 
 
 def blocks_problem(n: int, blocks: int) -> str:
-    """Two interleaved towers to one scrambled tower: from 10 blocks past 1 s of optimal search."""
+    """Two interleaved towers to one scrambled tower: 10 blocks take 0.8 s of optimal search
+    on a 2-core CI machine, 11 over 20 s (`blocks` must not be a multiple of 7)."""
     names = [f"b{i}" for i in range(blocks)]
     init = ["(handempty)", "(ontable b0)", "(ontable b1)", f"(clear b{blocks - 1})"]
     init += [f"(clear b{blocks - 2})"] + [f"(on b{i} b{i - 2})" for i in range(2, blocks)]

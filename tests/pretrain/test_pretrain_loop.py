@@ -204,7 +204,7 @@ def test_fewer_than_three_valid_tests_fail_the_round(
 def test_a_test_that_times_out_is_not_solved(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
-    tests = problems_answer(*(blocks_problem(i, n) for i, n in enumerate((3, 4, 5, 6, 10), 1)))
+    tests = problems_answer(*(blocks_problem(i, n) for i, n in enumerate((3, 4, 5, 6, 11), 1)))
     script_item(server, "cup on the rack", revision=BLOCKS_DOMAIN, tests=tests)
     res = learn_atomic_domain(demo, _client(server, tmp_path), PretrainConfig(planner_time_s=1.0))
     outcome = res.rounds[0].outcomes[4]
