@@ -9,7 +9,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 from fusion_testutil import domain
 
 from unidomain.fusion.contrasts import operator_shape
@@ -47,16 +46,13 @@ for name in ("domain.pddl", "tree.json"):
 """
 
 
-def test_fusion_does_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
+def test_fusion_does_not_depend_on_the_hash_seed(shared_data: Path, tmp_path: Path) -> None:
     """Generated bag-barman demonstrations (seed 6 of the structure tune set: their mirrored
     operator shapes once varied with the hash seed) fuse to identical bytes in processes
     with different PYTHONHASHSEED."""
     from unidomain.fusion.quality import generate_structure_tune
 
-    data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
-    if not data.is_dir():
-        pytest.skip("../shared/data not present")
-    generate_structure_tune(data, tmp_path / "s", 6, ["ipc-bag-barman"])
+    generate_structure_tune(shared_data, tmp_path / "s", 6, ["ipc-bag-barman"])
     digests = []
     for seed in ("0", "2"):
         env = {**os.environ, "PYTHONHASHSEED": seed}

@@ -85,12 +85,12 @@ def test_run_together_coded_names_split_like_separated_ones() -> None:
     """`notshutsd2` reads as `not_shut_sd2` does, negation included, once the code's pieces
     replace the code in the vocabulary (the number made `notshutsd` look written apart, and
     a known word is never split); `cocktailpart1` holds no code and keeps its words."""
-    from unidomain.fusion.identifiers import code_pieces
+    from unidomain.fusion.identifiers import split_codes
     from unidomain.fusion.normalize import name_key, written_apart
 
     names = ["notshutsd2", "updatedcb1", "cocktailpart1", "shut_sd2"]
     assert "notshutsd" in written_apart(names)
-    vocab = code_pieces(names, written_apart(names))
+    vocab = split_codes(names, written_apart(names))
     assert "notshutsd" not in vocab
     assert {"not", "shut", "sd", "updated", "cb", "cocktailpart"} <= vocab
     assert name_key("notshutsd2", vocab) == name_key("not_shut_sd2", vocab)

@@ -82,7 +82,7 @@ def identifiers_differ(a: str, b: str, nullary: bool = False) -> str | None:
     return None
 
 
-def code_pieces(names: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
+def split_codes(names: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
     """`vocab` (words written apart in `names`) with run-together codes split: the words and
     the code of `notshutsd2` (not, shut, sd; `updatedcb1`: updated, cb) in place of
     `notshutsd`, which the number made look written apart, so that `notshutsd2` reads as

@@ -11,7 +11,7 @@ from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skil
 from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key, undecided_in
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.grouping import majority_group
-from unidomain.fusion.identifiers import code_pieces, identifiers_differ
+from unidomain.fusion.identifiers import identifiers_differ, split_codes
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
@@ -232,7 +232,7 @@ def _vocab(
     if thesaurus:
         own |= splitting(load_thesaurus(), toks, own)
         # a code run onto words (`notshutsd2`) is no word of its own: its pieces are
-        own = code_pieces(names, own)
+        own = split_codes(names, own)
     return own
 
 
