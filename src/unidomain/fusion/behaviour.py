@@ -21,8 +21,10 @@ import unidomain
 
 # Packages under src/unidomain whose code decides a fused node's content.
 BEHAVIOUR_PACKAGES = ("fusion", "pddl", "domains")
-# Modules in those packages that never run inside a fusion (the quality sets' generator).
-NOT_BEHAVIOUR = frozenset({"fusion/quality.py"})
+# Modules in those packages that never run inside a fusion (the quality sets' generator), or
+# whose output a node already names: the numpy MiniLM computes the vectors of the model id in
+# the node's settings, pinned to sentence-transformers' by tests/fusion/test_embeddings_minilm.py.
+NOT_BEHAVIOUR = frozenset({"fusion/quality.py", "fusion/minilm.py"})
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:

@@ -48,8 +48,10 @@ def keyframes(
     force: bool = typer.Option(False, "--force", help="Redo inputs finished earlier."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress display."),
 ) -> None:
-    """Extract keyframes from demonstrations: frames whose energy (sum of squared BT.601 luma)
-    is the maximum or minimum within K frames on either side, K adaptive to the length.
+    """Extract keyframes from demonstrations (energy extrema in an adaptive window).
+
+    A keyframe is a frame whose energy (sum of squared BT.601 luma) is the maximum or minimum
+    within K frames on either side, K adaptive to the length.
 
     INPUT is a video (anything FFmpeg reads), a folder of frame images (natural order, all of
     one size: a frame of another size is an error naming it), an animated GIF, a folder of
