@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import os
 import sys
-from collections.abc import Iterator, MutableMapping
+from collections.abc import Iterator, Mapping, MutableMapping
 from typing import Any, NoReturn
 
 import click
@@ -65,8 +65,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "plan-batch": (
         "unidomain.online.commands",
-        "Plan every task of a manifest; rerunning skips the tasks already finished "
-        "(status.jsonl).",
+        "Plan every task of a manifest; rerunning skips the tasks already finished (status.jsonl).",
     ),
     "demo": (
         "unidomain.online.commands",
@@ -117,7 +116,7 @@ def load_module_commands(module: str) -> dict[str, click.Command]:
 class _LazyCommands(MutableMapping[str, click.Command]):
     """The group's commands: names from `COMMANDS`, each command built on first access."""
 
-    def __init__(self, extra: dict[str, click.Command]) -> None:
+    def __init__(self, extra: Mapping[str, click.Command]) -> None:
         self._extra = dict(extra)
 
     def __getitem__(self, name: str) -> click.Command:
@@ -145,13 +144,17 @@ class LazyGroup(TyperGroup):
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
-        self.commands = _LazyCommands(self.commands)  # type: ignore[assignment]
+        self.commands = _LazyCommands(self.commands)
 
-    def list_commands(self, ctx: click.Context) -> list[str]:
+    def list_commands(self, ctx: click.Context) -> list[str]:  # noqa: ARG002
         """Command names in table order."""
         return list(self.commands)
 
-    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+    def format_commands(
+        self,
+        ctx: click.Context,  # noqa: ARG002
+        formatter: click.HelpFormatter,
+    ) -> None:
         """The command list from the table's one-liners, without importing any command."""
         rows = [(name, help_) for name, (_, help_) in COMMANDS.items()]
         with formatter.section("Commands"):

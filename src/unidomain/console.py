@@ -81,3 +81,52 @@ def progress(description: str, *, enabled: bool = True) -> Iterator[ProgressCall
             )
 
     yield line
+
+
+def cell(value: Any) -> str:
+    """A value as a person reads it: `-` for nothing, numbers plainly, lists joined, no reprs."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.3f}".rstrip("0").rstrip(".") if value != int(value) else str(int(value))
+    if isinstance(value, dict):
+        return ", ".join(f"{k} {cell(v)}" for k, v in value.items()) or "none"
+    if isinstance(value, list | tuple):
+        return ", ".join(cell(v) for v in value) or "none"
+    return str(value)
+
+
+def table(headers: list[str], rows: list[list[Any]]) -> str:
+    """Rows as aligned plain-text columns under `headers` (numbers right-aligned)."""
+    texts = [[cell(v) for v in row] for row in rows]
+    widths = [max([len(h)] + [len(r[i]) for r in texts]) for i, h in enumerate(headers)]
+    numeric = [
+        all(isinstance(row[i], int | float) and not isinstance(row[i], bool) for row in rows)
+        and bool(rows)
+        for i in range(len(headers))
+    ]
+
+    def line(values: list[str]) -> str:
+        parts = [v.rjust(w) if num else v.ljust(w) for v, w, num in zip(values, widths, numeric)]
+        return "  ".join(parts).rstrip()
+
+    return "\n".join([line(headers), line(["-" * w for w in widths]), *map(line, texts)])
+
+
+def summary_text(summary: dict[str, Any]) -> str:
+    """A run summary for people: scalars as `name  value` lines, lists of records as tables."""
+    scalars: list[list[Any]] = []
+    tables: list[str] = []
+    for key, value in summary.items():
+        label = key.replace("_", " ")
+        if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            headers = list(dict.fromkeys(k for v in value for k in v))
+            rows = [[v.get(h) for h in headers] for v in value]
+            tables.append(f"{label}:\n{table(headers, rows)}")
+        else:
+            scalars.append([label, cell(value)])
+    width = max((len(k) for k, _ in scalars), default=0)
+    lines = [f"{k.ljust(width)}  {v}" for k, v in scalars]
+    return "\n\n".join(["\n".join(lines), *tables]) if tables else "\n".join(lines)

@@ -102,15 +102,34 @@ def doctor(
     from rich.console import Console
     from rich.table import Table
 
+    from unidomain.console import cell
+
     console = Console()
     console.print(f"unidomain {report['unidomain']}  python {report['python']}")
     for name, value in report.items():
         if not isinstance(value, dict):
             continue
-        table = Table(title=name, show_header=False, title_justify="left")
+        table = Table(title=section_state(name, value), show_header=False, title_justify="left")
         for key, val in value.items():
-            table.add_row(str(key), "-" if val is None else str(val))
+            if key in STATE_KEYS:
+                continue
+            shown = "not installed" if val is None and name == "packages" else cell(val)
+            table.add_row(str(key), shown)
         console.print(table)
+
+
+# The keys that make up a section's one state (shown in its title, not as rows).
+STATE_KEYS = ("ok", "ready", "error")
+
+
+def section_state(name: str, section: dict[str, Any]) -> str:
+    """`name: ok`, or `name: not ready (why)`: one state per component, from its `ok` and why."""
+    if "ok" not in section:
+        return name
+    if section["ok"]:
+        return f"{name}: ok"
+    why = section.get("error") or section.get("ready") or section.get("ping") or "see below"
+    return f"{name}: not ready ({why})"
 
 
 def register(app: typer.Typer) -> None:

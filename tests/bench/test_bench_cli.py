@@ -205,10 +205,16 @@ def test_report_compares_results_folders(
         ["report", str(tmp_path / "a"), str(tmp_path / "b"), "--png", str(png)], capsys
     )
     assert code == 0
-    rows = [line for line in out.splitlines() if line.startswith("| plans:")]
-    assert len(rows) == 4  # two in the metrics table, two in the usage table
-    # SR, SPL, OR2, OR1, OR0: BlockWorld none, Desktop one of two (4 for c* 3), then Kitchen
-    assert "| 0.00 | 0.00 | 0.00 | 0.00 | 0.00 | 0.50 | 0.38 | 0.50 | 0.50 | 0.00 |" in rows[0]
+    # a small table per class (a row per method), then the usage table: no 26-column line
+    tables = {part.split("**", 1)[0]: part for part in out.split("\n**")[1:] if "**" in part}
+    assert list(tables)[-1] == "LLM usage (overall)"
+    assert {"BlockWorld", "Desktop", "Kitchen", "overall"} <= set(tables)
+    assert max(len(line) for line in out.splitlines()) <= 80
+    # SR, SPL, OR2, OR1, OR0: BlockWorld none, Desktop one of two (4 for c* 3)
+    rows = [line for line in tables["Desktop"].splitlines() if line.startswith("| plans:")]
+    assert len(rows) == 2 and all(r.endswith("| 0.50 | 0.38 | 0.50 | 0.50 | 0.00 |") for r in rows)
+    rows = [line for line in tables["BlockWorld"].splitlines() if line.startswith("| plans:")]
+    assert all(r.endswith("| 0.00 | 0.00 | 0.00 | 0.00 | 0.00 |") for r in rows)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     code, _ = _run(["report", str(tmp_path / "nothing")], capsys)
     assert code == 2

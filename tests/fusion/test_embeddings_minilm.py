@@ -61,7 +61,7 @@ def test_numpy_matches_sentence_transformers_on_every_name_of_data_atomic() -> N
 
 
 @needs_weights
-def test_the_default_is_the_numpy_minilm_and_imports_no_torch(tmp_path: Path) -> None:
+def test_the_default_is_the_numpy_minilm_and_imports_no_torch() -> None:
     probe = (
         "import sys\n"
         "from unidomain.fusion.embeddings import make_embedder\n"

@@ -290,3 +290,18 @@ def test_readme_llm_section_runs(tmp_path: Path) -> None:
     assert (tmp_path / "out" / "ask" / "trace.jsonl").exists()
     assert (tmp_path / ".cache" / "unidomain" / CACHE_FILENAME).exists()
     assert "ok in" in out  # doctor's ping
+
+
+def test_llm_off_never_answers_from_the_cache(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "script.json"
+    script.write_text(json.dumps({"rules": [{"replies": ["Paris, of course."]}]}))
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path)}
+    ask = ["llm", "ask", "What is the capital of France?"]
+    code, out, _ = call_main([*ask, "--llm", f"scripted:{script}"], env, monkeypatch, capsys)
+    assert (code, out) == (0, "Paris, of course.\n")
+    code, out, _ = call_main([*ask, "--llm", f"replay:{tmp_path}"], env, monkeypatch, capsys)
+    assert (code, out) == (0, "Paris, of course.\n")  # the answer is in the cache
+    code, out, err = call_main([*ask, "--llm", "off"], env, monkeypatch, capsys)
+    assert code == 2 and out == "" and "needs a model, but the LLM layer is off" in err

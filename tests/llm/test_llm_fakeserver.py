@@ -253,3 +253,29 @@ def test_command_line_server_on_port_zero(tmp_path: Path) -> None:
     finally:
         proc.terminate()
         proc.wait(timeout=10)
+
+
+def test_fake_server_command_picks_a_free_port_and_a_taken_port_is_one_line() -> None:
+    """No --port: a free port, printed; a taken --port: one error line and exit 2."""
+    import socket
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "unidomain.llm.fakeserver", "--reply", "hi"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        url = proc.stdout.readline().strip()
+        port = int(url.removeprefix("http://127.0.0.1:").removesuffix("/v1"))
+        assert url == f"http://127.0.0.1:{port}/v1" and port > 0
+        with socket.create_connection(("127.0.0.1", port), timeout=10):
+            pass  # it listens there
+        taken = subprocess.run(
+            [*cmd, "--port", str(port)], capture_output=True, text=True, timeout=60
+        )
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert taken.returncode == 2 and "Traceback" not in taken.stderr
+    assert taken.stderr.startswith(f"error: cannot listen on 127.0.0.1:{port}: ")
+    assert len(taken.stderr.strip().splitlines()) == 1

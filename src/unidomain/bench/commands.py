@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
+
+if TYPE_CHECKING:
+    from unidomain.bench.evaluate import Evaluation
 
 from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
@@ -37,11 +41,20 @@ def evaluate(
     else:
         for step in result.steps:
             typer.echo(f"  {step['step']:2d}. {step['call']:<40} {step['action'] or '-'}")
-        verdict = "success" if result.success else f"failure: {result.failure.cls}"  # type: ignore[union-attr]
-        typer.echo(f"{verdict}; cost {result.cost}, optimal {result.optimal_cost}")
-        if result.failure is not None:
-            typer.echo(f"  {result.failure.reason}")
+        typer.echo(outcome_text(result))
     raise typer.Exit(0 if result.success else 1)
+
+
+def outcome_text(e: Evaluation) -> str:
+    """One task's outcome for people: cost against c* for a success, the reason for a failure."""
+    if e.success:
+        return f"ok, cost {e.cost} (optimal {e.optimal_cost})"
+    failure = e.failure
+    if failure is None or failure.cls == "no_plan":
+        why = f": {failure.reason}" if failure is not None and failure.reason else ""
+        return f"FAIL (no plan{why})"
+    where = f" at step {failure.step}" if failure.step is not None else ""
+    return f"FAIL ({failure.cls.replace('_', ' ')}{where}: {failure.reason})"
 
 
 def eval_suite(
@@ -108,11 +121,7 @@ def eval_suite(
         print_json({**data["aggregate"], "per_class": data["per_class"], "tasks": data["tasks"]})
     else:
         for t in report.tasks:
-            e = t.evaluation
-            why = f" ({e.failure.cls}: {e.failure.reason})" if e.failure else ""
-            typer.echo(
-                f"{e.task_id}: {'ok' if e.success else 'FAIL'} {e.cost}/{e.optimal_cost}{why}"
-            )
+            typer.echo(f"{t.evaluation.task_id}: {outcome_text(t.evaluation)}")
         typer.echo(report.markdown())
         if out is not None:
             typer.echo(f"results: {out}")

@@ -1,4 +1,4 @@
-"""Compare result folders: one table of SR, SPL and OR at K = 2, 1, 0 per method and class.
+"""Compare result folders: SR, SPL and OR at K = 2, 1, 0 per method, a small table per class.
 
 Each folder holds the results.json of an `unidomain eval` run. The table is shaped like the
 paper's main figure; `--png` draws the same numbers as grouped bar charts (one per metric).
@@ -41,28 +41,29 @@ class Comparison:
         return {"methods": [{"method": m, "per_class": pc} for m, pc in self.rows]}
 
     def markdown(self) -> str:
-        """One row per method, a column group per class: SR / SPL / OR2 / OR1 / OR0."""
-        head = ["method"]
+        """A table per class (a row per method: SR / SPL / OR2 / OR1 / OR0), then LLM usage."""
+        head = "| method | " + " | ".join(REPORT_METRICS) + " |"
+        rule = "|---|" + "---:|" * len(REPORT_METRICS)
+        lines: list[str] = []
         for c in self.classes:
-            head += [f"{c} {m}" for m in REPORT_METRICS]
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        for method, per_class in self.rows:
-            cells = [method]
-            for c in self.classes:
+            lines += [f"**{c}**", "", head, rule]
+            for method, per_class in self.rows:
                 agg = per_class.get(c)
-                cells += [f"{agg[m]:.2f}" if agg else "-" for m in REPORT_METRICS]
-            lines.append("| " + " | ".join(cells) + " |")
-        usage = [
+                cells = [f"{agg[m]:.2f}" if agg else "-" for m in REPORT_METRICS]
+                lines.append(f"| {method} | " + " | ".join(cells) + " |")
+            lines.append("")
+        lines += [
+            "**LLM usage (overall)**",
             "",
             "| method | thinking time (s) per task | LLM calls per task |",
-            "|---|---|---|",
+            "|---|---:|---:|",
         ]
         for method, per_class in self.rows:
             overall = per_class["overall"]
-            usage.append(
+            lines.append(
                 f"| {method} | {overall['thinking_time_s']:.2f} | {overall['llm_calls']:.2f} |"
             )
-        return "\n".join(lines + usage) + "\n"
+        return "\n".join(lines) + "\n"
 
 
 def _read(folder: Path) -> tuple[str, dict[str, dict[str, Any]]]:

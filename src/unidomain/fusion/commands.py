@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from unidomain.console import print_json, progress
+from unidomain.console import print_json, progress, summary_text
 from unidomain.fusion.embeddings import AUTO, EMBEDDERS
 from unidomain.fusion.judges import JUDGES
 from unidomain.fusion.merge import FusionConfig
@@ -123,8 +123,7 @@ def fuse(
     if json_out:
         print_json(outcome.summary)
     else:
-        for key, value in outcome.summary.items():
-            typer.echo(f"{key}: {value}")
+        typer.echo(summary_text(outcome.summary))
 
 
 def retrieve(

@@ -252,7 +252,8 @@ class MiniLMEmbedder(_CachedEmbedder):
                 from unidomain.fusion.minilm import encoder
             except ImportError as exc:
                 raise ConfigError(
-                    f"the numpy MiniLM embedder needs {exc.name}: pip install tokenizers safetensors"
+                    f"the numpy MiniLM embedder needs {exc.name}: "
+                    "pip install tokenizers safetensors"
                 ) from None
             self._encoder = encoder(self.path)
 

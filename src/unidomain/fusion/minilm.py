@@ -51,6 +51,20 @@ def _gelu(x: np.ndarray) -> np.ndarray:
     return 0.5 * x * (1.0 + _erf(x * (1.0 / math.sqrt(2.0))))
 
 
+def _tokenizer(path: Path, max_length: int) -> Any:
+    """`tokenizer.json` without padding, truncated at `max_length`, ready to `encode_batch`."""
+    import tokenizers
+
+    tok: Any = tokenizers.Tokenizer.from_file(str(path))
+    if hasattr(tok, "compile"):  # tokenizers 1.x: settings are attributes, then compile()
+        tok.padding = None
+        tok.truncation = tokenizers.Truncation(max_length=max_length)
+        return tok.compile()
+    tok.no_padding()
+    tok.enable_truncation(max_length)
+    return tok
+
+
 class MiniLMEncoder:
     """A BERT encoder with mean pooling and L2 normalisation, as sentence-transformers runs it."""
 
@@ -72,12 +86,9 @@ class MiniLMEncoder:
         if st_config.is_file():
             self.max_length = int(json.loads(st_config.read_text()).get("max_seq_length", 256))
         from safetensors.numpy import load_file
-        from tokenizers import Tokenizer
 
         self.w: dict[str, np.ndarray] = load_file(str(weights))
-        self.tokenizer: Any = Tokenizer.from_file(str(tokenizer))
-        self.tokenizer.no_padding()
-        self.tokenizer.enable_truncation(self.max_length)
+        self.tokenizer = _tokenizer(tokenizer, self.max_length)
 
     def _attention(self, h: np.ndarray, mask_add: np.ndarray, p: str) -> np.ndarray:
         w = self.w

@@ -296,8 +296,19 @@ def _episode_rows(root: Path, info: Info) -> list[tuple[str, Any]]:
     return _episodes_from_data_files(root)
 
 
+def parquet() -> Any:
+    """`pyarrow.parquet`, or a clear error: LeRobot datasets need the `lerobot` extra."""
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise SourceError(
+            "reading a LeRobot dataset needs pyarrow: pip install 'unidomain[lerobot]'"
+        ) from None
+    return pq
+
+
 def _parquet_episode_rows(folder: Path) -> list[tuple[str, Any]]:
-    import pyarrow.parquet as pq
+    pq = parquet()
 
     found = [p for p in folder.rglob("*.parquet") if p.is_file()]  # never a FIFO that blocks
     files = sorted(found, key=lambda p: natural_key(str(p)))
@@ -321,7 +332,7 @@ def _row_order(item: tuple[str, Any]) -> tuple[int, int]:
 
 def _episodes_from_data_files(root: Path) -> list[tuple[str, Any]]:
     """No episode list: one episode per data/**/episode_N.parquet, its length from the footer."""
-    import pyarrow.parquet as pq
+    pq = parquet()
 
     rows: list[tuple[str, Any]] = []
     files = sorted((root / "data").rglob("episode_*.parquet"), key=lambda p: natural_key(p.name))

@@ -407,7 +407,9 @@ class ParquetImageSource(Source):
         """Stream the episode's rows in record batches and decode each image."""
         import io
 
-        import pyarrow.parquet as pq
+        from unidomain.keyframes.lerobot import parquet
+
+        pq = parquet()
 
         try:
             parquet = pq.ParquetFile(self.data_file)

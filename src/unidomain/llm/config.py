@@ -182,6 +182,8 @@ class LLMConfig:
             object.__setattr__(self, "cache_path", self.cache_dir / CACHE_FILENAME)
         if self.backend is BackendKind.REPLAY:
             object.__setattr__(self, "cache_mode", CacheMode.REPLAY)
+        if self.backend is BackendKind.OFF:  # off means no model at all: no cached answers either
+            object.__setattr__(self, "cache_mode", CacheMode.OFF)
 
     @property
     def backend_name(self) -> str:

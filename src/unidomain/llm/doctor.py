@@ -24,8 +24,8 @@ def check(ping: bool) -> dict[str, Any]:
     try:  # what a run would refuse at its start: no key, unusable cache or script
         check_ready(config, stage=("ask", *sorted(config.stages)))
         report["ready"] = "ok"
-    except UnidomainError as exc:
-        report["ready"] = str(exc)
+    except UnidomainError as exc:  # one state: a configuration a run would refuse is not ok
+        report.update(ok=False, ready=str(exc))
     if config.backend is BackendKind.REPLAY:
         report["cache_exists"] = config.resolved_cache_path.exists()
     if not ping:

@@ -505,7 +505,15 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(2) from None
     if args.reply is not None:
         script.add(args.reply, repeat_last=True)
-    server = _Server(("127.0.0.1", args.port), _Handler)
+    try:
+        server = _Server(("127.0.0.1", args.port), _Handler)
+    except OSError as exc:  # the port is taken (or not ours to bind): one line, exit 2
+        print(
+            f"error: cannot listen on 127.0.0.1:{args.port}: {exc.strerror or exc} "
+            "(omit --port to pick a free one)",
+            file=sys.stderr,
+        )
+        raise SystemExit(2) from None
     server.state = _State(script, args.model, None, True, args.latency)
     print(f"http://127.0.0.1:{server.server_address[1]}/v1", flush=True)
     try:

@@ -44,9 +44,7 @@ def check(
                 typer.echo(f"error: {d.file}: {d.message}", err=True)
             else:
                 typer.echo(str(d))
-        if report.plan_given:
-            typer.echo(f"{plan}: {report.plan_message}")
-        typer.echo(report.summary())
+        typer.echo(report.summary())  # the plan's verdict, once
     raise typer.Exit(report.exit_code)
 
 
