@@ -200,9 +200,20 @@ def clear_stop() -> None:
 
 def _reap(proc: subprocess.Popen[bytes], grace_s: float) -> None:
     """Give an interrupted child `grace_s` to exit, then kill its group and reap it."""
-    with contextlib.suppress(subprocess.TimeoutExpired):
-        proc.wait(timeout=grace_s)
+    _exited_within(proc, grace_s)
+    _kill_then_reap(proc)
+
+
+def _kill_then_reap(proc: subprocess.Popen[bytes]) -> None:
+    """SIGKILL the child's group, then reap the child, in that order.
+
+    Until it is reaped, an exited child is a zombie that keeps its pid, so its process group
+    id still names its own group. Reaped first, the pid is free, and with pids recycled within
+    seconds on a busy machine (pid_max is often 32768) the kill could hit an unrelated new
+    process group that took the number (another test's planner, killed with exit -9).
+    """
     kill_group(proc.pid)
+    _unregister_group(proc.pid)  # before the pid is free: `stop_all` must not name it after
     proc.wait()
 
 
@@ -241,14 +252,12 @@ def run_child(
 
 
 def _exited_within(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
-    """Wait until the child exits or `timeout_s` passes; True when it exited (and is reaped).
+    """Wait until the child exits or `timeout_s` passes; True when it exited. The child is
+    not reaped where that can be avoided (see `_kill_then_reap`).
 
     `Popen.wait(timeout=...)` polls with sleeps of up to 50 ms, which a short planner run
     pays in full; a pidfd (Linux 5.3+) wakes us the moment the child exits.
     """
-    if timeout_s is None:
-        proc.wait()
-        return True
     try:
         fd = os.pidfd_open(proc.pid)
     except (AttributeError, OSError):  # not Linux, or an old kernel: the polling wait
@@ -261,31 +270,26 @@ def _exited_within(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bo
         ready, _, _ = select.select([fd], [], [], timeout_s)
     finally:
         os.close(fd)
-    if not ready:
-        return False
-    proc.wait()
-    return True
+    return bool(ready)
 
 
 def _wait(proc: subprocess.Popen[bytes], timeout_s: float | None) -> bool:
     """Wait for a registered child; True when it was killed on the timeout. Its group is
-    killed on every way out."""
+    killed on every way out, before the child is reaped."""
     pgid = proc.pid
     try:
         _register_group(pgid)
         if _REGISTRY.stop_signal:  # an interrupt came while we were starting it
             raise Interrupted(_REGISTRY.stop_signal)
-        if not _exited_within(proc, timeout_s):
-            kill_group(pgid)
-            proc.wait()
-            return True
-        return False
+        exited = _exited_within(proc, timeout_s)
+        _kill_then_reap(proc)  # on a timeout, and whatever the child left in its group
+        return not exited
     except BaseException:
-        kill_group(pgid, signal.SIGTERM)
-        _reap(proc, GRACE_S)
+        if proc.returncode is None:
+            kill_group(pgid, signal.SIGTERM)
+            _reap(proc, GRACE_S)
         raise
     finally:
-        kill_group(pgid)  # whatever the child left running in its group
         _unregister_group(pgid)
 
 
