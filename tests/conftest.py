@@ -34,6 +34,8 @@ from typing import Any
 
 import pytest
 
+from shared_data import missing
+
 DATA_DIR = (Path(__file__).resolve().parents[1] / ".." / "shared" / "data").resolve()
 
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
@@ -458,11 +460,7 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
         if corpus is None:
             metafunc.parametrize(
                 name,
-                [
-                    pytest.param(
-                        None, marks=pytest.mark.skip(reason=f"test corpus not found at {DATA_DIR}")
-                    )
-                ],
+                [pytest.param(None, marks=pytest.mark.skip(reason=missing(DATA_DIR)))],
             )
             continue
         if name == "corpus_file":
@@ -581,7 +579,7 @@ def subset_scan() -> Callable[[str], list[Construct]]:
 def shared_data() -> Path:
     """The external test data folder (../shared/data); skips when it is absent."""
     if not DATA_DIR.is_dir():
-        pytest.skip(f"test corpus not found at {DATA_DIR}")
+        pytest.skip(missing(DATA_DIR))
     return DATA_DIR
 
 

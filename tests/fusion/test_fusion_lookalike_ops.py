@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
 from fusion_testutil import atomic
 
+from shared_data import require
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig, fuse_pair
@@ -80,8 +80,7 @@ def _apart_from_heldout(sources: tuple[tuple[str, str], ...]) -> None:
 def _shared_data() -> Path:
     """../shared/data, or skip the test without it."""
     data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
-    if not data.is_dir():
-        pytest.skip("../shared/data not present")
+    require(data)
     return data
 
 

@@ -83,14 +83,12 @@ def test_antonym_veto_beats_structure() -> None:
 
 
 def test_heldout_generator_is_seeded_and_truthful(tmp_path: Path) -> None:
+    from shared_data import require
     from unidomain.fusion.atomic import load_all
     from unidomain.fusion.quality import HOLDOUT, TUNE, generate_heldout, half_of
 
     data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
-    if not data.is_dir():
-        import pytest
-
-        pytest.skip("../shared/data not present")
+    require(data)
     t1 = generate_heldout(data, tmp_path / "a", 3, ["ipc-gripper", "ipc-miconic"])
     t2 = generate_heldout(data, tmp_path / "b", 3, ["ipc-gripper", "ipc-miconic"])
     assert t1 == t2 and t1["seed"] == 3

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from kf_testutil import DATA, FIXTURES
 
+from shared_data import missing
 from unidomain.keyframes.boundaries import MatchCounts, interior, match, uniform_frames
 from unidomain.keyframes.synthetic import PHASES, SceneConfig, poses, random_scene, render_frames
 
@@ -77,4 +78,4 @@ def test_franka_annotations_are_consistent() -> None:
             with Image.open(gif) as im:
                 assert im.n_frames == note["frames"], name
         else:
-            pytest.skip(f"{gif} not available")
+            pytest.skip(missing(gif))

@@ -15,6 +15,7 @@ from kf_testutil import EXAMPLES, FRANKA_GIFS, ROOT, encode_video, moving_frames
 from PIL import Image
 from typer.testing import CliRunner
 
+from shared_data import missing
 from unidomain.cli import app
 from unidomain.keyframes import batch
 from unidomain.keyframes.extract import KeyframeConfig, extract
@@ -103,7 +104,7 @@ def test_overrides_window_and_spacing(tmp_path: Path) -> None:
 def test_franka_gifs_and_mp4_through_the_real_entry_point(tmp_path: Path) -> None:
     gifs = [g for g in FRANKA_GIFS if g.is_file()]
     if not gifs:
-        pytest.skip("Franka GIFs not available")
+        pytest.skip(missing(FRANKA_GIFS[0]))
     mp4 = encode_video(tmp_path / "demo.mp4", moving_frames(130, seed=2), fps=30)
     out = tmp_path / "out"
     proc = subprocess.run(

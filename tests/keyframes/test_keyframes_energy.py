@@ -10,6 +10,7 @@ import pytest
 from kf_testutil import FRANKA_GIFS, encode_video, moving_frames
 from PIL import Image, ImageSequence
 
+from shared_data import missing
 from unidomain.keyframes.energy import (
     LIMITED_TO_FULL,
     histogram_energy,
@@ -66,7 +67,7 @@ def test_limited_range_lut() -> None:
 def _franka_frames(count: int = 12) -> list[np.ndarray]:
     gif = FRANKA_GIFS[1]
     if not gif.is_file():
-        pytest.skip(f"{gif} not available")
+        pytest.skip(missing(gif))
     with Image.open(gif) as im:
         return [np.asarray(f.convert("RGB"))[:172] for f in ImageSequence.Iterator(im)][:count]
 

@@ -10,6 +10,7 @@ import pytest
 from kf_testutil import FRANKA_GIFS, encode_video, moving_frames
 from PIL import Image, ImageSequence
 
+from shared_data import missing
 from unidomain.keyframes.sources import (
     BadInput,
     FrameFolderSource,
@@ -93,7 +94,7 @@ def test_gif_frames_and_energies(tmp_path: Path) -> None:
 @pytest.mark.parametrize("gif", FRANKA_GIFS, ids=lambda p: p.stem)
 def test_franka_gif_energies_equal_pil_l(gif: Path) -> None:
     if not gif.is_file():
-        pytest.skip(f"{gif} not available")
+        pytest.skip(missing(gif))
     got = energies(GifSource(gif.stem, gif, SourceKind.GIF))
     with Image.open(gif) as im:
         expected = [direct_energy(f) for f in ImageSequence.Iterator(im)]  # P → L directly

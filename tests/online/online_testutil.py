@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from shared_data import require
 from unidomain.domains import DomainMeta, OperatorInfo, PredicateInfo, Skill, write_domain_folder
 from unidomain.pddl import read_domain, read_problem
 from unidomain.planner import solve
@@ -40,8 +41,7 @@ def _blocks_meta(*more_states: str) -> DomainMeta:
 
 def vilain_blocks_folder(tmp: Path) -> Path:
     """A user's meta-domain folder: ViLaIn's blocksworld domain with a domain.meta.json we write."""
-    if not (VILAIN_BW / "domain.pddl").is_file():
-        pytest.skip(f"ViLaIn data not found at {VILAIN_BW}")
+    require(VILAIN_BW / "domain.pddl")
     return write_domain_folder(
         tmp / "blocks-meta", read_domain(VILAIN_BW / "domain.pddl"), _blocks_meta("handfull")
     )
@@ -175,13 +175,11 @@ IPC_BLOCKS = SHARED / "ipc-downward-benchmarks" / "blocks" / "domain.pddl"
 def real_answer(name: str) -> str:
     """A real small model's answer, verbatim (skips when the data is absent)."""
     path = LOCAL_ANSWERS / name
-    if not path.is_file():
-        pytest.skip(f"{path} not found")
+    require(path)
     return path.read_text(encoding="utf-8")
 
 
 def ipc_blocks_folder(tmp: Path) -> Path:
     """The IPC 4-operator blocks domain as a user's meta-domain folder (metadata written here)."""
-    if not IPC_BLOCKS.is_file():
-        pytest.skip(f"{IPC_BLOCKS} not found")
+    require(IPC_BLOCKS)
     return write_domain_folder(tmp / "ipc-blocks", read_domain(IPC_BLOCKS), _blocks_meta())

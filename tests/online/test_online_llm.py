@@ -29,6 +29,7 @@ from online_testutil import (
 )
 from test_online_oracle import JSON_KEYS
 
+from shared_data import require
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 from unidomain.llm.scripted import Reply
 from unidomain.online.grounding import read_answer
@@ -275,8 +276,7 @@ def test_folder_without_metadata_plans_with_unannotated_skills(tmp_path: Path) -
     from unidomain.domains import write_domain_folder
 
     gold = VILAIN_BW / "problems" / "problem1.pddl"
-    if not gold.is_file():
-        pytest.skip("ViLaIn data not found")
+    require(gold)
     folder = write_domain_folder(tmp_path / "bw", read_domain(VILAIN_BW / "domain.pddl"))
     result = plan_task(TaskInput(folder, BLOCKS_INSTRUCTION, problem=gold))
     assert result.status is TaskStatus.SOLVED

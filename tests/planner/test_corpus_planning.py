@@ -14,6 +14,7 @@ from typing import Any
 
 import pytest
 
+from shared_data import missing, require
 from unidomain.pddl import (
     Diagnostic,
     Domain,
@@ -152,7 +153,7 @@ def _check_optimal(row: dict[str, str]) -> None:
 def test_planbench_optimal_lengths_sample(index: int) -> None:
     """A* with LM-cut finds plans of exactly the optimal length in the index."""
     if index < 0:
-        pytest.skip(f"{COSTS_CSV} not found")
+        pytest.skip(missing(COSTS_CSV))
     _check_optimal(ROWS[index])
 
 
@@ -167,7 +168,7 @@ def test_planbench_gold_plans_validate() -> None:
     """The gold plans of PlanBench (colour names mapped to objects) validate in our simulator,
     with the optimal cost of the index; and one step less is never enough."""
     if not ROWS:
-        pytest.skip(f"{COSTS_CSV} not found")
+        pytest.skip(missing(COSTS_CSV))
     gold, colours = _gold_plans(), _colour_names()
     assert len(colours) == 12
     dom = parse_domain((DATA_DIR / ROWS[0]["domain"]).read_text(), lenient=False).model
@@ -211,8 +212,7 @@ UNSOLVABLE_TASKS = [
 )
 def test_ipc2016_unsolvable_tasks_are_unsolvable(domain: str, problem: str) -> None:
     """The unsolvability-track tasks come back `unsolvable` (exit 1 in the CLI), with no plan."""
-    if not UNSOLVABLE.is_dir():
-        pytest.skip(f"{UNSOLVABLE} not found")
+    require(UNSOLVABLE)
     result = solve_files(
         UNSOLVABLE / domain, UNSOLVABLE / problem, "astar-blind", Limits(time_s=60, memory_mb=2048)
     )
@@ -239,8 +239,7 @@ def test_too_hard_optimal_task_times_out() -> None:
     """IPC blocks 15-1 with A* + LM-cut and a 2 s limit is a timeout: no plan, not solved,
     CLI exit 1, although the task is solvable (LAMA finds a plan, which validates)."""
     blocks = DATA_DIR / "ipc-downward-benchmarks/blocks"
-    if not blocks.is_dir():
-        pytest.skip(f"{blocks} not found")
+    require(blocks)
     domain, problem = blocks / "domain.pddl", blocks / "probBLOCKS-15-1.pddl"
     result = solve_files(domain, problem, "astar-lmcut", Limits(time_s=2, memory_mb=2048))
     assert result.status is PlanStatus.TIMEOUT, result.reason

@@ -21,6 +21,7 @@ from pretrain_testutil import (
     write_keyframes,
 )
 
+from shared_data import unless_present
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 from unidomain.llm.scripted import Reply
 from unidomain.pretrain.batch import load_status, pretrain_batch
@@ -82,7 +83,7 @@ def _main(args: list[str], env: dict[str, str], monkeypatch: pytest.MonkeyPatch)
     return int(info.value.code or 0)
 
 
-@pytest.mark.skipif(not GIF.is_file() or not LIBERO.is_dir(), reason="../shared/data absent")
+@unless_present(GIF, LIBERO)
 def test_three_item_manifest_then_fuse_and_unify(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -15,6 +15,7 @@ from pretrain_testutil import (
     problem,
 )
 
+from shared_data import unless_present
 from unidomain.errors import InputError
 from unidomain.pddl.model import Domain
 from unidomain.pretrain.config import PretrainConfig
@@ -172,7 +173,7 @@ def test_keyframes_are_thinned_only_when_asked() -> None:
 ANSWERS = ROOT / ".." / "shared" / "data" / "local-model-answers"
 
 
-@pytest.mark.skipif(not ANSWERS.is_dir(), reason="../shared/data absent")
+@unless_present(ANSWERS)
 def test_real_small_model_answers_are_read_or_reported() -> None:
     # Qwen2.5-Coder closes the domain after its first action with one ')' too many.
     guided = (ANSWERS / "q15-qa_domain_guided.txt").read_text()
