@@ -1,10 +1,12 @@
-"""The README runs as written: every bash and python block, in order, in a fresh folder.
+"""README and docs pages run as written: every bash and python block, in order, in a fresh folder.
 
-The blocks of every section but Install and Test are joined into one bash script (python blocks
-become `python - <<EOF` heredocs, so they share the shell's environment, as a reader's terminal
-would). A line ending in `# exit N` must exit with N; every other command must succeed. The
-script runs in a new temporary folder holding a copy of `data/` and a fresh HOME, so nothing a
-block writes lands in the repository and no cache from an earlier run is seen.
+README's blocks (all sections but Install and Test) are joined into one bash script, and so are
+each docs page's, one script per page. Python blocks become `python - <<EOF` heredocs, so they
+share the shell's environment, as a reader's terminal would. A line ending in `# exit N` must
+exit with N; every other command must succeed. Blocks marked `console`, `text`, `toml` or
+`json` are not run. Each script runs in a new temporary folder holding a copy of `data/` and a
+fresh HOME, so nothing a block writes lands in the repository and no cache from an earlier run
+(or from another page) is seen.
 """
 
 from __future__ import annotations
@@ -20,34 +22,43 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
+DOCS = sorted((ROOT / "docs").rglob("*.md"))
 NOT_RUN = {"Install", "Test"}  # they install and test the package: the test's own setting
 _EXIT = re.compile(r"^(?P<cmd>.*\S)\s+#\s*exit (?P<code>\d+)\s*$")
+_BLOCK = re.compile(r"^```(bash|python)[ \t]*\n(.*?)^```", re.M | re.S)
+
+Block = tuple[str, str, str]  # (where, language, code)
 
 
-def _sections() -> list[tuple[str, str]]:
-    parts = re.split(r"^## (.+)$", README, flags=re.M)
+def _sections(text: str) -> list[tuple[str, str]]:
+    parts = re.split(r"^## (.+)$", text, flags=re.M)
     return [(parts[i].strip(), parts[i + 1]) for i in range(1, len(parts), 2)]
 
 
 def _section(title: str) -> str:
-    for name, body in _sections():
+    for name, body in _sections(README):
         if name == title:
             return body
     raise AssertionError(f"README has no '## {title}' section")
 
 
-def blocks() -> list[tuple[str, str, str]]:
-    """(section, language, code) of every block that runs, in README order."""
-    out = []
-    for name, body in _sections():
-        if name in NOT_RUN:
-            continue
-        for m in re.finditer(r"```(bash|python)\n(.*?)```", body, re.S):
-            out.append((name, m.group(1), m.group(2)))
-    return out
+def readme_blocks() -> list[Block]:
+    """(section, language, code) of every README block that runs, in order."""
+    return [
+        (name, m.group(1), m.group(2))
+        for name, body in _sections(README)
+        if name not in NOT_RUN
+        for m in _BLOCK.finditer(body)
+    ]
 
 
-def _bash_lines(code: str) -> list[str]:
+def page_blocks(page: Path) -> list[Block]:
+    """(page, language, code) of every block of a docs page that runs, in order."""
+    name = page.relative_to(ROOT).as_posix()
+    return [(name, m.group(1), m.group(2)) for m in _BLOCK.finditer(page.read_text("utf-8"))]
+
+
+def _bash_lines(code: str, where: str) -> list[str]:
     lines = []
     for line in code.splitlines():
         m = _EXIT.match(line)
@@ -56,47 +67,29 @@ def _bash_lines(code: str) -> list[str]:
             want = m.group("code")
             lines.append(
                 f'rc=0; {cmd} || rc=$?; [ "$rc" -eq {want} ] || '
-                f'{{ echo "README: expected exit {want}, got $rc: {cmd!r}" >&2; exit 97; }}'
+                f'{{ echo "{where}: expected exit {want}, got $rc: {cmd!r}" >&2; exit 97; }}'
             )
         else:
             lines.append(line)
     return lines
 
 
-def script() -> str:
-    """The README as one bash script."""
+def script(blocks: list[Block]) -> str:
+    """The blocks as one bash script."""
     out = [
         "set -euo pipefail",
         "trap 'kill $(jobs -p) 2>/dev/null || true' EXIT",
     ]
-    for i, (section, lang, code) in enumerate(blocks()):
-        out.append(f"echo '>>> README block {i} ({section}, {lang})' >&2")
+    for i, (where, lang, code) in enumerate(blocks):
+        out.append(f"echo '>>> block {i} ({where}, {lang})' >&2")
         if lang == "bash":
-            out += _bash_lines(code)
+            out += _bash_lines(code, where)
         else:
             out += ["python - <<'README_PYTHON_BLOCK'", code.rstrip("\n"), "README_PYTHON_BLOCK"]
     return "\n".join(out) + "\n"
 
 
-def test_install_and_test_commands_are_documented() -> None:
-    assert 'pip install -e ".[dev]"' in _section("Install")
-    assert "pytest -n 2" in _section("Test")
-    ci = (ROOT / ".ci" / "run").read_text()
-    assert 'pip install -e ".[dev]"' in ci and "pytest -n 2" in ci
-
-
-def test_every_cli_command_has_a_readme_example() -> None:
-    import typer.main
-
-    from unidomain.cli import app
-
-    group = typer.main.get_command(app)
-    text = "\n".join(code for _, _, code in blocks())
-    missing = [name for name in getattr(group, "commands", {}) if f"unidomain {name}" not in text]
-    assert missing == [], f"commands without a README example that runs: {missing}"
-
-
-def test_readme_runs_in_order_in_a_fresh_folder(tmp_path: Path) -> None:
+def _run(blocks: list[Block], tmp_path: Path) -> None:
     work = tmp_path / "work"
     work.mkdir()
     shutil.copytree(ROOT / "data", work / "data")
@@ -106,9 +99,9 @@ def test_readme_runs_in_order_in_a_fresh_folder(tmp_path: Path) -> None:
     env["HOME"] = str(home)
     env["XDG_CACHE_HOME"] = str(home / ".cache")
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
-    (tmp_path / "readme.sh").write_text(script(), encoding="utf-8")
+    (tmp_path / "blocks.sh").write_text(script(blocks), encoding="utf-8")
     p = subprocess.run(
-        ["bash", str(tmp_path / "readme.sh")],
+        ["bash", str(tmp_path / "blocks.sh")],
         cwd=work,
         env=env,
         capture_output=True,
@@ -118,21 +111,107 @@ def test_readme_runs_in_order_in_a_fresh_folder(tmp_path: Path) -> None:
     tail = (p.stdout[-3000:], p.stderr[-5000:])
     assert p.returncode == 0, tail
     assert "Traceback" not in p.stdout + p.stderr, tail
-    # Nothing the README does writes into the repository's own data.
+    # Nothing a block does writes into the repository's own data.
     assert not (work / "data" / "meta" / "ask").exists()
 
 
-@pytest.mark.parametrize("lang", ["bash", "python"])
-def test_readme_has_runnable_blocks(lang: str) -> None:
-    assert any(b[1] == lang for b in blocks())
+def test_install_and_test_commands_are_documented() -> None:
+    assert 'pip install -e ".[dev]"' in _section("Install")
+    assert "pytest -n 2" in _section("Test")
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert 'pip install -e ".[dev]"' in ci and "pytest -n 2" in ci
+    assert "mkdocs build --strict" in ci
 
 
-def test_readme_toml_settings_load(tmp_path: Path) -> None:
+def test_every_cli_command_has_an_example_that_runs() -> None:
+    import typer.main
+
+    from unidomain.cli import app
+
+    group = typer.main.get_command(app)
+    blocks = readme_blocks() + [b for page in DOCS for b in page_blocks(page)]
+    text = "\n".join(code for _, _, code in blocks)
+    missing = [name for name in getattr(group, "commands", {}) if f"unidomain {name}" not in text]
+    assert missing == [], f"commands without an example that runs in README or docs: {missing}"
+
+
+def test_readme_runs_in_order_in_a_fresh_folder(tmp_path: Path) -> None:
+    _run(readme_blocks(), tmp_path)
+
+
+@pytest.mark.parametrize(
+    "page",
+    [p for p in DOCS if page_blocks(p)],
+    ids=lambda p: p.relative_to(ROOT / "docs").as_posix(),
+)
+def test_docs_page_runs_in_a_fresh_folder(page: Path, tmp_path: Path) -> None:
+    _run(page_blocks(page), tmp_path)
+
+
+def test_readme_and_docs_have_runnable_blocks() -> None:
+    assert any(lang == "bash" for _, lang, _ in readme_blocks())
+    langs = {lang for page in DOCS for _, lang, _ in page_blocks(page)}
+    assert langs == {"bash", "python"}
+
+
+def test_the_block_reader_sees_what_it_must_run() -> None:
+    page = "```bash\nunidomain check x  # exit 1\n```\n```console\n$ llama-server\n```\n"
+    found = [(lang, code) for lang, code in (m.groups() for m in _BLOCK.finditer(page))]
+    assert found == [("bash", "unidomain check x  # exit 1\n")]
+    (line,) = _bash_lines(found[0][1], "page.md")
+    assert '[ "$rc" -eq 1 ]' in line and "page.md" in line
+
+
+def _toml_blocks() -> list[tuple[str, str]]:
+    out = [("README.md", t) for t in re.findall(r"^```toml\n(.*?)^```", README, re.M | re.S)]
+    for page in DOCS:
+        text = page.read_text("utf-8")
+        out += [(page.name, t) for t in re.findall(r"^```toml\n(.*?)^```", text, re.M | re.S)]
+    return out
+
+
+def test_every_llm_settings_block_loads(tmp_path: Path) -> None:
     from unidomain.llm.config import load_config
 
-    (toml,) = re.findall(r"```toml\n(.*?)```", README, re.S)
+    settings = [(where, t) for where, t in _toml_blocks() if re.search(r"^\[llm[.\]]", t, re.M)]
+    assert len(settings) >= 3  # the reference in docs/llm.md and the README's two servers
+    for i, (where, toml) in enumerate(settings):
+        path = tmp_path / f"settings-{i}.toml"
+        path.write_text(toml, encoding="utf-8")
+        config = load_config(path, env={})
+        assert config.base_url.startswith("http"), where
+
+
+def test_reference_settings_mean_what_they_say(tmp_path: Path) -> None:
+    from unidomain.llm.config import load_config
+
+    text = (ROOT / "docs" / "llm.md").read_text("utf-8")
+    toml = re.findall(r"^```toml\n(.*?)^```", text, re.M | re.S)[0]
     path = tmp_path / "unidomain.toml"
     path.write_text(toml, encoding="utf-8")
-    config = load_config(path)
+    config = load_config(path, env={})
     assert config.base_url == "http://localhost:11434/v1" and config.call_deadline == 600
     assert config.for_stage("proposal").model == "gpt-4o"
+    assert config.for_stage("baselines.saycan").temperature == 0.7
+
+
+def test_readme_servers_keep_the_json_mode_each_needs(tmp_path: Path) -> None:
+    from unidomain.llm.config import JSONMode, load_config
+
+    modes = {}
+    for i, toml in enumerate(re.findall(r"^```toml\n(.*?)^```", README, re.M | re.S)):
+        path = tmp_path / f"server-{i}.toml"
+        path.write_text(toml, encoding="utf-8")
+        config = load_config(path, env={})
+        modes[config.base_url] = config.json_mode
+    # llama.cpp answers json_schema with HTTP 500; Ollama takes the schema as its `format`.
+    assert modes["http://127.0.0.1:8080/v1"] is JSONMode.OBJECT
+    assert modes["http://localhost:11434/v1"] is JSONMode.SCHEMA
+
+
+def test_readme_links_resolve() -> None:
+    links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", README)
+    local = [link for link in links if not re.match(r"[a-z]+://", link)]
+    assert local, "README links no local page"
+    missing = [link for link in local if not (ROOT / link).exists()]
+    assert missing == [], missing

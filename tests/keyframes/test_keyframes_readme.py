@@ -1,4 +1,4 @@
-"""The README's Keyframes section: its commands run on the shipped data and behave as documented."""
+"""docs/keyframes.md: its commands run on the shipped data and behave as documented."""
 
 from __future__ import annotations
 
@@ -13,10 +13,8 @@ from kf_testutil import ROOT
 
 
 def _commands() -> list[str]:
-    readme = (ROOT / "README.md").read_text()
-    section = re.search(r"^## Keyframes.*?\n(.*?)(?=^## |\Z)", readme, re.S | re.M)
-    assert section, "README has no Keyframes section"
-    blocks = re.findall(r"```bash\n(.*?)```", section.group(1), re.S)
+    page = (ROOT / "docs" / "keyframes.md").read_text()
+    blocks = re.findall(r"```bash\n(.*?)```", page, re.S)
     lines = [line.strip() for block in blocks for line in block.splitlines()]
     return [line for line in lines if line.startswith("unidomain keyframes ")]
 
@@ -26,7 +24,7 @@ def test_readme_keyframes_commands_run(tmp_path: Path) -> None:
     assert commands
     for number, command in enumerate(commands):
         args = shlex.split(command)[1:]
-        if "-o" in args:  # write into the test's folder, not where the README says
+        if "-o" in args:  # write into the test's folder, not where the page says
             args[args.index("-o") + 1] = str(tmp_path / f"out{number}")
         proc = subprocess.run(
             [sys.executable, "-m", "unidomain", *args, "--quiet"],

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import socket
 import subprocess
 import sys
 import time
@@ -253,22 +252,16 @@ def test_doctor_shows_config_without_key_and_pings(
     assert code == 0 and "api_key_set" in out and key not in out
 
 
-@pytest.mark.slow  # ~10 s; tests/test_readme.py runs every README block by default
-def test_readme_llm_section_runs(tmp_path: Path) -> None:
-    """The README's "LLM endpoints" shell block runs as written (on a free port, fresh HOME)."""
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
-    section = readme.split("\n## LLM endpoints\n", 1)[1].split("\n## ", 1)[0]
-    block = re.findall(r"```bash\n(.*?)\n```\n", section, re.S)[0]
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        port = sock.getsockname()[1]
-    # The picture the README names, wherever it says it is (scene.png, data/demo/scene.png).
+@pytest.mark.slow  # ~10 s; tests/test_readme.py runs every docs block by default
+def test_docs_llm_page_runs(tmp_path: Path) -> None:
+    """docs/llm.md's shell block runs as written (the server picks a free port; fresh HOME)."""
+    page = (Path(__file__).resolve().parents[2] / "docs" / "llm.md").read_text()
+    block = re.findall(r"```bash\n(.*?)\n```\n", page, re.S)[0]
+    # The picture the page names, wherever it says it is (scene.png, data/demo/scene.png).
     for image in re.findall(r"--image (\S+)", block):
         (tmp_path / image).parent.mkdir(parents=True, exist_ok=True)
         Image.new("RGB", (640, 480), (90, 60, 30)).save(tmp_path / image)
-    script = "set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n" + block.replace(
-        "8765", str(port)
-    )
+    script = "set -euo pipefail\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\n" + block
     path = f"{Path(sys.executable).parent}:{os.environ.get('PATH', '/usr/bin:/bin')}"
     env = clean_env(HOME=str(tmp_path), PATH=path)
     proc = subprocess.run(
@@ -281,8 +274,10 @@ def test_readme_llm_section_runs(tmp_path: Path) -> None:
         check=False,
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    url, out = proc.stdout.split("\n", 1)  # the fake server prints its URL first
-    assert url == f"http://127.0.0.1:{port}/v1"
+    out = proc.stdout
+    # The fake server printed its URL (a free port) first, into the file the page names.
+    (url,) = (tmp_path / "fakeserver.url").read_text().splitlines()
+    assert re.fullmatch(r"http://127\.0\.0\.1:\d+/v1", url), url
     assert out.startswith("Hello from the fake server.\n{\n")
     assert '"cached": true' in out and '"requests": 0' in out
     assert '{\n  "objects": [\n    "cup",\n    "plate"\n  ]\n}' in out
