@@ -215,3 +215,49 @@ def test_readme_links_resolve() -> None:
     assert local, "README links no local page"
     missing = [link for link in local if not (ROOT / link).exists()]
     assert missing == [], missing
+
+
+def _console_commands(text: str) -> list[str]:
+    """Every `$ unidomain ...` line of the text's console blocks, continuation lines joined."""
+    out = []
+    for block in re.findall(r"^```console\n(.*?)^```", text, re.M | re.S):
+        joined = re.sub(r"\\\n\s*", " ", block)
+        for line in joined.splitlines():
+            if line.startswith("$ unidomain "):
+                out.append(line[2:].split(" #", 1)[0].strip())
+    return out
+
+
+def _unknown_options(command: str) -> list[str]:
+    """The options of a `unidomain ...` command line that its command does not have."""
+    import shlex
+
+    import click
+    import typer.main
+
+    from unidomain.cli import app
+
+    cmd: click.Command = typer.main.get_command(app)
+    words = shlex.split(command)[1:]
+    while isinstance(cmd, click.Group) and words and words[0] in cmd.commands:
+        cmd = cmd.commands[words.pop(0)]
+    if isinstance(cmd, click.Group):
+        return [f"no such command: {command}"]
+    known = {opt for p in cmd.params for opt in (*p.opts, *p.secondary_opts)} | {"--help"}
+    return [w.split("=")[0] for w in words if w.startswith("-") and w.split("=")[0] not in known]
+
+
+def test_console_commands_use_options_that_exist() -> None:
+    commands = _console_commands(README)
+    for page in DOCS:
+        commands += _console_commands(page.read_text("utf-8"))
+    assert len(commands) >= 5
+    wrong = {c: bad for c in commands if (bad := _unknown_options(c))}
+    assert wrong == {}, wrong
+
+
+def test_the_console_check_sees_a_wrong_option() -> None:
+    assert _unknown_options("unidomain plan data/meta --instruction x -o out") == []
+    assert _unknown_options("unidomain pretrain m.jsonl -o out --no-vision") == ["--no-vision"]
+    assert _unknown_options("unidomain llm ask hi --model m") == []
+    assert _unknown_options("unidomain llm nothing") == ["no such command: unidomain llm nothing"]
