@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -14,8 +15,10 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
-import av
-from av.video.reformatter import Interpolation
+try:  # video files need PyAV (the `video` extra); frame folders, GIFs and images do not
+    import av
+except ImportError:  # pragma: no cover - exercised by installs without the extra
+    av = None  # type: ignore[assignment]
 from PIL import Image, ImageSequence
 
 from unidomain.errors import InputError
@@ -43,13 +46,18 @@ VIDEO_SUFFIXES = frozenset(
 GIF_SUFFIXES = frozenset({".gif"})
 MANIFEST_SUFFIXES = frozenset({".json", ".jsonl"})
 
-# Accurate YUV → RGB for saved keyframe images; swscale's default fast path is off by ~1.4 levels.
-_ACCURATE = (
-    Interpolation.BILINEAR
-    | Interpolation.ACCURATE_RND
-    | Interpolation.FULL_CHR_H_INT
-    | Interpolation.BITEXACT
-)
+
+@functools.cache
+def _accurate() -> Any:
+    """Accurate YUV → RGB for saved keyframe images (swscale's fast path is off by ~1.4 levels)."""
+    from av.video.reformatter import Interpolation
+
+    return (
+        Interpolation.BILINEAR
+        | Interpolation.ACCURATE_RND
+        | Interpolation.FULL_CHR_H_INT
+        | Interpolation.BITEXACT
+    )
 
 
 _LOOKAHEAD = 3  # decoded frames waiting for their energy
@@ -84,7 +92,7 @@ class Frame:
                 return img.convert("RGB")
         if isinstance(self.payload, Image.Image):
             return self.payload if self.payload.mode == "RGB" else self.payload.convert("RGB")
-        rgb = self.payload.reformat(format="rgb24", interpolation=_ACCURATE)
+        rgb = self.payload.reformat(format="rgb24", interpolation=_accurate())
         image: Image.Image = rgb.to_image()
         return image
 
@@ -289,6 +297,8 @@ def _open_container(path: Path) -> Any:
     if not path.is_file():
         what = "not a regular file" if path.exists() else "file not found"
         raise SourceError(f"{path}: {what}")
+    if av is None:
+        raise SourceError(f"{path}: reading a video needs PyAV: pip install 'unidomain[video]'")
     try:
         container = av.open(str(path))
     except (av.FFmpegError, OSError) as exc:
