@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -32,28 +33,35 @@ CASES: list[tuple[str, list[str]]] = [
 ]
 
 
-def median_seconds(args: list[str], runs: int) -> float:
-    """Median wall time of `python ARGS` over `runs` runs (after one warm-up run)."""
-    times = []
+def median_seconds(args: list[str], runs: int) -> tuple[float, float]:
+    """Median wall time and median CPU time (user + system) of `python ARGS` over `runs` runs,
+    after one warm-up run. CPU time is what an idle machine's wall time would be; on a loaded
+    one, wall time also counts the waiting."""
+    walls, cpus = [], []
     for i in range(runs + 1):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         subprocess.run([sys.executable, *args], capture_output=True, check=True)
+        wall = time.perf_counter() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if i:  # the first run warms the file cache
-            times.append(time.perf_counter() - start)
-    return statistics.median(times)
+            walls.append(wall)
+            cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(walls), statistics.median(cpus)
 
 
 def main() -> None:
-    """Print one line per case: median seconds and the ratio to `unidomain --help`."""
+    """Print one line per case: median wall and CPU seconds, wall time against `--help`."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=10)
     args = parser.parse_args()
-    results = [(label, median_seconds(argv, args.runs)) for label, argv in CASES]
-    base = dict(results)["unidomain --help"]
+    results = [(label, *median_seconds(argv, args.runs)) for label, argv in CASES]
+    base = results[1][1]
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"median of {args.runs} runs each; load average {load} on {os.cpu_count()} cores")
-    for label, seconds in results:
-        print(f"{label:32s} {seconds:7.3f} s   {seconds / base:5.2f}x of --help")
+    print(f"{'':32s} {'wall':>9s} {'cpu':>9s}   wall vs --help")
+    for label, wall, cpu in results:
+        print(f"{label:32s} {wall:7.3f} s {cpu:7.3f} s   {wall / base:5.2f}x")
 
 
 if __name__ == "__main__":
