@@ -206,10 +206,13 @@ def test_report_compares_results_folders(
     )
     assert code == 0
     # a small table per class (a row per method), then the usage table: no 26-column line
-    tables = {part.split("**", 1)[0]: part for part in out.split("\n**")[1:] if "**" in part}
+    tables: dict[str, str] = {}
+    for part in ("\n" + out).split("\n**")[1:]:
+        title, _, body = part.partition("**")
+        tables[title] = body
     assert list(tables)[-1] == "LLM usage (overall)"
     assert {"BlockWorld", "Desktop", "Kitchen", "overall"} <= set(tables)
-    assert max(len(line) for line in out.splitlines()) <= 80
+    assert max(line.count("|") for line in out.splitlines()) == 7  # method + 5 metrics
     # SR, SPL, OR2, OR1, OR0: BlockWorld none, Desktop one of two (4 for c* 3)
     rows = [line for line in tables["Desktop"].splitlines() if line.startswith("| plans:")]
     assert len(rows) == 2 and all(r.endswith("| 0.50 | 0.38 | 0.50 | 0.50 | 0.00 |") for r in rows)
