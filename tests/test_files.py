@@ -52,7 +52,7 @@ def test_failed_write_keeps_old_file(tmp_path: Path, monkeypatch: pytest.MonkeyP
 def test_read_limited_reads_regular_files(tmp_path: Path) -> None:
     f = tmp_path / "a.pddl"
     f.write_bytes("\ufeff(define (domain d))\n".encode())
-    assert read_text_limited(f) == "\ufeff(define (domain d))\n"
+    assert read_text_limited(f) == "(define (domain d))\n"  # the BOM is dropped
     assert read_bytes_limited(f, limit=len(f.read_bytes())) == f.read_bytes()
 
 

@@ -4,14 +4,18 @@ Reading user input: `read_text_limited(path)` / `read_bytes_limited(path)` read 
 of at most `max_input_bytes()` bytes (16 MB unless the environment variable
 `UNIDOMAIN_MAX_INPUT_MB` says otherwise) and raise `InputError`, naming the file, for anything
 else: a missing file, a directory, a FIFO or device that never ends (`/dev/zero`), a file past
-the limit, or a read error.
+the limit, or a read error. Text is UTF-8: a byte-order mark is dropped, and bytes that are not
+UTF-8 are an InputError naming the file and line (`decode_text`). JSON input goes through
+`read_json` / `loads_json`, which bound the nesting depth before parsing.
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
+import re
 import stat
 import tempfile
 from pathlib import Path
@@ -133,9 +137,61 @@ def _megabytes(n: int) -> str:
     return f"{n / 10**6:g} MB"
 
 
+def decode_text(data: bytes, where: str | Path) -> str:
+    """`data` as UTF-8 text without a leading byte-order mark; InputError naming `where` and
+    the line of the first byte that is not UTF-8."""
+    try:
+        return data.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise InputError(
+            f"{where}:{line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+            f"{exc.start}); save the file as UTF-8"
+        ) from None
+
+
 def read_text_limited(path: str | Path, limit: int | None = None) -> str:
-    """`read_bytes_limited` decoded as UTF-8 (invalid bytes replaced; a BOM is kept)."""
-    return read_bytes_limited(path, limit).decode("utf-8", errors="replace")
+    """`read_bytes_limited` decoded by `decode_text` (UTF-8, BOM dropped, bad bytes refused)."""
+    return decode_text(read_bytes_limited(path, limit), path)
+
+
+MAX_JSON_DEPTH = 64
+"""Deepest nesting of arrays and objects accepted in JSON input (no input of ours needs 10)."""
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_JSON_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+_DEPTH_STEP = {"[": 1, "{": 1, "]": -1, "}": -1}
+
+
+def check_json_depth(text: str, where: str | Path, max_depth: int = MAX_JSON_DEPTH) -> None:
+    """Raise InputError (file and line) when `text` nests arrays/objects deeper than allowed.
+
+    Runs before `json.loads`, so hostile input never reaches the parser's recursion.
+    """
+    brackets = re.sub(r"[^\[\]{}]", "", _JSON_STRING.sub("", text))
+    if not brackets or max(itertools.accumulate(_DEPTH_STEP[c] for c in brackets)) <= max_depth:
+        return
+    depth = 0
+    for match in _JSON_TOKEN.finditer(text):
+        depth += _DEPTH_STEP.get(match.group(), 0)
+        if depth > max_depth:
+            line = text.count("\n", 0, match.start()) + 1
+            raise InputError(f"{where}:{line}: JSON nested deeper than {max_depth} levels")
+
+
+def loads_json(text: str, where: str | Path, max_depth: int = MAX_JSON_DEPTH) -> Any:
+    """Parse JSON text from `where` (depth bounded first); InputError with file and line."""
+    check_json_depth(text, where, max_depth)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{where}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+    except RecursionError:  # pragma: no cover - the depth check runs first
+        raise InputError(f"{where}: JSON nested too deeply") from None
+
+
+def read_json(path: str | Path, limit: int | None = None) -> Any:
+    """The JSON value of the file `path`: size-limited, UTF-8 (BOM dropped), depth bounded."""
+    return loads_json(read_text_limited(path, limit), path)
 
 
 def probe_writable_folder(folder: str | Path, target: str | Path, what: str = "it") -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.errors import InputError
-from unidomain.files import read_text_limited
+from unidomain.files import check_json_depth, read_text_limited
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,7 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
     text = read_text_limited(manifest)
     head = text.lstrip()[:1]
     if manifest.suffix.lower() != ".jsonl" and head in ("[", "{"):
+        check_json_depth(text, manifest)
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -56,6 +57,7 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
     for number, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
+        check_json_depth(line, f"{manifest}:{number}")
         try:
             rows.append((f"{manifest}:{number}", json.loads(line)))
         except json.JSONDecodeError as exc:

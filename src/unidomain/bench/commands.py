@@ -30,7 +30,15 @@ def evaluate(
     """
     from unidomain.bench.evaluate import evaluate_path
     from unidomain.console import print_json
+    from unidomain.inputs import In, check_paths
 
+    check_paths(
+        [
+            In(task_dir, "folder", "TASK_DIR"),
+            In(plan, "file", "PLAN"),
+            In(domain, "folder", "--domain"),
+        ]
+    )
     result = evaluate_path(task_dir, plan, domain)
     if json_out:
         print_json(result.to_json())
@@ -84,6 +92,18 @@ def eval_suite(
         raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
     if grounding not in GROUNDINGS:
         raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
+    from unidomain.inputs import In, Out, check_paths
+
+    check_paths(
+        [
+            In(suite, "any", "--suite"),
+            In(plans, "folder", "--plans"),
+            In(meta if method is not None else None, "folder", "--meta"),
+            In(domain, "folder", "--domain"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
     client = (
         client_for(llm, config_file, out) if method and needs_client(method, grounding) else None
     )
@@ -129,7 +149,9 @@ def report(
     """
     from unidomain.bench.report import compare_results
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
 
+    check_paths([In(r, "any", "RESULTS") for r in results], [Out(png, "file", "--png")])
     comparison = compare_results(results, png)
     if json_out:
         print_json(comparison.to_json())

@@ -121,6 +121,16 @@ def _pddl_call(
         )
     binding = dict(zip(op.parameter_names, parts[1:]))
     skill = info.skill
+    for role, param in (("object", skill.object), ("target", skill.target)):
+        if param is not None and param not in binding:
+            raise PlanReadError(
+                Failure(
+                    "unknown_skill",
+                    step_no,
+                    f"line {lineno}: the skill annotation of '{op.name}' names {role} {param}, "
+                    "which is not one of its parameters",
+                )
+            )
     obj = binding.get(skill.object) if skill.object else None
     target = binding.get(skill.target) if skill.target else None
     return SkillCall(skill.verb, obj, target, lineno)

@@ -7,7 +7,6 @@ paper's main figure; `--png` draws the same numbers as grouped bar charts (one p
 from __future__ import annotations
 
 import io
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,7 +14,7 @@ from typing import Any
 from unidomain.bench.generators import CLASSES
 from unidomain.bench.runner import RESULTS_JSON
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_bytes
+from unidomain.files import atomic_write_bytes, read_json
 
 REPORT_METRICS = ("SR", "SPL", "OR2", "OR1", "OR0")
 
@@ -67,12 +66,9 @@ class Comparison:
 
 def _read(folder: Path) -> tuple[str, dict[str, dict[str, Any]]]:
     path = folder / RESULTS_JSON if folder.is_dir() else folder
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(f"{path}: no results (run `unidomain eval ... -o DIR` first)") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+    if not path.exists():
+        raise InputError(f"{path}: no results (run `unidomain eval ... -o DIR` first)")
+    data = read_json(path)
     if not isinstance(data, dict) or "per_class" not in data or "aggregate" not in data:
         raise InputError(f"{path}: not an eval results.json (no per_class/aggregate)")
     return str(data.get("method") or folder.name), {

@@ -9,7 +9,6 @@ the shipped meta-domain's vocabulary) when the meta-domain can express it.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,7 +20,7 @@ from unidomain.bench.scenes import describe, gold_problem, reference_problem, re
 from unidomain.bench.world import world_domain, world_meta
 from unidomain.domains import DomainMeta, read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_bytes, atomic_write_json, atomic_write_text
+from unidomain.files import atomic_write_bytes, atomic_write_json, atomic_write_text, read_json
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem, read_text
 from unidomain.pddl.writer import write_problem
@@ -135,12 +134,9 @@ _KEYS = ("id", "class", "instruction", "optimal_cost", "source")
 def read_task(folder: Path) -> Task:
     """Read one task folder; errors name the file and what is wrong."""
     path = folder / "task.json"
-    try:
-        info = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(f"{folder}: not a task folder (no task.json)") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+    if not path.exists():
+        raise InputError(f"{folder}: not a task folder (no task.json)")
+    info = read_json(path)
     if not isinstance(info, dict) or any(k not in info for k in _KEYS):
         raise InputError(f"{path}: expected an object with keys {', '.join(_KEYS)}")
     if not isinstance(info["optimal_cost"], int) or info["optimal_cost"] < 0:

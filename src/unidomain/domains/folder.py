@@ -12,7 +12,7 @@ from pathlib import Path
 
 from unidomain.domains.meta import META_FILENAME, DomainMeta, read_meta, write_meta
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_text
+from unidomain.files import atomic_write_text, read_text_limited
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors
 from unidomain.pddl.model import Domain, Problem
@@ -85,7 +85,7 @@ def read_domain_folder(folder: str | Path) -> DomainFolder:
     instruction = ""
     instr_path = root / INSTRUCTION_FILENAME
     if instr_path.is_file():
-        instruction = instr_path.read_text(encoding="utf-8").strip()
+        instruction = read_text_limited(instr_path).strip()
         digest.update(instruction.encode())
     tests: list[tuple[str, Problem]] = []
     for test in sorted((root / TESTS_DIRNAME).glob("*.pddl")):

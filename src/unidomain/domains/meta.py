@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_write_json, read_json
 
 META_FILENAME = "domain.meta.json"
 GROUPS = ("category", "state", "spatial", "affordance")
@@ -159,13 +158,9 @@ def meta_from_json(data: Any, path: str = "<meta>") -> DomainMeta:
 def read_meta(path: str | Path) -> DomainMeta:
     """Read and validate a `domain.meta.json`."""
     p = Path(path)
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(f"{p}: metadata file not found") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{p}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
-    return meta_from_json(data, str(p))
+    if not p.exists():
+        raise InputError(f"{p}: metadata file not found")
+    return meta_from_json(read_json(p), str(p))
 
 
 def write_meta(path: str | Path, meta: DomainMeta) -> None:

@@ -162,7 +162,11 @@ def retrieve(
     configuration error.
     """
     from unidomain.fusion.retrieval import run_retrieval
+    from unidomain.inputs import In, check_paths
 
+    check_paths(
+        [*(In(d, "folder", "DOMAIN_DIR") for d in domain_dirs), In(config, "file", "--config")]
+    )
     with progress("retrieve") as report:
         res, paths = run_retrieval(
             domain_dirs,

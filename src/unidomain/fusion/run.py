@@ -16,12 +16,13 @@ from unidomain.bench.ablations import naive_union, no_fusion, one_shot
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import DomainMeta, write_meta
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json, atomic_write_text, check_writable_folder
+from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.atomic import AtomicDomain, discover, load_all
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
 from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.tree import Leaf, TreeConfig, TreeNode, fuse_tree
+from unidomain.inputs import In, Out, check_paths, output_lock
 from unidomain.pddl.model import Domain
 from unidomain.pddl.names import is_pddl_name
 from unidomain.pddl.writer import write_domain
@@ -245,7 +246,9 @@ _LLM_MODES = {"oneshot"}
 _LLM_ANNOTATORS = {"llm"}
 
 
-def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
+def _validate(
+    config: FuseConfig, out: Path, inputs: Sequence[str | Path]
+) -> tuple[Mode, Annotator]:
     mode = lookup(MODES, config.mode, "--mode")
     annotator = lookup(ANNOTATORS, config.annotate, "--annotate")
     if config.mode == "tree":
@@ -265,11 +268,15 @@ def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
             f"--workers {config.workers} needs --judge structural (an LLM judge's client "
             "and cache stay in the main process)"
         )
-    if config.llm_config_file is not None and not config.llm_config_file.is_file():
-        raise InputError(f"--config {config.llm_config_file}: no such file")
     if config.mode == "none" and not config.task:
         raise InputError("--mode none needs --task (the task class to pick a domain for)")
-    check_writable_folder(out)
+    check_paths(
+        [
+            *(In(p, "folder", "DOMAIN_DIR") for p in inputs),
+            In(config.llm_config_file, "file", "--config"),
+        ],
+        [Out(out), Out(config.embedding_cache, "file", "--embedding-cache", apart=False)],
+    )
     return mode, annotator
 
 
@@ -286,7 +293,19 @@ def run_fusion(
     """
     config = config or FuseConfig()
     out = Path(out)
-    mode, annotator = _validate(config, out)
+    mode, annotator = _validate(config, out, inputs)
+    with output_lock(out, "unidomain fuse"):
+        return _run(inputs, out, config, progress, mode, annotator)
+
+
+def _run(
+    inputs: Sequence[str | Path],
+    out: Path,
+    config: FuseConfig,
+    progress: ProgressCallback | None,
+    mode: Mode,
+    annotator: Annotator,
+) -> FuseOutcome:
     run = FusionRun(out, config, progress)
     try:
         judge = JUDGES[config.judge](run) if config.mode == "tree" else None

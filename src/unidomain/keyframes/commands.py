@@ -66,10 +66,12 @@ def keyframes(
     """
     from unidomain.console import EXIT_USAGE, fail, print_json, progress
     from unidomain.errors import InputError
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.keyframes.batch import extract_batch
     from unidomain.keyframes.extract import ItemStatus
 
     try:
+        check_paths([In(i, "any", "INPUT") for i in inputs], [Out(output)])
         config = KeyframeConfig(
             window=window,
             min_spacing=min_spacing,

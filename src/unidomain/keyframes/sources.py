@@ -19,7 +19,8 @@ from av.video.reformatter import Interpolation
 from PIL import Image, ImageSequence
 
 from unidomain.errors import InputError
-from unidomain.files import read_text_limited
+from unidomain.files import check_json_depth, loads_json, read_text_limited
+from unidomain.images import open_image
 from unidomain.keyframes.energy import image_energy, video_frame_energy
 from unidomain.manifest import manifest_rows
 
@@ -324,11 +325,9 @@ class FrameFolderSource(Source):
         first: tuple[Path, tuple[int, int]] | None = None
         for index, file in enumerate(self.files):
             try:
-                with Image.open(file) as img:
-                    img.load()
-                    image = img.copy()
-            except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
-                raise SourceError(f"{file}: cannot read frame image: {exc}") from exc
+                image = open_image(file)
+            except InputError as exc:
+                raise SourceError(f"cannot read frame image: {exc}") from None
             if first is None:
                 first = (file, image.size)
             elif image.size != first[1]:
@@ -365,6 +364,10 @@ class GifSource(Source):
         """Read the frame count and the frame duration."""
         if not self.path.is_file():
             raise SourceError(f"{self.path}: file not found")
+        try:
+            open_image(self.path)  # the first frame: size limit and readability
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         try:
             with Image.open(self.path) as img:
                 self.length_hint = int(getattr(img, "n_frames", 1))
@@ -405,7 +408,6 @@ class ParquetImageSource(Source):
 
     def frames(self) -> Generator[Frame, None, None]:
         """Stream the episode's rows in record batches and decode each image."""
-        import io
 
         import pyarrow.parquet as pq
 
@@ -429,12 +431,14 @@ class ParquetImageSource(Source):
                         raise SourceError(
                             f"{self.data_file}: row {index} of {self.column} has no image bytes"
                         )
-                    with Image.open(io.BytesIO(data)) as img:
-                        image = img.convert("RGB")
+                    image = open_image(data, f"{self.data_file}: row {index} of {self.column}")
+                    image = image.convert("RGB")
                     yield Frame(index, image_energy(image), image)
                     index += 1
         except SourceError:
             raise
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         except Exception as exc:  # pyarrow and Pillow raise many types for broken files
             raise SourceError(f"{self.data_file}: cannot read {self.column}: {exc}") from exc
         if index == 0:
@@ -452,7 +456,7 @@ def is_lerobot_dataset(folder: Path) -> bool:
 def _read_text(path: Path, limit: int | None) -> str:
     """The text of a metadata file: regular files only, size-limited (`unidomain.files`)."""
     try:
-        return read_text_limited(path, limit).removeprefix("\ufeff")
+        return read_text_limited(path, limit)
     except InputError as exc:
         raise SourceError(str(exc)) from None
 
@@ -460,9 +464,9 @@ def _read_text(path: Path, limit: int | None) -> str:
 def read_json_limited(path: Path, limit: int | None = None) -> Any:
     """A JSON file (a manifest, info.json), refused past the size limit or when not a file."""
     try:
-        return json.loads(_read_text(path, limit))
-    except json.JSONDecodeError as exc:
-        raise SourceError(f"{path}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+        return loads_json(_read_text(path, limit), path)
+    except InputError as exc:
+        raise SourceError(str(exc)) from None
 
 
 def read_jsonl_limited(path: Path, limit: int | None = None) -> list[tuple[int, Any]]:
@@ -472,7 +476,10 @@ def read_jsonl_limited(path: Path, limit: int | None = None) -> list[tuple[int, 
         if not line.strip():
             continue
         try:
+            check_json_depth(line, f"{path}:{number}")
             rows.append((number, json.loads(line)))
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         except json.JSONDecodeError as exc:
             raise SourceError(f"{path}:{number}: invalid JSON line: {exc.msg}") from None
     return rows

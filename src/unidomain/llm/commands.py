@@ -51,9 +51,15 @@ def ask(
     answer); 2 configuration or input (bad settings, no API key, missing file, replay miss).
     """
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths, check_text
     from unidomain.llm.ask import ask as ask_once
     from unidomain.llm.config import load_config
 
+    check_paths(
+        [*(In(i, "file", "--image") for i in image), In(config_file, "file", "--config")],
+        [Out(run_dir, "folder", "--run-dir", apart=False)],
+    )
+    prompt = check_text(prompt, "PROMPT")
     config = load_config(
         config_file,
         spec=llm,

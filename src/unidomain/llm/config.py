@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import urlparse
 
-from unidomain.errors import ConfigError
+from unidomain.errors import ConfigError, InputError
+from unidomain.files import read_text_limited
 
 # Stages that may carry their own model settings. A dotted stage name ("baselines.saycan")
 # inherits from its prefix ("baselines"), so each baseline can be tuned on its own.
@@ -438,11 +439,13 @@ def _load_toml(path: Path) -> dict[str, Any]:
                 f"{path}: reading TOML needs Python 3.11+ or the tomli package"
             ) from None
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: config file not found") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read config file: {exc.strerror}") from None
+        if not path.exists():
+            raise ConfigError(f"{path}: config file not found")
+        return tomllib.loads(read_text_limited(path))
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    except RecursionError:
+        raise ConfigError(f"{path}: invalid TOML: nested too deeply") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
 

@@ -11,9 +11,11 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import Image
 
 from unidomain.errors import InputError
+from unidomain.files import read_bytes_limited
+from unidomain.images import open_image
 
 Role = Literal["system", "user", "assistant"]
 DEFAULT_MAX_SIDE = 1024
@@ -139,17 +141,8 @@ def image_from_file(
 ) -> ImagePart:
     """Load an image file; PNG and JPEG that already fit are sent as they are, byte for byte."""
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{path}: image file not found") from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read image: {exc.strerror}") from None
-    try:
-        image: Image.Image = Image.open(io.BytesIO(raw))
-        image.load()
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
-        raise InputError(f"{path}: not a readable image ({exc})") from None
+    raw = read_bytes_limited(path)
+    image = open_image(raw, path)
     fmt = image.format or "PNG"
     resized = _fit(image, max_side)
     if resized is None and fmt in ("PNG", "JPEG"):

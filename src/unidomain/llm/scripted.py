@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import asyncio
-import json
 import re
 import threading
 import time
@@ -13,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.errors import InputError
+from unidomain.files import read_json
 from unidomain.llm.backend import RawCompletion
 from unidomain.llm.errors import TransportError
 
@@ -201,12 +201,9 @@ class Script:
 
         A rule is `{"stage"?, "match"?, "replies": [...], "repeat_last"?}`.
         """
-        try:
-            data = json.loads(Path(path).read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise InputError(f"{path}: script file not found") from None
-        except json.JSONDecodeError as exc:
-            raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+        if not Path(path).exists():
+            raise InputError(f"{path}: script file not found")
+        data = read_json(path)
         rules = data.get("rules") if isinstance(data, dict) else data
         if not isinstance(rules, list):
             raise InputError(f'{path}: expected a list of rules or {{"rules": [...]}}')

@@ -11,6 +11,8 @@ from typing import Any, Generic, Literal, TypeVar
 
 from pydantic import TypeAdapter, ValidationError
 
+from unidomain.errors import InputError
+from unidomain.files import check_json_depth
 from unidomain.llm.config import JSONMode
 from unidomain.llm.errors import ExtractionError, StructuredOutputError
 from unidomain.llm.messages import Message, TextPart, assistant, system, user
@@ -168,6 +170,11 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
                 first_problem = first_problem or ExtractionError(reason, truncated=True)
                 break
             cleaned, origin = _clean_json(body)
+            try:
+                check_json_depth(cleaned, "the answer")
+            except InputError as exc:
+                first_problem = first_problem or ExtractionError(str(exc))
+                continue
             try:
                 return json.loads(cleaned)
             except json.JSONDecodeError as exc:

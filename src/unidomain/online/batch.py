@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 from unidomain.console import ProgressCallback
 from unidomain.errors import InputError, UnidomainError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_write_json, read_text_limited
 from unidomain.manifest import ManifestItem
 from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.online.pipeline import PlanConfig, TaskInput, plan_task
@@ -35,13 +35,15 @@ def read_manifest(path: Path) -> list[ManifestItem]:
 def task_for(item: ManifestItem, meta_dir: Path, oracle: bool) -> TaskInput:
     """A manifest item as a task: its scene image and text and (oracle) its gold problem."""
     folder = item.path
+    if not folder.exists():
+        raise InputError(f"{item.id}: {folder}: no such folder (the item's path)")
     image = folder if folder.is_file() else None
     scene_text = None
     problem = None
     if folder.is_dir():
         image = next((folder / n for n in _IMAGES if (folder / n).is_file()), None)
         if (folder / _SCENE_TEXT).is_file():
-            scene_text = (folder / _SCENE_TEXT).read_text(encoding="utf-8")
+            scene_text = read_text_limited(folder / _SCENE_TEXT)
         problem = next((folder / n for n in _GOLD if (folder / n).is_file()), None)
     if oracle and problem is None:
         raise InputError(f"{folder}: no gold problem ({' or '.join(_GOLD)}) for oracle grounding")

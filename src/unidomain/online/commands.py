@@ -58,8 +58,22 @@ def _print_plan(result: Any) -> None:
         return
     typer.echo(f"plan (cost {result.cost}):")
     for skill in result.skills:
-        verb = f"{skill.verb}({skill.object}{', ' + skill.target if skill.target else ''})"
+        verb = (
+            f"{skill.verb}({skill.object}{', ' + skill.target if skill.target else ''})"
+            if skill.verb
+            else "(no skill annotation)"
+        )
         typer.echo(f"  {skill.step:2d}. {skill.action:<45} {verb:<36} {skill.words}")
+
+
+def _warn_annotations(meta_dir: Path) -> None:
+    """Say on stderr which plan steps will have no skill call (no or broken annotations)."""
+    from unidomain.domains import read_domain_folder
+    from unidomain.online.skills import annotation_problems
+
+    folder = read_domain_folder(meta_dir)
+    for problem in annotation_problems(folder.domain, folder.meta, str(meta_dir)):
+        typer.echo(f"warning: {problem}", err=True)
 
 
 def _exit_code(result: Any) -> int:
@@ -101,12 +115,31 @@ def plan(
     Exit codes: 0 plan found, 1 no plan (unsolvable, invalid problem, planner failed), 2 bad input.
     """
     from unidomain.console import print_json
+    from unidomain.files import read_text_limited
+    from unidomain.inputs import In, Out, check_name, check_paths, check_text
     from unidomain.online.pipeline import TaskInput, plan_task
 
+    check_paths(
+        [
+            In(meta_dir, "folder", "META_DIR"),
+            In(image, "file", "--image"),
+            In(scene_text, "file", "--scene-text"),
+            In(problem, "file", "--problem"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
+    check_name(task_id, "--id")
+    instruction = check_text(instruction, "--instruction")
+    text = None
+    if scene_text is not None:
+        text = check_text(read_text_limited(scene_text), str(scene_text), allow_empty=True)
+    if image is not None:
+        from unidomain.images import open_image
+
+        open_image(image)  # size limit and readability, before any model call
     config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
-    if scene_text is not None and not scene_text.is_file():
-        raise typer.BadParameter(f"{scene_text}: not a file", param_hint="--scene-text")
-    text = scene_text.read_text(encoding="utf-8") if scene_text is not None else None
+    _warn_annotations(meta_dir)
     task = TaskInput(meta_dir, instruction, image, text, problem, task_id)
     client = None if problem is not None else client_for(llm, config_file, out)
     try:
@@ -148,8 +181,21 @@ def plan_batch(
     Exit codes: 0 every task has a plan, 1 some task has none, 2 input error.
     """
     from unidomain.console import print_json, progress
+    from unidomain.inputs import In, Out, check_overlap, check_paths
     from unidomain.online.batch import plan_batch as run_batch
+    from unidomain.online.batch import read_manifest
 
+    check_paths(
+        [
+            In(manifest, "file", "MANIFEST"),
+            In(meta_dir, "folder", "META_DIR"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
+    items = read_manifest(manifest)
+    check_overlap([Out(out)], [i.path for i in items], inputs_label="task folder")
+    _warn_annotations(meta_dir)
     config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
     client = None if oracle else client_for(llm, config_file, out)
     try:
@@ -185,9 +231,18 @@ def demo(
     Exit codes: 0 a valid plan, 1 no valid plan, 2 input error.
     """
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.llm.config import load_config
-    from unidomain.online.demo import llm_configured, run_demo
+    from unidomain.online.demo import DEMO_META, DEMO_TASK, llm_configured, run_demo
 
+    check_paths(
+        [
+            In(DEMO_TASK, "folder", "demo task"),
+            In(DEMO_META, "folder", "demo meta-domain"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
     client = None
     if not oracle:
         settings = load_config(config_file, spec=llm)

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 from unidomain.console import ProgressCallback
 from unidomain.domains import read_domain_folder
 from unidomain.errors import InputError
+from unidomain.files import read_text_limited
 from unidomain.online.pipeline import PlanConfig, PlanTaskResult, TaskInput, plan_task
 from unidomain.online.report import write_report
 from unidomain.pddl.model import Plan
@@ -58,9 +59,9 @@ def _task_files(task_dir: Path) -> tuple[str, Path | None, str | None, Path]:
     image = task_dir / "scene.png"
     scene = task_dir / "scene.txt"
     return (
-        instruction_path.read_text(encoding="utf-8").strip(),
+        read_text_limited(instruction_path).strip(),
         image if image.is_file() else None,
-        scene.read_text(encoding="utf-8") if scene.is_file() else None,
+        read_text_limited(scene) if scene.is_file() else None,
         problem,
     )
 
@@ -105,7 +106,7 @@ def _validate(result: PlanTaskResult, meta_dir: Path, out_dir: Path) -> tuple[bo
         return False, "no plan to validate"
     domain = read_domain_folder(meta_dir).domain
     problem = read_problem(out_dir / "problem.pddl")
-    plan: Plan = parse_plan((out_dir / "plan.txt").read_text(encoding="utf-8"), "plan.txt")
+    plan: Plan = parse_plan(read_text_limited(out_dir / "plan.txt"), "plan.txt")
     check = validate_plan(domain, problem, plan)
     if check.valid:
         return True, f"the plan validates on the meta-domain (cost {check.cost})"

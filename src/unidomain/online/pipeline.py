@@ -15,6 +15,7 @@ from unidomain.console import ProgressCallback
 from unidomain.domains import DomainFolder, read_domain_folder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.inputs import check_text
 from unidomain.llm.messages import Message
 from unidomain.online import grounding
 from unidomain.online.filtering import Filtering, filter_domain, no_filtering
@@ -433,6 +434,13 @@ def plan_task(
 ) -> PlanTaskResult:
     """Plan one task; with `task.problem` set, oracle grounding (no model call)."""
     config = config or PlanConfig()
+    task = dataclasses.replace(
+        task,
+        instruction=check_text(task.instruction, f"{task.task_id}: instruction"),
+        scene_text=None
+        if task.scene_text is None
+        else check_text(task.scene_text, f"{task.task_id}: scene text", allow_empty=True),
+    )
     if task.problem is None and client is None:
         raise InputError("LLM grounding needs a model client (or give a problem file: oracle)")
     if task.image is not None and not Path(task.image).is_file():

@@ -97,6 +97,10 @@ def skill_command(
     if op is None or skill is None or skill.verb not in _PHRASES:
         words = " ".join([spoken(step.operator), *(spoken(a) for a in step.args)])
         return SkillCommand(index, str(step), None, None, None, words)
+    if any(p is not None and p not in op.parameter_names for p in (skill.object, skill.target)):
+        # The annotation names a parameter the operator lacks: no reliable skill call.
+        words = " ".join([spoken(step.operator), *(spoken(a) for a in step.args)])
+        return SkillCommand(index, str(step), None, None, None, words)
     obj, target = _bind(skill, op.parameter_names, step.args)
     target_type = (object_types or {}).get(target) if target else None
     return SkillCommand(
@@ -114,3 +118,29 @@ def plan_skills(
     return [
         skill_command(domain, meta, step, i, object_types) for i, step in enumerate(steps, start=1)
     ]
+
+
+def annotation_problems(domain: Domain, meta: DomainMeta | None, folder: str = "") -> list[str]:
+    """Why plan steps of `domain` would have no skill call: one warning per problem.
+
+    A missing `domain.meta.json`, an operator without a skill annotation, or an annotation
+    naming a parameter the operator lacks.
+    """
+    where = f"{folder}: " if folder else ""
+    if meta is None:
+        return [f"{where}no domain.meta.json: plan steps have no skill annotation"]
+    problems = []
+    for name in sorted(domain.operators):
+        info = meta.operators.get(name)
+        skill = info.skill if info else None
+        if skill is None:
+            problems.append(f"{where}operator {name} has no skill annotation")
+            continue
+        params = domain.operators[name].parameter_names
+        for role, param in (("object", skill.object), ("target", skill.target)):
+            if param is not None and param not in params:
+                problems.append(
+                    f"{where}operator {name}: the skill annotation's {role} {param} is not one "
+                    f"of its parameters ({' '.join(params) or 'none'})"
+                )
+    return problems

@@ -101,6 +101,16 @@ def graph(
     0 done;
     2 a domain cannot be read or has errors, or an output cannot be written.
     """
+    from unidomain.inputs import In, Out, check_paths
+
+    check_paths(
+        [In(d, "any", "DOMAIN") for d in domains],
+        [
+            Out(html_out, "file", "--html"),
+            Out(graphml_out, "file", "--graphml"),
+            Out(full_json, "file", "--export-json"),
+        ],
+    )
     stats = graph_files(
         domains, lenient=not strict, html=html_out, graphml=graphml_out, export_json=full_json
     )

@@ -78,8 +78,13 @@ def solve(
     2 input error (also an output path that cannot be written);
     130 interrupted (Ctrl-C); 143 terminated (SIGTERM).
     """
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.planner.outputs import solve_and_write
 
+    check_paths(
+        [In(domain, "file", "DOMAIN"), In(problem, "file", "PROBLEM")],
+        [Out(plan_out, "file", "--plan-out"), Out(logs, "folder", "--logs", apart=False)],
+    )
     with forward_signals():
         try:
             outcome = solve_and_write(

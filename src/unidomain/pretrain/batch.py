@@ -31,7 +31,7 @@ from typing import Any
 
 import unidomain
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_write_json, read_json
 from unidomain.llm.client import LLMClient
 from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.pretrain.config import PretrainConfig
@@ -299,8 +299,8 @@ def _resumed(out: Path, record: dict[str, Any]) -> dict[str, Any] | None:
     """The result.json of an item finished earlier, or None when its folder is gone."""
     path = out / str(record.get("folder", "")) / RESULT_FILE
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
+        data = read_json(path)
+    except InputError:
         return None
     return data if isinstance(data, dict) else None
 

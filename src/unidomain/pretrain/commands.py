@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import typer
 
+from unidomain.files import read_json
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
@@ -91,8 +91,13 @@ def pretrain(
 ) -> None:
     """Learn atomic domains from demonstrations (see the help text above)."""
     from unidomain.console import EXIT_FAILED, fail, print_json, progress
+    from unidomain.inputs import In, Out, check_overlap, check_paths
+    from unidomain.manifest import read_manifest
     from unidomain.pretrain.batch import pretrain_batch
 
+    check_paths([In(manifest, "file", "MANIFEST"), In(config_file, "file", "--config")], [Out(out)])
+    items = read_manifest(manifest)
+    check_overlap([Out(out)], [i.path for i in items], inputs_label="demonstration")
     if vision not in VISION:
         fail(f"--vision: expected one of {', '.join(VISION)}, got '{vision}'")
     config = PretrainConfig(
@@ -120,7 +125,7 @@ def pretrain(
         if result.get("error"):
             typer.echo(f"error: {item_id}: {result['error']}", err=True)
     if json_out:  # summary.json as written: the batch's counts and the LLM ledger's totals
-        print_json(json.loads((out / "summary.json").read_text(encoding="utf-8")))
+        print_json(read_json(out / "summary.json"))
     else:
         typer.echo(
             f"{summary.passed} passed, {summary.failed} failed, {summary.errors} errors "
@@ -138,8 +143,10 @@ def unify(
 ) -> None:
     """Unify passing atomic domains (see the help text above)."""
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.pretrain.unify import unify_folder
 
+    check_paths([In(folder, "folder", "FOLDER")], [Out(out)])
     stats = unify_folder(folder, out, name)
     if json_out:
         print_json(stats)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import re
 from collections import Counter
 from pathlib import Path
@@ -10,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 from unidomain.domains import write_domain_folder
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_write_json, read_json
 from unidomain.fusion.atomic import AtomicDomain, discover, load_atomic
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
@@ -115,9 +114,9 @@ def _status_of(folder: Path) -> str:
     if not path.is_file():
         return PASSED  # an atomic domain written by hand or shipped (data/atomic)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
-        raise InputError(f"{path}: unreadable result.json") from None
+        data = read_json(path)
+    except InputError as exc:
+        raise InputError(f"unreadable result.json: {exc}") from None
     return str(data.get("status")) if isinstance(data, dict) else "error"
 
 
