@@ -12,6 +12,7 @@ import typer
 
 from unidomain.console import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE
 from unidomain.errors import UnidomainError
+from unidomain.llm.redact import redact
 
 app = typer.Typer(
     name="unidomain",
@@ -59,7 +60,7 @@ def main(argv: list[str] | None = None) -> None:
         exc.show()
         sys.exit(EXIT_USAGE)
     except UnidomainError as exc:
-        typer.echo(f"error: {exc}", err=True)
+        typer.echo(f"error: {redact(str(exc))}", err=True)
         sys.exit(exc.exit_code)
     except (typer.Exit, click.exceptions.Exit) as exc:
         sys.exit(exc.exit_code)
@@ -74,8 +75,8 @@ def main(argv: list[str] | None = None) -> None:
         if os.environ.get("UNIDOMAIN_DEBUG"):
             raise
         typer.echo(
-            f"internal error: {type(exc).__name__}: {exc} (a bug in unidomain; rerun with "
-            "UNIDOMAIN_DEBUG=1 for the traceback)",
+            f"internal error: {type(exc).__name__}: {redact(str(exc))} (a bug in unidomain; "
+            "rerun with UNIDOMAIN_DEBUG=1 for the traceback)",
             err=True,
         )
         sys.exit(EXIT_INTERNAL)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, NoReturn
 
@@ -37,6 +37,41 @@ def print_json(obj: Any) -> None:
     typer.echo(dumps(obj))
 
 
+def plain(text: object) -> str:
+    """`text` as a string that rich prints as it is: `[x]` is never read as markup."""
+    from rich.markup import escape
+
+    return escape(str(text))
+
+
+def print_table(
+    rows: Sequence[Sequence[object]],
+    *,
+    header: Sequence[str] = (),
+    title: str | None = None,
+) -> None:
+    """Print a rich table on stdout; every cell and the title are printed as they are."""
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(
+        *(plain(h) for h in header),
+        title=plain(title) if title is not None else None,
+        show_header=bool(header),
+        title_justify="left",
+    )
+    for row in rows:
+        table.add_row(*(plain(cell) for cell in row))
+    Console().print(table)
+
+
+def print_rich(text: object) -> None:
+    """Print one line through rich (styles and width) with no markup read in `text`."""
+    from rich.console import Console
+
+    Console().print(plain(text))
+
+
 @contextmanager
 def progress(description: str, *, enabled: bool = True) -> Iterator[ProgressCallback]:
     """A progress callback: a rich bar on a terminal, one line per step on stderr otherwise."""
@@ -59,11 +94,14 @@ def progress(description: str, *, enabled: bool = True) -> Iterator[ProgressCall
             TimeElapsedColumn(),
             transient=True,
         ) as bar:
-            task = bar.add_task(description, total=None)
+            task = bar.add_task(plain(description), total=None)
 
             def update(label: str, done: int, total: int) -> None:
                 bar.update(
-                    task, description=f"{description}: {label}", completed=done, total=total or None
+                    task,
+                    description=plain(f"{description}: {label}"),
+                    completed=done,
+                    total=total or None,
                 )
 
             yield update

@@ -93,24 +93,28 @@ def doctor(
 
     Exit codes: 0 always (a broken component is reported in its section).
     """
-    from unidomain.console import print_json
+    from unidomain.console import print_json, print_rich, print_table
+    from unidomain.llm.redact import redact
 
-    report = collect(ping=ping)
+    report = _redacted(collect(ping=ping), redact)
     if json_out:
         print_json(report)
         return
-    from rich.console import Console
-    from rich.table import Table
-
-    console = Console()
-    console.print(f"unidomain {report['unidomain']}  python {report['python']}")
+    print_rich(f"unidomain {report['unidomain']}  python {report['python']}")
     for name, value in report.items():
         if not isinstance(value, dict):
             continue
-        table = Table(title=name, show_header=False, title_justify="left")
-        for key, val in value.items():
-            table.add_row(str(key), "-" if val is None else str(val))
-        console.print(table)
+        rows = [(key, "-" if val is None else val) for key, val in value.items()]
+        print_table(rows, title=name)
+
+
+def _redacted(value: Any, redact: Callable[[str], str]) -> Any:
+    """`value` with every string passed through `redact` (URLs with credentials, keys)."""
+    if isinstance(value, dict):
+        return {k: _redacted(v, redact) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_redacted(v, redact) for v in value]
+    return redact(value) if isinstance(value, str) else value
 
 
 def register(app: typer.Typer) -> None:

@@ -46,13 +46,17 @@ def one_shot(
     atomics: Sequence[AtomicDomain], client: TextLLM, name: str = "oneshot"
 ) -> tuple[Domain, DomainMeta]:
     """Ask the LLM to merge every atomic domain in one answer (the baseline the tree beats)."""
+    from unidomain.llm.errors import ExtractionError
     from unidomain.llm.structured import extract_pddl
 
     ordered = sorted(atomics, key=lambda a: a.id)
     body = "\n\n".join(f"; {a.id}\n{write_domain(a.domain)}" for a in ordered)
     prompt = load_prompt("fusion_oneshot.txt").format(count=len(ordered), domains=body)
     answer = client.complete(prompt, stage="fusion_judge", prompt_id="fusion_oneshot")
-    text = extract_pddl(answer.text, "domain")
+    try:
+        text = extract_pddl(answer.text, "domain")
+    except ExtractionError as exc:
+        raise InputError(f"the one-shot merge answer holds no usable domain: {exc}") from None
     res = parse_domain(text, "<one-shot answer>", lenient=True)
     diags = list(res.diagnostics)
     if isinstance(res.model, Domain) and not has_errors(diags):

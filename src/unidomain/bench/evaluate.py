@@ -21,6 +21,7 @@ from typing import Any
 from unidomain.bench.phrases import ObjectIndex, PhraseError, parse_line
 from unidomain.bench.suite import Task
 from unidomain.domains import SKILLS, DomainFolder, DomainMeta
+from unidomain.errors import InputError
 from unidomain.pddl.model import Domain, Literal, PlanStep
 from unidomain.pddl.simulate import Simulator
 
@@ -298,6 +299,14 @@ def evaluate_calls(task: Task, calls: list[SkillCall]) -> Evaluation:
             "goal_unmet", None, "goal not met: " + ", ".join(str(g) for g in unmet)
         )
         return result
+    if len(calls) < task.optimal_cost:
+        # Unit-cost skills: a valid plan shorter than c* proves the task's c* wrong, and SPL
+        # would exceed 1. The suite is broken, not the plan.
+        raise InputError(
+            f"{task.path / 'task.json'}: optimal_cost {task.optimal_cost} is wrong: a valid "
+            f"plan of {len(calls)} skill calls reaches the goal (recompute c* with an optimal "
+            "planner)"
+        )
     result.success = True
     return result
 

@@ -21,8 +21,10 @@ from unidomain.bench.world import world_domain, world_meta
 from unidomain.domains import DomainMeta, read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_bytes, atomic_write_json, atomic_write_text, read_json
+from unidomain.inputs import check_name
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem, read_text
+from unidomain.pddl.simulate import Simulator
 from unidomain.pddl.writer import write_problem
 from unidomain.planner import DEFAULT_OPTIMAL, PlanStatus, solve
 
@@ -139,8 +141,10 @@ def read_task(folder: Path) -> Task:
     info = read_json(path)
     if not isinstance(info, dict) or any(k not in info for k in _KEYS):
         raise InputError(f"{path}: expected an object with keys {', '.join(_KEYS)}")
-    if not isinstance(info["optimal_cost"], int) or info["optimal_cost"] < 0:
+    cost = info["optimal_cost"]
+    if not isinstance(cost, int) or isinstance(cost, bool) or cost < 0:
         raise InputError(f"{path}: optimal_cost must be a non-negative integer")
+    check_name(info["id"], f"{path}: id")
     world = read_domain_folder(folder / "world")
     if world.meta is None:
         raise InputError(f"{folder / 'world'}: no domain.meta.json (skill annotations)")
@@ -149,6 +153,10 @@ def read_task(folder: Path) -> Task:
     if not isinstance(res.model, Problem) or not res.ok:
         first = next((d for d in res.diagnostics if d.is_error), None)
         raise InputError(str(first) if first else f"{prob_path}: not a PDDL problem")
+    if cost == 0 and Simulator(world.domain, res.model).unmet_goals():
+        raise InputError(
+            f"{path}: optimal_cost is 0 but the goal of {prob_path} does not hold initially"
+        )
     return Task(
         str(info["id"]),
         str(info["class"]),
@@ -175,6 +183,14 @@ def read_suite(root: Path) -> list[Task]:
     if not folders:
         raise InputError(f"{root}: no task folders (expected <class>/<task id>/task.json)")
     tasks = [read_task(f) for f in folders]
+    first: dict[str, Path] = {}
+    for task in tasks:
+        if task.id in first:
+            raise InputError(
+                f"task id {task.id!r} appears twice in the suite: {first[task.id]} and "
+                f"{task.path} (each task.json needs its own id)"
+            )
+        first[task.id] = task.path
     order = {c: i for i, c in enumerate(CLASSES)}
     return sorted(tasks, key=lambda t: (order.get(t.cls, len(order)), t.cls, t.id))
 

@@ -120,6 +120,13 @@ def fuse(
     )
     with progress("fuse", enabled=not quiet) as report:
         outcome = run_fusion(domain_dirs, out, cfg, report)
+    failed = (outcome.summary.get("llm") or {}).get("failed_calls", 0)
+    if failed:
+        typer.echo(
+            f"warning: {failed} LLM judge call(s) failed (server error or no usable answer); "
+            "those pairs kept the structural judge's decision (reasons in tree.json)",
+            err=True,
+        )
     if json_out:
         print_json(outcome.summary)
     else:

@@ -32,7 +32,7 @@ from unidomain.fusion.roles import (
     role_conflicts,
 )
 from unidomain.fusion.skills import verb_class
-from unidomain.llm.errors import StructuredOutputError
+from unidomain.llm.errors import LLMAuthError, LLMCallError, StructuredOutputError
 from unidomain.pddl.model import Operator, Predicate
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
@@ -478,6 +478,7 @@ class JudgeStats:
     batch_calls: int = 0  # calls that asked about several pairs at once (part of llm_calls)
     batched_pairs: int = 0  # pairs sent in batch calls
     batch_unusable: int = 0  # pairs a batch answer missed or answered invalidly
+    failed_calls: int = 0  # calls that failed (server error, no usable answer): structure decided
 
     def to_json(self) -> dict[str, int]:
         """Counts as JSON."""
@@ -565,6 +566,9 @@ class LLMJudge:
     name: str = "llm"
     stage: str = "fusion_judge"
     batch_size: int = 1
+    # Decides a pair whose call fails for good (server error, null or unusable answer); None:
+    # the failure propagates. A refused key (401/403) always propagates.
+    fallback: Judge | None = None
     stats: JudgeStats = field(default_factory=JudgeStats)
     _memo: dict[str, Decision] = field(default_factory=dict)
     _batched: dict[str, Decision] = field(default_factory=dict)
@@ -627,6 +631,11 @@ class LLMJudge:
                 by_pair = _answers_by_pair(answer.answers, len(chunk))
             except StructuredOutputError as exc:
                 by_pair, whole = {}, f"no usable batch answer ({exc})"
+            except LLMCallError as exc:
+                if isinstance(exc, LLMAuthError) or self.fallback is None:
+                    raise
+                self.stats.failed_calls += 1
+                by_pair, whole = {}, f"the call failed ({exc})"
             else:
                 whole = ""
             for i, (key, q) in enumerate(chunk, 1):
@@ -684,12 +693,21 @@ class LLMJudge:
         prompt: str,
         schema: type[_AnswerT],
         decide: Callable[[_AnswerT], Decision],
+        fallback: Callable[[Judge], Decision],
     ) -> Decision:
-        """The batch answer to this prompt when there is one, else one (memoized) call."""
+        """The batch answer to this prompt when there is one, else one (memoized) call; when
+        the call fails for good, the fallback judge's decision with the reason."""
         batched = self._batched_decision(kind, prompt)
         if batched is not None:
             return batched
-        return self._ask(f"fusion_judge.{kind}", prompt, schema, decide)
+        try:
+            return self._ask(f"fusion_judge.{kind}", prompt, schema, decide)
+        except (StructuredOutputError, LLMCallError) as exc:
+            if isinstance(exc, LLMAuthError) or self.fallback is None:
+                raise
+            self.stats.failed_calls += 1
+            d = fallback(self.fallback)
+            return replace(d, reason=f"{d.reason} [LLM call failed: {exc}; structural decision]")
 
     def predicates_unusable(self, q: PredicateQuestion) -> str | None:
         """Why the batch answer about this predicate pair could not be used, or None."""
@@ -700,7 +718,11 @@ class LLMJudge:
         self.stats.predicate_questions += 1
         prompt = self._predicate_prompt(q)
         return self._judge(
-            "predicates", prompt, PredicateAnswer, lambda a: self._predicate_decision(q, a)
+            "predicates",
+            prompt,
+            PredicateAnswer,
+            lambda a: self._predicate_decision(q, a),
+            lambda judge: judge.judge_predicates(q),
         )
 
     def _predicate_decision(self, q: PredicateQuestion, answer: PredicateAnswer) -> Decision:
@@ -774,7 +796,11 @@ class LLMJudge:
         self.stats.operator_questions += 1
         prompt = self._operator_prompt(q)
         return self._judge(
-            "operators", prompt, OperatorAnswer, lambda a: self._operator_decision(q, a)
+            "operators",
+            prompt,
+            OperatorAnswer,
+            lambda a: self._operator_decision(q, a),
+            lambda judge: judge.judge_operators(q),
         )
 
     @staticmethod
@@ -804,7 +830,11 @@ class LLMJudge:
         self.stats.operator_questions += 1
         prompt = self._lookalike_prompt(q)
         return self._judge(
-            "lookalikes", prompt, OperatorAnswer, lambda a: self._operator_decision(q, a)
+            "lookalikes",
+            prompt,
+            OperatorAnswer,
+            lambda a: self._operator_decision(q, a),
+            lambda _judge: Decision(Verdict.SEPARATE, False, "structure", str(q.lookalike)),
         )
 
     def _operator_answer(self, q: OperatorQuestion, raw: dict[str, Any]) -> Decision:
@@ -1055,13 +1085,13 @@ def _structural(_llm: LLMSource) -> Judge:
 
 def _cascade(llm: LLMSource) -> Judge:
     """structural first, the LLM only for uncertain pairs with mixed evidence, in batches"""
-    second = LLMJudge(llm.client(), batch_size=BATCH_SIZE)
+    second = LLMJudge(llm.client(), batch_size=BATCH_SIZE, fallback=StructuralJudge())
     return CascadeJudge(StructuralJudge(), second, mixed_only=True)
 
 
 def _llm_only(llm: LLMSource) -> Judge:
     """one LLM call per candidate pair"""
-    return LLMJudge(llm.client())
+    return LLMJudge(llm.client(), fallback=StructuralJudge())
 
 
 JudgeFactory = Callable[[LLMSource], Judge]

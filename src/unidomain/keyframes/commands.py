@@ -112,20 +112,20 @@ def _report(result: KeyframeResult) -> None:
 
 
 def _print_table(results: list[KeyframeResult]) -> None:
-    from rich.console import Console
-    from rich.table import Table
+    from unidomain.console import print_table
 
-    table = Table("id", "frames", "K", "keyframes", "status", "output")
-    for r in results:
-        table.add_row(
+    rows = [
+        (
             r.id,
-            str(r.frames if r.frames is not None else "-"),
-            str(r.window if r.window is not None else "-"),
-            str(len(r.keyframes)),
+            r.frames if r.frames is not None else "-",
+            r.window if r.window is not None else "-",
+            len(r.keyframes),
             r.status.value,
             r.output or (r.error or ""),
         )
-    Console().print(table)
+        for r in results
+    ]
+    print_table(rows, header=("id", "frames", "K", "keyframes", "status", "output"))
 
 
 def register(app: typer.Typer) -> None:

@@ -13,6 +13,7 @@ from urllib.parse import urlparse
 
 from unidomain.errors import ConfigError, InputError
 from unidomain.files import read_text_limited
+from unidomain.llm.redact import redact
 
 # Stages that may carry their own model settings. A dotted stage name ("baselines.saycan")
 # inherits from its prefix ("baselines"), so each baseline can be tuned on its own.
@@ -236,7 +237,7 @@ class LLMConfig:
             "backend": self.backend_name,
             "backend_arg": self.backend_arg,
             "script_path": str(self.script_path) if self.script_path else None,
-            "base_url": self.base_url,
+            "base_url": redact(self.base_url),
             "model": self.model,
             "api_key_env": self.api_key_env,
             "api_key_set": bool(os.environ.get(self.api_key_env)),
@@ -262,7 +263,7 @@ class LLMConfig:
         stages = {}
         for name in sorted(self.stages):
             override = {
-                k: (v.value if isinstance(v, Enum) else v)
+                k: (v.value if isinstance(v, Enum) else redact(v) if k == "base_url" else v)
                 for k, v in dataclasses.asdict(self.stages[name]).items()
                 if v is not None
             }
@@ -577,4 +578,8 @@ def load_config(
         raise ConfigError("the scripted backend needs a script file: --llm scripted:PATH")
     if config.backend is BackendKind.REPLAY and not config.resolved_cache_path.exists():
         raise ConfigError(f"{config.resolved_cache_path}: replay cache not found")
+    from unidomain.llm.redact import register_url_secrets
+
+    for url in {config.base_url, *(config.for_stage(s).base_url for s in config.stages)}:
+        register_url_secrets(url)
     return config

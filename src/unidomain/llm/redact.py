@@ -24,6 +24,17 @@ _SHAPES = (
     ),
     re.compile(r"(?i)(bearer\s+)[A-Za-z0-9._~+/=\-]+"),
     re.compile(r"()\bsk-[A-Za-z0-9_\-]{8,}"),
+    # Credentials inside URLs: the userinfo of http://user:password@host/ ...
+    re.compile(r"(?i)(\b[a-z][a-z0-9+.\-]*://)[^/\s@'\"<>]+(?=@)"),
+    # ... and secret-looking query parameters (?api-key=..., &token=..., &sig=...).
+    re.compile(
+        r"(?i)([?&;](?:api[-_]?key|key|token|access[-_]?token|auth|authorization|secret|"
+        r"client[-_]?secret|password|passwd|pwd|sig|signature|code)=)[^&#\s'\"<>]+"
+    ),
+)
+_SECRET_PARAM = (
+    r"api[-_]?key|key|token|access[-_]?token|auth|authorization|secret|client[-_]?secret|"
+    r"password|passwd|pwd|sig|signature|code"
 )
 _secrets: set[str] = set()
 _lock = threading.Lock()
@@ -34,6 +45,26 @@ def register_secret(value: str | None) -> None:
     if value and len(value) >= _MIN_SECRET:
         with _lock:
             _secrets.add(value)
+
+
+def register_url_secrets(url: str | None) -> None:
+    """Register the credentials a URL carries (userinfo, secret query values) as secrets."""
+    if not url:
+        return
+    from urllib.parse import parse_qsl, urlsplit
+
+    try:
+        parts = urlsplit(url)
+    except ValueError:
+        return
+    register_secret(parts.password)
+    if parts.password:
+        register_secret(f"{parts.username}:{parts.password}")
+    elif parts.username:
+        register_secret(parts.username)  # a bare token as userinfo: http://TOKEN@host
+    for name, value in parse_qsl(parts.query):
+        if re.fullmatch(_SECRET_PARAM, name, flags=re.IGNORECASE):
+            register_secret(value)
 
 
 def redact(text: str, extra: Iterable[str] = ()) -> str:
