@@ -145,7 +145,7 @@ def decode_text(data: bytes, where: str | Path) -> str:
     except UnicodeDecodeError as exc:
         line = data.count(b"\n", 0, exc.start) + 1
         raise InputError(
-            f"{where}:{line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+            f"{where}: line {line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
             f"{exc.start}); save the file as UTF-8"
         ) from None
 
@@ -174,8 +174,8 @@ def check_json_depth(text: str, where: str | Path, max_depth: int = MAX_JSON_DEP
     for match in _JSON_TOKEN.finditer(text):
         depth += _DEPTH_STEP.get(match.group(), 0)
         if depth > max_depth:
-            line = text.count("\n", 0, match.start()) + 1
-            raise InputError(f"{where}:{line}: JSON nested deeper than {max_depth} levels")
+            at = f" line {text.count(chr(10), 0, match.start()) + 1}:" if "\n" in text else ""
+            raise InputError(f"{where}:{at} JSON nested deeper than {max_depth} levels")
 
 
 def loads_json(text: str, where: str | Path, max_depth: int = MAX_JSON_DEPTH) -> Any:
@@ -184,7 +184,7 @@ def loads_json(text: str, where: str | Path, max_depth: int = MAX_JSON_DEPTH) ->
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise InputError(f"{where}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+        raise InputError(f"{where}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
     except RecursionError:  # pragma: no cover - the depth check runs first
         raise InputError(f"{where}: JSON nested too deeply") from None
 

@@ -52,8 +52,8 @@ class Out:
     apart: bool = True  # a folder of its own: refused when it contains an input (not --logs)
 
 
-def _named(label: str, path: Path) -> str:
-    return f"{label} {path}" if label else str(path)
+def _of(label: str) -> str:
+    return f" ({label})" if label else ""
 
 
 def _file_above(path: Path) -> Path | None:
@@ -66,40 +66,36 @@ def _file_above(path: Path) -> Path | None:
 
 def _check_input(spec: In) -> Path:
     path = Path(spec.path)  # type: ignore[arg-type]
-    name = _named(spec.label, path)
+    name = str(path)
+    of = _of(spec.label)
     if not path.exists():
         above = _file_above(path)
         if above is not None:
             raise InputError(f"{name}: no such file or folder ({above} is a file, not a folder)")
         what = {"file": "file", "folder": "folder", "any": "file or folder"}[spec.kind]
-        raise InputError(f"{name}: no such {what}")
+        raise InputError(f"{name}: no such {what}{of}")
     if spec.kind == "folder" and not path.is_dir():
-        raise InputError(f"{name}: is a file, expected a folder")
+        raise InputError(f"{name}: is a file, expected a folder{of}")
     if spec.kind == "file" and path.is_dir():
-        raise InputError(f"{name}: is a folder, expected a file")
+        raise InputError(f"{name}: is a folder, expected a file{of}")
     return path
 
 
 def _check_output(spec: Out) -> Path:
     path = Path(spec.path)  # type: ignore[arg-type]
-    name = _named(spec.label, path)
+    name = str(path)
+    of = _of(spec.label)
     above = _file_above(path)
     if above is not None:
-        raise InputError(f"{name}: cannot be created, {above} is a file, not a folder")
+        raise InputError(f"{name}: cannot be created, {above} is a file, not a folder{of}")
     if spec.kind == "folder":
         if path.exists() and not path.is_dir():
-            raise InputError(f"{name}: is an existing file, expected a folder to write into")
-        try:
-            check_writable_folder(path)
-        except InputError as exc:
-            raise InputError(f"{spec.label}: {exc}" if spec.label else str(exc)) from None
+            raise InputError(f"{name}: is an existing file, expected a folder to write into{of}")
+        check_writable_folder(path)
     else:
         if path.is_dir():
-            raise InputError(f"{name}: is a folder, expected a file to write")
-        try:
-            check_writable_file(path)
-        except InputError as exc:
-            raise InputError(f"{spec.label}: {exc}" if spec.label else str(exc)) from None
+            raise InputError(f"{name}: is a folder, expected a file to write{of}")
+        check_writable_file(path)
     return path
 
 
@@ -118,7 +114,7 @@ def check_overlap(
             continue
         out = Path(spec.path)
         target = out.resolve()
-        name = _named(spec.label, out)
+        name = str(out)
         for given, real in resolved_inputs:
             if spec.kind == "file":
                 if target == real:
@@ -159,7 +155,7 @@ def check_paths(inputs: Iterable[In] = (), outputs: Iterable[Out] = ()) -> None:
     for i, (a, sa) in enumerate(outs):
         for b, sb in outs[i + 1 :]:
             if a == b:
-                raise InputError(f"{sa.label} and {sb.label} are the same path {sa.path}")
+                raise InputError(f"{sa.path}: {sa.label} and {sb.label} are the same path")
 
 
 # ------------------------------------------------------------------------------ text inputs

@@ -163,7 +163,7 @@ def test_clear_errors(
         "--base-url",
         "http://127.0.0.1:9/v1",
     )
-    assert code == 2 and "nope.png: image file not found" in err
+    assert code == 2 and "nope.png: no such file" in err
     code, err = cli("llm", "ask", "hi", "--base-url", "https://api.example.com/v1")
     assert code == 2
     assert err == (

@@ -79,7 +79,7 @@ def test_bad_arrays(array: np.ndarray, message: str) -> None:
 
 
 def test_bad_files_name_the_file(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match=r"missing\.png: image file not found"):
+    with pytest.raises(InputError, match=r"missing\.png: no such file"):
         image_from_file(tmp_path / "missing.png")
     bad = tmp_path / "notes.png"
     bad.write_text("this is not an image")

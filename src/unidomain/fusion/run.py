@@ -272,7 +272,7 @@ def _validate(
         raise InputError("--mode none needs --task (the task class to pick a domain for)")
     check_paths(
         [
-            *(In(p, "folder", "DOMAIN_DIR") for p in inputs),
+            *(In(p, "any", "DOMAIN_DIR") for p in inputs),
             In(config.llm_config_file, "file", "--config"),
         ],
         [Out(out), Out(config.embedding_cache, "file", "--embedding-cache", apart=False)],

@@ -66,12 +66,15 @@ def keyframes(
     """
     from unidomain.console import EXIT_USAGE, fail, print_json, progress
     from unidomain.errors import InputError
-    from unidomain.inputs import In, Out, check_paths
+    from unidomain.inputs import Out, check_overlap
     from unidomain.keyframes.batch import extract_batch
     from unidomain.keyframes.extract import ItemStatus
 
     try:
-        check_paths([In(i, "any", "INPUT") for i in inputs], [Out(output)])
+        # A missing or unreadable input is that input's failure (the others go on), and
+        # extract_batch checks the output folder before any input; here: the output keeps
+        # apart from every input there is.
+        check_overlap([Out(output)], [i for i in inputs if i.exists()])
         config = KeyframeConfig(
             window=window,
             min_spacing=min_spacing,
