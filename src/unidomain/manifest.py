@@ -16,6 +16,7 @@ from typing import Any
 
 from unidomain.errors import InputError
 from unidomain.files import check_json_depth, read_text_limited
+from unidomain.inputs import check_text
 
 
 @dataclass(frozen=True)
@@ -97,9 +98,11 @@ def read_manifest(
             raise InputError(f"{where}: id '{item_id}' appears twice in the manifest")
         seen.add(item_id)
         extra = {k: v for k, v in row.items() if k not in ("id", "instruction", "path")}
-        items.append(
-            ManifestItem(item_id, str(row.get("instruction") or "").strip(), item_path, extra)
-        )
+        instruction = row.get("instruction")
+        if instruction is not None and not isinstance(instruction, str):
+            raise InputError(f"{where}: instruction must be a string")
+        text = check_text(instruction or "", f"{where}: instruction", allow_empty=True)
+        items.append(ManifestItem(item_id, text, item_path, extra))
     if not items:
         raise InputError(f"{manifest}: the manifest has no items")
     return items

@@ -26,6 +26,7 @@ from unidomain.bench.protocol import (
 from unidomain.bench.suite import GOLD_NOTE, Task
 from unidomain.domains import read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
+from unidomain.files import read_text_limited
 from unidomain.pddl.model import Problem
 from unidomain.pddl.reader import parse_problem
 
@@ -76,7 +77,7 @@ class UnidomainMethod:
             gold = task.gold
             if gold is None:
                 note = task.path / "gold" / GOLD_NOTE
-                why = note.read_text(encoding="utf-8").strip() if note.is_file() else ""
+                why = read_text_limited(note).strip() if note.is_file() else ""
                 return MethodPlan(None, reason=f"no gold problem ({why or 'not in the suite'})")
         scene = task.scene_text or None
         inputs = TaskInput(
@@ -103,7 +104,7 @@ def _read_problem(path: Path) -> Problem | None:
     """The grounded problem a run wrote, if it wrote a readable one."""
     if not path.is_file():
         return None
-    res = parse_problem(path.read_text(encoding="utf-8"), str(path), lenient=True)
+    res = parse_problem(read_text_limited(path), str(path), lenient=True)
     return res.model if isinstance(res.model, Problem) else None
 
 

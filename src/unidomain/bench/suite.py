@@ -20,7 +20,13 @@ from unidomain.bench.scenes import describe, gold_problem, reference_problem, re
 from unidomain.bench.world import world_domain, world_meta
 from unidomain.domains import DomainMeta, read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_bytes, atomic_write_json, atomic_write_text, read_json
+from unidomain.files import (
+    atomic_write_bytes,
+    atomic_write_json,
+    atomic_write_text,
+    read_json,
+    read_text_limited,
+)
 from unidomain.inputs import check_name
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_problem, read_text
@@ -64,7 +70,7 @@ class Task:
     def scene_text(self) -> str:
         """scene.txt, or empty."""
         p = self.path / "scene.txt"
-        return p.read_text(encoding="utf-8") if p.is_file() else ""
+        return read_text_limited(p) if p.is_file() else ""
 
 
 def optimal_cost(domain: Domain, problem: Problem, search: str = OPTIMAL_SEARCH) -> int:

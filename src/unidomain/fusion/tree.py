@@ -27,7 +27,7 @@ from unidomain import __version__
 from unidomain.console import ProgressCallback
 from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
-from unidomain.files import atomic_write_json, atomic_write_text
+from unidomain.files import atomic_write_json, atomic_write_text, read_json
 from unidomain.fusion.atomic import AtomicDomain, load_atomic
 from unidomain.fusion.behaviour import behaviour_digest
 from unidomain.fusion.contrasts import Contrasts, learn_contrasts
@@ -178,7 +178,7 @@ class TreeResult:
     @property
     def tree(self) -> dict[str, Any]:
         """The whole tree.json (every node's record: large for big trees)."""
-        data: dict[str, Any] = json.loads(self.tree_path.read_text(encoding="utf-8"))
+        data: dict[str, Any] = read_json(self.tree_path)
         return data
 
 
@@ -456,7 +456,7 @@ def _load_node(folder: Path, node_id: str) -> _Stored | None:
     if not path.is_file():
         return None
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = read_json(path)
         if data.get("id") != node_id or data.get("status") != "ok":
             return None
         domain = read_domain(folder / "domain.pddl")
