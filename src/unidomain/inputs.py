@@ -90,7 +90,7 @@ def _check_output(spec: Out) -> Path:
         raise InputError(f"{name}: cannot be created, {above} is a file, not a folder{of}")
     if spec.kind == "folder":
         if path.exists() and not path.is_dir():
-            raise InputError(f"{name}: is an existing file, expected a folder to write into{of}")
+            raise InputError(f"{name}: exists and is not a folder, it is a file{of}")
         check_writable_folder(path)
     else:
         if path.is_dir():
