@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.errors import InputError
-from unidomain.files import read_text_limited
+from unidomain.files import check_json_depth, read_text_limited
+from unidomain.inputs import check_text
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,7 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
     text = read_text_limited(manifest)
     head = text.lstrip()[:1]
     if manifest.suffix.lower() != ".jsonl" and head in ("[", "{"):
+        check_json_depth(text, manifest)
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -56,6 +58,7 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
     for number, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
+        check_json_depth(line, f"{manifest}:{number}")
         try:
             rows.append((f"{manifest}:{number}", json.loads(line)))
         except json.JSONDecodeError as exc:
@@ -95,9 +98,11 @@ def read_manifest(
             raise InputError(f"{where}: id '{item_id}' appears twice in the manifest")
         seen.add(item_id)
         extra = {k: v for k, v in row.items() if k not in ("id", "instruction", "path")}
-        items.append(
-            ManifestItem(item_id, str(row.get("instruction") or "").strip(), item_path, extra)
-        )
+        instruction = row.get("instruction")
+        if instruction is not None and not isinstance(instruction, str):
+            raise InputError(f"{where}: instruction must be a string")
+        text = check_text(instruction or "", f"{where}: instruction", allow_empty=True)
+        items.append(ManifestItem(item_id, text, item_path, extra))
     if not items:
         raise InputError(f"{manifest}: the manifest has no items")
     return items

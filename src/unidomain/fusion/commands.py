@@ -120,6 +120,13 @@ def fuse(
     )
     with progress("fuse", enabled=not quiet) as report:
         outcome = run_fusion(domain_dirs, out, cfg, report)
+    failed = (outcome.summary.get("llm") or {}).get("failed_calls", 0)
+    if failed:
+        typer.echo(
+            f"warning: {failed} LLM judge call(s) failed (server error or no usable answer); "
+            "those pairs kept the structural judge's decision (reasons in tree.json)",
+            err=True,
+        )
     if json_out:
         print_json(outcome.summary)
     else:
@@ -161,7 +168,11 @@ def retrieve(
     configuration error.
     """
     from unidomain.fusion.retrieval import run_retrieval
+    from unidomain.inputs import In, check_paths
 
+    check_paths(
+        [*(In(d, "folder", "DOMAIN_DIR") for d in domain_dirs), In(config, "file", "--config")]
+    )
     with progress("retrieve") as report:
         res, paths = run_retrieval(
             domain_dirs,

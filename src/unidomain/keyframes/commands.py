@@ -68,10 +68,15 @@ def keyframes(
     """
     from unidomain.console import EXIT_USAGE, fail, print_json, progress
     from unidomain.errors import InputError
+    from unidomain.inputs import Out, check_overlap
     from unidomain.keyframes.batch import extract_batch
     from unidomain.keyframes.extract import ItemStatus
 
     try:
+        # A missing or unreadable input is that input's failure (the others go on), and
+        # extract_batch checks the output folder before any input; here: the output keeps
+        # apart from every input there is.
+        check_overlap([Out(output)], [i for i in inputs if i.exists()])
         config = KeyframeConfig(
             window=window,
             min_spacing=min_spacing,
@@ -112,20 +117,20 @@ def _report(result: KeyframeResult) -> None:
 
 
 def _print_table(results: list[KeyframeResult]) -> None:
-    from rich.console import Console
-    from rich.table import Table
+    from unidomain.console import print_table
 
-    table = Table("id", "frames", "K", "keyframes", "status", "output")
-    for r in results:
-        table.add_row(
+    rows = [
+        (
             r.id,
-            str(r.frames if r.frames is not None else "-"),
-            str(r.window if r.window is not None else "-"),
-            str(len(r.keyframes)),
+            r.frames if r.frames is not None else "-",
+            r.window if r.window is not None else "-",
+            len(r.keyframes),
             r.status.value,
             r.output or (r.error or ""),
         )
-    Console().print(table)
+        for r in results
+    ]
+    print_table(rows, header=("id", "frames", "K", "keyframes", "status", "output"))
 
 
 def register(app: typer.Typer) -> None:
