@@ -1,0 +1,134 @@
+"""The JSON grounding form: schema from a domain, and answers (with repairs) back to problems."""
+
+from __future__ import annotations
+
+import json
+
+from unidomain.pddl.diagnostics import has_errors
+from unidomain.pddl.jsonforms import problem_from_json, problem_schema, problem_to_json
+from unidomain.pddl.reader import parse_domain
+from unidomain.pddl.writer import write_problem
+
+DOMAIN = """
+(define (domain shelf)
+  (:requirements :strips :typing :negative-preconditions)
+  (:types block drawer - object cup - block)
+  (:predicates (on ?a - block ?b - block) (clear ?b - block) (hand_free)
+               (in_drawer ?b - block ?d - drawer) (open ?d - drawer))
+  (:action stack :parameters (?a - block ?b - block)
+    :precondition (and (clear ?b) (hand_free)) :effect (and (on ?a ?b) (not (clear ?b))))
+  (:action close :parameters (?d - drawer)
+    :precondition (open ?d) :effect (not (open ?d))))
+"""
+
+
+def _domain():
+    result = parse_domain(DOMAIN, "shelf.pddl")
+    assert result.ok, result.diagnostics
+    return result.model
+
+
+def _branches(schema, section):
+    items = schema["properties"][section]["items"]
+    return {b["properties"]["predicate"]["enum"][0]: b for b in items["anyOf"]}
+
+
+def test_schema_enumerates_types_and_fixes_each_predicates_arity():
+    schema = problem_schema(_domain())
+    obj = schema["properties"]["objects"]["items"]
+    assert obj["properties"]["type"]["enum"] == ["block", "cup", "drawer"]
+    init = _branches(schema, "init")
+    assert sorted(init) == ["clear", "hand_free", "in_drawer", "on", "open"]
+    assert init["on"]["properties"]["args"]["minItems"] == 2
+    assert init["on"]["properties"]["args"]["maxItems"] == 2
+    assert init["hand_free"]["properties"]["args"]["maxItems"] == 0
+    assert "negated" not in init["on"]["properties"]
+    goal = _branches(schema, "goal")
+    assert goal["open"]["required"] == ["predicate", "args", "negated"]
+    assert schema["properties"]["goal"]["minItems"] == 1
+    json.dumps(schema)  # serialisable as sent
+
+
+def test_loose_schema_is_one_predicate_enum():
+    schema = problem_schema(_domain(), per_predicate=False, max_objects=5)
+    atom = schema["properties"]["init"]["items"]
+    assert atom["properties"]["predicate"]["enum"] == [
+        "clear",
+        "hand_free",
+        "in_drawer",
+        "on",
+        "open",
+    ]
+    assert "minItems" not in atom["properties"]["args"]
+    assert schema["properties"]["objects"]["maxItems"] == 5
+
+
+def test_clean_answer_gives_the_problem_and_no_diagnostic():
+    answer = {
+        "objects": [{"name": "a", "type": "block"}, {"name": "b", "type": "block"}],
+        "init": [{"predicate": "clear", "args": ["b"]}, {"predicate": "hand_free", "args": []}],
+        "goal": [{"predicate": "on", "args": ["a", "b"], "negated": False}],
+    }
+    problem, diags = problem_from_json(json.dumps(answer), _domain(), "task 1")
+    assert diags == []
+    assert problem is not None and problem.name == "task_1" and problem.domain_name == "shelf"
+    assert problem_to_json(problem) == answer
+    assert "(:goal (and\n    (on a b)))" in write_problem(problem)
+
+
+def test_deterministic_repairs_are_warnings_that_say_what_changed():
+    answer = {
+        "objects": [
+            {"name": "block", "type": "object"},  # a type name, used nowhere
+            {"name": "red_cup", "type": "object"},  # typed from its name within block
+            {"name": "b2", "type": "object"},  # typed from (clear b2)
+        ],
+        "init": [
+            {"predicate": "Clears", "args": ["b2"]},  # case + plural
+            {"predicate": "hand-free", "args": []},  # - for _
+            {"predicate": "in_drawer", "args": ["red_cup", "right_drawer"]},  # undeclared
+        ],
+        "goal": [{"predicate": "on", "args": ["red_cup", "b2"], "negated": False}],
+    }
+    problem, diags = problem_from_json(answer, _domain(), "t")
+    assert not has_errors(diags), [str(d) for d in diags]
+    codes = sorted(d.code for d in diags)
+    assert codes.count("repair-predicate-name") == 2
+    assert "repair-drop-type-object" in codes
+    assert "repair-declare-object" in codes
+    assert problem is not None
+    assert problem.objects == {"b2": "block", "red_cup": "cup", "right_drawer": "drawer"}
+    assert {str(a) for a in problem.init} == {
+        "(clear b2)",
+        "(hand_free)",
+        "(in_drawer red_cup right_drawer)",
+    }
+    msgs = " ".join(d.message for d in diags)
+    assert "'right_drawer'" in msgs and "type 'drawer'" in msgs
+
+
+def test_what_code_cannot_fix_stays_an_error():
+    answer = {
+        "objects": [{"name": "x", "type": "object"}],
+        "init": [
+            {"predicate": "on", "args": ["x", "y", "z"]},  # wrong arity: no near-miss either
+            {"predicate": "in_drawer", "args": ["x", "x"]},  # x is block and drawer at once
+        ],
+        "goal": [{"predicate": "flying", "args": ["x"], "negated": True}],
+    }
+    problem, diags = problem_from_json(answer, _domain(), "t")
+    assert problem is not None
+    codes = {d.code for d in diags if d.is_error}
+    assert {"undefined-predicate", "arity-mismatch", "untyped-object"} <= codes
+    untyped = next(d for d in diags if d.code == "untyped-object")
+    assert "unrelated types block, drawer" in untyped.message
+
+
+def test_not_an_object_is_a_shape_error():
+    problem, diags = problem_from_json("[1, 2]", _domain(), "t")
+    assert problem is None and diags[0].code == "json-shape"
+    problem, diags = problem_from_json("{not json", _domain(), "t")
+    assert problem is None and diags[0].code == "json-syntax"
+    problem, diags = problem_from_json({"objects": [], "init": "x"}, _domain(), "t")
+    assert problem is not None
+    assert sorted(d.code for d in diags if d.is_error)[:2] == ["json-shape", "json-shape"]
