@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import logging
 import random
+import re
 import threading
 import time
 from collections.abc import Sequence
@@ -23,6 +25,7 @@ from unidomain.llm.cache import (
 from unidomain.llm.config import (
     BackendKind,
     CacheMode,
+    JSONMode,
     LLMConfig,
     StageSettings,
     load_config,
@@ -35,7 +38,14 @@ from unidomain.llm.errors import (
 )
 from unidomain.llm.ledger import CacheUse, CallRecord, Ledger, Outcome
 from unidomain.llm.limits import RequestLimiter
-from unidomain.llm.messages import Message, as_messages, summarize_payload, to_openai
+from unidomain.llm.messages import (
+    Message,
+    as_messages,
+    assistant,
+    summarize_payload,
+    to_openai,
+    user,
+)
 from unidomain.llm.redact import redact, redact_secrets_only
 from unidomain.llm.retry import Attempts, RetryPolicy, acall_with_retry, call_with_retry
 from unidomain.llm.structured import JSONConversation, StructuredResult
@@ -124,6 +134,126 @@ class _Call:
         payload = {k: v for k, v in self.payload.items() if k != "response_format"}
         return replace(self, payload=payload, key=request_key(payload, self.sample))
 
+    def downgraded(self, below: int) -> _Call:
+        """This call with its response_format weakened to a level under `below` (or none)."""
+        call = self
+        while format_level(call.payload.get("response_format")) >= below:
+            weaker = weaker_format(call.payload["response_format"])
+            if weaker is None:
+                return call.without_response_format()
+            payload = {**call.payload, "response_format": weaker}
+            call = replace(call, payload=payload, key=request_key(payload, call.sample))
+        return call
+
+
+def format_level(fmt: dict[str, Any] | None) -> int:
+    """How much a response_format asks: 3 json_schema, 2 json_object + schema, 1 json_object."""
+    if not isinstance(fmt, dict):
+        return 0
+    if fmt.get("type") == "json_schema":
+        return 3
+    return 2 if "schema" in fmt else 1
+
+
+def weaker_format(fmt: dict[str, Any]) -> dict[str, Any] | None:
+    """The next weaker form of a response_format (None after plain json_object)."""
+    level = format_level(fmt)
+    if level == 3:
+        schema = (fmt.get("json_schema") or {}).get("schema")
+        return {"type": "json_object", "schema": schema} if schema else {"type": "json_object"}
+    if level == 2:
+        return {"type": "json_object"}
+    return None
+
+
+# A 5xx that names the response format is the server refusing it (llama.cpp answers a
+# json_schema format with HTTP 500 "Input should be 'text' or 'json_object'"), not an outage.
+_FORMAT_WORDS = re.compile(r"response_format|json_schema|json_object|'text'|schema|grammar", re.I)
+
+
+def _is_format_refusal(error: TransportError, payload: dict[str, Any]) -> bool:
+    if "response_format" not in payload or error.status is None:
+        return False
+    if error.status in (400, 422):
+        return True
+    return error.status >= 500 and bool(_FORMAT_WORDS.search(error.reason))
+
+
+def _strip_images(messages: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Messages with image parts removed (text parts joined), for a text-only model."""
+    out = []
+    for msg in messages:
+        content = msg.get("content")
+        if isinstance(content, list):
+            texts = [p.get("text", "") for p in content if p.get("type") == "text"]
+            msg = {**msg, "content": "\n".join(t for t in texts if t)}
+        out.append(msg)
+    return out
+
+
+def _has_image(payload: dict[str, Any]) -> bool:
+    return any(
+        isinstance(m.get("content"), list)
+        and any(p.get("type") == "image_url" for p in m["content"])
+        for m in payload.get("messages", [])
+    )
+
+
+def _text_chars(payload: dict[str, Any]) -> int:
+    total = 0
+    for m in payload.get("messages", []):
+        content = m.get("content")
+        if isinstance(content, str):
+            total += len(content)
+        elif isinstance(content, list):
+            total += sum(len(p.get("text", "")) for p in content if p.get("type") == "text")
+    return total
+
+
+PROBE_VALUE = "enforced_b7"
+PROBE_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "properties": {"probe": {"type": "string", "enum": [PROBE_VALUE]}},
+    "required": ["probe"],
+    "additionalProperties": False,
+}
+PROBE_PROMPT = "Say hello in one short JSON object."
+_PROBE_ORDER = (JSONMode.SCHEMA, JSONMode.OBJECT_SCHEMA, JSONMode.OBJECT)
+
+
+def format_for(
+    mode: JSONMode, schema: dict[str, Any] | None, name: str = "answer", *, strict: bool = False
+) -> dict[str, Any] | None:
+    """The response_format that asks for `schema` in `mode` (None: the prompt only)."""
+    if mode in (JSONMode.PROMPT, JSONMode.AUTO):
+        return None
+    if schema is None or mode is JSONMode.OBJECT:
+        return {"type": "json_object"}
+    if mode is JSONMode.OBJECT_SCHEMA:
+        return {"type": "json_object", "schema": schema}
+    return {
+        "type": "json_schema",
+        "json_schema": {"name": name, "schema": schema, "strict": strict},
+    }
+
+
+@dataclass(frozen=True)
+class ProbeResult:
+    """What an endpoint does with each structured-output form, and the mode to use."""
+
+    mode: JSONMode  # the strongest form it enforces; json_object or prompt when none
+    tried: dict[str, str]  # form -> enforced | accepted, not enforced | refused | error ...
+
+    def to_json(self) -> dict[str, Any]:
+        """`{"mode", "tried"}`."""
+        return {"mode": self.mode.value, "tried": dict(self.tried)}
+
+
+CONTINUE_PROMPT = (
+    "Your answer was cut off by the length limit. Continue it exactly where it stopped: "
+    "write only the rest, do not repeat anything."
+)
+
 
 class _RejectedFormat(Exception):
     """The server refused response_format: retry the call with the prompt instructions only."""
@@ -171,7 +301,9 @@ class LLMClient:
         self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
         self._rng = random.Random(seed)
         self._lock = threading.Lock()
-        self._rejects_format: set[tuple[str, str]] = set()
+        # (base_url, model) -> the weakest response_format level the endpoint refused
+        self._rejects_format: dict[tuple[str, str], int] = {}
+        self._probed: dict[tuple[str, str], ProbeResult] = {}
         # Built now, so a bad spec or script file fails before any work (never a request).
         self._owns_backend = backend is None or cfg.backend is BackendKind.OFF
         if cfg.backend is BackendKind.OFF:
@@ -225,9 +357,12 @@ class LLMClient:
             settings = replace(settings, temperature=temperature)
         if max_tokens is not None:
             settings = replace(settings, max_tokens=max_tokens)
+        messages = to_openai(as_messages(prompt))
+        if not self.config.vision:
+            messages = _strip_images(messages)
         payload: dict[str, Any] = {
             "model": settings.model,
-            "messages": to_openai(as_messages(prompt)),
+            "messages": messages,
             "temperature": settings.temperature,
             self.config.token_limit_param: settings.max_tokens,
         }
@@ -315,8 +450,7 @@ class LLMClient:
                 raise self._replay_miss(call)
             return None
         if hit.kind == KIND_REJECTED:
-            with self._lock:
-                self._rejects_format.add((call.settings.base_url, call.settings.model))
+            self._note_rejected(call)
             self._record(
                 call,
                 Outcome.REJECTED_RESPONSE_FORMAT,
@@ -325,6 +459,8 @@ class LLMClient:
                 latency=time.monotonic() - started,
             )
             raise _RejectedFormat
+        if hit.finish_reason == "content_filter":
+            return None  # a failed attempt is never an answer (older caches may hold one)
         latency = time.monotonic() - started
         self._record(call, Outcome.OK, CacheUse.HIT, requests=0, latency=latency, answer=hit)
         return self._response(call, hit, latency, cached=True, requests=0)
@@ -363,9 +499,9 @@ class LLMClient:
             round(latency, 4),
         )
         size = len(answer.text.encode("utf-8"))
-        note = None
+        note = self._dropped_image_note(call, raw)
         if size > self.config.cache_max_answer_bytes:
-            note = (
+            note = (note + "; " if note else "") + (
                 f"answer of {size} bytes not cached (cache_max_answer_bytes = "
                 f"{self.config.cache_max_answer_bytes})"
             )
@@ -386,17 +522,37 @@ class LLMClient:
             requests=attempts.count,
             latency=latency,
             answer=answer,
-            note=note if self.cache.writable else None,
+            note=note,
         )
         return self._response(call, answer, latency, cached=False, requests=attempts.count)
+
+    def _dropped_image_note(self, call: _Call, raw: RawCompletion) -> str | None:
+        """A warning when a request with an image came back counted as a tiny prompt."""
+        if not _has_image(call.payload) or raw.tokens_in <= 0:
+            return None
+        expected = _text_chars(call.payload) // 4  # about 4 characters a token
+        if raw.tokens_in >= max(16, expected // 2):
+            return None
+        note = (
+            f"the server counted {raw.tokens_in} prompt tokens for a request with an image and "
+            f"about {expected} tokens of text: it probably dropped the message (a text-only "
+            "model?); set vision = false and give the scene as text"
+        )
+        log.warning("%s: %s", call.prompt_id, note)
+        return note
+
+    def _note_rejected(self, call: _Call) -> None:
+        level = format_level(call.payload.get("response_format"))
+        ident = (call.settings.base_url, call.settings.model)
+        with self._lock:
+            self._rejects_format[ident] = min(self._rejects_format.get(ident, 99), level)
 
     def _failed(
         self, call: _Call, error: TransportError, attempts: Attempts, started: float
     ) -> Exception:
         latency = time.monotonic() - started
-        if "response_format" in call.payload and error.status in (400, 422):
-            with self._lock:
-                self._rejects_format.add((call.settings.base_url, call.settings.model))
+        if _is_format_refusal(error, call.payload):
+            self._note_rejected(call)
             log.info(
                 "server refused response_format (%s); asking via the prompt only",
                 redact(error.reason),
@@ -442,10 +598,26 @@ class LLMClient:
     def _skip_format(self, call: _Call) -> _Call:
         if "response_format" in call.payload:
             with self._lock:
-                known = (call.settings.base_url, call.settings.model) in self._rejects_format
-            if known:
-                return call.without_response_format()
+                refused = self._rejects_format.get((call.settings.base_url, call.settings.model))
+            if refused is not None:
+                return call.downgraded(refused)
         return call
+
+    @staticmethod
+    def _checked(raw: RawCompletion) -> RawCompletion:
+        """`raw`, unless it is no answer: a content filter's stop is a failed attempt."""
+        if raw.finish_reason == "content_filter":
+            raise TransportError(
+                "the server's content filter stopped the answer (finish_reason content_filter)",
+                retryable=False,
+            )
+        return raw
+
+    def _format_refusal(self, call: _Call, error: TransportError) -> TransportError:
+        """A server error that refuses the response format is not retried: it is final."""
+        if _is_format_refusal(error, call.payload) and error.retryable:
+            return TransportError(error.reason, retryable=False, status=error.status)
+        return error
 
     # -- text calls --------------------------------------------------------------------------
     def _run(self, call: _Call) -> LLMResponse:
@@ -459,12 +631,16 @@ class LLMClient:
 
         def send() -> RawCompletion:
             with self.limiter.slot():
-                return backend.send(
-                    call.payload,
-                    stage=call.stage,
-                    prompt_id=call.prompt_id,
-                    timeout=_attempt_timeout(call.settings.timeout, deadline),
-                )
+                try:
+                    raw = backend.send(
+                        call.payload,
+                        stage=call.stage,
+                        prompt_id=call.prompt_id,
+                        timeout=_attempt_timeout(call.settings.timeout, deadline),
+                    )
+                except TransportError as error:
+                    raise self._format_refusal(call, error) from None
+                return self._checked(raw)
 
         try:
             raw = call_with_retry(send, self.policy, attempts, rng=self._rng, deadline=deadline)
@@ -483,12 +659,16 @@ class LLMClient:
 
         async def send() -> RawCompletion:
             async with self.limiter.aslot():
-                return await backend.asend(
-                    call.payload,
-                    stage=call.stage,
-                    prompt_id=call.prompt_id,
-                    timeout=_attempt_timeout(call.settings.timeout, deadline),
-                )
+                try:
+                    raw = await backend.asend(
+                        call.payload,
+                        stage=call.stage,
+                        prompt_id=call.prompt_id,
+                        timeout=_attempt_timeout(call.settings.timeout, deadline),
+                    )
+                except TransportError as error:
+                    raise self._format_refusal(call, error) from None
+                return self._checked(raw)
 
         try:
             raw = await acall_with_retry(
@@ -516,10 +696,11 @@ class LLMClient:
                 prompt, stage, prompt_id, response_format, sample, model, temperature, max_tokens
             )
         )
-        try:
-            return self._run(call)
-        except _RejectedFormat:
-            return self._run(call.without_response_format())
+        while True:
+            try:
+                return self._run(call)
+            except _RejectedFormat:
+                call = call.downgraded(format_level(call.payload.get("response_format")))
 
     async def acomplete(
         self,
@@ -539,10 +720,99 @@ class LLMClient:
                 prompt, stage, prompt_id, response_format, sample, model, temperature, max_tokens
             )
         )
-        try:
-            return await self._arun(call)
-        except _RejectedFormat:
-            return await self._arun(call.without_response_format())
+        while True:
+            try:
+                return await self._arun(call)
+            except _RejectedFormat:
+                call = call.downgraded(format_level(call.payload.get("response_format")))
+
+    def complete_whole(self, prompt: Prompt, **options: Any) -> LLMResponse:
+        """`complete`, and when the answer stops at the token limit, one continuation turn.
+
+        The continuation is asked without a response format (a grammar would start a new
+        object) and appended; if it is cut off too, the result keeps finish_reason `length`
+        so that readers fail clearly instead of reading a partial answer as complete.
+        """
+        first = self.complete(prompt, **options)
+        if not first.truncated:
+            return first
+        messages = [*as_messages(prompt), assistant(first.text), user(CONTINUE_PROMPT)]
+        rest_options = {k: v for k, v in options.items() if k != "response_format"}
+        rest_options["prompt_id"] = f"{first.prompt_id}#continue"
+        rest = self.complete(messages, **rest_options)
+        return replace(
+            first,
+            text=first.text + rest.text,
+            finish_reason=rest.finish_reason,
+            tokens_in=first.tokens_in + rest.tokens_in,
+            tokens_out=first.tokens_out + rest.tokens_out,
+            latency_s=first.latency_s + rest.latency_s,
+            recorded_latency_s=first.recorded_latency_s + rest.recorded_latency_s,
+            cached=first.cached and rest.cached,
+            requests=first.requests + rest.requests,
+        )
+
+    # -- structured output forms -------------------------------------------------------------
+    def probe_structured(self, stage: str = "ask") -> ProbeResult:
+        """Which structured-output forms `stage`'s endpoint refuses, accepts or enforces.
+
+        Up to three tiny requests (json_schema, json_object + schema, json_object), each with a
+        schema whose only allowed value no model writes unasked; they go through the cache,
+        so the probe is made once per endpoint and model and replays offline.
+        """
+        settings = self.config.for_stage(stage)
+        ident = (settings.base_url, settings.model)
+        with self._lock:
+            known = self._probed.get(ident)
+        if known is not None:
+            return known
+        tried: dict[str, str] = {}
+        best: JSONMode | None = None
+        json_ok = False
+        for mode in _PROBE_ORDER:
+            fmt = format_for(mode, PROBE_SCHEMA, "probe", strict=True)
+            call = self._prepare(
+                PROBE_PROMPT, "probe", f"probe/{mode.value}", fmt, 0, settings.model, 0.0, 24
+            )
+            try:
+                resp = self._run(call)
+            except _RejectedFormat:
+                tried[mode.value] = "refused"
+                continue
+            except LLMCallError as exc:
+                tried[mode.value] = f"error: {exc}"
+                continue
+            try:
+                value = json.loads(resp.text)
+            except ValueError:
+                tried[mode.value] = "accepted, answer not JSON"
+                continue
+            json_ok = True
+            if value == {"probe": PROBE_VALUE}:
+                tried[mode.value] = "enforced"
+                best = best or mode
+            else:
+                tried[mode.value] = "accepted, not enforced"
+        mode = best or (JSONMode.OBJECT if json_ok else JSONMode.PROMPT)
+        result = ProbeResult(mode, tried)
+        with self._lock:
+            self._probed[ident] = result
+        return result
+
+    def json_mode(self, stage: str) -> JSONMode:
+        """The structured-output mode for `stage`: the configured one, or the probe's."""
+        mode = self.config.for_stage(stage).json_mode
+        if mode is JSONMode.AUTO:
+            if self.config.backend is not BackendKind.OPENAI and not self.cache.readable:
+                return JSONMode.OBJECT_SCHEMA  # test doubles: nothing to probe
+            return self.probe_structured(stage).mode
+        return mode
+
+    def response_format(
+        self, stage: str, schema: dict[str, Any] | None, name: str = "answer"
+    ) -> dict[str, Any] | None:
+        """The response_format for `schema` in `stage`'s mode (None: ask in the prompt only)."""
+        return format_for(self.json_mode(stage), schema, name, strict=True)
 
     # -- structured calls --------------------------------------------------------------------
     def complete_json(
@@ -566,7 +836,7 @@ class LLMClient:
             stage=stage,
             max_attempts=max_attempts or self.config.json_attempts,
         )
-        fmt = conv.response_format(self.config.for_stage(stage).json_mode)
+        fmt = conv.response_format(self.json_mode(stage))
         while True:
             resp = self.complete(
                 conv.messages,
@@ -596,7 +866,7 @@ class LLMClient:
             stage=stage,
             max_attempts=max_attempts or self.config.json_attempts,
         )
-        fmt = conv.response_format(self.config.for_stage(stage).json_mode)
+        fmt = conv.response_format(self.json_mode(stage))
         while True:
             resp = await self.acomplete(
                 conv.messages,

@@ -60,9 +60,11 @@ class CacheMode(str, Enum):
 class JSONMode(str, Enum):
     """How structured output is requested from the server."""
 
-    SCHEMA = "json_schema"
-    OBJECT = "json_object"
-    PROMPT = "prompt"
+    SCHEMA = "json_schema"  # OpenAI strict schemas, Ollama, vLLM
+    OBJECT_SCHEMA = "json_object_schema"  # llama.cpp: json_object with a "schema" (a grammar)
+    OBJECT = "json_object"  # JSON syntax only, no schema
+    PROMPT = "prompt"  # no response_format: the prompt asks for JSON, we read it leniently
+    AUTO = "auto"  # probe the endpoint once (cached) and use the strongest mode it enforces
 
 
 @dataclass(frozen=True)
@@ -153,6 +155,10 @@ class LLMConfig:
     max_concurrency: int = 4
     requests_per_minute: float | None = None
     image_max_side: int = 1024
+    # False for a text-only model: image parts are never sent (the scene goes as text).
+    vision: bool = True
+    # The model's context window in tokens (None: asked from the server, else unknown).
+    context_length: int | None = None
     cache_mode: CacheMode = CacheMode.READ_WRITE
     cache_dir: Path = field(default_factory=default_cache_dir)
     cache_path: Path | None = None
@@ -253,6 +259,8 @@ class LLMConfig:
             "max_concurrency": self.max_concurrency,
             "requests_per_minute": self.requests_per_minute,
             "image_max_side": self.image_max_side,
+            "vision": self.vision,
+            "context_length": self.context_length,
             "cache_mode": self.cache_mode.value,
             "cache_path": str(self.resolved_cache_path),
             "priced_models": sorted(self.prices),
@@ -310,6 +318,17 @@ def _to_optional_int(value: Any) -> int | None:
     return _to_int(value)
 
 
+def _to_bool(value: Any) -> bool:
+    if isinstance(value, bool):
+        return value
+    text = str(value).strip().lower()
+    if text in ("1", "true", "yes", "on"):
+        return True
+    if text in ("0", "false", "no", "off"):
+        return False
+    raise ValueError("expected true or false")
+
+
 def _to_path(value: Any) -> Path:
     return Path(_to_str(value)).expanduser()
 
@@ -363,6 +382,8 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "max_concurrency": (_to_int, lambda v: v >= 1, "at least 1"),
     "requests_per_minute": (_to_optional_float, lambda v: v is None or v > 0, "positive"),
     "image_max_side": (_to_int, lambda v: v >= 16, "at least 16"),
+    "vision": (_to_bool, _anything, ""),
+    "context_length": (_to_optional_int, lambda v: v is None or v >= 256, "at least 256"),
     "cache_mode": (_enum(CacheMode), _anything, ""),
     "cache_dir": (_to_path, _anything, ""),
     "cache_path": (_to_path, _anything, ""),

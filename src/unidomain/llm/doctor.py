@@ -51,7 +51,19 @@ def check(ping: bool) -> dict[str, Any]:
         backend.close()
     report["ping"] = f"ok in {time.monotonic() - started:.3f} s, {len(models)} model(s)"
     report["model_listed"] = config.model in models
+    report["structured_output"] = _probe(config)
     return report
+
+
+def _probe(config: Any) -> dict[str, Any]:
+    """What the endpoint does with each structured-output form (a cached probe)."""
+    from unidomain.llm.client import LLMClient
+
+    try:
+        with LLMClient(config) as client:
+            return client.probe_structured().to_json()
+    except UnidomainError as exc:
+        return {"mode": None, "error": str(exc)}
 
 
 unidomain.doctor.add_section("llm", check)

@@ -298,13 +298,15 @@ class JSONConversation(Generic[T]):
 
     def response_format(self, mode: JSONMode) -> dict[str, Any] | None:
         """What to put in `response_format` for this server mode (None: prompt only)."""
-        if mode is JSONMode.PROMPT:
+        if mode in (JSONMode.PROMPT, JSONMode.AUTO):
             return None
         if mode is JSONMode.SCHEMA and self.schema:
             return {
                 "type": "json_schema",
                 "json_schema": {"name": self.name, "schema": self.schema, "strict": False},
             }
+        if mode is JSONMode.OBJECT_SCHEMA and self.schema:
+            return {"type": "json_object", "schema": self.schema}
         return {"type": "json_object"}
 
     def prompt_id(self, given: str | None) -> str | None:
