@@ -824,7 +824,13 @@ class _Builder:
             else:
                 self.error("syntax", f"unknown problem section '{head}'", sec.pos)
         if not prob.domain_name:
-            self.error("syntax", "problem has no (:domain NAME)", form.pos)
+            # Lenient: the caller knows the domain and addresses the problem to it.
+            self.repair(
+                "repair-missing-domain",
+                "problem has no (:domain NAME)",
+                "read as a problem of the domain it is given with",
+                form.pos,
+            )
         self.problem_layout(form, list(seen.items()))
         prob.init = frozenset(init)
         prob.goal = frozenset(goal)
@@ -869,8 +875,17 @@ class _Builder:
         return None
 
     def goal(self, sec: SList, out: list[Literal]) -> None:
-        if len(sec.items) != 2:
-            self.error("syntax", "(:goal ...) takes one condition", sec.pos)
+        if len(sec.items) > 2:
+            self.repair(
+                "repair-goal-and",
+                f"(:goal ...) takes one condition, it has {len(sec.items) - 1}",
+                "read as their conjunction (and ...)",
+                sec.pos,
+            )
+        elif len(sec.items) != 2:
+            self.error(
+                "syntax", "(:goal ...) takes one condition, e.g. (:goal (and (on a b)))", sec.pos
+            )
         for item in sec.items[1:]:
             self.condition(item, out, "goal", goal=True)
 
