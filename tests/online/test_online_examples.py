@@ -23,12 +23,17 @@ def test_plan_with_the_shipped_scripted_answers(
     )
     assert code == 0, stderr
     data = json.loads(stdout)
-    assert (data["llm_calls"], data["repairs"]) == (3, 1)
+    # Pass 1 only drafts the problem for filtering: its errors are recorded, not repaired by a
+    # call; pass 2 is right at once.
+    assert (data["llm_calls"], data["repairs"]) == (2, 0)
     assert data["cost"] == optimal_cost(META / "domain.pddl", DEMO / "problem.pddl")
     summary = json.loads((out / "summary.json").read_text())
-    details = summary["repair_calls"][0]["details"]
+    details = summary["passes"][0]["errors"]
     assert any("[arity-mismatch]" in d for d in details)
-    assert any("[undefined-object]" in d and "rack1" in d for d in details)
+    # The undeclared rack1 beside the type name rack declared as an object: fixed by code.
+    warnings = summary["passes"][0]["warnings"]
+    assert any("[repair-declare-object]" in w and "rack1" in w for w in warnings)
+    assert any("[repair-drop-type-object]" in w and "'rack'" in w for w in warnings)
     # Positions are those of the model's whole answer (prose and fence lines included).
     answer = (out / "pass1.answer.txt").read_text().splitlines()
     line = int(details[0].split(":")[1])
@@ -44,7 +49,7 @@ def test_demo_with_scripted_answers_and_batch_over_the_demo_manifest(
     )
     assert code == 0
     data = json.loads(stdout)
-    assert data["mode"] == "llm" and data["valid"] and data["llm_calls"] == 3
+    assert data["mode"] == "llm" and data["valid"] and data["llm_calls"] == 2
     batch = ["plan-batch", str(DEMO / "manifest.jsonl"), str(META), "--oracle", "--json"]
     batch += ["-o", str(tmp_path / "b")]
     code, stdout, _ = call_cli(batch, monkeypatch, capsys, **env)

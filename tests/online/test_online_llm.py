@@ -123,10 +123,12 @@ def test_user_domain_pass1_mistakes_repaired_via_cli(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     folder = vilain_blocks_folder(tmp_path)
-    script(grounding_server, BLOCKS_PASS1, BLOCKS_PASS2, BLOCKS_FIXED)
+    # Single pass: the pass-1 problem is the one solved, so its errors get the repair call.
+    script(grounding_server, BLOCKS_PASS1, "", BLOCKS_FIXED)
     out = tmp_path / "out"
     image = VILAIN_BW / "observations" / "problem1.jpg"
     args = ["plan", str(folder), "--instruction", BLOCKS_INSTRUCTION, "--image", str(image)]
+    args.append("--single-pass")
     code, stdout, stderr = call_cli(
         [*args, "--id", "bw1", "-o", str(out), "--json"],
         monkeypatch,
@@ -137,20 +139,26 @@ def test_user_domain_pass1_mistakes_repaired_via_cli(
     assert code == 0, stderr
     data = json.loads(stdout)
     assert set(data) == JSON_KEYS
-    assert data["status"] == "solved" and data["llm_calls"] == 3 and data["repairs"] == 1
+    assert data["status"] == "solved" and data["llm_calls"] == 2 and data["repairs"] == 1
     gold = VILAIN_BW / "problems" / "problem1.pddl"
     assert data["cost"] == optimal_cost(folder / "domain.pddl", gold) == len(data["plan"])
     # The repair quoted each of our diagnostics: undeclared object, arity, undeclared predicate.
     repair = grounding_server.chat_requests[1]
     assert repair.prompt_id == "bw1/repair" and repair.stage == "grounding"
     quoted = repair.messages[-1]["content"]
-    problem, _ = read_answer(BLOCKS_PASS1, "pass1")
+    domain = read_domain(folder / "domain.pddl")
+    problem, read = read_answer(BLOCKS_PASS1, "pass1", domain=domain)
     assert problem is not None
-    errors = [d for d in check_grounded(read_domain(folder / "domain.pddl"), problem) if d.is_error]
-    assert {d.code for d in errors} >= {"undefined-object", "arity-mismatch", "undefined-predicate"}
+    errors = [d for d in [*read, *check_grounded(domain, problem)] if d.is_error]
+    assert {d.code for d in errors} >= {"arity-mismatch", "undefined-predicate"}
     for d in errors:
         assert d.message in quoted
-    assert "pink_block" in quoted and "handempty" in quoted and "arm_free" in quoted
+    # pink_block, used but not declared, was declared by code (typed block from its use).
+    assert "handempty" in quoted and "arm_free" in quoted and "[undefined-object]" not in quoted
+    assert any(
+        "pink_block" in w
+        for w in json.loads((out / "summary.json").read_text())["passes"][0]["warnings"]
+    )
     # The real ViLaIn photo went out as a JPEG data URL.
     url = next(
         p["image_url"]["url"]
@@ -300,8 +308,9 @@ def test_real_small_model_answers_no_problem_form_then_repaired(
     with client_for(grounding_server, tmp_path / "cache") as client:
         result = plan_task(TaskInput(folder, BW3, task_id="bw3"), client=client, out_dir=out)
     assert result.status is TaskStatus.SOLVED, result.reason
-    assert result.llm_calls == 3 and result.repairs[0].after == "pass1"
-    assert "no (define (problem ...)) form" in result.repairs[0].details[0]
+    # Pass 1 gave no problem (filtering keeps the whole domain); pass 2 is read, not repaired.
+    assert result.llm_calls == 2 and result.repairs == []
+    assert "no (define (problem ...)) form" in result.passes[0]["errors"][0]
     assert result.cost == optimal_cost(folder / "domain.pddl", out / "problem.pddl") == 6
 
 

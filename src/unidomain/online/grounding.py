@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,11 +19,13 @@ from unidomain.llm.messages import (
     system,
     user,
 )
-from unidomain.llm.structured import extract_pddl, extract_pddl_blocks
+from unidomain.llm.structured import extract_json, extract_pddl, extract_pddl_blocks
 from unidomain.pddl.diagnostics import Diagnostic, Severity
+from unidomain.pddl.jsonforms import problem_from_json, problem_schema, problem_to_json
 from unidomain.pddl.model import Domain, Problem
+from unidomain.pddl.problem_repair import repair_problem
 from unidomain.pddl.reader import parse_problem
-from unidomain.pddl.writer import operator_text, predicate_text, write_problem
+from unidomain.pddl.writer import operator_text, predicate_text, typed_names, write_problem
 from unidomain.prompts import load_prompt
 
 STAGE = "grounding"
@@ -44,6 +47,9 @@ class Answer:
     cached: bool = False
     model: str = ""
     requests: int = 0  # HTTP requests made (0 when answered from the cache or a replay)
+    recorded_latency_s: float = 0.0  # the model's time when the answer was first recorded
+    form: str = "pddl"  # pddl (free text) or json (the structured form)
+    finish_reason: str = "stop"
 
 
 def _types_text(domain: Domain) -> str:
@@ -74,12 +80,23 @@ def predicates_text(domain: Domain, meta: DomainMeta | None, grouping: bool) -> 
     return "\n".join(out)
 
 
-def operators_text(domain: Domain) -> str:
-    """Every action of the domain as canonical PDDL."""
+def operators_text(domain: Domain, compact: bool = False) -> str:
+    """Every action of the domain as canonical PDDL (`compact`: one line each, no bodies)."""
+    if compact:
+        return "\n".join(
+            f"{n}({typed_names(domain.operators[n].parameters, domain.typed)})"
+            for n in sorted(domain.operators)
+        )
     return "\n".join(
         textwrap.dedent(operator_text(domain.operators[n], domain.typed))
         for n in sorted(domain.operators)
     )
+
+
+def estimate_tokens(messages: list[Message]) -> int:
+    """A cautious token count of messages (about 3.5 characters a token, images ~ 800)."""
+    chars = sum(len(m.text) for m in messages)
+    return int(chars / 3.5) + 800 * sum(len(m.images) for m in messages)
 
 
 @dataclass(frozen=True)
@@ -106,30 +123,51 @@ class Scene:
         return user(text, image_from_file(self.image, self.image_max_side))
 
 
-def _fill(name: str, domain: Domain, meta: DomainMeta | None, grouping: bool, **extra: str) -> str:
-    return load_prompt(name).format(
+@dataclass(frozen=True)
+class Form:
+    """How a grounding request asks for its answer, and how much of the domain it shows."""
+
+    json: bool = False  # the JSON object of the schema (else a (define (problem ...)) form)
+    compact_listing: bool = False  # actions as one-line signatures (a small context window)
+
+    def prompt(self, name: str) -> str:
+        """The prompt file of this form."""
+        return load_prompt(f"{name}_json" if self.json else name)
+
+
+def _fill(
+    name: str, domain: Domain, meta: DomainMeta | None, grouping: bool, form: Form, **extra: str
+) -> str:
+    return form.prompt(name).format(
         domain=domain.name,
         types=_types_text(domain),
         predicates=predicates_text(domain, meta, grouping),
         grouping_note=" (grouped)" if grouping and meta is not None else "",
-        operators=operators_text(domain),
+        operators=operators_text(domain, form.compact_listing),
         **extra,
     )
 
 
 def pass1_messages(
-    instruction: str, scene: Scene, domain: Domain, meta: DomainMeta | None, grouping: bool
+    instruction: str,
+    scene: Scene,
+    domain: Domain,
+    meta: DomainMeta | None,
+    grouping: bool,
+    form: Form | None = None,
 ) -> list[Message]:
     """The pass-1 request: instruction, scene, (grouped) predicates and every operator."""
+    form = form or Form()
     text = _fill(
         "grounding_pass1",
         domain,
         meta,
         grouping,
+        form,
         instruction=instruction.strip(),
         scene=scene.prompt_text(),
     )
-    return [system(load_prompt("grounding_system").strip()), scene.user_message(text)]
+    return [system(form.prompt("grounding_system").strip()), scene.user_message(text)]
 
 
 def pass2_messages(
@@ -140,36 +178,92 @@ def pass2_messages(
     grouping: bool,
     draft: Problem | None,
     draft_text: str,
+    form: Form | None = None,
 ) -> list[Message]:
     """The pass-2 request: the compact domain and the pass-1 draft."""
-    shown = write_problem(draft, compact.typed) if draft is not None else draft_text.strip()
+    form = form or Form()
+    if draft is None:
+        shown = draft_text.strip()
+    elif form.json:
+        shown = json.dumps(problem_to_json(draft), sort_keys=False)
+    else:
+        shown = write_problem(draft, compact.typed)
     text = _fill(
         "grounding_pass2",
         compact,
         meta,
         grouping,
+        form,
         instruction=instruction.strip(),
         scene=scene.prompt_text(),
         draft=shown,
     )
-    return [system(load_prompt("grounding_system").strip()), scene.user_message(text)]
+    return [system(form.prompt("grounding_system").strip()), scene.user_message(text)]
 
 
 def repair_messages(
-    previous: list[Message], answer: str, domain: Domain, what: str, details: list[str]
+    previous: list[Message],
+    answer: str,
+    domain: Domain,
+    what: str,
+    details: list[str],
+    form: Form | None = None,
 ) -> list[Message]:
     """The conversation so far plus one turn quoting exactly what was wrong."""
-    text = load_prompt("grounding_repair").format(
+    form = form or Form()
+    text = form.prompt("grounding_repair").format(
         what=what, details="\n".join(f"- {d}" for d in details), domain=domain.name
     )
     return [*previous, assistant(answer), user(text)]
 
 
+def _json_value(text: str, finish_reason: str | None) -> object | None:
+    """The JSON object an answer holds (fences and chatter skipped), or None."""
+    if "{" not in text:
+        return None
+    try:
+        value = extract_json(text, finish_reason)
+    except (ExtractionError, ValueError):
+        return None
+    return value if isinstance(value, dict) and ("init" in value or "goal" in value) else None
+
+
 def read_answer(
-    text: str, label: str, finish_reason: str | None = "stop"
+    text: str,
+    label: str,
+    finish_reason: str | None = "stop",
+    domain: Domain | None = None,
 ) -> tuple[Problem | None, list[Diagnostic]]:
-    """The problem in an answer (lenient), with the reader's repairs and errors."""
+    """The problem in an answer, JSON form or PDDL text (lenient), with repairs and errors.
+
+    With `domain`, the deterministic repairs (`repair_problem`) run on the problem read, each a
+    warning; a JSON answer needs the domain to be read at all.
+    """
     file = f"{label} answer"
+    if finish_reason == "length":
+        return None, [
+            Diagnostic(
+                Severity.ERROR,
+                "cut-off",
+                "the answer was cut off at the output token limit and is incomplete; "
+                "write a shorter answer (only the objects and facts the task needs)",
+                file,
+            )
+        ]
+    value = _json_value(text, finish_reason) if domain is not None else None
+    if value is not None and domain is not None:
+        return problem_from_json(value, domain, label, file=file, check=False)
+    problem, diags = _read_pddl(text, file, finish_reason)
+    if problem is not None and domain is not None:
+        problem = dataclasses.replace(problem, domain_name=problem.domain_name or domain.name)
+        problem, repairs = repair_problem(domain, problem)
+        diags += repairs
+    return problem, diags
+
+
+def _read_pddl(
+    text: str, file: str, finish_reason: str | None
+) -> tuple[Problem | None, list[Diagnostic]]:
     try:
         block = extract_pddl(text, "problem", finish_reason)
         single = len(extract_pddl_blocks(text, finish_reason)) == 1
@@ -190,10 +284,21 @@ def read_answer(
     return problem, diags
 
 
-def ask(client: LLMClient, messages: list[Message], label: str, prompt_id: str) -> Answer:
-    """One grounding call and its answer read."""
-    resp = client.complete(messages, stage=STAGE, prompt_id=prompt_id)
-    problem, diags = read_answer(resp.text, label, resp.finish_reason)
+def ask(
+    client: LLMClient,
+    messages: list[Message],
+    label: str,
+    prompt_id: str,
+    domain: Domain | None = None,
+    form: Form | None = None,
+) -> Answer:
+    """One grounding call (a JSON form under the domain's schema if asked) and its answer read."""
+    form = form or Form()
+    fmt = None
+    if form.json and domain is not None:
+        fmt = client.response_format(STAGE, problem_schema(domain), "problem")
+    resp = client.complete_whole(messages, stage=STAGE, prompt_id=prompt_id, response_format=fmt)
+    problem, diags = read_answer(resp.text, label, resp.finish_reason, domain)
     return Answer(
         label,
         resp.prompt_id,
@@ -204,4 +309,7 @@ def ask(client: LLMClient, messages: list[Message], label: str, prompt_id: str) 
         resp.cached,
         resp.model,
         resp.requests,
+        resp.recorded_latency_s,
+        "json" if _json_value(resp.text, resp.finish_reason) is not None else "pddl",
+        resp.finish_reason,
     )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import hashlib
 import json
 import time
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.llm.messages import Message
 from unidomain.online import grounding
+from unidomain.online.feedback import repair_details, root_cause
 from unidomain.online.filtering import Filtering, filter_domain, no_filtering
 from unidomain.online.problem_checks import adopt_domain_name, check_grounded
 from unidomain.online.skills import SkillCommand, plan_skills
@@ -35,6 +37,9 @@ def planner_searches() -> list[str]:
     """Names of the planner's search configurations (its registry)."""
     registry = getattr(planner_configs, "SEARCHES", None)
     return list(registry if registry is not None else planner_configs.CONFIGS)
+
+
+ANSWER_FORMATS = ("auto", "json", "pddl")
 
 
 class TaskStatus(str, enum.Enum):
@@ -64,8 +69,16 @@ class PlanConfig:
     planner: str = DEFAULT_OPTIMAL
     time_limit_s: float = 120.0
     memory_limit_mb: int = 2048
+    # json: the JSON object under the domain's schema; pddl: a (define (problem ...)) form;
+    # auto: json when the endpoint enforces a schema (json_mode json_schema, json_object_schema
+    # or auto after the probe), else pddl
+    answer_format: str = "auto"
 
     def __post_init__(self) -> None:
+        if self.answer_format not in ANSWER_FORMATS:
+            raise InputError(
+                f"unknown answer format '{self.answer_format}' (use {', '.join(ANSWER_FORMATS)})"
+            )
         if self.planner not in planner_searches():
             known = ", ".join(planner_searches())
             raise InputError(f"unknown planner search '{self.planner}' (use {known})")
@@ -110,6 +123,8 @@ class PlanTaskResult:
     llm_calls: int = 0  # grounding calls the method made (answered by a model or the cache)
     llm_requests: int = 0  # of those, HTTP requests actually sent (0 on a replayed run)
     thinking_time_s: float = 0.0
+    recorded_thinking_time_s: float = 0.0  # the model's time when its answers were recorded
+    skipped_requests: int = 0  # repeats of an identical request that were not sent
     planner_time_s: float = 0.0
     operators_kept: int = 0
     operators_total: int = 0
@@ -143,6 +158,8 @@ class PlanTaskResult:
             **self.to_json(),
             "grounding": self.grounding,
             "llm_requests": self.llm_requests,
+            "recorded_thinking_time_s": round(self.recorded_thinking_time_s, 4),
+            "skipped_requests": self.skipped_requests,
             "reason": self.reason,
             "plan_domain": self.plan_domain,
             "planner_status": dict(self.planner_status),
@@ -155,6 +172,16 @@ class PlanTaskResult:
 
 def _errors(diags: list[Diagnostic]) -> list[str]:
     return [str(d) for d in diags if d.is_error]
+
+
+def _digest(messages: list[Message]) -> str:
+    """A request's identity for the repeat check (text and image hashes of every message)."""
+    h = hashlib.sha256()
+    for m in messages:
+        h.update(m.role.encode() + b"\0" + m.text.encode() + b"\0")
+        for image in m.images:
+            h.update(image.sha256.encode())
+    return h.hexdigest()
 
 
 class _Run:
@@ -184,6 +211,33 @@ class _Run:
         )
         self.repairs_left = config.max_repairs
         self.last: grounding.Answer | None = None
+        self.sent: set[str] = set()
+        self.form = grounding.Form(json=self._wants_json())
+
+    def _wants_json(self) -> bool:
+        if self.config.answer_format != "auto" or self.client is None:
+            return self.config.answer_format == "json"
+        from unidomain.llm.config import JSONMode
+
+        mode = self.client.json_mode(grounding.STAGE)
+        return mode in (JSONMode.SCHEMA, JSONMode.OBJECT_SCHEMA)
+
+    def fitted(self, build: Any) -> list[Message]:
+        """Messages from `build(form)` that fit the model's context (compact listing if not)."""
+        messages: list[Message] = build(self.form)
+        limit = self.context_limit()
+        if limit is not None and grounding.estimate_tokens(messages) > limit:
+            self.form = dataclasses.replace(self.form, compact_listing=True)
+            messages = build(self.form)
+            self.trace("budget", limit=limit, compact_listing=True)
+        return messages
+
+    def context_limit(self) -> int | None:
+        """Prompt tokens the model can take: its context length minus the answer's tokens."""
+        if self.client is None or self.client.config.context_length is None:
+            return None
+        stage = self.client.config.for_stage(grounding.STAGE)
+        return max(256, self.client.config.context_length - stage.max_tokens)
 
     # -- output --------------------------------------------------------------------------
     def write(self, name: str, text: str) -> None:
@@ -199,14 +253,16 @@ class _Run:
             fh.write(line + "\n")
 
     # -- grounding -----------------------------------------------------------------------
-    def call(self, messages: list[Message], label: str) -> grounding.Answer:
+    def call(self, messages: list[Message], label: str, domain: Domain) -> grounding.Answer:
         assert self.client is not None
         prompt_id = f"{self.task.task_id}/{label}"
-        answer = grounding.ask(self.client, messages, label, prompt_id)
+        answer = grounding.ask(self.client, messages, label, prompt_id, domain, self.form)
+        self.sent.add(_digest(messages))
         self.last = answer
         self.result.llm_calls += 1
         self.result.llm_requests += answer.requests
         self.result.thinking_time_s += answer.latency_s
+        self.result.recorded_thinking_time_s += answer.recorded_latency_s
         self.write(f"{label}.answer.txt", answer.text)
         if answer.problem is not None:
             self.write(f"problem_{label}.pddl", write_problem(answer.problem))
@@ -217,8 +273,14 @@ class _Run:
         if answer.problem is not None:
             answer.problem, renamed = adopt_domain_name(answer.problem, domain)
             diags += renamed
-        if answer.problem is not None and not has_errors(diags):
-            diags += check_grounded(domain, answer.problem)
+        if answer.problem is not None:
+            # Even after reading errors: the repair call must hear every problem at once.
+            known = {d.message.split("'")[1] for d in diags if d.code == "untyped-object"}
+            diags += [
+                d
+                for d in check_grounded(domain, answer.problem)
+                if not (d.code == "untyped-object" and d.message.split("'")[1] in known)
+            ]
         diags = sort_diagnostics(diags)
         self.result.passes.append(
             {
@@ -227,6 +289,8 @@ class _Run:
                 "cached": answer.cached,
                 "model": answer.model,
                 "parsed": answer.problem is not None,
+                "form": answer.form,
+                "finish_reason": answer.finish_reason,
                 "errors": _errors(diags),
                 "warnings": [str(d) for d in diags if not d.is_error],
             }
@@ -235,15 +299,22 @@ class _Run:
         return diags
 
     def grounded(
-        self, messages: list[Message], label: str, domain: Domain
+        self, messages: list[Message], label: str, domain: Domain, repairs: bool = True
     ) -> tuple[grounding.Answer, list[Diagnostic], list[Message]]:
-        """One pass, and one repair call if its problem has errors and the budget allows."""
-        answer = self.call(messages, label)
+        """One pass, then repair calls while its problem has errors and the budget allows."""
+        answer = self.call(messages, label, domain)
         diags = self.checked(answer, domain)
-        if has_errors(diags) and self.repairs_left > 0:
-            details = _errors(diags)
-            what = f"Our checks of the {label} answer found these errors:"
-            answer, diags, messages = self.repair(messages, answer, domain, label, what, details)
+        previous = ""
+        while repairs and has_errors(diags) and self.repairs_left > 0:
+            details = repair_details(diags, domain, answer.problem)
+            if answer.text == previous:
+                details.insert(0, "your last answer repeated the one before unchanged: change it")
+            what = f"Our checks of the {label} answer found these errors (the first is the cause):"
+            previous = answer.text
+            fixed = self.repair(messages, answer, domain, label, what, details)
+            if fixed is None:
+                break
+            answer, diags, messages = fixed
         return answer, diags, messages
 
     def repair(
@@ -254,20 +325,30 @@ class _Run:
         after: str,
         what: str,
         details: list[str],
-    ) -> tuple[grounding.Answer, list[Diagnostic], list[Message]]:
+    ) -> tuple[grounding.Answer, list[Diagnostic], list[Message]] | None:
+        """One repair call; None when it would repeat a request already sent (never sent)."""
+        convo = grounding.repair_messages(messages, answer.text, domain, what, details, self.form)
+        if _digest(convo) in self.sent:
+            self.result.skipped_requests += 1
+            return None
         self.repairs_left -= 1
         self.result.repairs.append(Repair(after, what, details))
-        convo = grounding.repair_messages(messages, answer.text, domain, what, details)
         label = "repair" if len(self.result.repairs) == 1 else f"repair{len(self.result.repairs)}"
-        fixed = self.call(convo, label)
+        fixed = self.call(convo, label, domain)
         return fixed, self.checked(fixed, domain), convo
 
     def llm_problem(self) -> tuple[Problem | None, Domain, list[Message]]:
         """Pass 1, filtering, pass 2 (with repairs): the problem to solve and its domain."""
         full, meta, grouping_on = self.folder.domain, self.folder.meta, self.config.grouping
         self.progress("pass 1", 0, 3)
-        msgs = grounding.pass1_messages(self.task.instruction, self.scene, full, meta, grouping_on)
-        ans1, diags1, msgs = self.grounded(msgs, "pass1", full)
+        msgs = self.fitted(
+            lambda form: grounding.pass1_messages(
+                self.task.instruction, self.scene, full, meta, grouping_on, form
+            )
+        )
+        # With two passes, pass 1 only drafts the problem for filtering: repair calls go to the
+        # pass-2 problem, the one that is solved.
+        ans1, diags1, msgs = self.grounded(msgs, "pass1", full, not self.config.two_pass)
         p0 = ans1.problem
         usable0 = p0 if p0 is not None and not has_errors(diags1) else None
         compact = self.filtered(p0)
@@ -275,8 +356,10 @@ class _Run:
             self.result.diagnostics = diags1
             return usable0, compact, msgs
         self.progress("pass 2", 1, 3)
-        msgs = grounding.pass2_messages(
-            self.task.instruction, self.scene, compact, meta, grouping_on, p0, ans1.text
+        msgs = self.fitted(
+            lambda form: grounding.pass2_messages(
+                self.task.instruction, self.scene, compact, meta, grouping_on, p0, ans1.text, form
+            )
         )
         ans2, diags2, msgs = self.grounded(msgs, "pass2", compact)
         self.result.diagnostics = diags2
@@ -345,7 +428,10 @@ class _Run:
             "check that the initial state matches the scene and the goal matches the instruction",
         ]
         assert self.last is not None
-        fixed, diags, _ = self.repair(messages, self.last, compact, "planner", what, details)
+        repaired = self.repair(messages, self.last, compact, "planner", what, details)
+        if repaired is None:
+            return problem, res
+        fixed, diags, _ = repaired
         if fixed.problem is None or has_errors(diags):
             return problem, res
         return fixed.problem, self.solve(compact, fixed.problem, "compact_repaired")
@@ -452,8 +538,8 @@ def plan_task(
     run.progress("solve", 2, 3)
     if problem is None:
         run.result.status = TaskStatus.INVALID_PROBLEM
-        errors = _errors(run.result.diagnostics)
-        run.result.reason = errors[0] if errors else "no usable problem"
+        cause = root_cause(run.result.diagnostics)
+        run.result.reason = str(cause) if cause is not None else "no usable problem"
     else:
         run.finish(problem, compact, messages)
     run.progress("done", 3, 3)
