@@ -11,7 +11,6 @@ from online_testutil import (
     BLOCKS_FIXED,
     BLOCKS_INSTRUCTION,
     BLOCKS_PASS1,
-    BLOCKS_PASS2,
     DEMO,
     DEMO_PASS1,
     DEMO_PASS2,
