@@ -823,7 +823,7 @@ class _Builder:
                 self.unsupported("constraints (:constraints)", sec.pos)
             else:
                 self.error("syntax", f"unknown problem section '{head}'", sec.pos)
-        if not prob.domain_name:
+        if not prob.domain_name and ":domain" not in seen:
             # Lenient: the caller knows the domain and addresses the problem to it.
             self.repair(
                 "repair-missing-domain",
