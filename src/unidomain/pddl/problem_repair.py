@@ -117,24 +117,33 @@ def infer_type(domain: Domain, name: str, wants: list[str]) -> tuple[str | None,
     return _type_from_name(domain, name, base) or base, ""
 
 
+Uses = dict[str, list[tuple[str, str]]]
+
+
 def _drop_type_objects(
-    domain: Domain,
-    objects: dict[str, str],
-    uses: dict[str, list[tuple[str, str]]],
-    file: str | None,
+    domain: Domain, objects: dict[str, str], uses: Uses, file: str | None
 ) -> list[Diagnostic]:
+    """Drop declared objects no fact uses that are the domain's own words or have no type.
+
+    Small models list the domain's type, predicate and action names as objects; an object no
+    fact mentions changes nothing in the problem except, untyped, making it invalid.
+    """
+    vocabulary = {**{t: "type" for t in domain.types}}
+    vocabulary.update({p: "predicate" for p in domain.predicates})
+    vocabulary.update({o: "action" for o in domain.operators})
     notes = []
     for name in sorted(objects):
-        if name in domain.types and name not in uses:
-            del objects[name]
-            notes.append(
-                _warn(
-                    "repair-drop-type-object",
-                    f"'{name}' is a type of the domain, not an object, and no fact uses it; "
-                    "it is not declared as an object",
-                    file,
-                )
-            )
+        if name in uses:
+            continue
+        kind = vocabulary.get(name)
+        if kind is None and (objects[name] != OBJECT or not domain.types):
+            continue
+        del objects[name]
+        why = f"is a {kind} of the domain, not an object," if kind else "has no type and"
+        code = "repair-drop-type-object" if kind == "type" else "repair-drop-unused-object"
+        notes.append(
+            _warn(code, f"'{name}' {why} no fact uses it; it is not declared as an object", file)
+        )
     return notes
 
 
