@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -218,3 +219,23 @@ def test_vlm_pddl(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -
     assert [s["action"] for s in pen.steps][-1] == "(put_on_table pen desk)"
     corn = results["kitchen_01"].failure
     assert corn is not None and corn.cls == "parse_error"
+
+
+def test_eval_folder_keeps_each_tasks_answers_and_problems(
+    small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    from unidomain.llm.fakeserver import client_for
+
+    gold = (small_suite / "Desktop" / "desktop_01" / "gold" / "problem.pddl").read_text()
+    server.add(f"```pddl\n{gold}```\n", stage="grounding", repeat_last=True)
+    out = tmp_path / "eval"
+    with client_for(server, tmp_path / "cache") as client:
+        settings = MethodSettings(client=client, grounding="llm", meta_dir=META)
+        run_eval(
+            small_suite, method="unidomain", settings=settings, only=["desktop_01"], out_dir=out
+        )
+    run = out / "runs" / "desktop_01"
+    assert (run / "pass1.answer.txt").read_text().startswith("```pddl")
+    assert (run / "pass2.answer.txt").is_file() and (run / "problem.pddl").is_file()
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["status"] == "solved" and "recorded_thinking_time_s" in summary

@@ -86,11 +86,18 @@ class UnidomainMethod:
             result = plan_task(inputs, self.plan_config())
             problem = None
         else:
-            with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as run_dir:
+            if self.settings.runs_dir is not None:  # kept: answers, problems, trace
+                run_dir = Path(self.settings.runs_dir) / task.id
                 result = plan_task(
-                    inputs, self.plan_config(), client=self.settings.client, out_dir=Path(run_dir)
+                    inputs, self.plan_config(), client=self.settings.client, out_dir=run_dir
                 )
-                problem = _read_problem(Path(run_dir) / "problem.pddl")
+                problem = _read_problem(run_dir / "problem.pddl")
+            else:
+                with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as tmp:
+                    result = plan_task(
+                        inputs, self.plan_config(), client=self.settings.client, out_dir=Path(tmp)
+                    )
+                    problem = _read_problem(Path(tmp) / "problem.pddl")
         time_s, calls = result.thinking_time_s, result.llm_calls
         if not result.status.solved:
             reason = f"{result.status.value}: {result.reason}".rstrip(": ")

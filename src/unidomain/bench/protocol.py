@@ -36,6 +36,8 @@ class MethodSettings:
     meta_dir: Path = DEFAULT_META_DIR
     client: Any = None
     options: dict[str, Any] = field(default_factory=dict)
+    # Where a method keeps each task's run (answers, problems, trace): runs_dir/<task id>/
+    runs_dir: Path | None = None
 
     def __post_init__(self) -> None:
         if self.grounding not in GROUNDINGS:

@@ -6,6 +6,7 @@ Plans come from a registered method (`--method`) or from `<task id>.plan` files 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -153,6 +154,8 @@ def run_eval(
     tasks = [t for t in read_suite(suite) if not only or t.id in only]
     domain: DomainFolder | None = read_domain_folder(plan_domain) if plan_domain else None
     settings = settings or MethodSettings()
+    if out_dir is not None and settings.runs_dir is None:
+        settings = dataclasses.replace(settings, runs_dir=out_dir / "runs")
     runner = get_method(method, settings) if method is not None else None
     label = method if method is not None else f"plans:{plans}"
     report = EvalReport(

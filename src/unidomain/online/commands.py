@@ -18,6 +18,12 @@ _NO_GROUPING = typer.Option(
 _NO_FILTERING = typer.Option(False, "--no-filtering", help="Ablation: keep every operator.")
 _SINGLE_PASS = typer.Option(False, "--single-pass", help="Ablation: no second grounding pass.")
 _MAX_REPAIRS = typer.Option(_DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task.")
+_ANSWER_FORMAT = typer.Option(
+    _DEFAULTS.answer_format,
+    "--answer-format",
+    help="How the model answers: json (the JSON object under the domain's schema), pddl (a "
+    "problem form), or auto (json when the endpoint enforces a schema).",
+)
 _SEARCH = typer.Option(
     _DEFAULTS.planner, "--search", help=f"Planner search, one of: {', '.join(planner_searches())}."
 )
@@ -33,8 +39,10 @@ def _config(
     search: str,
     time_limit: float,
     max_repairs: int,
+    answer_format: str = "auto",
 ) -> PlanConfig:
     return PlanConfig(
+        answer_format=answer_format,
         grouping=not no_grouping,
         filtering=not no_filtering,
         two_pass=not single_pass,
@@ -91,6 +99,7 @@ def plan(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -103,7 +112,9 @@ def plan(
     from unidomain.console import print_json
     from unidomain.online.pipeline import TaskInput, plan_task
 
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
     if scene_text is not None and not scene_text.is_file():
         raise typer.BadParameter(f"{scene_text}: not a file", param_hint="--scene-text")
     text = scene_text.read_text(encoding="utf-8") if scene_text is not None else None
@@ -138,6 +149,7 @@ def plan_batch(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -150,7 +162,9 @@ def plan_batch(
     from unidomain.console import print_json, progress
     from unidomain.online.batch import plan_batch as run_batch
 
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
     client = None if oracle else client_for(llm, config_file, out)
     try:
         with progress("planning", enabled=not json_out) as callback:
@@ -175,6 +189,13 @@ def demo(
     oracle: bool = typer.Option(
         False, "--oracle", help="Oracle grounding even when an LLM is configured."
     ),
+    scene_text: bool = typer.Option(
+        False,
+        "--scene-text",
+        help="Give the scene in words only, no image (for text-only models).",
+    ),
+    max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     llm: str | None = LLM_OPTION,
     config_file: Path | None = CONFIG_OPTION,
 ) -> None:
@@ -196,7 +217,8 @@ def demo(
 
             client = LLMClient(settings, run_dir=out)
     try:
-        demo_result = run_demo(out, client=client)
+        config = PlanConfig(max_repairs=max_repairs, answer_format=answer_format)
+        demo_result = run_demo(out, client=client, config=config, text_only=scene_text)
     finally:
         if client is not None:
             client.close()

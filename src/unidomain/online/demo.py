@@ -73,9 +73,15 @@ def run_demo(
     meta_dir: Path = DEMO_META,
     config: PlanConfig | None = None,
     progress: ProgressCallback | None = None,
+    text_only: bool = False,
 ) -> DemoResult:
-    """Plan the demo task (LLM grounding with a client, else oracle), validate, write a report."""
+    """Plan the demo task (LLM grounding with a client, else oracle), validate, write a report.
+
+    `text_only` sends the scene in words without the image (for a model that reads no image).
+    """
     instruction, image, scene_text, gold = _task_files(task_dir)
+    if text_only or (client is not None and not client.config.vision):
+        image = None
     notes = []
     if client is None:
         notes.append(
