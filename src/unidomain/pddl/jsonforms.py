@@ -245,7 +245,7 @@ def problem_from_json(
         init=frozenset(lit.atom for lit in init),
         goal=frozenset(goal),
     )
-    problem, repairs = repair_problem(domain, problem)
+    problem, repairs = repair_problem(domain, problem, file)
     notes += repairs
     if check:
         notes += check_problem(domain, problem)

@@ -215,7 +215,9 @@ def _declare_used(
     return notes
 
 
-def repair_problem(domain: Domain, problem: Problem) -> tuple[Problem, list[Diagnostic]]:
+def repair_problem(
+    domain: Domain, problem: Problem, file: str | None = None
+) -> tuple[Problem, list[Diagnostic]]:
     """The problem with the deterministic repairs applied, and one warning per change.
 
     What cannot be repaired but is known here (an object whose type nothing implies) is an
@@ -223,7 +225,7 @@ def repair_problem(domain: Domain, problem: Problem) -> tuple[Problem, list[Diag
     """
     if not domain.types and not domain.predicates:
         return problem, []
-    file = problem.pos.file if problem.pos else None
+    file = file or (problem.pos.file if problem.pos else None)
     mapped: dict[str, str] = {}
     init, notes = _map_predicates(domain, sorted(problem.init, key=Atom.sort_key), file, mapped)
     goal_lits = sorted(problem.goal, key=Literal.sort_key)
