@@ -321,6 +321,27 @@ def _server_info(base_url: str) -> str:
         return f"unreachable ({exc})"
 
 
+def run_sections(
+    client: LLMClient, sections: list[str], args: argparse.Namespace, rows: list[Row]
+) -> tuple[list[str], str]:
+    """Run each section in turn (rows are added as they start); stop at the deadline."""
+    done: list[str] = []
+    for section in sections:
+        try:
+            if section.startswith("llmp-"):
+                run_llmp(client, section.removeprefix("llmp-"), args.limit, args.work, rows)
+            elif section == "vilain":
+                run_vilain(client, args.limit, args.work, rows)
+            elif section == "e2e":
+                run_e2e(client, args.per_class, args.work, rows)
+            elif section == "pretrain":
+                rows += run_pretrain(client, args.limit, args.work)
+            done.append(section)
+        except OutOfTime:
+            return done, f"cut by --deadline in {section}; "
+    return done, ""
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the sections asked for and print the table."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
@@ -362,7 +383,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.deadline is not None:
         DEADLINE.append(started + args.deadline)
     rows: list[Row] = []
-    cut = ""
     with LLMClient(config, run_dir=args.work) as client:
         probe = client.probe_structured("grounding")
         print(f"model: {model}\nserver: {args.base_url} (lists: {listed})", flush=True)
@@ -372,21 +392,7 @@ def main(argv: list[str] | None = None) -> int:
             f"cache {args.cache}, grounding one pass + 1 repair, e2e two passes + 2 repairs",
             flush=True,
         )
-        done: list[str] = []
-        for section in sections:
-            try:
-                if section.startswith("llmp-"):
-                    run_llmp(client, section.removeprefix("llmp-"), args.limit, args.work, rows)
-                elif section == "vilain":
-                    run_vilain(client, args.limit, args.work, rows)
-                elif section == "e2e":
-                    run_e2e(client, args.per_class, args.work, rows)
-                elif section == "pretrain":
-                    rows += run_pretrain(client, args.limit, args.work)
-                done.append(section)
-            except OutOfTime:
-                cut = f"cut by --deadline in {section}; "
-                break
+        done, cut = run_sections(client, sections, args, rows)
         requests = sum(r.requests for r in client.ledger.records)
     wall = time.monotonic() - started
     print()

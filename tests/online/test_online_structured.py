@@ -145,3 +145,24 @@ def test_a_cut_off_answer_is_continued_once_then_read_whole(tmp_path: Path) -> N
     assert result.status is TaskStatus.SOLVED, result.reason
     cont = server.payloads[-1]
     assert "response_format" not in cont and "cut off" in cont["messages"][-1]["content"]
+
+
+def test_a_small_context_gets_the_compact_listing_of_the_domain(tmp_path: Path) -> None:
+    gold = _gold_json()
+    prompts = {}
+    for length in (None, 2600):
+        server = SchemaServer(gold, gold)
+        config = LLMConfig(
+            model="m",
+            json_mode="json_object_schema",
+            cache_dir=tmp_path / f"c{length}",
+            context_length=length,
+            max_tokens=600,
+        )
+        with LLMClient(config, backend=server) as client:
+            result = plan_task(TaskInput(META, INSTRUCTION, task_id="demo"), client=client)
+        assert result.status is TaskStatus.SOLVED
+        prompts[length] = server.payloads[0]["messages"][1]["content"]
+    assert ":precondition" in prompts[None]
+    assert ":precondition" not in prompts[2600] and "take_from_rack(" in prompts[2600]
+    assert len(prompts[2600]) < len(prompts[None]) / 2

@@ -249,6 +249,36 @@ class ProbeResult:
         return {"mode": self.mode.value, "tried": dict(self.tried)}
 
 
+def _get_json(url: str, timeout: float) -> Any:
+    import urllib.request
+
+    with urllib.request.urlopen(url, timeout=timeout) as resp:
+        return json.loads(resp.read(1 << 20))
+
+
+def server_context_length(base_url: str, model: str, timeout: float = 3.0) -> int | None:
+    """The context length a llama.cpp-style server reports (`/props`, `/v1/models`), or None."""
+    root = base_url.rstrip("/")
+    root = root[: -len("/v1")] if root.endswith("/v1") else root
+    try:
+        props = _get_json(root + "/props", timeout)
+        settings = props.get("default_generation_settings", {}) if isinstance(props, dict) else {}
+        n_ctx = settings.get("n_ctx") or (props.get("n_ctx") if isinstance(props, dict) else None)
+        if isinstance(n_ctx, int) and n_ctx > 0:
+            return n_ctx
+    except (OSError, ValueError, AttributeError):
+        pass
+    try:
+        listing = _get_json(base_url.rstrip("/") + "/models", timeout)
+        for entry in listing.get("data", []):
+            meta = entry.get("meta") or {}
+            if entry.get("id") == model and isinstance(meta.get("n_ctx_train"), int):
+                return int(meta["n_ctx_train"])
+    except (OSError, ValueError, AttributeError):
+        pass
+    return None
+
+
 CONTINUE_PROMPT = (
     "Your answer was cut off by the length limit. Continue it exactly where it stopped: "
     "write only the rest, do not repeat anything."
@@ -304,6 +334,7 @@ class LLMClient:
         # (base_url, model) -> the weakest response_format level the endpoint refused
         self._rejects_format: dict[tuple[str, str], int] = {}
         self._probed: dict[tuple[str, str], ProbeResult] = {}
+        self._context: dict[tuple[str, str], int | None] = {}
         # Built now, so a bad spec or script file fails before any work (never a request).
         self._owns_backend = backend is None or cfg.backend is BackendKind.OFF
         if cfg.backend is BackendKind.OFF:
@@ -798,6 +829,26 @@ class LLMClient:
         with self._lock:
             self._probed[ident] = result
         return result
+
+    def context_length(self, stage: str = "ask") -> int | None:
+        """The model's context window: the setting, else what the server says, else None.
+
+        llama.cpp reports it at `/props` (`n_ctx`) and in `/v1/models` (`meta.n_ctx_train`);
+        asked once per endpoint, with a short timeout, only for the HTTP backend.
+        """
+        if self.config.context_length is not None:
+            return self.config.context_length
+        if self.config.backend is not BackendKind.OPENAI:
+            return None
+        settings = self.config.for_stage(stage)
+        ident = (settings.base_url, settings.model)
+        with self._lock:
+            if ident in self._context:
+                return self._context[ident]
+        found = server_context_length(settings.base_url, settings.model)
+        with self._lock:
+            self._context[ident] = found
+        return found
 
     def json_mode(self, stage: str) -> JSONMode:
         """The structured-output mode for `stage`: the configured one, or the probe's."""

@@ -234,10 +234,13 @@ class _Run:
 
     def context_limit(self) -> int | None:
         """Prompt tokens the model can take: its context length minus the answer's tokens."""
-        if self.client is None or self.client.config.context_length is None:
+        if self.client is None:
+            return None
+        length = self.client.context_length(grounding.STAGE)
+        if length is None:
             return None
         stage = self.client.config.for_stage(grounding.STAGE)
-        return max(256, self.client.config.context_length - stage.max_tokens)
+        return max(256, length - stage.max_tokens)
 
     # -- output --------------------------------------------------------------------------
     def write(self, name: str, text: str) -> None:
