@@ -365,6 +365,8 @@ def main(argv: list[str] | None = None) -> int:
     if any(s.startswith("llmp") or s == "vilain" for s in sections) and not DATA.is_dir():
         ap.error(f"{DATA}: third-party data not found")
     listed = _server_info(args.base_url)
+    if args.model is None and listed.startswith("unreachable"):
+        ap.error(f"{args.base_url}: the model list is {listed}; give --model")
     model = args.model or listed.split(", ")[0]
     config = LLMConfig(
         base_url=args.base_url,

@@ -60,6 +60,11 @@ def _print_plan(result: Any) -> None:
         f"operators kept: {result.operators_kept} of {result.operators_total}; LLM calls: "
         f"{result.llm_calls} ({len(result.repairs)} repair); planner {result.planner_time_s:.2f} s"
     )
+    if result.llm_calls:
+        typer.echo(
+            f"thinking time: {result.thinking_time_s:.2f} s (the model's, as recorded: "
+            f"{result.recorded_thinking_time_s:.2f} s)"
+        )
     if not result.plan:
         for line in [d for d in result.diagnostics if d.is_error][:10]:
             typer.echo(f"  {line}")

@@ -204,11 +204,12 @@ class _Run:
             "oracle" if task.problem is not None else "llm",
             operators_total=len(folder.domain.operators),
         )
-        self.scene = (
-            grounding.Scene(task.image, task.scene_text, client.config.image_max_side)
-            if client is not None
-            else grounding.Scene(task.image, task.scene_text)
-        )
+        if client is not None:
+            # A text-only model is never sent the image, nor told that one is attached.
+            image = task.image if client.config.vision else None
+            self.scene = grounding.Scene(image, task.scene_text, client.config.image_max_side)
+        else:
+            self.scene = grounding.Scene(task.image, task.scene_text)
         self.repairs_left = config.max_repairs
         self.last: grounding.Answer | None = None
         self.sent: set[str] = set()
