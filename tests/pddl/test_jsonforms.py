@@ -132,3 +132,20 @@ def test_not_an_object_is_a_shape_error():
     problem, diags = problem_from_json({"objects": [], "init": "x"}, _domain(), "t")
     assert problem is not None
     assert sorted(d.code for d in diags if d.is_error)[:2] == ["json-shape", "json-shape"]
+
+
+def test_types_in_an_untyped_domain_are_read_untyped():
+    result = parse_domain(
+        "(define (domain bw) (:predicates (clear ?x) (on ?x ?y))"
+        " (:action a :parameters (?x) :precondition (clear ?x) :effect (not (clear ?x))))",
+        "bw.pddl",
+    )
+    answer = {
+        "objects": [{"name": "b1", "type": "block"}],
+        "init": [{"predicate": "clear", "args": ["b1"]}],
+        "goal": [{"predicate": "on", "args": ["b1", "b2"], "negated": False}],
+    }
+    problem, diags = problem_from_json(answer, result.model, "t")
+    assert not has_errors(diags), [str(d) for d in diags]
+    assert problem is not None and problem.objects == {"b1": "object", "b2": "object"}
+    assert "declares no types" in " ".join(d.message for d in diags)

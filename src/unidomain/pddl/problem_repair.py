@@ -158,6 +158,17 @@ def _type_objects(
     declared_types = domain.all_types()
     for name in sorted(objects):
         tp = objects[name]
+        if not domain.types and tp != OBJECT:
+            objects[name] = OBJECT
+            notes.append(
+                _warn(
+                    "repair-object-type",
+                    f"object '{name}' had type '{tp}', but the domain declares no types; "
+                    "read untyped",
+                    file,
+                )
+            )
+            continue
         if not domain.types or (tp != OBJECT and tp in declared_types):
             continue
         wants = [w for w, _ in uses.get(name, [])]
