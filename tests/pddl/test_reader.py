@@ -48,6 +48,29 @@ def test_glued_variables_are_errors_in_strict_mode() -> None:
     assert all(d.code == "whitespace" for d in errs)
 
 
+QUESTION_NAMES = """(define (domain d) (:predicates (on? ?b ?p) (empty? ?p))
+  (:action put :parameters (?b ?p)
+    :precondition (and (empty??p) (not (on? ?b ?p)))
+    :effect (on? ?b ?p)))"""
+
+
+def test_a_question_mark_ending_a_name_is_dropped_not_split() -> None:
+    # A real model wrote Lisp-style predicate names (`on?`); splitting them into `on ?` made
+    # an action use the variable '?', which went back to the model as an error.
+    res = parse_domain(QUESTION_NAMES, "q.pddl")
+    assert res.ok, [str(d) for d in res.diagnostics]
+    assert isinstance(res.model, Domain)
+    assert sorted(res.model.predicates) == ["empty", "on"]
+    op = res.model.operators["put"]
+    assert Literal(Atom("empty", ("?p",))) in op.precondition
+    assert op.effect == frozenset({Literal(Atom("on", ("?b", "?p")))})
+    marks = [d for d in res.diagnostics if d.code == "repair-name-question-mark"]
+    assert [d.line for d in marks] == [1, 1, 3, 4]
+    assert "read 'on?' as 'on'" in marks[0].message
+    strict = parse_domain(QUESTION_NAMES, "q.pddl", lenient=False)
+    assert "name-question-mark" in codes(strict, Severity.ERROR)
+
+
 def test_llm_answer_with_prose_and_fences_reads_with_warnings_only() -> None:
     text = (EXAMPLES / "llm" / "rack-domain.llm.txt").read_text()
     res = parse_domain(text, "answer.txt")

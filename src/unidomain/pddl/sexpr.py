@@ -141,8 +141,32 @@ class _Scanner:
         return out
 
     def _split_glued(self, token: str, offset: int) -> list[tuple[str, int]]:
-        # `hand_free?r` and `?r?o`: a '?' inside a token starts a new variable.
-        cut = [k for k in range(1, len(token)) if token[k] == "?"]
+        # `hand_free?r` and `?r?o`: a '?' inside a token starts a new variable. A '?' that
+        # ends a token (`on?`, Lisp's predicate style) starts nothing: it is dropped.
+        stem = token.rstrip("?")
+        if stem not in ("", "?") and stem != token and "?" not in stem[1:]:
+            pos = self.position(offset)
+            if not self.lenient:
+                self.diags.append(
+                    Diagnostic.at(
+                        Severity.ERROR,
+                        "name-question-mark",
+                        f"'{token}' ends in '?', which no PDDL name may contain",
+                        pos,
+                    )
+                )
+                return [(token, offset)]
+            self.diags.append(
+                Diagnostic.at(
+                    Severity.WARNING,
+                    "repair-name-question-mark",
+                    f"read '{token}' as '{stem}' (a PDDL name cannot contain '?')",
+                    pos,
+                )
+            )
+            return [(stem, offset)]
+        cut = [k for k in range(1, len(token)) if token[k] == "?" and token[k - 1] != "?"]
+        cut = [k for k in cut if k + 1 < len(token)]
         if not cut:
             return [(token, offset)]
         pos = self.position(offset)
@@ -159,7 +183,10 @@ class _Scanner:
         pieces = []
         bounds = [0, *cut, len(token)]
         for a, b in itertools.pairwise(bounds):
-            pieces.append((token[a:b], offset + a))
+            piece = token[a:b]
+            if piece.startswith("??"):  # `empty??b`: one variable, not an empty name
+                piece = "?" + piece.lstrip("?")
+            pieces.append((piece, offset + a))
         self.diags.append(
             Diagnostic.at(
                 Severity.WARNING,
