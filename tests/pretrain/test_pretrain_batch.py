@@ -125,8 +125,10 @@ def test_three_item_manifest_then_fuse_and_unify(
     assert c["status"] == "passed" and c["invalid_tests"] == 2
     keyframes = len(list((out / "keyframes" / "demo_a" / "keyframes").glob("*.png")))
     assert keyframes >= 3  # the GIF's keyframes by the energy rule
-    # proposals (one per transition), revision, 2 x test problems, refinement, verification
-    assert stages["demo_a"] == (keyframes - 1) + 1 + 2 + 1 + 1
+    # proposals (one per transition), revision, test problems, refinement, verification; the
+    # refined domain has the same vocabulary, so round 2 reuses round 1's tests (the same
+    # request would get the same answer) instead of asking again
+    assert stages["demo_a"] == (keyframes - 1) + 1 + 1 + 1 + 1
     assert json.loads((out / "summary.json").read_text())["llm"]["calls"] == summary["llm_calls"]
     config = json.loads((out / "config.json").read_text())
     assert config["pretrain"]["rounds"] == 3 and config["llm"]["model"] == "fake-model"

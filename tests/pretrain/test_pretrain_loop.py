@@ -16,6 +16,8 @@ from pretrain_testutil import (
     FULL_DOMAIN,
     INVALID,
     PICK_ONLY_DOMAIN,
+    PROPOSAL_PICK,
+    PROPOSAL_PLACE,
     TESTS_WITH_INVALID,
     UNSOLVABLE_DOMAIN,
     VALID,
@@ -68,13 +70,14 @@ def test_missing_operator_is_added_by_refinement_in_round_2(
     assert len(res.rounds) == 2 and res.score == 1.0
     assert res.rounds[0].score == pytest.approx(1 / 3)
     assert res.failure_modes == {"missing_operator": 2}
+    # Round 2 asks no new tests: the vocabulary is unchanged and every test was valid, so the
+    # same request would get the same answer; round 1's tests are used again.
     assert _stages(server) == [
         "proposal",
         "proposal",
         "revision",
         "test_problems",
         "refinement",
-        "test_problems",
         "verification",
     ]
     # Every request names its stage and a prompt id that starts with the item id.
@@ -96,7 +99,7 @@ def test_missing_operator_is_added_by_refinement_in_round_2(
     assert "no operator makes the goal (on_rack cup) true" in refine
     assert "missing_operator 2" in refine
     assert "test 1: solved" in refine
-    assert res.llm_calls == 7 and res.tokens_in > 0 and res.tokens_out > 0
+    assert res.llm_calls == 6 and res.tokens_in > 0 and res.tokens_out > 0
 
     out = write_result(res, tmp_path / "out" / "demo_01")
     folder = read_domain_folder(out)
@@ -107,7 +110,7 @@ def test_missing_operator_is_added_by_refinement_in_round_2(
     assert atomic.meta.operators["pick_up"].sources == ["demo_01/pick_up"]
     assert atomic.meta.operators["pick_up"].skill is not None
     assert atomic.meta.operators["pick_up"].skill.verb == "pick_up"
-    assert (out / "trace.jsonl").read_text().count('"kind": "llm_call"') == 7
+    assert (out / "trace.jsonl").read_text().count('"kind": "llm_call"') == 6
 
 
 @pytest.mark.parametrize(
@@ -214,17 +217,20 @@ def test_a_test_that_times_out_is_not_solved(
     assert [name for name, _ in res.tests][-1] == "task_05.pddl"  # valid, kept for fusion
 
 
-def test_vision_off_sends_the_step_index_instead_of_images(
+def test_vision_off_asks_one_proposal_for_all_steps(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
+    # Without images, per-step requests would differ only by the step number (a real model
+    # answered steps 2-6 byte-identically): one request asks for every step's action.
+    server.add(PROPOSAL_PICK + "\n" + PROPOSAL_PLACE, stage="proposal")
     script_item(server, "cup on the rack")
     res = learn_atomic_domain(demo, _client(server, tmp_path), replace(FAST, vision=False))
     assert res.status is Status.PASSED
-    proposal = server.chat_requests[1]
-    assert proposal.stage == "proposal"
+    assert _stages(server)[:2] == ["proposal", "revision"]
+    proposal = server.chat_requests[0]
+    assert proposal.prompt_id == "demo_01/proposal/all"
     assert all(isinstance(m["content"], str) for m in proposal.messages)
-    assert "Step 2 of 2" in proposal.text and INSTRUCTION in proposal.text
-    assert "(:action pick_up" in proposal.text  # the operators proposed so far
+    assert "about 2 steps" in proposal.text and INSTRUCTION in proposal.text
 
 
 @pytest.mark.parametrize(

@@ -112,9 +112,19 @@ def test_verdicts_are_read_leniently(answer: str, valid: bool, violations: objec
         assert verdict.violations == violations
 
 
-def test_an_unreadable_verdict_does_not_blame_the_domain() -> None:
-    verdict = read_verdict("I think the robot did a good job overall.")
-    assert verdict.valid and not verdict.readable and "unreadable" in verdict.note
+@pytest.mark.parametrize(
+    ("answer", "why"),
+    [
+        ("I think the robot did a good job overall.", "no JSON"),
+        ("", "empty"),
+        ('{"verdict": "fine", "notes": []}', "no 'valid' field"),
+        ('{"valid": true, "violations": []}' + " " * 30_000, "characters"),
+    ],
+)
+def test_an_unreadable_verdict_is_never_a_pass(answer: str, why: str) -> None:
+    verdict = read_verdict(answer)
+    assert not verdict.valid and not verdict.readable
+    assert "unreadable" in verdict.note and why in verdict.note
 
 
 def test_config_rejects_bad_values() -> None:
@@ -181,7 +191,7 @@ def test_real_small_model_answers_are_read_or_reported() -> None:
     assert check.ok and check.domain is not None
     assert sorted(check.domain.operators) == ["pick-up", "put-down", "stack", "unstack"]
     assert repairs == [
-        "actions after the end of the domain form moved inside it: put-down, stack, unstack"
+        "forms after the end of the domain form moved inside it: put-down, stack, unstack"
     ]
     # Every real answer is either usable or fails with a named mode and a located diagnostic.
     for path in sorted(ANSWERS.glob("q*qa_domain*.txt")):

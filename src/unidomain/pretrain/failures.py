@@ -19,6 +19,11 @@ class FailureMode(str, Enum):
     UNSOLVABLE_TEST = "unsolvable_test"
     PLANNER_TIMEOUT = "planner_timeout"
     COMMONSENSE_VIOLATION = "commonsense_violation"
+    UNREADABLE_VERIFICATION = "unreadable_verification"
+
+
+# Modes that are not the domain's fault: a refinement of the domain cannot fix them.
+NOT_THE_DOMAIN = frozenset({FailureMode.INVALID_TEST, FailureMode.UNREADABLE_VERIFICATION})
 
 
 # Diagnostic codes of our reader and checks that make a domain unusable, by failure mode.

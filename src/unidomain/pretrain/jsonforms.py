@@ -74,9 +74,7 @@ def domain_schema() -> dict[str, Any]:
 
 def verdict_schema() -> dict[str, Any]:
     """The JSON Schema of a verification answer."""
-    return _object(
-        {"valid": {"type": "boolean"}, "violations": _array({"type": "string"})}
-    )
+    return _object({"valid": {"type": "boolean"}, "violations": _array({"type": "string"})})
 
 
 @dataclass
@@ -104,8 +102,10 @@ def _field(item: dict[str, Any], *names: str) -> Any:
 def is_placeholder(text: str) -> bool:
     """Whether a name is a template's placeholder (`...`, `NAME`, `action_name`)."""
     stripped = text.strip().strip("?").strip()
-    return not stripped or _ELLIPSIS.search(text) is not None or stripped.lower() in (
-        PLACEHOLDER_NAMES
+    return (
+        not stripped
+        or _ELLIPSIS.search(text) is not None
+        or stripped.lower() in (PLACEHOLDER_NAMES)
     )
 
 
@@ -195,8 +195,10 @@ class _Reader:
             if not text.startswith("?") and "?" + pddl_name(text, "") in params:
                 self.repairs.append(f"argument '{text}' in {what} read as '?{pddl_name(text)}'")
                 text = "?" + pddl_name(text)
-            term = self.variable(text, f"argument in {what}") if text.startswith("?") else (
-                self.name(text, f"argument in {what}")
+            term = (
+                self.variable(text, f"argument in {what}")
+                if text.startswith("?")
+                else (self.name(text, f"argument in {what}"))
             )
             if term is None:
                 return None
@@ -218,37 +220,28 @@ class _Reader:
         return out
 
 
-def domain_from_json(data: Any, name: str) -> DomainReading:
-    """A domain from a JSON answer of the domain shape (None when it is not one)."""
-    if isinstance(data, dict) and isinstance(_field(data, "domain"), dict):
-        data = _field(data, "domain")
-    if not isinstance(data, dict):
-        return DomainReading(None, dropped=["the JSON is not an object"])
-    actions = _field(data, "actions", "operators")
-    if not isinstance(actions, list) and isinstance(_field(data, "name"), str):
-        actions = [data]  # one action written alone
-        data = {}
-    reader = _Reader()
-    domain = Domain(name)
-    types = _field(data, "types")
-    for item in types if isinstance(types, list) else []:
+def _read_types(reader: _Reader, raw: Any, domain: Domain) -> None:
+    for item in raw if isinstance(raw, list) else []:
         if isinstance(item, str):
             parts = item.replace(" - ", " ").split()
             item = {"name": parts[0] if parts else "", "parent": parts[1] if parts[1:] else ""}
         if not isinstance(item, dict):
             continue
         tname = reader.name(_field(item, "name", "type"), "type")
-        if tname is None or tname == OBJECT:
-            if tname is None:
-                reader.dropped.append(f"type {item!r} is a placeholder or has no name")
+        if tname is None:
+            reader.dropped.append(f"type {item!r} is a placeholder or has no name")
+            continue
+        if tname == OBJECT:
             continue
         parent_raw = _field(item, "parent", "supertype")
         parent = OBJECT
         if isinstance(parent_raw, str) and parent_raw.strip() and not is_placeholder(parent_raw):
             parent = reader.name(parent_raw, "type") or OBJECT
         domain.types[tname] = parent if parent != tname else OBJECT
-    preds = _field(data, "predicates")
-    for item in preds if isinstance(preds, list) else []:
+
+
+def _read_predicates(reader: _Reader, raw: Any, domain: Domain) -> None:
+    for item in raw if isinstance(raw, list) else []:
         if isinstance(item, str):
             tokens = item.strip("() ").split(None, 1)
             item = {"name": tokens[0] if tokens else "", "params": tokens[1] if tokens[1:] else []}
@@ -260,14 +253,16 @@ def domain_from_json(data: Any, name: str) -> DomainReading:
             continue
         params = reader.params(_field(item, "params", "parameters", "args"), f"'{pname}'")
         domain.predicates.setdefault(pname, Predicate(pname, tuple(params)))
-    for item in actions if isinstance(actions, list) else []:
+
+
+def _read_actions(reader: _Reader, raw: Any, domain: Domain) -> None:
+    for item in raw if isinstance(raw, list) else []:
         if not isinstance(item, dict):
             continue
         aname = reader.name(_field(item, "name", "action"), "action")
         if aname is None:
-            reader.dropped.append(
-                f"action {str(_field(item, 'name', 'action'))!r} is a placeholder or has no name"
-            )
+            given = str(_field(item, "name", "action"))
+            reader.dropped.append(f"action {given!r} is a placeholder or has no name")
             continue
         what = f"action '{aname}'"
         params = reader.params(_field(item, "params", "parameters"), what)
@@ -278,6 +273,22 @@ def domain_from_json(data: Any, name: str) -> DomainReading:
             reader.dropped.append(f"{what} has no effect")
             continue
         domain.operators[aname] = Operator(aname, tuple(params), frozenset(pre), frozenset(eff))
+
+
+def domain_from_json(data: Any, name: str) -> DomainReading:
+    """A domain from a JSON answer of the domain shape (no domain when it is not one)."""
+    if isinstance(data, dict) and isinstance(_field(data, "domain"), dict):
+        data = _field(data, "domain")
+    if not isinstance(data, dict):
+        return DomainReading(None, dropped=["the JSON is not an object"])
+    actions = _field(data, "actions", "operators")
+    if not isinstance(actions, list) and isinstance(_field(data, "name"), str):
+        actions, data = [data], {}  # one action written alone
+    reader = _Reader()
+    domain = Domain(name)
+    _read_types(reader, _field(data, "types"), domain)
+    _read_predicates(reader, _field(data, "predicates"), domain)
+    _read_actions(reader, actions, domain)
     if not domain.operators and not domain.predicates:
         return DomainReading(None, reader.repairs, reader.dropped or ["no action was given"])
     return DomainReading(domain, reader.repairs, reader.dropped)

@@ -6,19 +6,31 @@ verification -> refinement, at most L rounds. Every model call and every stage i
 
 from __future__ import annotations
 
+import hashlib
 import json
+import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from enum import Enum
+from functools import cache
 from pathlib import Path
 from string import Template
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 from unidomain.domains import write_domain_folder
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.llm.client import LLMClient
 from unidomain.llm.errors import LLMError
-from unidomain.llm.messages import Message, image_from_file, system, user
+from unidomain.llm.messages import (
+    Message,
+    assistant,
+    image_from_file,
+    system,
+    to_openai,
+    user,
+)
+from unidomain.llm.structured import with_instructions
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import Diagnostic, Severity, has_errors, sort_diagnostics
 from unidomain.pddl.model import Domain, Problem
@@ -26,15 +38,31 @@ from unidomain.pddl.names import pddl_name
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain, write_problem
 from unidomain.pretrain.config import PretrainConfig
-from unidomain.pretrain.failures import FailureMode, add_counts, count_modes, diagnostic_mode
-from unidomain.pretrain.proposal import Draft, domain_from_answer
-from unidomain.pretrain.tests import TestOutcome, hardest_solved, read_tests, run_test
+from unidomain.pretrain.failures import (
+    NOT_THE_DOMAIN,
+    FailureMode,
+    add_counts,
+    count_modes,
+    diagnostic_mode,
+)
+from unidomain.pretrain.jsonforms import domain_schema, verdict_schema
+from unidomain.pretrain.proposal import Draft, domain_text_from_answer, json_domain
+from unidomain.pretrain.repairs import repair_domain
+from unidomain.pretrain.tests import (
+    TestOutcome,
+    TestProblem,
+    hardest_solved,
+    problems_schema,
+    read_tests,
+    run_test,
+)
 from unidomain.pretrain.verification import Verdict, read_verdict
 from unidomain.prompts import load_prompt
 
 TRACE_FILE = "trace.jsonl"
 RESULT_FILE = "result.json"
-RAW_DOMAIN_FILE = "domain.txt"  # a failed item's last domain text, as the model wrote it
+RAW_DOMAIN_FILE = "domain.txt"
+T = TypeVar("T")  # a failed item's last domain text, as the model wrote it
 
 
 class Status(str, Enum):
@@ -65,6 +93,12 @@ class RoundReport:
     outcomes: list[TestOutcome] = field(default_factory=list)
     score: float | None = None
     verdict: Verdict | None = None
+    too_few_tests: bool = False
+
+    @property
+    def domain_at_fault(self) -> bool:
+        """Whether a refinement of the domain can fix what failed (not only tests or verdict)."""
+        return any(m not in NOT_THE_DOMAIN for m in self.modes)
 
     @property
     def valid_tests(self) -> int:
@@ -180,6 +214,7 @@ def static_check(text: str, name: str) -> DomainCheck:
     if model is not None:
         model.name = name
         if not has_errors(diags):
+            diags += repair_domain(model)
             diags += check_domain(model)
     diags = sort_diagnostics(diags)
     modes = [m for m in (diagnostic_mode(d) for d in diags) if m is not None]
@@ -193,6 +228,23 @@ def static_check(text: str, name: str) -> DomainCheck:
     return DomainCheck(model, diags, modes)
 
 
+@dataclass
+class Reading(Generic[T]):
+    """What a stage read from one answer: the value, whether it can be used, and if not,
+    what to tell the model in a follow-up turn (`score` ranks partial answers)."""
+
+    value: T
+    usable: bool
+    feedback: str = ""
+    score: float = 0.0
+    form: str = "pddl"
+
+
+def _fingerprint(stage: str, messages: list[Message], fmt: dict[str, Any] | None) -> str:
+    data = json.dumps([stage, to_openai(messages), fmt], sort_keys=True, default=str)
+    return hashlib.sha256(data.encode()).hexdigest()
+
+
 class _Learner:
     """The state of learning one demonstration: the client, counters and the trace."""
 
@@ -202,24 +254,45 @@ class _Learner:
         self.config = config
         self.name = pddl_name(demo.id, "demo")
         self.result = PretrainResult(demo.id, demo.instruction, Status.FAILED)
+        self.json = config.answers == "json"
         self.system = system(load_prompt("pretrain_system").strip())
+        # Requests sent for this item, by content: an identical request is never sent again.
+        self.sent: dict[str, tuple[str, str, str]] = {}
+        self.new_calls = 0
+        self.test_notes = ""  # what was wrong with the last tests, for the next request
 
     # -- model calls -----------------------------------------------------------------------
-    def ask(self, stage: str, suffix: str, message: Message, sample: int = 0) -> str:
-        """One model call; counted, traced, and its text returned.
+    def ask(
+        self, stage: str, suffix: str, messages: list[Message], schema: dict[str, Any] | None
+    ) -> tuple[str, str]:
+        """One model call (text, finish reason); counted and traced.
 
-        `sample` > 0 asks again for a request sent before (fresh tests in a later round).
+        With a schema (structured answers) the request carries it as the server accepts it
+        (or in the system prompt when it accepts none). A request identical to one sent
+        before for this item is not sent again: its earlier answer is used.
         """
         prompt_id = f"{self.demo.id}/{suffix}"
+        full = [self.system, *messages]
+        fmt = None
+        if schema is not None:
+            fmt = self.client.response_format(stage, schema, f"pretrain_{stage}")
+            if fmt is None:
+                full = with_instructions(full, schema)
+        key = _fingerprint(stage, full, fmt)
+        if key in self.sent:
+            earlier, text, finish = self.sent[key]
+            self.stage(stage, prompt_id=prompt_id, reused=earlier, note="identical request")
+            return text, finish
         record: dict[str, Any] = {"kind": "llm_call", "stage": stage, "prompt_id": prompt_id}
         try:
-            resp = self.client.complete(
-                [self.system, message], stage=stage, prompt_id=prompt_id, sample=sample
+            resp = self.client.complete_whole(
+                full, stage=stage, prompt_id=prompt_id, response_format=fmt
             )
         except LLMError as exc:
             self.result.trace.append({**record, "outcome": "error", "error": str(exc)})
             raise
         self.result.llm_calls += 1
+        self.new_calls += 1
         self.result.tokens_in += resp.tokens_in
         self.result.tokens_out += resp.tokens_out
         record.update(
@@ -228,76 +301,217 @@ class _Learner:
             tokens_in=resp.tokens_in,
             tokens_out=resp.tokens_out,
             latency_s=round(resp.latency_s, 4),
+            recorded_latency_s=round(resp.recorded_latency_s, 4),
             finish_reason=resp.finish_reason,
+            structured=schema is not None,
             outcome="ok",
         )
         self.result.trace.append(record)
-        return resp.text
+        self.sent[key] = (prompt_id, resp.text, resp.finish_reason)
+        return resp.text, resp.finish_reason
+
+    def converse(
+        self,
+        stage: str,
+        suffix: str,
+        message: Message,
+        schema: dict[str, Any] | None,
+        read: Callable[[str, str], Reading[T]],
+    ) -> Reading[T]:
+        """Ask, read, and while the answer cannot be used, follow up saying exactly why.
+
+        At most `config.followups` follow-up turns; the best reading is returned.
+        """
+        messages = [message]
+        best: Reading[T] | None = None
+        for turn in range(self.config.followups + 1):
+            text, finish = self.ask(
+                stage, suffix if turn == 0 else f"{suffix}#fix{turn}", messages, schema
+            )
+            reading = read(text, finish)
+            if best is None or (reading.usable, reading.score) > (best.usable, best.score):
+                best = reading
+            if reading.usable or turn == self.config.followups:
+                break
+            self.stage(
+                stage,
+                prompt_id=f"{self.demo.id}/{suffix}",
+                followup=turn + 1,
+                reason=reading.feedback,
+            )
+            closing = load_prompt(
+                "pretrain_followup_json" if schema is not None else "pretrain_followup_pddl"
+            ).strip()
+            messages = [*messages, assistant(text), user(f"{reading.feedback}\n\n{closing}")]
+        assert best is not None
+        return best
 
     def stage(self, stage: str, **info: Any) -> None:
         """A trace line for one of our own stages."""
         self.result.trace.append({"kind": "stage", "stage": stage, **info})
 
+    def _format(self, kind: str) -> str:
+        """The answer-format section of a prompt (with its worked example)."""
+        return load_prompt(f"pretrain_format_{kind}_{'json' if self.json else 'pddl'}").strip()
+
     # -- stages ----------------------------------------------------------------------------
+    def _read_proposal(self, draft: Draft, where: str) -> Callable[[str, str], Reading[int]]:
+        def read(text: str, finish: str) -> Reading[int]:
+            rejected = len(draft.rejected)
+            parsed = json_domain(text, self.name, finish) if self.json else None
+            if parsed is not None and parsed.domain is not None:
+                found = draft.add_answer(write_domain(parsed.domain), where)
+                form = "json"
+            else:
+                found = draft.add_answer(text, where)
+                form = "pddl"
+            if found:
+                return Reading(found, True, score=found, form=form)
+            why = "; ".join(draft.rejected[rejected:]) or _no_action_reason(text, finish)
+            return Reading(
+                0, False, feedback=f"Your answer has no usable action: {why}.", form=form
+            )
+
+        return read
+
     def propose(self) -> str:
-        """One proposal call per keyframe transition; the assembled draft D0."""
+        """The draft D0: one proposal per keyframe transition (one in all without images)."""
         frames = thin_keyframes(self.demo.keyframes, self.config.max_keyframes)
         steps = len(frames) - 1
-        draft = Draft(self.name)
+        draft = Draft(
+            self.name,
+            example_actions=frozenset(_example_actions()),
+            instruction=self.demo.instruction,
+        )
+        schema = domain_schema() if self.json else None
         max_side = self.client.config.image_max_side
-        for step in range(1, steps + 1):
+        # Without images every step would send the same thing: one call for all the steps.
+        calls = range(1, steps + 1) if self.config.vision else [0]
+        for step in calls:
             values = {
                 "instruction": self.demo.instruction,
                 "step": step,
                 "steps": steps,
                 "draft": draft.text(),
+                "format": self._format("domain"),
             }
-            if self.config.vision:
+            if step:
                 text = _prompt("pretrain_proposal", **values)
                 before = image_from_file(frames[step - 1], max_side)
                 after = image_from_file(frames[step], max_side)
                 message = user(text, before, after)
+                suffix, where = f"proposal/{step:02d}", f"proposal {step}"
             else:
                 message = user(_prompt("pretrain_proposal_text", **values))
-            answer = self.ask("proposal", f"proposal/{step:02d}", message)
-            found = draft.add_answer(answer, f"proposal {step}")
-            self.stage("proposal", step=step, actions_found=found)
-        self.stage("draft", actions=sorted(draft.actions), repairs=draft.repairs)
+                suffix, where = "proposal/all", "proposal"
+            reading = self.converse(
+                "proposal", suffix, message, schema, self._read_proposal(draft, where)
+            )
+            self.stage(
+                "proposal",
+                step=step or "all",
+                actions_found=reading.value,
+                form=reading.form,
+                **({} if reading.usable else {"problem": reading.feedback}),
+            )
+        self.stage(
+            "draft", actions=sorted(draft.actions), repairs=draft.repairs, rejected=draft.rejected
+        )
         return draft.text()
+
+    def _read_domain(self, text: str, finish: str) -> Reading[tuple[str, list[str]]]:
+        """A domain answer is usable when it holds a domain at all: whether that domain is
+        right is for the round's checks, which report errors with their lines."""
+        domain_text, repairs, form = domain_text_from_answer(text, self.name, finish)
+        found = "(:action" in domain_text.lower()
+        if found and finish != "length":
+            return Reading((domain_text, repairs), True, score=1, form=form)
+        if finish == "length":
+            why = "it was cut off by the output token limit; write a shorter domain"
+        elif repairs and "no (define (domain" in repairs[-1]:
+            why = "it holds no domain and no action"
+        else:
+            why = "the domain in it has no action"
+        return Reading(
+            (domain_text, repairs),
+            False,
+            feedback=f"Your answer has no usable domain: {why}.",
+            score=0.5 if found else 0,
+            form=form,
+        )
 
     def revise(self, draft: str) -> str:
         """The revision call over D0 as a whole."""
         message = user(
             _prompt(
-                "pretrain_revision", instruction=self.demo.instruction, draft=draft, name=self.name
+                "pretrain_revision",
+                instruction=self.demo.instruction,
+                draft=draft,
+                name=self.name,
+                format=self._format("domain"),
             )
         )
-        text, repairs = domain_from_answer(self.ask("revision", "revision", message), self.name)
-        self.stage("revision", repairs=repairs)
+        schema = domain_schema() if self.json else None
+        reading = self.converse("revision", "revision", message, schema, self._read_domain)
+        text, repairs = reading.value
+        self.stage("revision", repairs=repairs, form=reading.form)
         return text
 
+    def _read_tests(self, domain: Domain) -> Callable[[str, str], Reading[list[TestProblem]]]:
+        need = self.config.required_valid_tests
+
+        def read(text: str, finish: str) -> Reading[list[TestProblem]]:
+            tests = read_tests(text, domain, self.config.tests, finish)
+            valid = sum(1 for t in tests if t.valid)
+            form = "json" if tests and tests[0].text.startswith("{") else "pddl"
+            if valid >= need:
+                return Reading(tests, True, score=valid, form=form)
+            return Reading(
+                tests, False, feedback=test_feedback(tests, need), score=valid, form=form
+            )
+
+        return read
+
     def test_problems(self, domain: Domain, round_no: int) -> list[TestOutcome]:
-        """Ask for K tests (predicates only), validate them, solve the valid ones."""
-        vocabulary = _vocabulary(domain)
+        """Ask for K tests (predicates only), validate them, solve the valid ones.
+
+        The request carries what was wrong with the tests of the round before, if anything:
+        the same request again would get the same answer.
+        """
         message = user(
             _prompt(
                 "pretrain_test_problems",
                 instruction=self.demo.instruction,
-                vocabulary=vocabulary,
+                vocabulary=_vocabulary(domain),
                 k=self.config.tests,
                 name=self.name,
+                format=self._format("problems"),
+                feedback=self.test_notes,
             )
         )
-        answer = self.ask(
-            "test_problems", f"test_problems/r{round_no}", message, sample=round_no - 1
+        schema = problems_schema(domain, self.config.tests) if self.json else None
+        reading = self.converse(
+            "test_problems", f"test_problems/r{round_no}", message, schema, self._read_tests(domain)
         )
-        tests = read_tests(answer, domain, self.config.tests)
+        tests = reading.value
+        self.test_notes = (
+            ""
+            if reading.usable
+            else (
+                "Tests written earlier for this task could not be used:\n"
+                + test_feedback(tests, self.config.required_valid_tests)
+                + "\n"
+            )
+        )
         outcomes = [run_test(t, domain, self.config) for t in tests]
-        self.stage("solve", round=round_no, tests=[o.to_json() for o in outcomes])
+        self.stage(
+            "solve", round=round_no, form=reading.form, tests=[o.to_json() for o in outcomes]
+        )
         return outcomes
 
     def verify(self, domain_text: str, outcome: TestOutcome, round_no: int) -> Verdict:
-        """The commonsense check of the hardest solved test's plan."""
+        """The commonsense check of the hardest solved test's plan (a follow-up turn when
+        the verdict cannot be read)."""
         problem = outcome.test.problem
         assert problem is not None
         message = user(
@@ -307,9 +521,20 @@ class _Learner:
                 domain=domain_text.strip(),
                 problem=write_problem(problem).strip(),
                 plan="\n".join(outcome.plan),
+                format=load_prompt("pretrain_format_verdict").strip(),
             )
         )
-        verdict = read_verdict(self.ask("verification", f"verification/r{round_no}", message))
+
+        def read(text: str, finish: str) -> Reading[Verdict]:
+            verdict = read_verdict(text, finish)
+            why = verdict.note.removeprefix("unreadable verdict: ")
+            feedback = "" if verdict.readable else f"Your verdict could not be read: {why}."
+            return Reading(verdict, verdict.readable, feedback=feedback)
+
+        schema = verdict_schema() if self.json else None
+        verdict = self.converse(
+            "verification", f"verification/r{round_no}", message, schema, read
+        ).value
         self.stage(
             "verification",
             round=round_no,
@@ -322,7 +547,7 @@ class _Learner:
         return verdict
 
     def refine(self, domain_text: str, report: RoundReport) -> str:
-        """The refinement call: everything that went wrong; the answer is the next domain."""
+        """The refinement call: what the domain got wrong; the answer is the next domain."""
         message = user(
             _prompt(
                 "pretrain_refinement",
@@ -331,11 +556,15 @@ class _Learner:
                 round=report.round,
                 report=failure_report(report, self.config),
                 name=self.name,
+                format=self._format("domain"),
             )
         )
-        answer = self.ask("refinement", f"refinement/r{report.round}", message)
-        text, repairs = domain_from_answer(answer, self.name)
-        self.stage("refinement", round=report.round, repairs=repairs)
+        schema = domain_schema() if self.json else None
+        reading = self.converse(
+            "refinement", f"refinement/r{report.round}", message, schema, self._read_domain
+        )
+        text, repairs = reading.value
+        self.stage("refinement", round=report.round, repairs=repairs, form=reading.form)
         return text
 
     # -- one round ---------------------------------------------------------------------------
@@ -359,11 +588,15 @@ class _Learner:
             report.modes.extend(m for m in (o.mode for o in report.outcomes) if m is not None)
             valid = report.valid_tests
             report.score = report.solved / valid if valid else 0.0
-            if valid < self.config.min_valid_tests or report.score < self.config.theta:
+            report.too_few_tests = valid < self.config.required_valid_tests
+            if report.too_few_tests or report.score < self.config.theta:
                 return report, check
         best = hardest_solved(report.outcomes)
         if self.config.verification and best is not None:
             report.verdict = self.verify(write_domain(domain), best, round_no)
+            if not report.verdict.readable:
+                report.modes.append(FailureMode.UNREADABLE_VERIFICATION)
+                return report, check
             if not report.verdict.valid:
                 report.modes.extend(
                     [FailureMode.COMMONSENSE_VIOLATION] * max(1, len(report.verdict.violations))
@@ -373,7 +606,12 @@ class _Learner:
         return report, check
 
     def run(self) -> PretrainResult:
-        """The whole loop for the demonstration."""
+        """The whole loop for the demonstration.
+
+        A failed round goes to the stage that can fix it: the domain's own failures to the
+        refinement call; too few usable tests to a new test request that says what was wrong
+        (the domain is kept). A round that could send nothing new ends the loop.
+        """
         res = self.result
         if len(self.demo.keyframes) < 2:
             res.status = Status.ERROR
@@ -381,11 +619,13 @@ class _Learner:
                 f"{self.demo.id}: needs at least 2 keyframes, got {len(self.demo.keyframes)}"
             )
             return res
+        self.test_notes = ""
         text = self.propose()
         if self.config.revision:
             text = self.revise(text)
         last = self.config.effective_rounds
         for round_no in range(1, last + 1):
+            self.new_calls = 0
             report, check = self.run_round(text, round_no)
             res.rounds.append(report)
             res.trace.append(report.to_json())
@@ -399,12 +639,59 @@ class _Learner:
             if report.passed:
                 res.status = Status.PASSED
                 return res
-            if round_no < last:
+            if round_no == last:
+                break
+            if report.domain_at_fault:
+                self.stage("route", round=round_no, to="refinement")
                 text = self.refine(
                     write_domain(check.domain) if check.ok and check.domain else text, report
                 )
+            elif round_no > 1 and self.new_calls == 0:
+                self.stage(
+                    "route",
+                    round=round_no,
+                    to="stop",
+                    note="nothing new to ask: the same requests would get the same answers",
+                )
+                break
+            else:
+                self.stage(
+                    "route",
+                    round=round_no,
+                    to="test_problems",
+                    note="the domain is kept; only the tests or the verdict failed",
+                )
         res.status = Status.FAILED
         return res
+
+
+def _no_action_reason(text: str, finish: str) -> str:
+    if not text.strip():
+        return "the answer is empty"
+    if finish == "length":
+        return "it was cut off by the output token limit"
+    if "(:action" not in text.lower() and '"actions"' not in text:
+        return 'it holds no (:action ...) form and no "actions" list'
+    return "no action in it could be read"
+
+
+def test_feedback(tests: list[TestProblem], need: int) -> str:
+    """What was wrong with a set of tests, one line per unusable test."""
+    valid = sum(1 for t in tests if t.valid)
+    lines = [f"{valid} of {len(tests)} tests can be used; at least {need} are needed."]
+    reasons = [(t.index, t.invalid_reason) for t in tests if not t.valid]
+    if reasons and len({r for _, r in reasons}) == 1 and len(reasons) > 1:
+        lines.append(f"- tests {', '.join(str(i) for i, _ in reasons)}: {reasons[0][1]}")
+    else:
+        lines.extend(f"- test {i}: {r}" for i, r in reasons)
+    return "\n".join(lines)
+
+
+@cache
+def _example_actions() -> tuple[str, ...]:
+    """Action names of the worked examples in the proposal prompts (copies are echoes)."""
+    text = load_prompt("pretrain_format_domain_pddl")  # the JSON example is the same domain
+    return tuple(sorted({m.lower() for m in re.findall(r"\(:action\s+([^\s()]+)", text)}))
 
 
 def _vocabulary(domain: Domain) -> str:
@@ -443,25 +730,25 @@ def _indent(text: str, prefix: str) -> str:
 
 
 def failure_report(report: RoundReport, config: PretrainConfig) -> str:
-    """What went wrong in a round, in words: diagnostics, each test's outcome, violations."""
+    """What the domain got wrong in a round, in words: diagnostics, the outcome of each valid
+    test, violations (invalid tests are the test writer's fault and are left out)."""
     lines: list[str] = []
     shown = [d for d in report.diagnostics if d.is_error or diagnostic_mode(d) is not None]
     shown += [d for d in report.diagnostics if d not in shown][:10]
     if shown:
         lines.append("Our checks of the domain:")
         lines.extend(f"- {d}" for d in shown)
-    if report.outcomes:
-        score = f"{report.score:.2f}" if report.score is not None else "-"
+    valid = [o for o in report.outcomes if o.test.valid]
+    if valid:
         lines.append(
-            f"Test problems: {report.valid_tests} valid of {len(report.outcomes)}, "
-            f"{report.solved} solved (score {score}; the domain needs {config.theta:.2f} and "
-            f"at least {config.min_valid_tests} valid tests):"
+            f"Test problems: {report.solved} of {len(valid)} solved (the domain must solve "
+            f"{config.theta:.0%} of them):"
         )
-        lines.extend(_outcome_line(o) for o in report.outcomes)
+        lines.extend(_outcome_line(o) for o in valid)
     if report.verdict is not None and report.verdict.violations:
         lines.append("The plan of the hardest solved test breaks common sense:")
         lines.extend(f"- {v}" for v in report.verdict.violations)
-    counts = count_modes(report.modes)
+    counts = {k: v for k, v in count_modes(report.modes).items() if k != "invalid_test"}
     if counts:
         lines.append(
             "Failure modes of this round: " + ", ".join(f"{k} {v}" for k, v in counts.items())

@@ -11,12 +11,22 @@ import re
 from dataclasses import dataclass, field
 
 from unidomain.llm.errors import ExtractionError
-from unidomain.llm.structured import extract_pddl
+from unidomain.llm.structured import extract_json, extract_pddl
+from unidomain.pddl.writer import write_domain
+from unidomain.pretrain.jsonforms import (
+    PLACEHOLDER_NAMES,
+    DomainReading,
+    domain_from_json,
+    is_placeholder,
+)
 
 _FENCE_LINE = re.compile(r"^\s*```[^\n]*$", re.M)
 _ACTION_NAME = re.compile(r"\(\s*:action\s+([^\s()]+)", re.I)
 _DEFINE_DOMAIN = re.compile(r"\(\s*define\s*\(\s*domain\b", re.I)
 _TOKEN = re.compile(r"[^\s()]+")
+# `(define (action NAME) :parameters ...)`: a whole-file wrapper written around one action.
+_DEFINE_ACTION = re.compile(r"\(\s*define\s*\(\s*(?:action|:action)\s+([^\s()]+)\s*\)", re.I)
+_ELLIPSIS = re.compile(r"\.\.\.|…")
 
 
 def _head_pattern(head: str) -> re.Pattern[str]:
@@ -30,6 +40,25 @@ def _strip_comments(text: str) -> str:
 def clean_answer(text: str) -> str:
     """An answer without markdown fence lines and `;` comments (positions of lines kept)."""
     return _strip_comments(_FENCE_LINE.sub("", text))
+
+
+def unwrap_defined_actions(text: str) -> tuple[str, list[str]]:
+    """`(define (action NAME) ...)` read as `(:action NAME ...)` (same parentheses balance)."""
+    notes = [
+        f"read (define (action {m.group(1)}) ...) as (:action {m.group(1)} ...)"
+        for m in _DEFINE_ACTION.finditer(text)
+    ]
+    return _DEFINE_ACTION.sub(lambda m: f"(:action {m.group(1)}", text), notes
+
+
+def placeholder_reason(form: str) -> str | None:
+    """Why a form is a template's placeholder rather than something meant, or None."""
+    match = _ACTION_NAME.match(form)
+    if _ELLIPSIS.search(form):
+        return "it has '...' where names belong"
+    if match and match.group(1).lower() in PLACEHOLDER_NAMES:
+        return f"'{match.group(1)}' is a placeholder, not an action name"
+    return None
 
 
 @dataclass(frozen=True)
@@ -122,28 +151,61 @@ class Draft:
     predicates: dict[str, str] = field(default_factory=dict)
     actions: dict[str, str] = field(default_factory=dict)
     repairs: list[str] = field(default_factory=list)
+    rejected: list[str] = field(default_factory=list)  # forms left out, and why
+    # Names of the prompt's worked example: an action of one of these names that the
+    # instruction does not mention is a copy of the example, not part of this demonstration.
+    example_actions: frozenset[str] = frozenset()
+    instruction: str = ""
+
+    def _echoes_example(self, name: str) -> bool:
+        if name not in self.example_actions:
+            return False
+        words = set(re.findall(r"[a-z]+", self.instruction.lower()))
+        return not any(w in words for w in re.split(r"[-_]", name) if len(w) > 2)
+
+    def _add_types(self, text: str, where: str) -> None:
+        for form in find_forms(text, ":types"):
+            for name, parent in _type_pairs(form.text):
+                key = name.lower()
+                if is_placeholder(key) or (parent is not None and is_placeholder(parent)):
+                    self.rejected.append(f"{where}: type '{name}' is a placeholder; left out")
+                    continue
+                if key not in self.types or (self.types[key] is None and parent):
+                    self.types[key] = parent.lower() if parent else None
+
+    def _add_predicates(self, text: str, where: str) -> None:
+        for form in find_forms(text, ":predicates"):
+            for item in _inner_items(form.text):
+                tokens = _TOKEN.findall(item)
+                if not tokens:
+                    continue
+                if _ELLIPSIS.search(item) or tokens[0].lower() in PLACEHOLDER_NAMES:
+                    self.rejected.append(f"{where}: predicate {item} is a placeholder; left out")
+                    continue
+                self.predicates.setdefault(tokens[0].lower(), " ".join(item.split()))
 
     def add_answer(self, answer: str, where: str) -> int:
         """Add the types, predicates and actions of one answer; returns the actions found.
 
         Existing predicates and types are kept (the answer reuses them); an action of an
-        existing name replaces it.
+        existing name replaces it. Forms that repeat the prompt's template (`...`, `NAME`)
+        or copy its worked example are left out and listed in `rejected`.
         """
-        text = clean_answer(answer)
-        for form in find_forms(text, ":types"):
-            for name, parent in _type_pairs(form.text):
-                key = name.lower()
-                if key not in self.types or (self.types[key] is None and parent):
-                    self.types[key] = parent.lower() if parent else None
-        for form in find_forms(text, ":predicates"):
-            for item in _inner_items(form.text):
-                tokens = _TOKEN.findall(item)
-                if tokens:
-                    self.predicates.setdefault(tokens[0].lower(), " ".join(item.split()))
+        text, notes = unwrap_defined_actions(clean_answer(answer))
+        self.repairs.extend(f"{where}: {n}" for n in notes)
+        self._add_types(text, where)
+        self._add_predicates(text, where)
         found = 0
         for form in find_forms(text, ":action"):
             match = _ACTION_NAME.match(form.text)
             if match is None:
+                continue
+            reason = placeholder_reason(form.text)
+            if reason is None and self._echoes_example(match.group(1).lower()):
+                reason = "it copies the worked example of the prompt"
+            if reason is not None:
+                head = " ".join(form.text.split())[:60]
+                self.rejected.append(f"{where}: {head} repeats the prompt ({reason}); left out")
                 continue
             if form.closed:
                 self.repairs.append(
@@ -173,23 +235,34 @@ class Draft:
 
 
 def _with_stray_actions(block: str, rest: str) -> tuple[str, list[str]]:
-    """`block` with the actions written after its end moved inside it.
+    """`block` with the actions (and types, predicates) written after its end moved inside.
 
-    Small models close the domain early with one `)` too many after an action; the actions
-    that follow are then outside the `(define ...)` form, and would be lost.
+    Small models close the domain early with one `)` too many after an action, or right after
+    `(:requirements ...)`; the forms that follow are then outside the `(define ...)` form,
+    and would be lost.
     """
     known = {m.group(1).lower() for m in _ACTION_NAME.finditer(block)}
     stray: dict[str, str] = {}
-    for form in find_forms(clean_answer(rest), ":action"):
+    cleaned, _ = unwrap_defined_actions(clean_answer(rest))
+    for form in find_forms(cleaned, ":action"):
         match = _ACTION_NAME.match(form.text)
-        if match is not None and match.group(1).lower() not in known | set(stray):
+        if match is None or placeholder_reason(form.text) is not None:
+            continue
+        if match.group(1).lower() not in known | set(stray):
             stray[match.group(1).lower()] = form.text.strip()
-    if not stray:
+    sections: list[str] = []
+    for head in (":types", ":predicates"):
+        if _head_pattern(head).search(block) is None:
+            sections += [
+                f.text.strip() for f in find_forms(cleaned, head) if not _ELLIPSIS.search(f.text)
+            ]
+    if not stray and not sections:
         return block, []
     end = block.rstrip().rfind(")")
-    fixed = block[:end].rstrip() + "\n  " + "\n  ".join(stray.values()) + ")\n"
-    names = ", ".join(stray)
-    return fixed, [f"actions after the end of the domain form moved inside it: {names}"]
+    moved = [*sections, *stray.values()]
+    fixed = block[:end].rstrip() + "\n  " + "\n  ".join(moved) + ")\n"
+    names = ", ".join([*(s.split()[0].lstrip("(") for s in sections), *stray])
+    return fixed, [f"forms after the end of the domain form moved inside it: {names}"]
 
 
 def domain_from_answer(answer: str, name: str) -> tuple[str, list[str]]:
@@ -205,7 +278,7 @@ def domain_from_answer(answer: str, name: str) -> tuple[str, list[str]]:
         pass
     else:
         return _with_stray_actions(block, answer[answer.find(block) + len(block) :])
-    text = clean_answer(answer)
+    text, _ = unwrap_defined_actions(clean_answer(answer))
     match = _DEFINE_DOMAIN.search(text)
     if match is not None:
         return text[match.start() :].strip() + "\n", []
@@ -214,3 +287,35 @@ def domain_from_answer(answer: str, name: str) -> tuple[str, list[str]]:
     if not found:
         return answer, ["the answer has no (define (domain ...)) form and no (:action ...)"]
     return draft.text(), [*draft.repairs, "the answer had no (define (domain ...)); assembled"]
+
+
+def domain_text_from_answer(
+    answer: str, name: str, finish_reason: str | None = "stop"
+) -> tuple[str, list[str], str]:
+    """The domain of a revision or refinement answer in either form, as PDDL text.
+
+    Returns the text, the repairs made to find it, and the form read (`json` or `pddl`).
+    """
+    reading = json_domain(answer, name, finish_reason)
+    if reading is not None and reading.domain is not None:
+        notes = [*reading.repairs, *(f"left out: {d}" for d in reading.dropped)]
+        return write_domain(reading.domain), notes, "json"
+    text, repairs = domain_from_answer(answer, name)
+    return text, repairs, "pddl"
+
+
+def json_domain(answer: str, name: str, finish_reason: str | None = "stop") -> DomainReading | None:
+    """The domain shape of a JSON answer, or None when the answer holds no JSON object."""
+    start = answer.find("{")
+    paren = answer.find("(")
+    if start < 0 or (0 <= paren < start and "(:action" in answer):
+        return None
+    try:
+        data = extract_json(answer, finish_reason)
+    except ExtractionError:
+        return None
+    if isinstance(data, list) and data and isinstance(data[0], dict):
+        data = {"actions": data}
+    if not isinstance(data, dict):
+        return None
+    return domain_from_json(data, name)

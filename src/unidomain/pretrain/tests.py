@@ -7,13 +7,18 @@ and never blamed on the domain. Valid tests go to the planner with limits.
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from unidomain.llm.errors import ExtractionError
+from unidomain.llm.structured import extract_json
 from unidomain.pddl.checks import check_problem
 from unidomain.pddl.diagnostics import Diagnostic
+from unidomain.pddl.jsonforms import problem_from_json, problem_schema
 from unidomain.pddl.model import Atom, Domain, Problem
+from unidomain.pddl.problem_repair import repair_problem
 from unidomain.pddl.reader import parse_problem
 from unidomain.planner import Limits, PlanResult, PlanStatus, solve
 from unidomain.pretrain.config import PretrainConfig
@@ -24,6 +29,19 @@ _PROBLEM_FORM = re.compile(r"\(\s*define\s*\(\s*problem\b", re.I)
 # Status of a test the planner was not asked about: no operator can make its goal true.
 NO_PRODUCER = "no_operator_adds"
 INVALID = "invalid"
+_PROSE_HEADINGS = re.compile(r"^\W*(objects|init|initial state|goal)\W*:", re.I | re.M)
+_LOOSE_SECTION = re.compile(r"\(\s*:(objects|init|goal)\b", re.I)
+
+
+def problems_schema(domain: Domain, k: int) -> dict[str, Any]:
+    """The JSON Schema of a test-problems answer: `{"problems": [<grounding shape>, ...]}`."""
+    one = problem_schema(domain, max_objects=12, max_atoms=24)
+    return {
+        "type": "object",
+        "properties": {"problems": {"type": "array", "items": one, "minItems": 1, "maxItems": k}},
+        "required": ["problems"],
+        "additionalProperties": False,
+    }
 
 
 @dataclass
@@ -94,29 +112,104 @@ class TestOutcome:
         }
 
 
-def read_tests(answer: str, domain: Domain, k: int) -> list[TestProblem]:
-    """The first `k` problem forms of an answer, each validated; missing ones are invalid."""
-    forms = [f for f in find_forms(clean_answer(answer), "define") if _PROBLEM_FORM.match(f.text)]
+def _json_problems(answer: str) -> list[Any] | None:
+    """The problem objects of a JSON answer, or None when it holds no JSON of that shape."""
+    if answer.find("{") < 0:
+        return None
+    paren = answer.lower().find("(define")
+    if 0 <= paren < answer.find("{"):
+        return None
+    try:
+        data = extract_json(answer)
+    except ExtractionError:
+        return None
+    if isinstance(data, dict):
+        for key in ("problems", "tests", "test_problems"):
+            if isinstance(data.get(key), list):
+                return list(data[key])
+        if "init" in data or "goal" in data:
+            return [data]
+        return None
+    if isinstance(data, list) and all(isinstance(x, dict) for x in data):
+        return list(data)
+    return None
+
+
+def read_tests(
+    answer: str, domain: Domain, k: int, finish_reason: str | None = "stop"
+) -> list[TestProblem]:
+    """The first `k` problems of an answer (JSON objects or PDDL forms), each validated;
+    missing ones are invalid, with the reason the answer held none when it held none."""
+    items = _json_problems(answer)
+    texts: list[tuple[str, int]] = []
+    if items is None:
+        forms = [
+            f for f in find_forms(clean_answer(answer), "define") if _PROBLEM_FORM.match(f.text)
+        ]
+        texts = [(f.text, f.closed) for f in forms]
+        found = len(forms)
+    else:
+        found = len(items)
+    why = f"missing: the answer has {found} problem(s)"
+    if found == 0:
+        why = "missing: " + no_problem_diagnosis(answer)
+    elif finish_reason == "length" and found < k:
+        why += " (it was cut off by the output token limit; write shorter tests)"
     tests: list[TestProblem] = []
     for i in range(1, k + 1):
-        if i > len(forms):
-            tests.append(
-                TestProblem(
-                    i, "", invalid_reason=f"missing: the answer has {len(forms)} problem(s)"
-                )
-            )
+        if i > found:
+            tests.append(TestProblem(i, "", invalid_reason=why))
             continue
-        form = forms[i - 1]
-        test = TestProblem(i, form.text)
-        if form.closed:
-            test.repairs.append(f"the problem was not closed; added {form.closed} ')'")
-        validate_test(test, domain)
+        if items is not None:
+            test = TestProblem(i, json.dumps(items[i - 1], sort_keys=True))
+            validate_json_test(test, items[i - 1], domain)
+        else:
+            text, closed = texts[i - 1]
+            test = TestProblem(i, text)
+            if closed:
+                test.repairs.append(f"the problem was not closed; added {closed} ')'")
+            validate_test(test, domain)
         tests.append(test)
     return tests
 
 
+def no_problem_diagnosis(answer: str) -> str:
+    """Why an answer holds no test problem, concretely enough for the model to act on."""
+    text = answer.strip()
+    if not text:
+        return "the answer is empty"
+    headings = sorted({m.group(1).lower() for m in _PROSE_HEADINGS.finditer(text)})
+    if headings:
+        shown = ", ".join(f"'{h.capitalize()}:'" for h in headings)
+        return (
+            f"the tests are written as prose with headings ({shown}), which cannot be read; "
+            "each test must be one problem in the answer format, with its objects, initial "
+            "facts and goal facts"
+        )
+    if _LOOSE_SECTION.search(text) and "(define" not in text.lower():
+        return "the (:objects ...), (:init ...) and (:goal ...) parts are not inside a problem form"
+    if "{" in text:
+        return "the JSON in the answer holds no list of problems under the key 'problems'"
+    return "the answer holds no test problem"
+
+
 def _first_error(diags: list[Diagnostic]) -> Diagnostic | None:
     return next((d for d in diags if d.is_error), None)
+
+
+def validate_json_test(test: TestProblem, data: Any, domain: Domain) -> None:
+    """Read and check one JSON test against `domain` (after the deterministic repairs)."""
+    problem, notes = problem_from_json(data, domain, f"test_{test.index}", check=False)
+    err = _first_error(notes)
+    test.repairs.extend(d.message for d in notes if not d.is_error)
+    if problem is None or err is not None:
+        test.invalid_reason = err.message if err else "not a problem object"
+        return
+    declared = data.get("objects") if isinstance(data, dict) else None
+    names = {o.get("name") if isinstance(o, dict) else o for o in declared or []}
+    original = replace(problem, objects={k: v for k, v in problem.objects.items() if k in names})
+    if not _invented_in_goal(test, original, problem):
+        check_test(test, problem, domain)
 
 
 def validate_test(test: TestProblem, domain: Domain) -> None:
@@ -126,7 +219,28 @@ def validate_test(test: TestProblem, domain: Domain) -> None:
     if not isinstance(res.model, Problem) or err is not None:
         test.invalid_reason = f"does not parse: {err.message if err else 'not a problem'}"
         return
-    problem = replace(res.model, domain_name=domain.name)
+    original = replace(res.model, domain_name=domain.name)
+    problem, notes = repair_problem(domain, original)
+    test.repairs.extend(d.message for d in notes)
+    if not _invented_in_goal(test, original, problem):
+        check_test(test, problem, domain)
+
+
+def _invented_in_goal(test: TestProblem, original: Problem, repaired: Problem) -> bool:
+    """Whether the repairs declared an object that only the goal names (then the test is
+    invalid: nothing says where that object is, so no domain could reach the goal)."""
+    in_init = {a for atom in repaired.init for a in atom.args}
+    invented = sorted(set(repaired.objects) - set(original.objects) - in_init)
+    if invented:
+        test.invalid_reason = (
+            f"'{invented[0]}' appears only in the goal: it is neither declared as an object "
+            "nor in the initial state"
+        )
+    return bool(invented)
+
+
+def check_test(test: TestProblem, problem: Problem, domain: Domain) -> None:
+    """The checks every test passes before use: declared names, a goal not yet true."""
     # Only facts, objects and goal are the test's business; an action that uses an
     # undeclared constant is a domain problem, reported by the domain checks.
     diags = [

@@ -11,6 +11,7 @@ from unidomain.llm.structured import extract_json
 
 _TRUE = {"true", "yes", "valid", "ok", "1"}
 _FALSE = {"false", "no", "invalid", "0"}
+MAX_VERDICT_CHARS = 20_000  # a verdict is a line or two; more is a runaway answer
 _VALID_WORD = re.compile(r"\"?valid\"?\s*[:=]\s*\"?(true|false|yes|no)\b", re.I)
 
 
@@ -66,9 +67,18 @@ def _from_object(data: dict[str, Any]) -> Verdict | None:
 def read_verdict(text: str, finish_reason: str | None = "stop") -> Verdict:
     """The verdict of a verification answer: JSON leniently, else a `valid: ...` phrase.
 
-    An answer that says nothing usable counts as valid (the domain is not blamed for an
-    unreadable judge) and is marked unreadable.
+    An answer that says nothing usable (empty, no verdict, cut off, a JSON object without
+    `valid` or `violations`) is marked unreadable and is never a pass: the loop asks a
+    follow-up turn, then counts it as the failure mode `unreadable_verification`.
     """
+    if len(text) > MAX_VERDICT_CHARS:
+        return Verdict(
+            False,
+            [],
+            readable=False,
+            note=f"unreadable verdict: the answer has {len(text)} characters, far more than a "
+            "verdict needs",
+        )
     try:
         data = extract_json(text, finish_reason)
     except ExtractionError as exc:
@@ -87,4 +97,6 @@ def read_verdict(text: str, finish_reason: str | None = "stop") -> Verdict:
         valid = match.group(1).lower() in _TRUE
         reasons = [] if valid else ["the plan was judged invalid (no reasons could be read)"]
         return Verdict(valid, reasons, note="read from a 'valid: ...' phrase, not JSON")
-    return Verdict(True, [], readable=False, note=f"unreadable verdict: {problem}")
+    if not text.strip():
+        problem = "the answer is empty"
+    return Verdict(False, [], readable=False, note=f"unreadable verdict: {problem}")
