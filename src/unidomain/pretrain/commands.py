@@ -53,6 +53,18 @@ def pretrain(
     rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
     tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
     theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
+    min_valid_tests: int | None = typer.Option(
+        None,
+        "--min-valid-tests",
+        help="Valid tests a round needs (default: 3, or K when --tests is smaller); more "
+        "than --tests is refused.",
+    ),
+    answers: str = typer.Option(
+        _DEFAULTS.answers,
+        "--answers",
+        help="json: each stage asks for a JSON object under a schema and we write the PDDL; "
+        "pddl: free-text PDDL read leniently. Answers in either form are read.",
+    ),
     vision: str = typer.Option(
         "on" if _DEFAULTS.vision else "off",
         "--vision",
@@ -99,6 +111,8 @@ def pretrain(
         rounds=rounds,
         tests=tests,
         theta=theta,
+        min_valid_tests=min_valid_tests,
+        answers=answers,
         vision=VISION[vision],
         revision=revision,
         solvability=solvability,
