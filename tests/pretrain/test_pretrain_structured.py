@@ -1,4 +1,4 @@
-"""Structured (JSON) answers in pretraining, follow-up turns, and the settings that bound a round."""
+"""Structured (JSON) answers in pretraining, follow-up turns, and the bounds of a round."""
 
 from __future__ import annotations
 
