@@ -358,7 +358,7 @@ class _Learner:
     def _read_proposal(self, draft: Draft, where: str) -> Callable[[str, str], Reading[int]]:
         def read(text: str, finish: str) -> Reading[int]:
             rejected = len(draft.rejected)
-            parsed = json_domain(text, self.name, finish) if self.json else None
+            parsed = json_domain(text, self.name, finish)
             if parsed is not None and parsed.domain is not None:
                 found = draft.add_answer(write_domain(parsed.domain), where)
                 form = "json"
