@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from pretrain_testutil import FULL_DOMAIN, GOOD_TESTS, VALID, write_keyframes
+from pretrain_testutil import FULL_DOMAIN, GOOD_TESTS, PICK_ONLY_DOMAIN, VALID, write_keyframes
 
 from unidomain.errors import InputError
 from unidomain.llm.client import LLMClient
@@ -228,3 +228,19 @@ def test_worked_examples_are_our_shipped_atomic_domain() -> None:
     names |= {"args", "negated"}
     assert all(f'"{n}"' in text for n in names)
     assert write_domain(from_json).count("(:action") == 1
+
+
+def test_a_refinement_that_changes_nothing_ends_the_loop(tmp_path: Path) -> None:
+    # The recorded 1.5B refinement answered "The domain is already correct" with the same
+    # domain: every later round would send the same requests and get the same answers.
+    answers = {
+        "proposal": [FULL_DOMAIN],
+        "revision": [PICK_ONLY_DOMAIN],
+        "test_problems": [GOOD_TESTS],
+        "refinement": [PICK_ONLY_DOMAIN],
+    }
+    res, backend = _learn(tmp_path, answers, PretrainConfig(tests=3, rounds=5))
+    assert res.status is Status.FAILED and len(res.rounds) == 2
+    assert res.llm_calls == len(backend.requests) == 5  # 2 proposals, revision, tests, refinement
+    routes = [r["to"] for r in res.trace if r.get("stage") == "route"]
+    assert routes == ["refinement", "refinement", "stop"]

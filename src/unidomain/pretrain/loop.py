@@ -646,21 +646,21 @@ class _Learner:
                 text = self.refine(
                     write_domain(check.domain) if check.ok and check.domain else text, report
                 )
-            elif round_no > 1 and self.new_calls == 0:
-                self.stage(
-                    "route",
-                    round=round_no,
-                    to="stop",
-                    note="nothing new to ask: the same requests would get the same answers",
-                )
-                break
-            else:
+            elif self.new_calls:
                 self.stage(
                     "route",
                     round=round_no,
                     to="test_problems",
                     note="the domain is kept; only the tests or the verdict failed",
                 )
+            if self.new_calls == 0:
+                self.stage(
+                    "route",
+                    round=round_no,
+                    to="stop",
+                    note="nothing new was asked: the same requests would get the same answers",
+                )
+                break
         res.status = Status.FAILED
         return res
 
