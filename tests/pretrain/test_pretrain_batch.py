@@ -115,12 +115,14 @@ def test_three_item_manifest_then_fuse_and_unify(
     assert summary["status"] == {"demo_a": "passed", "demo_b": "failed", "demo_c": "passed"}
     assert summary["pass_rate"] == pytest.approx(2 / 3, abs=1e-4)
     assert summary["failure_modes"]["missing_operator"] == 4
-    assert summary["failure_modes"]["syntax_error"] == 3
+    # demo_b: the refinement returns the same broken domain, so round 3 would repeat round
+    # 2's requests; the loop stops after round 2
+    assert summary["failure_modes"]["syntax_error"] == 2
     assert summary["failure_modes"]["invalid_test"] == 2
     a = json.loads((out / "domains" / "demo_a" / "result.json").read_text())
     assert a["status"] == "passed" and a["rounds"] == 2 and a["score"] == 1.0
     b = json.loads((out / "failed" / "demo_b" / "result.json").read_text())
-    assert b["status"] == "failed" and b["rounds"] == 3
+    assert b["status"] == "failed" and b["rounds"] == 2
     c = json.loads((out / "domains" / "demo_c" / "result.json").read_text())
     assert c["status"] == "passed" and c["invalid_tests"] == 2
     keyframes = len(list((out / "keyframes" / "demo_a" / "keyframes").glob("*.png")))

@@ -170,7 +170,12 @@ def test_commonsense_violation_fails_the_round(
 def test_never_converging_domain_fails_after_l_rounds(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
-    script_item(server, "cup on the rack", revision=BROKEN_DOMAIN, refinement=BROKEN_DOMAIN)
+    # Each refinement is broken differently (a refinement that returns the same text would
+    # make the next round repeat every request, which ends the loop early).
+    again = BROKEN_DOMAIN.replace("(:predicates", "\n  (:predicates")
+    script_item(
+        server, "cup on the rack", revision=BROKEN_DOMAIN, refinement=[again, BROKEN_DOMAIN]
+    )
     cfg = replace(FAST, rounds=3)
     res = learn_atomic_domain(demo, _client(server, tmp_path), cfg)
     assert res.status is Status.FAILED and len(res.rounds) == 3

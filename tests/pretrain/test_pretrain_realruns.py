@@ -180,10 +180,11 @@ def test_recorded_pretrain_run_routes_prose_tests_to_the_test_writer(tmp_path: P
     )
     assert "Tests written earlier" not in _user_text(tests[0])
     assert "Tests written earlier for this task could not be used" in _user_text(tests[2])
-    # No request went out twice, and every structured request carried the schema.
+    # No request went out twice. The recorded server setting (json_object: JSON, but no
+    # schema enforced) makes the default answer format free-text PDDL.
     bodies = [json.dumps(p, sort_keys=True) for p in backend.requests]
     assert len(set(bodies)) == len(bodies)
-    assert all(p["response_format"]["type"] == "json_object" for p in backend.requests)
+    assert not any("response_format" in p for p in backend.requests)
     draft = next(r for r in res.trace if r.get("stage") == "draft")
     assert draft["actions"] == ["move_block"] and draft["rejected"]
     assert res.domain is not None

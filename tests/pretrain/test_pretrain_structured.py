@@ -191,8 +191,8 @@ def test_two_tests_can_pass_and_an_impossible_minimum_is_refused(tmp_path: Path)
     assert PretrainConfig(tests=5).required_valid_tests == 3
     with pytest.raises(InputError, match="--min-valid-tests 3 is more than --tests 2"):
         PretrainConfig(tests=2, min_valid_tests=3)
-    with pytest.raises(InputError, match="--answers"):
-        PretrainConfig(answers="yaml")
+    with pytest.raises(InputError, match="--answer-format"):
+        PretrainConfig(answer_format="yaml")
 
 
 def test_placeholders_in_json_are_dropped_and_said() -> None:

@@ -59,11 +59,12 @@ def pretrain(
         help="Valid tests a round needs (default: 3, or K when --tests is smaller); more "
         "than --tests is refused.",
     ),
-    answers: str = typer.Option(
-        _DEFAULTS.answers,
-        "--answers",
+    answer_format: str = typer.Option(
+        _DEFAULTS.answer_format,
+        "--answer-format",
         help="json: each stage asks for a JSON object under a schema and we write the PDDL; "
-        "pddl: free-text PDDL read leniently. Answers in either form are read.",
+        "pddl: free-text PDDL read leniently; auto: json when the endpoint enforces a schema "
+        "(json_mode json_schema or json_object_schema). Answers in either form are read.",
     ),
     vision: str = typer.Option(
         "on" if _DEFAULTS.vision else "off",
@@ -112,7 +113,7 @@ def pretrain(
         tests=tests,
         theta=theta,
         min_valid_tests=min_valid_tests,
-        answers=answers,
+        answer_format=answer_format,
         vision=VISION[vision],
         revision=revision,
         solvability=solvability,

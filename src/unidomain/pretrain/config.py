@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass
 from unidomain.errors import InputError
 from unidomain.planner import DEFAULT_OPTIMAL, MIN_TIME_S
 
-ANSWER_FORMS = ("json", "pddl")
+ANSWER_FORMATS = ("auto", "json", "pddl")
 DEFAULT_MIN_VALID_TESTS = 3
 
 # Bump when the loop's behaviour changes, so that resumed batches redo their items.
@@ -38,8 +38,9 @@ class PretrainConfig:
     # thinning the keyframes evenly (first and last kept).
     max_keyframes: int | None = None
     # How stages ask for their answers: "json" (an object under a schema, turned into PDDL
-    # by us) or "pddl" (free text read leniently). Either form of answer is read.
-    answers: str = "json"
+    # by us), "pddl" (free text read leniently), or "auto" (json when the endpoint enforces
+    # a schema). Either form of answer is read.
+    answer_format: str = "auto"
     # Follow-up turns a stage may ask when an answer cannot be used (saying exactly why).
     followups: int = 1
 
@@ -60,9 +61,10 @@ class PretrainConfig:
                     f"--min-valid-tests {self.min_valid_tests} is more than --tests "
                     f"{self.tests}: no round could ever pass"
                 )
-        if self.answers not in ANSWER_FORMS:
+        if self.answer_format not in ANSWER_FORMATS:
             raise InputError(
-                f"--answers: expected one of {', '.join(ANSWER_FORMS)}, got '{self.answers}'"
+                f"--answer-format: expected one of {', '.join(ANSWER_FORMATS)}, "
+                f"got '{self.answer_format}'"
             )
         if self.followups < 0:
             raise InputError(f"followups must be 0 or more, got {self.followups}")

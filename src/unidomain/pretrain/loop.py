@@ -21,6 +21,7 @@ from typing import Any, Generic, TypeVar
 from unidomain.domains import write_domain_folder
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.llm.client import LLMClient
+from unidomain.llm.config import JSONMode
 from unidomain.llm.errors import LLMError
 from unidomain.llm.messages import (
     Message,
@@ -254,7 +255,7 @@ class _Learner:
         self.config = config
         self.name = pddl_name(demo.id, "demo")
         self.result = PretrainResult(demo.id, demo.instruction, Status.FAILED)
-        self.json = config.answers == "json"
+        self.json = _wants_json(config.answer_format, client)
         self.system = system(load_prompt("pretrain_system").strip())
         # Requests sent for this item, by content: an identical request is never sent again.
         self.sent: dict[str, tuple[str, str, str]] = {}
@@ -663,6 +664,13 @@ class _Learner:
                 break
         res.status = Status.FAILED
         return res
+
+
+def _wants_json(answer_format: str, client: LLMClient) -> bool:
+    """Whether stages ask for JSON: as set, or (auto) when the endpoint enforces a schema."""
+    if answer_format != "auto":
+        return answer_format == "json"
+    return client.json_mode("proposal") in (JSONMode.SCHEMA, JSONMode.OBJECT_SCHEMA)
 
 
 def _no_action_reason(text: str, finish: str) -> str:
