@@ -136,7 +136,8 @@ def test_json_answers_become_the_domain_and_the_tests(tmp_path: Path) -> None:
         fmt = payload["response_format"]
         assert fmt["type"] == "json_object" and fmt["schema"]["type"] == "object"
     tests_schema = backend.requests[-2]["response_format"]["schema"]
-    assert tests_schema["properties"]["problems"]["maxItems"] == 3
+    problems = tests_schema["properties"]["problems"]
+    assert problems["minItems"] == problems["maxItems"] == 3  # exactly K tests
     # The test request names the types and predicates, never the operators.
     tests_text = backend.requests[-2]["messages"][1]["content"]
     assert "(holding ?r - robot ?o - item)" in tests_text and "pick_up" not in tests_text

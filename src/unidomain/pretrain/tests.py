@@ -38,7 +38,8 @@ def problems_schema(domain: Domain, k: int) -> dict[str, Any]:
     one = problem_schema(domain, max_objects=12, max_atoms=24)
     return {
         "type": "object",
-        "properties": {"problems": {"type": "array", "items": one, "minItems": 1, "maxItems": k}},
+        # exactly K: a grammar-constrained model cannot stop after one test
+        "properties": {"problems": {"type": "array", "items": one, "minItems": k, "maxItems": k}},
         "required": ["problems"],
         "additionalProperties": False,
     }
