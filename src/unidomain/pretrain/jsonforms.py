@@ -127,6 +127,12 @@ class _Reader:
             self.repairs.append(f"{what} '{raw}' written as '{name}'")
         return name
 
+    def type_name(self, raw: str) -> str:
+        """A type: `object` stays the root type (a reserved word, never renamed)."""
+        if raw.strip().lower() == OBJECT:
+            return OBJECT
+        return self.name(raw, "type") or OBJECT
+
     def variable(self, raw: Any, what: str) -> str | None:
         if not isinstance(raw, str):
             return None
@@ -154,7 +160,7 @@ class _Reader:
         tp_raw = _field(raw, "type")
         tp = OBJECT
         if isinstance(tp_raw, str) and tp_raw.strip() and not is_placeholder(tp_raw):
-            tp = self.name(tp_raw, "type") or OBJECT
+            tp = self.type_name(tp_raw)
         return TypedName(var, tp)
 
     def params(self, raw: Any, what: str) -> list[TypedName]:
@@ -227,7 +233,10 @@ def _read_types(reader: _Reader, raw: Any, domain: Domain) -> None:
             item = {"name": parts[0] if parts else "", "parent": parts[1] if parts[1:] else ""}
         if not isinstance(item, dict):
             continue
-        tname = reader.name(_field(item, "name", "type"), "type")
+        raw_name = _field(item, "name", "type")
+        if isinstance(raw_name, str) and raw_name.strip().lower() == OBJECT:
+            continue  # `object` is the root type: declared by PDDL itself
+        tname = reader.name(raw_name, "type")
         if tname is None:
             reader.dropped.append(f"type {item!r} is a placeholder or has no name")
             continue
@@ -236,7 +245,7 @@ def _read_types(reader: _Reader, raw: Any, domain: Domain) -> None:
         parent_raw = _field(item, "parent", "supertype")
         parent = OBJECT
         if isinstance(parent_raw, str) and parent_raw.strip() and not is_placeholder(parent_raw):
-            parent = reader.name(parent_raw, "type") or OBJECT
+            parent = reader.type_name(parent_raw)
         domain.types[tname] = parent if parent != tname else OBJECT
 
 

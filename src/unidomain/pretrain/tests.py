@@ -17,7 +17,7 @@ from unidomain.llm.structured import extract_json
 from unidomain.pddl.checks import check_problem
 from unidomain.pddl.diagnostics import Diagnostic
 from unidomain.pddl.jsonforms import problem_from_json, problem_schema
-from unidomain.pddl.model import Atom, Domain, Problem
+from unidomain.pddl.model import OBJECT, Atom, Domain, Problem
 from unidomain.pddl.problem_repair import repair_problem
 from unidomain.pddl.reader import parse_problem
 from unidomain.planner import Limits, PlanResult, PlanStatus, solve
@@ -198,9 +198,22 @@ def _first_error(diags: list[Diagnostic]) -> Diagnostic | None:
     return next((d for d in diags if d.is_error), None)
 
 
+def _untyped(test: TestProblem, problem: Problem, domain: Domain) -> Problem:
+    """In a domain without types every object is an `object`: other types are dropped."""
+    if domain.types or all(t == OBJECT for t in problem.objects.values()):
+        return problem
+    dropped = sorted({t for t in problem.objects.values() if t != OBJECT})
+    test.repairs.append(
+        f"the domain declares no types: dropped the object type(s) {', '.join(dropped)}"
+    )
+    return replace(problem, objects=dict.fromkeys(problem.objects, OBJECT))
+
+
 def validate_json_test(test: TestProblem, data: Any, domain: Domain) -> None:
     """Read and check one JSON test against `domain` (after the deterministic repairs)."""
     problem, notes = problem_from_json(data, domain, f"test_{test.index}", check=False)
+    if problem is not None:
+        problem = _untyped(test, problem, domain)
     err = _first_error(notes)
     test.repairs.extend(d.message for d in notes if not d.is_error)
     if problem is None or err is not None:
@@ -220,7 +233,7 @@ def validate_test(test: TestProblem, domain: Domain) -> None:
     if not isinstance(res.model, Problem) or err is not None:
         test.invalid_reason = f"does not parse: {err.message if err else 'not a problem'}"
         return
-    original = replace(res.model, domain_name=domain.name)
+    original = _untyped(test, replace(res.model, domain_name=domain.name), domain)
     problem, notes = repair_problem(domain, original)
     test.repairs.extend(d.message for d in notes)
     if not _invented_in_goal(test, original, problem):
