@@ -33,6 +33,7 @@ COMMAND_MODULES: list[str] = [
     "unidomain.online.commands",
     "unidomain.pretrain.commands",
     "unidomain.bench.commands",
+    "unidomain.viz.commands",
 ]
 
 
