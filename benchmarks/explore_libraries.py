@@ -29,6 +29,7 @@ BUNDLES = {
     "cytoscape-webgl": ["cytoscape/dist/cytoscape.min.js"],
     "sigma+graphology": ["graphology/dist/graphology.umd.min.js", "sigma/dist/sigma.min.js"],
     "vis-network": ["vis-network/standalone/umd/vis-network.min.js"],
+    "graphology+canvas": ["graphology/dist/graphology.umd.min.js"],
 }
 
 _COMMON = """
@@ -81,6 +82,31 @@ async function highlight(i) {
   await frame();
 }
 async function zoom() { const c = s.getCamera(); c.setState({ratio: c.ratio / 1.3}); await frame(); }
+""",
+    "graphology+canvas": """
+let graph, ctx, hl = new Set(), scale = 0.2;
+function paint() {
+  ctx.clearRect(0, 0, 1200, 800);
+  ctx.beginPath();
+  for (const e of G.edges) { const a = POS[e[0]], b = POS[e[1]];
+    ctx.moveTo(a[0] * scale, a[1] * scale); ctx.lineTo(b[0] * scale, b[1] * scale); }
+  ctx.strokeStyle = 'rgba(120,120,120,0.35)'; ctx.lineWidth = 0.6; ctx.stroke();
+  for (const n of G.nodes) { ctx.fillStyle = hl.has(n.id) ? '#d0443a' : n.kind === 'op' ? '#f0a030' : '#6fa8dc';
+    ctx.fillRect(n.x * scale - 1.5, n.y * scale - 1.5, 3, 3); }
+}
+let POS;
+async function start() {
+  graph = new graphology.DirectedGraph();
+  POS = {};
+  for (const n of G.nodes) { graph.addNode(n.id); POS[n.id] = [n.x, n.y]; }
+  for (const e of G.edges) graph.addDirectedEdge(e[0], e[1]);
+  const c = document.createElement('canvas'); c.width = 1200; c.height = 800;
+  document.getElementById('g').append(c); ctx = c.getContext('2d');
+  paint(); await frame();
+}
+async function highlight(i) { const id = G.nodes[i].id; hl = new Set([id, ...graph.neighbors(id)]);
+  paint(); await frame(); }
+async function zoom() { scale *= 1.3; paint(); await frame(); }
 """,
     "vis-network": """
 let net, nodes;
@@ -147,8 +173,8 @@ def page(lib: str, modules: Path, data: dict[str, Any]) -> str:
 
 def measure(browser_page: Any, url: str) -> dict[str, float]:
     """Load `url`; ready time, then one highlight and one zoom timed inside the page."""
-    browser_page.goto(url)
-    browser_page.wait_for_function("window.__ready !== undefined || window.__error", timeout=120e3)
+    browser_page.goto(url, timeout=300e3)
+    browser_page.wait_for_function("window.__ready !== undefined || window.__error", timeout=300e3)
     error = browser_page.evaluate("window.__error")
     if error:
         raise RuntimeError(error)

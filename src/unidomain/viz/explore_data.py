@@ -121,18 +121,21 @@ def graph_section(
         group_of.append(_intern(groups, group) if not is_op else -1)
         verb_of.append(_intern(verbs, skill["verb"]) if skill else -1)
         key = f"op:{name}" if is_op else name
-        details.append(
-            {
-                "pddl": "\n".join(dict.fromkeys(pddl)),
-                "sources": sorted(set(sources)),
-                "skill": skill,
-                "domains": data["domains"].split(",") if data["domains"] else [],
-                "merges": (merges or {}).get(key, []),
-            }
-        )
+        entry: dict[str, Any] = {"pddl": "\n".join(dict.fromkeys(pddl))}
+        if sources:
+            entry["sources"] = sorted(set(sources))
+        if skill:
+            entry["skill"] = skill
+        if len(folders) > 1 and data["domains"]:
+            entry["domains"] = data["domains"].split(",")
+        if merges and merges.get(key):
+            entry["merges"] = merges[key]
+        details.append(entry)
+    verb_counts, basis = operator_verbs(folders)
     return {
-        "ids": ids,
-        "names": names,
+        "verb_counts": verb_counts,
+        "verb_basis": basis,
+        "names": names,  # the page derives ids: `op:<name>` for operators, the name otherwise
         "kinds": kinds,
         "group": group_of,
         "verb": verb_of,
@@ -150,6 +153,38 @@ def graph_section(
             "components": (max(comp) + 1) if comp else 0,
         },
     }
+
+
+def operator_verbs(folders: list[DomainFolder]) -> tuple[dict[str, int], str]:
+    """Operators per verb over every domain (an operator of two domains counts twice).
+
+    The verb is the skill annotation's; an operator without one counts under its name's first
+    word (camelCase and separators split).
+    """
+    counts: dict[str, int] = {}
+    annotated = total = 0
+    for f in folders:
+        meta = f.meta or DomainMeta()
+        for name in f.domain.operators:
+            info = meta.operators.get(name)
+            total += 1
+            if info is not None and info.skill is not None:
+                verb = info.skill.verb
+                annotated += 1
+            else:
+                words = _WORD.findall(re.sub(r"([a-z])([A-Z])", r"\1_\2", name).lower())
+                verb = words[0] if words else "?"
+            counts[verb] = counts.get(verb, 0) + 1
+    if annotated == total:
+        basis = "skill annotation"
+    elif annotated:
+        basis = "skill annotation; the name's first word where none"
+    else:
+        basis = "the name's first word"
+    return dict(sorted(counts.items())), basis
+
+
+_WORD = re.compile(r"[a-z]+")
 
 
 def _has(folder: DomainFolder, name: str, is_op: bool) -> bool:

@@ -13,8 +13,8 @@ from collections.abc import Sequence
 import numpy as np
 
 EXACT_LIMIT = 400  # components up to this size get the exact all-pairs repulsion
-SAMPLE = 160
-ITERATIONS = 80
+SAMPLE = 64
+ITERATIONS = 70
 
 
 def components(n: int, edges: Sequence[tuple[int, int]]) -> list[int]:
@@ -47,28 +47,30 @@ def _force_layout(n: int, edges: np.ndarray, rng: np.random.Generator) -> np.nda
     """Positions of one connected component (n × 2), roughly within a disc of radius √n."""
     if n == 1:
         return np.zeros((1, 2))
-    pos = rng.uniform(-1, 1, size=(n, 2)) * np.sqrt(n)
-    k = 1.0  # ideal edge length
+    x, y = (rng.uniform(-1, 1, size=(2, n)) * np.sqrt(n)).astype(np.float64)
     temp = np.sqrt(n) / 4
+    a, b = (edges[:, 0], edges[:, 1]) if len(edges) else (None, None)
     for _ in range(ITERATIONS):
-        if n <= EXACT_LIMIT:
-            delta = pos[:, None, :] - pos[None, :, :]
-            dist2 = np.maximum((delta**2).sum(-1), 1e-4)
-            disp = (delta * (k * k / dist2)[..., None]).sum(1)
-        else:
-            idx = rng.integers(0, n, size=SAMPLE)
-            delta = pos[:, None, :] - pos[idx][None, :, :]
-            dist2 = np.maximum((delta**2).sum(-1), 1e-4)
-            disp = (delta * (k * k / dist2)[..., None]).sum(1) * (n / SAMPLE)
-        if len(edges):
-            d = pos[edges[:, 0]] - pos[edges[:, 1]]
-            dist = np.maximum(np.sqrt((d**2).sum(-1)), 1e-3)
-            pull = d * (dist / k)[:, None]
-            np.subtract.at(disp, edges[:, 0], pull)
-            np.add.at(disp, edges[:, 1], pull)
-        length = np.maximum(np.sqrt((disp**2).sum(-1)), 1e-9)
-        pos += disp / length[:, None] * np.minimum(length, temp)[:, None]
+        # repulsion k²/d (ideal edge length k = 1) from all nodes, or from a sample scaled up
+        idx = np.arange(n) if n <= EXACT_LIMIT else rng.integers(0, n, size=SAMPLE)
+        dx = x[:, None] - x[idx][None, :]
+        dy = y[:, None] - y[idx][None, :]
+        inv = 1.0 / np.maximum(dx * dx + dy * dy, 1e-4)
+        scale = n / len(idx)
+        fx = (dx * inv).sum(1) * scale
+        fy = (dy * inv).sum(1) * scale
+        if a is not None:
+            ex, ey = x[a] - x[b], y[a] - y[b]
+            dist = np.maximum(np.sqrt(ex * ex + ey * ey), 1e-3)  # attraction d²/k
+            px, py = ex * dist, ey * dist
+            fx -= np.bincount(a, px, n) - np.bincount(b, px, n)
+            fy -= np.bincount(a, py, n) - np.bincount(b, py, n)
+        length = np.maximum(np.sqrt(fx * fx + fy * fy), 1e-9)
+        step = np.minimum(length, temp) / length
+        x += fx * step
+        y += fy * step
         temp *= 0.95
+    pos = np.stack([x, y], axis=1)
     pos -= pos.mean(0)
     return pos
 

@@ -4,36 +4,10 @@ from __future__ import annotations
 
 import io
 import json
-import re
-from collections import Counter
 from pathlib import Path
 from typing import Any
 
 from unidomain.files import atomic_write_bytes
-
-_WORD = re.compile(r"[a-z]+")
-
-
-def operator_verbs(graph: dict[str, Any]) -> tuple[Counter[str], str]:
-    """(count per verb, what a verb is): the skill annotation, else the name's first word."""
-    counts: Counter[str] = Counter()
-    annotated = 0
-    for i, kind in enumerate(graph["kinds"]):
-        if kind != 2:
-            continue
-        skill = graph["details"][i].get("skill")
-        if skill:
-            counts[skill["verb"]] += 1
-            annotated += 1
-        else:
-            words = _WORD.findall(re.sub(r"([a-z])([A-Z])", r"\1_\2", graph["names"][i]).lower())
-            counts[words[0] if words else "?"] += 1
-    total = sum(counts.values())
-    basis = "skill annotation" if annotated == total else (
-        "skill annotation; first word of the name where none" if annotated else "first word of the name"
-    )
-    return counts, basis
-
 
 def _save(fig: Any, path: Path) -> None:
     import matplotlib.pyplot as plt
@@ -51,7 +25,7 @@ def verb_png(graph: dict[str, Any], path: Path, title: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    counts, basis = operator_verbs(graph)
+    counts, basis = graph["verb_counts"], graph["verb_basis"]
     items = sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
     fig, ax = plt.subplots(figsize=(max(5.0, 0.42 * len(items) + 1.5), 3.6), dpi=110)
     ax.bar([k for k, _ in items], [v for _, v in items], color="#f0a030")

@@ -50,11 +50,19 @@
   let G = null;
   function buildGraph(pane) {
     const g = D.graph;
-    const n = g.ids.length;
-    const model = new graphology.DirectedGraph();
-    for (let i = 0; i < n; i++) model.addNode(i);
-    const E = g.edges;
-    for (let k = 0; k < E.length; k += 3) model.addEdgeWithKey(k / 3, E[k], E[k + 1], { role: E[k + 2] });
+    const n = g.names.length;
+    g.ids = g.names.map((name, i) => (g.kinds[i] === 2 ? "op:" + name : name));
+    const E = g.edges; // flat [source, target, role] triples; the edge key is the triple's index
+    // The graphology model answers neighbourhood questions; drawing does not need it, so it is
+    // built right after the first frame (or on the first question, if that comes sooner).
+    let graphModel = null;
+    const model = () => {
+      if (graphModel) return graphModel;
+      graphModel = new graphology.DirectedGraph();
+      for (let i = 0; i < n; i++) graphModel.addNode(i);
+      for (let k = 0; k < E.length; k += 3) graphModel.addDirectedEdgeWithKey(k / 3, E[k], E[k + 1]);
+      return graphModel;
+    };
     performance.mark("ud-model");
     const byId = new Map(g.ids.map((id, i) => [id, i]));
     const opByName = new Map();
@@ -123,13 +131,13 @@
     if (!n) { minX = minY = 0; maxX = maxY = 1; }
     let scale = 1, tx = 0, ty = 0, W = 0, H = 0, dpr = 1;
     const ctx = canvas.getContext("2d");
-    function resize() {
+    function resize() { measure(); draw(); }
+    function measure() {
       const r = canvasBox.getBoundingClientRect();
       dpr = window.devicePixelRatio || 1;
       W = Math.max(200, r.width); H = Math.max(200, r.height);
       canvas.width = W * dpr; canvas.height = H * dpr;
       canvas.style.width = W + "px"; canvas.style.height = H + "px";
-      draw();
     }
     function fit() {
       const w = maxX - minX || 1, h = maxY - minY || 1;
@@ -178,12 +186,19 @@
       }
       const alpha = focus ? 0.25 : 1;
       ctx.globalAlpha = alpha;
-      ctx.fillStyle = "#6fa8dc"; ctx.beginPath();
-      for (const i of fills[0]) { ctx.moveTo(sx(i) + r, sy(i)); ctx.arc(sx(i), sy(i), r, 0, 6.2832); }
-      ctx.fill();
-      ctx.fillStyle = "#ffffff"; ctx.strokeStyle = "#8a8a8a"; ctx.lineWidth = 1.2; ctx.beginPath();
-      for (const i of fills[1]) { ctx.moveTo(sx(i) + r, sy(i)); ctx.arc(sx(i), sy(i), r, 0, 6.2832); }
-      ctx.fill(); ctx.stroke();
+      if (r < 2.5) { // tiny: squares of the kind's colour cost a fraction of arcs, look the same
+        ctx.fillStyle = "#6fa8dc";
+        for (const i of fills[0]) ctx.fillRect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
+        ctx.fillStyle = "#9a9a9a";
+        for (const i of fills[1]) ctx.fillRect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
+      } else {
+        ctx.fillStyle = "#6fa8dc"; ctx.beginPath();
+        for (const i of fills[0]) { ctx.moveTo(sx(i) + r, sy(i)); ctx.arc(sx(i), sy(i), r, 0, 6.2832); }
+        ctx.fill();
+        ctx.fillStyle = "#ffffff"; ctx.strokeStyle = "#8a8a8a"; ctx.lineWidth = 1.2; ctx.beginPath();
+        for (const i of fills[1]) { ctx.moveTo(sx(i) + r, sy(i)); ctx.arc(sx(i), sy(i), r, 0, 6.2832); }
+        ctx.fill(); ctx.stroke();
+      }
       ctx.fillStyle = "#f0a030"; ctx.beginPath();
       for (const i of fills[2]) ctx.rect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
       ctx.fill();
@@ -263,7 +278,7 @@
       $("#graph-stats").textContent = `${count} of ${n} nodes shown`;
       draw();
     }
-    const neighbourIn = (i, test) => model.neighbors(i).some((j) => test(+j));
+    const neighbourIn = (i, test) => model().neighbors(i).some((j) => test(+j));
 
     function kindBadge(i) {
       const k = g.kinds[i];
@@ -275,7 +290,7 @@
       selected = i;
       if (i < 0) { draw(); return; }
       hl[i] = 2;
-      for (const j of model.neighbors(i)) if (!hl[+j]) hl[+j] = 1;
+      for (const j of model().neighbors(i)) if (!hl[+j]) hl[+j] = 1;
       if (center) { tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; if (scale < 6) { scale = 12; tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; } }
       showDetails(i);
       draw();
@@ -285,8 +300,8 @@
     }
     function showDetails(i) {
       const d = details(i);
-      const ins = model.inNeighbors(i).map(Number), outs = model.outNeighbors(i).map(Number);
-      const role = (a, b) => ["precondition", "add", "delete"][model.getEdgeAttribute(model.edge(a, b), "role")];
+      const ins = model().inNeighbors(i).map(Number), outs = model().outNeighbors(i).map(Number);
+      const role = (a, b) => ["precondition", "add", "delete"][E[3 * +model().edge(a, b) + 2]];
       const box = $("#details");
       box.replaceChildren(
         el("h2", { id: "details-name" }, g.names[i], " ", kindBadge(i)),
@@ -296,9 +311,9 @@
         el("h3", {}, "PDDL"), el("pre", { id: "details-pddl" }, d.pddl || "(no declaration)"),
         el("h3", {}, "Provenance"),
         el("div", { id: "details-provenance" },
-          d.sources.length ? el("ul", { class: "sources" }, d.sources.map((s) => el("li", {}, s))) : el("p", { class: "muted" }, "no sources recorded"),
-          d.domains.length > 1 ? el("p", {}, "in domains: " + d.domains.join(", ")) : null,
-          d.merges.length ? el("div", {}, el("h4", {}, `merged into it: ${d.merges.length} decision(s)`),
+          (d.sources || []).length ? el("ul", { class: "sources" }, d.sources.map((s) => el("li", {}, s))) : el("p", { class: "muted" }, "no sources recorded"),
+          (d.domains || []).length > 1 ? el("p", {}, "in domains: " + d.domains.join(", ")) : null,
+          (d.merges || []).length ? el("div", {}, el("h4", {}, `merged into it: ${d.merges.length} decision(s)`),
             d.merges.map((m) => el("div", { class: "merge" },
               el("b", {}, `${m.left} + ${m.right} → ${m.name}`), ` at level ${m.level} (node ${m.node})`,
               el("div", {}, `judge ${m.judge}: ${m.reason}` + (m.similarity !== null && m.similarity !== undefined ? `, similarity ${fmt(m.similarity, 3)}` : "")),
@@ -383,8 +398,9 @@
     api.highlightPlan = highlightPlan;
     G = { resize: () => { resize(); } };
     window.addEventListener("resize", resize);
-    resize(); fit(); paint();
+    measure(); fit(); paint();
     performance.mark("ud-painted");
+    setTimeout(() => { model(); performance.mark("ud-model-built"); }, 30);
   }
 
   /* ------------------------------------------------------------ fusion tree */
@@ -549,7 +565,7 @@
           world.steps.map((w, k) => el("div", {}, el("h4", {}, `${k + 1}. ${w.label}`),
             w.state ? el("code", { class: "state" }, w.state.map((a) => world.atoms[a]).join(" ")) : null))) : null);
     };
-    const d = el("details", { class: "task " + (t.success ? "ok" : "bad"), "data-id": t.id },
+    const d = el("details", { class: "task " + (t.success ? "t-ok" : "t-bad"), "data-id": t.id },
       el("summary", {}, `${t.id} [${t.class}] `, el("b", {}, t.success ? "success" : "failed"), ` cost ${t.cost ?? "–"} / c* ${t.optimal_cost}` + (f ? ` — ${f.class}` : "")));
     d.addEventListener("toggle", () => { if (d.open && d.children.length === 1) d.append(body()); }, { once: false });
     return d;
@@ -573,5 +589,5 @@
   const first = D.graph ? "graph" : views.length ? views[0].id : null;
   if (first) show(first);
   if (D.kind === "plan" && D.plans && api.highlightPlan) api.highlightPlan(0);
-  requestAnimationFrame(() => requestAnimationFrame(() => { window.__ready = performance.now(); }));
+  requestAnimationFrame(() => { window.__ready = performance.now(); });
 })();
