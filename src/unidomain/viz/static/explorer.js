@@ -23,6 +23,8 @@
       e.append(k instanceof Node ? k : document.createTextNode(String(k)));
     return e;
   };
+  const put = (box, ...kids) => box.replaceChildren(
+    ...kids.flat().filter((k) => k !== null && k !== undefined && k !== false));
   const fmt = (v, d = 2) => (v === null || v === undefined ? "–" : typeof v === "number" ? v.toFixed(d) : String(v));
   const api = (window.__explorer = {});
 
@@ -303,7 +305,7 @@
       const ins = model().inNeighbors(i).map(Number), outs = model().outNeighbors(i).map(Number);
       const role = (a, b) => ["precondition", "add", "delete"][E[3 * +model().edge(a, b) + 2]];
       const box = $("#details");
-      box.replaceChildren(
+      put(box, 
         el("h2", { id: "details-name" }, g.names[i], " ", kindBadge(i)),
         g.kinds[i] < 2 && g.group[i] >= 0 ? el("p", {}, "group: ", el("b", { id: "details-group" }, g.groups[g.group[i]])) : null,
         d.skill ? el("p", { id: "details-skill" }, "skill: ", el("b", {}, d.skill.verb),
@@ -337,7 +339,7 @@
       box.append(choose, toggle, clear, steps, state);
       const render = () => {
         const p = D.plans[+choose.value];
-        steps.replaceChildren(...p.steps.map((s, k) => el("li", {
+        put(steps, ...p.steps.map((s, k) => el("li", {
           class: s.op && opByName.has(s.op) ? "step" : "step unknown",
           onclick: () => showState(p, k),
         }, s.label)));
@@ -354,9 +356,9 @@
       const s = p.steps[k];
       const box = $("#plan-state");
       if (!p.atoms || !s.state) {
-        box.replaceChildren(el("p", { class: "muted" }, s.state === null && p.failure ? `not applicable: ${p.failure.reason} ${p.failure.false.join(", ")}` : "no state recorded for this plan"));
+        put(box, el("p", { class: "muted" }, s.state === null && p.failure ? `not applicable: ${p.failure.reason} ${p.failure.false.join(", ")}` : "no state recorded for this plan"));
       } else {
-        box.replaceChildren(el("h4", {}, `state after step ${k + 1}`),
+        put(box, el("h4", {}, `state after step ${k + 1}`),
           el("ul", { class: "state" }, s.state.map((a) => {
             const t = p.atoms[a];
             return el("li", { class: s.add.includes(t) ? "added" : "" }, t);
@@ -446,17 +448,17 @@
       el("div", { class: "tree-scroll" }, svg)), panel);
     function openNode(id) {
       const nd = byId.get(id);
-      if (!nd) { panel.replaceChildren(el("h2", {}, leafName.get(id) || id), el("p", {}, "atomic domain (leaf)")); return; }
+      if (!nd) { put(panel, el("h2", {}, leafName.get(id) || id), el("p", {}, "atomic domain (leaf)")); return; }
       const only = el("input", { type: "checkbox", id: "merges-only" });
       const table = el("table", { id: "decisions" });
-      const fill = () => table.replaceChildren(
+      const fill = () => put(table, 
         el("tr", {}, ["kind", "left", "right", "verdict", "name", "judge", "reason", "similarity", "evidence"].map((x) => el("th", {}, x))),
-        nd.decisions.filter((d) => !only.checked || d.verdict === "merge").map((d) => el("tr", { class: d.verdict === "merge" ? "merge" : "" },
+        ...nd.decisions.filter((d) => !only.checked || d.verdict === "merge").map((d) => el("tr", { class: d.verdict === "merge" ? "merge" : "" },
           el("td", {}, d.kind), el("td", {}, d.left), el("td", {}, d.right), el("td", {}, d.verdict), el("td", {}, d.name || ""),
           el("td", {}, d.judge), el("td", {}, d.reason), el("td", {}, fmt(d.similarity, 3)),
           el("td", {}, el("code", {}, JSON.stringify(d.evidence || {}))))));
       only.addEventListener("change", fill); fill();
-      panel.replaceChildren(
+      put(panel, 
         el("h2", { id: "tree-node-title" }, `node ${id} (level ${nd.level})`),
         el("p", {}, `${nd.predicates} predicates, ${nd.operators} operators; merged ${nd.merged_predicates} predicates, ${nd.merged_operators} operators; mode ${nd.mode}; checks ${nd.checks_ok ? "ok" : "failed"}`),
         el("p", {}, "children: ", [nd.left, nd.right].map((c) => el("a", { href: "#", onclick: (e) => { e.preventDefault(); openNode(c); } }, leafName.get(c) || c, " "))),
@@ -542,7 +544,7 @@
     const onlyFailed = el("input", { type: "checkbox", id: "failed-only" });
     const list = el("div", { id: "tasks" });
     pane.append(el("label", {}, onlyFailed, " failures only"), list);
-    const fill = () => list.replaceChildren(...V.tasks.filter((t) => !onlyFailed.checked || !t.success).map(taskCard));
+    const fill = () => put(list, ...V.tasks.filter((t) => !onlyFailed.checked || !t.success).map(taskCard));
     onlyFailed.addEventListener("change", fill); fill();
   }
   function taskCard(t) {
