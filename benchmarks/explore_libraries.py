@@ -81,7 +81,9 @@ async function highlight(i) {
   const id = G.nodes[i].id; hl = new Set([id, ...graph.neighbors(id)]); s.refresh();
   await frame();
 }
-async function zoom() { const c = s.getCamera(); c.setState({ratio: c.ratio / 1.3}); await frame(); }
+async function zoom() {
+  const c = s.getCamera(); c.setState({ratio: c.ratio / 1.3}); await frame();
+}
 """,
     "graphology+canvas": """
 let graph, ctx, hl = new Set(), scale = 0.2;
@@ -91,7 +93,8 @@ function paint() {
   for (const e of G.edges) { const a = POS[e[0]], b = POS[e[1]];
     ctx.moveTo(a[0] * scale, a[1] * scale); ctx.lineTo(b[0] * scale, b[1] * scale); }
   ctx.strokeStyle = 'rgba(120,120,120,0.35)'; ctx.lineWidth = 0.6; ctx.stroke();
-  for (const n of G.nodes) { ctx.fillStyle = hl.has(n.id) ? '#d0443a' : n.kind === 'op' ? '#f0a030' : '#6fa8dc';
+  for (const n of G.nodes) {
+    ctx.fillStyle = hl.has(n.id) ? '#d0443a' : n.kind === 'op' ? '#f0a030' : '#6fa8dc';
     ctx.fillRect(n.x * scale - 1.5, n.y * scale - 1.5, 3, 3); }
 }
 let POS;
@@ -128,7 +131,9 @@ async function highlight(i) {
   await new Promise(r => { net.once('afterDrawing', r); net.redraw(); });
 }
 async function zoom() {
-  await new Promise(r => { net.once('afterDrawing', r); net.moveTo({scale: net.getScale() * 1.3}); });
+  await new Promise(r => {
+    net.once('afterDrawing', r); net.moveTo({scale: net.getScale() * 1.3});
+  });
 }
 """,
 }

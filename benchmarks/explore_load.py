@@ -22,7 +22,6 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import paper_domain
-
 from unidomain.viz.browser import headless_page, why_no_browser
 from unidomain.viz.explore import build_site
 
@@ -85,12 +84,14 @@ def main() -> int:
         f"predicates, {paper.stats['causal_edges']} causal edges; written in {build_s:.1f} s"
     )
     print(f"median of {args.runs} loads in headless Chromium (ms from navigation start)")
-    print(f"{'page':<11} {'MB':>5} {'script':>7} {'parsed':>7} {'model':>6} {'painted':>8} "
-          f"{'ready':>6} {'search+click':>13}")
+    print(
+        f"{'page':<11} {'MB':>5} {'script':>7} {'parsed':>7} {'model':>6} {'painted':>8} "
+        f"{'ready':>6} {'search+click':>13}"
+    )
     for label, r in rows.items():
         print(
-            f"{label:<11} {r['mb']:>5.2f} {r['start']:>7.0f} {r['parsed']:>7.0f} {r['model']:>6.0f} "
-            f"{r['painted']:>8.0f} {r['ready']:>6.0f} {r['click']:>13.0f}"
+            f"{label:<11} {r['mb']:>5.2f} {r['start']:>7.0f} {r['parsed']:>7.0f} "
+            f"{r['model']:>6.0f} {r['painted']:>8.0f} {r['ready']:>6.0f} {r['click']:>13.0f}"
         )
     ratio = rows["paper-size"]["ready"] / rows["data/meta"]["ready"]
     print(f"ready: paper-size / data/meta = {ratio:.2f}x; target < {TARGET_MS} ms, page < 10 MB")

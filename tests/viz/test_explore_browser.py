@@ -68,7 +68,9 @@ def test_blocking_sees_requests(browser: BrowserSession, tmp_path: Path) -> None
 def test_paper_size_page_renders(browser: BrowserSession, paper_size: Path, tmp_path: Path,
                                  shots: Path) -> None:  # fmt: skip
     opened = _open(browser, paper_size, tmp_path / "site")
-    print(f"paper-size page: {opened['site'].bytes / 1e6:.2f} MB, ready {opened['ready_ms']:.0f} ms")
+    print(
+        f"paper-size page: {opened['site'].bytes / 1e6:.2f} MB, ready {opened['ready_ms']:.0f} ms"
+    )
     page = browser.page
     assert "3137 operators, 2875 predicates, 16481 causal edges" in page.inner_text("#graph-stats")
     # the canvas is drawn: count painted pixels

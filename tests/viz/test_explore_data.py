@@ -172,7 +172,9 @@ def test_pages_are_deterministic(tmp_path: Path) -> None:
     a = build_site(DATA / "atomic", tmp_path / "a", png_dir=tmp_path / "pa")
     b = build_site(DATA / "atomic", tmp_path / "b", png_dir=tmp_path / "pb")
     assert a.page.read_bytes() == b.page.read_bytes()
-    assert (tmp_path / "pa" / "verbs.png").read_bytes() == (tmp_path / "pb" / "verbs.png").read_bytes()
+    assert (tmp_path / "pa" / "verbs.png").read_bytes() == (
+        tmp_path / "pb" / "verbs.png"
+    ).read_bytes()
 
 
 def test_verb_counts_cover_every_atomic_operator() -> None:
@@ -211,7 +213,7 @@ def test_paper_size_page_is_under_10_mb(paper_size: Path, tmp_path: Path) -> Non
     assert site.bytes < 10 * 1024 * 1024
 
 
-def test_serve_prints_a_url_and_stops_on_sigterm(tmp_path: Path) -> None:
+def test_serve_prints_a_url_and_stops_on_sigterm() -> None:
     proc = subprocess.Popen(
         [sys.executable, "-m", "unidomain", "explore", str(DATA / "meta"), "--serve"],
         cwd=REPO,

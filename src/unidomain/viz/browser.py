@@ -57,7 +57,9 @@ class BrowserSession:
     console_errors: list[str] = field(default_factory=list)
     page_errors: list[str] = field(default_factory=list)
 
-    def open(self, url: str, ready: str = "window.__ready !== undefined", timeout_s: float = 60):
+    def open(
+        self, url: str, ready: str = "window.__ready !== undefined", timeout_s: float = 60
+    ) -> None:
         """Navigate to `url` (allowed from now on) and wait until `ready` holds."""
         self.allowed.add(url)
         self.page.goto(url)
@@ -83,33 +85,40 @@ def headless_page(
     executable = chromium or find_chromium()
     if executable is None:
         raise RuntimeError(why_no_browser() or "no Chromium")
-    with tempfile.TemporaryDirectory(prefix="unidomain-chromium-") as profile:
-        with sync_playwright() as pw:
-            context = pw.chromium.launch_persistent_context(
-                profile,
-                executable_path=executable,
-                args=LAUNCH_ARGS,
-                viewport={"width": width, "height": height},
-                service_workers="block",
-            )
-            try:
-                page = context.pages[0] if context.pages else context.new_page()
-                session = BrowserSession(page)
+    with (
+        tempfile.TemporaryDirectory(prefix="unidomain-chromium-") as profile,
+        sync_playwright() as pw,
+    ):
+        context = pw.chromium.launch_persistent_context(
+            profile,
+            executable_path=executable,
+            args=LAUNCH_ARGS,
+            viewport={"width": width, "height": height},
+            service_workers="block",
+        )
+        try:
+            page = context.pages[0] if context.pages else context.new_page()
+            session = BrowserSession(page)
 
-                def route(r: Any) -> None:
-                    url = r.request.url
-                    if url in session.allowed:
-                        r.continue_()
-                    else:
-                        session.blocked.append(url)
-                        r.abort()
+            def route(r: Any) -> None:
+                url = r.request.url
+                if url in session.allowed:
+                    r.continue_()
+                else:
+                    session.blocked.append(url)
+                    r.abort()
 
-                context.route("**/*", route)
-                page.on(
-                    "console",
-                    lambda m: m.type == "error" and session.console_errors.append(m.text),
-                )
-                page.on("pageerror", lambda e: session.page_errors.append(str(e)))
-                yield session
-            finally:
-                context.close()
+            context.route("**/*", route)
+
+            def console(message: Any) -> None:
+                if message.type == "error":
+                    session.console_errors.append(message.text)
+
+            def page_error(error: Any) -> None:
+                session.page_errors.append(str(error))
+
+            page.on("console", console)
+            page.on("pageerror", page_error)
+            yield session
+        finally:
+            context.close()

@@ -59,14 +59,16 @@ def explore(
         if json_out:
             print_json(report)
         else:
-            counts = ", ".join(f"{v} {k.replace('_', ' ')}" for k, v in result.stats.items())
-            typer.echo(f"{result.kind}: {result.page} ({result.bytes / 1e6:.2f} MB){', ' if counts else ''}{counts}")
+            counts = "".join(f", {v} {k.replace('_', ' ')}" for k, v in result.stats.items())
+            typer.echo(f"{result.kind}: {result.page} ({result.bytes / 1e6:.2f} MB){counts}")
             for p in result.pngs:
                 typer.echo(f"figure: {p}")
         if serve:
             from unidomain.viz.serve import serve_folder
 
-            serve_folder(result.page.parent, port, lambda url: typer.echo(f"serving {url} (Ctrl-C stops)"))
+            serve_folder(
+                result.page.parent, port, lambda url: typer.echo(f"serving {url} (Ctrl-C stops)")
+            )
 
 
 def register(app: typer.Typer) -> None:

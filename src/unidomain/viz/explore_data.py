@@ -19,7 +19,7 @@ from typing import Any
 from unidomain.domains import DomainFolder, DomainMeta, is_domain_folder, read_domain_folder
 from unidomain.errors import InputError
 from unidomain.pddl.graph import OP, build_graph
-from unidomain.pddl.model import Domain, Literal, Plan, PlanStep, Problem
+from unidomain.pddl.model import Domain, Plan, PlanStep, Problem
 from unidomain.pddl.reader import read_domain, read_problem
 from unidomain.pddl.simulate import Simulator, parse_plan
 from unidomain.pddl.writer import atom_text, operator_text, predicate_text
@@ -62,7 +62,7 @@ def _json(path: Path) -> Any:
 
 
 def _jsonl(path: Path) -> list[dict[str, Any]]:
-    rows = []
+    rows: list[dict[str, Any]] = []
     if not path.is_file():
         return rows
     for lineno, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
@@ -87,9 +87,7 @@ def graph_section(
     g = build_graph([f.domain for f in folders])
     ids = sorted(g.nodes)
     index = {n: i for i, n in enumerate(ids)}
-    edges = sorted(
-        (index[u], index[v], ROLES.get(r, 0)) for u, v, r in g.edges(data="role")
-    )
+    edges = sorted((index[u], index[v], ROLES.get(r, 0)) for u, v, r in g.edges(data="role"))
     pos, comp = layout(len(ids), [(a, b) for a, b, _ in edges])
     groups: list[str] = []
     verbs: list[str] = []
@@ -148,7 +146,9 @@ def graph_section(
         "details": details,
         "stats": {
             "operators": sum(1 for k in kinds if k == 2),
-            "predicates": len({names[i].removeprefix("not ") for i, k in enumerate(kinds) if k < 2}),
+            "predicates": len(
+                {names[i].removeprefix("not ") for i, k in enumerate(kinds) if k < 2}
+            ),
             "causal_edges": len(edges),
             "components": (max(comp) + 1) if comp else 0,
         },
@@ -279,7 +279,7 @@ def fusion_section(root: Path, final: DomainFolder) -> tuple[dict[str, Any], dic
             raise InputError(f"{root / 'tree.json'}: no '{key}' (not a fusion tree)")
     dirs = _node_dirs(root)
     final_meta = final.meta or DomainMeta()
-    to_final = {"predicate": {}, "operator": {}}
+    to_final: dict[str, dict[str, str]] = {"predicate": {}, "operator": {}}
     for name, p in final_meta.predicates.items():
         for s in p.sources:
             to_final["predicate"][s] = name
@@ -293,21 +293,7 @@ def fusion_section(root: Path, final: DomainFolder) -> tuple[dict[str, Any], dic
         meta = None
         if rec["id"] in dirs and (dirs[rec["id"]] / "domain.meta.json").is_file():
             meta = _json(dirs[rec["id"]] / "domain.meta.json")
-        decisions = []
-        for kind in ("predicate", "operator"):
-            for d in report.get(f"{kind}_decisions", []):
-                entry = {"kind": kind, **{k: d.get(k) for k in _DECISION_KEYS}}
-                decisions.append(entry)
-                if d.get("verdict") != "merge" or not d.get("name"):
-                    continue
-                target = _final_name(meta, kind, d["name"], to_final[kind], final, root)
-                if target is None:
-                    continue
-                note = {"node": rec["id"], "level": rec.get("level"), **entry}
-                for key in (
-                    [target, f"not {target}"] if kind == "predicate" else [f"op:{target}"]
-                ):
-                    merges.setdefault(key, []).append(note)
+        decisions = _decisions(rec, meta, to_final, final, merges)
         nodes.append(
             {
                 "id": rec["id"],
@@ -337,13 +323,39 @@ def fusion_section(root: Path, final: DomainFolder) -> tuple[dict[str, Any], dic
     return section, merges
 
 
+def _decisions(
+    rec: dict[str, Any],
+    meta: Any,
+    to_final: dict[str, dict[str, str]],
+    final: DomainFolder,
+    merges: dict[str, list[dict[str, Any]]],
+) -> list[dict[str, Any]]:
+    """A tree node's decisions; each merge is also noted on the final node it became."""
+    decisions = []
+    report = rec.get("report", {})
+    for kind in ("predicate", "operator"):
+        for d in report.get(f"{kind}_decisions", []):
+            entry = {"kind": kind, **{k: d.get(k) for k in _DECISION_KEYS}}
+            decisions.append(entry)
+            if d.get("verdict") != "merge" or not d.get("name"):
+                continue
+            target = _final_name(meta, kind, d["name"], to_final[kind], final)
+            if target is None:
+                continue
+            note = {"node": rec["id"], "level": rec.get("level"), **entry}
+            keys = [target, f"not {target}"] if kind == "predicate" else [f"op:{target}"]
+            for key in keys:
+                merges.setdefault(key, []).append(note)
+    return decisions
+
+
 _DECISION_KEYS = (
     "left", "right", "verdict", "name", "judge", "reason", "similarity", "certain", "evidence",
 )  # fmt: skip
 
 
 def _final_name(
-    meta: Any, kind: str, name: str, to_final: dict[str, str], final: DomainFolder, root: Path
+    meta: Any, kind: str, name: str, to_final: dict[str, str], final: DomainFolder
 ) -> str | None:
     """The final node a merge at some tree node became: through the sources it holds there."""
     if meta is not None:
@@ -353,7 +365,6 @@ def _final_name(
                 return to_final[s]
     # no node folder: the name itself, when the final domain has it
     have = final.domain.predicates if kind == "predicate" else final.domain.operators
-    del root
     return name if name in have else None
 
 
@@ -393,31 +404,12 @@ def pretrain_section(root: Path) -> tuple[dict[str, Any], list[DomainFolder]]:
             energies = [float(v) for v in e.get("energies", [])]
             window = e.get("window")
         stride = max(1, -(-len(energies) // MAX_ENERGY_POINTS))
-        keyframes = []
-        for png in sorted((kf / "keyframes").glob("*.png")):
-            idx = _frame_index(png)
-            if idx is not None:
-                keyframes.append({"frame": idx, "image": _thumbnail(png)})
-        trace = _jsonl(folder / "trace.jsonl")
-        rounds: dict[int, dict[str, Any]] = {}
-        for rec in trace:
-            r = rec.get("round")
-            if not isinstance(r, int):
-                continue
-            entry = rounds.setdefault(r, {"round": r, "tests": [], "verification": None})
-            if rec.get("kind") == "round":
-                entry.update({k: rec.get(k) for k in _ROUND_KEYS})
-            elif rec.get("stage") == "solve":
-                entry["tests"] = [
-                    {k: t.get(k) for k in ("test", "status", "cost", "plan", "reason")}
-                    for t in rec.get("tests", [])
-                ]
-            elif rec.get("stage") == "verification":
-                entry["verification"] = {
-                    k: rec.get(k) for k in ("test", "valid", "violations", "note")
-                }
-            elif rec.get("stage") == "static_checks":
-                entry["diagnostics"] = [d.get("message") for d in rec.get("diagnostics", [])]
+        keyframes = [
+            {"frame": idx, "image": _thumbnail(png)}
+            for png in sorted((kf / "keyframes").glob("*.png"))
+            if (idx := _frame_index(png)) is not None
+        ]
+        rounds = _rounds(_jsonl(folder / "trace.jsonl"))
         result = _json(folder / "result.json") if (folder / "result.json").is_file() else {}
         domain_text = ""
         for name in ("domain.pddl", "domain.txt"):
@@ -440,7 +432,7 @@ def pretrain_section(root: Path) -> tuple[dict[str, Any], list[DomainFolder]]:
                 "frames": len(energies),
                 "window": window,
                 "keyframes": keyframes,
-                "rounds": [rounds[k] for k in sorted(rounds)],
+                "rounds": rounds,
                 "result": result,
                 "domain": domain_text,
                 "tests": tests,
@@ -449,6 +441,28 @@ def pretrain_section(root: Path) -> tuple[dict[str, Any], list[DomainFolder]]:
     summary = _json(root / "summary.json") if (root / "summary.json").is_file() else {}
     summary.pop("llm", None)
     return {"items": items, "summary": summary}, passed
+
+
+def _rounds(trace: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Each round of a demonstration's loop: verdict, tests with their outcome, verification."""
+    rounds: dict[int, dict[str, Any]] = {}
+    for rec in trace:
+        r = rec.get("round")
+        if not isinstance(r, int):
+            continue
+        entry = rounds.setdefault(r, {"round": r, "tests": [], "verification": None})
+        if rec.get("kind") == "round":
+            entry.update({k: rec.get(k) for k in _ROUND_KEYS})
+        elif rec.get("stage") == "solve":
+            entry["tests"] = [
+                {k: t.get(k) for k in ("test", "status", "cost", "plan", "reason")}
+                for t in rec.get("tests", [])
+            ]
+        elif rec.get("stage") == "verification":
+            entry["verification"] = {k: rec.get(k) for k in ("test", "valid", "violations", "note")}
+        elif rec.get("stage") == "static_checks":
+            entry["diagnostics"] = [d.get("message") for d in rec.get("diagnostics", [])]
+    return [rounds[k] for k in sorted(rounds)]
 
 
 _ROUND_KEYS = (
@@ -631,8 +645,3 @@ _RUN_KEYS = (
     "status", "cost", "grounding", "operators_kept", "operators_total", "llm_calls",
     "planner_time_s", "reason", "plan_domain",
 )  # fmt: skip
-
-
-def literal_text(lit: Literal) -> str:
-    """A literal as PDDL text."""
-    return str(lit)

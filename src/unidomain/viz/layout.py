@@ -49,7 +49,7 @@ def _force_layout(n: int, edges: np.ndarray, rng: np.random.Generator) -> np.nda
         return np.zeros((1, 2))
     x, y = (rng.uniform(-1, 1, size=(2, n)) * np.sqrt(n)).astype(np.float64)
     temp = np.sqrt(n) / 4
-    a, b = (edges[:, 0], edges[:, 1]) if len(edges) else (None, None)
+    a, b = edges[:, 0], edges[:, 1]
     for _ in range(ITERATIONS):
         # repulsion k²/d (ideal edge length k = 1) from all nodes, or from a sample scaled up
         idx = np.arange(n) if n <= EXACT_LIMIT else rng.integers(0, n, size=SAMPLE)
@@ -59,7 +59,7 @@ def _force_layout(n: int, edges: np.ndarray, rng: np.random.Generator) -> np.nda
         scale = n / len(idx)
         fx = (dx * inv).sum(1) * scale
         fy = (dy * inv).sum(1) * scale
-        if a is not None:
+        if len(edges):
             ex, ey = x[a] - x[b], y[a] - y[b]
             dist = np.maximum(np.sqrt(ex * ex + ey * ey), 1e-3)  # attraction d²/k
             px, py = ex * dist, ey * dist

@@ -9,6 +9,7 @@ from typing import Any
 
 from unidomain.files import atomic_write_bytes
 
+
 def _save(fig: Any, path: Path) -> None:
     import matplotlib.pyplot as plt
 
@@ -48,10 +49,10 @@ def level_counts(source: Path, tree: dict[str, Any]) -> list[dict[str, Any]]:
     from unidomain.pddl.graph import build_graph, graph_stats
     from unidomain.pddl.reader import read_domain
 
-    dirs = {}
+    dirs: dict[str, Path] = {}
     if (source / "nodes").is_dir():
-        for d in (source / "nodes").iterdir():
-            dirs[d.name.rsplit("-", 1)[-1]] = d
+        for node_dir in (source / "nodes").iterdir():
+            dirs[node_dir.name.rsplit("-", 1)[-1]] = node_dir
     per_node: dict[str, dict[str, int]] = {}
     for rec in tree["nodes"]:
         counts = {"predicates": rec.get("predicates") or 0, "operators": rec.get("operators") or 0}
@@ -81,9 +82,11 @@ def level_counts(source: Path, tree: dict[str, Any]) -> list[dict[str, Any]]:
         row: dict[str, Any] = {"level": depth, "domains": len(level), "carried": carried}
         for key in ("predicates", "operators", "causal_edges"):
             vals = [p.get(key) for p in present]
-            row[key] = sum(v for v in vals if v is not None) if carried == 0 and all(
-                v is not None for v in vals
-            ) else None
+            row[key] = (
+                sum(v for v in vals if v is not None)
+                if carried == 0 and all(v is not None for v in vals)
+                else None
+            )
         rows.append(row)
     return rows
 
@@ -96,7 +99,11 @@ def levels_png(rows: list[dict[str, Any]], path: Path, title: str) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 3.6), dpi=110)
-    for key, color in (("predicates", "#6fa8dc"), ("operators", "#f0a030"), ("causal_edges", "#555")):
+    for key, color in (
+        ("predicates", "#6fa8dc"),
+        ("operators", "#f0a030"),
+        ("causal_edges", "#555"),
+    ):
         pts = [(r["level"], r[key]) for r in rows if r.get(key) is not None]
         if pts:
             ax.plot(*zip(*pts), marker="o", color=color, label=key.replace("_", " "))
