@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -62,7 +63,18 @@ def main() -> int:
         paper = build_site(domain, work / "paper")
         build_s = time.perf_counter() - t
         small = build_site(ROOT / "data" / "meta", work / "meta")
-        pages = {"paper-size": (paper, "pick_up_"), "data/meta": (small, "pick_up")}
+        run = Path(tmp) / "demo_run"
+        subprocess.run(
+            [sys.executable, "-m", "unidomain", "demo", "-o", str(run)],
+            check=True,
+            capture_output=True,
+        )
+        demo = build_site(run, work / "demo")
+        pages = {
+            "paper-size": (paper, "pick_up_"),
+            "data/meta": (small, "pick_up"),
+            "demo run": (demo, "pick_up"),
+        }
         rows = {}
         with headless_page() as session:
             for label, (site, query) in pages.items():

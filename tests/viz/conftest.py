@@ -11,6 +11,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from explore_testutil import DATA, paper_domain, run_cli
 
+from unidomain.viz.explore import ExploreResult, build_site
+
 
 @pytest.fixture(scope="session")
 def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -51,3 +53,9 @@ def pretrain_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def paper_size(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The generated paper-size unified domain (3,137 operators, 2,875 predicates)."""
     return paper_domain(tmp_path_factory.mktemp("paper") / "paper_size")
+
+
+@pytest.fixture(scope="session")
+def paper_site(paper_size: Path, tmp_path_factory: pytest.TempPathFactory) -> ExploreResult:
+    """The paper-size domain's explorer page, written once."""
+    return build_site(paper_size, tmp_path_factory.mktemp("paper-site"))

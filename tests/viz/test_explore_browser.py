@@ -17,7 +17,7 @@ from explore_testutil import DATA
 from unidomain.pddl.reader import read_domain, read_problem
 from unidomain.pddl.simulate import Simulator, parse_plan
 from unidomain.viz.browser import BrowserSession, headless_page, why_no_browser
-from unidomain.viz.explore import build_site
+from unidomain.viz.explore import ExploreResult, build_site
 
 _REASON = why_no_browser()
 pytestmark = pytest.mark.skipif(_REASON is not None, reason=f"no headless browser: {_REASON}")
@@ -65,9 +65,10 @@ def test_blocking_sees_requests(browser: BrowserSession, tmp_path: Path) -> None
     browser.console_errors.clear()  # the failed image load is reported on the console
 
 
-def test_paper_size_page_renders(browser: BrowserSession, paper_size: Path, tmp_path: Path,
-                                 shots: Path) -> None:  # fmt: skip
-    opened = _open(browser, paper_size, tmp_path / "site")
+def test_paper_size_page_renders(browser: BrowserSession, paper_site: ExploreResult,
+                                 paper_size: Path, shots: Path) -> None:  # fmt: skip
+    browser.open(paper_site.page.resolve().as_uri(), timeout_s=120)
+    opened = {"site": paper_site, "ready_ms": browser.ready_ms()}
     print(
         f"paper-size page: {opened['site'].bytes / 1e6:.2f} MB, ready {opened['ready_ms']:.0f} ms"
     )

@@ -19,7 +19,7 @@ from unidomain.errors import InputError
 from unidomain.pddl.graph import build_graph, graph_stats
 from unidomain.pddl.reader import read_domain, read_problem
 from unidomain.pddl.simulate import parse_plan, validate_plan
-from unidomain.viz.explore import build_site, render_page
+from unidomain.viz.explore import ExploreResult, build_site, render_page
 from unidomain.viz.explore_data import collect, detect, graph_section
 
 
@@ -205,12 +205,11 @@ def test_level_counts_shrink_to_the_meta_domain(tmp_path: Path) -> None:
         assert (tmp_path / "png" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_paper_size_page_is_under_10_mb(paper_size: Path, tmp_path: Path) -> None:
-    site = build_site(paper_size, tmp_path / "site")
-    assert site.stats == {
+def test_paper_size_page_is_under_10_mb(paper_site: ExploreResult) -> None:
+    assert paper_site.stats == {
         "operators": 3137, "predicates": 2875, "causal_edges": 16481, "components": 37,
     }  # fmt: skip
-    assert site.bytes < 10 * 1024 * 1024
+    assert paper_site.bytes < 10 * 1024 * 1024
 
 
 def test_serve_prints_a_url_and_stops_on_sigterm() -> None:

@@ -189,10 +189,11 @@
       const alpha = focus ? 0.25 : 1;
       ctx.globalAlpha = alpha;
       if (r < 2.5) { // tiny: squares of the kind's colour cost a fraction of arcs, look the same
-        ctx.fillStyle = "#6fa8dc";
-        for (const i of fills[0]) ctx.fillRect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
-        ctx.fillStyle = "#9a9a9a";
-        for (const i of fills[1]) ctx.fillRect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
+        for (const [k, colour] of [[0, "#6fa8dc"], [1, "#9a9a9a"]]) {
+          ctx.fillStyle = colour; ctx.beginPath();
+          for (const i of fills[k]) ctx.rect(sx(i) - r, sy(i) - r, 2 * r, 2 * r);
+          ctx.fill();
+        }
       } else {
         ctx.fillStyle = "#6fa8dc"; ctx.beginPath();
         for (const i of fills[0]) { ctx.moveTo(sx(i) + r, sy(i)); ctx.arc(sx(i), sy(i), r, 0, 6.2832); }
