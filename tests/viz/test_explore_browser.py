@@ -7,6 +7,7 @@ Screenshots are kept under the session's temporary folder; their paths are print
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -31,7 +32,9 @@ def browser() -> Iterator[BrowserSession]:
 
 @pytest.fixture(scope="module")
 def shots(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    folder = tmp_path_factory.mktemp("explore-screenshots")
+    given = os.environ.get("UNIDOMAIN_EXPLORE_SCREENSHOTS")  # a folder that outlives pytest's
+    folder = Path(given) if given else tmp_path_factory.mktemp("explore-screenshots")
+    folder.mkdir(parents=True, exist_ok=True)
     print(f"\nexplorer screenshots: {folder}")
     return folder
 

@@ -37,10 +37,12 @@ def detect(path: Path) -> str:
         raise InputError(f"{path}: not a folder")
     if (path / "results.json").is_file():
         return "eval"
-    if (path / "summary.json").is_file() and (path / "plan.txt").is_file():
-        return "plan"
     if (path / "status.jsonl").is_file() and (path / "domains").is_dir():
         return "pretrain"
+    if (path / "summary.json").is_file() and (
+        (path / "plan.txt").is_file() or "plan" in _json(path / "summary.json")
+    ):
+        return "plan"  # a planning run, solved (plan.txt) or not
     if (path / "tree.json").is_file() and is_domain_folder(path):
         return "fusion"
     if is_domain_folder(path):
@@ -50,7 +52,7 @@ def detect(path: Path) -> str:
     raise InputError(
         f"{path}: not a domain folder, a folder of domain folders, a fusion output (tree.json), "
         "a pretraining output (status.jsonl + domains/), an evaluation output (results.json) "
-        "or a planning run (summary.json + plan.txt)"
+        "or a planning run (summary.json with a plan)"
     )
 
 
