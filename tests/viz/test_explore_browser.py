@@ -106,6 +106,7 @@ def test_search_then_click_shows_pddl_and_provenance(browser: BrowserSession, tm
     assert "judge structural" in provenance  # the merge decisions that made it
     assert "pick_up" in page.inner_text("#details-skill")
     # a real click on the canvas, at the node's place, selects it too
+    page.evaluate("window.__explorer.fit()")  # the whole graph in view again
     x, y = page.evaluate("window.__explorer.screenPos('hand_free')")
     page.mouse.click(x, y)
     assert page.inner_text("#details-name").startswith("hand_free")

@@ -216,7 +216,7 @@
           ctx.fillStyle = hl[i] === 3 ? "#7b2cbf" : hl[i] === 2 ? "#d1495b" : (g.kinds[i] === 2 ? "#f0a030" : g.kinds[i] === 1 ? "#cccccc" : "#6fa8dc");
           ctx.fill();
           labelled.push(i);
-        } else if (scale > 9) labelled.push(i);
+        } else if (scale > 9 && !focus) labelled.push(i); // with a focus, only its labels
       }
       ctx.font = "11px sans-serif"; ctx.fillStyle = "#222";
       for (const i of labelled.slice(0, 400)) {
@@ -294,7 +294,7 @@
       if (i < 0) { draw(); return; }
       hl[i] = 2;
       for (const j of model().neighbors(i)) if (!hl[+j]) hl[+j] = 1;
-      if (center) { tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; if (scale < 6) { scale = 12; tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; } }
+      if (center) { tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; if (scale < 24) { scale = 28; tx = W / 2 - X[i] * scale; ty = H / 2 - Y[i] * scale; } }
       showDetails(i);
       draw();
     }
@@ -394,6 +394,7 @@
     }
 
     api.select = (id) => select(byId.get(id), true);
+    api.fit = () => { fit(); draw(); };
     api.screenPos = (id) => { const i = byId.get(id); const r = canvas.getBoundingClientRect(); return [r.left + sx(i), r.top + sy(i)]; };
     api.highlighted = () => g.ids.filter((_, i) => hl[i] === 3);
     api.planOrder = () => [...planOrder.entries()].map(([i, o]) => [g.names[i], o]);
@@ -508,7 +509,7 @@
       const dot = document.createElementNS(NS, "circle");
       dot.setAttribute("cx", fx(k.frame)); dot.setAttribute("cy", fy(e)); dot.setAttribute("r", 4); dot.setAttribute("fill", "#d1495b");
       svg.append(dot);
-      const tw = Math.min(110, spacing - 4), x = Math.min(w - tw, Math.max(0, fx(k.frame) - tw / 2));
+      const tw = Math.min(110, spacing - 4);
       const img = document.createElementNS(NS, "image");
       img.setAttribute("href", k.image); img.setAttribute("x", 10 + j * spacing); img.setAttribute("y", h + 5);
       img.setAttribute("width", tw); img.setAttribute("height", th); img.setAttribute("class", "thumb");
@@ -517,7 +518,6 @@
       line.setAttribute("stroke", "#d1495b"); line.setAttribute("stroke-opacity", "0.4");
       svg.append(line, img);
       const title = document.createElementNS(NS, "title"); title.textContent = `frame ${k.frame}`; img.append(title);
-      void x;
     });
     box.append(el("p", { class: "muted" }, `${frames} frames, window K=${it.window ?? "?"}, ${it.keyframes.length} keyframes`), svg);
     return box;
@@ -558,8 +558,7 @@
           const s = t.steps.find((x) => x.line === k + 1) || t.steps[k];
           const bad = failing !== null && s && s.step === failing;
           return el("li", { class: bad ? "bad" : "" }, line, s ? el("span", { class: "muted" }, `  ${s.call}` + (s.action ? ` → ${s.action}` : "")) : null,
-            bad ? el("div", { class: "why" }, f.reason) : null,
-            world && s && s.action && world.steps[world.steps.findIndex((w) => w.label === s.action)] ? null : null);
+            bad ? el("div", { class: "why" }, f.reason) : null);
         })),
         f ? el("p", { class: "bad" }, `${f.class}${f.step ? " at step " + f.step : ""}: ${f.reason}`) : el("p", { class: "ok" }, "success"),
         t.false.length ? el("p", { class: "false-pre" }, "false precondition: ", t.false.map((x) => el("code", {}, x, " ")),
