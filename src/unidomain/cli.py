@@ -92,6 +92,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "unidomain.bench.commands",
         "Compare results folders: SR, SPL and OR at K = 2, 1, 0 per method and class.",
     ),
+    "explore": (
+        "unidomain.viz.commands",
+        "Write one self-contained offline HTML page exploring a domain or a stage's output.",
+    ),
 }
 COMMAND_MODULES: list[str] = list(dict.fromkeys(module for module, _ in COMMANDS.values()))
 
