@@ -16,9 +16,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import pytest
 from pretrain_testutil import write_keyframes
 
+from shared_data import SHARED_DATA, unless_present
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import load_config
 from unidomain.llm.scripted import Script, ScriptedBackend
@@ -26,11 +26,8 @@ from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.loop import Demonstration, Status, learn_atomic_domain, static_check
 from unidomain.pretrain.proposal import Draft, domain_text_from_answer
 
-ROOT = Path(__file__).resolve().parents[2]
-RUNS = ROOT / ".." / "shared" / "data" / "real-runs"
-pytestmark = pytest.mark.skipif(
-    not (RUNS / "llm-cache.sqlite").is_file(), reason="../shared/data/real-runs absent"
-)
+RUNS = SHARED_DATA / "real-runs"
+pytestmark = unless_present(RUNS / "llm-cache.sqlite", RUNS / "runs" / "c")
 INSTRUCTION = "Put the red block on the blue plate."
 # The recorded runs' settings: --vision off --rounds 2 --tests 3.
 RECORDED = PretrainConfig(rounds=2, tests=3, vision=False, planner_time_s=2.0)
