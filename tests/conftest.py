@@ -45,6 +45,9 @@ _PROBLEM_FOLDERS = ("instances", "problems", "generated_basic")
 _LLM_IC = "llm-plus-p/experiments/run0/problems/llm_ic_pddl"
 _WORLD_MODELS = "llm-world-models-household"
 _MODEL_ANSWERS = "local-model-answers"  # raw answers of small local models (often broken)
+# Recorded runs of unidomain with real models (model-written problems, copies of our own suite):
+# not a PDDL corpus; their replay tests (tests/online, tests/pretrain) read them.
+_RUN_RECORDS = "real-runs"
 
 
 @dataclass(frozen=True)
@@ -389,6 +392,8 @@ def load_corpus(root: Path = DATA_DIR) -> Corpus:
     kinds: dict[Path, str] = {}
     texts: dict[Path, str] = {}
     for path in sorted(root.rglob("*.pddl")):
+        if path.relative_to(root).parts[0] == _RUN_RECORDS:
+            continue
         text = path.read_text(encoding="utf-8", errors="replace")
         kind = pddl_kind(text)
         if kind is None:
