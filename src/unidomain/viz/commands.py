@@ -21,7 +21,10 @@ def explore(
     port: int = typer.Option(0, "--port", min=0, max=65535, help="Port for --serve (0: any)."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
-    """Write one self-contained HTML page (no network, no CDN) exploring FOLDER.
+    """Write one self-contained offline HTML page exploring a domain or a stage's output.
+
+    The page makes no request and uses no CDN. FOLDER: a domain folder, a folder of them, a
+    fusion, pretraining or evaluation output, or a planning run.
 
     Views, as the folder has them: the knowledge graph (search, provenance, filters, plans
     with the state after each step), the fusion tree with each merge decision, pretraining
