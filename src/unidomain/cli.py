@@ -15,7 +15,6 @@ from typer.core import TyperGroup
 
 from unidomain.console import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE
 from unidomain.errors import UnidomainError
-from unidomain.llm.redact import redact
 
 # Every command: name -> (the module whose `register(app)` adds it, its one line in
 # `unidomain --help`). The top-level help is printed from this table alone, so it imports no
@@ -197,6 +196,8 @@ def main(argv: list[str] | None = None) -> None:
         exc.show()
         sys.exit(EXIT_USAGE)
     except UnidomainError as exc:
+        from unidomain.llm.redact import redact
+
         typer.echo(f"error: {redact(str(exc))}", err=True)
         sys.exit(exc.exit_code)
     except (typer.Exit, click.exceptions.Exit) as exc:
@@ -211,6 +212,8 @@ def main(argv: list[str] | None = None) -> None:
     except Exception as exc:
         if os.environ.get("UNIDOMAIN_DEBUG"):
             raise
+        from unidomain.llm.redact import redact
+
         typer.echo(
             f"internal error: {type(exc).__name__}: {redact(str(exc))} (a bug in unidomain; "
             "rerun with UNIDOMAIN_DEBUG=1 for the traceback)",
