@@ -18,8 +18,8 @@ from unidomain.fusion.judges import (
     LLMJudge,
     StructuralJudge,
     Verdict,
-    _answers_by_pair,
 )
+from unidomain.fusion.judges.llm import _answers_by_pair
 from unidomain.fusion.merge import FusionConfig, fuse_pair
 from unidomain.fusion.tree import leaf_of
 

@@ -103,7 +103,7 @@ def test_a_guessed_line_up_of_static_relations_is_asked_about() -> None:
     read the line-up off the declarations), and not about a relation whose types fix it."""
     left = leaf_of(atomic("a", _stepping("a", "?to ?from")))
     right = leaf_of(atomic("b", _stepping("b", "?from ?to")))
-    cfg = FusionConfig(structural_operators=True)
+    cfg = FusionConfig()
     _, report = fuse_pair(left, right, StructuralJudge(), HashEmbedder(), cfg, "s")
     (above,) = [d for d in report.predicate_decisions if d["left"] == "above"]
     assert above["certain"] is True and above["judge"] == "structural"
@@ -120,20 +120,20 @@ def test_a_guessed_line_up_of_static_relations_is_asked_about() -> None:
 
 def predicate_signals_of(left: Any, right: Any, name: str) -> tuple[tuple[str, ...], ...]:
     """The cascade's signals for the pair (`name`, `name`), caught as the cascade asks."""
-    from unidomain.fusion import judges
+    import unidomain.fusion.judges.cascade as cascade_module
 
     caught: dict[str, tuple[tuple[str, ...], ...]] = {}
-    real = judges.predicate_signals
+    real = cascade_module.predicate_signals
 
     def spy(q: PredicateQuestion) -> tuple[tuple[str, ...], tuple[str, ...]]:
         out = real(q)
         caught.setdefault(q.left.name, out)
         return out
 
-    judges.predicate_signals = spy  # type: ignore[assignment]
+    cascade_module.predicate_signals = spy  # type: ignore[assignment]
     try:
         judge = CascadeJudge(StructuralJudge(), Recorder(), mixed_only=True)
-        fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(structural_operators=True), "x")
+        fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(), "x")
     finally:
-        judges.predicate_signals = real  # type: ignore[assignment]
+        cascade_module.predicate_signals = real  # type: ignore[assignment]
     return caught.get(name, ((), ()))

@@ -64,11 +64,13 @@ def _dump(value: object) -> str:
 
 
 def source_digest(files: list[tuple[str, str]]) -> str:
-    """Digest of (relative path, source text) pairs, blind to comments, docstrings, layout."""
+    """Digest of (relative path, source text) pairs: Python blind to comments, docstrings and
+    layout; data files (word tables) as written."""
     h = hashlib.sha256()
     for rel, text in sorted(files):
-        tree = _without_docstrings(ast.parse(text, filename=rel))
-        h.update(rel.encode() + b"\0" + _dump(tree).encode() + b"\0")
+        if rel.endswith(".py"):
+            text = _dump(_without_docstrings(ast.parse(text, filename=rel)))
+        h.update(rel.encode() + b"\0" + text.encode() + b"\0")
     return h.hexdigest()[:16]
 
 
@@ -79,7 +81,8 @@ def behaviour_digest() -> str:
     files = [
         (path.relative_to(root).as_posix(), path.read_text(encoding="utf-8"))
         for package in BEHAVIOUR_PACKAGES
-        for path in sorted((root / package).rglob("*.py"))
+        for pattern in ("*.py", "*.toml")
+        for path in sorted((root / package).rglob(pattern))
         if path.relative_to(root).as_posix() not in NOT_BEHAVIOUR
     ]
     return source_digest(files)

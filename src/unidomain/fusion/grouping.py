@@ -5,27 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Protocol
 
+from unidomain.domains.words import SPATIAL_CONCEPTS
 from unidomain.fusion.normalize import name_key, raw_tokens
 from unidomain.pddl.model import Domain, Predicate
 
-SPATIAL_CONCEPTS = frozenset(
-    {
-        "on",
-        "in",
-        "at",
-        "under",
-        "near",
-        "inside",
-        "stack",
-        "top",
-        "left",
-        "right",
-        "behind",
-        "front",
-        "above",
-        "beside",
-    }
-)
 _AFFORDANCE_SUFFIXES = ("able", "ible")
 # Words that merely end like an affordance (`on_table`, `ontable` are spatial relations).
 _NOT_AFFORDANCES = ("table", "tables", "cable", "cables", "vegetable", "vegetables", "stable")

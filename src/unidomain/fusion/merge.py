@@ -21,7 +21,7 @@ from unidomain.fusion.judges import (
     PredicateQuestion,
     StructuralJudge,
     Verdict,
-    _pick_name,
+    pick_name,
     type_orders,
 )
 from unidomain.fusion.lineups import Observation, inverse, line_up, orders_where
@@ -980,7 +980,7 @@ def structural_predicates(
                 d = Decision(Verdict.SEPARATE, True, "structure", "vetoed: " + evidence["veto"])
             else:
                 why = f"equivalent operators {eq.left} / {eq.right} use them in the same places"
-                name = _pick_name(lname, r, q.left_weight, q.right_weight)
+                name = pick_name(lname, r, q.left_weight, q.right_weight)
                 d = Decision(Verdict.MERGE, False, "structure", why, name, order)
                 matches.append(_Match(lname, r, d))
                 added += 1

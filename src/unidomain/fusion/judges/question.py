@@ -1,0 +1,168 @@
+"""What a judge is asked and answers: the questions, the decision, the Judge protocols."""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
+
+from unidomain.fusion.lineups import orders_where
+from unidomain.fusion.normalize import NameKey
+from unidomain.fusion.operators import Alignment
+from unidomain.fusion.roles import PredicateRoles
+from unidomain.pddl.model import Operator, Predicate
+
+
+class Verdict(str, enum.Enum):
+    """A judge's answer about a candidate pair."""
+
+    MERGE = "merge"
+    SEPARATE = "separate"
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One decision: merge or not, how sure, by which judge, why, and the merged name."""
+
+    verdict: Verdict
+    certain: bool
+    judge: str
+    reason: str
+    name: str | None = None
+    order: tuple[int, ...] | None = None  # predicates: merged argument i = right argument order[i]
+
+    @property
+    def merge(self) -> bool:
+        """Whether the pair is merged."""
+        return self.verdict is Verdict.MERGE
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON form for tree.json."""
+        out: dict[str, Any] = {
+            "verdict": self.verdict.value,
+            "certain": self.certain,
+            "judge": self.judge,
+            "reason": self.reason,
+        }
+        if self.name is not None:
+            out["name"] = self.name
+        if self.order is not None:
+            out["order"] = list(self.order)
+        return out
+
+
+@dataclass(frozen=True)
+class PredicateQuestion:
+    """Everything a judge may use to decide whether two predicates are one."""
+
+    left: Predicate
+    right: Predicate
+    left_key: NameKey
+    right_key: NameKey
+    left_roles: PredicateRoles
+    right_roles: PredicateRoles
+    left_opposites: frozenset[NameKey]
+    right_opposites: frozenset[NameKey]
+    orders: tuple[tuple[int, ...], ...]  # type-compatible argument orders, identity first
+    similarity: float
+    left_weight: int = 1
+    right_weight: int = 1
+    link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
+    apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
+    kinds: bool = False  # the words told apart name kinds of things (nouns: truck, airplane)
+    opposed: str | None = None  # antonyms a thesaurus finds between the names (`slack / tight`)
+    # the kinds of things the longer of two names adds (`in_city` / `in`: city), per a thesaurus
+    refined_by: str | None = None
+    # the state words WordNet opposes that the longer of two names adds (`shaker_bare_level`)
+    refined_state: str | None = None
+    # structural mode: a refinement that adds a type or state word needs agreeing roles
+    strict_refinements: bool = False
+    contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
+
+
+@dataclass(frozen=True)
+class OperatorQuestion:
+    """Two operators (right already rewritten and aligned to left), their union and its flaws."""
+
+    left: Operator
+    right: Operator
+    right_aligned: Operator
+    alignment: Alignment
+    merged: Operator
+    contradictions: tuple[str, ...]
+    similarity: float
+    left_weight: int = 1
+    right_weight: int = 1
+    # structural mode: why their structure is no evidence (look-alikes, such as move up /
+    # move down, whose names leave open which is which); names or a model must decide
+    lookalike: str | None = None
+
+
+class Judge(Protocol):
+    """Decides candidate pairs of predicates and of operators."""
+
+    name: str
+
+    def judge_predicates(self, q: PredicateQuestion) -> Decision:
+        """Merge two predicates or keep them apart."""
+        ...
+
+    def judge_operators(self, q: OperatorQuestion) -> Decision:
+        """Merge two operators or keep them apart."""
+        ...
+
+
+def type_orders(left: Predicate, right: Predicate, compatible: Any) -> tuple[tuple[int, ...], ...]:
+    """Argument orders of `right` whose types are compatible with `left`'s, identity first."""
+    n = left.arity
+    if n != right.arity:
+        return ()
+    return tuple(
+        orders_where(n, lambda i, j: compatible(left.params[i].type, right.params[j].type))
+    )
+
+
+def pick_name(left: str, right: str, lw: int, rw: int) -> str:
+    """The merged name: the one backed by more original nodes; left on a tie."""
+    return right if rw > lw else left
+
+
+class StructuredLLM(Protocol):
+    """What the LLM judge needs from a client: one validated JSON answer per prompt."""
+
+    def complete_json(
+        self, prompt: Any, schema: Any, *, stage: str = ..., prompt_id: str | None = ...
+    ) -> Any:
+        """An object whose `.value` is an instance of `schema`."""
+        ...
+
+
+@runtime_checkable
+class BatchingJudge(Protocol):
+    """A judge that can answer the candidate pairs of a step in batches before they are read."""
+
+    def prefetch_predicates(self, qs: Sequence[PredicateQuestion]) -> None:
+        """Ask about these predicate pairs now; `judge_predicates` reads the answers later."""
+        ...
+
+    def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
+        """Ask about these operator pairs now; `judge_operators` reads the answers later."""
+        ...
+
+
+@runtime_checkable
+class LookalikeJudge(Protocol):
+    """A judge with a second opinion on look-alike operators that structure cannot tell apart."""
+
+    def lookalikes(self, qs: Sequence[OperatorQuestion]) -> list[Decision]:
+        """One decision per operator pair, in order (merge: they are one action)."""
+        ...
+
+
+class LLMSource(Protocol):
+    """Where a judge gets its LLM client from (built on first use, configuration checked then)."""
+
+    def client(self) -> Any:
+        """The LLM client of the run."""
+        ...
