@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from fusion_quality import SHIPPED, SHIPPED_TRUTH, _fused_groups, _pairs, _prf
-from unidomain.fusion.atomic import load_all
+from unidomain.domains.atomic import load_all
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig

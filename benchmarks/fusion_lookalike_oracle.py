@@ -98,7 +98,7 @@ def _score(res: Any, nodes: dict[str, dict[str, Any]], source: str) -> dict[str,
 
 def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
     """Per source and pooled: P/R of both judges, LLM calls and look-alike pairs asked."""
-    from unidomain.fusion.quality import (
+    from unidomain.bench.fusion_sets import (
         HELDOUT_SOURCES,
         generate_extra_tune,
         generate_heldout,

@@ -2,7 +2,7 @@
 
 1. Shipped: data/atomic fused as `unidomain fuse` does, scored against the hand-checked truth
    in benchmarks/fusion_quality_shipped_truth.json (which original nodes are one concept).
-2. Held-out: `unidomain.fusion.quality.generate_heldout` atomizes 12 IPC and household
+2. Held-out: `unidomain.bench.fusion_sets.generate_heldout` atomizes 12 IPC and household
    domains that data/atomic does not use into per-demonstration atomic domains (renamed with
    a synonym list committed before any result, arguments permuted, operators split among
    demonstrations and duplicated across them) and writes the truth; each source is fused on
@@ -58,10 +58,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.domains.atomic import AtomicDomain, default_meta
+from unidomain.domains.fused import FusedDomain
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
-from unidomain.fusion.merge import FusedDomain, FusionConfig
+from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
 from unidomain.pddl.reader import parse_domain, parse_problem, read_text
@@ -460,7 +461,7 @@ FUSION = FusionConfig()  # main() sets the options under test
 
 
 def _fuse_folders(folders: list[Path], judge: Any, embedder: Embedder, name: str) -> Any:
-    from unidomain.fusion.atomic import load_all
+    from unidomain.domains.atomic import load_all
 
     atomics = load_all([str(f) for f in folders])
     with tempfile.TemporaryDirectory() as tmp:
@@ -514,7 +515,7 @@ def heldout_set(
     """The generated held-out set (and the extra and renamed tune sets): per source and per
     half, P and R. `given_predicates`: the same draws with the predicates as the sources write
     them (see `quality.atomize`)."""
-    from unidomain.fusion.quality import (
+    from unidomain.bench.fusion_sets import (
         EXTRA_TUNE,
         HELDOUT_SOURCES,
         RENAMED_TUNE,
@@ -561,8 +562,8 @@ def _score_set(
     truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
 ) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
     """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
-    from unidomain.fusion.quality import load_source, truth_by_kind
-    from unidomain.fusion.symmetry import lookalike_operators
+    from unidomain.bench.fusion_sets import load_source, truth_by_kind
+    from unidomain.fusion.judges.structural.symmetry import lookalike_operators
 
     nodes = truth_by_kind(truth)
     rows = []
@@ -580,6 +581,11 @@ def _score_set(
             pred = _pairs(_fused_groups(res.root, kind, known))
             act = _pairs(list(by_orig.values()))
             row[key] = _prf(pred, act)
+            # the wrong merges, by the sources' own names (what to read in tree.json)
+            row[f"{key}_wrong"] = sorted(
+                f"{nodes[kind][a]['original']} = {nodes[kind][b]['original']} ({a} + {b})"
+                for a, b in pred - act
+            )
             totals[f"{info['half']}:{key}"]["pred"] |= pred
             totals[f"{info['half']}:{key}"]["act"] |= act
             if kind == "o":
@@ -619,7 +625,7 @@ def _short(score: dict[str, Any]) -> str:
 
 def main() -> int:
     """Run the benchmark and print the tables."""
-    from unidomain.fusion.quality import DEFAULT_SEED
+    from unidomain.bench.fusion_sets import DEFAULT_SEED
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--legacy", action="store_true", help="also run the first labelled set")

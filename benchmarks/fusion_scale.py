@@ -30,7 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, TypedName
 
 CONCEPTS = {  # concept -> (spellings, argument types)

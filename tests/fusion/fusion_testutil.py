@@ -6,10 +6,10 @@ import hashlib
 from pathlib import Path
 from typing import Any
 
-from unidomain.fusion.atomic import AtomicDomain, default_meta
+from unidomain.domains.atomic import AtomicDomain, default_meta
+from unidomain.domains.normalize import name_key
 from unidomain.fusion.judges import Decision, PredicateQuestion, StructuralJudge, type_orders
 from unidomain.fusion.merge import TypeSystem
-from unidomain.fusion.normalize import name_key
 from unidomain.fusion.roles import domain_roles
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_domain, parse_problem

@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
+from unidomain.domains.grouping import HeuristicGrouper
 from unidomain.domains.meta import Skill
+from unidomain.domains.skills import HeuristicAnnotator
 from unidomain.fusion.annotations import (
     LLMGrouper,
     LLMSkillAnnotator,
@@ -18,8 +20,6 @@ from unidomain.fusion.annotations import (
     grouping_prompt,
     skills_prompt,
 )
-from unidomain.fusion.grouping import HeuristicGrouper
-from unidomain.fusion.skills import HeuristicAnnotator
 
 fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
 

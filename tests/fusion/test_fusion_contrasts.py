@@ -9,12 +9,16 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic, domain
 
-from unidomain.fusion.atomic import AtomicDomain
-from unidomain.fusion.contrasts import Contrasts, domain_contrasts, learn_contrasts
+from unidomain.domains.atomic import AtomicDomain
+from unidomain.domains.normalize import name_key
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.judges.structural.contrasts import (
+    Contrasts,
+    domain_contrasts,
+    learn_contrasts,
+)
 from unidomain.fusion.merge import FusionConfig
-from unidomain.fusion.normalize import name_key
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 
 _SAMPLE = """(:action sample_{x} :parameters (?r - rover ?w - waypoint)

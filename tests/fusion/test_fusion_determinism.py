@@ -11,7 +11,7 @@ from pathlib import Path
 
 from fusion_testutil import domain
 
-from unidomain.fusion.contrasts import operator_shape
+from unidomain.fusion.judges.structural.contrasts import operator_shape
 
 _CARRY = """(define (domain c) (:requirements :strips :typing) (:types hand cup shelf)
   (:predicates (holds ?a ?b - object) (free ?h - hand))
@@ -30,7 +30,7 @@ def test_an_operator_shape_keeps_every_use_of_a_predicate() -> None:
 _FUSE = """
 import hashlib, sys
 from pathlib import Path
-from unidomain.fusion.atomic import load_all
+from unidomain.domains.atomic import load_all
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig
@@ -50,7 +50,7 @@ def test_fusion_does_not_depend_on_the_hash_seed(shared_data: Path, tmp_path: Pa
     """Generated bag-barman demonstrations (seed 6 of the structure tune set: their mirrored
     operator shapes once varied with the hash seed) fuse to identical bytes in processes
     with different PYTHONHASHSEED."""
-    from unidomain.fusion.quality import generate_structure_tune
+    from unidomain.bench.fusion_sets import generate_structure_tune
 
     generate_structure_tune(shared_data, tmp_path / "s", 6, ["ipc-bag-barman"])
     digests = []

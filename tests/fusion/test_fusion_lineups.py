@@ -9,9 +9,9 @@ import pytest
 from fusion_testutil import atomic
 
 from unidomain.fusion import merge
-from unidomain.fusion.contrasts import learn_contrasts
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.judges.structural.contrasts import learn_contrasts
 from unidomain.fusion.lineups import Observation, identity, inverse, line_up, then
 from unidomain.fusion.merge import FusionConfig, NodeReport, TypeSystem, fuse_pair, self_merge
 from unidomain.fusion.tree import leaf_of
@@ -213,8 +213,8 @@ def test_role_conflicts_do_not_refuse_a_pair_that_operators_show(right_name: str
     """Roles come from operator verbs: `scrub` adds `clean` on one side and deletes it on the
     other (one verb for mirrored actions). Name judging refuses on that unless the names say
     the same; a pair equivalent operators show is not refused for it."""
+    from unidomain.domains.normalize import name_key
     from unidomain.fusion.judges import PredicateQuestion, type_orders
-    from unidomain.fusion.normalize import name_key
     from unidomain.fusion.roles import PredicateRoles
 
     left = """(define (domain l) (:requirements :strips) (:predicates (clean ?c))
@@ -245,7 +245,7 @@ def test_role_conflicts_do_not_refuse_a_pair_that_operators_show(right_name: str
 
 
 def test_ordinals_number_one_thing_alike() -> None:
-    from unidomain.fusion.normalize import Relation, name_key, relation
+    from unidomain.domains.normalize import Relation, name_key, relation
 
     vocab = frozenset({"cocktail", "part"})
     for a, b in [("cocktail_part1", "cocktailfirstpart"), ("part2", "second_part")]:

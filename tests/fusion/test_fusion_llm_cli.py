@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 from fusion_testutil import ROOT, atomic
 
-from unidomain.bench.ablations import one_shot
+from unidomain.domains.grouping import HeuristicGrouper
 from unidomain.errors import InputError
-from unidomain.fusion.grouping import HeuristicGrouper
+from unidomain.fusion.ablations import one_shot
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors
 

@@ -10,11 +10,12 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
-from unidomain.fusion.atomic import AtomicDomain
-from unidomain.fusion.contrasts import Contrasts, learn_contrasts, marked_key
+from unidomain.domains.atomic import AtomicDomain
+from unidomain.domains.fused import FusedDomain
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
-from unidomain.fusion.merge import FusedDomain, FusionConfig, _unnamed_mirror, fuse_pair
+from unidomain.fusion.judges.structural.contrasts import Contrasts, learn_contrasts, marked_key
+from unidomain.fusion.merge import FusionConfig, _unnamed_mirror, fuse_pair
 from unidomain.fusion.tree import leaf_of
 from unidomain.llm.scripted import Reply, Script
 from unidomain.pddl.model import Operator
@@ -187,9 +188,9 @@ def test_a_merge_without_an_argument_order_takes_the_one_roles_fit(
     """`below ?b ?a` is `above ?a ?b` read the other way round: the stacked block is its
     second argument. A model that merges them and gives no order gets the order the roles
     show; one it gives stands."""
+    from unidomain.domains.normalize import name_key
     from unidomain.fusion.judges import PredicateAnswer, PredicateQuestion, type_orders
     from unidomain.fusion.merge import TypeSystem
-    from unidomain.fusion.normalize import name_key
     from unidomain.fusion.roles import domain_roles
 
     left = atomic(

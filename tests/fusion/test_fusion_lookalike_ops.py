@@ -7,11 +7,11 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
+from unidomain.bench.fusion_sets import load_source
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.judges.structural.symmetry import lookalike_operators
 from unidomain.fusion.merge import FusionConfig, fuse_pair
-from unidomain.fusion.quality import load_source
-from unidomain.fusion.symmetry import lookalike_operators
 from unidomain.fusion.tree import leaf_of
 from unidomain.pddl.model import Domain
 from unidomain.pddl.reader import parse_domain
@@ -71,7 +71,7 @@ def test_identical_effects_with_other_skills_and_preconditions_stay_apart() -> N
 
 def _apart_from_heldout(sources: tuple[tuple[str, str], ...]) -> None:
     """No source id or domain file of `sources` is one of the held-out set's."""
-    from unidomain.fusion.quality import HELDOUT_SOURCES
+    from unidomain.bench.fusion_sets import HELDOUT_SOURCES
 
     held = {s for s, _ in HELDOUT_SOURCES} | {p for _, p in HELDOUT_SOURCES}
     assert not held & ({s for s, _ in sources} | {p for _, p in sources})
@@ -87,7 +87,7 @@ def _shared_data() -> Path:
 
 def test_extra_tune_set_is_apart_from_the_heldout_set(tmp_path: Path) -> None:
     """The extra tune sources never overlap the held-out ones, all parse, and are one half."""
-    from unidomain.fusion.quality import EXTRA_TUNE, EXTRA_TUNE_SOURCES, generate_extra_tune
+    from unidomain.bench.fusion_sets import EXTRA_TUNE, EXTRA_TUNE_SOURCES, generate_extra_tune
 
     _apart_from_heldout(EXTRA_TUNE_SOURCES)
     truth = generate_extra_tune(_shared_data(), tmp_path, 1)
@@ -100,7 +100,7 @@ def test_renamed_tune_set_renames_what_the_extra_set_keeps(tmp_path: Path) -> No
     """The renamed tune set holds no held-out source, uses its own random stream, and
     renames words only the second synonym list has (`stack`, `paint`), which the extra tune
     set keeps; the first list wins where both have a word."""
-    from unidomain.fusion.quality import (
+    from unidomain.bench.fusion_sets import (
         HELDOUT_SYNONYMS,
         RENAMED_SYNONYMS,
         RENAMED_TUNE,
@@ -134,7 +134,7 @@ def test_structure_tune_set_is_apart_and_its_parameters_distinct(tmp_path: Path)
     """The structure tune set holds no source of the other sets, edits storage into our
     subset, writes parseable demonstrations whose parameters never share a name (bag-barman's
     ?l1 and ?l at positions 1 and 11 once both became ?l11), and is deterministic."""
-    from unidomain.fusion.quality import (
+    from unidomain.bench.fusion_sets import (
         RENAMED_TUNE_SOURCES,
         SOURCE_EDITS,
         STRUCTURE_TUNE,
@@ -161,7 +161,7 @@ def test_structure_tune_set_is_apart_and_its_parameters_distinct(tmp_path: Path)
 
 
 def test_direction_words_are_antonyms_even_run_together() -> None:
-    from unidomain.fusion.normalize import Relation, name_key, relation
+    from unidomain.domains.normalize import Relation, name_key, relation
 
     assert relation(name_key("move_left"), name_key("moveright")) is Relation.ANTONYM
     assert relation(name_key("grasp-cart-above"), name_key("grasp_cart_below")) is (
@@ -202,7 +202,7 @@ def test_given_predicates_keep_the_draw_but_not_the_renaming(tmp_path: Path) -> 
     """`given_predicates` makes the same demonstrations with the same operator names, every
     predicate as its source declares it (name, argument order), so that operator errors left
     are the operator matching's own."""
-    from unidomain.fusion.quality import generate_renamed_tune
+    from unidomain.bench.fusion_sets import generate_renamed_tune
     from unidomain.pddl.reader import read_domain
 
     data = _shared_data()
@@ -245,7 +245,7 @@ def test_predicates_an_operator_shares_a_name_with_stay_in_the_truth(tmp_path: P
     """Truth references are names, and floortile's demonstrations call an action and a
     relation alike (`down`); the operator's entry takes `nodes`, the predicate's is kept
     apart, and `truth_by_kind` scores both."""
-    from unidomain.fusion.quality import generate_extra_tune, truth_by_kind
+    from unidomain.bench.fusion_sets import generate_extra_tune, truth_by_kind
     from unidomain.pddl.reader import read_domain
 
     out = tmp_path / "e"

@@ -11,9 +11,15 @@ import pytest
 from fusion_testutil import atomic, domain
 
 from unidomain.domains.meta import OperatorInfo
-from unidomain.fusion.contrasts import Contrasts, learn_contrasts, marked_key, operator_shape
+from unidomain.domains.normalize import name_key, segment
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
+from unidomain.fusion.judges.structural.contrasts import (
+    Contrasts,
+    learn_contrasts,
+    marked_key,
+    operator_shape,
+)
 from unidomain.fusion.merge import (
     _RIGHT,
     FusionConfig,
@@ -22,7 +28,6 @@ from unidomain.fusion.merge import (
     _opposed_names,
     _sources_opposed,
 )
-from unidomain.fusion.normalize import name_key, segment
 from unidomain.fusion.structure import Equivalence, equivalences
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 

@@ -36,7 +36,7 @@ PLUGIN = textwrap.dedent(
         def judge_operators(self, q):
             return Decision(Verdict.SEPARATE, True, self.name, "plugin says no")
 
-    judges.JUDGES["never"] = NeverMerge
+    judges.JUDGES.register("never", NeverMerge)
 
     from unidomain.cli import main
     main()
@@ -87,7 +87,9 @@ def test_a_registered_judge_appears_in_help_and_is_used(tmp_path: Path) -> None:
 
 
 def test_an_unknown_judge_is_refused_before_any_work(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match=r"--judge: unknown value 'nope' \(use structural"):
+    with pytest.raises(
+        InputError, match=r"--judge: unknown judge 'nope' \(choose one of: structural, llm"
+    ):
         run_fusion([tmp_path / "does-not-exist"], tmp_path / "out", FuseConfig(judge="nope"))
     assert not (tmp_path / "out").exists()
 
@@ -95,8 +97,8 @@ def test_an_unknown_judge_is_refused_before_any_work(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("config", "message"),
     [
-        (FuseConfig(mode="nope"), "--mode: unknown value 'nope'"),
-        (FuseConfig(annotate="nope"), "--annotate: unknown value 'nope'"),
+        (FuseConfig(mode="nope"), "--mode: unknown mode 'nope'"),
+        (FuseConfig(annotate="nope"), "--annotate: unknown annotator 'nope'"),
         (FuseConfig(name="../../evil (x)"), "must be a PDDL name"),
         (FuseConfig(mode="none"), "--mode none needs --task"),
     ],

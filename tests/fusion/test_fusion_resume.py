@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from fusion_testutil import SHIPPED_ATOMIC, atomic
 
+from unidomain.domains.atomic import AtomicDomain
 from unidomain.fusion import tree
-from unidomain.fusion.atomic import AtomicDomain
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree

@@ -83,8 +83,8 @@ def test_antonym_veto_beats_structure() -> None:
 
 
 def test_heldout_generator_is_seeded_and_truthful(tmp_path: Path) -> None:
-    from unidomain.fusion.atomic import load_all
-    from unidomain.fusion.quality import HOLDOUT, TUNE, generate_heldout, half_of
+    from unidomain.bench.fusion_sets import HOLDOUT, TUNE, generate_heldout, half_of
+    from unidomain.domains.atomic import load_all
 
     data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
     if not data.is_dir():
@@ -113,7 +113,7 @@ def test_fuse_cli_structural_operators_flag(tmp_path: Path) -> None:
 
     from unidomain.cli import app
     from unidomain.domains import write_domain_folder
-    from unidomain.fusion.atomic import default_meta
+    from unidomain.domains.atomic import default_meta
 
     for ident, text in (("a", LEFT), ("b", RIGHT)):
         dom = domain(text)
@@ -460,6 +460,14 @@ def test_a_relation_on_two_parameters_treated_alike_is_shown_in_either_order(
     node, _ = fuse_pair(
         leaf_of(atomic("l", left)), leaf_of(atomic("r", right)), judge, emb, cfg, "n"
     )
+    if not with_asymmetric_user:
+        # `partners` and `companions` are static relations with unrelated names: walking
+        # together alone cannot tell them from two different fixed relations, so they stay
+        # apart (and so do the operators that use them)
+        assert {"partners", "companions"} <= set(node.domain.predicates)
+        assert {"walk_together", "stroll_together"} <= set(node.domain.operators)
+        return
+    # an operator of one name (propose) shows the pair: merged
     assert sorted(node.domain.predicates) == ["at", "next", "partners"]
     assert (
         "walk_together" in node.domain.operators and "stroll_together" not in node.domain.operators

@@ -16,8 +16,8 @@ from fusion_testutil import SHIPPED_ATOMIC
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from unidomain.domains.atomic import AtomicDomain, load_all
 from unidomain.fusion import tree
-from unidomain.fusion.atomic import AtomicDomain, load_all
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig, NodeReport

@@ -8,13 +8,11 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic, judge_pair
 
+from unidomain.domains.normalize import name_key
 from unidomain.errors import InputError
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import PredicateQuestion, StructuralJudge, type_orders
-from unidomain.fusion.merge import FusionConfig, TypeSystem, fuse_pair
-from unidomain.fusion.normalize import name_key
-from unidomain.fusion.roles import PredicateRoles
-from unidomain.fusion.thesaurus import (
+from unidomain.fusion.judges.structural.thesaurus import (
     kind_words,
     load_thesaurus,
     name_link,
@@ -25,6 +23,8 @@ from unidomain.fusion.thesaurus import (
     refining_states,
     splitting,
 )
+from unidomain.fusion.merge import FusionConfig, TypeSystem, fuse_pair
+from unidomain.fusion.roles import PredicateRoles
 from unidomain.fusion.tree import leaf_of
 
 # name -> (words, [(pointer symbol, target name)]): a tiny noun WordNet

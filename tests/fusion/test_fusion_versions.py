@@ -104,10 +104,11 @@ def test_the_code_digest_covers_every_fusion_module() -> None:
     files = [
         (p.relative_to(root).as_posix(), p.read_text())
         for pkg in behaviour.BEHAVIOUR_PACKAGES
-        for p in (root / pkg).rglob("*.py")
-        if p.relative_to(root).as_posix() not in behaviour.NOT_BEHAVIOUR
+        for pattern in ("*.py", "*.toml")
+        for p in (root / pkg).rglob(pattern)
     ]
     assert {"fusion/merge.py", "pddl/writer.py"} <= {rel for rel, _ in files}
+    assert "domains/words/spatial_concepts.toml" in {rel for rel, _ in files}
     assert behaviour.source_digest(files) == digest
     edited = [(r, t + "\nX_ = 1\n" if r == "fusion/merge.py" else t) for r, t in files]
     assert behaviour.source_digest(edited) != digest

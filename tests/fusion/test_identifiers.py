@@ -7,8 +7,8 @@ from __future__ import annotations
 import pytest
 from fusion_testutil import domain, judge_pair
 
-from unidomain.fusion.identifiers import identifiers, identifiers_differ
 from unidomain.fusion.judges import Verdict
+from unidomain.fusion.judges.structural.identifiers import identifiers, identifiers_differ
 from unidomain.fusion.merge import _opposed_names
 
 
@@ -85,8 +85,8 @@ def test_run_together_coded_names_split_like_separated_ones() -> None:
     """`notshutsd2` reads as `not_shut_sd2` does, negation included, once the code's pieces
     replace the code in the vocabulary (the number made `notshutsd` look written apart, and
     a known word is never split); `cocktailpart1` holds no code and keeps its words."""
-    from unidomain.fusion.identifiers import split_codes
-    from unidomain.fusion.normalize import name_key, written_apart
+    from unidomain.domains.normalize import name_key, written_apart
+    from unidomain.fusion.judges.structural.identifiers import split_codes
 
     names = ["notshutsd2", "updatedcb1", "cocktailpart1", "shut_sd2"]
     assert "notshutsd" in written_apart(names)

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from fusion_testutil import ROOT, SHIPPED_ATOMIC
 
+from unidomain.domains.atomic import load_all, load_atomic
 from unidomain.errors import InputError
-from unidomain.fusion.atomic import load_all, load_atomic
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.retrieval import automatic, manual, top_k
 

@@ -6,10 +6,11 @@ from dataclasses import replace
 
 from fusion_testutil import SHIPPED_ATOMIC
 
-from unidomain.fusion.atomic import load_atomic
+from unidomain.domains.atomic import load_atomic
+from unidomain.domains.fused import FusedDomain
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusedDomain, FusionConfig, fuse_pair
+from unidomain.fusion.merge import FusionConfig, fuse_pair
 from unidomain.fusion.predicates import rename_problem
 from unidomain.fusion.tree import leaf_of
 from unidomain.fusion.verify import LeafTests, leaf_view, smoke_tests

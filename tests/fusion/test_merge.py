@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from fusion_testutil import atomic, domain
 
+from unidomain.domains.fused import Rename
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     Decision,
@@ -14,7 +15,7 @@ from unidomain.fusion.judges import (
     Verdict,
 )
 from unidomain.fusion.merge import FusionConfig, fuse_pair
-from unidomain.fusion.predicates import Rename, rename_operator
+from unidomain.fusion.predicates import rename_operator
 from unidomain.fusion.tree import leaf_of
 from unidomain.fusion.verify import structural_problems
 from unidomain.pddl.model import Atom

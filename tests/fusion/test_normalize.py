@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from unidomain.fusion.normalize import Relation, name_key, relation, segment, stem, tokens
+from unidomain.domains.normalize import Relation, name_key, relation, segment, stem, tokens
 
 SAME = [
     ("on_table", "ontable"),

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from fusion_testutil import domain, judge_pair
 
+from unidomain.domains.skills import verb_class, verb_of
 from unidomain.fusion.judges import Decision, Verdict
-from unidomain.fusion.skills import verb_class, verb_of
 from unidomain.pddl.model import Domain
 
 BLOCKS_A = domain("""(define (domain a) (:requirements :strips)

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from fusion_testutil import SHIPPED_ATOMIC, SHIPPED_META
 
+from unidomain.domains.atomic import load_all
 from unidomain.domains.meta import GROUPS, SKILLS, meta_from_json
-from unidomain.fusion.atomic import load_all
 from unidomain.fusion.embeddings import Embedder, HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.merge import FusionConfig

@@ -21,11 +21,11 @@ from pretrain_testutil import (
     write_keyframes,
 )
 
+from unidomain.fusion.unify import unify_folder
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 from unidomain.llm.scripted import Reply
 from unidomain.pretrain.batch import load_status, pretrain_batch
 from unidomain.pretrain.config import PretrainConfig
-from unidomain.pretrain.unify import unify_folder
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
 MEDIA = DATA / "franka-control-media" / "docs" / "assets"

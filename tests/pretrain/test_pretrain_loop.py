@@ -26,7 +26,7 @@ from pretrain_testutil import (
 )
 
 from unidomain.domains import read_domain_folder
-from unidomain.fusion.atomic import load_atomic
+from unidomain.domains.atomic import load_atomic
 from unidomain.llm.client import LLMClient
 from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 from unidomain.pretrain.config import PretrainConfig

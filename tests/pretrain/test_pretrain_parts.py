@@ -16,13 +16,13 @@ from pretrain_testutil import (
 )
 
 from unidomain.errors import InputError
+from unidomain.fusion.unify import operator_verb, unify_folder
 from unidomain.pddl.model import Domain
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.failures import FailureMode
 from unidomain.pretrain.loop import static_check
 from unidomain.pretrain.proposal import Draft, domain_from_answer
 from unidomain.pretrain.tests import read_tests
-from unidomain.pretrain.unify import operator_verb, unify_folder
 from unidomain.pretrain.verification import read_verdict
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -28,6 +28,7 @@ from unidomain.domains import read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
 from unidomain.pddl.model import Problem
 from unidomain.pddl.reader import parse_problem
+from unidomain.registry import Registry
 
 __all__ = [
     "DEFAULT_META_DIR",
@@ -148,8 +149,8 @@ class NoFusion(UnidomainMethod):
                 f"{self.name}: oracle grounding is not possible (the gold problems are written "
                 "in the meta-domain's vocabulary, not the union's); use --grounding llm"
             )
-        from unidomain.bench.ablations import naive_union
-        from unidomain.fusion.atomic import load_all
+        from unidomain.domains.atomic import load_all
+        from unidomain.fusion.ablations import naive_union
 
         dirs = [Path(d) for d in settings.options.get("atomic_dirs", [DEFAULT_ATOMIC_DIR])]
         atomics = load_all(list(dirs))
@@ -168,27 +169,28 @@ class NoFusion(UnidomainMethod):
         return answer
 
 
-METHODS: dict[str, Callable[[MethodSettings], Method]] = {
-    "unidomain": UnidomainMethod,
-    "unidomain-no-grouping": NoGrouping,
-    "unidomain-no-filtering": NoFiltering,
-    "unidomain-single-pass": SinglePass,
-    "unidomain-no-fusion": NoFusion,
-    "vlm-cot": VlmCot,
-    "code-as-policies": CodeAsPolicies,
-    "react": ReAct,
-    "vlm-pddl": VlmPddl,
-    "isr-llm": IsrLlm,
-    "bon-ivml": BonIvml,
-}
+METHODS: Registry[Callable[[MethodSettings], Method]] = Registry(
+    "method",
+    {
+        "unidomain": UnidomainMethod,
+        "unidomain-no-grouping": NoGrouping,
+        "unidomain-no-filtering": NoFiltering,
+        "unidomain-single-pass": SinglePass,
+        "unidomain-no-fusion": NoFusion,
+        "vlm-cot": VlmCot,
+        "code-as-policies": CodeAsPolicies,
+        "react": ReAct,
+        "vlm-pddl": VlmPddl,
+        "isr-llm": IsrLlm,
+        "bon-ivml": BonIvml,
+    },
+)
 """Methods by name: the `eval --method` choices and help come from here."""
 
 
 def get_method(name: str, settings: MethodSettings) -> Method:
     """Make the method `name`; InputError naming the known ones."""
-    if name not in METHODS:
-        raise InputError(f"unknown method '{name}' (known: {', '.join(METHODS)})")
-    return METHODS[name](settings)
+    return METHODS.lookup(name)(settings)
 
 
 def needs_client(name: str, grounding: str) -> bool:

@@ -8,10 +8,16 @@ from typing import Any, Protocol
 
 from unidomain.bench.suite import Task
 from unidomain.domains import DomainFolder
-from unidomain.errors import InputError
 from unidomain.pddl.model import Problem
+from unidomain.registry import Registry
 
-GROUNDINGS = ("oracle", "llm")
+GROUNDINGS: Registry[str] = Registry(
+    "grounding",
+    {
+        "oracle": "the task's gold problem in the meta-domain's vocabulary (no LLM)",
+        "llm": "the problem written by the LLM from the instruction and the scene",
+    },
+)
 DEFAULT_META_DIR = Path("data/meta")
 
 
@@ -38,8 +44,7 @@ class MethodSettings:
     options: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.grounding not in GROUNDINGS:
-            raise InputError(f"unknown grounding '{self.grounding}' (use {', '.join(GROUNDINGS)})")
+        GROUNDINGS.lookup(self.grounding)
 
 
 class Method(Protocol):

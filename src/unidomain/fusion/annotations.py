@@ -14,10 +14,10 @@ from typing import Any
 
 from pydantic import BaseModel
 
+from unidomain.domains.grouping import Grouper, HeuristicGrouper
 from unidomain.domains.meta import GROUPS, SKILLS, DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.fusion.grouping import Grouper, HeuristicGrouper
+from unidomain.domains.skills import HeuristicAnnotator, SkillAnnotator
 from unidomain.fusion.judges import StructuredLLM
-from unidomain.fusion.skills import HeuristicAnnotator, SkillAnnotator
 from unidomain.llm.errors import StructuredOutputError
 from unidomain.pddl.model import Domain, Operator
 from unidomain.pddl.writer import operator_text, predicate_text

@@ -21,8 +21,6 @@ import unidomain
 
 # Packages under src/unidomain whose code decides a fused node's content.
 BEHAVIOUR_PACKAGES = ("fusion", "pddl", "domains")
-# Modules in those packages that never run inside a fusion (the quality sets' generator).
-NOT_BEHAVIOUR = frozenset({"fusion/quality.py"})
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:
@@ -83,6 +81,5 @@ def behaviour_digest() -> str:
         for package in BEHAVIOUR_PACKAGES
         for pattern in ("*.py", "*.toml")
         for path in sorted((root / package).rglob(pattern))
-        if path.relative_to(root).as_posix() not in NOT_BEHAVIOUR
     ]
     return source_digest(files)

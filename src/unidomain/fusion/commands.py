@@ -31,13 +31,13 @@ def fuse(
     ),
     out: Path = typer.Option(..., "-o", "--out", metavar="DIR", help="Output meta-domain folder."),
     judge: str = typer.Option(
-        _DEFAULTS.judge, "--judge", help=choices_help(JUDGES, "Who decides merge candidates:")
+        _DEFAULTS.judge, "--judge", help=JUDGES.help("Who decides merge candidates:")
     ),
-    mode: str = typer.Option(_DEFAULTS.mode, "--mode", help=choices_help(MODES, "Fusion:")),
+    mode: str = typer.Option(_DEFAULTS.mode, "--mode", help=MODES.help("Fusion:")),
     annotate: str = typer.Option(
         _DEFAULTS.annotate,
         "--annotate",
-        help=choices_help(ANNOTATORS, "Predicate groups and skill annotations of the result:"),
+        help=ANNOTATORS.help("Predicate groups and skill annotations of the result:"),
     ),
     embedder: str = typer.Option(_DEFAULTS.embedder, "--embedder", help=EMBEDDER_HELP),
     tau_p: float = typer.Option(

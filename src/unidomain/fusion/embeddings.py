@@ -20,8 +20,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from unidomain.domains.normalize import humanize
 from unidomain.errors import ConfigError
-from unidomain.fusion.normalize import humanize
 from unidomain.pddl.model import Operator, Predicate
 
 MINILM = "minilm"

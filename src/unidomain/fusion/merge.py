@@ -7,11 +7,20 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field, replace
 from typing import Any, Generic, TypeVar
 
+from unidomain.domains.fused import FusedDomain, Rename
+from unidomain.domains.grouping import majority_group
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.fusion.contrasts import Contrasts, forget_keys, marked_key, undecided_in
+from unidomain.domains.normalize import (
+    NameKey,
+    Relation,
+    concept_words,
+    name_key,
+    raw_tokens,
+    relation,
+    written_apart,
+)
+from unidomain.domains.skills import verb_class
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
-from unidomain.fusion.grouping import majority_group
-from unidomain.fusion.identifiers import identifiers_differ, split_codes
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
@@ -22,39 +31,17 @@ from unidomain.fusion.judges import (
     StructuralJudge,
     Verdict,
     pick_name,
+    static_pair,
     type_orders,
 )
-from unidomain.fusion.lineups import Observation, inverse, line_up, orders_where
-from unidomain.fusion.normalize import (
-    NameKey,
-    Relation,
-    concept_words,
-    name_key,
-    raw_tokens,
-    relation,
-    written_apart,
+from unidomain.fusion.judges.structural.contrasts import (
+    Contrasts,
+    forget_keys,
+    marked_key,
+    undecided_in,
 )
-from unidomain.fusion.operators import align, full_mapping, mapped, union
-from unidomain.fusion.predicates import (
-    Candidate,
-    Rename,
-    TauRange,
-    candidate_pairs,
-    merged_declaration,
-    rename_operator,
-    tau_range,
-    unique_names,
-)
-from unidomain.fusion.roles import domain_roles, role_agreement
-from unidomain.fusion.skills import verb_class
-from unidomain.fusion.structure import (
-    Equivalence,
-    PredMap,
-    equivalence,
-    equivalences,
-    is_plain,
-)
-from unidomain.fusion.thesaurus import (
+from unidomain.fusion.judges.structural.identifiers import identifiers_differ, split_codes
+from unidomain.fusion.judges.structural.thesaurus import (
     kind_words,
     leaning,
     load_thesaurus,
@@ -64,6 +51,25 @@ from unidomain.fusion.thesaurus import (
     refining_kinds,
     refining_states,
     splitting,
+)
+from unidomain.fusion.lineups import Observation, inverse, line_up, orders_where
+from unidomain.fusion.operators import align, full_mapping, mapped, union
+from unidomain.fusion.predicates import (
+    Candidate,
+    TauRange,
+    candidate_pairs,
+    merged_declaration,
+    rename_operator,
+    tau_range,
+    unique_names,
+)
+from unidomain.fusion.roles import domain_roles, role_agreement
+from unidomain.fusion.structure import (
+    Equivalence,
+    PredMap,
+    equivalence,
+    equivalences,
+    is_plain,
 )
 from unidomain.pddl.model import OBJECT, Domain, Operator, Predicate
 
@@ -79,11 +85,12 @@ class FusionConfig:
     # Operators by structure (issue 12): equivalent operators merge whatever their names and
     # make their predicates one, to a fixpoint. Off by default: on, it changes data/meta.
     structural_operators: bool = False
-    # With structural_operators: WordNet (fusion/thesaurus.py) relates names (lorry ~ truck)
-    # and tells kinds apart (truck / airplane).
+    # With structural_operators: WordNet (judges/structural/thesaurus.py) relates names
+    # (lorry ~ truck) and tells kinds apart (truck / airplane).
     thesaurus: bool = True
     # With structural_operators: concepts some demonstration names side by side (soil and
-    # rock) are never merged (fusion/contrasts.py). `fuse_tree` learns them over all leaves.
+    # rock) are never merged (judges/structural/contrasts.py); `fuse_tree` learns them over
+    # all leaves.
     contrasts: bool = True
     learned: Contrasts = field(default_factory=Contrasts, compare=False, repr=False)
 
@@ -112,24 +119,6 @@ class FusionConfig:
             out["thesaurus"] = load_thesaurus().version if self.thesaurus else None
             out["contrasts"] = self.learned.digest() if self.contrasts else None
         return out
-
-
-@dataclass
-class FusedDomain:
-    """A domain with its metadata and, for every atomic domain below it, how its predicates
-    are now named (original name -> current name and argument order)."""
-
-    domain: Domain
-    meta: DomainMeta
-    leaves: tuple[str, ...]
-    renames: dict[str, dict[str, Rename]]
-    used_sources: frozenset[str] = frozenset()  # predicate sources some operator used
-
-    def weight(self, kind: str, name: str) -> int:
-        """How many original nodes a predicate or operator stands for."""
-        table: dict[str, Any] = self.meta.predicates if kind == "p" else self.meta.operators
-        info = table.get(name)
-        return max(1, len(info.sources)) if info else 1
 
 
 @dataclass
@@ -879,14 +868,24 @@ def _orders_by_use(pair: _Pair, lp: Predicate, rp: Predicate) -> tuple[tuple[int
 
 
 def _certain_veto(
-    q: PredicateQuestion, order: tuple[int, ...], same_named: bool = False
+    q: PredicateQuestion,
+    order: tuple[int, ...],
+    same_named: bool = False,
+    between_children: bool = False,
 ) -> str | None:
     """The refusals every merge that structure shows must pass (pairs and inside a node): the
     structural judge's certain refusals, and an argument order the types refuse.
-    `same_named`: operators of one name show the pair (see `StructuralJudge.refusal`)."""
+    `same_named`: operators of one name show the pair (see `StructuralJudge.refusal`).
+    `between_children`: the pair joins the two children of a node, where static predicates
+    with unrelated names are refused (inside a node, copies of one concept coincide)."""
     refused = StructuralJudge.refusal(q, shown_by_operators=True, same_named=same_named)
     if refused is not None:
         return refused
+    unrelated = relation(q.left_key, q.right_key) is Relation.DISJOINT and q.link is None
+    if unrelated and between_children and not same_named and static_pair(q):
+        # kinds and fixed relations (`(beach ?p)`, `(forest ?p)`) sit in the same places of
+        # operators by design: only their names could tell them apart
+        return "static predicates with unrelated names: operators cannot tell them apart"
     if order not in q.orders:
         return f"argument order {list(order)} does not fit the types"
     return None
@@ -907,7 +906,7 @@ class _StructureVeto:
     def __call__(self, lname: str, r: str, order: tuple[int, ...]) -> str | None:
         """The refusal of merging right `r` into left `lname` with `order`, or None."""
         q = self.question(lname, r)
-        refused = _certain_veto(q, order, (lname, r) in self.named)
+        refused = _certain_veto(q, order, (lname, r) in self.named, between_children=True)
         if refused is not None:
             return refused
         if (lname, r) in self.named:
@@ -940,6 +939,7 @@ def structural_predicates(
             if not antonym_names(
                 e.left, e.right, pair.vocab, pair.config.uses_thesaurus, pair.config.told_apart
             )
+            and skills_differ(e.left, e.right) is None
         ]
         unnamed = [
             (e.left, e.right)
@@ -1121,9 +1121,9 @@ def _unnamed_mirror(
     a: Operator, b: Operator, vocab: frozenset[str], thesaurus: bool, told_apart: Contrasts | None
 ) -> str | None:
     """Why two operators' structure is no evidence that they are one (None: it is): their
-    shape is mirrored in the corpus (see `fusion/contrasts.py`), their names leave open which
-    look-alike is which, and they neither say the same nor link through the thesaurus
-    (structural mode, with contrasts)."""
+    shape is mirrored in the corpus (see `judges/structural/contrasts.py`), their names leave
+    open which look-alike is which, and they neither say the same nor link through the
+    thesaurus (structural mode, with contrasts)."""
     if told_apart is None:
         return None
     ka, kb = marked_key(a.name, vocab), marked_key(b.name, vocab)
@@ -1245,6 +1245,15 @@ def _lookalike_asker(
     return ask
 
 
+def skills_differ(a: str, b: str) -> str | None:
+    """Why two operator names say different primitive skills (fold / scrunch), or None:
+    structure shows the same change for both, but the robot does two different things."""
+    va, vb = verb_class(a), verb_class(b)
+    if va != vb and not va.startswith("other:") and not vb.startswith("other:"):
+        return f"names of different skills ({va} / {vb})"
+    return None
+
+
 def _structural_refusal(
     pair: _Pair,
     lop: Operator,
@@ -1266,6 +1275,8 @@ def _structural_refusal(
             cfg.uses_thesaurus,
             cfg.told_apart,
         )
+    if opposed is None:
+        opposed = skills_differ(lname, rname)
     if opposed is not None:
         return Decision(Verdict.SEPARATE, True, "structure", opposed)
     kinds = _kind_clash(lop, raligned, static)
@@ -1552,7 +1563,11 @@ def _self_evidence(
     out: _Evidence = {}
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
-            if oleaves[a] & oleaves[b] or antonym_names(a, b, vocab, thesaurus, told_apart):
+            if (
+                oleaves[a] & oleaves[b]
+                or antonym_names(a, b, vocab, thesaurus, told_apart)
+                or skills_differ(a, b)
+            ):
                 continue
             maps = equivalence(ops[a], ops[b], allp, allp)
             # the mirror check reads both names and shapes: only for operators that coincide
@@ -1600,6 +1615,18 @@ def _related_names(a: str, b: str, vocab: frozenset[str], thesaurus: bool = Fals
 
 def _shown(pairs: list[tuple[str, str]]) -> str:
     return "; ".join(f"{a} / {b}" for a, b in pairs)
+
+
+def survives(
+    a: PredicateInfo | OperatorInfo | None, b: PredicateInfo | OperatorInfo | None
+) -> bool:
+    """Whether node `a`'s name survives a merge with `b` inside a node: it stands for more
+    original nodes, or as many and its earliest source sorts first (a tie broken by the
+    sources, not by where the names happen to meet in the tree)."""
+    sa, sb = (sorted(x.sources) if x is not None else [] for x in (a, b))
+    if len(sa) != len(sb):
+        return len(sa) > len(sb)
+    return bool(sa) and (not sb or sa[0] < sb[0])
 
 
 def _self_proposals(
@@ -1652,8 +1679,8 @@ def _self_proposals(
         if x in busy or y in busy or not (clear(x, key) and clear(y, key)):
             continue
         order, shown = next(iter(ev[key].items()))
-        # y reads as x with `order`; the name with more sources survives.
-        if fd.weight("p", y) > fd.weight("p", x):
+        # y reads as x with `order`; the name with more sources survives (see `survives`).
+        if survives(fd.meta.predicates.get(y), fd.meta.predicates.get(x)):
             out[x] = (y, inverse(order), _shown(shown))
         else:
             out[y] = (x, order, _shown(shown))
@@ -1896,7 +1923,7 @@ def _merge_equal_operators(
         for b in sorted(dom.operators):
             if b <= a or a not in ops or b not in ops or oleaves[a] & oleaves[b]:
                 continue
-            if antonym_names(a, b, vocab, thesaurus, told_apart):
+            if antonym_names(a, b, vocab, thesaurus, told_apart) or skills_differ(a, b):
                 continue
             eq = equivalences({a: ops[a]}, {b: ops[b]}, frozenset(), frozenset())
             if not eq or not any(is_plain(m) for m in eq[0].maps):
@@ -1904,7 +1931,7 @@ def _merge_equal_operators(
             if _sources_opposed(ometa[a], ometa[b], vocab, thesaurus, told_apart) is not None:
                 continue
             ia, ib = ometa[a], ometa[b]
-            keep, drop = (b, a) if len(ib.sources) > len(ia.sources) else (a, b)
+            keep, drop = (b, a) if survives(ib, ia) else (a, b)
             ometa[keep] = OperatorInfo(
                 ometa[keep].skill or ometa[drop].skill,
                 sorted({*ometa[keep].sources, *ometa[drop].sources}),

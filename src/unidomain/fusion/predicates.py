@@ -13,45 +13,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from unidomain.domains.fused import Rename
 from unidomain.pddl.model import Atom, Literal, Operator, Predicate, Problem, TypedName
-
-
-@dataclass(frozen=True)
-class Rename:
-    """How an atom of an old predicate becomes an atom of a new one: new args[i] = old[order[i]]."""
-
-    name: str
-    order: tuple[int, ...] = ()
-
-    @classmethod
-    def identity(cls, name: str, arity: int) -> Rename:
-        """Keep the arguments in place."""
-        return cls(name, tuple(range(arity)))
-
-    def apply(self, atom: Atom) -> Atom:
-        """The renamed atom (position information kept)."""
-        if len(self.order) != len(atom.args):
-            raise ValueError(
-                f"rename to '{self.name}' expects {len(self.order)} arguments, "
-                f"{atom} has {len(atom.args)}"
-            )
-        return Atom(self.name, tuple(atom.args[i] for i in self.order), atom.pos)
-
-    def then(self, other: Rename) -> Rename:
-        """This rename followed by `other`."""
-        return Rename(other.name, tuple(self.order[j] for j in other.order))
-
-    def to_json(self) -> list[object]:
-        """`[name, [order...]]`."""
-        return [self.name, list(self.order)]
-
-    @classmethod
-    def from_json(cls, value: list[object]) -> Rename:
-        """Inverse of `to_json`."""
-        name, order = value
-        assert isinstance(name, str) and isinstance(order, list)
-        return cls(name, tuple(int(i) for i in order))
-
 
 Renames = Mapping[str, Rename]
 

@@ -12,11 +12,11 @@ import numpy as np
 from pydantic import BaseModel
 
 from unidomain.console import ProgressCallback
+from unidomain.domains.atomic import AtomicDomain
+from unidomain.domains.normalize import humanize
 from unidomain.errors import InputError
-from unidomain.fusion.atomic import AtomicDomain
 from unidomain.fusion.embeddings import Embedder, operator_text, similarity
 from unidomain.fusion.judges import StructuredLLM
-from unidomain.fusion.normalize import humanize
 from unidomain.prompts import load_prompt
 from unidomain.registry import lookup
 
@@ -190,7 +190,7 @@ def run_retrieval(
     `k` None means no limit (manual) or `AUTO_TOP_K` operators per action (auto). A needed
     LLM client is built, and its configuration checked, before any domain is read.
     """
-    from unidomain.fusion.atomic import discover, load_atomic
+    from unidomain.domains.atomic import discover, load_atomic
     from unidomain.fusion.embeddings import make_embedder
 
     lookup(RETRIEVERS, method, "--method")

@@ -12,8 +12,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from unidomain.domains.meta import Skill
-from unidomain.fusion.normalize import name_key
-from unidomain.fusion.skills import verb_class
+from unidomain.domains.normalize import name_key
+from unidomain.domains.skills import verb_class
 from unidomain.pddl.model import EQUALITY, Domain, Literal, Operator
 
 PRE, PRE_NOT, ADD, DEL = "pre", "pre_not", "add", "del"

@@ -12,12 +12,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from unidomain.bench.ablations import naive_union, no_fusion, one_shot
 from unidomain.console import ProgressCallback
+from unidomain.domains.atomic import AtomicDomain, discover, load_all
 from unidomain.domains.meta import DomainMeta, write_meta
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text, check_writable_folder
-from unidomain.fusion.atomic import AtomicDomain, discover, load_all
+from unidomain.fusion.ablations import naive_union, no_fusion, one_shot
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
 from unidomain.fusion.merge import FusionConfig
@@ -25,7 +25,7 @@ from unidomain.fusion.tree import Leaf, TreeConfig, TreeNode, fuse_tree
 from unidomain.pddl.model import Domain
 from unidomain.pddl.names import is_pddl_name
 from unidomain.pddl.writer import write_domain
-from unidomain.registry import lookup
+from unidomain.registry import Registry
 
 ANNOTATION_FILE = "annotation.json"
 
@@ -201,12 +201,10 @@ def _oneshot_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> 
 Mode = Callable[[FusionRun, list[Path], "Judge | None"], ModeResult]
 
 # name -> mode; `fuse --mode` offers exactly these (help: the docstrings).
-MODES: dict[str, Mode] = {
-    "tree": _tree_mode,
-    "union": _union_mode,
-    "none": _none_mode,
-    "oneshot": _oneshot_mode,
-}
+MODES: Registry[Mode] = Registry(
+    "mode",
+    {"tree": _tree_mode, "union": _union_mode, "none": _none_mode, "oneshot": _oneshot_mode},
+)
 
 
 def _heuristic_annotations(run: FusionRun, _domain: Domain, _meta: DomainMeta) -> Any:
@@ -238,7 +236,9 @@ def _llm_annotations(run: FusionRun, domain: Domain, meta: DomainMeta) -> Any:
 Annotator = Callable[[FusionRun, Domain, DomainMeta], Any]
 
 # name -> annotator of the written result; `fuse --annotate` offers exactly these.
-ANNOTATORS: dict[str, Annotator] = {"heuristic": _heuristic_annotations, "llm": _llm_annotations}
+ANNOTATORS: Registry[Annotator] = Registry(
+    "annotator", {"heuristic": _heuristic_annotations, "llm": _llm_annotations}
+)
 
 # Which settings need a model; checked before any work so a missing key fails at once.
 _LLM_MODES = {"oneshot"}
@@ -246,10 +246,10 @@ _LLM_ANNOTATORS = {"llm"}
 
 
 def _validate(config: FuseConfig, out: Path) -> tuple[Mode, Annotator]:
-    mode = lookup(MODES, config.mode, "--mode")
-    annotator = lookup(ANNOTATORS, config.annotate, "--annotate")
+    mode = MODES.lookup(config.mode, "--mode")
+    annotator = ANNOTATORS.lookup(config.annotate, "--annotate")
     if config.mode == "tree":
-        lookup(JUDGES, config.judge, "--judge")
+        JUDGES.lookup(config.judge, "--judge")
     fc = config.fusion
     if any(t is not None and not 0.0 <= t <= 1.0 for t in (fc.tau_predicates, fc.tau_operators)):
         raise InputError("--tau-p and --tau-o must be between 0 and 1")
@@ -289,7 +289,7 @@ def run_fusion(
     mode, annotator = _validate(config, out)
     run = FusionRun(out, config, progress)
     try:
-        judge = JUDGES[config.judge](run) if config.mode == "tree" else None
+        judge = JUDGES.lookup(config.judge)(run) if config.mode == "tree" else None
         stages = []
         if run.has_client or config.mode in _LLM_MODES:
             stages.append("fusion_judge")  # a judge that asked for the client, or oneshot

@@ -25,16 +25,17 @@ from typing import Any
 
 from unidomain import __version__
 from unidomain.console import ProgressCallback
+from unidomain.domains.atomic import AtomicDomain, load_atomic
+from unidomain.domains.fused import FusedDomain, Rename
 from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_json, atomic_write_text
-from unidomain.fusion.atomic import AtomicDomain, load_atomic
 from unidomain.fusion.behaviour import behaviour_digest
-from unidomain.fusion.contrasts import Contrasts, learn_contrasts
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
-from unidomain.fusion.merge import FusedDomain, FusionConfig, NodeReport, fuse_pair
-from unidomain.fusion.predicates import Rename, TauRange
+from unidomain.fusion.judges.structural.contrasts import Contrasts, learn_contrasts
+from unidomain.fusion.merge import FusionConfig, NodeReport, fuse_pair
+from unidomain.fusion.predicates import TauRange
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,

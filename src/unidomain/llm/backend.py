@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from unidomain.errors import ConfigError, InputError
 from unidomain.llm.errors import LLMDisabledError, TransportError
+from unidomain.registry import Registry
 
 if TYPE_CHECKING:
     from unidomain.llm.config import LLMConfig
@@ -161,12 +162,11 @@ def _scripted(config: LLMConfig) -> Backend:
 
 
 # name -> factory. The order is the order of the --llm help text.
-BACKENDS: dict[str, BackendFactory] = {
-    "openai": _openai,
-    "replay": ReplayBackend,
-    "scripted": _scripted,
-    "off": OffBackend,
-}
+BACKENDS: Registry[BackendFactory] = Registry(
+    "LLM backend",
+    {"openai": _openai, "replay": ReplayBackend, "scripted": _scripted, "off": OffBackend},
+    error=ConfigError,
+)
 
 # How each built-in backend's `--llm` spec takes its argument (others: NAME or NAME:ARG).
 SPEC_FORMS: dict[str, str] = {
@@ -190,10 +190,7 @@ def backend_help() -> str:
 def make_backend(config: LLMConfig) -> Backend:
     """The registered backend for `config.backend`; ConfigError when none is registered."""
     name = config.backend_name
-    factory = BACKENDS.get(name)
-    if factory is None:
-        raise ConfigError(f"unknown LLM backend '{name}' (one of: {', '.join(spec_forms())})")
-    return factory(config)
+    return BACKENDS.lookup(name)(config)
 
 
 # The HTTP implementation is imported on first use, so the CLI starts without `openai`.

@@ -33,8 +33,7 @@ if TYPE_CHECKING:
 
 def planner_searches() -> list[str]:
     """Names of the planner's search configurations (its registry)."""
-    registry = getattr(planner_configs, "SEARCHES", None)
-    return list(registry if registry is not None else planner_configs.CONFIGS)
+    return planner_configs.SEARCHES.names()
 
 
 class TaskStatus(str, enum.Enum):

@@ -2,7 +2,6 @@
 
 from unidomain.planner.base import DEFAULT_PLANNER, PLANNERS, Planner, PlannerRun, get_planner
 from unidomain.planner.configs import (
-    CONFIGS,
     DEFAULT_OPTIMAL,
     DEFAULT_SATISFICING,
     SEARCHES,
@@ -20,7 +19,6 @@ from unidomain.planner.result import (
 from unidomain.planner.solve import solve, solve_files, solve_many
 
 __all__ = [
-    "CONFIGS",
     "DEFAULT_LIMITS",
     "DEFAULT_OPTIMAL",
     "DEFAULT_PLANNER",

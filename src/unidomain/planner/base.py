@@ -6,9 +6,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from unidomain.errors import InputError
 from unidomain.planner.configs import PlannerConfig
 from unidomain.planner.result import Limits, PlanStatus
+from unidomain.registry import Registry
 
 
 @dataclass
@@ -52,17 +52,13 @@ def _fast_downward() -> Planner:
     return FastDownward()
 
 
-PLANNERS: dict[str, Callable[[], Planner]] = {"fast-downward": _fast_downward}
+PLANNERS: Registry[Callable[[], Planner]] = Registry(
+    "planner backend", {"fast-downward": _fast_downward}
+)
 """Planner backends by name; adding one is one class and one line here."""
 DEFAULT_PLANNER = "fast-downward"
 
 
 def get_planner(name: str = DEFAULT_PLANNER) -> Planner:
     """A new backend by registry name, with the valid names in the error."""
-    try:
-        factory = PLANNERS[name]
-    except KeyError:
-        raise InputError(
-            f"unknown planner backend '{name}'; choose one of: {', '.join(PLANNERS)}"
-        ) from None
-    return factory()
+    return PLANNERS.lookup(name)()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from unidomain.errors import InputError
+from unidomain.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -40,53 +40,50 @@ _MS = (
 _ASTAR_LMCUT = "astar-lmcut"
 _LAMA_FIRST = "lama-first"  # our name for it and Fast Downward's alias
 
-SEARCHES: dict[str, PlannerConfig] = {
-    c.name: c
-    for c in [
-        PlannerConfig(
-            _ASTAR_LMCUT,
-            True,
-            "astar(lmcut())",
-            description="A* with the LM-cut heuristic (optimal; the default)",
-        ),
-        PlannerConfig(
-            "astar-ms", True, _MS, description="A* with a merge-and-shrink heuristic (optimal)"
-        ),
-        PlannerConfig(
-            "astar-blind",
-            True,
-            "astar(blind())",
-            description="A* without a heuristic (optimal; small tasks)",
-        ),
-        PlannerConfig(
-            _LAMA_FIRST,
-            False,
-            alias=_LAMA_FIRST,
-            description="LAMA, first plan only (satisficing; the satisficing default)",
-        ),
-        PlannerConfig(
-            "lama",
-            False,
-            alias="seq-sat-lama-2011",
-            anytime=True,
-            description="LAMA 2011 anytime: improves plans until the time limit",
-        ),
-    ]
-}
+SEARCHES: Registry[PlannerConfig] = Registry(
+    "planner search",
+    {
+        c.name: c
+        for c in [
+            PlannerConfig(
+                _ASTAR_LMCUT,
+                True,
+                "astar(lmcut())",
+                description="A* with the LM-cut heuristic (optimal; the default)",
+            ),
+            PlannerConfig(
+                "astar-ms", True, _MS, description="A* with a merge-and-shrink heuristic (optimal)"
+            ),
+            PlannerConfig(
+                "astar-blind",
+                True,
+                "astar(blind())",
+                description="A* without a heuristic (optimal; small tasks)",
+            ),
+            PlannerConfig(
+                _LAMA_FIRST,
+                False,
+                alias=_LAMA_FIRST,
+                description="LAMA, first plan only (satisficing; the satisficing default)",
+            ),
+            PlannerConfig(
+                "lama",
+                False,
+                alias="seq-sat-lama-2011",
+                anytime=True,
+                description="LAMA 2011 anytime: improves plans until the time limit",
+            ),
+        ]
+    },
+)
 """Search configurations by name: the CLI's `--search` choices and help come from here."""
-CONFIGS = SEARCHES  # the earlier name, kept for callers
 DEFAULT_OPTIMAL = _ASTAR_LMCUT
 DEFAULT_SATISFICING = _LAMA_FIRST
 
 
 def get_config(name: str) -> PlannerConfig:
     """Look a search configuration up by name, with the valid names in the error."""
-    try:
-        return SEARCHES[name]
-    except KeyError:
-        raise InputError(
-            f"unknown planner search '{name}'; choose one of: {', '.join(SEARCHES)}"
-        ) from None
+    return SEARCHES.lookup(name)
 
 
 def search_help() -> str:

@@ -8,7 +8,7 @@ from pathlib import Path
 import typer
 
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
-from unidomain.planner.configs import CONFIGS
+from unidomain.planner.configs import SEARCHES
 from unidomain.pretrain.config import PretrainConfig
 
 _DEFAULTS = PretrainConfig()
@@ -78,7 +78,7 @@ def pretrain(
         help="Off: one round, no refinement.",
     ),
     planner: str = typer.Option(
-        _DEFAULTS.planner, "--planner", help=f"Planner search, one of: {', '.join(CONFIGS)}."
+        _DEFAULTS.planner, "--planner", help=f"Planner search, one of: {', '.join(SEARCHES)}."
     ),
     planner_time: float = typer.Option(
         _DEFAULTS.planner_time_s, "--planner-time", help="Planner CPU seconds per test."
@@ -138,7 +138,7 @@ def unify(
 ) -> None:
     """Unify passing atomic domains (see the help text above)."""
     from unidomain.console import print_json
-    from unidomain.pretrain.unify import unify_folder
+    from unidomain.fusion.unify import unify_folder
 
     stats = unify_folder(folder, out, name)
     if json_out:

@@ -489,7 +489,7 @@ def learn_atomic_domain(
 
 def write_result(result: PretrainResult, folder: Path) -> Path:
     """Write the atomic domain folder of a result: the data/atomic format + trace + result."""
-    from unidomain.fusion.atomic import default_meta
+    from unidomain.domains.atomic import default_meta
 
     folder.mkdir(parents=True, exist_ok=True)
     if result.domain is not None:

@@ -39,6 +39,7 @@ from unidomain.fusion.judges.structural import (
     predicate_signals,
     static_pair,
 )
+from unidomain.registry import Registry
 
 __all__ = [
     "BATCH_SIZE",
@@ -89,8 +90,6 @@ def _llm_only(llm: LLMSource) -> Judge:
 JudgeFactory = Callable[[LLMSource], Judge]
 
 # name -> factory; `fuse --judge` offers exactly these, in this order (help: the docstrings).
-JUDGES: dict[str, JudgeFactory] = {
-    "structural": _structural,
-    "llm": _cascade,
-    "llm-only": _llm_only,
-}
+JUDGES: Registry[JudgeFactory] = Registry(
+    "judge", {"structural": _structural, "llm": _cascade, "llm-only": _llm_only}
+)

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
+from unidomain.domains.normalize import name_key
 from unidomain.fusion.judges.question import (
     BatchingJudge,
     Decision,
@@ -23,7 +24,6 @@ from unidomain.fusion.judges.question import (
     pick_name,
 )
 from unidomain.fusion.judges.structural import StructuralJudge
-from unidomain.fusion.normalize import name_key
 
 
 def vetoed(d: Decision, why: str) -> Decision:

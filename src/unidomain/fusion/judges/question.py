@@ -7,8 +7,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
+from unidomain.domains.normalize import NameKey
 from unidomain.fusion.lineups import orders_where
-from unidomain.fusion.normalize import NameKey
 from unidomain.fusion.operators import Alignment
 from unidomain.fusion.roles import PredicateRoles
 from unidomain.pddl.model import Operator, Predicate

@@ -7,8 +7,9 @@ and antonyms, and normalized names. Its word tables are data files in `unidomain
 
 from __future__ import annotations
 
+from unidomain.domains.normalize import ANTONYMS, Relation, name_key, relation
+from unidomain.domains.skills import verb_class
 from unidomain.domains.words import SPATIAL_CONCEPTS
-from unidomain.fusion.identifiers import identifiers_differ
 from unidomain.fusion.judges.question import (
     Decision,
     OperatorQuestion,
@@ -16,7 +17,7 @@ from unidomain.fusion.judges.question import (
     Verdict,
     pick_name,
 )
-from unidomain.fusion.normalize import ANTONYMS, Relation, name_key, relation
+from unidomain.fusion.judges.structural.identifiers import identifiers_differ
 from unidomain.fusion.roles import (
     ADD,
     DEL,
@@ -27,7 +28,6 @@ from unidomain.fusion.roles import (
     role_agreement,
     role_conflicts,
 )
-from unidomain.fusion.skills import verb_class
 from unidomain.pddl.model import Predicate
 
 

@@ -6,8 +6,8 @@ import re
 from collections.abc import Iterable
 from functools import lru_cache
 
-from unidomain.fusion.normalize import base_word, segment
-from unidomain.fusion.thesaurus import load_thesaurus
+from unidomain.domains.normalize import base_word, segment
+from unidomain.fusion.judges.structural.thesaurus import load_thesaurus
 
 _SPLIT = re.compile(r"[^A-Za-z0-9]+")
 # letters written onto a number: the identifier's code, with whatever word was run into it

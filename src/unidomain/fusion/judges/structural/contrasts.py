@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
-from unidomain.fusion.normalize import (
+from unidomain.domains.normalize import (
     ANTONYMS,
     NameKey,
     forget_names,

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Protocol
 
+from unidomain.domains.normalize import name_key, raw_tokens
 from unidomain.domains.words import SPATIAL_CONCEPTS
-from unidomain.fusion.normalize import name_key, raw_tokens
 from unidomain.pddl.model import Domain, Predicate
 
 _AFFORDANCE_SUFFIXES = ("able", "ible")

@@ -16,10 +16,10 @@ from pathlib import Path
 from typing import Any
 
 from unidomain.domains import write_domain_folder
+from unidomain.domains.atomic import default_meta
 from unidomain.domains.meta import DomainMeta, source_ref
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json
-from unidomain.fusion.atomic import default_meta
 from unidomain.pddl.model import (
     EQUALITY,
     Atom,

@@ -11,7 +11,7 @@ from functools import lru_cache
 from typing import Protocol
 
 from unidomain.domains.meta import Skill
-from unidomain.fusion.normalize import name_key, raw_tokens, segment, stem
+from unidomain.domains.normalize import name_key, raw_tokens, segment, stem
 from unidomain.pddl.model import Domain, Operator
 
 # Checked in order: the first verb whose words appear in the operator name wins, so the

@@ -10,6 +10,7 @@ from unidomain.domains.folder import (
     is_domain_folder,
     read_domain_folder,
 )
+from unidomain.domains.grouping import HeuristicGrouper
 from unidomain.domains.meta import (
     META_FILENAME,
     DomainMeta,
@@ -18,9 +19,8 @@ from unidomain.domains.meta import (
     Skill,
     source_ref,
 )
+from unidomain.domains.skills import annotate
 from unidomain.errors import InputError
-from unidomain.fusion.grouping import HeuristicGrouper
-from unidomain.fusion.skills import annotate
 from unidomain.pddl.model import Domain, Problem
 
 

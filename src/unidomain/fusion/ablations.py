@@ -5,18 +5,18 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, Protocol
 
+from unidomain.domains.atomic import AtomicDomain, default_meta
+from unidomain.domains.fused import FusedDomain
 from unidomain.domains.meta import DomainMeta
+from unidomain.domains.normalize import humanize
 from unidomain.errors import InputError
-from unidomain.fusion.atomic import AtomicDomain, default_meta
 from unidomain.fusion.embeddings import Embedder, similarity
-from unidomain.fusion.merge import FusedDomain
-from unidomain.fusion.normalize import humanize
+from unidomain.fusion.unify import unify
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors
 from unidomain.pddl.model import Domain
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain
-from unidomain.pretrain.unify import unify
 from unidomain.prompts import load_prompt
 
 

@@ -9,12 +9,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from unidomain.domains import write_domain_folder
+from unidomain.domains.atomic import AtomicDomain, discover, load_atomic
+from unidomain.domains.fused import FusedDomain
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json
-from unidomain.fusion.atomic import AtomicDomain, discover, load_atomic
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
-from unidomain.fusion.merge import FusedDomain, FusionConfig, fuse_pair
+from unidomain.fusion.merge import FusionConfig, fuse_pair
 from unidomain.fusion.tree import leaf_of
 from unidomain.pddl.model import Atom, Literal, Operator
 
