@@ -32,8 +32,8 @@ from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
-from unidomain.llm.fakeserver import client_for, fake_openai_server
-from unidomain.llm.scripted import Reply, Script
+from unidomain.testing.fakeserver import client_for, fake_openai_server
+from unidomain.testing.scripted import Reply, Script
 
 _SINGLE = {
     "p": re.compile(

@@ -29,8 +29,8 @@ from fusion_llm_calls import TruthModel
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig
-from unidomain.llm.fakeserver import client_for, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import client_for, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 KINDS = (("p", "predicates"), ("o", "operators"))
 _PRED = re.compile(

@@ -404,7 +404,7 @@ def run(
 
 def _truth_script(sources: list[tuple[str, Domain, list[Problem]]], seed: int) -> Any:
     """Fake-server rules: 'merge' for pairs of renamings of one original node, else 'no'."""
-    from unidomain.llm.scripted import Script
+    from unidomain.testing.scripted import Script
 
     script = Script()
     for name, dom, _ in sources:
@@ -827,7 +827,7 @@ def legacy(args: argparse.Namespace, emb: Embedder) -> None:
         print("  " + json.dumps(row))
     print("summary:", json.dumps(result["summary"]))
     if args.llm:
-        from unidomain.llm.fakeserver import client_for, fake_openai_server
+        from unidomain.testing.fakeserver import client_for, fake_openai_server
 
         for label, make in (
             ("structural first, LLM for the uncertain", "cascade"),

@@ -23,9 +23,9 @@ from pathlib import Path
 
 from PIL import Image
 
-from unidomain.llm.fakeserver import client_for, fake_openai_server
 from unidomain.pretrain.batch import pretrain_batch
 from unidomain.pretrain.config import PretrainConfig
+from unidomain.testing.fakeserver import client_for, fake_openai_server
 
 PROPOSAL = """Here is the action for this step:
 ```pddl

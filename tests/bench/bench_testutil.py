@@ -10,7 +10,7 @@ from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
 from unidomain.bench.scenes import Scene
 from unidomain.bench.suite import write_task
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for
 
 ROOT = Path(__file__).resolve().parents[2]
 SUITE = ROOT / "data" / "bench"

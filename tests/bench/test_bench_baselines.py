@@ -10,7 +10,7 @@ from bench_testutil import CORN_OPTIMAL, META, eval_on_server
 
 from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
 
 CORN = "Move the corn"
 PEN = "Take the pen out"

@@ -11,7 +11,7 @@ from bench_testutil import META, ROOT, eval_on_server
 from unidomain.bench.methods import MethodSettings, get_method
 from unidomain.bench.runner import run_eval
 from unidomain.errors import InputError
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 
 ATOMIC = ROOT / "data" / "atomic"
 

@@ -21,7 +21,7 @@ from unidomain.fusion.annotations import (
     skills_prompt,
 )
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 RACK = """(define (domain rack) (:requirements :strips :typing) (:types cup rack robot)
   (:predicates (hand_free ?r - robot) (holding ?r - robot ?c - cup)

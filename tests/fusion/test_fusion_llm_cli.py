@@ -17,7 +17,7 @@ from unidomain.fusion.ablations import one_shot
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 PICK = """(define (domain pick) (:requirements :strips :typing) (:types cup)
   (:predicates (hand_free) (holding ?c - cup) (on_table ?c - cup))

@@ -17,10 +17,10 @@ from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.judges.structural.contrasts import Contrasts, learn_contrasts, marked_key
 from unidomain.fusion.merge import FusionConfig, _unnamed_mirror, fuse_pair
 from unidomain.fusion.tree import leaf_of
-from unidomain.llm.scripted import Reply, Script
 from unidomain.pddl.model import Operator
+from unidomain.testing.scripted import Reply, Script
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 _TENT = """(:action {name} :parameters (?p - person ?t - tent ?l - place)
     :precondition (and (at_person ?p ?l) (at_tent ?t ?l) ({before} ?t))

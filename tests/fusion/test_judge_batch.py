@@ -23,7 +23,7 @@ from unidomain.fusion.judges.llm import _answers_by_pair
 from unidomain.fusion.merge import FusionConfig, fuse_pair
 from unidomain.fusion.tree import leaf_of
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 # Three predicate pairs the structural judge is unsure of, with evidence both ways: the
 # converse-named rack pair and two same-named pairs whose roles conflict.

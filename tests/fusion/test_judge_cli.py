@@ -9,7 +9,7 @@ import pytest
 from test_fusion_llm_cli import _fuse
 from test_judge_batch import A, B
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 # A model-like batch answer: chatter, a fence, a bare list; pair 5 is the rack pair.
 ANSWER = """Sure, here are my decisions.

@@ -13,7 +13,7 @@ from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig, fuse_pair
 from unidomain.fusion.tree import leaf_of
 
-fakeserver = pytest.importorskip("unidomain.llm.fakeserver")
+fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 
 A = """(define (domain a) (:requirements :strips :typing) (:types cup rack)
   (:predicates (hand_free) (holding ?c - cup) (on_rack ?c - cup ?r - rack))

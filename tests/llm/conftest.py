@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 
 from unidomain.llm.client import LLMClient
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 
 
 @pytest.fixture

@@ -14,7 +14,7 @@ from unidomain.errors import ConfigError
 from unidomain.llm import LLMClient, check_ready, load_config
 from unidomain.llm.backend import BACKENDS, RawCompletion, backend_help, spec_forms
 from unidomain.llm.config import LLMConfig, parse_spec
-from unidomain.llm.scripted import payload_text
+from unidomain.testing.scripted import payload_text
 
 
 class ShoutBackend:

@@ -18,8 +18,8 @@ from unidomain.llm.cache import CachedAnswer, ResponseCache, request_key
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import CACHE_FILENAME, LLMConfig
 from unidomain.llm.errors import ReplayMissError
-from unidomain.llm.fakeserver import FakeOpenAIServer
 from unidomain.llm.messages import image_from_array, user
+from unidomain.testing.fakeserver import FakeOpenAIServer
 
 MakeClient = Callable[..., LLMClient]
 

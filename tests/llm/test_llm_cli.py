@@ -16,8 +16,8 @@ from llm_testutil import call_main, clean_env, run_cli
 from PIL import Image
 
 from unidomain.llm.config import CACHE_FILENAME
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 
 def test_must_show_429_then_500_then_success_then_cache_hit(

@@ -15,10 +15,10 @@ from pydantic import BaseModel
 
 from unidomain.llm.client import LLMClient
 from unidomain.llm.errors import LLMAuthError, LLMCallError, StructuredOutputError
-from unidomain.llm.fakeserver import FakeOpenAIServer
 from unidomain.llm.messages import image_from_array, system, user
-from unidomain.llm.scripted import Reply
 from unidomain.llm.structured import REPAIR_PREFIX, StructuredStatus
+from unidomain.testing.fakeserver import FakeOpenAIServer
+from unidomain.testing.scripted import Reply
 
 MakeClient = Callable[..., LLMClient]
 
@@ -253,12 +253,12 @@ def test_no_retry_on_client_errors(
 
 
 def test_no_retry_on_bad_key(make_client: MakeClient, monkeypatch: pytest.MonkeyPatch) -> None:
-    from unidomain.llm.fakeserver import fake_openai_server
+    from unidomain.testing.fakeserver import fake_openai_server
 
     with fake_openai_server(api_key="sk-right-key-000000") as server:
         monkeypatch.setenv("OPENAI_API_KEY", "sk-wrong-key-123456789")
         server.add("unreachable")
-        from unidomain.llm.fakeserver import client_for
+        from unidomain.testing.fakeserver import client_for
 
         client = client_for(server, make_client().config.cache_dir)
         with pytest.raises(LLMAuthError, match="HTTP 401") as info:
@@ -399,7 +399,7 @@ def test_null_content_is_retried_then_answered(
 
 def test_null_content_from_a_script_fails_clearly() -> None:
     from unidomain.llm.config import LLMConfig
-    from unidomain.llm.scripted import ScriptedBackend
+    from unidomain.testing.scripted import ScriptedBackend
 
     backend = ScriptedBackend([Reply.null(), Reply.null()])
     config = LLMConfig(cache_mode="off", max_attempts=2, backoff_base=0.0)

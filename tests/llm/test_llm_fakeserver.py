@@ -11,8 +11,8 @@ import pytest
 from unidomain.errors import InputError
 from unidomain.llm.client import LLMClient
 from unidomain.llm.errors import TransportError
-from unidomain.llm.fakeserver import FakeOpenAIServer, check_chat_request
-from unidomain.llm.scripted import Reply, Script, ScriptedBackend
+from unidomain.testing.fakeserver import FakeOpenAIServer, check_chat_request
+from unidomain.testing.scripted import Reply, Script, ScriptedBackend
 
 PNG_1PX = (
     "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAAAAAA6fptVAAAACklEQVR4nGNgAAAAAgABSK+kcQAAAABJRU5ErkJggg=="
@@ -229,7 +229,7 @@ def test_scripted_backend_faults_and_records() -> None:
 
 
 def test_command_line_server_on_port_zero(tmp_path: Path) -> None:
-    """`python -m unidomain.llm.fakeserver --port 0`: stdout's first line is the URL (port)."""
+    """`python -m unidomain.testing.fakeserver --port 0`: stdout's first line is the URL (port)."""
     import subprocess
     import sys
 
@@ -238,7 +238,15 @@ def test_command_line_server_on_port_zero(tmp_path: Path) -> None:
     script = tmp_path / "script.json"
     script.write_text('{"rules": [{"replies": ["from the command line"]}]}')
     proc = subprocess.Popen(
-        [sys.executable, "-m", "unidomain.llm.fakeserver", "--port", "0", "--script", str(script)],
+        [
+            sys.executable,
+            "-m",
+            "unidomain.testing.fakeserver",
+            "--port",
+            "0",
+            "--script",
+            str(script),
+        ],
         stdout=subprocess.PIPE,
         text=True,
     )

@@ -11,8 +11,8 @@ import pytest
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import Price
 from unidomain.llm.errors import LLMCallError
-from unidomain.llm.fakeserver import FakeOpenAIServer
-from unidomain.llm.scripted import Reply, count_tokens
+from unidomain.testing.fakeserver import FakeOpenAIServer
+from unidomain.testing.scripted import Reply, count_tokens
 
 MakeClient = Callable[..., LLMClient]
 

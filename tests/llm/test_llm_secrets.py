@@ -11,8 +11,8 @@ from llm_testutil import clean_env, run_cli
 from pydantic import BaseModel
 
 from unidomain.llm.errors import LLMAuthError
-from unidomain.llm.fakeserver import client_for, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import client_for, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 SECRET = "sk-proj-Zq81TopSecretKey0987654321"
 

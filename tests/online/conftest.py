@@ -6,7 +6,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
 
 
 @pytest.fixture

@@ -29,12 +29,12 @@ from online_testutil import (
 )
 from test_online_oracle import JSON_KEYS
 
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
-from unidomain.llm.scripted import Reply
 from unidomain.online.grounding import read_answer
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.online.problem_checks import check_grounded
 from unidomain.pddl import read_domain, read_problem
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for
+from unidomain.testing.scripted import Reply
 
 INSTRUCTION = (DEMO / "instruction.txt").read_text().strip()
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from PIL import Image
 
-from unidomain.llm.fakeserver import FakeOpenAIServer
+from unidomain.testing.fakeserver import FakeOpenAIServer
 
 PROPOSAL_PICK = """Sure! First the cup stands on the table; in the second image the robot holds it.
 

@@ -22,10 +22,10 @@ from pretrain_testutil import (
 )
 
 from unidomain.fusion.unify import unify_folder
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
-from unidomain.llm.scripted import Reply
 from unidomain.pretrain.batch import load_status, pretrain_batch
 from unidomain.pretrain.config import PretrainConfig
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
 MEDIA = DATA / "franka-control-media" / "docs" / "assets"

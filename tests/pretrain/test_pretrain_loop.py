@@ -28,9 +28,9 @@ from pretrain_testutil import (
 from unidomain.domains import read_domain_folder
 from unidomain.domains.atomic import load_atomic
 from unidomain.llm.client import LLMClient
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.loop import Demonstration, Status, learn_atomic_domain, write_result
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for, fake_openai_server
 
 INSTRUCTION = "Put the cup on the rack."
 FAST = PretrainConfig(tests=3, planner_time_s=2.0)  # K = 3 keeps the planner calls few
@@ -258,7 +258,7 @@ def test_no_closed_loop_is_one_round_without_refinement(
 def test_a_failing_model_ends_in_status_error(
     server: FakeOpenAIServer, demo: Demonstration, tmp_path: Path
 ) -> None:
-    from unidomain.llm.scripted import Reply
+    from unidomain.testing.scripted import Reply
 
     server.add(Reply.error(400, "model not found"), stage="proposal", repeat_last=True)
     res = learn_atomic_domain(demo, _client(server, tmp_path), FAST)

@@ -149,7 +149,7 @@ def _openai(config: LLMConfig) -> Backend:
 
 
 def _scripted(config: LLMConfig) -> Backend:
-    from unidomain.llm.scripted import Script, ScriptedBackend
+    from unidomain.testing.scripted import Script, ScriptedBackend
 
     if config.script_path is None:
         raise ConfigError("the scripted backend needs a script file: --llm scripted:PATH")

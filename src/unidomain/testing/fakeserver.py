@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from unidomain.llm.backend import PROMPT_HEADER, STAGE_HEADER
-from unidomain.llm.scripted import Reply, Script, count_tokens, payload_text, payload_tokens
+from unidomain.testing.scripted import Reply, Script, count_tokens, payload_text, payload_tokens
 
 if TYPE_CHECKING:
     from unidomain.llm.client import LLMClient
@@ -470,14 +470,14 @@ def client_for(
 
 
 def main(argv: list[str] | None = None) -> None:
-    """`python -m unidomain.llm.fakeserver`: serve a script in the foreground (for demos)."""
+    """`python -m unidomain.testing.fakeserver`: serve a script in the foreground (for demos)."""
     import argparse
     import sys
 
     from unidomain.errors import UnidomainError
 
     parser = argparse.ArgumentParser(
-        prog="python -m unidomain.llm.fakeserver",
+        prog="python -m unidomain.testing.fakeserver",
         description="A fake OpenAI-compatible server on 127.0.0.1 with scripted replies.",
     )
     parser.add_argument(
