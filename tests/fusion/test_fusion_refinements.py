@@ -222,12 +222,15 @@ def test_a_closer_name_vetoes_only_a_rival_used_with_the_same_kinds(
     """`undo` (untyped, another author's word for open) shares no concept with `open`;
     equivalent operators (fetch / bring) show them one. A name closer to `undo` (`vacant`) vetoes
     that only when it could stand for the same objects: used with hubs, never boxes, it
-    cannot be what `undo` says of a box. (Inside the node the two merge either way.)"""
+    cannot be what `undo` says of a box. (Inside the node the two merge either way.) Fetching
+    changes `open` here: static predicates with unrelated names are never shown one by their
+    operators alone."""
     base = """(define (domain {d}) (:requirements :strips :typing)
   (:types box hub thing)
   (:predicates ({p} ?x) (vacant ?x) (in ?t ?x) (have ?t))
   (:action fetch :parameters (?t - thing ?b - box)
-    :precondition (and (in ?t ?b) ({p} ?b)) :effect (and (have ?t) (not (in ?t ?b)))){extra})"""
+    :precondition (and (in ?t ?b) ({p} ?b))
+    :effect (and (have ?t) (not (in ?t ?b)) (not ({p} ?b)))){extra})"""
     extra = """
   (:action mount :parameters (?t - thing ?h - VT)
     :precondition (and (have ?t) (vacant ?h)) :effect (and (not (have ?t)) (not (vacant ?h))))"""

@@ -476,3 +476,23 @@ def test_a_relation_on_two_parameters_treated_alike_is_shown_in_either_order(
         # the proposal fixed the order: ?a (first person) stays first
         assert node.renames["r"]["companions"].order == (1, 0, 2)
         assert sorted(node.domain.operators) == ["propose", "walk_together"]
+
+
+def test_operators_of_two_primitive_skills_stay_two() -> None:
+    """Folding and scrunching a cloth change the same facts in the same places once `folded`
+    reads as `scrunched`; their names say two different skills, so structure merges neither
+    the operators nor their predicates."""
+    text = """(define (domain {d}) (:requirements :strips :typing) (:types cloth)
+  (:predicates (flat ?c - cloth) ({p} ?c - cloth))
+  (:action {op} :parameters (?c - cloth)
+    :precondition (flat ?c) :effect (and ({p} ?c) (not (flat ?c)))))"""
+    a = leaf_of(atomic("a", text.format(d="a", p="folded", op="fold")))
+    b = leaf_of(atomic("b", text.format(d="b", p="scrunched", op="scrunch")))
+    cfg = FusionConfig(structural_operators=True)
+    fused, report = fuse_pair(a, b, StructuralJudge(), make_embedder("hash"), cfg, "n")
+    assert {"fold", "scrunch"} <= set(fused.domain.operators)
+    assert {"folded", "scrunched"} <= set(fused.domain.predicates)
+    assert any(
+        "names of different skills (fold / scrunch)" in d["reason"]
+        for d in report.operator_decisions
+    ) or not any(d["verdict"] == "merge" for d in report.operator_decisions)
