@@ -1,10 +1,11 @@
 """The layer contract: stages import downward only; a back-import anywhere in src/ fails here.
 
-Layers, bottom up: the base modules (errors, files, console, registry, doctor, ...); pddl / llm /
-planner (and testing, the doubles of the llm layer); domains; keyframes; pretrain; fusion;
-online; bench; the CLI (cli.py and every `commands.py`). `viz` and `prompts` are
-leaves: any layer may use them, and they use only the base modules. Every import counts,
-also one inside a function or under TYPE_CHECKING.
+Layers, bottom up: the base modules (errors, files, inputs, images, console, registry, ...);
+pddl / llm / planner (with testing, the doubles of the llm layer, and doctor, whose sections
+they register); domains; keyframes; pretrain; fusion; online; bench; the CLI (cli.py and every
+`commands.py`). `viz` and `prompts` are leaves: any layer may use them, and they use only the
+data layers below (base, pddl, domains). Every import counts, also one inside a function or
+under TYPE_CHECKING.
 """
 
 from __future__ import annotations
@@ -16,11 +17,11 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src" / "unidomain"
 
 BASE = frozenset({"__init__", "console", "errors", "files", "manifest", "processes", "registry"})
-BASE |= {"doctor", "status"}
+BASE |= {"images", "inputs", "status"}
 LEAVES = frozenset({"viz", "prompts"})
 ORDER = (
     ("base",),
-    ("pddl", "llm", "planner", "testing"),
+    ("pddl", "llm", "planner", "testing", "doctor"),
     ("domains",),
     ("keyframes",),
     ("pretrain",),
@@ -53,7 +54,7 @@ def allowed(src: str, dst: str) -> bool:
     if dst in LEAVES:
         return True
     if src in LEAVES:
-        return dst == "base"
+        return RANK[dst] <= RANK["domains"]
     return RANK[dst] <= RANK[src]
 
 
@@ -133,7 +134,7 @@ def test_rules_on_a_synthetic_graph(tmp_path: Path) -> None:
         "bench/__init__.py": "",
         "bench/report.py": "from ..fusion import merge\nfrom unidomain.fusion import commands\n",
         "viz/__init__.py": "",
-        "viz/plot.py": "from unidomain.domains import x\n",
+        "viz/plot.py": "from unidomain.domains import x\nfrom unidomain.fusion import merge\n",
     }
     for rel, text in files.items():
         (pkg / rel).parent.mkdir(parents=True, exist_ok=True)
@@ -142,5 +143,5 @@ def test_rules_on_a_synthetic_graph(tmp_path: Path) -> None:
     assert found == [
         "unidomain.bench.report:2 -> unidomain.fusion.commands (bench may not import cli)",
         "unidomain.online.up:1 -> unidomain.bench.report (online may not import bench)",
-        "unidomain.viz.plot:1 -> unidomain.domains.x (viz may not import domains)",
+        "unidomain.viz.plot:2 -> unidomain.fusion.merge (viz may not import fusion)",
     ]

@@ -106,6 +106,7 @@ def test_the_code_digest_covers_every_fusion_module() -> None:
         for pkg in behaviour.BEHAVIOUR_PACKAGES
         for pattern in ("*.py", "*.toml")
         for p in (root / pkg).rglob(pattern)
+        if p.relative_to(root).as_posix() not in behaviour.NOT_BEHAVIOUR
     ]
     assert {"fusion/merge.py", "pddl/writer.py"} <= {rel for rel, _ in files}
     assert "domains/words/spatial_concepts.toml" in {rel for rel, _ in files}

@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
+
+if TYPE_CHECKING:
+    from unidomain.bench.evaluate import Evaluation
 
 from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
@@ -30,18 +34,35 @@ def evaluate(
     """
     from unidomain.bench.evaluate import evaluate_path
     from unidomain.console import print_json
+    from unidomain.inputs import In, check_paths
 
+    check_paths(
+        [
+            In(task_dir, "folder", "TASK_DIR"),
+            In(plan, "file", "PLAN"),
+            In(domain, "folder", "--domain"),
+        ]
+    )
     result = evaluate_path(task_dir, plan, domain)
     if json_out:
         print_json(result.to_json())
     else:
         for step in result.steps:
             typer.echo(f"  {step['step']:2d}. {step['call']:<40} {step['action'] or '-'}")
-        verdict = "success" if result.success else f"failure: {result.failure.cls}"  # type: ignore[union-attr]
-        typer.echo(f"{verdict}; cost {result.cost}, optimal {result.optimal_cost}")
-        if result.failure is not None:
-            typer.echo(f"  {result.failure.reason}")
+        typer.echo(outcome_text(result))
     raise typer.Exit(0 if result.success else 1)
+
+
+def outcome_text(e: Evaluation) -> str:
+    """One task's outcome for people: cost against c* for a success, the reason for a failure."""
+    if e.success:
+        return f"ok, cost {e.cost} (optimal {e.optimal_cost})"
+    failure = e.failure
+    if failure is None or failure.cls == "no_plan":
+        why = f": {failure.reason}" if failure is not None and failure.reason else ""
+        return f"FAIL (no plan{why})"
+    where = f" at step {failure.step}" if failure.step is not None else ""
+    return f"FAIL ({failure.cls.replace('_', ' ')}{where}: {failure.reason})"
 
 
 def eval_suite(
@@ -84,6 +105,18 @@ def eval_suite(
         raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
     if grounding not in GROUNDINGS:
         raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
+    from unidomain.inputs import In, Out, check_paths
+
+    check_paths(
+        [
+            In(suite, "any", "--suite"),
+            In(plans, "folder", "--plans"),
+            In(meta if method is not None else None, "folder", "--meta"),
+            In(domain, "folder", "--domain"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
     client = (
         client_for(llm, config_file, out) if method and needs_client(method, grounding) else None
     )
@@ -108,11 +141,7 @@ def eval_suite(
         print_json({**data["aggregate"], "per_class": data["per_class"], "tasks": data["tasks"]})
     else:
         for t in report.tasks:
-            e = t.evaluation
-            why = f" ({e.failure.cls}: {e.failure.reason})" if e.failure else ""
-            typer.echo(
-                f"{e.task_id}: {'ok' if e.success else 'FAIL'} {e.cost}/{e.optimal_cost}{why}"
-            )
+            typer.echo(f"{t.evaluation.task_id}: {outcome_text(t.evaluation)}")
         typer.echo(report.markdown())
         if out is not None:
             typer.echo(f"results: {out}")
@@ -129,7 +158,9 @@ def report(
     """
     from unidomain.bench.report import compare_results
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
 
+    check_paths([In(r, "any", "RESULTS") for r in results], [Out(png, "file", "--png")])
     comparison = compare_results(results, png)
     if json_out:
         print_json(comparison.to_json())

@@ -26,6 +26,7 @@ from unidomain.bench.protocol import (
 from unidomain.bench.suite import GOLD_NOTE, Task
 from unidomain.domains import read_domain_folder, write_domain_folder
 from unidomain.errors import InputError
+from unidomain.files import read_text_limited
 from unidomain.pddl.model import Problem
 from unidomain.pddl.reader import parse_problem
 from unidomain.registry import Registry
@@ -77,7 +78,7 @@ class UnidomainMethod:
             gold = task.gold
             if gold is None:
                 note = task.path / "gold" / GOLD_NOTE
-                why = note.read_text(encoding="utf-8").strip() if note.is_file() else ""
+                why = read_text_limited(note).strip() if note.is_file() else ""
                 return MethodPlan(None, reason=f"no gold problem ({why or 'not in the suite'})")
         scene = task.scene_text or None
         inputs = TaskInput(
@@ -87,11 +88,18 @@ class UnidomainMethod:
             result = plan_task(inputs, self.plan_config())
             problem = None
         else:
-            with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as run_dir:
+            if self.settings.runs_dir is not None:  # kept: answers, problems, trace
+                run_dir = Path(self.settings.runs_dir) / task.id
                 result = plan_task(
-                    inputs, self.plan_config(), client=self.settings.client, out_dir=Path(run_dir)
+                    inputs, self.plan_config(), client=self.settings.client, out_dir=run_dir
                 )
-                problem = _read_problem(Path(run_dir) / "problem.pddl")
+                problem = _read_problem(run_dir / "problem.pddl")
+            else:
+                with tempfile.TemporaryDirectory(prefix="unidomain-eval-") as tmp:
+                    result = plan_task(
+                        inputs, self.plan_config(), client=self.settings.client, out_dir=Path(tmp)
+                    )
+                    problem = _read_problem(Path(tmp) / "problem.pddl")
         time_s, calls = result.thinking_time_s, result.llm_calls
         if not result.status.solved:
             reason = f"{result.status.value}: {result.reason}".rstrip(": ")
@@ -104,7 +112,7 @@ def _read_problem(path: Path) -> Problem | None:
     """The grounded problem a run wrote, if it wrote a readable one."""
     if not path.is_file():
         return None
-    res = parse_problem(path.read_text(encoding="utf-8"), str(path), lenient=True)
+    res = parse_problem(read_text_limited(path), str(path), lenient=True)
     return res.model if isinstance(res.model, Problem) else None
 
 

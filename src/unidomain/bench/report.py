@@ -1,4 +1,4 @@
-"""Compare result folders: one table of SR, SPL and OR at K = 2, 1, 0 per method and class.
+"""Compare result folders: SR, SPL and OR at K = 2, 1, 0 per method, a small table per class.
 
 Each folder holds the results.json of an `unidomain eval` run. The table is shaped like the
 paper's main figure; `--png` draws the same numbers as grouped bar charts (one per metric).
@@ -7,7 +7,6 @@ paper's main figure; `--png` draws the same numbers as grouped bar charts (one p
 from __future__ import annotations
 
 import io
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,7 +14,7 @@ from typing import Any
 from unidomain.bench.generators import CLASSES
 from unidomain.bench.runner import RESULTS_JSON
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_bytes
+from unidomain.files import atomic_write_bytes, read_json
 
 REPORT_METRICS = ("SR", "SPL", "OR2", "OR1", "OR0")
 
@@ -41,38 +40,36 @@ class Comparison:
         return {"methods": [{"method": m, "per_class": pc} for m, pc in self.rows]}
 
     def markdown(self) -> str:
-        """One row per method, a column group per class: SR / SPL / OR2 / OR1 / OR0."""
-        head = ["method"]
+        """A table per class (a row per method: SR / SPL / OR2 / OR1 / OR0), then LLM usage."""
+        head = "| method | " + " | ".join(REPORT_METRICS) + " |"
+        rule = "|---|" + "---:|" * len(REPORT_METRICS)
+        lines: list[str] = []
         for c in self.classes:
-            head += [f"{c} {m}" for m in REPORT_METRICS]
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        for method, per_class in self.rows:
-            cells = [method]
-            for c in self.classes:
+            lines += [f"**{c}**", "", head, rule]
+            for method, per_class in self.rows:
                 agg = per_class.get(c)
-                cells += [f"{agg[m]:.2f}" if agg else "-" for m in REPORT_METRICS]
-            lines.append("| " + " | ".join(cells) + " |")
-        usage = [
+                cells = [f"{agg[m]:.2f}" if agg else "-" for m in REPORT_METRICS]
+                lines.append(f"| {method} | " + " | ".join(cells) + " |")
+            lines.append("")
+        lines += [
+            "**LLM usage (overall)**",
             "",
             "| method | thinking time (s) per task | LLM calls per task |",
-            "|---|---|---|",
+            "|---|---:|---:|",
         ]
         for method, per_class in self.rows:
             overall = per_class["overall"]
-            usage.append(
+            lines.append(
                 f"| {method} | {overall['thinking_time_s']:.2f} | {overall['llm_calls']:.2f} |"
             )
-        return "\n".join(lines + usage) + "\n"
+        return "\n".join(lines) + "\n"
 
 
 def _read(folder: Path) -> tuple[str, dict[str, dict[str, Any]]]:
     path = folder / RESULTS_JSON if folder.is_dir() else folder
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError(f"{path}: no results (run `unidomain eval ... -o DIR` first)") from None
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: line {exc.lineno}: invalid JSON: {exc.msg}") from None
+    if not path.exists():
+        raise InputError(f"{path}: no results (run `unidomain eval ... -o DIR` first)")
+    data = read_json(path)
     if not isinstance(data, dict) or "per_class" not in data or "aggregate" not in data:
         raise InputError(f"{path}: not an eval results.json (no per_class/aggregate)")
     return str(data.get("method") or folder.name), {

@@ -21,6 +21,10 @@ import unidomain
 
 # Packages under src/unidomain whose code decides a fused node's content.
 BEHAVIOUR_PACKAGES = ("fusion", "pddl", "domains")
+# Modules in those packages whose output a node already names: the numpy MiniLM computes the
+# vectors of the model id in the node's settings, pinned to sentence-transformers' by
+# tests/fusion/test_embeddings_minilm.py.
+NOT_BEHAVIOUR = frozenset({"fusion/minilm.py"})
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:
@@ -81,5 +85,6 @@ def behaviour_digest() -> str:
         for package in BEHAVIOUR_PACKAGES
         for pattern in ("*.py", "*.toml")
         for path in sorted((root / package).rglob(pattern))
+        if path.relative_to(root).as_posix() not in NOT_BEHAVIOUR
     ]
     return source_digest(files)

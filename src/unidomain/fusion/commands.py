@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from unidomain.console import print_json, progress
+from unidomain.console import print_json, progress, summary_text
 from unidomain.fusion.embeddings import AUTO, EMBEDDERS
 from unidomain.fusion.judges import JUDGES
 from unidomain.fusion.merge import FusionConfig
@@ -120,11 +120,17 @@ def fuse(
     )
     with progress("fuse", enabled=not quiet) as report:
         outcome = run_fusion(domain_dirs, out, cfg, report)
+    failed = (outcome.summary.get("llm") or {}).get("failed_calls", 0)
+    if failed:
+        typer.echo(
+            f"warning: {failed} LLM judge call(s) failed (server error or no usable answer); "
+            "those pairs kept the structural judge's decision (reasons in tree.json)",
+            err=True,
+        )
     if json_out:
         print_json(outcome.summary)
     else:
-        for key, value in outcome.summary.items():
-            typer.echo(f"{key}: {value}")
+        typer.echo(summary_text(outcome.summary))
 
 
 def retrieve(
@@ -162,7 +168,11 @@ def retrieve(
     configuration error.
     """
     from unidomain.fusion.retrieval import run_retrieval
+    from unidomain.inputs import In, check_paths
 
+    check_paths(
+        [*(In(d, "folder", "DOMAIN_DIR") for d in domain_dirs), In(config, "file", "--config")]
+    )
     with progress("retrieve") as report:
         res, paths = run_retrieval(
             domain_dirs,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import re
 from collections import Counter
 from pathlib import Path
@@ -12,7 +11,7 @@ from unidomain.domains import write_domain_folder
 from unidomain.domains.atomic import AtomicDomain, discover, load_atomic
 from unidomain.domains.fused import FusedDomain
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_write_json, read_json
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
 from unidomain.fusion.merge import FusionConfig, fuse_pair
@@ -116,9 +115,9 @@ def _status_of(folder: Path) -> str:
     if not path.is_file():
         return PASSED  # an atomic domain written by hand or shipped (data/atomic)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
-        raise InputError(f"{path}: unreadable result.json") from None
+        data = read_json(path)
+    except InputError as exc:
+        raise InputError(f"unreadable result.json: {exc}") from None
     return str(data.get("status")) if isinstance(data, dict) else "error"
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -14,12 +15,15 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
-import av
-from av.video.reformatter import Interpolation
+try:  # video files need PyAV (the `video` extra); frame folders, GIFs and images do not
+    import av
+except ImportError:  # pragma: no cover - exercised by installs without the extra
+    av = None  # type: ignore[assignment]
 from PIL import Image, ImageSequence
 
 from unidomain.errors import InputError
-from unidomain.files import read_text_limited
+from unidomain.files import check_json_depth, loads_json, read_text_limited
+from unidomain.images import open_image
 from unidomain.keyframes.energy import image_energy, video_frame_energy
 from unidomain.manifest import manifest_rows
 
@@ -43,13 +47,18 @@ VIDEO_SUFFIXES = frozenset(
 GIF_SUFFIXES = frozenset({".gif"})
 MANIFEST_SUFFIXES = frozenset({".json", ".jsonl"})
 
-# Accurate YUV → RGB for saved keyframe images; swscale's default fast path is off by ~1.4 levels.
-_ACCURATE = (
-    Interpolation.BILINEAR
-    | Interpolation.ACCURATE_RND
-    | Interpolation.FULL_CHR_H_INT
-    | Interpolation.BITEXACT
-)
+
+@functools.cache
+def _accurate() -> Any:
+    """Accurate YUV → RGB for saved keyframe images (swscale's fast path is off by ~1.4 levels)."""
+    from av.video.reformatter import Interpolation
+
+    return (
+        Interpolation.BILINEAR
+        | Interpolation.ACCURATE_RND
+        | Interpolation.FULL_CHR_H_INT
+        | Interpolation.BITEXACT
+    )
 
 
 _LOOKAHEAD = 3  # decoded frames waiting for their energy
@@ -84,7 +93,7 @@ class Frame:
                 return img.convert("RGB")
         if isinstance(self.payload, Image.Image):
             return self.payload if self.payload.mode == "RGB" else self.payload.convert("RGB")
-        rgb = self.payload.reformat(format="rgb24", interpolation=_ACCURATE)
+        rgb = self.payload.reformat(format="rgb24", interpolation=_accurate())
         image: Image.Image = rgb.to_image()
         return image
 
@@ -289,6 +298,8 @@ def _open_container(path: Path) -> Any:
     if not path.is_file():
         what = "not a regular file" if path.exists() else "file not found"
         raise SourceError(f"{path}: {what}")
+    if av is None:
+        raise SourceError(f"{path}: reading a video needs PyAV: pip install 'unidomain[video]'")
     try:
         container = av.open(str(path))
     except (av.FFmpegError, OSError) as exc:
@@ -324,11 +335,9 @@ class FrameFolderSource(Source):
         first: tuple[Path, tuple[int, int]] | None = None
         for index, file in enumerate(self.files):
             try:
-                with Image.open(file) as img:
-                    img.load()
-                    image = img.copy()
-            except (OSError, SyntaxError, ValueError, Image.DecompressionBombError) as exc:
-                raise SourceError(f"{file}: cannot read frame image: {exc}") from exc
+                image = open_image(file)
+            except InputError as exc:
+                raise SourceError(f"cannot read frame image: {exc}") from None
             if first is None:
                 first = (file, image.size)
             elif image.size != first[1]:
@@ -365,6 +374,10 @@ class GifSource(Source):
         """Read the frame count and the frame duration."""
         if not self.path.is_file():
             raise SourceError(f"{self.path}: file not found")
+        try:
+            open_image(self.path)  # the first frame: size limit and readability
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         try:
             with Image.open(self.path) as img:
                 self.length_hint = int(getattr(img, "n_frames", 1))
@@ -405,9 +418,10 @@ class ParquetImageSource(Source):
 
     def frames(self) -> Generator[Frame, None, None]:
         """Stream the episode's rows in record batches and decode each image."""
-        import io
 
-        import pyarrow.parquet as pq
+        from unidomain.keyframes.lerobot import parquet
+
+        pq = parquet()
 
         try:
             parquet = pq.ParquetFile(self.data_file)
@@ -429,12 +443,14 @@ class ParquetImageSource(Source):
                         raise SourceError(
                             f"{self.data_file}: row {index} of {self.column} has no image bytes"
                         )
-                    with Image.open(io.BytesIO(data)) as img:
-                        image = img.convert("RGB")
+                    image = open_image(data, f"{self.data_file}: row {index} of {self.column}")
+                    image = image.convert("RGB")
                     yield Frame(index, image_energy(image), image)
                     index += 1
         except SourceError:
             raise
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         except Exception as exc:  # pyarrow and Pillow raise many types for broken files
             raise SourceError(f"{self.data_file}: cannot read {self.column}: {exc}") from exc
         if index == 0:
@@ -452,7 +468,7 @@ def is_lerobot_dataset(folder: Path) -> bool:
 def _read_text(path: Path, limit: int | None) -> str:
     """The text of a metadata file: regular files only, size-limited (`unidomain.files`)."""
     try:
-        return read_text_limited(path, limit).removeprefix("\ufeff")
+        return read_text_limited(path, limit)
     except InputError as exc:
         raise SourceError(str(exc)) from None
 
@@ -460,9 +476,9 @@ def _read_text(path: Path, limit: int | None) -> str:
 def read_json_limited(path: Path, limit: int | None = None) -> Any:
     """A JSON file (a manifest, info.json), refused past the size limit or when not a file."""
     try:
-        return json.loads(_read_text(path, limit))
-    except json.JSONDecodeError as exc:
-        raise SourceError(f"{path}:{exc.lineno}: invalid JSON: {exc.msg}") from None
+        return loads_json(_read_text(path, limit), path)
+    except InputError as exc:
+        raise SourceError(str(exc)) from None
 
 
 def read_jsonl_limited(path: Path, limit: int | None = None) -> list[tuple[int, Any]]:
@@ -472,7 +488,10 @@ def read_jsonl_limited(path: Path, limit: int | None = None) -> list[tuple[int, 
         if not line.strip():
             continue
         try:
+            check_json_depth(line, f"{path}:{number}")
             rows.append((number, json.loads(line)))
+        except InputError as exc:
+            raise SourceError(str(exc)) from None
         except json.JSONDecodeError as exc:
             raise SourceError(f"{path}:{number}: invalid JSON line: {exc.msg}") from None
     return rows

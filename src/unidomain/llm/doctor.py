@@ -24,8 +24,8 @@ def check(ping: bool) -> dict[str, Any]:
     try:  # what a run would refuse at its start: no key, unusable cache or script
         check_ready(config, stage=("ask", *sorted(config.stages)))
         report["ready"] = "ok"
-    except UnidomainError as exc:
-        report["ready"] = str(exc)
+    except UnidomainError as exc:  # one state: a configuration a run would refuse is not ok
+        report.update(ok=False, ready=str(exc))
     if config.backend is BackendKind.REPLAY:
         report["cache_exists"] = config.resolved_cache_path.exists()
     if not ping:
@@ -51,7 +51,19 @@ def check(ping: bool) -> dict[str, Any]:
         backend.close()
     report["ping"] = f"ok in {time.monotonic() - started:.3f} s, {len(models)} model(s)"
     report["model_listed"] = config.model in models
+    report["structured_output"] = _probe(config)
     return report
+
+
+def _probe(config: Any) -> dict[str, Any]:
+    """What the endpoint does with each structured-output form (a cached probe)."""
+    from unidomain.llm.client import LLMClient
+
+    try:
+        with LLMClient(config) as client:
+            return client.probe_structured().to_json()
+    except UnidomainError as exc:
+        return {"mode": None, "error": str(exc)}
 
 
 unidomain.doctor.add_section("llm", check)

@@ -78,13 +78,13 @@ def _structural(_llm: LLMSource) -> Judge:
 
 def _cascade(llm: LLMSource) -> Judge:
     """structural first, the LLM only for uncertain pairs with mixed evidence, in batches"""
-    second = LLMJudge(llm.client(), batch_size=BATCH_SIZE)
+    second = LLMJudge(llm.client(), batch_size=BATCH_SIZE, fallback=StructuralJudge())
     return CascadeJudge(StructuralJudge(), second, mixed_only=True)
 
 
 def _llm_only(llm: LLMSource) -> Judge:
     """one LLM call per candidate pair, each merge checked against structure"""
-    return StructureChecked(LLMJudge(llm.client()))
+    return StructureChecked(LLMJudge(llm.client(), fallback=StructuralJudge()))
 
 
 JudgeFactory = Callable[[LLMSource], Judge]
