@@ -27,13 +27,13 @@ from pathlib import Path
 from typing import Any
 
 from fusion_quality import SHIPPED, SHIPPED_TRUTH, _fused_groups, _pairs, _prf
-from unidomain.fusion.atomic import load_all
+from unidomain.domains.atomic import load_all
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
-from unidomain.llm.fakeserver import client_for, fake_openai_server
-from unidomain.llm.scripted import Reply, Script
+from unidomain.testing.fakeserver import client_for, fake_openai_server
+from unidomain.testing.scripted import Reply, Script
 
 _SINGLE = {
     "p": re.compile(

@@ -21,10 +21,10 @@ from pretrain_testutil import write_keyframes
 from shared_data import SHARED_DATA, unless_present
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import load_config
-from unidomain.llm.scripted import Script, ScriptedBackend
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.loop import Demonstration, Status, learn_atomic_domain, static_check
 from unidomain.pretrain.proposal import Draft, domain_text_from_answer
+from unidomain.testing.scripted import Script, ScriptedBackend
 
 RUNS = SHARED_DATA / "real-runs"
 pytestmark = unless_present(RUNS / "llm-cache.sqlite", RUNS / "runs" / "c")

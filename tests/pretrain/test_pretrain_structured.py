@@ -12,13 +12,13 @@ from pretrain_testutil import FULL_DOMAIN, GOOD_TESTS, PICK_ONLY_DOMAIN, VALID, 
 from unidomain.errors import InputError
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import load_config
-from unidomain.llm.scripted import Script, ScriptedBackend
 from unidomain.pddl.reader import parse_domain
 from unidomain.pddl.writer import write_domain
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.jsonforms import domain_from_json, domain_schema
 from unidomain.pretrain.loop import Demonstration, Status, learn_atomic_domain
 from unidomain.prompts import load_prompt
+from unidomain.testing.scripted import Script, ScriptedBackend
 
 ROOT = Path(__file__).resolve().parents[2]
 INSTRUCTION = "Put the cup on the rack."
