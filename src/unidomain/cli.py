@@ -113,8 +113,19 @@ def load_module_commands(module: str) -> dict[str, click.Command]:
         importlib.import_module(module).register(scratch)
         group = typer.main.get_command(scratch)
         assert isinstance(group, click.Group)
+        for cmd in group.commands.values():
+            _keep_exit_codes(cmd)
         _loaded[module] = dict(group.commands)
     return _loaded[module]
+
+
+def _keep_exit_codes(cmd: click.Command) -> None:
+    """Print each command's "Exit codes:" paragraph as written: click would rewrap it mid-code."""
+    if cmd.help and "Exit codes:" in cmd.help and "\b\nExit codes:" not in cmd.help:
+        cmd.help = cmd.help.replace("Exit codes:", "\b\nExit codes:", 1)
+    if isinstance(cmd, click.Group):
+        for sub in cmd.commands.values():
+            _keep_exit_codes(sub)
 
 
 class _LazyCommands(MutableMapping[str, click.Command]):
