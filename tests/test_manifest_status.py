@@ -56,9 +56,8 @@ def test_ids_are_unique_and_checked_when_required(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="item 2: id 'a' appears twice"):
         read_manifest(path)
     path.write_text(json.dumps([{**ROWS[0], "id": "../evil"}]))
-    with pytest.raises(InputError, match="must be a name"):
-        read_manifest(path, require_id=True)
-    assert read_manifest(path)[0].id == "evil"  # sanitised when ids are optional
+    item = read_manifest(path, require_id=True)[0]
+    assert item.id.startswith("evil-") and item.original_id == "../evil"  # sanitised, kept
     path.write_text(json.dumps(["just a string"]))
     with pytest.raises(InputError, match=r"m.json: item 1: expected an object"):
         read_manifest(path)

@@ -8,6 +8,7 @@ with `[` or `{`).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ class ManifestItem:
     instruction: str
     path: Path
     fields: dict[str, Any] = field(default_factory=dict)
+    original_id: str | None = None  # the id as the manifest wrote it, when it was not a name
 
 
 def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
@@ -63,16 +65,32 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
     return rows
 
 
+MAX_ID_LENGTH = 80
+"""Longest item id kept as it is (a folder name, a provenance id, a prompt id prefix)."""
+_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9._-]*")
+
+
 def safe_id(raw: str) -> str:
-    """An item id as a folder name (and provenance id): unsafe characters become `_`."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", raw).strip("._") or "item"
+    """An item id as a folder name (and provenance id).
+
+    A name (letters, digits, `_`, `-`, `.`, not starting with `.`, at most MAX_ID_LENGTH
+    long) is kept. Anything else keeps its safe characters (others become `_`, cut to fit)
+    and gets `-` and 8 hex digits of the original's hash, so that distinct ids never meet
+    (`démo` and `dèmo` become `d_mo-…` with two different hashes).
+    """
+    if len(raw) <= MAX_ID_LENGTH and _NAME.fullmatch(raw):
+        return raw
+    digest = hashlib.sha256(raw.encode("utf-8", "surrogatepass")).hexdigest()[:8]
+    base = re.sub(r"[^A-Za-z0-9._-]+", "_", raw).strip("._")[: MAX_ID_LENGTH - 9].rstrip("._")
+    return f"{base}-{digest}" if base else f"item-{digest}"
 
 
 def read_manifest(
     path: str | Path, *, require_id: bool = False, require_instruction: bool = True
 ) -> list[ManifestItem]:
     """The items of a manifest, checked: each an object with a path (and an instruction),
-    ids unique. Without an id, an item is named after its path (`safe_id` of the stem)."""
+    ids unique. Without an id, an item is named after its path (`safe_id` of the stem); an
+    id that is not a name is sanitised (`safe_id`) and kept as `original_id`."""
     manifest = Path(path)
     items: list[ManifestItem] = []
     seen: set[str] = set()
@@ -87,17 +105,13 @@ def read_manifest(
         item_path = (manifest.parent / row["path"]).resolve()
         raw_id = str(row.get("id") or item_path.stem)
         item_id = safe_id(raw_id)
-        if require_id and item_id != raw_id:
-            raise InputError(
-                f"{where}: id {raw_id!r} must be a name of letters, digits, '.', '_' or '-'"
-            )
         if item_id in seen:
             raise InputError(f"{where}: id '{item_id}' appears twice in the manifest")
         seen.add(item_id)
         extra = {k: v for k, v in row.items() if k not in ("id", "instruction", "path")}
-        items.append(
-            ManifestItem(item_id, str(row.get("instruction") or "").strip(), item_path, extra)
-        )
+        instruction = str(row.get("instruction") or "").strip()
+        original = raw_id if item_id != raw_id and row.get("id") else None
+        items.append(ManifestItem(item_id, instruction, item_path, extra, original))
     if not items:
         raise InputError(f"{manifest}: the manifest has no items")
     return items

@@ -110,8 +110,9 @@ def test_three_item_manifest_then_fuse_and_unify(
         assert all(r.stage and r.prompt_id for r in server.chat_requests)
         assert not server.shape_errors
         assert server.max_in_flight == 1  # two workers share one client's limit
-    assert code == 1  # one item never passes
-    summary = json.loads(capsys.readouterr().out)
+    captured = capsys.readouterr()
+    assert code == 1, captured.err  # one item never passes
+    summary = json.loads(captured.out)
     assert summary["status"] == {"demo_a": "passed", "demo_b": "failed", "demo_c": "passed"}
     assert summary["pass_rate"] == pytest.approx(2 / 3, abs=1e-4)
     assert summary["failure_modes"]["missing_operator"] == 4

@@ -10,6 +10,7 @@ import pytest
 from pretrain_testutil import write_keyframes
 
 from unidomain.errors import InputError
+from unidomain.manifest import safe_id
 from unidomain.pretrain.batch import ManifestItem, keyframes_for, read_manifest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -25,11 +26,12 @@ def test_manifest_json_jsonl_and_items(tmp_path: Path) -> None:
     (tmp_path / "m.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     for name in ("m.json", "m.jsonl"):
         items = read_manifest(tmp_path / name)
-        assert [i.id for i in items] == ["a_1", "y"]
+        assert [i.id for i in items] == [safe_id("a/1"), "y"]
+        assert items[0].id.startswith("a_1-") and items[0].original_id == "a/1"
         assert items[0].instruction == "Open the drawer."
         assert items[1].path == (tmp_path / "sub" / "y.mp4").resolve() and items[1].episode == 2
     (tmp_path / "dup.json").write_text(json.dumps([rows[0], rows[0]]))
-    with pytest.raises(InputError, match="item 2: id 'a_1' appears twice"):
+    with pytest.raises(InputError, match=f"item 2: id '{safe_id('a/1')}' appears twice"):
         read_manifest(tmp_path / "dup.json")
     (tmp_path / "bad.jsonl").write_text('{"id": 1,\n')
     with pytest.raises(InputError, match=r"bad\.jsonl:1: invalid JSON"):

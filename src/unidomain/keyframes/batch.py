@@ -3,17 +3,17 @@
 from __future__ import annotations
 
 import hashlib
-import multiprocessing
 import os
 import tempfile
-from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from unidomain.console import ProgressCallback
 from unidomain.errors import InputError
+from unidomain.executors import Done, ExecutorOptions, WorkerContext, WorkerLost, make_executor
+from unidomain.executors.options import executor_options
 from unidomain.keyframes.extract import (
     ENERGY_FILE,
     ItemStatus,
@@ -47,6 +47,34 @@ def run_one(source: Source, out_root: Path, config: KeyframeConfig) -> KeyframeR
         return _failed(source, str(exc))
     except Exception as exc:  # an unexpected failure on one input must not stop the batch
         return _failed(source, f"{source.path}: unexpected {type(exc).__name__}: {exc}")
+
+
+def _status_line(result: KeyframeResult, key: str | None) -> dict[str, Any]:
+    line = result.to_json()
+    line["key"] = key
+    line["seconds"] = round(result.seconds, 3)
+    return line
+
+
+@dataclass(frozen=True)
+class KeyframeWork:
+    """Extract one input in a worker and append its status line as soon as it is written."""
+
+    out_root: Path
+    config: KeyframeConfig
+    io_bound = False
+
+    def __call__(self, job: tuple[Source, str], context: WorkerContext) -> KeyframeResult:
+        source, key = job
+        result = run_one(source, self.out_root, self.config)
+        status_path = self.out_root / STATUS_FILE
+        try:
+            append_status(status_path, _status_line(result, key))
+        except OSError as exc:
+            raise InputError(
+                f"{status_path}: cannot record the result of {result.id}: {exc.strerror or exc}"
+            ) from exc
+        return result
 
 
 def _skipped(source: Source, record: dict[str, Any]) -> KeyframeResult:
@@ -91,6 +119,7 @@ def extract_batch(
     force: bool = False,
     progress: ProgressCallback | None = None,
     on_result: Callable[[KeyframeResult], None] | None = None,
+    executor: ExecutorOptions | None = None,
 ) -> list[KeyframeResult]:
     """Keyframes of every input (videos, folders, datasets, manifests) into `out_root`.
 
@@ -101,7 +130,7 @@ def extract_batch(
         raise InputError(f"--workers must be >= 1, got {workers}")
     prepare_output(out_root)
     items = discover(inputs, camera=config.camera, decode_threads=config.decode_threads)
-    return run_batch(items, out_root, config, workers, force, progress, on_result)
+    return run_batch(items, out_root, config, workers, force, progress, on_result, executor)
 
 
 def run_batch(
@@ -112,11 +141,13 @@ def run_batch(
     force: bool = False,
     progress: ProgressCallback | None = None,
     on_result: Callable[[KeyframeResult], None] | None = None,
+    executor: ExecutorOptions | None = None,
 ) -> list[KeyframeResult]:
     """Process `items` into `out_root`, skipping inputs finished by an earlier run.
 
     `progress(label, done, total)` is called once per input as it finishes (label: its id and
-    status); `on_result` gets each result as it comes.
+    status); `on_result` gets each result as it comes. Inputs run through the executor
+    `executor` names (default: the local one with `workers` processes).
     """
     if workers < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
@@ -127,14 +158,11 @@ def run_batch(
     keys: dict[str, str] = {}
     todo: list[Source] = []
 
-    def record(result: KeyframeResult) -> None:
+    def record(result: KeyframeResult, written: bool = False) -> None:
         results[result.id] = result
-        if result.status is not ItemStatus.SKIPPED:
-            line = result.to_json()
-            line["key"] = keys.get(result.id)
-            line["seconds"] = round(result.seconds, 3)
+        if result.status is not ItemStatus.SKIPPED and not written:
             try:
-                append_status(status_path, line)
+                append_status(status_path, _status_line(result, keys.get(result.id)))
             except OSError as exc:
                 raise InputError(
                     f"{status_path}: cannot record the result of {result.id}: {exc.strerror or exc}"
@@ -155,11 +183,29 @@ def run_batch(
         else:
             todo.append(item)
 
-    if workers == 1 or len(todo) <= 1:
+    options = executor_options(executor, min(workers, max(1, len(todo))))
+    runner = make_executor(options)
+
+    def jobs() -> Iterator[tuple[Source, str]]:
         for source in todo:
-            record(run_one(source, out_root, config))
-    else:
-        _run_pool(todo, out_root, config, workers, record)
+            yield source, keys[source.id]
+
+    def done(d: Done[tuple[Source, str], KeyframeResult]) -> None:
+        source = d.item[0]
+        if d.result is not None:
+            record(d.result, written=True)
+        elif isinstance(d.error, InputError):
+            raise d.error
+        elif isinstance(d.error, WorkerLost):
+            record(_failed(source, f"{source.path}: worker process died (the input may be corrupt)"))
+        else:
+            error = d.error
+            record(_failed(source, f"{source.path}: unexpected {type(error).__name__}: {error}"))
+
+    try:
+        runner.run(KeyframeWork(out_root, config), jobs(), done)
+    finally:
+        runner.close()
     return [results[item.id] for item in items]
 
 
@@ -169,37 +215,3 @@ def _finished(previous: dict[str, Any], key: str, out_root: Path, source_id: str
         and previous.get("key") == key
         and (output_dir(out_root, source_id) / ENERGY_FILE).is_file()
     )
-
-
-def _run_pool(
-    todo: Sequence[Source],
-    out_root: Path,
-    config: KeyframeConfig,
-    workers: int,
-    record: Callable[[KeyframeResult], None],
-) -> None:
-    # spawn, not fork: the caller may run threads (a progress bar), and forking a threaded
-    # process is unsafe.
-    ctx = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx)
-    try:
-        futures: dict[Future[KeyframeResult], Source] = {
-            pool.submit(run_one, source, out_root, config): source for source in todo
-        }
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in sorted(done, key=lambda f: futures[f].id):
-                source = futures[future]
-                try:
-                    result = future.result()
-                except BrokenProcessPool:
-                    result = _failed(
-                        source, f"{source.path}: worker process died (the input may be corrupt)"
-                    )
-                record(result)
-    except BaseException:
-        # Ctrl-C or a failure here: do not start the queued inputs; resume picks them up.
-        pool.shutdown(wait=True, cancel_futures=True)
-        raise
-    pool.shutdown(wait=True)

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
+from unidomain.executors.options import ADDRESS_OPTION, EXECUTOR_OPTION
 from unidomain.keyframes.config import IMAGE_FORMATS, KeyframeConfig
 
 if TYPE_CHECKING:
@@ -33,6 +34,8 @@ def keyframes(
         None, "--camera", help="LeRobot camera key, or a unique part of it (default: first)."
     ),
     workers: int = typer.Option(1, "--workers", "-j", min=1, help="Worker processes."),
+    executor: str = EXECUTOR_OPTION,
+    address: str | None = ADDRESS_OPTION,
     image_format: str = typer.Option(
         KeyframeConfig.image_format,
         "--image-format",
@@ -62,10 +65,14 @@ def keyframes(
     announces (a truncated file) is a bad input unless --allow-truncated is given.
 
     Exit codes: 0 every input succeeded; 2 any input failed, or bad arguments, or DIR cannot
-    be written; 130 interrupted (finished inputs are kept and skipped on rerun).
+    be written; 130 interrupted, 143 terminated (finished inputs are kept and skipped on
+    rerun).
+
+    Inputs run in a local process pool (--workers) or on a Ray cluster (--executor ray).
     """
     from unidomain.console import EXIT_USAGE, fail, print_json, progress
     from unidomain.errors import InputError
+    from unidomain.executors.options import cli_options
     from unidomain.keyframes.batch import extract_batch
     from unidomain.keyframes.extract import ItemStatus
 
@@ -88,6 +95,7 @@ def keyframes(
                 force=force,
                 progress=callback,
                 on_result=_report,
+                executor=cli_options(executor, address, workers),
             )
     except InputError as exc:
         fail(str(exc))

@@ -34,7 +34,7 @@ from unidomain.llm.errors import (
     TransportError,
 )
 from unidomain.llm.ledger import CacheUse, CallRecord, Ledger, Outcome
-from unidomain.llm.limits import RequestLimiter
+from unidomain.llm.limits import Limiter, RequestLimiter
 from unidomain.llm.messages import Message, as_messages, summarize_payload, to_openai
 from unidomain.llm.redact import redact, redact_secrets_only
 from unidomain.llm.retry import Attempts, RetryPolicy, acall_with_retry, call_with_retry
@@ -154,6 +154,7 @@ class LLMClient:
         cache: ResponseCache | None = None,
         ledger: Ledger | None = None,
         seed: int | None = None,
+        limiter: Limiter | None = None,
     ) -> None:
         self.config = config if config is not None else load_config()
         cfg = self.config
@@ -168,7 +169,12 @@ class LLMClient:
             retry_after_max=cfg.retry_after_max,
             call_deadline=cfg.call_deadline,
         )
-        self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
+        # A batch on several processes or machines passes one shared budget (a BudgetLimiter).
+        self.limiter: Limiter = (
+            limiter
+            if limiter is not None
+            else RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
+        )
         self._rng = random.Random(seed)
         self._lock = threading.Lock()
         self._rejects_format: set[tuple[str, str]] = set()
@@ -447,6 +453,12 @@ class LLMClient:
                 return call.without_response_format()
         return call
 
+    def _pause_for(self, error: TransportError) -> None:
+        """A server's Retry-After holds back every caller sharing the limiter, not just this one."""
+        wait = error.retry_after
+        if wait is not None and 0 < wait <= self.policy.retry_after_max:
+            self.limiter.pause(wait)
+
     # -- text calls --------------------------------------------------------------------------
     def _run(self, call: _Call) -> LLMResponse:
         started = time.monotonic()
@@ -459,12 +471,16 @@ class LLMClient:
 
         def send() -> RawCompletion:
             with self.limiter.slot():
-                return backend.send(
-                    call.payload,
-                    stage=call.stage,
-                    prompt_id=call.prompt_id,
-                    timeout=_attempt_timeout(call.settings.timeout, deadline),
-                )
+                try:
+                    return backend.send(
+                        call.payload,
+                        stage=call.stage,
+                        prompt_id=call.prompt_id,
+                        timeout=_attempt_timeout(call.settings.timeout, deadline),
+                    )
+                except TransportError as error:
+                    self._pause_for(error)
+                    raise
 
         try:
             raw = call_with_retry(send, self.policy, attempts, rng=self._rng, deadline=deadline)
@@ -483,12 +499,16 @@ class LLMClient:
 
         async def send() -> RawCompletion:
             async with self.limiter.aslot():
-                return await backend.asend(
-                    call.payload,
-                    stage=call.stage,
-                    prompt_id=call.prompt_id,
-                    timeout=_attempt_timeout(call.settings.timeout, deadline),
-                )
+                try:
+                    return await backend.asend(
+                        call.payload,
+                        stage=call.stage,
+                        prompt_id=call.prompt_id,
+                        timeout=_attempt_timeout(call.settings.timeout, deadline),
+                    )
+                except TransportError as error:
+                    self._pause_for(error)
+                    raise
 
         try:
             raw = await acall_with_retry(

@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from enum import Enum
 from pathlib import Path
@@ -139,6 +140,11 @@ class Ledger:
                 with self.trace_path.open("a", encoding="utf-8") as fh:
                     fh.write(line + "\n")
 
+    def add(self, records: list[CallRecord]) -> None:
+        """Record calls made elsewhere (a batch's worker processes): trace lines and totals."""
+        for rec in records:
+            self.record(rec)
+
     def totals(self) -> dict[str, Any]:
         """Totals over all calls, also split by stage and by model."""
         with self._lock:
@@ -175,3 +181,30 @@ class Ledger:
         summary["llm"] = self.totals()
         write_json_atomic(path, summary)
         return path
+
+
+class ForwardingLedger(Ledger):
+    """A worker's ledger: keeps nothing itself; `capture()` collects the calls of one item (in
+    the calling thread) so the worker can hand them to the batch's driver, whose ledger writes
+    the trace and the totals."""
+
+    def __init__(self, prices: Mapping[str, Price] | None = None) -> None:
+        super().__init__(None, prices)
+        self._local = threading.local()
+
+    def record(self, rec: CallRecord) -> None:
+        """Add `rec` to the current thread's capture (dropped outside one)."""
+        sink = getattr(self._local, "sink", None)
+        if sink is not None:
+            sink.append(rec)
+
+    @contextmanager
+    def capture(self) -> Iterator[list[CallRecord]]:
+        """Inside: this thread's calls are appended to the yielded list."""
+        sink: list[CallRecord] = []
+        outer = getattr(self._local, "sink", None)
+        self._local.sink = sink
+        try:
+            yield sink
+        finally:
+            self._local.sink = outer

@@ -23,16 +23,20 @@ import os
 import shutil
 import threading
 import time
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import unidomain
-from unidomain.errors import InputError
+from unidomain.errors import ConfigError, InputError
+from unidomain.executors import Done, ExecutorOptions, WorkerContext, make_executor
+from unidomain.executors.llm import item_calls, worker_client
+from unidomain.executors.options import executor_options
 from unidomain.files import atomic_write_json
 from unidomain.llm.client import LLMClient
+from unidomain.llm.config import LLMConfig
+from unidomain.llm.errors import LLMAuthError
 from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.failures import add_counts
@@ -67,6 +71,7 @@ class ManifestItem:
     path: Path
     episode: int | None = None  # which episode of a LeRobot dataset
     camera: str | None = None  # which camera of a LeRobot dataset (default: the first)
+    original_id: str | None = None  # the manifest's id when it was not a name
 
 
 def read_manifest(path: str | Path) -> list[ManifestItem]:
@@ -84,7 +89,12 @@ def read_manifest(path: str | Path) -> list[ManifestItem]:
         camera = item.fields.get("camera")
         items.append(
             ManifestItem(
-                item.id, item.instruction, item.path, episode, str(camera) if camera else None
+                item.id,
+                item.instruction,
+                item.path,
+                episode,
+                str(camera) if camera else None,
+                item.original_id,
             )
         )
     return items
@@ -165,12 +175,13 @@ class BatchSummary:
     failure_modes: dict[str, int] = field(default_factory=dict)
     llm_calls: int = 0
     tokens: dict[str, int] = field(default_factory=dict)
+    retried: int = 0  # items that had ended in `error` in an earlier run, run again
     seconds: float = 0.0
     results: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def add(self, item_id: str, result: dict[str, Any], skipped: bool) -> None:
         """Count one finished item from its result.json."""
-        self.results[item_id] = result
+        self.results[item_id] = {k: result[k] for k in ("status", "error") if k in result}
         status = result.get("status")
         self.passed += status == Status.PASSED.value
         self.failed += status == Status.FAILED.value
@@ -190,6 +201,7 @@ class BatchSummary:
             "failed": self.failed,
             "errors": self.errors,
             "skipped": self.skipped,
+            "retried": self.retried,
             "pass_rate": round(self.passed / self.items, 4) if self.items else 0.0,
             "mean_rounds": round(sum(self.rounds) / len(self.rounds), 4) if self.rounds else 0.0,
             "failure_modes": self.failure_modes,
@@ -217,25 +229,15 @@ def _place(work: Path, out: Path, item_id: str, status: str) -> Path:
 
 
 class _Batch:
-    """One run over a manifest: shared client, status file and progress counts."""
+    """The driver's side of a run: progress counts and the summary (the ledger is the record)."""
 
-    def __init__(
-        self,
-        items: list[ManifestItem],
-        out: Path,
-        config: PretrainConfig,
-        client: LLMClient,
-        progress: ProgressCallback | None,
-    ) -> None:
-        self.items = items
-        self.out = out
-        self.config = config
-        self.client = client
+    def __init__(self, total: int, progress: ProgressCallback | None) -> None:
+        self.total = total
         self.progress = progress
         self.lock = threading.Lock()
         self.counts = {"passed": 0, "failed": 0, "error": 0, "running": 0}
         self.done = 0
-        self.summary = BatchSummary(items=len(items))
+        self.summary = BatchSummary(items=total)
 
     def report(self) -> None:
         if self.progress is None:
@@ -244,55 +246,80 @@ class _Batch:
             c = dict(self.counts)
             done = self.done
         label = f"passed {c['passed']} · failed {c['failed'] + c['error']} · running {c['running']}"
-        self.progress(label, done, len(self.items))
+        self.progress(label, done, self.total)
+
+    def started(self, count: int = 1) -> None:
+        with self.lock:
+            self.counts["running"] += count
+        self.report()
 
     def finish(self, item_id: str, result: dict[str, Any], skipped: bool) -> None:
         with self.lock:
             status = str(result.get("status"))
             self.counts[status if status in self.counts else "error"] += 1
+            if not skipped:
+                self.counts["running"] = max(0, self.counts["running"] - 1)
             self.done += 1
             self.summary.add(item_id, result, skipped)
         self.report()
 
-    def demonstration(self, item: ManifestItem) -> Demonstration:
-        frames = keyframes_for(item, self.out / KEYFRAMES_DIR)
-        return Demonstration(item.id, item.instruction, frames)
 
-    def _learn(self, demo: Demonstration) -> PretrainResult:
-        """Learn one item; an unexpected failure ends this item in `error`, not the batch."""
+@dataclass(frozen=True)
+class PretrainWork:
+    """Learn one manifest item in a worker: keyframes, the loop, the item folder, the ledger.
+
+    The status line is appended here, right after the item folder is in place, so an item
+    that finished is recorded even when the driver dies a moment later.
+    """
+
+    out: Path
+    config: PretrainConfig
+    llm_config: LLMConfig | None
+    io_bound = True
+
+    def __call__(self, job: tuple[ManifestItem, str], context: WorkerContext) -> dict[str, Any]:
+        item, key = job
+        client = worker_client(context, self.llm_config)
+        if client is None:
+            raise InputError("pretraining needs an LLM client")
+        with item_calls(client) as calls:
+            result = self._learn(item, client)
+        work = self.out / WORK_DIR / f"{item.id}.{os.getpid()}.{threading.get_ident()}"
+        if work.exists():
+            shutil.rmtree(work)
+        write_result(result, work)
+        dest = _place(work, self.out, item.id, result.status.value)
+        record = {
+            "id": item.id,
+            "key": key,
+            "status": result.status.value,
+            "folder": str(dest.relative_to(self.out)),
+        }
+        if item.original_id is not None:
+            record["original_id"] = item.original_id
+        append_status(self.out / STATUS_FILE, record)
+        return {"id": item.id, "result": _brief(result.to_json()), "calls": calls}
+
+    def _learn(self, item: ManifestItem, client: LLMClient) -> PretrainResult:
+        """Learn one item; an unexpected failure ends it in `error`, not the batch."""
         try:
-            return learn_atomic_domain(demo, self.client, self.config)
+            frames = keyframes_for(item, self.out / KEYFRAMES_DIR)
+        except InputError as exc:
+            return PretrainResult(item.id, item.instruction, Status.ERROR, error=str(exc))
+        demo = Demonstration(item.id, item.instruction, frames)
+        try:
+            return learn_atomic_domain(demo, client, self.config)
+        except LLMAuthError:
+            raise
         except (OSError, InputError, ValueError, RuntimeError) as exc:
             error = f"{type(exc).__name__}: {exc}"
             return PretrainResult(demo.id, demo.instruction, Status.ERROR, error=error)
 
-    def run_item(self, item: ManifestItem, key: str) -> None:
-        with self.lock:
-            self.counts["running"] += 1
-        self.report()
-        try:
-            try:
-                demo = self.demonstration(item)
-            except InputError as exc:
-                result = PretrainResult(item.id, item.instruction, Status.ERROR, error=str(exc))
-            else:
-                result = self._learn(demo)
-            work = self.out / WORK_DIR / item.id
-            if work.exists():
-                shutil.rmtree(work)
-            write_result(result, work)
-            dest = _place(work, self.out, item.id, result.status.value)
-            record = {
-                "id": item.id,
-                "key": key,
-                "status": result.status.value,
-                "folder": str(dest.relative_to(self.out)),
-            }
-            append_status(self.out / STATUS_FILE, record)
-        finally:
-            with self.lock:
-                self.counts["running"] -= 1
-        self.finish(item.id, result.to_json(), skipped=False)
+
+def _brief(result: dict[str, Any]) -> dict[str, Any]:
+    """What the driver keeps of an item's result.json: what the summary counts."""
+    keep = ("status", "error", "rounds", "failure_modes", "llm_calls", "tokens")
+    return {k: result[k] for k in keep if k in result}
 
 
 def _resumed(out: Path, record: dict[str, Any]) -> dict[str, Any] | None:
@@ -314,11 +341,15 @@ def pretrain_batch(
     workers: int = 1,
     force: bool = False,
     progress: ProgressCallback | None = None,
+    executor: ExecutorOptions | None = None,
 ) -> BatchSummary:
     """Learn an atomic domain for every item of `manifest` into `out`; resumable.
 
-    Workers are threads sharing `client`, so they share its concurrency and rate limits.
-    Items finished by an earlier run with the same settings are skipped without any request.
+    Items run through the executor `executor` names (default: the local one, `workers` at
+    once); every worker shares one model budget (the client's concurrency and rate limits).
+    Items finished by an earlier run with the same settings are skipped without any request;
+    items that ended in `error` (not those that `failed` on their merits) are run again. A
+    refused API key (401/403) stops the batch at once with a ConfigError.
     """
     if workers < 1:
         raise InputError(f"--workers must be at least 1, got {workers}")
@@ -327,42 +358,53 @@ def pretrain_batch(
     root = Path(out)
     if root.exists() and not root.is_dir():
         raise InputError(f"{root}: exists and is not a folder")
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.rmtree(root / WORK_DIR, ignore_errors=True)  # cut-off items of a killed run
     own = client is None
     client = client or LLMClient(run_dir=root)
-    model = client.config.model
-    atomic_write_json(
-        root / CONFIG_FILE,
-        {
-            "pretrain": config.to_json(),
-            "llm": {"model": model, "seed": client.config.seed},
-            "workers": workers,
-            "version": unidomain.__version__,
-        },
-    )
-    started = time.monotonic()
-    batch = _Batch(items, root, config, client, progress)
-    status = {} if force else load_status(root / STATUS_FILE)
-    todo: list[tuple[ManifestItem, str]] = []
-    for item in items:
-        key = item_key(item, config, model)
-        record = status.get(item.id)
-        earlier = _resumed(root, record) if record and record.get("key") == key else None
-        if earlier is not None:
-            batch.finish(item.id, earlier, skipped=True)
-        else:
-            todo.append((item, key))
-    batch.report()
+    options = executor_options(executor, workers, client)
+    runner = make_executor(options)
     try:
-        if workers == 1:
-            for item, key in todo:
-                batch.run_item(item, key)
-        else:
-            with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="pretrain") as pool:
-                for future in [pool.submit(batch.run_item, i, k) for i, k in todo]:
-                    future.result()
+        root.mkdir(parents=True, exist_ok=True)
+        shutil.rmtree(root / WORK_DIR, ignore_errors=True)  # cut-off items of a killed run
+        model = client.config.model
+        atomic_write_json(
+            root / CONFIG_FILE,
+            {
+                "pretrain": config.to_json(),
+                "llm": {"model": model, "seed": client.config.seed},
+                "workers": options.workers or 1,
+                "executor": options.name,
+                "version": unidomain.__version__,
+            },
+        )
+        started = time.monotonic()
+        batch = _Batch(len(items), progress)
+        status = {} if force else load_status(root / STATUS_FILE)
+        todo = _todo(items, status, root, batch, config, model)
+        batch.report()
+        work = PretrainWork(root, config, client.config)
+
+        def jobs() -> Iterator[tuple[ManifestItem, str]]:
+            for job in todo:
+                batch.started()
+                yield job
+
+        def done(d: Done[tuple[ManifestItem, str], dict[str, Any]]) -> None:
+            item = d.item[0]
+            if isinstance(d.error, LLMAuthError):
+                raise ConfigError(f"{item.id}: {d.error}") from None
+            if d.error is not None:
+                # The item could not even be run (its worker died, a bug): an `error` that a
+                # rerun tries again; nothing of it is in place.
+                error = f"{type(d.error).__name__}: {d.error}"
+                batch.finish(item.id, {"status": Status.ERROR.value, "error": error}, False)
+                return
+            assert d.result is not None
+            client.ledger.add(d.result["calls"])
+            batch.finish(item.id, d.result["result"], skipped=False)
+
+        runner.run(work, jobs(), done, client=client)
     finally:
+        runner.close()
         shutil.rmtree(root / WORK_DIR, ignore_errors=True)
     summary = batch.summary
     summary.seconds = time.monotonic() - started
@@ -371,3 +413,26 @@ def pretrain_batch(
         client.write_summary(root / SUMMARY_FILE)
         client.close()
     return summary
+
+
+def _todo(
+    items: list[ManifestItem],
+    status: dict[str, dict[str, Any]],
+    root: Path,
+    batch: _Batch,
+    config: PretrainConfig,
+    model: str,
+) -> list[tuple[ManifestItem, str]]:
+    """The items to run; finished ones are counted as skipped, errored ones are run again."""
+    todo: list[tuple[ManifestItem, str]] = []
+    for item in items:
+        key = item_key(item, config, model)
+        record = status.get(item.id)
+        earlier = _resumed(root, record) if record and record.get("key") == key else None
+        if earlier is not None and earlier.get("status") != Status.ERROR.value:
+            batch.finish(item.id, _brief(earlier), skipped=True)
+            continue
+        if earlier is not None:
+            batch.summary.retried += 1
+        todo.append((item, key))
+    return todo

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import typer
 
+from unidomain.executors.options import ADDRESS_OPTION, EXECUTOR_OPTION, WORKERS_HELP
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
@@ -28,10 +29,15 @@ video, a GIF, a frame folder, a LeRobot episode, or a folder of keyframes alread
 Writes DIR/domains/<id>/ for each passed demonstration (domain.pddl, domain.meta.json,
 instruction.txt, tests/, trace.jsonl, result.json; `unidomain fuse DIR/domains/*` reads it),
 DIR/failed/<id>/ for the others, DIR/status.jsonl, DIR/summary.json and DIR/config.json.
-A rerun skips finished items without any model request.
+A rerun skips finished items without any model request and runs again the items that
+ended in error (not those that failed on their merits). Items run in the driver
+(--workers 1), in a local process pool, or on a Ray cluster (--executor ray); every worker
+shares one model budget. SIGINT/SIGTERM start no new item, stop the running ones within
+seconds and keep the finished ones.
 
 Exit codes: 0 every item passed; 1 some item failed or had an error; 2 bad input or
-configuration.
+configuration (an API key refused with 401/403 stops the batch at once); 130/143
+interrupted.
 """
 
 UNIFY_HELP = """Unify the passing atomic domains of FOLDER into one domain.
@@ -49,7 +55,9 @@ Exit codes: 0 done; 2 bad input (no atomic domain, unreadable domain).
 def pretrain(
     manifest: Path = typer.Argument(..., help="JSON/JSONL manifest of {id, instruction, path}."),
     out: Path = typer.Option(..., "-o", "--out", help="Output folder DIR."),
-    workers: int = typer.Option(1, "--workers", "-j", min=1, help="Items learned at once."),
+    workers: int | None = typer.Option(None, "--workers", "-j", min=1, help=WORKERS_HELP),
+    executor: str = EXECUTOR_OPTION,
+    address: str | None = ADDRESS_OPTION,
     rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
     tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
     theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
@@ -91,6 +99,7 @@ def pretrain(
 ) -> None:
     """Learn atomic domains from demonstrations (see the help text above)."""
     from unidomain.console import EXIT_FAILED, fail, print_json, progress
+    from unidomain.executors.options import cli_options
     from unidomain.pretrain.batch import pretrain_batch
 
     if vision not in VISION:
@@ -107,11 +116,12 @@ def pretrain(
         planner=planner,
         planner_time_s=planner_time,
     )
+    options = cli_options(executor, address, workers)
     client = client_for(llm, config_file, out)
     try:
         with progress("pretrain", enabled=not quiet) as callback:
             summary = pretrain_batch(
-                manifest, out, config, client, workers=workers, force=force, progress=callback
+                manifest, out, config, client, force=force, progress=callback, executor=options
             )
         client.write_summary(out / "summary.json")
     finally:
@@ -125,6 +135,12 @@ def pretrain(
         typer.echo(
             f"{summary.passed} passed, {summary.failed} failed, {summary.errors} errors "
             f"of {summary.items} ({summary.skipped} from an earlier run); {out}/domains"
+        )
+    if summary.retried:
+        typer.echo(
+            f"note: {summary.retried} item(s) that ended in error in an earlier run were run "
+            "again",
+            err=True,
         )
     if summary.passed != summary.items:
         raise typer.Exit(EXIT_FAILED)

@@ -17,7 +17,7 @@ from typing import Any
 from unidomain.domains import write_domain_folder
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.llm.client import LLMClient
-from unidomain.llm.errors import LLMError
+from unidomain.llm.errors import LLMAuthError, LLMError
 from unidomain.llm.messages import Message, image_from_file, system, user
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import Diagnostic, Severity, has_errors, sort_diagnostics
@@ -472,11 +472,14 @@ def failure_report(report: RoundReport, config: PretrainConfig) -> str:
 def learn_atomic_domain(
     demo: Demonstration, client: LLMClient, config: PretrainConfig | None = None
 ) -> PretrainResult:
-    """Learn one atomic domain; model failures end in status `error`, never an exception."""
+    """Learn one atomic domain; model failures end in status `error`, never an exception,
+    except a refused API key (LLMAuthError): that stops the whole batch."""
     learner = _Learner(demo, client, config or PretrainConfig())
     started = time.perf_counter()
     try:
         result = learner.run()
+    except LLMAuthError:
+        raise  # a bad key is the batch's configuration, not this demonstration's outcome
     except LLMError as exc:
         result = learner.result
         result.status = Status.ERROR

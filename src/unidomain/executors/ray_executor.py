@@ -1,0 +1,299 @@
+"""The Ray executor (`--executor ray`): a batch's items on a Ray cluster, through Ray actors.
+
+Workers are Ray actors (one CPU each; I/O-bound work runs several items per actor in its
+threads). Ray restarts an actor that dies and runs its unfinished items again
+(`max_restarts`, `max_task_retries`); an item whose actor died every time is `WorkerLost`.
+
+Shared by every worker of the cluster:
+- the model budget: one `ModelBudget` in a threaded actor, so the concurrency and rate limit
+  and any `Retry-After` pause hold cluster-wide;
+- the LLM cache: one `ResponseCache` in an actor pinned to the driver's node. Why not the
+  SQLite file on a shared folder: SQLite's WAL mode needs shared memory on one host and its
+  locks are unreliable on network file systems, so workers on other machines could corrupt
+  or miss entries. The actor costs a round trip per lookup (about 1 ms here,
+  `benchmarks/scale_out.py` prints it beside the direct file), nothing next to a model call.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import socket
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any, TypeVar
+from urllib.parse import urlparse
+
+from unidomain.errors import ConfigError
+from unidomain.executors.base import (
+    MAX_ATTEMPTS,
+    Done,
+    ExecutorOptions,
+    Work,
+    WorkerContext,
+    WorkerLost,
+    split_workers,
+)
+from unidomain.llm.limits import ModelBudget
+
+try:
+    import ray
+    from ray.exceptions import RayActorError, RayTaskError
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+except ImportError:  # pragma: no cover - the optional extra is missing
+    ray = None
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+POLL_S = 0.2
+CONNECT_TIMEOUT_S = 5.0
+INSTALL_HINT = "Ray is not installed: pip install 'unidomain[ray]'"
+
+
+def check_reachable(address: str) -> None:
+    """A cluster address that cannot be reached is a configuration error now, before any work
+    (Ray itself retries for minutes)."""
+    url = urlparse(address if "://" in address else f"tcp://{address}")
+    if not url.hostname or url.port is None:
+        raise ConfigError(f"--address {address!r}: expected HOST:PORT, ray://HOST:PORT or auto")
+    try:
+        with socket.create_connection((url.hostname, url.port), timeout=CONNECT_TIMEOUT_S):
+            pass
+    except OSError as exc:
+        raise ConfigError(
+            f"--address {address}: cannot reach the Ray cluster ({exc.strerror or exc})"
+        ) from None
+
+
+def connect(address: str | None) -> None:
+    """Join the Ray cluster at `address`; `auto` (or none): the one this process already
+    joined, the one `ray start` runs on this machine, or a new local instance."""
+    if ray is None:
+        raise ConfigError(INSTALL_HINT)
+    if ray.is_initialized():
+        return
+    options: dict[str, Any] = {"log_to_driver": False, "configure_logging": False}
+    if address and address != "auto":
+        check_reachable(address)
+        options["address"] = address
+    else:
+        options["include_dashboard"] = False
+    try:
+        ray.init(**options)
+    except (ConnectionError, RuntimeError, ValueError) as exc:
+        raise ConfigError(f"cannot join the Ray cluster at {address or 'auto'}: {exc}") from None
+
+
+class RayBudget:
+    """The cluster's ModelBudget actor, with the budget's blocking methods."""
+
+    def __init__(self, actor: Any) -> None:
+        self.actor = actor
+
+    def acquire(self, lease_s: float = 900.0) -> int:
+        """Wait for a slot (see ModelBudget.acquire)."""
+        return int(ray.get(self.actor.acquire.remote(lease_s)))
+
+    def release(self, token: int) -> None:
+        """Give a slot back."""
+        self.actor.release.remote(token)
+
+    def pause(self, seconds: float) -> None:
+        """Pause every worker of the cluster."""
+        ray.get(self.actor.pause.remote(seconds))
+
+    def stats(self) -> dict[str, int]:
+        """The budget's counters."""
+        return dict(ray.get(self.actor.stats.remote()))
+
+
+class CacheHost:
+    """A ResponseCache served by an actor (on the node that holds the cache file)."""
+
+    def __init__(self, path: str, mode: str) -> None:
+        from unidomain.llm.cache import ResponseCache
+        from unidomain.llm.config import CacheMode
+
+        self.cache = ResponseCache(Path(path), CacheMode(mode))
+
+    def state(self) -> tuple[bool, bool]:
+        """(readable, writable)."""
+        return self.cache.readable, self.cache.writable
+
+    def get(self, key: str) -> Any:
+        """The answer stored for `key`, or None."""
+        return self.cache.get(key)
+
+    def put(self, key: str, answer: Any, stage: str, prompt_id: str, summary: Any) -> None:
+        """Store an answer."""
+        self.cache.put(key, answer, stage=stage, prompt_id=prompt_id, request_summary=summary)
+
+
+class RemoteCache:
+    """What the LLM client needs of a ResponseCache, answered by the cache actor."""
+
+    def __init__(self, actor: Any, path: str, mode: Any) -> None:
+        self.actor = actor
+        self.path = Path(path)
+        self.mode = mode
+        self.readable, self.writable = ray.get(actor.state.remote())
+
+    def get(self, key: str) -> Any:
+        """The stored answer for `key`, or None."""
+        return ray.get(self.actor.get.remote(key)) if self.readable else None
+
+    def put(
+        self, key: str, answer: Any, *, stage: str, prompt_id: str, request_summary: Any
+    ) -> None:
+        """Store an answer (waits for it, so a retried item finds it)."""
+        if self.writable:
+            ray.get(self.actor.put.remote(key, answer, stage, prompt_id, request_summary))
+
+    def close(self) -> None:
+        """Nothing to close here: the actor owns the file."""
+
+
+class ItemWorker:
+    """A Ray actor that runs items; several at once (in threads) for I/O-bound work."""
+
+    def __init__(self, budget: Any, cache: Any, cache_path: str, cache_mode: Any) -> None:
+        remote_cache = RemoteCache(cache, cache_path, cache_mode) if cache is not None else None
+        self.context = WorkerContext(budget=RayBudget(budget), cache=remote_cache)
+
+    def run(self, work: Any, item: Any) -> Any:
+        """Run one item."""
+        return work(item, self.context)
+
+    def pid(self) -> int:
+        """This worker's process id (fault tests kill it)."""
+        return os.getpid()
+
+
+class RayExecutor:
+    """Ray cluster: `--address HOST:PORT` (or ray://...), or auto (default)."""
+
+    name = "ray"
+
+    def __init__(self, options: ExecutorOptions) -> None:
+        connect(options.address)
+        self.options = options
+        self.cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
+        self.workers = max(1, options.workers or self.cpus)
+        here = ray.get_runtime_context().get_node_id()
+        self._pin_here = NodeAffinitySchedulingStrategy(node_id=here, soft=False)
+        # Threads: each worker thread blocks in acquire at most once, and releases need room.
+        self.budget_actor = (
+            ray.remote(num_cpus=0, max_concurrency=2 * self.workers + 16)(ModelBudget)
+            .options(scheduling_strategy=self._pin_here)
+            .remote(options.max_concurrency, options.rpm)
+        )
+        self.budget = RayBudget(self.budget_actor)
+        self._caches: dict[tuple[str, str], Any] = {}
+        self.actors: list[Any] = []
+
+    def _cache_actor(self, config: Any) -> tuple[Any, str, Any]:
+        if config is None or config.cache_mode.value == "off":
+            return None, "", None
+        path = str(Path(config.resolved_cache_path).resolve())
+        key = (path, config.cache_mode.value)
+        if key not in self._caches:
+            self._caches[key] = (
+                ray.remote(num_cpus=0, max_concurrency=8)(CacheHost)
+                .options(scheduling_strategy=self._pin_here)
+                .remote(path, config.cache_mode.value)
+            )
+        return self._caches[key], path, config.cache_mode
+
+    def worker_pids(self) -> list[int]:
+        """Process ids of the item workers running now (for fault tests)."""
+        return [int(p) for p in ray.get([a.pid.remote() for a in self.actors])]
+
+    def run(
+        self,
+        work: Work[T, R],
+        items: Iterable[T],
+        on_done: Callable[[Done[T, R]], None],
+        *,
+        client: Any = None,
+    ) -> None:
+        """Run every item on the cluster (see `Executor.run`)."""
+        config = getattr(work, "llm_config", None) or (client.config if client else None)
+        cache, cache_path, cache_mode = self._cache_actor(config)
+        count, threads = split_workers(self.workers, self.cpus, work.io_bound)
+        worker_cls = ray.remote(num_cpus=1, max_concurrency=threads, max_restarts=-1)(ItemWorker)
+        self.actors = [
+            worker_cls.options(max_task_retries=MAX_ATTEMPTS - 1).remote(
+                self.budget_actor, cache, cache_path, cache_mode
+            )
+            for _ in range(count)
+        ]
+        load = dict.fromkeys(range(count), 0)
+        work_ref = ray.put(work)
+        pending: dict[Any, tuple[T, int]] = {}
+        source = iter(items)
+        exhausted = False
+        try:
+            while True:
+                while not exhausted and len(pending) < count * threads:
+                    try:
+                        item = next(source)
+                    except StopIteration:
+                        exhausted = True
+                        break
+                    slot = min(load, key=load.__getitem__)
+                    load[slot] += 1
+                    pending[self.actors[slot].run.remote(work_ref, item)] = (item, slot)
+                if not pending:
+                    return
+                ready, _ = ray.wait(list(pending), num_returns=1, timeout=POLL_S)
+                if ready:
+                    ready, _ = ray.wait(list(pending), num_returns=len(pending), timeout=0)
+                for ref in ready:
+                    item, slot = pending.pop(ref)
+                    load[slot] -= 1
+                    on_done(self._outcome(ref, item))
+        except BaseException:
+            self._report_finished(pending, on_done)
+            self._kill_actors()
+            raise
+        finally:
+            self._kill_actors()
+
+    @staticmethod
+    def _outcome(ref: Any, item: T) -> Done[T, Any]:
+        try:
+            return Done(item, ray.get(ref))
+        except RayActorError:
+            lost = WorkerLost(f"the worker died {MAX_ATTEMPTS} times running this item")
+            return Done(item, error=lost, attempts=MAX_ATTEMPTS)
+        except RayTaskError as exc:
+            cause = exc.cause if isinstance(exc.cause, BaseException) else exc
+            return Done(item, error=cause)
+
+    def _report_finished(
+        self, pending: dict[Any, tuple[T, int]], on_done: Callable[[Done[T, Any]], None]
+    ) -> None:
+        if not pending:
+            return
+        with contextlib.suppress(Exception):
+            ready, _ = ray.wait(list(pending), num_returns=len(pending), timeout=0)
+            for ref in ready:
+                item, _slot = pending.pop(ref)
+                done = self._outcome(ref, item)
+                if done.error is None:
+                    on_done(done)
+
+    def _kill_actors(self) -> None:
+        for actor in self.actors:
+            with contextlib.suppress(Exception):
+                ray.kill(actor, no_restart=True)
+        self.actors = []
+
+    def close(self) -> None:
+        """Stop the cluster-wide actors (the cluster itself keeps running)."""
+        self._kill_actors()
+        for actor in [self.budget_actor, *(a for a in self._caches.values())]:
+            with contextlib.suppress(Exception):
+                ray.kill(actor, no_restart=True)
+        self._caches = {}
