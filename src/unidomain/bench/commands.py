@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from unidomain.bench.methods import DEFAULT_META_DIR, GROUNDINGS, METHODS
+from unidomain.executors.options import ADDRESS_OPTION, EXECUTOR_OPTION, WORKERS_HELP
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 
 
@@ -66,17 +67,25 @@ def eval_suite(
     ),
     only: list[str] | None = typer.Option(None, "--only", help="Evaluate only this task id."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    workers: int | None = typer.Option(None, "--workers", "-j", min=1, help=WORKERS_HELP),
+    executor: str = EXECUTOR_OPTION,
+    address: str | None = ADDRESS_OPTION,
     llm: str | None = LLM_OPTION,
     config_file: Path | None = CONFIG_OPTION,
 ) -> None:
     """Score a method or a folder of plans on a suite: SR, SPL, OR(K), per task and per class.
 
+    A method's tasks run one at a time, in a local process pool (--workers N) or on a Ray
+    cluster (--executor ray).
+
     Exit codes: 0 evaluated (whatever the scores), 2 bad input (suite, plans folder, method,
-    grounding, configuration).
+    grounding, configuration; an API key refused with 401/403 stops at once), 130/143
+    interrupted.
     """
     from unidomain.bench.methods import MethodSettings, needs_client
     from unidomain.bench.runner import run_eval
     from unidomain.console import print_json, progress
+    from unidomain.executors.options import cli_options
 
     if (method is None) == (plans is None):
         raise typer.BadParameter("give exactly one of --method and --plans", param_hint="--method")
@@ -84,6 +93,7 @@ def eval_suite(
         raise typer.BadParameter(f"one of: {', '.join(METHODS)}", param_hint="--method")
     if grounding not in GROUNDINGS:
         raise typer.BadParameter(f"one of: {', '.join(GROUNDINGS)}", param_hint="--grounding")
+    options = cli_options(executor, address, workers)
     client = (
         client_for(llm, config_file, out) if method and needs_client(method, grounding) else None
     )
@@ -99,6 +109,7 @@ def eval_suite(
                 out_dir=out,
                 only=only or None,
                 progress=callback,
+                executor=options,
             )
     finally:
         if client is not None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from unidomain import __version__
 from unidomain.bench.evaluate import Evaluation, evaluate_file, evaluate_text, no_plan
@@ -19,10 +19,17 @@ from unidomain.bench.methods import MethodSettings, get_method
 from unidomain.bench.metrics import Outcome, aggregate, by_class, markdown_table
 from unidomain.bench.suite import Task, read_suite
 from unidomain.domains import DomainFolder, read_domain_folder
-from unidomain.errors import InputError
+from unidomain.errors import ConfigError, InputError
+from unidomain.executors import Done, ExecutorOptions, WorkerContext, make_executor
+from unidomain.executors.llm import item_calls, worker_client
+from unidomain.executors.options import executor_options
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.pddl.model import Problem
+from unidomain.llm.errors import LLMAuthError
 from unidomain.pddl.reader import parse_problem, read_text
+
+if TYPE_CHECKING:
+    from unidomain.llm.config import LLMConfig
 
 RESULTS_JSON = "results.json"
 RESULTS_MD = "results.md"
@@ -144,8 +151,12 @@ def run_eval(
     out_dir: Path | None = None,
     only: list[str] | None = None,
     progress: Callable[[str, int, int], None] | None = None,
+    executor: ExecutorOptions | None = None,
 ) -> EvalReport:
-    """Evaluate a method or a plans folder on every task of the suite (or those in `only`)."""
+    """Evaluate a method or a plans folder on every task of the suite (or those in `only`).
+
+    A method's tasks run through the executor `executor` names (default: one at a time here).
+    """
     if (method is None) == (plans is None):
         raise InputError("give exactly one of a method or a plans folder")
     if plans is not None and not plans.is_dir():
@@ -166,33 +177,92 @@ def run_eval(
             "plan_domain": str(plan_domain) if plan_domain else None,
         },
     )
-    for done, task in enumerate(tasks, start=1):
-        if runner is not None:
-            answer = runner.plan(task)
-            if out_dir is not None and answer.text is not None:
-                atomic_write_text(out_dir / PLANS_DIR / f"{task.id}.plan", answer.text)
-            if answer.text is None:
-                reason = answer.reason or "the method gave no plan"
-                evaluation = no_plan(task, reason, answer.failure)
-            else:
-                evaluation = evaluate_text(task, answer.text, answer.domain or domain)
-            match = _grounding_match(task, answer.problem, settings)
-            report.tasks.append(
-                TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls, match)
-            )
-        else:
-            assert plans is not None
+    finished: dict[str, TaskResult] = {}
+
+    def record(task: Task, result: TaskResult) -> None:
+        finished[task.id] = result
+        if progress is not None:
+            progress(task.id, len(finished), len(tasks))
+
+    if runner is None:
+        assert plans is not None
+        for task in tasks:
             path = find_plan(plans, task)
             if path is None:
                 evaluation = no_plan(task, f"no {task.id}.plan in {plans}")
             else:
                 evaluation = evaluate_file(task, path, domain)
-            report.tasks.append(TaskResult(evaluation))
-        if progress is not None:
-            progress(task.id, done, len(tasks))
+            record(task, TaskResult(evaluation))
+    else:
+        assert method is not None
+        _run_method(method, settings, tasks, domain, out_dir, record, executor)
+    report.tasks.extend(finished[t.id] for t in tasks)
     if out_dir is not None:
         write_report(report, out_dir)
     return report
+
+
+@dataclass(frozen=True)
+class EvalWork:
+    """Plan one task with a method in a worker, and score the plan."""
+
+    method: str
+    grounding: str
+    meta_dir: Path
+    options: dict[str, Any]
+    llm_config: LLMConfig | None
+    domain: DomainFolder | None
+    out_dir: Path | None
+    io_bound = True
+
+    def __call__(self, task: Task, context: WorkerContext) -> tuple[TaskResult, list[Any]]:
+        client = worker_client(context, self.llm_config) if self.llm_config else context.client
+        settings = MethodSettings(self.grounding, self.meta_dir, client, dict(self.options))
+        runner = context.memo(f"method:{self.method}", lambda: get_method(self.method, settings))
+        with item_calls(client) as calls:
+            answer = runner.plan(task)
+        if self.out_dir is not None and answer.text is not None:
+            atomic_write_text(self.out_dir / PLANS_DIR / f"{task.id}.plan", answer.text)
+        if answer.text is None:
+            reason = answer.reason or "the method gave no plan"
+            evaluation = no_plan(task, reason, answer.failure)
+        else:
+            evaluation = evaluate_text(task, answer.text, answer.domain or self.domain)
+        match = _grounding_match(task, answer.problem, settings)
+        return TaskResult(evaluation, answer.thinking_time_s, answer.llm_calls, match), calls
+
+
+def _run_method(
+    method: str,
+    settings: MethodSettings,
+    tasks: list[Task],
+    domain: DomainFolder | None,
+    out_dir: Path | None,
+    record: Callable[[Task, TaskResult], None],
+    executor: ExecutorOptions | None,
+) -> None:
+    client = settings.client
+    config = client.config if client is not None and executor is not None else None
+    work = EvalWork(
+        method, settings.grounding, settings.meta_dir, settings.options, config, domain, out_dir
+    )
+
+    def done(d: Done[Task, tuple[TaskResult, list[Any]]]) -> None:
+        if isinstance(d.error, LLMAuthError):
+            raise ConfigError(f"{d.item.id}: {d.error}") from None
+        if d.error is not None:
+            raise d.error
+        assert d.result is not None
+        result, calls = d.result
+        if client is not None:
+            client.ledger.add(calls)
+        record(d.item, result)
+
+    runner = make_executor(executor_options(executor, 1, client))
+    try:
+        runner.run(work, iter(tasks), done, client=client)
+    finally:
+        runner.close()
 
 
 def _grounding_match(

@@ -7,6 +7,7 @@ from typing import Any
 
 import typer
 
+from unidomain.executors.options import ADDRESS_OPTION, EXECUTOR_OPTION, WORKERS_HELP
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.online.pipeline import PlanConfig, planner_searches
 
@@ -134,6 +135,9 @@ def plan_batch(
         False, "--oracle", help="Oracle grounding: each task's gold problem, no model call."
     ),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON list, a record per task."),
+    workers: int | None = typer.Option(None, "--workers", "-j", min=1, help=WORKERS_HELP),
+    executor: str = EXECUTOR_OPTION,
+    address: str | None = ADDRESS_OPTION,
     no_grouping: bool = _NO_GROUPING,
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
@@ -145,16 +149,30 @@ def plan_batch(
 ) -> None:
     """Plan every task of a manifest; rerunning skips the tasks already finished (status.jsonl).
 
-    Exit codes: 0 every task has a plan, 1 some task has none, 2 input error.
+    Tasks run one at a time, in a local process pool (--workers N) or on a Ray cluster
+    (--executor ray); SIGINT/SIGTERM stop the batch within seconds, finished tasks kept.
+
+    Exit codes: 0 every task has a plan, 1 some task has none, 2 input or configuration error
+    (an API key refused with 401/403 stops the batch at once), 130/143 interrupted.
     """
     from unidomain.console import print_json, progress
+    from unidomain.executors.options import cli_options
     from unidomain.online.batch import plan_batch as run_batch
 
     config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    options = cli_options(executor, address, workers)
     client = None if oracle else client_for(llm, config_file, out)
     try:
         with progress("planning", enabled=not json_out) as callback:
-            records = run_batch(manifest, meta_dir, out, config, client=client, progress=callback)
+            records = run_batch(
+                manifest,
+                meta_dir,
+                out,
+                config,
+                client=client,
+                progress=callback,
+                executor=options,
+            )
     finally:
         if client is not None:
             client.write_summary(out / "summary.json")
