@@ -12,8 +12,10 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import stat
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -185,3 +187,43 @@ def check_writable_folder(path: str | Path, what: str = "into it") -> None:
     if p.exists() and not p.is_dir():
         raise InputError(f"{p}: exists and is not a folder")
     probe_writable_folder(nearest_existing(p), p, what)
+
+
+@contextlib.contextmanager
+def atomic_folder(path: str | Path, replaceable: frozenset[str] | None = None) -> Iterator[Path]:
+    """Build a folder in a temporary sibling and rename it to `path` when the block ends.
+
+    Readers see the old folder or the whole new one, never a part (a signal or a crash
+    inside the block leaves `path` as it was). An existing `path` is replaced only when it
+    holds nothing but the names in `replaceable` (what this kind of folder holds): anything
+    else in it is the user's, and an InputError says so before any work.
+    """
+    target = Path(path)
+    if target.exists():
+        if not target.is_dir():
+            raise InputError(f"{target}: exists and is not a folder")
+        foreign = sorted(
+            p.name
+            for p in target.iterdir()
+            if not p.name.startswith(".") and (replaceable is None or p.name not in replaceable)
+        )
+        if foreign:
+            raise InputError(
+                f"{target}: holds files this command does not write ({', '.join(foreign[:3])}"
+                f"{', ...' if len(foreign) > 3 else ''}); choose a new or empty output folder"
+            )
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
+    try:
+        yield tmp
+        os.chmod(tmp, 0o777 & ~_umask())
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=target.parent))
+            os.replace(target, old / "previous")
+            os.replace(tmp, target)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, target)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise

@@ -45,9 +45,24 @@ class _BudgetManager(BaseManager):
 _CONTEXT: WorkerContext | None = None  # a pool worker's context, set by _init_worker
 
 
+def _die_with_parent() -> None:
+    """Linux: the kernel kills this worker when the driver dies, even by SIGKILL, so no
+    orphan goes on with an item (and its requests) that a rerun will run again."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() == 1:  # the driver died before the call
+        os._exit(1)
+
+
 def _init_worker(address: Any, authkey: bytes) -> None:
-    """In each pool worker: the driver handles signals; connect to the shared budget."""
+    """In each pool worker: die with the driver, leave signals to it, join the budget."""
     global _CONTEXT
+    _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     _BudgetManager.register("budget")
     manager = _BudgetManager(address=address, authkey=authkey)

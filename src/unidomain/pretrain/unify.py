@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 from unidomain.domains import write_domain_folder
 from unidomain.errors import InputError
-from unidomain.files import atomic_write_json
+from unidomain.files import atomic_folder, atomic_write_json
 from unidomain.fusion.atomic import AtomicDomain, discover, load_atomic
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
@@ -138,12 +138,15 @@ def passing_folders(folder: str | Path) -> tuple[list[Path], list[str]]:
     return keep, sorted(p.name for p in left_out)
 
 
+# What a unified domain folder holds: a rerun may replace a folder holding only these.
+UNIFY_FILES = frozenset({"domain.pddl", "domain.meta.json", STATS_FILE, "tests", "instruction.txt"})
+
+
 def unify_folder(folder: str | Path, out: str | Path, name: str = "unified") -> dict[str, Any]:
     """Unify the passing atomic domains of `folder` into `out`; returns (and writes) stats."""
     paths, left_out = passing_folders(folder)
     atomics = [load_atomic(p) for p in paths]
     unified = unify(atomics, name)
-    write_domain_folder(out, unified.domain, unified.meta)
     _, stats = knowledge_graph(unified)
     verbs = Counter(operator_verb(op) for op in unified.domain.operators)
     skills = Counter(
@@ -158,5 +161,8 @@ def unify_folder(folder: str | Path, out: str | Path, name: str = "unified") -> 
         "verbs": {k: verbs[k] for k in sorted(verbs)},
         "skills": {k: skills[k] for k in sorted(skills)},
     }
-    atomic_write_json(Path(out) / STATS_FILE, result)
+    # One rename publishes the whole folder: a signal never leaves a domain without stats.
+    with atomic_folder(out, UNIFY_FILES) as tmp:
+        write_domain_folder(tmp, unified.domain, unified.meta)
+        atomic_write_json(tmp / STATS_FILE, result)
     return result
