@@ -284,11 +284,15 @@ class PretrainWork:
             raise InputError("pretraining needs an LLM client")
         with item_calls(client) as calls:
             result = self._learn(item, client)
-        work = self.out / WORK_DIR / f"{item.id}.{os.getpid()}.{threading.get_ident()}"
+        # Built under a folder of this attempt (a retry of the item may run elsewhere at the
+        # same time), named by the id: the folder name is the atomic domain's id.
+        attempt = self.out / WORK_DIR / f"{os.getpid()}.{threading.get_ident()}"
+        work = attempt / item.id
         if work.exists():
             shutil.rmtree(work)
         write_result(result, work)
         dest = _place(work, self.out, item.id, result.status.value)
+        shutil.rmtree(attempt, ignore_errors=True)
         record = {
             "id": item.id,
             "key": key,
