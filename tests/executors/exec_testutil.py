@@ -82,7 +82,7 @@ def env_for(server: FakeOpenAIServer, tmp: Path) -> dict[str, str]:
     env = {
         k: v
         for k, v in os.environ.items()
-        if not k.startswith(("OPENAI_", "UNIDOMAIN_", "RAY_")) and k != "XDG_CACHE_HOME"
+        if not k.startswith(("OPENAI_", "UNIDOMAIN_")) and k != "XDG_CACHE_HOME"
     }
     env.update(
         OPENAI_BASE_URL=server.base_url,

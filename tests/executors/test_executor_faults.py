@@ -131,6 +131,7 @@ def test_the_driver_killed_mid_run_resumes_with_none_lost_and_none_redone(
         script(server)
         proc = start(cli(manifest, out, *extra), env_for(server, tmp_path))
         wait_for(lambda: finished(out) >= 1 or proc.poll() is not None)
+        assert proc.poll() is None, proc.communicate()[1]
         os.kill(proc.pid, signal.SIGKILL)
         proc.communicate(timeout=30)
         before = load_status(out / "status.jsonl")
@@ -160,6 +161,7 @@ def test_sigterm_stops_the_driver_within_seconds_and_keeps_what_finished(
         script(server)
         proc = start(cli(manifest, out, *extra), env_for(server, tmp_path))
         wait_for(lambda: finished(out) >= 1 or proc.poll() is not None)
+        assert proc.poll() is None, proc.communicate()[1]
         asked = len(server.chat_requests)
         signalled = time.monotonic()
         proc.send_signal(signal.SIGTERM)
