@@ -7,11 +7,14 @@ threads). Ray restarts an actor that dies and runs its unfinished items again
 Shared by every worker of the cluster:
 - the model budget: one `ModelBudget` in a threaded actor, so the concurrency and rate limit
   and any `Retry-After` pause hold cluster-wide;
-- the LLM cache: one `ResponseCache` in an actor pinned to the driver's node. Why not the
-  SQLite file on a shared folder: SQLite's WAL mode needs shared memory on one host and its
-  locks are unreliable on network file systems, so workers on other machines could corrupt
-  or miss entries. The actor costs a round trip per lookup (about 1 ms here,
-  `benchmarks/scale_out.py` prints it beside the direct file), nothing next to a model call.
+- the LLM cache. On a cluster of one machine every worker opens the SQLite file itself
+  (WAL mode: safe across processes of one host; a lookup and store costs about 1 ms). On
+  several machines one `ResponseCache` lives in an actor pinned to the driver's node: not
+  the SQLite file on a shared folder, because WAL needs shared memory on one host and
+  SQLite's locks are unreliable on network file systems, so workers elsewhere could corrupt
+  or miss entries. The actor costs Ray round trips per call (`benchmarks/scale_out.py`
+  prints both: 0.8 ms for the file, 45 ms for the actor on this loaded 2-core machine), a
+  price paid only where the file cannot be shared.
 """
 
 from __future__ import annotations
@@ -155,9 +158,10 @@ class RemoteCache:
     def put(
         self, key: str, answer: Any, *, stage: str, prompt_id: str, request_summary: Any
     ) -> None:
-        """Store an answer (waits for it, so a retried item finds it)."""
+        """Store an answer (not waited for: the actor runs calls in order, so a later lookup
+        of any worker finds it)."""
         if self.writable:
-            ray.get(self.actor.put.remote(key, answer, stage, prompt_id, request_summary))
+            self.actor.put.remote(key, answer, stage, prompt_id, request_summary)
 
     def close(self) -> None:
         """Nothing to close here: the actor owns the file."""
@@ -202,8 +206,8 @@ class RayExecutor:
         self.actors: list[Any] = []
 
     def _cache_actor(self, config: Any) -> tuple[Any, str, Any]:
-        if config is None or config.cache_mode.value == "off":
-            return None, "", None
+        if config is None or config.cache_mode.value == "off" or self._one_node():
+            return None, "", None  # every worker opens the SQLite file itself
         path = str(Path(config.resolved_cache_path).resolve())
         key = (path, config.cache_mode.value)
         if key not in self._caches:
@@ -213,6 +217,11 @@ class RayExecutor:
                 .remote(path, config.cache_mode.value)
             )
         return self._caches[key], path, config.cache_mode
+
+    @staticmethod
+    def _one_node() -> bool:
+        """Whether every worker runs on this machine (the file is then shared safely)."""
+        return sum(1 for node in ray.nodes() if node.get("Alive")) <= 1
 
     def worker_pids(self) -> list[int]:
         """Process ids of the item workers running now (for fault tests)."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from unidomain.errors import InputError, UnidomainError
 from unidomain.llm.redact import redact
 
@@ -32,6 +34,16 @@ class LLMCallError(LLMError):
         self.prompt_id = prompt_id
         self.attempts = attempts
         self.status = status
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Keyword-only fields: pickled (a batch's worker hands it to the driver) by hand.
+        fields = {"stage": self.stage, "prompt_id": self.prompt_id, "attempts": self.attempts}
+        return (_rebuild, (type(self), str(self), {**fields, "status": self.status}))
+
+
+def _rebuild(cls: type[LLMCallError], message: str, fields: dict[str, Any]) -> LLMCallError:
+    """Unpickle an LLMCallError (its message is redacted already)."""
+    return cls(message, **fields)
 
 
 class LLMAuthError(LLMCallError):

@@ -324,6 +324,7 @@ class _Handler(BaseHTTPRequestHandler):
 
 class _Server(ThreadingHTTPServer):
     daemon_threads = True
+    request_queue_size = 256  # a benchmark's burst of connections is queued, not refused
     state: _State
 
     def handle_error(self, request: Any, client_address: Any) -> None:
