@@ -63,10 +63,14 @@ def keyframes_ratio(tmp: Path, count: int) -> None:
         results = run_batch(items, out, config, executor=ExecutorOptions(kind, workers=2))
         seconds[kind] = time.monotonic() - started
         done = sum(r.status.value == "done" for r in results)
-        print(f"keyframes, {kind:5}: {done}/{count} done in {seconds[kind]:.2f} s "
-              f"({count / seconds[kind]:.1f} videos/s)")
-    print(f"keyframes: Ray throughput / pool throughput = {seconds['local'] / seconds['ray']:.3f}"
-          " (target >= 0.9)")
+        print(
+            f"keyframes, {kind:5}: {done}/{count} done in {seconds[kind]:.2f} s "
+            f"({count / seconds[kind]:.1f} videos/s)"
+        )
+    print(
+        f"keyframes: Ray throughput / pool throughput = {seconds['local'] / seconds['ray']:.3f}"
+        " (target >= 0.9)"
+    )
 
 
 def cache_costs(tmp: Path) -> None:
@@ -99,8 +103,10 @@ def cache_costs(tmp: Path) -> None:
 
     actor_ms = ray.get(through_actor.remote(actor))
     ray.kill(actor)
-    print(f"LLM cache, lookup + store per call: SQLite file {file_ms:.2f} ms, "
-          f"cache actor {actor_ms:.2f} ms")
+    print(
+        f"LLM cache, lookup + store per call: SQLite file {file_ms:.2f} ms, "
+        f"cache actor {actor_ms:.2f} ms"
+    )
 
 
 @dataclass(frozen=True)
@@ -142,8 +148,15 @@ def simulated_pretraining(tmp: Path, items: int, calls: int, latency: float) -> 
             row = {"id": f"demo_{i:05d}", "instruction": f"Do task {i}.", "path": f"d{i}"}
             fh.write(json.dumps(row) + "\n")
     server = subprocess.Popen(
-        [sys.executable, "-m", "unidomain.llm.fakeserver", "--reply", "ok",
-         "--latency", str(latency)],
+        [
+            sys.executable,
+            "-m",
+            "unidomain.llm.fakeserver",
+            "--reply",
+            "ok",
+            "--latency",
+            str(latency),
+        ],
         stdout=subprocess.PIPE,
         text=True,
     )
@@ -186,13 +199,19 @@ def simulated_pretraining(tmp: Path, items: int, calls: int, latency: float) -> 
     made = ledger.totals()["requests"]
     ideal = needed * latency / 64
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"simulated pretraining: {done_count[0]} demonstrations, {made} calls in {total:.1f} s"
-          f" at {latency} s per call; most calls at once: {stats['max_in_use']} (limit 64)")
-    print(f"simulated pretraining: total time / (sum of latencies / 64) = {total / ideal:.3f}"
-          " (target <= 1.2)")
+    print(
+        f"simulated pretraining: {done_count[0]} demonstrations, {made} calls in {total:.1f} s"
+        f" at {latency} s per call; most calls at once: {stats['max_in_use']} (limit 64)"
+    )
+    print(
+        f"simulated pretraining: total time / (sum of latencies / 64) = {total / ideal:.3f}"
+        " (target <= 1.2)"
+    )
     print(f"simulated pretraining: peak driver memory {peak_mb:.0f} MB (target < 500 MB)")
-    print(f"simulated pretraining: calls made {made}, calls needed {needed}"
-          f" ({'equal' if made == needed else 'NOT equal'})")
+    print(
+        f"simulated pretraining: calls made {made}, calls needed {needed}"
+        f" ({'equal' if made == needed else 'NOT equal'})"
+    )
 
 
 def main() -> None:

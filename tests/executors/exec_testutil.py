@@ -15,10 +15,12 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "pretrain"))
 
-from pretrain_testutil import script_item, write_keyframes  # noqa: E402
+import contextlib
 
-from unidomain.llm.fakeserver import FakeOpenAIServer  # noqa: E402
-from unidomain.status import load_status  # noqa: E402
+from pretrain_testutil import script_item, write_keyframes
+
+from unidomain.llm.fakeserver import FakeOpenAIServer
+from unidomain.status import load_status
 
 ROOT = Path(__file__).resolve().parents[2]
 ITEMS = 4
@@ -65,7 +67,9 @@ def outputs(out: Path) -> dict[str, bytes]:
                 continue
             data = path.read_bytes()
             if path.name == "trace.jsonl":
-                lines = [json.dumps(_normal(json.loads(x)), sort_keys=True) for x in data.splitlines()]
+                lines = [
+                    json.dumps(_normal(json.loads(x)), sort_keys=True) for x in data.splitlines()
+                ]
                 data = "\n".join(lines).encode()
             files[str(path.relative_to(out))] = data
     return files
@@ -147,15 +151,17 @@ def pool_workers(parent: int) -> list[int]:
 def kill(pids: list[int], sig: int = signal.SIGKILL) -> None:
     """Send `sig` to each process (gone already is fine)."""
     for pid in pids:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.kill(pid, sig)
-        except ProcessLookupError:
-            pass
 
 
 def start(cmd: list[str], env: dict[str, str]) -> subprocess.Popen[str]:
     """Start a driver (its own session, so signals reach it alone)."""
     return subprocess.Popen(
-        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        cmd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
         start_new_session=True,
     )

@@ -87,7 +87,10 @@ def _check_complete(out: Path, reference: tuple[dict[str, bytes], int]) -> None:
 
 @pytest.mark.parametrize("kind", ["local", "ray"])
 def test_a_worker_killed_mid_item_is_retried_without_duplicates(
-    tmp_path: Path, kind: str, reference: tuple[dict[str, bytes], int], request: pytest.FixtureRequest
+    tmp_path: Path,
+    kind: str,
+    reference: tuple[dict[str, bytes], int],
+    request: pytest.FixtureRequest,
 ) -> None:
     address = request.getfixturevalue("ray_address") if kind == "ray" else None
     manifest = make_manifest(tmp_path)
@@ -106,7 +109,11 @@ def test_a_worker_killed_mid_item_is_retried_without_duplicates(
         thread.start()
         client = client_for(server, tmp_path / "cache")
         summary = pretrain_batch(
-            manifest, out, CONFIG, client, executor=_executor(kind, address)  # type: ignore[arg-type]
+            manifest,
+            out,
+            CONFIG,
+            client,
+            executor=_executor(kind, address),  # type: ignore[arg-type]
         )
         thread.join(timeout=5)
         requests = len(server.chat_requests)
@@ -121,7 +128,10 @@ def test_a_worker_killed_mid_item_is_retried_without_duplicates(
 
 @pytest.mark.parametrize("kind", ["local", "ray"])
 def test_the_driver_killed_mid_run_resumes_with_none_lost_and_none_redone(
-    tmp_path: Path, kind: str, reference: tuple[dict[str, bytes], int], request: pytest.FixtureRequest
+    tmp_path: Path,
+    kind: str,
+    reference: tuple[dict[str, bytes], int],
+    request: pytest.FixtureRequest,
 ) -> None:
     address = request.getfixturevalue("ray_address") if kind == "ray" else None
     manifest = make_manifest(tmp_path)
@@ -151,7 +161,10 @@ def test_the_driver_killed_mid_run_resumes_with_none_lost_and_none_redone(
 
 @pytest.mark.parametrize("kind", ["local", "ray"])
 def test_sigterm_stops_the_driver_within_seconds_and_keeps_what_finished(
-    tmp_path: Path, kind: str, reference: tuple[dict[str, bytes], int], request: pytest.FixtureRequest
+    tmp_path: Path,
+    kind: str,
+    reference: tuple[dict[str, bytes], int],
+    request: pytest.FixtureRequest,
 ) -> None:
     address = request.getfixturevalue("ray_address") if kind == "ray" else None
     manifest = make_manifest(tmp_path)

@@ -24,7 +24,7 @@ CONFIG = PretrainConfig(tests=TESTS, planner_time_s=5.0)
 
 def test_the_registry_lists_both_executors_and_refuses_others() -> None:
     assert list(EXECUTORS) == ["local", "ray"]
-    with pytest.raises(Exception, match="unknown value 'slurm'.*local, ray"):
+    with pytest.raises(Exception, match=r"unknown value 'slurm'.*local, ray"):
         make_executor(ExecutorOptions(name="slurm"))
 
 
@@ -76,7 +76,7 @@ def test_a_retry_after_pauses_every_worker_of_the_batch(tmp_path: Path) -> None:
         first.complete("hello", stage="ask")  # 429, Retry-After 0.5, then answered
         paused_at = server.chat_requests[0].at
         second.complete("other", stage="other")
-        other = [r for r in server.chat_requests if r.stage == "other"][0]
+        other = next(r for r in server.chat_requests if r.stage == "other")
     assert other.at - paused_at >= 0.45  # the other client waited for the pause too
 
 
@@ -116,7 +116,9 @@ def test_resume_reruns_items_that_ended_in_error_not_those_that_failed(tmp_path:
         script(server, 2)
         server.add(Reply.error(500), stage="revision", match="item 0 ", repeat_last=True)
         server.script.rules.insert(0, server.script.rules.pop())  # before item 0's answers
-        first = pretrain_batch(manifest, out, CONFIG, client_for(server, tmp_path / "c", max_attempts=1))
+        first = pretrain_batch(
+            manifest, out, CONFIG, client_for(server, tmp_path / "c", max_attempts=1)
+        )
         assert first.to_json()["status"] == {"d0": "error", "d1": "passed"}
     with FakeOpenAIServer() as server:
         script(server, 2)

@@ -24,8 +24,8 @@ from unidomain.executors import Done, ExecutorOptions, WorkerContext, make_execu
 from unidomain.executors.llm import item_calls, worker_client
 from unidomain.executors.options import executor_options
 from unidomain.files import atomic_write_json, atomic_write_text
-from unidomain.pddl.model import Problem
 from unidomain.llm.errors import LLMAuthError
+from unidomain.pddl.model import Problem
 from unidomain.pddl.reader import parse_problem, read_text
 
 if TYPE_CHECKING:

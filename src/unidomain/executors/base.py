@@ -74,9 +74,12 @@ class Work(Protocol[T_contra, R_co]):
     CPU-bound work runs one item per CPU.
     """
 
-    io_bound: bool
+    @property
+    def io_bound(self) -> bool:
+        """Whether the work mostly waits (model calls) rather than computes."""
+        ...
 
-    def __call__(self, item: T_contra, context: WorkerContext) -> R_co:
+    def __call__(self, item: T_contra, context: WorkerContext, /) -> R_co:
         """Run one item."""
         ...
 

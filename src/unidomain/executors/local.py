@@ -84,17 +84,17 @@ class _BudgetServer:
     def __init__(self, budget: ModelBudget) -> None:
         self.budget = budget
         self.authkey = os.urandom(16)
-        manager_cls = type("_PoolBudget", (BaseManager,), {})
+        manager_cls: Any = type("_PoolBudget", (BaseManager,), {})
         manager_cls.register("budget", callable=lambda: budget)
-        self._server = manager_cls(address=None, authkey=self.authkey).get_server()
-        self._server.stop_event = threading.Event()  # type: ignore[attr-defined]
+        self._server: Any = manager_cls(address=None, authkey=self.authkey).get_server()
+        self._server.stop_event = threading.Event()
         self.address = self._server.address
         self._closed = False
         self._thread = threading.Thread(target=self._accept, name="model-budget", daemon=True)
         self._thread.start()
 
     def _accept(self) -> None:
-        listener = self._server.listener  # type: ignore[attr-defined]
+        listener = self._server.listener
         while not self._closed:
             try:
                 conn = listener.accept()
@@ -104,7 +104,7 @@ class _BudgetServer:
                 conn.close()
                 return
             threading.Thread(
-                target=self._server.handle_request,  # type: ignore[attr-defined]
+                target=self._server.handle_request,
                 args=(conn,),
                 daemon=True,
             ).start()
@@ -113,12 +113,12 @@ class _BudgetServer:
         from multiprocessing.connection import Client
 
         self._closed = True
-        self._server.stop_event.set()  # type: ignore[attr-defined]
+        self._server.stop_event.set()
         with contextlib.suppress(Exception):
             Client(self.address, authkey=self.authkey).close()  # wakes the accepting thread
         self._thread.join(timeout=2)
         with contextlib.suppress(OSError):
-            self._server.listener.close()  # type: ignore[attr-defined]
+            self._server.listener.close()
 
 
 def _kill_pool(pool: ProcessPoolExecutor) -> None:
@@ -131,6 +131,37 @@ def _kill_pool(pool: ProcessPoolExecutor) -> None:
     for process in processes:
         with contextlib.suppress(Exception):
             process.join(timeout=5)
+
+
+def _next(items: Iterator[T]) -> tuple[T, int] | None:
+    """The next item of the batch as a first attempt, or None at the end."""
+    for item in items:
+        return item, 1
+    return None
+
+
+def _finish(
+    future: Future[R],
+    item: T,
+    attempt: int,
+    again: deque[tuple[T, int]],
+    on_done: Callable[[Done[T, R]], None],
+) -> bool:
+    """Report one finished future; True when its worker died (the pool is broken)."""
+    try:
+        result = future.result()
+    except BrokenProcessPool:
+        if attempt < MAX_ATTEMPTS:
+            again.append((item, attempt + 1))
+        else:
+            lost = WorkerLost(f"the worker died {attempt} times running this item")
+            on_done(Done(item, error=lost, attempts=attempt))
+        return True
+    except Exception as exc:
+        on_done(Done(item, error=exc, attempts=attempt))
+    else:
+        on_done(Done(item, result, attempts=attempt))
+    return False
 
 
 class LocalExecutor:
@@ -196,38 +227,20 @@ class LocalExecutor:
         pending: dict[Future[R], tuple[T, int]] = {}
         again: deque[tuple[T, int]] = deque()  # items whose worker died, to run again
         limit = 2 * self.workers  # one queued item per worker keeps every worker busy
-        exhausted = False
         try:
             while True:
-                while len(pending) < limit and (again or not exhausted):
-                    if again:
-                        item, attempt = again.popleft()
-                    else:
-                        try:
-                            item, attempt = next(items), 1
-                        except StopIteration:
-                            exhausted = True
-                            continue
-                    pending[pool.submit(_run_in_worker, work, item)] = (item, attempt)
+                while len(pending) < limit:
+                    job = again.popleft() if again else _next(items)
+                    if job is None:
+                        break
+                    pending[pool.submit(_run_in_worker, work, job[0])] = job
                 if not pending:
                     return
                 done, _ = wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED)
                 broken = False
                 for future in done:
                     item, attempt = pending.pop(future)
-                    try:
-                        result = future.result()
-                    except BrokenProcessPool:
-                        broken = True
-                        if attempt < MAX_ATTEMPTS:
-                            again.append((item, attempt + 1))
-                        else:
-                            lost = WorkerLost(f"the worker died {attempt} times running this item")
-                            on_done(Done(item, error=lost, attempts=attempt))
-                    except Exception as exc:
-                        on_done(Done(item, error=exc, attempts=attempt))
-                    else:
-                        on_done(Done(item, result, attempts=attempt))
+                    broken |= _finish(future, item, attempt, again, on_done)
                 if broken:
                     pool = self._renew(pool, pending, again)
         except BaseException:

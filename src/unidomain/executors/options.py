@@ -39,7 +39,5 @@ def executor_options(
         options = replace(options, workers=workers)
     if client is not None:
         cfg = client.config
-        options = replace(
-            options, max_concurrency=cfg.max_concurrency, rpm=cfg.requests_per_minute
-        )
+        options = replace(options, max_concurrency=cfg.max_concurrency, rpm=cfg.requests_per_minute)
     return options

@@ -41,10 +41,13 @@ from unidomain.executors.base import (
 )
 from unidomain.llm.limits import ModelBudget
 
+ray: Any  # the module, typed loosely: its stubs do not describe actor options
 try:
-    import ray
+    import ray as _ray
     from ray.exceptions import RayActorError, RayTaskError
     from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    ray = _ray
 except ImportError:  # pragma: no cover - the optional extra is missing
     ray = None
 
@@ -172,7 +175,8 @@ class ItemWorker:
 
     def __init__(self, budget: Any, cache: Any, cache_path: str, cache_mode: Any) -> None:
         remote_cache = RemoteCache(cache, cache_path, cache_mode) if cache is not None else None
-        self.context = WorkerContext(budget=RayBudget(budget), cache=remote_cache)
+        shared = RayBudget(budget) if budget is not None else None
+        self.context = WorkerContext(budget=shared, cache=remote_cache)
 
     def run(self, work: Any, item: Any) -> Any:
         """Run one item."""
@@ -195,15 +199,26 @@ class RayExecutor:
         self.workers = max(1, options.workers or self.cpus)
         here = ray.get_runtime_context().get_node_id()
         self._pin_here = NodeAffinitySchedulingStrategy(node_id=here, soft=False)
-        # Threads: each worker thread blocks in acquire at most once, and releases need room.
-        self.budget_actor = (
-            ray.remote(num_cpus=0, max_concurrency=2 * self.workers + 16)(ModelBudget)
-            .options(scheduling_strategy=self._pin_here)
-            .remote(options.max_concurrency, options.rpm)
-        )
-        self.budget = RayBudget(self.budget_actor)
+        self._budget_actor: Any = None
         self._caches: dict[tuple[str, str], Any] = {}
         self.actors: list[Any] = []
+
+    @property
+    def budget_actor(self) -> Any:
+        """The cluster's model budget (an actor, started when a batch first needs it)."""
+        if self._budget_actor is None:
+            # Threads: each worker thread blocks in acquire at most once; releases need room.
+            self._budget_actor = (
+                ray.remote(num_cpus=0, max_concurrency=2 * self.workers + 16)(ModelBudget)
+                .options(scheduling_strategy=self._pin_here)
+                .remote(self.options.max_concurrency, self.options.rpm)
+            )
+        return self._budget_actor
+
+    @property
+    def budget(self) -> RayBudget:
+        """The budget's blocking methods."""
+        return RayBudget(self.budget_actor)
 
     def _cache_actor(self, config: Any) -> tuple[Any, str, Any]:
         if config is None or config.cache_mode.value == "off" or self._one_node():
@@ -240,9 +255,10 @@ class RayExecutor:
         cache, cache_path, cache_mode = self._cache_actor(config)
         count, threads = split_workers(self.workers, self.cpus, work.io_bound)
         worker_cls = ray.remote(num_cpus=1, max_concurrency=threads, max_restarts=-1)(ItemWorker)
+        budget = self.budget_actor if config is not None else None
         self.actors = [
             worker_cls.options(max_task_retries=MAX_ATTEMPTS - 1).remote(
-                self.budget_actor, cache, cache_path, cache_mode
+                budget, cache, cache_path, cache_mode
             )
             for _ in range(count)
         ]
@@ -253,7 +269,9 @@ class RayExecutor:
         exhausted = False
         try:
             while True:
-                while not exhausted and len(pending) < count * threads:
+                # One queued item per slot: a worker starts its next item without waiting
+                # for the driver to see the last one.
+                while not exhausted and len(pending) < 2 * count * threads:
                     try:
                         item = next(source)
                     except StopIteration:
@@ -311,7 +329,10 @@ class RayExecutor:
     def close(self) -> None:
         """Stop the cluster-wide actors (the cluster itself keeps running)."""
         self._kill_actors()
-        for actor in [self.budget_actor, *(a for a in self._caches.values())]:
+        for actor in [self._budget_actor, *(a for a in self._caches.values())]:
+            if actor is None:
+                continue
             with contextlib.suppress(Exception):
                 ray.kill(actor, no_restart=True)
         self._caches = {}
+        self._budget_actor = None

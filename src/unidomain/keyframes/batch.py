@@ -64,7 +64,7 @@ class KeyframeWork:
     config: KeyframeConfig
     io_bound = False
 
-    def __call__(self, job: tuple[Source, str], context: WorkerContext) -> KeyframeResult:
+    def __call__(self, job: tuple[Source, str], context: WorkerContext) -> KeyframeResult:  # noqa: ARG002
         source, key = job
         result = run_one(source, self.out_root, self.config)
         status_path = self.out_root / STATUS_FILE
@@ -190,6 +190,20 @@ def run_batch(
         for source in todo:
             yield source, keys[source.id]
 
+    done = _reporter(record)
+
+    try:
+        runner.run(KeyframeWork(out_root, config), jobs(), done)
+    finally:
+        runner.close()
+    return [results[item.id] for item in items]
+
+
+def _reporter(
+    record: Callable[..., None],
+) -> Callable[[Done[tuple[Source, str], KeyframeResult]], None]:
+    """The executor's callback: each finished input recorded (a lost worker: a failed input)."""
+
     def done(d: Done[tuple[Source, str], KeyframeResult]) -> None:
         source = d.item[0]
         if d.result is not None:
@@ -197,16 +211,14 @@ def run_batch(
         elif isinstance(d.error, InputError):
             raise d.error
         elif isinstance(d.error, WorkerLost):
-            record(_failed(source, f"{source.path}: worker process died (the input may be corrupt)"))
+            record(
+                _failed(source, f"{source.path}: worker process died (the input may be corrupt)")
+            )
         else:
             error = d.error
             record(_failed(source, f"{source.path}: unexpected {type(error).__name__}: {error}"))
 
-    try:
-        runner.run(KeyframeWork(out_root, config), jobs(), done)
-    finally:
-        runner.close()
-    return [results[item.id] for item in items]
+    return done
 
 
 def _finished(previous: dict[str, Any], key: str, out_root: Path, source_id: str) -> bool:

@@ -14,8 +14,8 @@ from unidomain.errors import ConfigError, InputError, UnidomainError
 from unidomain.executors import Done, ExecutorOptions, WorkerContext, make_executor
 from unidomain.executors.llm import item_calls, worker_client
 from unidomain.executors.options import executor_options
-from unidomain.llm.errors import LLMAuthError
 from unidomain.files import atomic_write_json
+from unidomain.llm.errors import LLMAuthError
 from unidomain.manifest import ManifestItem
 from unidomain.manifest import read_manifest as _read_manifest
 from unidomain.online.pipeline import PlanConfig, TaskInput, plan_task
@@ -96,7 +96,9 @@ class PlanWork:
         with item_calls(client) as calls:
             try:
                 task = task_for(item, self.meta_dir, self.oracle)
-                result = plan_task(task, self.config, client=client, out_dir=self.out_root / item.id)
+                result = plan_task(
+                    task, self.config, client=client, out_dir=self.out_root / item.id
+                )
                 record.update(result.to_json())
             except LLMAuthError:
                 raise  # the batch's configuration: it stops the batch, nothing is recorded

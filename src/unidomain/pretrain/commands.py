@@ -138,8 +138,7 @@ def pretrain(
         )
     if summary.retried:
         typer.echo(
-            f"note: {summary.retried} item(s) that ended in error in an earlier run were run "
-            "again",
+            f"note: {summary.retried} item(s) that ended in error in an earlier run were run again",
             err=True,
         )
     if summary.passed != summary.items:
