@@ -233,7 +233,8 @@ def main() -> None:
             if args.videos:
                 keyframes_ratio(root, args.videos)
                 cache_costs(root)
-            simulated_pretraining(root, args.items, args.calls, args.latency)
+            if args.items:
+                simulated_pretraining(root, args.items, args.calls, args.latency)
     finally:
         ray.shutdown()
 
