@@ -13,7 +13,8 @@ Shared by every worker of the cluster:
   the SQLite file on a shared folder, because WAL needs shared memory on one host and
   SQLite's locks are unreliable on network file systems, so workers elsewhere could corrupt
   or miss entries. The actor costs Ray round trips per call (`benchmarks/scale_out.py`
-  prints both: 0.8 ms for the file, 45 ms for the actor on this loaded 2-core machine), a
+  prints both: 0.3-0.9 ms for the file, 14-130 ms for the actor on this loaded 2-core
+  machine), a
   price paid only where the file cannot be shared.
 """
 
