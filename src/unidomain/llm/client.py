@@ -37,7 +37,7 @@ from unidomain.llm.errors import (
     TransportError,
 )
 from unidomain.llm.ledger import CacheUse, CallRecord, Ledger, Outcome
-from unidomain.llm.limits import RequestLimiter
+from unidomain.llm.limits import Limiter, RequestLimiter
 from unidomain.llm.messages import (
     Message,
     as_messages,
@@ -314,6 +314,7 @@ class LLMClient:
         cache: ResponseCache | None = None,
         ledger: Ledger | None = None,
         seed: int | None = None,
+        limiter: Limiter | None = None,
     ) -> None:
         self.config = config if config is not None else load_config()
         cfg = self.config
@@ -328,7 +329,12 @@ class LLMClient:
             retry_after_max=cfg.retry_after_max,
             call_deadline=cfg.call_deadline,
         )
-        self.limiter = RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
+        # A batch on several processes or machines passes one shared budget (a BudgetLimiter).
+        self.limiter: Limiter = (
+            limiter
+            if limiter is not None
+            else RequestLimiter(cfg.max_concurrency, cfg.requests_per_minute)
+        )
         self._rng = random.Random(seed)
         self._lock = threading.Lock()
         # (base_url, model) -> the weakest response_format level the endpoint refused
@@ -650,6 +656,12 @@ class LLMClient:
             return TransportError(error.reason, retryable=False, status=error.status)
         return error
 
+    def _pause_for(self, error: TransportError) -> None:
+        """A server's Retry-After holds back every caller sharing the limiter, not just this one."""
+        wait = error.retry_after
+        if wait is not None and 0 < wait <= self.policy.retry_after_max:
+            self.limiter.pause(wait)
+
     # -- text calls --------------------------------------------------------------------------
     def _run(self, call: _Call) -> LLMResponse:
         started = time.monotonic()
@@ -670,6 +682,7 @@ class LLMClient:
                         timeout=_attempt_timeout(call.settings.timeout, deadline),
                     )
                 except TransportError as error:
+                    self._pause_for(error)
                     raise self._format_refusal(call, error) from None
                 return self._checked(raw)
 
@@ -698,6 +711,7 @@ class LLMClient:
                         timeout=_attempt_timeout(call.settings.timeout, deadline),
                     )
                 except TransportError as error:
+                    self._pause_for(error)
                     raise self._format_refusal(call, error) from None
                 return self._checked(raw)
 
