@@ -1,8 +1,8 @@
 """The layer contract: stages import downward only; a back-import anywhere in src/ fails here.
 
 Layers, bottom up: the base modules (errors, files, inputs, images, console, registry, ...);
-pddl / llm / planner (with testing, the doubles of the llm layer, and doctor, whose sections
-they register); domains; keyframes; pretrain; fusion; online; bench; the CLI (cli.py and every
+pddl / llm / planner (with testing, the doubles of the llm layer; executors, which run batches
+under one llm budget; and doctor, whose sections they register); domains; keyframes; pretrain; fusion; online; bench; the CLI (cli.py and every
 `commands.py`). `viz` and `prompts` are leaves: any layer may use them, and they use only the
 data layers below (base, pddl, domains). Every import counts, also one inside a function or
 under TYPE_CHECKING.
@@ -21,7 +21,7 @@ BASE |= {"images", "inputs", "status"}
 LEAVES = frozenset({"viz", "prompts"})
 ORDER = (
     ("base",),
-    ("pddl", "llm", "planner", "testing", "doctor"),
+    ("pddl", "llm", "planner", "testing", "doctor", "executors"),
     ("domains",),
     ("keyframes",),
     ("pretrain",),
