@@ -248,7 +248,7 @@ def test_doctor_shows_config_without_key_and_pings(
     assert llm["base_url"] == fake_server.base_url and llm["model"] == "fake-model"
     assert llm["ping"].startswith("ok in ") and llm["model_listed"] is True
     # The ping lists the models, then probes the structured-output forms (tiny, cached calls).
-    assert [r.path for r in fake_server.requests][0] == "/v1/models"
+    assert fake_server.requests[0].path == "/v1/models"
     probes = fake_server.chat_requests
     assert [r.stage for r in probes] == ["probe"] * len(probes) and 1 <= len(probes) <= 3
     assert set(llm["structured_output"]["tried"]) <= {
