@@ -84,8 +84,8 @@ def test_antonym_veto_beats_structure() -> None:
 
 def test_heldout_generator_is_seeded_and_truthful(tmp_path: Path) -> None:
     from shared_data import require
-    from unidomain.fusion.atomic import load_all
-    from unidomain.fusion.quality import HOLDOUT, TUNE, generate_heldout, half_of
+    from unidomain.bench.fusion_sets import HOLDOUT, TUNE, generate_heldout, half_of
+    from unidomain.domains.atomic import load_all
 
     data = Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
     require(data)
@@ -111,7 +111,7 @@ def test_fuse_cli_structural_operators_flag(tmp_path: Path) -> None:
 
     from unidomain.cli import app
     from unidomain.domains import write_domain_folder
-    from unidomain.fusion.atomic import default_meta
+    from unidomain.domains.atomic import default_meta
 
     for ident, text in (("a", LEFT), ("b", RIGHT)):
         dom = domain(text)
@@ -458,6 +458,14 @@ def test_a_relation_on_two_parameters_treated_alike_is_shown_in_either_order(
     node, _ = fuse_pair(
         leaf_of(atomic("l", left)), leaf_of(atomic("r", right)), judge, emb, cfg, "n"
     )
+    if not with_asymmetric_user:
+        # `partners` and `companions` are static relations with unrelated names: walking
+        # together alone cannot tell them from two different fixed relations, so they stay
+        # apart (and so do the operators that use them)
+        assert {"partners", "companions"} <= set(node.domain.predicates)
+        assert {"walk_together", "stroll_together"} <= set(node.domain.operators)
+        return
+    # an operator of one name (propose) shows the pair: merged
     assert sorted(node.domain.predicates) == ["at", "next", "partners"]
     assert (
         "walk_together" in node.domain.operators and "stroll_together" not in node.domain.operators
@@ -466,3 +474,23 @@ def test_a_relation_on_two_parameters_treated_alike_is_shown_in_either_order(
         # the proposal fixed the order: ?a (first person) stays first
         assert node.renames["r"]["companions"].order == (1, 0, 2)
         assert sorted(node.domain.operators) == ["propose", "walk_together"]
+
+
+def test_operators_of_two_primitive_skills_stay_two() -> None:
+    """Folding and scrunching a cloth change the same facts in the same places once `folded`
+    reads as `scrunched`; their names say two different skills, so structure merges neither
+    the operators nor their predicates."""
+    text = """(define (domain {d}) (:requirements :strips :typing) (:types cloth)
+  (:predicates (flat ?c - cloth) ({p} ?c - cloth))
+  (:action {op} :parameters (?c - cloth)
+    :precondition (flat ?c) :effect (and ({p} ?c) (not (flat ?c)))))"""
+    a = leaf_of(atomic("a", text.format(d="a", p="folded", op="fold")))
+    b = leaf_of(atomic("b", text.format(d="b", p="scrunched", op="scrunch")))
+    cfg = FusionConfig(structural_operators=True)
+    fused, report = fuse_pair(a, b, StructuralJudge(), make_embedder("hash"), cfg, "n")
+    assert {"fold", "scrunch"} <= set(fused.domain.operators)
+    assert {"folded", "scrunched"} <= set(fused.domain.predicates)
+    assert any(
+        "names of different skills (fold / scrunch)" in d["reason"]
+        for d in report.operator_decisions
+    ) or not any(d["verdict"] == "merge" for d in report.operator_decisions)
