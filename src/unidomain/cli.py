@@ -15,6 +15,7 @@ from typer.core import TyperGroup
 
 from unidomain.console import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE
 from unidomain.errors import UnidomainError
+from unidomain.llm.redact import redact
 
 # Every command: name -> (the module whose `register(app)` adds it, its one line in
 # `unidomain --help`). The top-level help is printed from this table alone, so it imports no
@@ -90,6 +91,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "report": (
         "unidomain.bench.commands",
         "Compare results folders: SR, SPL and OR at K = 2, 1, 0 per method and class.",
+    ),
+    "explore": (
+        "unidomain.viz.commands",
+        "Write one self-contained offline HTML page exploring a domain or a stage's output.",
     ),
 }
 COMMAND_MODULES: list[str] = list(dict.fromkeys(module for module, _ in COMMANDS.values()))
@@ -192,7 +197,7 @@ def main(argv: list[str] | None = None) -> None:
         exc.show()
         sys.exit(EXIT_USAGE)
     except UnidomainError as exc:
-        typer.echo(f"error: {exc}", err=True)
+        typer.echo(f"error: {redact(str(exc))}", err=True)
         sys.exit(exc.exit_code)
     except (typer.Exit, click.exceptions.Exit) as exc:
         sys.exit(exc.exit_code)
@@ -207,8 +212,8 @@ def main(argv: list[str] | None = None) -> None:
         if os.environ.get("UNIDOMAIN_DEBUG"):
             raise
         typer.echo(
-            f"internal error: {type(exc).__name__}: {exc} (a bug in unidomain; rerun with "
-            "UNIDOMAIN_DEBUG=1 for the traceback)",
+            f"internal error: {type(exc).__name__}: {redact(str(exc))} (a bug in unidomain; "
+            "rerun with UNIDOMAIN_DEBUG=1 for the traceback)",
             err=True,
         )
         sys.exit(EXIT_INTERNAL)

@@ -95,29 +95,34 @@ def doctor(
 
     Exit codes: 0 always (a broken component is reported in its section).
     """
-    from unidomain.console import print_json
+    from unidomain.console import print_json, print_rich, print_table
+    from unidomain.llm.redact import redact
 
-    report = collect(ping=ping)
+    report = _redacted(collect(ping=ping), redact)
     if json_out:
         print_json(report)
         return
-    from rich.console import Console
-    from rich.table import Table
-
     from unidomain.console import cell
 
-    console = Console()
-    console.print(f"unidomain {report['unidomain']}  python {report['python']}")
+    print_rich(f"unidomain {report['unidomain']}  python {report['python']}")
     for name, value in report.items():
         if not isinstance(value, dict):
             continue
-        table = Table(title=section_state(name, value), show_header=False, title_justify="left")
-        for key, val in value.items():
-            if key in STATE_KEYS:
-                continue
-            shown = "not installed" if val is None and name == "packages" else cell(val)
-            table.add_row(str(key), shown)
-        console.print(table)
+        rows = [
+            (key, "not installed" if val is None and name == "packages" else cell(val))
+            for key, val in value.items()
+            if key not in STATE_KEYS
+        ]
+        print_table(rows, title=section_state(name, value))
+
+
+def _redacted(value: Any, redact: Callable[[str], str]) -> Any:
+    """`value` with every string passed through `redact` (URLs with credentials, keys)."""
+    if isinstance(value, dict):
+        return {k: _redacted(v, redact) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_redacted(v, redact) for v in value]
+    return redact(value) if isinstance(value, str) else value
 
 
 # The keys that make up a section's one state (shown in its title, not as rows).

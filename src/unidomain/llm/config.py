@@ -11,7 +11,9 @@ from pathlib import Path
 from typing import Any
 from urllib.parse import urlparse
 
-from unidomain.errors import ConfigError
+from unidomain.errors import ConfigError, InputError
+from unidomain.files import read_text_limited
+from unidomain.llm.redact import redact
 
 # Stages that may carry their own model settings. A dotted stage name ("baselines.saycan")
 # inherits from its prefix ("baselines"), so each baseline can be tuned on its own.
@@ -60,9 +62,11 @@ class CacheMode(str, Enum):
 class JSONMode(str, Enum):
     """How structured output is requested from the server."""
 
-    SCHEMA = "json_schema"
-    OBJECT = "json_object"
-    PROMPT = "prompt"
+    SCHEMA = "json_schema"  # OpenAI strict schemas, Ollama, vLLM
+    OBJECT_SCHEMA = "json_object_schema"  # llama.cpp: json_object with a "schema" (a grammar)
+    OBJECT = "json_object"  # JSON syntax only, no schema
+    PROMPT = "prompt"  # no response_format: the prompt asks for JSON, we read it leniently
+    AUTO = "auto"  # probe the endpoint once (cached) and use the strongest mode it enforces
 
 
 @dataclass(frozen=True)
@@ -153,6 +157,10 @@ class LLMConfig:
     max_concurrency: int = 4
     requests_per_minute: float | None = None
     image_max_side: int = 1024
+    # False for a text-only model: image parts are never sent (the scene goes as text).
+    vision: bool = True
+    # The model's context window in tokens (None: asked from the server, else unknown).
+    context_length: int | None = None
     cache_mode: CacheMode = CacheMode.READ_WRITE
     cache_dir: Path = field(default_factory=default_cache_dir)
     cache_path: Path | None = None
@@ -237,7 +245,7 @@ class LLMConfig:
             "backend": self.backend_name,
             "backend_arg": self.backend_arg,
             "script_path": str(self.script_path) if self.script_path else None,
-            "base_url": self.base_url,
+            "base_url": redact(self.base_url),
             "model": self.model,
             "api_key_env": self.api_key_env,
             "api_key_set": bool(os.environ.get(self.api_key_env)),
@@ -255,6 +263,8 @@ class LLMConfig:
             "max_concurrency": self.max_concurrency,
             "requests_per_minute": self.requests_per_minute,
             "image_max_side": self.image_max_side,
+            "vision": self.vision,
+            "context_length": self.context_length,
             "cache_mode": self.cache_mode.value,
             "cache_path": str(self.resolved_cache_path),
             "priced_models": sorted(self.prices),
@@ -263,7 +273,7 @@ class LLMConfig:
         stages = {}
         for name in sorted(self.stages):
             override = {
-                k: (v.value if isinstance(v, Enum) else v)
+                k: (v.value if isinstance(v, Enum) else redact(v) if k == "base_url" else v)
                 for k, v in dataclasses.asdict(self.stages[name]).items()
                 if v is not None
             }
@@ -310,6 +320,17 @@ def _to_optional_int(value: Any) -> int | None:
     if value in (None, "", "none"):
         return None
     return _to_int(value)
+
+
+def _to_bool(value: Any) -> bool:
+    if isinstance(value, bool):
+        return value
+    text = str(value).strip().lower()
+    if text in ("1", "true", "yes", "on"):
+        return True
+    if text in ("0", "false", "no", "off"):
+        return False
+    raise ValueError("expected true or false")
 
 
 def _to_path(value: Any) -> Path:
@@ -365,6 +386,8 @@ _FIELDS: dict[str, tuple[Callable[[Any], Any], Callable[[Any], bool], str]] = {
     "max_concurrency": (_to_int, lambda v: v >= 1, "at least 1"),
     "requests_per_minute": (_to_optional_float, lambda v: v is None or v > 0, "positive"),
     "image_max_side": (_to_int, lambda v: v >= 16, "at least 16"),
+    "vision": (_to_bool, _anything, ""),
+    "context_length": (_to_optional_int, lambda v: v is None or v >= 256, "at least 256"),
     "cache_mode": (_enum(CacheMode), _anything, ""),
     "cache_dir": (_to_path, _anything, ""),
     "cache_path": (_to_path, _anything, ""),
@@ -440,11 +463,13 @@ def _load_toml(path: Path) -> dict[str, Any]:
                 f"{path}: reading TOML needs Python 3.11+ or the tomli package"
             ) from None
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: config file not found") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read config file: {exc.strerror}") from None
+        if not path.exists():
+            raise ConfigError(f"{path}: config file not found")
+        return tomllib.loads(read_text_limited(path))
+    except InputError as exc:
+        raise ConfigError(str(exc)) from None
+    except RecursionError:
+        raise ConfigError(f"{path}: invalid TOML: nested too deeply") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
 
@@ -576,4 +601,8 @@ def load_config(
         raise ConfigError("the scripted backend needs a script file: --llm scripted:PATH")
     if config.backend is BackendKind.REPLAY and not config.resolved_cache_path.exists():
         raise ConfigError(f"{config.resolved_cache_path}: replay cache not found")
+    from unidomain.llm.redact import register_url_secrets
+
+    for url in {config.base_url, *(config.for_stage(s).base_url for s in config.stages)}:
+        register_url_secrets(url)
     return config

@@ -11,6 +11,8 @@ from typing import Any, Generic, Literal, TypeVar
 
 from pydantic import TypeAdapter, ValidationError
 
+from unidomain.errors import InputError
+from unidomain.files import check_json_depth
 from unidomain.llm.config import JSONMode
 from unidomain.llm.errors import ExtractionError, StructuredOutputError
 from unidomain.llm.messages import Message, TextPart, assistant, system, user
@@ -169,6 +171,11 @@ def extract_json(text: str, finish_reason: str | None = "stop") -> Any:
                 break
             cleaned, origin = _clean_json(body)
             try:
+                check_json_depth(cleaned, "the answer")
+            except InputError as exc:
+                first_problem = first_problem or ExtractionError(str(exc))
+                continue
+            try:
                 return json.loads(cleaned)
             except json.JSONDecodeError as exc:
                 # Prose like "{like this}" is skipped; only report what looks like JSON.
@@ -298,13 +305,15 @@ class JSONConversation(Generic[T]):
 
     def response_format(self, mode: JSONMode) -> dict[str, Any] | None:
         """What to put in `response_format` for this server mode (None: prompt only)."""
-        if mode is JSONMode.PROMPT:
+        if mode in (JSONMode.PROMPT, JSONMode.AUTO):
             return None
         if mode is JSONMode.SCHEMA and self.schema:
             return {
                 "type": "json_schema",
                 "json_schema": {"name": self.name, "schema": self.schema, "strict": False},
             }
+        if mode is JSONMode.OBJECT_SCHEMA and self.schema:
+            return {"type": "json_object", "schema": self.schema}
         return {"type": "json_object"}
 
     def prompt_id(self, given: str | None) -> str | None:

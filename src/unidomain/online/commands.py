@@ -18,6 +18,12 @@ _NO_GROUPING = typer.Option(
 _NO_FILTERING = typer.Option(False, "--no-filtering", help="Ablation: keep every operator.")
 _SINGLE_PASS = typer.Option(False, "--single-pass", help="Ablation: no second grounding pass.")
 _MAX_REPAIRS = typer.Option(_DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task.")
+_ANSWER_FORMAT = typer.Option(
+    _DEFAULTS.answer_format,
+    "--answer-format",
+    help="How the model answers: json (the JSON object under the domain's schema), pddl (a "
+    "problem form), or auto (json when the endpoint enforces a schema).",
+)
 _SEARCH = typer.Option(
     _DEFAULTS.planner, "--search", help=f"Planner search, one of: {', '.join(planner_searches())}."
 )
@@ -33,8 +39,10 @@ def _config(
     search: str,
     time_limit: float,
     max_repairs: int,
+    answer_format: str = "auto",
 ) -> PlanConfig:
     return PlanConfig(
+        answer_format=answer_format,
         grouping=not no_grouping,
         filtering=not no_filtering,
         two_pass=not single_pass,
@@ -52,14 +60,33 @@ def _print_plan(result: Any) -> None:
         f"operators kept: {result.operators_kept} of {result.operators_total}; LLM calls: "
         f"{result.llm_calls} ({len(result.repairs)} repair); planner {result.planner_time_s:.2f} s"
     )
+    if result.llm_calls:
+        typer.echo(
+            f"thinking time: {result.thinking_time_s:.2f} s (the model's, as recorded: "
+            f"{result.recorded_thinking_time_s:.2f} s)"
+        )
     if not result.plan:
         for line in [d for d in result.diagnostics if d.is_error][:10]:
             typer.echo(f"  {line}")
         return
     typer.echo(f"plan (cost {result.cost}):")
     for skill in result.skills:
-        verb = f"{skill.verb}({skill.object}{', ' + skill.target if skill.target else ''})"
+        verb = (
+            f"{skill.verb}({skill.object}{', ' + skill.target if skill.target else ''})"
+            if skill.verb
+            else "(no skill annotation)"
+        )
         typer.echo(f"  {skill.step:2d}. {skill.action:<45} {verb:<36} {skill.words}")
+
+
+def _warn_annotations(meta_dir: Path) -> None:
+    """Say on stderr which plan steps will have no skill call (no or broken annotations)."""
+    from unidomain.domains import read_domain_folder
+    from unidomain.online.skills import annotation_problems
+
+    folder = read_domain_folder(meta_dir)
+    for problem in annotation_problems(folder.domain, folder.meta, str(meta_dir)):
+        typer.echo(f"warning: {problem}", err=True)
 
 
 def _exit_code(result: Any) -> int:
@@ -91,6 +118,7 @@ def plan(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -101,12 +129,33 @@ def plan(
     Exit codes: 0 plan found, 1 no plan (unsolvable, invalid problem, planner failed), 2 bad input.
     """
     from unidomain.console import print_json
+    from unidomain.files import read_text_limited
+    from unidomain.inputs import In, Out, check_name, check_paths, check_text
     from unidomain.online.pipeline import TaskInput, plan_task
 
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
-    if scene_text is not None and not scene_text.is_file():
-        raise typer.BadParameter(f"{scene_text}: not a file", param_hint="--scene-text")
-    text = scene_text.read_text(encoding="utf-8") if scene_text is not None else None
+    check_paths(
+        [
+            In(meta_dir, "folder", "META_DIR"),
+            In(image, "file", "--image"),
+            In(scene_text, "file", "--scene-text"),
+            In(problem, "file", "--problem"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
+    check_name(task_id, "--id")
+    instruction = check_text(instruction, "--instruction")
+    text = None
+    if scene_text is not None:
+        text = check_text(read_text_limited(scene_text), str(scene_text), allow_empty=True)
+    if image is not None:
+        from unidomain.images import open_image
+
+        open_image(image)  # size limit and readability, before any model call
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
+    _warn_annotations(meta_dir)
     task = TaskInput(meta_dir, instruction, image, text, problem, task_id)
     client = None if problem is not None else client_for(llm, config_file, out)
     try:
@@ -138,6 +187,7 @@ def plan_batch(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -148,9 +198,24 @@ def plan_batch(
     Exit codes: 0 every task has a plan, 1 some task has none, 2 input error.
     """
     from unidomain.console import print_json, progress
+    from unidomain.inputs import In, Out, check_overlap, check_paths
     from unidomain.online.batch import plan_batch as run_batch
+    from unidomain.online.batch import read_manifest
 
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    check_paths(
+        [
+            In(manifest, "file", "MANIFEST"),
+            In(meta_dir, "folder", "META_DIR"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
+    items = read_manifest(manifest)
+    check_overlap([Out(out)], [i.path for i in items], inputs_label="task folder")
+    _warn_annotations(meta_dir)
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
     client = None if oracle else client_for(llm, config_file, out)
     try:
         with progress("planning", enabled=not json_out) as callback:
@@ -175,6 +240,13 @@ def demo(
     oracle: bool = typer.Option(
         False, "--oracle", help="Oracle grounding even when an LLM is configured."
     ),
+    scene_text: bool = typer.Option(
+        False,
+        "--scene-text",
+        help="Give the scene in words only, no image (for text-only models).",
+    ),
+    max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     llm: str | None = LLM_OPTION,
     config_file: Path | None = CONFIG_OPTION,
 ) -> None:
@@ -185,9 +257,18 @@ def demo(
     Exit codes: 0 a valid plan, 1 no valid plan, 2 input error.
     """
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.llm.config import load_config
-    from unidomain.online.demo import llm_configured, run_demo
+    from unidomain.online.demo import DEMO_META, DEMO_TASK, llm_configured, run_demo
 
+    check_paths(
+        [
+            In(DEMO_TASK, "folder", "demo task"),
+            In(DEMO_META, "folder", "demo meta-domain"),
+            In(config_file, "file", "--config"),
+        ],
+        [Out(out)],
+    )
     client = None
     if not oracle:
         settings = load_config(config_file, spec=llm)
@@ -196,7 +277,8 @@ def demo(
 
             client = LLMClient(settings, run_dir=out)
     try:
-        demo_result = run_demo(out, client=client)
+        config = PlanConfig(max_repairs=max_repairs, answer_format=answer_format)
+        demo_result = run_demo(out, client=client, config=config, text_only=scene_text)
     finally:
         if client is not None:
             client.close()

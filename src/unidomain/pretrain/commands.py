@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import typer
 
+from unidomain.files import read_json
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION, client_for
 from unidomain.planner.configs import CONFIGS
 from unidomain.pretrain.config import PretrainConfig
@@ -53,6 +53,19 @@ def pretrain(
     rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
     tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
     theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
+    min_valid_tests: int | None = typer.Option(
+        None,
+        "--min-valid-tests",
+        help="Valid tests a round needs (default: 3, or K when --tests is smaller); more "
+        "than --tests is refused.",
+    ),
+    answer_format: str = typer.Option(
+        _DEFAULTS.answer_format,
+        "--answer-format",
+        help="json: each stage asks for a JSON object under a schema and we write the PDDL; "
+        "pddl: free-text PDDL read leniently; auto: json when the endpoint enforces a schema "
+        "(json_mode json_schema or json_object_schema). Answers in either form are read.",
+    ),
     vision: str = typer.Option(
         "on" if _DEFAULTS.vision else "off",
         "--vision",
@@ -91,14 +104,21 @@ def pretrain(
 ) -> None:
     """Learn atomic domains from demonstrations (see the help text above)."""
     from unidomain.console import EXIT_FAILED, fail, print_json, progress
+    from unidomain.inputs import In, Out, check_overlap, check_paths
+    from unidomain.manifest import read_manifest
     from unidomain.pretrain.batch import pretrain_batch
 
+    check_paths([In(manifest, "file", "MANIFEST"), In(config_file, "file", "--config")], [Out(out)])
+    items = read_manifest(manifest)
+    check_overlap([Out(out)], [i.path for i in items], inputs_label="demonstration")
     if vision not in VISION:
         fail(f"--vision: expected one of {', '.join(VISION)}, got '{vision}'")
     config = PretrainConfig(
         rounds=rounds,
         tests=tests,
         theta=theta,
+        min_valid_tests=min_valid_tests,
+        answer_format=answer_format,
         vision=VISION[vision],
         revision=revision,
         solvability=solvability,
@@ -120,7 +140,7 @@ def pretrain(
         if result.get("error"):
             typer.echo(f"error: {item_id}: {result['error']}", err=True)
     if json_out:  # summary.json as written: the batch's counts and the LLM ledger's totals
-        print_json(json.loads((out / "summary.json").read_text(encoding="utf-8")))
+        print_json(read_json(out / "summary.json"))
     else:
         typer.echo(
             f"{summary.passed} passed, {summary.failed} failed, {summary.errors} errors "
@@ -138,8 +158,10 @@ def unify(
 ) -> None:
     """Unify passing atomic domains (see the help text above)."""
     from unidomain.console import print_json
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.pretrain.unify import unify_folder
 
+    check_paths([In(folder, "folder", "FOLDER")], [Out(out)])
     stats = unify_folder(folder, out, name)
     if json_out:
         print_json(stats)
