@@ -15,7 +15,6 @@ from typer.core import TyperGroup
 
 from unidomain.console import EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_USAGE
 from unidomain.errors import UnidomainError
-from unidomain.llm.redact import redact
 
 # Every command: name -> (the module whose `register(app)` adds it, its one line in
 # `unidomain --help`). The top-level help is printed from this table alone, so it imports no
@@ -94,7 +93,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "explore": (
         "unidomain.viz.commands",
-        "Write one self-contained offline HTML page exploring a domain or a stage's output.",
+        "Write one self-contained HTML page (no network, no CDN) exploring FOLDER.",
     ),
 }
 COMMAND_MODULES: list[str] = list(dict.fromkeys(module for module, _ in COMMANDS.values()))
@@ -181,6 +180,13 @@ app = typer.Typer(
 @app.callback()
 def _root() -> None:
     """Learn, fuse and plan with unified PDDL domains from robot demonstrations."""
+
+
+def redact(text: str) -> str:
+    """`text` without secrets; imported only on an error, so `--help` imports no stage."""
+    from unidomain.llm.redact import redact as scrub
+
+    return scrub(text)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -120,7 +121,8 @@ def test_fuse_cli_structural_operators_flag(tmp_path: Path) -> None:
     on = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "on"), "--structural-operators"])
     off = CliRunner().invoke(app, [*args, "-o", str(tmp_path / "off")])
     assert on.exit_code == 0 and off.exit_code == 0, on.output + off.output
-    assert "operators: 1" in on.output and "operators: 2" in off.output
+    assert re.search(r"^operators\s+1$", on.output, re.M), on.output
+    assert re.search(r"^operators\s+2$", off.output, re.M), off.output
 
 
 def test_self_merge_joins_copies_inside_one_node() -> None:
