@@ -29,8 +29,8 @@ from fusion_llm_calls import TruthModel
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.merge import FusionConfig
-from unidomain.llm.fakeserver import client_for, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import client_for, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 KINDS = (("p", "predicates"), ("o", "operators"))
 _PRED = re.compile(
@@ -98,7 +98,7 @@ def _score(res: Any, nodes: dict[str, dict[str, Any]], source: str) -> dict[str,
 
 def measure(half: str, seeds: list[int], emb: Embedder) -> dict[str, Any]:
     """Per source and pooled: P/R of both judges, LLM calls and look-alike pairs asked."""
-    from unidomain.fusion.quality import (
+    from unidomain.bench.fusion_sets import (
         HELDOUT_SOURCES,
         generate_extra_tune,
         generate_heldout,

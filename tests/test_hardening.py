@@ -23,8 +23,8 @@ from unidomain.cli import main
 from unidomain.errors import InputError
 from unidomain.files import MAX_JSON_DEPTH, loads_json, read_json, read_text_limited
 from unidomain.inputs import lock_path, output_lock
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"

@@ -182,13 +182,6 @@ def _root() -> None:
     """Learn, fuse and plan with unified PDDL domains from robot demonstrations."""
 
 
-def redact(text: str) -> str:
-    """`text` without secrets; imported only on an error, so `--help` imports no stage."""
-    from unidomain.llm.redact import redact as scrub
-
-    return scrub(text)
-
-
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app; usage errors, our errors and bugs each end in one clear message."""
     from unidomain.processes import Interrupted, forward_signals
@@ -203,6 +196,8 @@ def main(argv: list[str] | None = None) -> None:
         exc.show()
         sys.exit(EXIT_USAGE)
     except UnidomainError as exc:
+        from unidomain.llm.redact import redact
+
         typer.echo(f"error: {redact(str(exc))}", err=True)
         sys.exit(exc.exit_code)
     except (typer.Exit, click.exceptions.Exit) as exc:
@@ -217,6 +212,8 @@ def main(argv: list[str] | None = None) -> None:
     except Exception as exc:
         if os.environ.get("UNIDOMAIN_DEBUG"):
             raise
+        from unidomain.llm.redact import redact
+
         typer.echo(
             f"internal error: {type(exc).__name__}: {redact(str(exc))} (a bug in unidomain; "
             "rerun with UNIDOMAIN_DEBUG=1 for the traceback)",

@@ -11,7 +11,7 @@ from bench_testutil import CORN_OPTIMAL, META, eval_on_server
 
 from unidomain.bench.methods import MethodSettings
 from unidomain.bench.runner import run_eval
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
 
 CORN = "Move the corn"
 PEN = "Take the pen out"
@@ -224,7 +224,7 @@ def test_vlm_pddl(small_suite: Path, server: FakeOpenAIServer, tmp_path: Path) -
 def test_eval_folder_keeps_each_tasks_answers_and_problems(
     small_suite: Path, server: FakeOpenAIServer, tmp_path: Path
 ) -> None:
-    from unidomain.llm.fakeserver import client_for
+    from unidomain.testing.fakeserver import client_for
 
     gold = (small_suite / "Desktop" / "desktop_01" / "gold" / "problem.pddl").read_text()
     server.add(f"```pddl\n{gold}```\n", stage="grounding", repeat_last=True)

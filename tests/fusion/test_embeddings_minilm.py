@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from unidomain.domains.atomic import discover, load_atomic
 from unidomain.errors import ConfigError
-from unidomain.fusion.atomic import discover, load_atomic
 from unidomain.fusion.embeddings import (
     HashEmbedder,
     MiniLMEmbedder,

@@ -16,8 +16,8 @@ from llm_testutil import call_main, clean_env, run_cli
 from PIL import Image
 
 from unidomain.llm.config import CACHE_FILENAME
-from unidomain.llm.fakeserver import FakeOpenAIServer, fake_openai_server
-from unidomain.llm.scripted import Reply
+from unidomain.testing.fakeserver import FakeOpenAIServer, fake_openai_server
+from unidomain.testing.scripted import Reply
 
 
 def test_must_show_429_then_500_then_success_then_cache_hit(
@@ -248,7 +248,7 @@ def test_doctor_shows_config_without_key_and_pings(
     assert llm["base_url"] == fake_server.base_url and llm["model"] == "fake-model"
     assert llm["ping"].startswith("ok in ") and llm["model_listed"] is True
     # The ping lists the models, then probes the structured-output forms (tiny, cached calls).
-    assert [r.path for r in fake_server.requests][0] == "/v1/models"
+    assert fake_server.requests[0].path == "/v1/models"
     probes = fake_server.chat_requests
     assert [r.stage for r in probes] == ["probe"] * len(probes) and 1 <= len(probes) <= 3
     assert set(llm["structured_output"]["tried"]) <= {

@@ -17,9 +17,9 @@ from pretrain_testutil import write_keyframes
 
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import load_config
-from unidomain.llm.scripted import Reply, Script, ScriptedBackend
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.loop import Demonstration, PretrainResult, learn_atomic_domain
+from unidomain.testing.scripted import Reply, Script, ScriptedBackend
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "real-runs" / "pretrain"
 
