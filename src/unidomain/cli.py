@@ -93,7 +93,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "explore": (
         "unidomain.viz.commands",
-        "Write one self-contained HTML page (no network, no CDN) exploring FOLDER.",
+        "Write one self-contained offline HTML page exploring a domain or a stage's output.",
     ),
 }
 COMMAND_MODULES: list[str] = list(dict.fromkeys(module for module, _ in COMMANDS.values()))
@@ -113,8 +113,19 @@ def load_module_commands(module: str) -> dict[str, click.Command]:
         importlib.import_module(module).register(scratch)
         group = typer.main.get_command(scratch)
         assert isinstance(group, click.Group)
+        for cmd in group.commands.values():
+            _keep_exit_codes(cmd)
         _loaded[module] = dict(group.commands)
     return _loaded[module]
+
+
+def _keep_exit_codes(cmd: click.Command) -> None:
+    """Print each command's "Exit codes:" paragraph as written: click would rewrap it mid-code."""
+    if cmd.help and "Exit codes:" in cmd.help and "\b\nExit codes:" not in cmd.help:
+        cmd.help = cmd.help.replace("Exit codes:", "\b\nExit codes:", 1)
+    if isinstance(cmd, click.Group):
+        for sub in cmd.commands.values():
+            _keep_exit_codes(sub)
 
 
 class _LazyCommands(MutableMapping[str, click.Command]):

@@ -221,11 +221,10 @@ def test_search_registry_feeds_the_help() -> None:
         env=dict(os.environ, COLUMNS="200"),
     )
     assert p.returncode == 0
-    text = " ".join(p.stdout.split())  # help is wrapped to the terminal
     for name in SEARCHES:
-        assert name in text
+        assert name in p.stdout
     for code in ("0 plan found", "1 unsolvable", "2 input error", "130 interrupted"):
-        assert code in text
+        assert code in p.stdout
     assert "--search" in p.stdout and "--config" not in p.stdout
     assert f"default {DEFAULT_LIMITS.time_s:g}" in p.stdout
 
