@@ -2,8 +2,9 @@
 and nothing written, before any work.
 
 The kinds: a missing input; a file where a folder is expected; -o an existing file (an output
-file: an existing folder); -o under a file; -o equal to, inside, or containing an input. Every command of the app with a path
-parameter must appear in `COMMANDS` (so a command added later is walked too).
+file: an existing folder); -o under a file; -o equal to, inside, or containing an input. Every
+command of the app with a path parameter must appear in `COMMANDS` (so a command added later
+is walked too).
 """
 
 from __future__ import annotations
