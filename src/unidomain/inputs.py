@@ -77,7 +77,7 @@ def _check_input(spec: In) -> Path:
     if spec.kind == "folder" and not path.is_dir():
         raise InputError(f"{name}: is a file, expected a folder{of}")
     if spec.kind == "file" and path.is_dir():
-        raise InputError(f"{name}: is a folder, expected a file{of}")
+        raise InputError(f"{name}: is a directory, expected a file{of}")
     return path
 
 
@@ -94,7 +94,7 @@ def _check_output(spec: Out) -> Path:
         check_writable_folder(path)
     else:
         if path.is_dir():
-            raise InputError(f"{name}: is a folder, expected a file to write{of}")
+            raise InputError(f"{name}: is a directory, expected a file to write{of}")
         check_writable_file(path)
     return path
 
