@@ -34,6 +34,8 @@ from typing import Any
 
 import pytest
 
+from shared_data import missing
+
 DATA_DIR = (Path(__file__).resolve().parents[1] / ".." / "shared" / "data").resolve()
 
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
@@ -43,6 +45,9 @@ _PROBLEM_FOLDERS = ("instances", "problems", "generated_basic")
 _LLM_IC = "llm-plus-p/experiments/run0/problems/llm_ic_pddl"
 _WORLD_MODELS = "llm-world-models-household"
 _MODEL_ANSWERS = "local-model-answers"  # raw answers of small local models (often broken)
+# Recorded runs of unidomain with real models (model-written problems, copies of our own suite):
+# not a PDDL corpus; their replay tests (tests/online, tests/pretrain) read them.
+_RUN_RECORDS = "real-runs"
 
 
 @dataclass(frozen=True)
@@ -387,6 +392,8 @@ def load_corpus(root: Path = DATA_DIR) -> Corpus:
     kinds: dict[Path, str] = {}
     texts: dict[Path, str] = {}
     for path in sorted(root.rglob("*.pddl")):
+        if path.relative_to(root).parts[0] == _RUN_RECORDS:
+            continue
         text = path.read_text(encoding="utf-8", errors="replace")
         kind = pddl_kind(text)
         if kind is None:
@@ -458,11 +465,7 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
         if corpus is None:
             metafunc.parametrize(
                 name,
-                [
-                    pytest.param(
-                        None, marks=pytest.mark.skip(reason=f"test corpus not found at {DATA_DIR}")
-                    )
-                ],
+                [pytest.param(None, marks=pytest.mark.skip(reason=missing(DATA_DIR)))],
             )
             continue
         if name == "corpus_file":
@@ -581,7 +584,7 @@ def subset_scan() -> Callable[[str], list[Construct]]:
 def shared_data() -> Path:
     """The external test data folder (../shared/data); skips when it is absent."""
     if not DATA_DIR.is_dir():
-        pytest.skip(f"test corpus not found at {DATA_DIR}")
+        pytest.skip(missing(DATA_DIR))
     return DATA_DIR
 
 

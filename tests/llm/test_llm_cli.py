@@ -247,7 +247,15 @@ def test_doctor_shows_config_without_key_and_pings(
     assert llm["ok"] is True and llm["api_key_set"] is True
     assert llm["base_url"] == fake_server.base_url and llm["model"] == "fake-model"
     assert llm["ping"].startswith("ok in ") and llm["model_listed"] is True
-    assert [r.path for r in fake_server.requests] == ["/v1/models"]
+    # The ping lists the models, then probes the structured-output forms (tiny, cached calls).
+    assert fake_server.requests[0].path == "/v1/models"
+    probes = fake_server.chat_requests
+    assert [r.stage for r in probes] == ["probe"] * len(probes) and 1 <= len(probes) <= 3
+    assert set(llm["structured_output"]["tried"]) <= {
+        "json_schema",
+        "json_object_schema",
+        "json_object",
+    }
     code, out, _ = call_main(["doctor"], env, monkeypatch, capsys)
     assert code == 0 and "api_key_set" in out and key not in out
 
@@ -285,3 +293,18 @@ def test_docs_llm_page_runs(tmp_path: Path) -> None:
     assert (tmp_path / "out" / "ask" / "trace.jsonl").exists()
     assert (tmp_path / ".cache" / "unidomain" / CACHE_FILENAME).exists()
     assert "ok in" in out  # doctor's ping
+
+
+def test_llm_off_never_answers_from_the_cache(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "script.json"
+    script.write_text(json.dumps({"rules": [{"replies": ["Paris, of course."]}]}))
+    env = {"UNIDOMAIN_CACHE_DIR": str(tmp_path)}
+    ask = ["llm", "ask", "What is the capital of France?"]
+    code, out, _ = call_main([*ask, "--llm", f"scripted:{script}"], env, monkeypatch, capsys)
+    assert (code, out) == (0, "Paris, of course.\n")
+    code, out, _ = call_main([*ask, "--llm", f"replay:{tmp_path}"], env, monkeypatch, capsys)
+    assert (code, out) == (0, "Paris, of course.\n")  # the answer is in the cache
+    code, out, err = call_main([*ask, "--llm", "off"], env, monkeypatch, capsys)
+    assert code == 2 and out == "" and "needs a model, but the LLM layer is off" in err

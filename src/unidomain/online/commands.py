@@ -18,6 +18,12 @@ _NO_GROUPING = typer.Option(
 _NO_FILTERING = typer.Option(False, "--no-filtering", help="Ablation: keep every operator.")
 _SINGLE_PASS = typer.Option(False, "--single-pass", help="Ablation: no second grounding pass.")
 _MAX_REPAIRS = typer.Option(_DEFAULTS.max_repairs, "--max-repairs", help="Repair calls per task.")
+_ANSWER_FORMAT = typer.Option(
+    _DEFAULTS.answer_format,
+    "--answer-format",
+    help="How the model answers: json (the JSON object under the domain's schema), pddl (a "
+    "problem form), or auto (json when the endpoint enforces a schema).",
+)
 _SEARCH = typer.Option(
     _DEFAULTS.planner, "--search", help=f"Planner search, one of: {', '.join(planner_searches())}."
 )
@@ -33,8 +39,10 @@ def _config(
     search: str,
     time_limit: float,
     max_repairs: int,
+    answer_format: str = "auto",
 ) -> PlanConfig:
     return PlanConfig(
+        answer_format=answer_format,
         grouping=not no_grouping,
         filtering=not no_filtering,
         two_pass=not single_pass,
@@ -52,6 +60,11 @@ def _print_plan(result: Any) -> None:
         f"operators kept: {result.operators_kept} of {result.operators_total}; LLM calls: "
         f"{result.llm_calls} ({len(result.repairs)} repair); planner {result.planner_time_s:.2f} s"
     )
+    if result.llm_calls:
+        typer.echo(
+            f"thinking time: {result.thinking_time_s:.2f} s (the model's, as recorded: "
+            f"{result.recorded_thinking_time_s:.2f} s)"
+        )
     if not result.plan:
         for line in [d for d in result.diagnostics if d.is_error][:10]:
             typer.echo(f"  {line}")
@@ -105,6 +118,7 @@ def plan(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -138,7 +152,9 @@ def plan(
         from unidomain.images import open_image
 
         open_image(image)  # size limit and readability, before any model call
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
     _warn_annotations(meta_dir)
     task = TaskInput(meta_dir, instruction, image, text, problem, task_id)
     client = None if problem is not None else client_for(llm, config_file, out)
@@ -171,6 +187,7 @@ def plan_batch(
     no_filtering: bool = _NO_FILTERING,
     single_pass: bool = _SINGLE_PASS,
     max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     search: str = _SEARCH,
     time_limit: float = _TIME_LIMIT,
     llm: str | None = LLM_OPTION,
@@ -196,7 +213,9 @@ def plan_batch(
     items = read_manifest(manifest)
     check_overlap([Out(out)], [i.path for i in items], inputs_label="task folder")
     _warn_annotations(meta_dir)
-    config = _config(no_grouping, no_filtering, single_pass, search, time_limit, max_repairs)
+    config = _config(
+        no_grouping, no_filtering, single_pass, search, time_limit, max_repairs, answer_format
+    )
     client = None if oracle else client_for(llm, config_file, out)
     try:
         with progress("planning", enabled=not json_out) as callback:
@@ -221,6 +240,13 @@ def demo(
     oracle: bool = typer.Option(
         False, "--oracle", help="Oracle grounding even when an LLM is configured."
     ),
+    scene_text: bool = typer.Option(
+        False,
+        "--scene-text",
+        help="Give the scene in words only, no image (for text-only models).",
+    ),
+    max_repairs: int = _MAX_REPAIRS,
+    answer_format: str = _ANSWER_FORMAT,
     llm: str | None = LLM_OPTION,
     config_file: Path | None = CONFIG_OPTION,
 ) -> None:
@@ -251,7 +277,8 @@ def demo(
 
             client = LLMClient(settings, run_dir=out)
     try:
-        demo_result = run_demo(out, client=client)
+        config = PlanConfig(max_repairs=max_repairs, answer_format=answer_format)
+        demo_result = run_demo(out, client=client, config=config, text_only=scene_text)
     finally:
         if client is not None:
             client.close()

@@ -53,6 +53,19 @@ def pretrain(
     rounds: int = typer.Option(_DEFAULTS.rounds, "--rounds", "-L", min=1, help="Rounds L."),
     tests: int = typer.Option(_DEFAULTS.tests, "--tests", "-K", min=1, help="Tests K per round."),
     theta: float = typer.Option(_DEFAULTS.theta, "--theta", help="Pass threshold on S."),
+    min_valid_tests: int | None = typer.Option(
+        None,
+        "--min-valid-tests",
+        help="Valid tests a round needs (default: 3, or K when --tests is smaller); more "
+        "than --tests is refused.",
+    ),
+    answer_format: str = typer.Option(
+        _DEFAULTS.answer_format,
+        "--answer-format",
+        help="json: each stage asks for a JSON object under a schema and we write the PDDL; "
+        "pddl: free-text PDDL read leniently; auto: json when the endpoint enforces a schema "
+        "(json_mode json_schema or json_object_schema). Answers in either form are read.",
+    ),
     vision: str = typer.Option(
         "on" if _DEFAULTS.vision else "off",
         "--vision",
@@ -104,6 +117,8 @@ def pretrain(
         rounds=rounds,
         tests=tests,
         theta=theta,
+        min_valid_tests=min_valid_tests,
+        answer_format=answer_format,
         vision=VISION[vision],
         revision=revision,
         solvability=solvability,
