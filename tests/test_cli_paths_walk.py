@@ -265,6 +265,16 @@ COMMANDS: dict[str, Command] = {
         "out",
         apart=False,
     ),
+    "explore": Command(
+        lambda w, p: [
+            "explore",
+            str(p.get("dir", w.meta)),
+            "-o",
+            str(p.get("out", w.root / "site")),
+        ],
+        {"dir": (lambda w: w.meta, "folder")},
+        "out",
+    ),
     "retrieve": Command(
         lambda w, p: ["retrieve", str(p.get("dirs", w.atomic)), "--task", "kitchen"],
         {"dirs": (lambda w: w.atomic, "folder")},

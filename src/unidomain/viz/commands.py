@@ -40,12 +40,15 @@ def explore(
 
     from unidomain.console import fail, print_json
     from unidomain.errors import InputError
+    from unidomain.inputs import In, Out, check_paths
     from unidomain.viz.explore import build_site
 
     if out is None and not serve:
         fail("give --out DIR (or --serve)")
-    if not folder.exists():
-        fail(f"{folder}: no such folder")
+    check_paths(
+        [In(folder, "folder", "FOLDER")],
+        [Out(out, "folder", "-o"), Out(png, "folder", "--png", apart=False)],
+    )
     with tempfile.TemporaryDirectory(prefix="unidomain-explore-") as tmp:
         target = out if out is not None else Path(tmp)
         try:
