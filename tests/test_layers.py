@@ -3,9 +3,9 @@
 Layers, bottom up: the base modules (errors, files, inputs, images, console, registry, ...);
 pddl / llm / planner (with testing, the doubles of the llm layer; executors, which run batches
 under one llm budget; and doctor, whose sections they register); domains; keyframes; pretrain;
-fusion; online; bench; the CLI (cli.py and every `commands.py`). `viz` and `prompts` are leaves: any layer may use them, and they use only the
-data layers below (base, pddl, domains). Every import counts, also one inside a function or
-under TYPE_CHECKING.
+fusion; online; bench; the CLI (cli.py and every `commands.py`). `viz` and `prompts` are
+leaves: any layer may use them, and they use only the data layers below (base, pddl, domains).
+Every import counts, also one inside a function or under TYPE_CHECKING.
 """
 
 from __future__ import annotations
