@@ -204,8 +204,9 @@ def test_readme_servers_keep_the_json_mode_each_needs(tmp_path: Path) -> None:
         path.write_text(toml, encoding="utf-8")
         config = load_config(path, env={})
         modes[config.base_url] = config.json_mode
-    # llama.cpp answers json_schema with HTTP 500; Ollama takes the schema as its `format`.
-    assert modes["http://127.0.0.1:8080/v1"] is JSONMode.OBJECT
+    # llama.cpp answers json_schema with HTTP 500 and enforces json_object with a schema;
+    # Ollama takes the schema as its `format`.
+    assert modes["http://127.0.0.1:8080/v1"] is JSONMode.OBJECT_SCHEMA
     assert modes["http://localhost:11434/v1"] is JSONMode.SCHEMA
 
 
