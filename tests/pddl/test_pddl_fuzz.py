@@ -181,7 +181,9 @@ def _exercise(text: str, kind: str) -> None:
                 _round_trip(model, lenient)
         elif isinstance(model, Problem):
             check_problem(_BLOCKS_DOMAIN, model)
-            if res.ok:
+            # A lenient read of a problem with no (:domain) leaves the name to whoever gives
+            # it its domain (a warning); there is nothing canonical to write until then.
+            if res.ok and model.domain_name:
                 _round_trip(model, lenient)
 
 

@@ -137,7 +137,7 @@ def test_plan_out_naming_a_folder_fails_before_the_planner(tmp_path: Path) -> No
         solve_and_write(DOMAIN, EIGHT, plan_out=tmp_path, planner=backend)
     assert backend.calls == 0
     p = cli("--plan-out", str(tmp_path), str(DOMAIN), str(EIGHT))
-    assert p.returncode == 2 and p.stdout == "" and "is a folder" in p.stderr
+    assert p.returncode == 2 and p.stdout == "" and "is a directory" in p.stderr
     assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
 
 

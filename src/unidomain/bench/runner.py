@@ -220,7 +220,8 @@ class EvalWork:
 
     def __call__(self, task: Task, context: WorkerContext) -> tuple[TaskResult, list[Any]]:
         client = worker_client(context, self.llm_config) if self.llm_config else context.client
-        settings = MethodSettings(self.grounding, self.meta_dir, client, dict(self.options))
+        runs = self.out_dir / "runs" if self.out_dir is not None else None
+        settings = MethodSettings(self.grounding, self.meta_dir, client, dict(self.options), runs)
         runner = context.memo(f"method:{self.method}", lambda: get_method(self.method, settings))
         with item_calls(client) as calls:
             answer = runner.plan(task)
