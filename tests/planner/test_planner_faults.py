@@ -166,7 +166,13 @@ def test_interrupted_solve_many_stops_every_planner(
     tmp, problem, env = work
     script = textwrap.dedent(
         f"""
-        import sys
+        import signal, sys
+        # Ctrl-C as a terminal sends it, whatever this process inherited: a parent that ignores
+        # or blocks SIGINT passes that on, and Python then installs no KeyboardInterrupt.
+        print("inherited", signal.getsignal(signal.SIGINT), signal.pthread_sigmask(
+            signal.SIG_BLOCK, []), flush=True)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {{signal.SIGINT}})
         from unidomain.pddl.reader import read_domain, read_problem
         from unidomain.planner import Limits, solve_many
         dom = read_domain({str(BLOCKS / "domain.pddl")!r})
@@ -185,8 +191,13 @@ def test_interrupted_solve_many_stops_every_planner(
     two = lambda: sum("--internal-plan-file" in c for c in naming(tmp).values()) >= 2  # noqa: E731
     assert wait_for(lambda: two() or proc.poll() is not None, timeout=60)
     proc.send_signal(sig)
-    out, _ = proc.communicate(timeout=60)
-    assert proc.returncode == code
+    try:
+        out, _ = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+        raise AssertionError(f"solve_many did not stop; its output: {out!r}") from None
+    assert proc.returncode == code, out
     assert ("interrupted" in out) == (sig == signal.SIGINT)
     assert_clean(tmp)
 
