@@ -209,7 +209,10 @@ class _CachedEmbedder:
             except BaseException as exc:  # reported by the first embed()
                 self._warm_error = exc
 
-        self._warming = threading.Thread(target=load, name="embedder-warm-up", daemon=True)
+        # Not a daemon: a daemon thread still inside the tokenizer's or the weights' native
+        # loading when the interpreter exits (say, after an input error) aborts the process
+        # ("FATAL: exception not rethrown", exit -6). Exit waits for the load instead (< 1 s).
+        self._warming = threading.Thread(target=load, name="embedder-warm-up", daemon=False)
         self._warming.start()
 
     def embed(self, texts: Sequence[str]) -> np.ndarray:
