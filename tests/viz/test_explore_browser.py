@@ -180,6 +180,10 @@ def test_pretraining_and_evaluation_views(browser: BrowserSession, pretrain_run:
     _open(browser, eval_run / "blocks_01", tmp_path / "e")
     page.click(".tab[data-view=eval]")
     page.click("details.task[data-id=blocks_01] summary")
+    # The task's body is drawn when it opens: wait for it rather than read a half-open card.
+    task = page.locator("details.task[data-id=blocks_01][open]")
+    task.wait_for(timeout=15000)
+    task.get_by_text("inapplicable at step 1").first.wait_for(timeout=15000)
     text = page.inner_text("details.task[data-id=blocks_01]")
     assert "inapplicable at step 1" in text and "(clear b3)" in text
     assert "false in the simulated reference-world state" in text
