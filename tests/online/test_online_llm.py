@@ -110,6 +110,9 @@ def test_unsolvable_problem_is_repaired_with_the_planner_verdict(
     assert result.repairs[0].after == "planner"
     repair_text = grounding_server.chat_requests[-1].messages[-1]["content"]
     assert "planner verdict: unsolvable" in repair_text
+    # The delete relaxation names the goal fact and the fact its action lacks.
+    assert "goal (in_bowl corn orange_bowl) can never become true" in repair_text
+    assert "needs (holding corn)" in repair_text
     assert grounding_server.chat_requests[-1].prompt_id == "t1/repair"
     assert result.planner_status["compact"] == "unsolvable"
     assert result.planner_status["compact_repaired"] == "solved_optimally"

@@ -7,6 +7,7 @@ import re
 from unidomain.pddl.diagnostics import Diagnostic
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.problem_repair import name_key
+from unidomain.pddl.relaxed import unreached_goals
 from unidomain.pddl.writer import predicate_text
 
 # Errors in the order of cause to consequence: a problem that cannot be read makes every later
@@ -93,3 +94,37 @@ def repair_details(diags: list[Diagnostic], domain: Domain, problem: Problem | N
         extra = hint(d, domain, problem)
         out.append(f"{text}. Fix: {extra}" if extra else text)
     return list(dict.fromkeys(out))
+
+
+MAX_BLOCKERS = 4
+"""Achievers listed at most per unreachable goal fact (the prompt stays short)."""
+
+
+def unsolvable_details(domain: Domain, problem: Problem) -> list[str]:
+    """Why no plan exists, as far as the delete relaxation tells: each goal fact that can never
+    become true and what each of its actions lacks; else that the facts conflict together."""
+    unreached = unreached_goals(domain, problem)
+    if unreached is None:
+        return [
+            "check that the initial state matches the scene and the goal matches the instruction"
+        ]
+    if not unreached:
+        return [
+            "each goal fact can be reached alone but not all of them together: check that the "
+            "initial state matches the scene and the goal matches the instruction"
+        ]
+    out = []
+    for u in unreached:
+        blocked = [b for b in u.blockers if b.missing][:MAX_BLOCKERS]
+        if not u.blockers:
+            out.append(
+                f"goal {u.goal}: no action makes it true; write the goal with facts that "
+                "actions make true"
+            )
+            continue
+        reasons = "; ".join(str(b) for b in blocked) or "its actions' other conditions conflict"
+        out.append(
+            f"goal {u.goal} can never become true: {reasons}. Fix: add to the init the facts "
+            "of the scene that are missing, or correct the goal"
+        )
+    return out

@@ -19,7 +19,7 @@ from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.inputs import check_text
 from unidomain.llm.messages import Message
 from unidomain.online import grounding
-from unidomain.online.feedback import repair_details, root_cause
+from unidomain.online.feedback import repair_details, root_cause, unsolvable_details
 from unidomain.online.filtering import Filtering, filter_domain, no_filtering
 from unidomain.online.problem_checks import adopt_domain_name, check_grounded
 from unidomain.online.skills import SkillCommand, plan_skills
@@ -429,7 +429,7 @@ class _Run:
         what = "The planner proves that no plan reaches the goal from this initial state."
         details = [
             f"planner verdict: {res.status.value}: {res.reason}".rstrip(": "),
-            "check that the initial state matches the scene and the goal matches the instruction",
+            *unsolvable_details(compact, problem),
         ]
         assert self.last is not None
         repaired = self.repair(messages, self.last, compact, "planner", what, details)
