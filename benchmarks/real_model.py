@@ -150,9 +150,12 @@ def run_llmp(
     rows = {f: Row(f"grounding LLM+P {domain}", f) for f in FORMS}
     table += rows.values()
     tasks = [f"p{k:02d}" for k in range(2, 21, 2)][:limit]
-    for tid in tasks:
-        text = (base / f"{tid}.nl").read_text().strip()
-        for form in FORMS:  # interleaved, so a cut-off run still compares like with like
+    # One form after the other: consecutive prompts then share the domain's listing, which a
+    # server such as llama.cpp reuses instead of reading it again (a run cut off resumes
+    # through the cache).
+    for form in FORMS:
+        for tid in tasks:
+            text = (base / f"{tid}.nl").read_text().strip()
             out = work / "runs" / domain / form / tid
             ground_one(client, folder, text, None, base / f"{tid}.pddl", tid, form, out, rows[form])
             _progress(rows[form], tid)
@@ -178,10 +181,10 @@ def run_vilain(client: LLMClient, limit: int | None, work: Path, table: list[Row
             (p.stem for p in (base / "problems").glob("problem*.pddl")),
             key=lambda s: int(s.removeprefix("problem")),
         )[:limit]
-        for name in names:
-            instruction = (base / "instructions" / f"{name}.txt").read_text().strip()
-            scene = _vilain_scene(base / "annotated_bboxes" / f"{name}.json")
-            for form in FORMS:
+        for form in FORMS:
+            for name in names:
+                instruction = (base / "instructions" / f"{name}.txt").read_text().strip()
+                scene = _vilain_scene(base / "annotated_bboxes" / f"{name}.json")
                 out = work / "runs" / f"vilain-{domain}" / form / name
                 gold = base / "problems" / f"{name}.pddl"
                 tid = f"{domain}-{name}"
@@ -205,11 +208,10 @@ def run_e2e(client: LLMClient, per_class: int, work: Path, table: list[Row]) -> 
 
 
 def _e2e_tasks(client: LLMClient, chosen: list[Any], work: Path, rows: dict[str, Row]) -> None:
-    for task in chosen:
-        scene = (
-            (task.path / "scene.txt").read_text() if (task.path / "scene.txt").is_file() else None
-        )
-        for form in FORMS:
+    for form in FORMS:
+        for task in chosen:
+            scene_file = task.path / "scene.txt"
+            scene = scene_file.read_text() if scene_file.is_file() else None
             row = rows[form]
             started = time.monotonic()
             result = plan_task(
