@@ -10,9 +10,9 @@ every predicate a group, so the explorer's filters and provenance have something
 
 from __future__ import annotations
 
+import argparse
 import json
 import random
-import sys
 from pathlib import Path
 
 OPERATORS = 3137
@@ -151,7 +151,15 @@ def write(out: Path, seed: int = 0) -> Path:
     return out
 
 
+def main(argv: list[str] | None = None) -> None:
+    """Write the domain folder named on the command line."""
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("out_dir", type=Path, help="folder to write (made if missing)")
+    args = parser.parse_args(argv)
+    print(write(args.out_dir))
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    print(write(Path(sys.argv[1])))
+    main()

@@ -151,7 +151,7 @@ def simulated_pretraining(tmp: Path, items: int, calls: int, latency: float) -> 
         [
             sys.executable,
             "-m",
-            "unidomain.llm.fakeserver",
+            "unidomain.testing.fakeserver",
             "--reply",
             "ok",
             "--latency",

@@ -14,12 +14,12 @@ from typing import Generic, TypeVar
 from unidomain.errors import InputError
 
 T = TypeVar("T")
-F = TypeVar("F")
 
 
 def summary(factory: object) -> str:
-    """The first line of a part's `description` or docstring: its text in `--help`."""
-    text = getattr(factory, "description", None)
+    """The first line of a part's `description` or docstring (a text part is its own
+    description): its text in `--help`."""
+    text = factory if isinstance(factory, str) else getattr(factory, "description", None)
     if not isinstance(text, str) or not text.strip():
         text = getattr(factory, "__doc__", None) or ""
     return text.strip().splitlines()[0].rstrip(".") if text.strip() else ""
@@ -29,14 +29,6 @@ def choices_help(registry: Mapping[str, object], intro: str = "") -> str:
     """`intro` followed by each name and its summary, in registry order."""
     parts = [f"{name} ({summary(f)})" if summary(f) else name for name, f in registry.items()]
     return (intro + " " if intro else "") + "; ".join(parts) + "."
-
-
-def lookup(registry: Mapping[str, F], name: str, what: str) -> F:
-    """`registry[name]`, or an InputError naming the option and the known names."""
-    try:
-        return registry[name]
-    except KeyError:
-        raise InputError(f"{what}: unknown value '{name}' (use {', '.join(registry)})") from None
 
 
 class Registry(MutableMapping[str, T], Generic[T]):

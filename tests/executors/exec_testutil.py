@@ -19,8 +19,8 @@ import contextlib
 
 from pretrain_testutil import script_item, write_keyframes
 
-from unidomain.llm.fakeserver import FakeOpenAIServer
 from unidomain.status import load_status
+from unidomain.testing.fakeserver import FakeOpenAIServer
 
 ROOT = Path(__file__).resolve().parents[2]
 ITEMS = 4

@@ -31,10 +31,10 @@ from exec_testutil import (
 )
 
 from unidomain.executors import ExecutorOptions
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 from unidomain.pretrain.batch import pretrain_batch
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.status import load_status
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for
 
 CONFIG = PretrainConfig(tests=TESTS, planner_time_s=5.0)
 LATENCY = 0.25  # seconds per model call: an item takes a few seconds

@@ -13,18 +13,19 @@ from exec_testutil import ITEMS, TESTS, make_manifest, script, status_counts
 
 from unidomain.errors import ConfigError
 from unidomain.executors import EXECUTORS, ExecutorOptions, make_executor
-from unidomain.llm.fakeserver import FakeOpenAIServer, client_for
 from unidomain.llm.limits import BudgetLimiter, ModelBudget
-from unidomain.llm.scripted import Reply
 from unidomain.pretrain.batch import pretrain_batch
 from unidomain.pretrain.config import PretrainConfig
+from unidomain.testing.fakeserver import FakeOpenAIServer, client_for
+from unidomain.testing.scripted import Reply
 
 CONFIG = PretrainConfig(tests=TESTS, planner_time_s=5.0)
 
 
 def test_the_registry_lists_both_executors_and_refuses_others() -> None:
     assert list(EXECUTORS) == ["local", "ray"]
-    with pytest.raises(Exception, match=r"unknown value 'slurm'.*local, ray"):
+    msg = r"--executor: unknown executor 'slurm' \(choose one of: local, ray\)"
+    with pytest.raises(Exception, match=msg):
         make_executor(ExecutorOptions(name="slurm"))
 
 
@@ -84,7 +85,11 @@ def test_the_local_pool_keeps_the_whole_batch_under_one_budget(tmp_path: Path) -
     manifest = make_manifest(tmp_path)
     with FakeOpenAIServer(latency_s=0.2) as server:
         script(server)
-        client = client_for(server, tmp_path / "cache", run_dir=tmp_path / "out", max_concurrency=1)
+        # A long timeout: on a loaded machine a 5 s timeout could fire, and its retry would put
+        # a second request in flight while the first is still being answered.
+        client = client_for(
+            server, tmp_path / "cache", run_dir=tmp_path / "out", max_concurrency=1, timeout=120.0
+        )
         summary = pretrain_batch(manifest, tmp_path / "out", CONFIG, client, workers=3)
         assert server.max_in_flight == 1  # three worker processes, one model call at a time
         calls = len(server.chat_requests)

@@ -383,7 +383,7 @@ EXTRA_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
     ("pddlgym-doors", "pddlgym/pddlgym/pddl/doors.pddl"),
     ("pddlgym-easygripper", "pddlgym/pddlgym/pddl/easygripper.pddl"),
     ("pddlgym-rearrangement", "pddlgym/pddlgym/pddl/rearrangement.pddl"),
-    # added in session 5 (a satellite-like rover, obfuscated names, a one-action grid)
+    # a satellite-like rover, obfuscated names, a one-action grid
     ("ipc-visitall", "ipc-downward-benchmarks/visitall-opt11-strips/domain.pddl"),
     (
         "formalizer-mystery-blocks",
@@ -402,7 +402,7 @@ RENAMED_TUNE_SOURCES: tuple[tuple[str, str], ...] = (
     ("ipc-sliding-tiles", "ipc2016-unsolvability/domains/FINAL/sliding-tiles/domain.pddl"),
 )
 RENAMED_SYNONYMS: dict[str, tuple[str, ...]] = {**RENAMED_TUNE_SYNONYMS, **HELDOUT_SYNONYMS}
-# The structure tune set, added in session 13: sources with the kind of structure the held-out
+# The structure tune set: sources with the kind of structure the held-out
 # sources have (from their domain files, never from results): one action in paired variants
 # (bag-barman's cocktail pours, like childsnack's gluten-free serves), many static relations per
 # operator (mystery's food chains, storage's areas, bag-gripper's counting), long parameter lists

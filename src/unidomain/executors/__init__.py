@@ -18,7 +18,7 @@ from unidomain.executors.base import (
     WorkerContext,
     WorkerLost,
 )
-from unidomain.registry import choices_help, lookup
+from unidomain.registry import Registry
 
 __all__ = [
     "EXECUTORS",
@@ -47,7 +47,9 @@ def ray(options: ExecutorOptions) -> Executor:
     return RayExecutor(options)
 
 
-EXECUTORS: dict[str, Callable[[ExecutorOptions], Executor]] = {"local": local, "ray": ray}
+EXECUTORS: Registry[Callable[[ExecutorOptions], Executor]] = Registry(
+    "executor", {"local": local, "ray": ray}
+)
 
 
 def make_executor(options: ExecutorOptions | None = None, **overrides: Any) -> Executor:
@@ -55,10 +57,10 @@ def make_executor(options: ExecutorOptions | None = None, **overrides: Any) -> E
     from dataclasses import replace
 
     options = replace(options or ExecutorOptions(), **overrides)
-    factory = lookup(EXECUTORS, options.name, "--executor")
+    factory = EXECUTORS.lookup(options.name, "--executor")
     return factory(options)
 
 
 def executor_help() -> str:
     """`--executor` help text from the registry."""
-    return choices_help(EXECUTORS, "Where the batch's items run:")
+    return EXECUTORS.help("Where the batch's items run:")

@@ -23,9 +23,7 @@ WORKERS_HELP = "Items run at once (default: 1 locally; on Ray, the cluster's CPU
 
 def cli_options(executor: str, address: str | None, workers: int | None) -> ExecutorOptions:
     """ExecutorOptions from the command line (InputError for an unknown executor)."""
-    from unidomain.registry import lookup
-
-    lookup(EXECUTORS, executor, "--executor")
+    EXECUTORS.lookup(executor, "--executor")
     return ExecutorOptions(name=executor, workers=workers, address=address)
 
 

@@ -13,12 +13,11 @@ from unidomain.fusion.merge import FusionConfig
 from unidomain.fusion.retrieval import AUTO_TOP_K, MANUAL_THRESHOLD, RETRIEVERS
 from unidomain.fusion.run import ANNOTATORS, MODES, FuseConfig, run_fusion
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION
-from unidomain.registry import choices_help
 
 _DEFAULTS = FuseConfig()
 _FUSION = FusionConfig()
 EMBEDDER_HELP = (
-    choices_help(EMBEDDERS, "Embedding model:")
+    EMBEDDERS.help("Embedding model:")
     + " Any other value is a sentence-transformers model name or local path."
 )
 
@@ -138,9 +137,7 @@ def retrieve(
         ..., metavar="DOMAIN_DIR...", help="Atomic domain folders (the unified domain's sources)."
     ),
     task: str = typer.Option(..., "--task", help="Task class description."),
-    method: str = typer.Option(
-        "manual", "--method", help=choices_help(RETRIEVERS, "How to retrieve:")
-    ),
+    method: str = typer.Option("manual", "--method", help=RETRIEVERS.help("How to retrieve:")),
     action: list[str] = typer.Option(
         [],
         "--action",

@@ -23,6 +23,7 @@ import numpy as np
 from unidomain.domains.normalize import humanize
 from unidomain.errors import ConfigError
 from unidomain.pddl.model import Operator, Predicate
+from unidomain.registry import Registry
 
 MINILM = "minilm"
 MINILM_ST = "minilm-st"
@@ -354,12 +355,9 @@ def _auto(cache: EmbeddingCache | None) -> Embedder:
 EmbedderFactory = Callable[[EmbeddingCache | None], Embedder]
 
 # name -> factory(cache); any other `--embedder` value is a sentence-transformers model or path.
-EMBEDDERS: dict[str, EmbedderFactory] = {
-    AUTO: _auto,
-    MINILM: _minilm,
-    MINILM_ST: _minilm_st,
-    HASH: _hash_embedder,
-}
+EMBEDDERS: Registry[EmbedderFactory] = Registry(
+    "embedder", {AUTO: _auto, MINILM: _minilm, MINILM_ST: _minilm_st, HASH: _hash_embedder}
+)
 
 
 def make_embedder(spec: str = AUTO, cache_path: str | Path | None = None) -> Embedder:

@@ -82,7 +82,7 @@ class FusionConfig:
     tau_operators: float | None = 0.3
     merge_predicates: bool = True
     merge_operators: bool = True
-    # Operators by structure (issue 12): equivalent operators merge whatever their names and
+    # Operators by structure: equivalent operators merge whatever their names and
     # make their predicates one, to a fixpoint. Off by default: on, it changes data/meta.
     structural_operators: bool = False
     # With structural_operators: WordNet (judges/structural/thesaurus.py) relates names

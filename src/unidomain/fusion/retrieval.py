@@ -18,7 +18,7 @@ from unidomain.errors import InputError
 from unidomain.fusion.embeddings import Embedder, operator_text, similarity
 from unidomain.fusion.judges import StructuredLLM
 from unidomain.prompts import load_prompt
-from unidomain.registry import lookup
+from unidomain.registry import Registry
 
 
 def top_k(scores: np.ndarray, k: int) -> np.ndarray:
@@ -165,10 +165,13 @@ def automatic(
     return Retrieval(task_class, "automatic", sorted(chosen), evidence, list(actions))
 
 
-RETRIEVERS: dict[str, str] = {
-    "manual": "match the task class against the atomic domains' instructions",
-    "auto": "actions (given or listed by the LLM) -> top-K operators -> their domains",
-}
+RETRIEVERS: Registry[str] = Registry(
+    "retrieval method",
+    {
+        "manual": "match the task class against the atomic domains' instructions",
+        "auto": "actions (given or listed by the LLM) -> top-K operators -> their domains",
+    },
+)
 """Retrieval methods by name (the values are their one-line descriptions)."""
 
 
@@ -193,7 +196,7 @@ def run_retrieval(
     from unidomain.domains.atomic import discover, load_atomic
     from unidomain.fusion.embeddings import make_embedder
 
-    lookup(RETRIEVERS, method, "--method")
+    RETRIEVERS.lookup(method, "--method")
     if llm_config_file is not None and not Path(llm_config_file).is_file():
         raise InputError(f"--config {llm_config_file}: no such file")
     if k is not None and k < 1:
