@@ -225,7 +225,9 @@ def main() -> None:
     import ray
 
     started = time.monotonic()
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    from unidomain.executors.ray_executor import LOCAL_INSTANCE
+
+    ray.init(num_cpus=2, log_to_driver=False, **LOCAL_INSTANCE)
     print(f"local Ray cluster of 2 CPUs started in {time.monotonic() - started:.1f} s")
     try:
         with tempfile.TemporaryDirectory(prefix="scale-out-") as tmp:

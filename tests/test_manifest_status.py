@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from unidomain.errors import InputError
-from unidomain.manifest import manifest_rows, read_manifest
+from unidomain.manifest import iter_manifest, manifest_rows, read_manifest
 from unidomain.status import append_status, load_status
 
 ROWS = [
@@ -80,3 +80,40 @@ def test_status_ledger_last_line_wins_and_a_torn_line_is_ignored(tmp_path: Path)
         "b": {"id": "b", "status": "done"},
     }
     assert load_status(tmp_path / "missing.jsonl") == {}
+
+
+def _lines(count: int) -> list[str]:
+    return [
+        json.dumps({"id": f"d{i}", "instruction": "Do it.", "path": f"v{i}.mp4"})
+        for i in range(count)
+    ]
+
+
+def test_a_jsonl_manifest_streams_one_line_at_a_time(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = tmp_path / "m.jsonl"
+    lines = _lines(3)
+    path.write_text("\n".join(lines) + "\nnot json\n")
+    items = iter_manifest(path)
+    # Read up to the item asked for: the broken fourth line is not reached yet.
+    assert [next(items).id for _ in range(3)] == ["d0", "d1", "d2"]
+    with pytest.raises(InputError, match=r"m.jsonl:4: invalid JSON"):
+        next(items)
+    # The input limit holds per line, so a long manifest is not refused as a whole...
+    path.write_text("\n".join(lines) + "\n")
+    monkeypatch.setenv("UNIDOMAIN_MAX_INPUT_MB", str(len(lines[0]) * 1.5 / 10**6))
+    assert [i.id for i in read_manifest(path)] == ["d0", "d1", "d2"]
+    # ...while a line over it is refused, by number.
+    path.write_text(lines[0] + "\n" + json.dumps({"id": "x" * 200, "path": "p"}) + "\n")
+    with pytest.raises(InputError, match=r"m.jsonl:2: line longer than the input limit"):
+        read_manifest(path)
+
+
+def test_a_manifest_line_that_is_not_utf8_is_named(tmp_path: Path) -> None:
+    path = tmp_path / "m.jsonl"
+    path.write_bytes(b"\xef\xbb\xbf" + _lines(1)[0].encode() + b'\n{"id": "b\xff"}\n')
+    rows = iter_manifest(path)
+    assert next(rows).id == "d0"  # the byte-order mark of line 1 is dropped
+    with pytest.raises(InputError, match=r"m.jsonl: line 2: not UTF-8"):
+        next(rows)

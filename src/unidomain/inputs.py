@@ -108,14 +108,12 @@ def check_overlap(
 ) -> None:
     """Refuse an output folder that is, contains or lies inside an input, or an output file
     that is an input (paths compared after resolving symbolic links)."""
-    resolved_inputs = [(Path(p), Path(p).resolve()) for p in inputs]
-    for spec in outputs:
-        if spec.path is None:
-            continue
-        out = Path(spec.path)
-        target = out.resolve()
-        name = str(out)
-        for given, real in resolved_inputs:
+    outs = [(spec, Path(spec.path)) for spec in outputs if spec.path is not None]
+    targets = [(spec, out, out.resolve()) for spec, out in outs]
+    for p in inputs:  # streamed: a manifest's paths are never held together
+        given, real = Path(p), Path(p).resolve()
+        for spec, out, target in targets:
+            name = str(out)
             if spec.kind == "file":
                 if target == real:
                     raise InputError(

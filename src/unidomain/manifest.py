@@ -11,12 +11,19 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from unidomain.errors import InputError
-from unidomain.files import check_json_depth, read_text_limited
+from unidomain.files import (
+    MAX_INPUT_ENV,
+    check_json_depth,
+    max_input_bytes,
+    read_bytes_limited,
+    read_text_limited,
+)
 from unidomain.inputs import check_text
 
 
@@ -32,15 +39,22 @@ class ManifestItem:
 
 
 def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
+    """`(where, row)` for every item of a manifest (see `iter_manifest_rows`)."""
+    return list(iter_manifest_rows(path))
+
+
+def iter_manifest_rows(path: str | Path) -> Iterator[tuple[str, Any]]:
     """`(where, row)` for every item of a manifest; `where` names the file and line or item.
 
-    Raises InputError for a manifest that cannot be read as a whole (missing, too large, not
-    JSON); single rows are returned as they are, for the caller to check.
+    JSONL is read one line at a time, so a manifest of any length streams (the input limit
+    applies to each line); a JSON document is read whole, under the input limit. Raises
+    InputError for a manifest that cannot be read (missing, too large, not JSON); single rows
+    are returned as they are, for the caller to check.
     """
     manifest = Path(path)
-    text = read_text_limited(manifest)
-    head = text.lstrip()[:1]
+    head = _first_char(manifest)
     if manifest.suffix.lower() != ".jsonl" and head in ("[", "{"):
+        text = read_text_limited(manifest)
         check_json_depth(text, manifest)
         try:
             data = json.loads(text)
@@ -49,23 +63,59 @@ def manifest_rows(path: str | Path) -> list[tuple[str, Any]]:
                 raise InputError(f"{manifest}:{exc.lineno}: invalid JSON: {exc.msg}") from None
             data = None  # several objects: one per line (JSONL), read below
         if isinstance(data, list):
-            return [(f"{manifest}: item {i}", row) for i, row in enumerate(data, start=1)]
+            yield from ((f"{manifest}: item {i}", row) for i, row in enumerate(data, start=1))
+            return
         if isinstance(data, dict) and "items" in data:
             if not isinstance(data["items"], list):
                 raise InputError(f'{manifest}: "items" must be a list')
-            return [(f"{manifest}: item {i}", r) for i, r in enumerate(data["items"], start=1)]
+            yield from ((f"{manifest}: item {i}", r) for i, r in enumerate(data["items"], start=1))
+            return
         if data is not None:
-            return [(f"{manifest}:1", data)]  # one object: a one-item manifest
-    rows: list[tuple[str, Any]] = []
-    for number, line in enumerate(text.splitlines(), start=1):
+            yield f"{manifest}:1", data  # one object: a one-item manifest
+            return
+    for number, line in _lines(manifest):
         if not line.strip():
             continue
         check_json_depth(line, f"{manifest}:{number}")
         try:
-            rows.append((f"{manifest}:{number}", json.loads(line)))
+            row = json.loads(line)
         except json.JSONDecodeError as exc:
             raise InputError(f"{manifest}:{number}: invalid JSON: {exc.msg}") from None
-    return rows
+        yield f"{manifest}:{number}", row
+
+
+def _first_char(manifest: Path) -> str:
+    """The first character of the file that is not white space ('' for an empty file)."""
+    for _number, line in _lines(manifest):
+        if line.strip():
+            return line.lstrip()[0]
+    return ""
+
+
+def _lines(manifest: Path) -> Iterator[tuple[int, str]]:
+    """(number, text) of each line, decoded one at a time (BOM dropped, non-UTF-8 named)."""
+    if not manifest.is_file():
+        read_bytes_limited(manifest, limit=0)  # its error: missing, a folder, a pipe, ...
+    cap = max_input_bytes()
+    try:
+        fh = manifest.open("rb")
+    except OSError as exc:
+        raise InputError(f"{manifest}: cannot read ({exc.strerror})") from None
+    with fh:
+        for number, raw in enumerate(iter(lambda: fh.readline(cap + 1), b""), start=1):
+            if len(raw) > cap:
+                raise InputError(
+                    f"{manifest}:{number}: line longer than the input limit of "
+                    f"{cap / 10**6:g} MB (set {MAX_INPUT_ENV} to read bigger lines)"
+                )
+            try:
+                text = raw.decode("utf-8").rstrip("\r\n")
+            except UnicodeDecodeError as exc:
+                raise InputError(
+                    f"{manifest}: line {number}: not UTF-8 text (byte 0x{raw[exc.start]:02x}); "
+                    "save the file as UTF-8"
+                ) from None
+            yield number, text.removeprefix("\ufeff") if number == 1 else text
 
 
 MAX_ID_LENGTH = 80
@@ -88,16 +138,16 @@ def safe_id(raw: str) -> str:
     return f"{base}-{digest}" if base else f"item-{digest}"
 
 
-def read_manifest(
+def iter_manifest(
     path: str | Path, *, require_id: bool = False, require_instruction: bool = True
-) -> list[ManifestItem]:
-    """The items of a manifest, checked: each an object with a path (and an instruction),
-    ids unique. Without an id, an item is named after its path (`safe_id` of the stem); an
-    id that is not a name is sanitised (`safe_id`) and kept as `original_id`."""
+) -> Iterator[ManifestItem]:
+    """The items of a manifest, checked as they are read: each an object with a path (and an
+    instruction), ids unique (only the ids are kept). Without an id, an item is named after its
+    path (`safe_id` of the stem); an id that is not a name is sanitised (`safe_id`) and kept as
+    `original_id`. An empty manifest is an InputError."""
     manifest = Path(path)
-    items: list[ManifestItem] = []
     seen: set[str] = set()
-    for where, row in manifest_rows(manifest):
+    for where, row in iter_manifest_rows(manifest):
         if not isinstance(row, dict):
             raise InputError(f"{where}: expected an object with id, instruction and path")
         needed = ["path"] + (["instruction"] if require_instruction else [])
@@ -117,7 +167,13 @@ def read_manifest(
             raise InputError(f"{where}: instruction must be a string")
         text = check_text(instruction or "", f"{where}: instruction", allow_empty=True)
         original = raw_id if item_id != raw_id and row.get("id") else None
-        items.append(ManifestItem(item_id, text, item_path, extra, original))
-    if not items:
+        yield ManifestItem(item_id, text, item_path, extra, original)
+    if not seen:
         raise InputError(f"{manifest}: the manifest has no items")
-    return items
+
+
+def read_manifest(
+    path: str | Path, *, require_id: bool = False, require_instruction: bool = True
+) -> list[ManifestItem]:
+    """Every item of a manifest, checked (see `iter_manifest`)."""
+    return list(iter_manifest(path, require_id=require_id, require_instruction=require_instruction))

@@ -57,8 +57,10 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, bytes
 def ray_address() -> object:
     """A local Ray cluster of 2 CPUs for this module; its address."""
     ray = pytest.importorskip("ray", reason="Ray is not installed (pip install 'unidomain[ray]')")
+    from unidomain.executors.ray_executor import LOCAL_INSTANCE
+
     if not ray.is_initialized():
-        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+        ray.init(num_cpus=2, log_to_driver=False, **LOCAL_INSTANCE)
     yield ray.get_runtime_context().gcs_address
     ray.shutdown()
 
@@ -199,3 +201,39 @@ def test_sigterm_stops_the_driver_within_seconds_and_keeps_what_finished(
         )
     assert summary.skipped == len(recorded) and summary.passed == ITEMS
     _check_complete(out, reference)
+
+
+class _Niceness:
+    """A work unit that reports the scheduling priority of the process it runs in."""
+
+    io_bound = False
+
+    def __call__(self, _item: int, _context: object) -> int:
+        return os.nice(0)
+
+
+def test_ray_workers_run_at_the_drivers_priority(request: pytest.FixtureRequest) -> None:
+    # Ray's default (nice 15) would starve them beside any busy process, where the local
+    # pool's workers keep the user's priority.
+    address = request.getfixturevalue("ray_address")
+    import sys
+
+    from ray import cloudpickle
+
+    from unidomain.executors import Done, make_executor
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])  # workers cannot import tests
+
+    seen: list[int] = []
+    executor = make_executor(ExecutorOptions("ray", workers=2, address=address))
+    try:
+
+        def done(d: Done[int, int]) -> None:
+            assert d.error is None, d.error
+            assert d.result is not None
+            seen.append(d.result)
+
+        executor.run(_Niceness(), range(4), done)
+    finally:
+        executor.close()
+    assert seen == [os.nice(0)] * 4

@@ -6,6 +6,7 @@ import json
 import socket
 import threading
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -183,3 +184,35 @@ def test_an_unreachable_cluster_is_a_configuration_error_before_any_work(tmp_pat
         assert server.chat_requests == []
     assert time.monotonic() - started < 10
     assert not (tmp_path / "out" / "status.jsonl").exists()
+
+
+def test_a_pretraining_batch_reads_its_manifest_as_it_goes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import unidomain.pretrain.batch as batch_module
+
+    manifest = make_manifest(tmp_path, 4)
+    read: list[str] = []
+    read_when_done: list[int] = []
+    original = batch_module.iter_items
+
+    def counted(path: Path) -> Iterator[batch_module.ManifestItem]:
+        for item in original(path):
+            read.append(item.id)
+            yield item
+
+    monkeypatch.setattr(batch_module, "iter_items", counted)
+
+    def progress(_label: str, done: int, _total: int) -> None:
+        if done:
+            read_when_done.append(len(read))
+
+    with FakeOpenAIServer() as server:
+        script(server, 4)
+        client = client_for(server, tmp_path / "cache")
+        summary = pretrain_batch(manifest, tmp_path / "out", CONFIG, client, progress=progress)
+    assert summary.passed == 4
+    # One checking pass (4 items), then the items one at a time: when the first item is done,
+    # the running pass has read only that one.
+    assert read[:4] == ["d0", "d1", "d2", "d3"] and len(read) == 8
+    assert read_when_done[0] == 5

@@ -60,6 +60,16 @@ CONNECT_TIMEOUT_S = 5.0
 INSTALL_HINT = "Ray is not installed: pip install 'unidomain[ray]'"
 
 
+# A local instance that `auto` starts (if none runs here). Ray runs its workers at nice 15 by
+# default, so on a machine that does anything else they get a few percent of a core; the local
+# pool's workers run at the user's priority, and a batch must not slow down 10x for choosing
+# Ray (measured: benchmarks/scale_out.py beside a busy process).
+LOCAL_INSTANCE: dict[str, Any] = {
+    "include_dashboard": False,
+    "_system_config": {"worker_niceness": 0},
+}
+
+
 def check_reachable(address: str) -> None:
     """A cluster address that cannot be reached is a configuration error now, before any work
     (Ray itself retries for minutes)."""
@@ -87,7 +97,7 @@ def connect(address: str | None) -> None:
         check_reachable(address)
         options["address"] = address
     else:
-        options["include_dashboard"] = False
+        options.update(LOCAL_INSTANCE)
     # Ray installs its own SIGTERM/SIGINT handlers in the driver; ours stop the batch cleanly.
     handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     try:

@@ -23,7 +23,7 @@ import os
 import shutil
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,7 +37,7 @@ from unidomain.files import atomic_write_json, read_json
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import LLMConfig
 from unidomain.llm.errors import LLMAuthError
-from unidomain.manifest import read_manifest as _read_manifest
+from unidomain.manifest import iter_manifest as _iter_manifest
 from unidomain.pretrain.config import PretrainConfig
 from unidomain.pretrain.failures import add_counts
 from unidomain.pretrain.loop import (
@@ -74,11 +74,10 @@ class ManifestItem:
     original_id: str | None = None  # the manifest's id when it was not a name
 
 
-def read_manifest(path: str | Path) -> list[ManifestItem]:
+def iter_items(path: str | Path) -> Iterator[ManifestItem]:
     """The items of a JSON or JSONL manifest of `{id, instruction, path}` (DESIGN.md §3), with
-    the optional LeRobot keys `episode` (a non-negative integer) and `camera`."""
-    items: list[ManifestItem] = []
-    for number, item in enumerate(_read_manifest(path), start=1):
+    the optional LeRobot keys `episode` (a non-negative integer) and `camera`, one at a time."""
+    for number, item in enumerate(_iter_manifest(path), start=1):
         episode = item.fields.get("episode")
         if episode is not None and (
             not isinstance(episode, int) or isinstance(episode, bool) or episode < 0
@@ -87,17 +86,25 @@ def read_manifest(path: str | Path) -> list[ManifestItem]:
                 f"{path}: item {number}: episode must be a non-negative integer, got {episode!r}"
             )
         camera = item.fields.get("camera")
-        items.append(
-            ManifestItem(
-                item.id,
-                item.instruction,
-                item.path,
-                episode,
-                str(camera) if camera else None,
-                item.original_id,
-            )
+        yield ManifestItem(
+            item.id,
+            item.instruction,
+            item.path,
+            episode,
+            str(camera) if camera else None,
+            item.original_id,
         )
-    return items
+
+
+def read_manifest(path: str | Path) -> list[ManifestItem]:
+    """Every item of a manifest (see `iter_items`)."""
+    return list(iter_items(path))
+
+
+def count_items(path: str | Path) -> int:
+    """How many items a manifest holds, every one checked (only the ids are kept): a bad
+    manifest fails here, before any work."""
+    return sum(1 for _ in iter_items(path))
 
 
 def _images(folder: Path) -> list[Path]:
@@ -358,7 +365,7 @@ def pretrain_batch(
     if workers < 1:
         raise InputError(f"--workers must be at least 1, got {workers}")
     config = config or PretrainConfig()
-    items = read_manifest(manifest)
+    total = count_items(manifest)
     root = Path(out)
     if root.exists() and not root.is_dir():
         raise InputError(f"{root}: exists and is not a folder")
@@ -381,9 +388,11 @@ def pretrain_batch(
             },
         )
         started = time.monotonic()
-        batch = _Batch(len(items), progress)
+        batch = _Batch(total, progress)
         status = {} if force else load_status(root / STATUS_FILE)
-        todo = _todo(items, status, root, batch, config, model)
+        # Read lazily, so the batch is never held in memory: the executor takes the next item
+        # when it has room, and finished items are counted as the reading passes them.
+        todo = _todo(iter_items(manifest), status, root, batch, config, model)
         batch.report()
         work = PretrainWork(root, config, client.config)
 
@@ -420,15 +429,14 @@ def pretrain_batch(
 
 
 def _todo(
-    items: list[ManifestItem],
+    items: Iterable[ManifestItem],
     status: dict[str, dict[str, Any]],
     root: Path,
     batch: _Batch,
     config: PretrainConfig,
     model: str,
-) -> list[tuple[ManifestItem, str]]:
+) -> Iterator[tuple[ManifestItem, str]]:
     """The items to run; finished ones are counted as skipped, errored ones are run again."""
-    todo: list[tuple[ManifestItem, str]] = []
     for item in items:
         key = item_key(item, config, model)
         record = status.get(item.id)
@@ -438,5 +446,4 @@ def _todo(
             continue
         if earlier is not None:
             batch.summary.retried += 1
-        todo.append((item, key))
-    return todo
+        yield item, key

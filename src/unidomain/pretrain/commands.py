@@ -114,12 +114,12 @@ def pretrain(
     from unidomain.console import EXIT_FAILED, fail, print_json, progress
     from unidomain.executors.options import cli_options
     from unidomain.inputs import In, Out, check_overlap, check_paths
-    from unidomain.manifest import read_manifest
+    from unidomain.manifest import iter_manifest
     from unidomain.pretrain.batch import pretrain_batch
 
     check_paths([In(manifest, "file", "MANIFEST"), In(config_file, "file", "--config")], [Out(out)])
-    items = read_manifest(manifest)
-    check_overlap([Out(out)], [i.path for i in items], inputs_label="demonstration")
+    paths = (i.path for i in iter_manifest(manifest))
+    check_overlap([Out(out)], paths, inputs_label="demonstration")
     if vision not in VISION:
         fail(f"--vision: expected one of {', '.join(VISION)}, got '{vision}'")
     config = PretrainConfig(
