@@ -30,15 +30,14 @@ order errors count merged copies of one predicate whose arguments were lined up 
 The generator's seed is printed with the results. --legacy also runs the first labelled set
 (external domains split two operators at a time; --llm counts LLM judge calls there).
 
-    python benchmarks/fusion_quality.py [--structural-operators] [--seed N] [--json] [--legacy]
-        [--extra-tune] [--renamed-tune] [--structure-tune] [--tune-only] [--no-thesaurus]
-        [--no-contrasts] [--seeds 1,2,3]
+    python benchmarks/fusion_quality.py [--seed N] [--json] [--legacy]
+        [--extra-tune] [--renamed-tune] [--structure-tune] [--tune-only] [--seeds 1,2,3]
 
 --seeds prints every half for each seed, the means over the seeds of the pooled pairwise
 scores, and the means of the per-source means (every source weighs the same: pooled pairs are
 dominated by the sources with the most copies of one predicate, such as ipc-tidybot). The
 split by source is fixed, so the same sources are held out at every seed; only the renaming
-changes. --no-contrasts and --no-thesaurus are ablations of the structural mode.
+changes.
 --given-predicates is a diagnostic, not a score: the same draws with every predicate kept as
 its source writes it, so the operator errors left are the operator matching's own.
 """
@@ -457,7 +456,7 @@ def _fused_groups(root: FusedDomain, kind: str, known: set[str]) -> list[list[st
     return [[s.lower() for s in info.sources if s.lower() in known] for info in table.values()]
 
 
-FUSION = FusionConfig()  # main() sets the options under test
+FUSION = FusionConfig()
 
 
 def _fuse_folders(folders: list[Path], judge: Any, embedder: Embedder, name: str) -> Any:
@@ -562,8 +561,8 @@ def _score_set(
     truth: dict[str, Any], out: Path, judge: Any, embedder: Embedder
 ) -> tuple[list[dict[str, Any]], dict[str, dict[str, set[tuple[str, str]]]]]:
     """Fuse each source of a generated set on its own; rows and pooled pairs per half."""
+    from fusion_symmetry import lookalike_operators
     from unidomain.bench.fusion_sets import load_source, truth_by_kind
-    from unidomain.fusion.judges.structural.symmetry import lookalike_operators
 
     nodes = truth_by_kind(truth)
     rows = []
@@ -601,7 +600,7 @@ def _score_set(
 
 def _by_shape(total: dict[str, set[tuple[str, str]]]) -> dict[str, dict[str, Any]]:
     """Operator recall apart for pairs whose operator has a look-alike in its source domain
-    (`symmetry.lookalike_operators`: structure cannot tell them apart once predicate names
+    (`fusion_symmetry.lookalike_operators`: structure cannot tell them apart once predicate names
     say nothing) and for the rest: where the misses are, not another target."""
     act, alike = total["act"], total["act_lookalike"]
     out = {}
@@ -654,19 +653,6 @@ def main() -> int:
         help="fuse only the tune half of the held-out set (and the extra tune set if asked)",
     )
     ap.add_argument(
-        "--structural-operators",
-        action="store_true",
-        help="FusionConfig(structural_operators=True): operators by structure, to a fixpoint",
-    )
-    ap.add_argument(
-        "--no-thesaurus", action="store_true", help="structural mode without WordNet (ablation)"
-    )
-    ap.add_argument(
-        "--no-contrasts",
-        action="store_true",
-        help="structural mode without the contrasts learned from the demonstrations (ablation)",
-    )
-    ap.add_argument(
         "--given-predicates",
         action="store_true",
         help="generated sets with every predicate as its source writes it (names and argument "
@@ -679,12 +665,6 @@ def main() -> int:
         "(replaces the per-source table)",
     )
     args = ap.parse_args()
-    global FUSION
-    FUSION = FusionConfig(
-        structural_operators=args.structural_operators,
-        thesaurus=not args.no_thesaurus,
-        contrasts=not args.no_contrasts,
-    )
     emb = make_embedder(args.embedder)
     if args.seeds:
         return over_seeds(args, emb)

@@ -14,7 +14,7 @@ worker count as a resumed rerun of that output: wall time, the peak RSS of the l
 (the fuse process or one of its workers), the load average around the run (other processes
 share the cores), the speed-up and whether every output file is byte-identical.
 
-    python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120] [--cli [--structural]]
+    python benchmarks/fusion_scale.py [--sizes 1000 10000] [--naive-cap 120] [--cli]
 """
 
 from __future__ import annotations
@@ -225,13 +225,10 @@ def _tree_digest(root: Path) -> str:
     return h.hexdigest()[:16]
 
 
-def run_cli(inputs: Path, out: Path, workers: int, structural: bool = False) -> dict[str, object]:
-    """`unidomain fuse` on the folders in `inputs` as a subprocess (with `structural`, in
-    structural mode: `--structural-operators`); its summary and digest."""
+def run_cli(inputs: Path, out: Path, workers: int) -> dict[str, object]:
+    """`unidomain fuse` on the folders in `inputs` as a subprocess; its summary and digest."""
     args = [sys.executable, "-m", "unidomain", "fuse", str(inputs), "-o", str(out)]
     args += ["--workers", str(workers), "--embedder", "hash", "--no-png", "--json", "-q"]
-    if structural:
-        args.append("--structural-operators")
     load_before = os.getloadavg()[0]
     t0 = time.perf_counter()
     p = subprocess.run(args, capture_output=True, text=True)
@@ -255,10 +252,10 @@ def run_cli(inputs: Path, out: Path, workers: int, structural: bool = False) -> 
 
 
 def _child(kind: str, n: int, cap: float, folder: str | None = None) -> dict[str, object]:
-    if kind.startswith("cli"):  # cli:W[:s] (fresh) or cli-resume:W[:s], in folder/out-W
+    if kind.startswith("cli"):  # cli:W (fresh) or cli-resume:W, in folder/out-W
         assert folder is not None
         w = int(kind.split(":")[1])
-        out = run_cli(Path(folder) / "in", Path(folder) / f"out-{w}", w, kind.endswith(":s"))
+        out = run_cli(Path(folder) / "in", Path(folder) / f"out-{w}", w)
         # the fuse process and, through it, its workers: the largest of them, and their CPU
         # time in total (equal for 1 and 2 workers when the work is split without overhead)
         usage = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -294,11 +291,6 @@ def main() -> int:
     ap.add_argument(
         "--cli", action="store_true", help="run `unidomain fuse` as a subprocess (no naive)"
     )
-    ap.add_argument(
-        "--structural",
-        action="store_true",
-        help="with --cli: fuse in structural mode (--structural-operators)",
-    )
     ap.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -306,7 +298,7 @@ def main() -> int:
         print(json.dumps(_child(kind, int(n), float(cap), *folder)))
         return 0
     if args.cli:
-        return _main_cli(args.sizes, args.workers, args.structural)
+        return _main_cli(args.sizes, args.workers)
     for n in args.sizes:
         results = {}
         kinds = [f"ours:{w}" for w in args.workers] + ([] if args.no_naive else ["naive"])
@@ -353,17 +345,16 @@ def _cli_child(kind: str, n: int, folder: Path) -> dict[str, object]:
     return out
 
 
-def _main_cli(sizes: list[int], workers: list[int], structural: bool = False) -> int:
+def _main_cli(sizes: list[int], workers: list[int]) -> int:
     """`unidomain fuse` per size and worker count, then a resumed rerun; prints the ratios."""
-    mode = ":s" if structural else ""
     for n in sizes:
         with tempfile.TemporaryDirectory() as tmp:
             folder = Path(tmp)
             t0 = time.perf_counter()
             write_inputs(n, folder / "in")
             print(f"n={n}: wrote inputs in {time.perf_counter() - t0:.1f} s", flush=True)
-            results = {w: _cli_child(f"cli:{w}{mode}", n, folder) for w in workers}
-            resumed = {w: _cli_child(f"cli-resume:{w}{mode}", n, folder) for w in workers}
+            results = {w: _cli_child(f"cli:{w}", n, folder) for w in workers}
+            resumed = {w: _cli_child(f"cli-resume:{w}", n, folder) for w in workers}
             base = results[workers[0]]
             for w in workers[1:]:
                 print(

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import hashlib
 from pathlib import Path
-from typing import Any
 
 from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.normalize import name_key
@@ -26,12 +25,8 @@ def domain(text: str) -> Domain:
     return res.model
 
 
-def judge_pair(
-    left: Domain, right: Domain, lname: str, rname: str, strict: bool = False, **fields: Any
-) -> Decision:
-    """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`
-    (`strict`: as structural mode asks, refinements need an agreeing role; `fields`: more
-    PredicateQuestion fields, such as what a thesaurus says)."""
+def judge_pair(left: Domain, right: Domain, lname: str, rname: str) -> Decision:
+    """The structural judge's decision on predicate `lname` of `left` vs `rname` of `right`."""
     ts = TypeSystem({**left.types, **right.types})
     lr, rr = domain_roles(left), domain_roles(right)
     lp, rp = left.predicates[lname], right.predicates[rname]
@@ -46,8 +41,6 @@ def judge_pair(
         frozenset(name_key(o) for o in rr[rname].opposites),
         type_orders(lp, rp, ts.compatible),
         0.5,
-        strict_refinements=strict,
-        **fields,
     )
     return StructuralJudge().judge_predicates(q)
 

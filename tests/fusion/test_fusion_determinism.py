@@ -9,22 +9,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-from fusion_testutil import domain
-
-from unidomain.fusion.judges.structural.contrasts import operator_shape
-
 _CARRY = """(define (domain c) (:requirements :strips :typing) (:types hand cup shelf)
   (:predicates (holds ?a ?b - object) (free ?h - hand))
   (:action carry :parameters (?h - hand ?c - cup ?s - shelf)
     :precondition (and (holds ?h ?c) (free ?h))
     :effect (and (not (holds ?h ?c)) (holds ?s ?c))))"""
-
-
-def test_an_operator_shape_keeps_every_use_of_a_predicate() -> None:
-    """`holds` is used over (hand, cup) and over (shelf, cup): the shape says both, not
-    whichever literal a frozenset happened to list last."""
-    shape = operator_shape(domain(_CARRY).operators["carry"])
-    assert "(cup,hand/cup,shelf)" in shape
 
 
 _FUSE = """
@@ -38,7 +27,7 @@ from unidomain.fusion.tree import TreeConfig, fuse_tree
 
 src, out = Path(sys.argv[1]), Path(sys.argv[2])
 leaves = load_all([str(p) for p in sorted(src.iterdir()) if p.is_dir()])
-cfg = TreeConfig(FusionConfig(structural_operators=True), judge="structural",
+cfg = TreeConfig(FusionConfig(), judge="structural",
                  embedder="hash", smoke_test=False, name="d")
 fuse_tree(leaves, out, StructuralJudge(), HashEmbedder(), cfg)
 for name in ("domain.pddl", "tree.json"):

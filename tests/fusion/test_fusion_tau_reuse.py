@@ -155,28 +155,6 @@ def test_no_threshold_is_a_value_of_its_own(tmp_path: Path) -> None:
         previous = res
 
 
-def test_structural_mode_reuses_by_ranges_too(tmp_path: Path) -> None:
-    atomics, out = load_all(SHIPPED[16:24]), tmp_path / "run"
-    structural = FusionConfig(structural_operators=True)
-    cfg = replace(_cfg(), fusion=structural)
-    first, _ = _fuse(atomics, out, cfg)
-    old = _records(first)
-    inside = replace(
-        structural,
-        tau_predicates=_inside(_ranges(first, "predicates")),
-        tau_operators=_inside(_ranges(first, "operators")),
-    )
-    _, statuses = _fuse(atomics, out, replace(cfg, fusion=inside))
-    assert set(statuses.values()) == {"reused"}
-    outside = replace(cfg, fusion=replace(structural, tau_operators=0.4))
-    fresh = _records(_fresh(atomics, tmp_path / "fresh", outside))
-    refused, new_ids = _expected_recomputed(old, fresh, outside.fusion)
-    assert refused and refused != set(old)
-    _, statuses = _fuse(atomics, out, outside)
-    assert {pos for pos, s in statuses.items() if s == "computed"} == refused | new_ids
-    assert _files(out) == _files(tmp_path / "fresh")
-
-
 def test_the_ranges_hold_for_every_attempt_a_node_made(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

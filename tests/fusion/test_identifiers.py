@@ -9,7 +9,6 @@ from fusion_testutil import domain, judge_pair
 
 from unidomain.fusion.judges import Verdict
 from unidomain.fusion.judges.structural.identifiers import identifiers, identifiers_differ
-from unidomain.fusion.merge import _opposed_names
 
 
 def test_identifiers_are_codes_written_onto_numbers() -> None:
@@ -73,26 +72,3 @@ def test_the_judge_refuses_propositions_about_different_objects() -> None:
     assert "names of different objects" in d.reason
     same = domain(_PSR.format(name="c", closed="shutsd1", done="done_0", act="close_sd1"))
     assert "different objects" not in judge_pair(left, same, "closed_sd1", "shutsd1").reason
-
-
-def test_operator_names_of_different_objects_are_opposed() -> None:
-    opposed = _opposed_names("close_sd1", "close_sd2", frozenset(), False, None)
-    assert opposed is not None and "different objects" in opposed
-    assert _opposed_names("close_sd1", "seal-sd1", frozenset(), False, None) is None
-
-
-def test_run_together_coded_names_split_like_separated_ones() -> None:
-    """`notshutsd2` reads as `not_shut_sd2` does, negation included, once the code's pieces
-    replace the code in the vocabulary (the number made `notshutsd` look written apart, and
-    a known word is never split); `cocktailpart1` holds no code and keeps its words."""
-    from unidomain.domains.normalize import name_key, written_apart
-    from unidomain.fusion.judges.structural.identifiers import split_codes
-
-    names = ["notshutsd2", "updatedcb1", "cocktailpart1", "shut_sd2"]
-    assert "notshutsd" in written_apart(names)
-    vocab = split_codes(names, written_apart(names))
-    assert "notshutsd" not in vocab
-    assert {"not", "shut", "sd", "updated", "cb", "cocktailpart"} <= vocab
-    assert name_key("notshutsd2", vocab) == name_key("not_shut_sd2", vocab)
-    assert name_key("notshutsd2", vocab).negated
-    assert identifiers("cocktailpart1") == () and identifiers("sealsd1") == (("sealsd", "1"),)

@@ -68,7 +68,6 @@ def test_one_sided_pairs_are_kept_apart_without_a_call() -> None:
         "skipped_one_sided": 1,
         "asked": old.passed_on - 1,
         "unusable_answers": 0,
-        "lookalikes_asked": 0,  # default mode: no look-alike questions
     }
     (skipped,) = [d for d in decisions if d["left"] == "dirty"]
     assert skipped["judge"] == "structural" and skipped["verdict"] == "separate"
@@ -103,7 +102,7 @@ def test_a_guessed_line_up_of_static_relations_is_asked_about() -> None:
     read the line-up off the declarations), and not about a relation whose types fix it."""
     left = leaf_of(atomic("a", _stepping("a", "?to ?from")))
     right = leaf_of(atomic("b", _stepping("b", "?from ?to")))
-    cfg = FusionConfig(structural_operators=True)
+    cfg = FusionConfig()
     _, report = fuse_pair(left, right, StructuralJudge(), HashEmbedder(), cfg, "s")
     (above,) = [d for d in report.predicate_decisions if d["left"] == "above"]
     assert above["certain"] is True and above["judge"] == "structural"
@@ -133,7 +132,7 @@ def predicate_signals_of(left: Any, right: Any, name: str) -> tuple[tuple[str, .
     cascade_module.predicate_signals = spy  # type: ignore[assignment]
     try:
         judge = CascadeJudge(StructuralJudge(), Recorder(), mixed_only=True)
-        fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(structural_operators=True), "x")
+        fuse_pair(left, right, judge, HashEmbedder(), FusionConfig(), "x")
     finally:
         cascade_module.predicate_signals = real  # type: ignore[assignment]
     return caught.get(name, ((), ()))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import pytest
 from fusion_testutil import atomic, domain
 
 from unidomain.domains.fused import Rename
@@ -157,31 +156,6 @@ def test_self_contradictory_union_is_rejected_and_reported() -> None:
         pos = {lit.atom for lit in op.precondition if lit.positive}
         neg = {lit.atom for lit in op.precondition if not lit.positive}
         assert not pos & neg
-
-
-@pytest.mark.parametrize(("right_args", "flawed"), [("?b ?a", True), ("?a ?b", False)])
-def test_a_union_requiring_a_relation_both_ways_is_a_flaw(right_args: str, flawed: bool) -> None:
-    """Moving right requires `(left_of ?a ?b)`; an operator requiring it turned around moves
-    the other way (or its relation was lined up wrongly): their union requires both."""
-    from unidomain.fusion.operators import union
-
-    text = """(define (domain d) (:requirements :strips)
-  (:predicates (left_of ?x ?y) (at ?x))
-  (:action go :parameters (?a ?b) :precondition (and (at ?a) (left_of ARGS))
-    :effect (and (not (at ?a)) (at ?b))))"""
-    left = domain(text.replace("ARGS", "?a ?b")).operators["go"]
-    right = domain(text.replace("ARGS", right_args)).operators["go"]
-    assert union(left, right, "go", lambda a, _b: a)[1] == []  # the default mode's union
-    merged, flaws = union(left, right, "go", lambda a, _b: a, turned_around=True)
-    assert bool(flaws) is flawed
-    if flawed:
-        assert flaws == [
-            "one requires (left_of ?a ?b), the other (left_of ?b ?a): the union requires both"
-        ]
-        assert len([x for x in merged.precondition if x.predicate == "left_of"]) == 2
-    # requiring both ways already on one side is not the union's doing
-    both = domain(text.replace("(left_of ARGS)", "(left_of ?a ?b) (left_of ?b ?a)")).operators["go"]
-    assert union(both, right, "go", lambda a, _b: a, turned_around=True)[1] == []
 
 
 LARGE_PICK = """(define (domain d) (:requirements :strips :typing)

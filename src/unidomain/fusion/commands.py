@@ -51,24 +51,6 @@ def fuse(
         help="Tree mode: fuse in this many processes, each reading its own atomic domains "
         "and fusing whole subtrees (output byte-identical to 1; needs --judge structural).",
     ),
-    structural_operators: bool = typer.Option(
-        _FUSION.structural_operators,
-        "--structural-operators/--no-structural-operators",
-        help="Merge operators that coincide up to renaming, and the predicates they show "
-        "to be one, to a fixpoint (off by default: it changes the shipped meta-domain).",
-    ),
-    thesaurus: bool = typer.Option(
-        _FUSION.thesaurus,
-        "--thesaurus/--no-thesaurus",
-        help="With --structural-operators: WordNet relates predicate names (lorry ~ truck) "
-        "and keeps kinds apart that only their words separate (truck / airplane).",
-    ),
-    contrasts: bool = typer.Option(
-        _FUSION.contrasts,
-        "--contrasts/--no-contrasts",
-        help="With --structural-operators: concepts that look-alike actions of one "
-        "demonstration tell apart (sample soil / sample rock) are never merged anywhere.",
-    ),
     smoke_test: bool | None = typer.Option(
         None,
         "--smoke-test/--no-smoke-test",
@@ -101,13 +83,7 @@ def fuse(
         judge=judge,
         annotate=annotate,
         embedder=embedder,
-        fusion=FusionConfig(
-            tau_p,
-            tau_o,
-            structural_operators=structural_operators,
-            thesaurus=thesaurus,
-            contrasts=contrasts,
-        ),
+        fusion=FusionConfig(tau_p, tau_o),
         smoke_test=smoke_test,
         name=name,
         task=task,

@@ -256,14 +256,10 @@ def union(
     right_mapped: Operator,
     name: str,
     specific: TypeRel,
-    turned_around: bool = False,
 ) -> tuple[Operator, list[str]]:
     """The merged operator and the contradictions the union introduces (empty when it is sound).
 
     Contradictions already present in one of the inputs are not blamed on the union.
-    `turned_around` (structural mode) also counts a binary relation the union requires both
-    ways as a flaw. (In the default mode, where a refused union hands the operator to its
-    next candidate, that lowered operator precision on the held-out set: 0.931 -> 0.893.)
     """
     types = {p.name: p.type for p in right_mapped.parameters}
     params: list[TypedName] = []
@@ -285,7 +281,7 @@ def union(
     )
     before = set(contradictions(left)) | set(contradictions(right_mapped))
     flaws = [c for c in contradictions(merged) if c not in before]
-    return merged, flaws + (_turned_around(left, right_mapped) if turned_around else [])
+    return merged, flaws
 
 
 def _new_equalities(left: frozenset[Literal], right: frozenset[Literal]) -> frozenset[Literal]:
@@ -299,24 +295,3 @@ def _new_equalities(left: frozenset[Literal], right: frozenset[Literal]) -> froz
         for x in right
         if x.predicate != EQUALITY or len(x.atom.args) != 2 or swapped(x) not in left
     )
-
-
-def _turned_around(left: Operator, right: Operator) -> list[str]:
-    """Binary atoms one operator requires and the other requires turned around, where neither
-    requires both: the two disagree on which way the relation reads (mirrored actions, or a
-    line-up guessed wrongly), and their union would require it both ways."""
-
-    def required(op: Operator) -> set[Atom]:
-        return {
-            x.atom
-            for x in op.precondition
-            if x.positive and len(x.atom.args) == 2 and x.predicate != EQUALITY
-        }
-
-    lreq, rreq = required(left), required(right)
-    out = []
-    for atom in sorted(lreq - rreq, key=Atom.sort_key):
-        back = Atom(atom.predicate, (atom.args[1], atom.args[0]))
-        if atom.args[0] != atom.args[1] and back in rreq - lreq:
-            out.append(f"one requires {atom}, the other {back}: the union requires both")
-    return out

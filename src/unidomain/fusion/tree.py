@@ -33,7 +33,6 @@ from unidomain.files import atomic_write_json, atomic_write_text, read_json
 from unidomain.fusion.behaviour import behaviour_digest
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
-from unidomain.fusion.judges.structural.contrasts import Contrasts, learn_contrasts
 from unidomain.fusion.merge import FusionConfig, NodeReport, fuse_pair
 from unidomain.fusion.predicates import TauRange
 from unidomain.fusion.verify import (
@@ -47,7 +46,7 @@ from unidomain.fusion.verify import (
     solve_all,
     used_predicates,
 )
-from unidomain.pddl.model import Domain, Plan, PlanStep
+from unidomain.pddl.model import Plan, PlanStep
 from unidomain.pddl.reader import read_domain
 from unidomain.pddl.writer import write_domain
 
@@ -809,8 +808,6 @@ def fuse_tree(
         leaves = list(read)
         for node, atomic in zip(levels[0], read):
             node.id = leaf_id(atomic)
-    if config.fusion.told_apart is not None:
-        config = replace(config, fusion=replace(config.fusion, learned=_contrasts(leaves, read)))
     tests: TestSet | None = None
     excluded: list[dict[str, Any]] = []
     leaf_plans: dict[str, dict[PlanKey, Plan]] = {}
@@ -852,17 +849,6 @@ def fuse_tree(
     )
 
 
-def _contrasts(leaves: Sequence[Leaf], read: Sequence[AtomicDomain]) -> Contrasts:
-    """What every atomic domain tells apart (those not read yet are read one at a time)."""
-
-    def domains() -> Iterator[tuple[str, Domain]]:
-        for leaf in read or leaves:
-            atomic = leaf if isinstance(leaf, AtomicDomain) else read_leaf(leaf)
-            yield atomic.id, atomic.domain
-
-    return learn_contrasts(domains())
-
-
 def _remove_stale(nodes_dir: Path, wanted: set[str]) -> None:
     """Remove node folders of earlier runs with other inputs: they would mislead a reader."""
     if nodes_dir.is_dir():
@@ -902,7 +888,6 @@ def _tree_json(
         "tests_excluded": excluded,
     }
     leaves = [{"id": n.id, "atomic": n.atomic} for n in levels[0]]
-    told_apart = config.fusion.told_apart
     return {
         "config": {
             **config.fingerprint(leaf_count),
@@ -910,12 +895,6 @@ def _tree_json(
             "planner": config.planner,
             "name": config.name,
         },
-        **({"contrasts": told_apart.to_json()} if told_apart is not None else {}),
-        **(
-            {"mirrored_shapes": told_apart.mirrored_json()}
-            if told_apart is not None and told_apart.mirrored
-            else {}
-        ),
         "leaves": leaves,
         "levels": [[n.id for n in level] for level in levels],
         "root": levels[-1][0].id,

@@ -23,7 +23,6 @@ from unidomain.fusion.judges.question import (
     Decision,
     Judge,
     LLMSource,
-    LookalikeJudge,
     OperatorQuestion,
     PredicateQuestion,
     StructuredLLM,
@@ -37,7 +36,6 @@ from unidomain.fusion.judges.structural import (
     operator_signals,
     order_guessed,
     predicate_signals,
-    static_pair,
 )
 from unidomain.registry import Registry
 
@@ -53,7 +51,6 @@ __all__ = [
     "JudgeStats",
     "LLMJudge",
     "LLMSource",
-    "LookalikeJudge",
     "OperatorAnswer",
     "OperatorQuestion",
     "PredicateAnswer",
@@ -66,7 +63,6 @@ __all__ = [
     "order_guessed",
     "pick_name",
     "predicate_signals",
-    "static_pair",
     "type_orders",
 ]
 

@@ -12,7 +12,6 @@ from unidomain.fusion.judges.question import (
     Judge,
     OperatorQuestion,
     PredicateQuestion,
-    Verdict,
 )
 from unidomain.fusion.judges.structural import (
     Signals,
@@ -43,7 +42,6 @@ class CascadeJudge:
     one_sided: int = 0  # uncertain, but evidence on one side only: not asked
     passed_on: int = 0  # asked of the second judge
     fallbacks: int = 0  # asked, but the batch answer was unusable: structural decision kept
-    lookalikes_asked: int = 0  # look-alike operator pairs asked about as predicate evidence
 
     def counts(self) -> dict[str, int]:
         """How the pairs were decided: structurally, one-sided without a call, asked."""
@@ -52,27 +50,7 @@ class CascadeJudge:
             "skipped_one_sided": self.one_sided,
             "asked": self.passed_on,
             "unusable_answers": self.fallbacks,
-            "lookalikes_asked": self.lookalikes_asked,
         }
-
-    def lookalikes(self, qs: Sequence[OperatorQuestion]) -> list[Decision]:
-        """The second judge's decision on each look-alike operator pair (structure fits, the
-        names do not say which is which), asked in batches: a merge makes their structure
-        evidence that their predicates are one. An unusable answer keeps them apart."""
-        self.lookalikes_asked += len(qs)
-        if not isinstance(self.second, LLMJudge):
-            return [self.second.judge_operators(q) for q in qs]
-        self.second.prefetch_lookalikes(qs)
-        out = []
-        for q in qs:
-            why = self.second.lookalike_unusable(q)
-            if why is not None:
-                self.fallbacks += 1
-                reason = f"{q.lookalike} [LLM answer unusable: {why}]"
-                out.append(Decision(Verdict.SEPARATE, False, "structure", reason))
-            else:
-                out.append(self.second.judge_lookalike(q))
-        return out
 
     def _asks(self, d: Decision, signals: Callable[[], Signals]) -> tuple[bool, str]:
         """(whether the second judge is asked, the one-sided evidence when it is not)."""
@@ -151,9 +129,7 @@ class CascadeJudge:
     def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
         """Batch the questions the second judge will be asked (the first decides the rest)."""
         if isinstance(self.second, LLMJudge):
-            asked = self._to_ask(qs, self._operator_route)
-            self.second.prefetch_operators([q for q in asked if q.lookalike is None])
-            self.second.prefetch_lookalikes([q for q in asked if q.lookalike is not None])
+            self.second.prefetch_operators(self._to_ask(qs, self._operator_route))
 
     def judge_predicates(self, q: PredicateQuestion) -> Decision:
         """Merge two predicates or keep them apart."""
@@ -167,10 +143,6 @@ class CascadeJudge:
         """Merge two operators or keep them apart (a contradictory union is never merged)."""
         first = self.first.judge_operators(q)
         d = self._route(first, lambda: operator_signals(q))
-        if isinstance(self.second, LLMJudge) and q.lookalike is not None:
-            if d is None:
-                d = self._unusable(first, self.second.lookalike_unusable(q))
-            return d if d is not None else self.second.judge_lookalike(q)
         if d is None and isinstance(self.second, LLMJudge):
             d = self._unusable(first, self.second.operators_unusable(q))
         return d if d is not None else self.second.judge_operators(q)

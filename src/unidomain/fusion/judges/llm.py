@@ -373,40 +373,6 @@ class LLMJudge:
             lambda judge: judge.judge_operators(q),
         )
 
-    @staticmethod
-    def _lookalike_prompt(q: OperatorQuestion) -> str:
-        return load_prompt("fusion_judge_lookalikes.txt").format(
-            left=operator_text(q.left, True),
-            right=operator_text(q.right_aligned, True),
-        )
-
-    def prefetch_lookalikes(self, qs: Sequence[OperatorQuestion]) -> None:
-        """Ask about these look-alike operator pairs in batches; `judge_lookalike` reads them."""
-        self._prefetch(
-            "lookalikes",
-            qs,
-            self._lookalike_prompt,
-            self._operator_item,
-            self._operator_answer,
-        )
-
-    def lookalike_unusable(self, q: OperatorQuestion) -> str | None:
-        """Why the batch answer about this look-alike pair could not be used, or None."""
-        return self._unusable_answer("lookalikes", self._lookalike_prompt(q))
-
-    def judge_lookalike(self, q: OperatorQuestion) -> Decision:
-        """Ask the model whether two look-alike operators (structure fits, names leave it
-        open) are one action (a batch answer, when there is one)."""
-        self.stats.operator_questions += 1
-        prompt = self._lookalike_prompt(q)
-        return self._judge(
-            "lookalikes",
-            prompt,
-            OperatorAnswer,
-            lambda a: self._operator_decision(q, a),
-            lambda _judge: Decision(Verdict.SEPARATE, False, "structure", str(q.lookalike)),
-        )
-
     def _operator_answer(self, q: OperatorQuestion, raw: dict[str, Any]) -> Decision:
         return self._operator_decision(q, OperatorAnswer.model_validate(raw))
 

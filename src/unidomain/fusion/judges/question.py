@@ -68,17 +68,6 @@ class PredicateQuestion:
     similarity: float
     left_weight: int = 1
     right_weight: int = 1
-    link: str | None = None  # how a thesaurus makes the names say the same (`lorry ~ truck`)
-    apart: str | None = None  # how a thesaurus tells the names apart (`truck / airplane`)
-    kinds: bool = False  # the words told apart name kinds of things (nouns: truck, airplane)
-    opposed: str | None = None  # antonyms a thesaurus finds between the names (`slack / tight`)
-    # the kinds of things the longer of two names adds (`in_city` / `in`: city), per a thesaurus
-    refined_by: str | None = None
-    # the state words WordNet opposes that the longer of two names adds (`shaker_bare_level`)
-    refined_state: str | None = None
-    # structural mode: a refinement that adds a type or state word needs agreeing roles
-    strict_refinements: bool = False
-    contrast: str | None = None  # how a demonstration tells the names apart (soil / rock)
 
 
 @dataclass(frozen=True)
@@ -94,9 +83,6 @@ class OperatorQuestion:
     similarity: float
     left_weight: int = 1
     right_weight: int = 1
-    # structural mode: why their structure is no evidence (look-alikes, such as move up /
-    # move down, whose names leave open which is which); names or a model must decide
-    lookalike: str | None = None
 
 
 class Judge(Protocol):
@@ -148,15 +134,6 @@ class BatchingJudge(Protocol):
 
     def prefetch_operators(self, qs: Sequence[OperatorQuestion]) -> None:
         """Ask about these operator pairs now; `judge_operators` reads the answers later."""
-        ...
-
-
-@runtime_checkable
-class LookalikeJudge(Protocol):
-    """A judge with a second opinion on look-alike operators that structure cannot tell apart."""
-
-    def lookalikes(self, qs: Sequence[OperatorQuestion]) -> list[Decision]:
-        """One decision per operator pair, in order (merge: they are one action)."""
         ...
 
 

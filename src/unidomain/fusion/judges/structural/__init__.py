@@ -7,7 +7,7 @@ and antonyms, and normalized names. Its word tables are data files in `unidomain
 
 from __future__ import annotations
 
-from unidomain.domains.normalize import ANTONYMS, Relation, name_key, relation
+from unidomain.domains.normalize import Relation, relation
 from unidomain.domains.skills import verb_class
 from unidomain.domains.words import SPATIAL_CONCEPTS
 from unidomain.fusion.judges.question import (
@@ -28,7 +28,6 @@ from unidomain.fusion.roles import (
     role_agreement,
     role_conflicts,
 )
-from unidomain.pddl.model import Predicate
 
 
 def _effect_conflict(q: PredicateQuestion) -> bool:
@@ -43,11 +42,6 @@ def _static(roles: PredicateRoles) -> bool:
     return all(role in (PRE, PRE_NOT) for _, role in roles.profile)
 
 
-def static_pair(q: PredicateQuestion) -> bool:
-    """Whether no operator changes either predicate (kinds, fixed relations)."""
-    return _static(q.left_roles) and _static(q.right_roles)
-
-
 def order_guessed(q: PredicateQuestion) -> str | None:
     """Why the argument line-up of two static relations is a guess, or None: several orders
     fit the types, and their operators' company cannot tell (moving up and moving down use
@@ -57,40 +51,7 @@ def order_guessed(q: PredicateQuestion) -> str | None:
     return f"argument order a guess ({len(q.orders)} orders fit the types of static relations)"
 
 
-# Concepts with an opposite: a word for one of them states a state (empty, clean, up).
-_STATE_CONCEPTS = frozenset(c for pair in ANTONYMS for c in pair)
-
-
-def _qualifier(q: PredicateQuestion) -> str | None:
-    """What the longer name adds that changes the meaning, or None: a word naming one of its
-    own argument types that the other's arguments lack (`cart_pos (?c - cart ...)` is about
-    carts, `object_pos` is not, even where the types allow both), or a state word that has
-    an opposite, in the lexicon or, given one, the thesaurus (`shaker_empty_level` is not
-    `shaker_level`; `resting_on` is `on`)."""
-    (small, skey), (large, lkey) = sorted(
-        ((q.left, q.left_key), (q.right, q.right_key)), key=lambda side: len(side[1].concepts)
-    )
-    extra = lkey.concepts - skey.concepts
-
-    def typed(p: Predicate) -> frozenset[str]:
-        return frozenset(c for t in {x.type for x in p.params} for c in name_key(t).concepts)
-
-    own_types = extra & (typed(large) - typed(small))
-    if own_types:
-        return f"a type of its own ({', '.join(sorted(own_types))})"
-    if q.refined_by is not None:
-        # untyped domains name their kinds in predicates (`in_city ?l ?c` is not `in ?p ?t`)
-        return f"a kind of thing ({q.refined_by})"
-    states = sorted(c for c in extra if c in _STATE_CONCEPTS)
-    if states:
-        return f"a state word ({', '.join(states)})"
-    if q.refined_state is not None:
-        return f"a state word the thesaurus opposes ({q.refined_state})"
-    return None
-
-
 MIN_SHARED_ROLES = 3
-MIN_QUALIFIED_ROLES = 2  # roles that must agree for a refinement by a type or state word
 MIN_POSITION_SIMILARITY = 0.3
 
 
@@ -126,19 +87,8 @@ class StructuralJudge:
         return Decision(verdict, certain, self.name, why + note, name, order)
 
     @staticmethod
-    def refusal(
-        q: PredicateQuestion, shown_by_operators: bool = False, same_named: bool = False
-    ) -> str | None:
-        """Why two predicates certainly differ, or None when the evidence must be weighed.
-
-        `shown_by_operators`: equivalent operators show the pair. Roles come from the verbs of
-        operator names, and one verb often covers mirrored actions (moving a car to the curb
-        adds `at_curb`, moving it off deletes it), so two demonstrations with one each look
-        opposite; against operators that coincide, opposite roles do not refuse.
-        `same_named`: operators of one name show the pair (slice needs a `station` here and a
-        `workspace` there): the thesaurus's kinds do not refuse it, the action says which
-        kind of place or thing it needs.
-        """
+    def refusal(q: PredicateQuestion) -> str | None:
+        """Why two predicates certainly differ, or None when the evidence must be weighed."""
         left, right = q.left, q.right
         rel = relation(q.left_key, q.right_key)
         agree, conflicts = role_agreement(q.left_roles, q.right_roles)
@@ -152,28 +102,14 @@ class StructuralJudge:
             return f"one name negates the other ({q.left_key} vs {q.right_key})"
         if rel is Relation.ANTONYM:
             return f"antonyms ({q.left_key} vs {q.right_key})"
-        if q.opposed is not None:
-            return f"antonyms the thesaurus knows ({q.opposed})"
         if q.right_key in q.left_opposites or q.left_key in q.right_opposites:
             return "an operator adds one and deletes the other: opposites"
-        if q.contrast is not None:
-            return f"a demonstration tells the names apart ({q.contrast})"
-        # one effect conflict is what one verb for mirrored actions makes (see above):
-        # against names that say the same, it is no refusal
+        # Roles come from the verbs of operator names, and one verb often covers mirrored
+        # actions (moving a car to the curb adds `at_curb`, moving it off deletes it): one
+        # effect conflict against names that say the same is no refusal
         alike = rel is Relation.EQUAL and _effect_conflict(q)
-        if conflicts and not agree and not shown_by_operators and not alike:
+        if conflicts and not agree and not alike:
             return f"opposite roles under the same skills ({conflicts} conflicts)"
-        if (
-            q.apart
-            and q.kinds
-            and not same_named
-            and left.arity == 1
-            and _static(q.left_roles)
-            and _static(q.right_roles)
-        ):
-            # kinds (`(truck ?t)`, `(airplane ?a)`) play the same roles by design: only the
-            # words tell them apart
-            return f"kinds the thesaurus tells apart ({q.apart})"
         identity = tuple(range(left.arity))
         if rel is Relation.CONVERSE and all(o == identity for o in q.orders):
             return (
@@ -205,10 +141,6 @@ class StructuralJudge:
                 return Verdict.MERGE, False, why
             why = f"converse names {keys} and the roles do not show swapped arguments"
             return Verdict.SEPARATE, False, why
-        qualifier = _qualifier(q) if q.strict_refinements and rel is Relation.SUBSET else None
-        if qualifier is not None and agree < MIN_QUALIFIED_ROLES:
-            why = f"one name refines the other by {qualifier} {keys}, roles agree ({agree})"
-            return Verdict.SEPARATE, False, why
         if rel in (Relation.SUBSET, Relation.COMPLEMENT) and conflicts == 0:
             how = (
                 "one name refines the other"
@@ -216,14 +148,6 @@ class StructuralJudge:
                 else "one name negates the other's antonym"
             )
             return Verdict.MERGE, False, f"{how} {keys}, roles agree ({agree})"
-        kinds = _static(q.left_roles) and _static(q.right_roles)
-        if (
-            q.link
-            and not conflicts
-            and (agree or kinds)
-            and rel in (Relation.OVERLAP, Relation.DISJOINT)
-        ):
-            return Verdict.MERGE, False, f"the thesaurus relates the names ({q.link})"
         if self._same_roles(q, order, conflicts):
             why = f"unrelated names {keys} but the same roles under the same skills ({agree})"
             return Verdict.MERGE, False, why
@@ -273,8 +197,6 @@ class StructuralJudge:
         narrowed = narrowed_types(q)
         if narrowed is not None:
             return Decision(Verdict.SEPARATE, False, self.name, narrowed)
-        if q.lookalike is not None:
-            return Decision(Verdict.SEPARATE, False, self.name, q.lookalike)
         name = pick_name(left.name, q.right.name, q.left_weight, q.right_weight)
         if eff_l == eff_r and aligned_all:
             if vl == vr:
@@ -381,6 +303,4 @@ def operator_signals(q: OperatorQuestion) -> Signals:
         con.append("aligned parameters of different types")
     if q.contradictions:
         con.append(f"{len(q.contradictions)} contradictions in the union")
-    if q.lookalike is not None:
-        con.append("look-alike operators whose names do not say which is which")
     return tuple(pro), tuple(con)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
 from functools import lru_cache
 
 from unidomain.domains.normalize import base_word, segment
@@ -80,31 +79,3 @@ def identifiers_differ(a: str, b: str, nullary: bool = False) -> str | None:
             if not any(d == e and _same_code(cx, cy) for cy, e in ys):
                 return f"different objects ({cx}{d} in {x}, none in {y})"
     return None
-
-
-def split_codes(names: Iterable[str], vocab: frozenset[str]) -> frozenset[str]:
-    """`vocab` (words written apart in `names`) with run-together codes split: the words and
-    the code of `notshutsd2` (not, shut, sd; `updatedcb1`: updated, cb) in place of
-    `notshutsd`, which the number made look written apart, so that `notshutsd2` reads as
-    `not_shut_sd2` does, negation included. The code is a two- or three-letter non-word
-    tail after words WordNet or the vocabulary knows; a code that does not split so stays."""
-    th = load_thesaurus()
-    out = set(vocab)
-
-    def known(piece: str) -> bool:
-        return piece in vocab or is_word(piece)
-
-    for name in names:
-        for code, _ in identifiers(name):
-            for n in (2, 3):
-                head, tail = code[:-n], code[-n:]
-                if len(head) < 2 or is_word(tail):
-                    continue
-                pieces = segment(head, vocab - {code})
-                if len(pieces) == 1 and not known(head):
-                    pieces = list(th.pieces(head))
-                if pieces and all(known(p) for p in pieces):
-                    out.discard(code)
-                    out.update((*pieces, tail))
-                    break
-    return frozenset(out)
