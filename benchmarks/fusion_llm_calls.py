@@ -30,7 +30,7 @@ from fusion_quality import SHIPPED, SHIPPED_TRUTH, _fused_groups, _pairs, _prf
 from unidomain.domains.atomic import load_all
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 from unidomain.testing.fakeserver import client_for, fake_openai_server
 from unidomain.testing.scripted import Reply, Script

@@ -61,7 +61,7 @@ from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.fused import FusedDomain
 from unidomain.fusion.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
 from unidomain.pddl.reader import parse_domain, parse_problem, read_text

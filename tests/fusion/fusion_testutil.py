@@ -8,8 +8,8 @@ from pathlib import Path
 from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.normalize import name_key
 from unidomain.fusion.judges import Decision, PredicateQuestion, StructuralJudge, type_orders
-from unidomain.fusion.merge import TypeSystem
 from unidomain.fusion.roles import domain_roles
+from unidomain.fusion.typesystem import TypeSystem
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.reader import parse_domain, parse_problem
 

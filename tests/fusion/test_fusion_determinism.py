@@ -22,7 +22,7 @@ from pathlib import Path
 from unidomain.domains.atomic import load_all
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree
 
 src, out = Path(sys.argv[1]), Path(sys.argv[2])

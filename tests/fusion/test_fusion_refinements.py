@@ -10,7 +10,8 @@ from fusion_testutil import atomic, domain, judge_pair
 
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 
 

@@ -17,10 +17,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from unidomain.domains.atomic import AtomicDomain, load_all
-from unidomain.fusion import tree
+from unidomain.fusion import nodes, tree
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig, NodeReport
 from unidomain.fusion.predicates import (
     STORED_DIGITS,
     Candidate,
@@ -28,6 +27,7 @@ from unidomain.fusion.predicates import (
     candidate_pairs,
     tau_range,
 )
+from unidomain.fusion.report import FusionConfig, NodeReport
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree
 from unidomain.fusion.verify import NodeCheck
 
@@ -106,7 +106,7 @@ def _expected_recomputed(
 ) -> tuple[set[Pos], set[Pos]]:
     """The nodes whose stored ranges refuse `fusion`'s thresholds, and the nodes a fresh run
     under them gives another id (a child's content changed)."""
-    refused = {pos for pos, rec in old.items() if not tree.tau_admits(rec, fusion)}
+    refused = {pos for pos, rec in old.items() if not nodes.tau_admits(rec, fusion)}
     return refused, {pos for pos in old if fresh[pos]["id"] != old[pos]["id"]}
 
 

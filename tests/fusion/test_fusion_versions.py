@@ -12,7 +12,8 @@ from fusion_testutil import atomic
 from unidomain.fusion import behaviour, tree
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.tree import TreeConfig, fuse_tree, node_id, plan_tree
+from unidomain.fusion.nodes import node_id
+from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree
 
 DOM = """(define (domain d{i}) (:requirements :strips)
   (:predicates (holding ?o) (hand_free) (on_table ?o))
@@ -108,10 +109,10 @@ def test_the_code_digest_covers_every_fusion_module() -> None:
         for p in (root / pkg).rglob(pattern)
         if p.relative_to(root).as_posix() not in behaviour.NOT_BEHAVIOUR
     ]
-    assert {"fusion/merge.py", "pddl/writer.py"} <= {rel for rel, _ in files}
+    assert {"fusion/pair.py", "pddl/writer.py"} <= {rel for rel, _ in files}
     assert "domains/words/spatial_concepts.toml" in {rel for rel, _ in files}
     assert behaviour.source_digest(files) == digest
-    edited = [(r, t + "\nX_ = 1\n" if r == "fusion/merge.py" else t) for r, t in files]
+    edited = [(r, t + "\nX_ = 1\n" if r == "fusion/pair.py" else t) for r, t in files]
     assert behaviour.source_digest(edited) != digest
 
 

@@ -20,7 +20,8 @@ from unidomain.fusion.judges import (
     Verdict,
 )
 from unidomain.fusion.judges.llm import _answers_by_pair
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 
 fakeserver = pytest.importorskip("unidomain.testing.fakeserver")

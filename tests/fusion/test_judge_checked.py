@@ -13,7 +13,8 @@ from unidomain.fusion.judges import (
     StructureChecked,
     Verdict,
 )
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 
 LEFT = """(define (domain l) (:requirements :strips :typing) (:types drawer cloth)

@@ -17,7 +17,8 @@ from unidomain.fusion.judges import (
     StructuralJudge,
     Verdict,
 )
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 
 # Two unused predicates with unrelated names: uncertain, but nothing speaks for merging them.

@@ -10,8 +10,9 @@ from unidomain.domains.atomic import load_atomic
 from unidomain.domains.fused import FusedDomain
 from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.predicates import rename_problem
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 from unidomain.fusion.verify import LeafTests, leaf_view, smoke_tests
 from unidomain.pddl.model import Atom, Literal, Problem

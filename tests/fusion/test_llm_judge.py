@@ -10,7 +10,8 @@ from fusion_testutil import atomic
 
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 
 fakeserver = pytest.importorskip("unidomain.testing.fakeserver")

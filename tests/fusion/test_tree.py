@@ -15,7 +15,7 @@ from unidomain.domains.atomic import load_all
 from unidomain.domains.meta import GROUPS, SKILLS, meta_from_json
 from unidomain.fusion.embeddings import Embedder, HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.reader import read_domain

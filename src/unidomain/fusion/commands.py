@@ -9,7 +9,7 @@ import typer
 from unidomain.console import print_json, progress, summary_text
 from unidomain.fusion.embeddings import AUTO, EMBEDDERS
 from unidomain.fusion.judges import JUDGES
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.retrieval import AUTO_TOP_K, MANUAL_THRESHOLD, RETRIEVERS
 from unidomain.fusion.run import ANNOTATORS, MODES, FuseConfig, run_fusion
 from unidomain.llm.options import CONFIG_OPTION, LLM_OPTION

@@ -12,6 +12,7 @@ import itertools
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
+from unidomain.domains.meta import OperatorInfo
 from unidomain.pddl.model import EQUALITY, Atom, Literal, Operator, TypedName
 
 TypeRel = Callable[[str, str], str | None]  # more specific common type, or None if unrelated
@@ -294,4 +295,19 @@ def _new_equalities(left: frozenset[Literal], right: frozenset[Literal]) -> froz
         x
         for x in right
         if x.predicate != EQUALITY or len(x.atom.args) != 2 or swapped(x) not in left
+    )
+
+
+def merged_operator_info(
+    left: OperatorInfo | None, right: OperatorInfo | None, mapping: dict[str, str]
+) -> OperatorInfo:
+    """The metadata of two merged operators: both sources, the left skill annotation, else the
+    right one with its parameters renamed by `mapping` (right parameter -> merged one)."""
+    skill = (
+        left.skill
+        if left and left.skill
+        else (right.skill.renamed(mapping) if right and right.skill else None)
+    )
+    return OperatorInfo(
+        skill, sorted({*(left.sources if left else []), *(right.sources if right else [])})
     )

@@ -8,12 +8,15 @@ differently (`(under ?b ?a)` as `(on ?a ?b)`).
 from __future__ import annotations
 
 import math
+from collections import Counter
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from unidomain.domains.fused import Rename
+from unidomain.domains.grouping import majority_group
+from unidomain.domains.meta import PredicateInfo
 from unidomain.pddl.model import Atom, Literal, Operator, Predicate, Problem, TypedName
 
 Renames = Mapping[str, Rename]
@@ -257,3 +260,13 @@ def unique_names(
         used.add(final)
         out[key] = final
     return out
+
+
+def merged_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:
+    """The metadata of two merged predicates: both sources, the group most sources vote for."""
+    sources = sorted({*(a.sources if a else []), *(b.sources if b else [])})
+    votes: Counter[str] = Counter()
+    for info in (a, b):
+        if info and info.group:
+            votes[info.group] += max(1, len(info.sources))
+    return PredicateInfo(majority_group(votes), sources)

@@ -20,7 +20,7 @@ from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.ablations import naive_union, no_fusion, one_shot
 from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
-from unidomain.fusion.merge import FusionConfig
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import Leaf, TreeConfig, TreeNode, fuse_tree
 from unidomain.inputs import In, Out, check_paths, output_lock
 from unidomain.pddl.model import Domain

@@ -28,6 +28,7 @@ import numpy as np
 from unidomain.console import ProgressCallback
 from unidomain.errors import UnidomainError
 from unidomain.fusion.judges import Judge
+from unidomain.fusion.nodes import leaf_id
 from unidomain.fusion.tree import (
     Frontier,
     FusionError,
@@ -39,7 +40,6 @@ from unidomain.fusion.tree import (
     _TreeRun,
     by_depth,
     input_sizes,
-    leaf_id,
     leaf_name,
     leaf_texts,
     read_leaf,

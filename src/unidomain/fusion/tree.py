@@ -15,7 +15,6 @@ once its `node.json` exists (written last, atomically).
 
 from __future__ import annotations
 
-import hashlib
 import json
 import shutil
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -27,14 +26,26 @@ from unidomain import __version__
 from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain, load_atomic
 from unidomain.domains.fused import FusedDomain, Rename
-from unidomain.domains.meta import META_FILENAME, read_meta, write_meta
+from unidomain.domains.meta import META_FILENAME, write_meta
 from unidomain.errors import InputError, UnidomainError
-from unidomain.files import atomic_write_json, atomic_write_text, read_json
+from unidomain.files import atomic_write_text, read_json
 from unidomain.fusion.behaviour import behaviour_digest
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
-from unidomain.fusion.merge import FusionConfig, NodeReport, fuse_pair
+from unidomain.fusion.nodes import (
+    TAU_SETTINGS,
+    Stored,
+    digest_of,
+    leaf_id,
+    load_node,
+    node_id,
+    save_node,
+    tau_admits,
+    write_node_json,
+)
+from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.predicates import TauRange
+from unidomain.fusion.report import FusionConfig, NodeReport
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,
@@ -46,11 +57,9 @@ from unidomain.fusion.verify import (
     solve_all,
     used_predicates,
 )
-from unidomain.pddl.model import Plan, PlanStep
-from unidomain.pddl.reader import read_domain
+from unidomain.pddl.model import Plan
 from unidomain.pddl.writer import write_domain
 
-NODE_FILE = "node.json"
 TREE_FILE = "tree.json"
 NODES_DIR = "nodes"
 SPOOL_DIR = f".{TREE_FILE}.records"  # node records while the run lasts
@@ -66,8 +75,6 @@ SMOKE_AUTO_MAX_LEAVES = 64
 # 6: a digest of the fusion code in node ids (`behaviour`): a resumed run after any code change
 #    recomputes its nodes, not only after a release.
 FORMAT_VERSION = 6
-# Per kind of candidate pair, the FusionConfig threshold a node's recorded range constrains.
-TAU_SETTINGS = {"predicates": "tau_predicates", "operators": "tau_operators"}
 # How a node of this run was obtained.
 COMPUTED, RECHECKED, REUSED = "computed", "rechecked", "reused"
 NODE_STATUSES = (COMPUTED, RECHECKED, REUSED)
@@ -311,10 +318,6 @@ def record_text(record: dict[str, Any]) -> str:
     return json.dumps(record, indent=2, sort_keys=True, ensure_ascii=False)
 
 
-def _hash(*parts: str) -> str:
-    return hashlib.sha256("\0".join(parts).encode()).hexdigest()[:16]
-
-
 def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     """An atomic domain as a tree leaf."""
     dom = atomic.domain
@@ -324,11 +327,6 @@ def leaf_of(atomic: AtomicDomain) -> FusedDomain:
         s for n in used if n in atomic.meta.predicates for s in atomic.meta.predicates[n].sources
     )
     return FusedDomain(dom, atomic.meta, (atomic.id,), renames, used_sources)
-
-
-def leaf_id(atomic: AtomicDomain) -> str:
-    """A leaf's id: its atomic domain's id and a hash of its files."""
-    return _hash("leaf", atomic.id, atomic.digest)
 
 
 def plan_tree(atomics: Sequence[AtomicDomain]) -> list[list[TreeNode]]:
@@ -375,113 +373,6 @@ def subtree(root: TreeNode) -> Iterator[TreeNode]:
             stack.extend(node.children)
 
 
-def node_id(left_content: str, right_content: str, merge_settings: str) -> str:
-    """An inner node's id: its children's content hashes and the merge settings (as JSON)."""
-    return _hash("node", left_content, right_content, merge_settings)
-
-
-def _renames_json(fd: FusedDomain) -> dict[str, Any]:
-    return {
-        leaf: {orig: r.to_json() for orig, r in sorted(table.items())}
-        for leaf, table in sorted(fd.renames.items())
-    }
-
-
-def _carried_json(fd: FusedDomain) -> dict[str, Any]:
-    """What a node's parent reads besides the domain and metadata files."""
-    return {
-        "leaves": list(fd.leaves),
-        "renames": _renames_json(fd),
-        "used_sources": sorted(fd.used_sources),
-    }
-
-
-def content_hash(fd: FusedDomain, domain_text: str | None = None) -> str:
-    """The hash of everything a parent node reads from this one (not how it was checked)."""
-    carried = json.dumps(_carried_json(fd), sort_keys=True, ensure_ascii=False)
-    meta = json.dumps(fd.meta.to_json(), sort_keys=True, ensure_ascii=False)
-    text = write_domain(fd.domain) if domain_text is None else domain_text
-    return _hash("content", text, meta, carried)
-
-
-def _plans_json(plans: dict[PlanKey, Plan]) -> list[dict[str, Any]]:
-    return [
-        {
-            "leaf": leaf,
-            "test": test,
-            "steps": [[st.operator, *st.args] for st in plans[(leaf, test)].steps],
-            "cost": plans[(leaf, test)].cost,
-        }
-        for leaf, test in sorted(plans)
-    ]
-
-
-def _plans_from_json(items: list[dict[str, Any]]) -> dict[PlanKey, Plan]:
-    return {
-        (p["leaf"], p["test"]): Plan(
-            tuple(PlanStep(st[0], tuple(st[1:])) for st in p["steps"]), p["cost"]
-        )
-        for p in items
-    }
-
-
-_NOT_RECORDED = ("leaves", "renames", "used_sources", "plans")  # in node.json, not tree.json
-
-
-def _write_node_json(
-    folder: Path, fd: FusedDomain, record: dict[str, Any], plans: dict[PlanKey, Plan]
-) -> None:
-    data = {**record, **_carried_json(fd), "plans": _plans_json(plans)}
-    atomic_write_json(folder / NODE_FILE, data)
-
-
-def _save_node(
-    folder: Path, fd: FusedDomain, record: dict[str, Any], plans: dict[PlanKey, Plan]
-) -> dict[str, Any]:
-    """Write a node's files (node.json last); returns its record with the content hash."""
-    text = write_domain(fd.domain)
-    atomic_write_text(folder / "domain.pddl", text)
-    write_meta(folder / META_FILENAME, fd.meta)
-    record = {**record, "content": content_hash(fd, text)}
-    _write_node_json(folder, fd, record, plans)
-    return record
-
-
-_Stored = tuple[FusedDomain, dict[str, Any], dict[PlanKey, Plan]]
-
-
-def _load_node(folder: Path, node_id: str) -> _Stored | None:
-    """A finished node from disk whose files still hash to its recorded content, else None."""
-    path = folder / NODE_FILE
-    if not path.is_file():
-        return None
-    try:
-        data = read_json(path)
-        if data.get("id") != node_id or data.get("status") != "ok":
-            return None
-        domain = read_domain(folder / "domain.pddl")
-        meta = read_meta(folder / META_FILENAME)
-        renames = {
-            leaf: {o: Rename.from_json(r) for o, r in table.items()}
-            for leaf, table in data["renames"].items()
-        }
-        fd = FusedDomain(
-            domain, meta, tuple(data["leaves"]), renames, frozenset(data["used_sources"])
-        )
-        plans = _plans_from_json(data["plans"])
-        _tau_ranges(data)  # a node.json without them is of another shape
-        if not isinstance(data["checked_with"], dict) or any(
-            f["stage"] not in ("structure", "smoke") for f in data["failed_attempts"]
-        ):
-            return None
-        if content_hash(fd) != data["content"]:
-            return None  # edited by hand or half-written: recomputed
-    except (OSError, ValueError, KeyError, TypeError, IndexError, InputError):
-        return None  # a damaged node is recomputed
-    record = {k: v for k, v in data.items() if k not in _NOT_RECORDED}
-    return fd, record, plans
-
-
 def _fuse_checked(
     node: TreeNode,
     left: FusedDomain,
@@ -492,7 +383,7 @@ def _fuse_checked(
     tests: TestSet | None,
     known: dict[PlanKey, Plan],
     checked_with: dict[str, Any],
-) -> _Stored:
+) -> Stored:
     """Fuse and check; on a failed check retry without operator merges, then without merges.
 
     Returns the fused domain, its record (without the content hash) and the plans found;
@@ -505,7 +396,7 @@ def _fuse_checked(
     ]
     failures: list[dict[str, Any]] = []
     # Named by the atomic domains below, not by the id: equal content wherever it comes from.
-    name = f"node-{_hash('leaves', *left.leaves, *right.leaves)}"
+    name = f"node-{digest_of('leaves', *left.leaves, *right.leaves)}"
     ranges = dict.fromkeys(TAU_SETTINGS, TauRange())  # over every attempt made
     for label, fcfg in attempts:
         fused, report = fuse_pair(left, right, judge, embedder, fcfg, name)
@@ -547,14 +438,14 @@ def _fuse_checked(
 
 
 def _recheck(
-    stored: _Stored,
+    stored: Stored,
     node: TreeNode,
     children: Callable[[], list[FusedDomain]],
     config: TreeConfig,
     tests: TestSet | None,
     known: dict[PlanKey, Plan],
     wanted: dict[str, Any],
-) -> tuple[_Stored, str] | None:
+) -> tuple[Stored, str] | None:
     """A stored node as this run would make it, and whether it was rechecked; None: refuse.
 
     Its merges are this run's (same children's content, same merge settings) if this run's
@@ -579,17 +470,6 @@ def _recheck(
     return (fd, record, found), RECHECKED
 
 
-def _tau_ranges(record: dict[str, Any]) -> dict[str, TauRange]:
-    """A node record's threshold ranges, by kind of candidate pair."""
-    return {kind: TauRange.from_json(record["tau_ranges"][kind]) for kind in TAU_SETTINGS}
-
-
-def tau_admits(record: dict[str, Any], fusion: FusionConfig) -> bool:
-    """Whether a stored node's candidate pairs are the ones `fusion`'s thresholds propose."""
-    ranges = _tau_ranges(record)
-    return all(ranges[kind].admits(getattr(fusion, attr)) for kind, attr in TAU_SETTINGS.items())
-
-
 def leaf_texts(atomics: Iterable[AtomicDomain]) -> list[str]:
     """Every predicate and operator text of these domains, sorted: the tree's one batch."""
     return sorted(
@@ -606,7 +486,7 @@ def _resolve(source: _Source) -> FusedDomain:
     if isinstance(source, FusedDomain):
         return source
     folder, ident = source
-    stored = _load_node(folder, ident)
+    stored = load_node(folder, ident)
     if stored is None:
         raise FusionError(f"node {folder}: changed on disk during the run")
     return stored[0]
@@ -676,7 +556,7 @@ class _TreeRun:
         """A leaf: its domain, its content (its id already hashes its files), its tests."""
         own = (self.tests or {}).get(atomic.id)
         names = [name for name, _ in own.problems] if own is not None else []
-        tests_key = _hash("tests", atomic.digest, *names)
+        tests_key = digest_of("tests", atomic.digest, *names)
         self.frontier[node.id] = Frontier(leaf_of(atomic), node.id, tests_key, plans)
 
     def domain(self, ident: str) -> FusedDomain:
@@ -692,8 +572,8 @@ class _TreeRun:
 
     def _resume(
         self, node: TreeNode, folder: Path, wanted: dict[str, Any], known: dict[PlanKey, Plan]
-    ) -> tuple[_Stored, str] | None:
-        stored = _load_node(folder, node.id)
+    ) -> tuple[Stored, str] | None:
+        stored = load_node(folder, node.id)
         if stored is None:
             return None
         assert node.left is not None and node.right is not None
@@ -704,7 +584,7 @@ class _TreeRun:
 
         out = _recheck(stored, node, children, self.config, self.tests, known, wanted)
         if out is not None and (out[0][1], out[0][2]) != (stored[1], stored[2]):
-            _write_node_json(folder, *out[0])  # same domain, new checks or child ids
+            write_node_json(folder, *out[0])  # same domain, new checks or child ids
         return out
 
     def node(self, node: TreeNode, merge: str) -> None:
@@ -717,7 +597,7 @@ class _TreeRun:
         node.left, node.right = (c.id for c in node.children)
         lf, rf = self.frontier[node.left], self.frontier[node.right]
         node.id = node_id(lf.content, rf.content, merge)
-        tests_key = _hash("tests", lf.tests_key, rf.tests_key)
+        tests_key = digest_of("tests", lf.tests_key, rf.tests_key)
         wanted = check_settings(self.tests, self.config.planner, tests_key)
         known = {**lf.plans, **rf.plans}
         folder = self.nodes_dir / node.folder_name
@@ -730,7 +610,7 @@ class _TreeRun:
             fused, record, found = _fuse_checked(
                 node, left, right, self.judge, self.embedder, self.config, self.tests, known, wanted
             )
-            record, status, source = _save_node(folder, fused, record, found), COMPUTED, fused
+            record, status, source = save_node(folder, fused, record, found), COMPUTED, fused
         del self.frontier[node.left], self.frontier[node.right]  # needed no more
         self.frontier[node.id] = Frontier(source, record["content"], tests_key, found)
         self.spool.add(record)

@@ -14,7 +14,8 @@ from unidomain.errors import InputError
 from unidomain.files import atomic_folder, atomic_write_json, read_json
 from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
-from unidomain.fusion.merge import FusionConfig, fuse_pair
+from unidomain.fusion.pair import fuse_pair
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 from unidomain.pddl.model import Atom, Literal, Operator
 
