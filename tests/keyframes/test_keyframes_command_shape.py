@@ -60,7 +60,8 @@ def test_run_batch_reports_progress_through_the_callback(tmp_path: Path) -> None
 
     results = batch.extract_batch([a, missing, b], tmp_path / "out", config, progress=progress)
     assert [r.status.value for r in results] == ["done", "failed", "done"]
-    assert calls == [("missing failed", 1, 3), ("a done", 2, 3), ("b done", 3, 3)]
+    # Inputs stream: each is recorded when the batch reaches it; the total is counted first.
+    assert calls == [("a done", 1, 3), ("missing failed", 2, 3), ("b done", 3, 3)]
     calls.clear()
     batch.extract_batch([a, b], tmp_path / "out", config, progress=progress)
     assert calls == [("a skipped", 1, 2), ("b skipped", 2, 2)]
@@ -106,3 +107,40 @@ def test_interrupt_exits_130_and_keeps_finished_inputs(
     monkeypatch.setattr(batch, "run_one", real)
     results = batch.extract_batch([a, b], out, KeyframeConfig(plot=False))
     assert [r.status.value for r in results] == ["skipped", "done"]
+
+
+def test_a_batch_takes_its_inputs_as_it_goes_and_keeps_what_it_is_told(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    rows = []
+    for i in range(4):
+        encode_video(tmp_path / f"v{i}.mp4", moving_frames(10, seed=i))
+        rows.append(json.dumps({"id": f"v{i}", "instruction": "x", "path": f"v{i}.mp4"}))
+    manifest = tmp_path / "m.jsonl"
+    manifest.write_text("\n".join(rows) + "\n")
+    passes: list[list[str]] = []
+    original = batch.iter_sources
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        passes.append([])
+        for item in original(*args, **kwargs):
+            passes[-1].append(item.id)
+            yield item
+
+    monkeypatch.setattr(batch, "iter_sources", counted)
+    read_at_first_result: list[int] = []
+
+    def on_result(_result: object) -> None:
+        read_at_first_result.append(len(passes[-1]))
+
+    kept = batch.extract_batch(
+        [manifest],
+        tmp_path / "out",
+        KeyframeConfig(plot=False),
+        on_result=on_result,
+        keep=lambda r: (r.id, r.status.value),
+    )
+    # A counting pass, then the running pass, which had read one input when it finished one.
+    assert passes == [["v0", "v1", "v2", "v3"]] * 2
+    assert read_at_first_result[0] == 1
+    assert kept == [(f"v{i}", "done") for i in range(4)]

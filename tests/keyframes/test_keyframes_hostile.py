@@ -322,7 +322,8 @@ def test_fifos_and_huge_metadata_are_refused_at_once(
     monkeypatch.setenv("UNIDOMAIN_MAX_INPUT_MB", "0.001")  # 1000 bytes
     code, data, _ = run_cli(str(manifest), "-o", str(tmp_path / "o2"))
     assert code == 2 and len(data) == 1
-    assert data[0]["error"].startswith(f"{manifest}: larger than the input limit of 0.001 MB")
+    # JSONL streams, so the limit holds per line: the 3,000-byte line is refused by number.
+    assert data[0]["error"].startswith(f"{manifest}:2: line longer than the input limit of 0.001")
 
 
 def test_metadata_reads_refuse_non_regular_files(tmp_path: Path) -> None:

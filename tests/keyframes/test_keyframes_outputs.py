@@ -24,11 +24,11 @@ def _run(*args: str) -> tuple[int, str]:
 def _no_work(monkeypatch: pytest.MonkeyPatch) -> list[object]:
     calls: list[object] = []
 
-    def discover(*args: object, **kwargs: object) -> list[object]:
+    def iter_sources(*args: object, **kwargs: object) -> list[object]:
         calls.append((args, kwargs))
         return []
 
-    monkeypatch.setattr(batch, "discover", discover)
+    monkeypatch.setattr(batch, "iter_sources", iter_sources)
     return calls
 
 

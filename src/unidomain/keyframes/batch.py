@@ -5,10 +5,10 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence, Sized
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar, overload
 
 from unidomain.console import ProgressCallback
 from unidomain.errors import InputError
@@ -22,10 +22,11 @@ from unidomain.keyframes.extract import (
     extract,
     output_dir,
 )
-from unidomain.keyframes.sources import BadInput, Source, SourceKind, discover
+from unidomain.keyframes.sources import BadInput, Source, SourceKind, iter_sources
 from unidomain.status import append_status, load_status
 
 STATUS_FILE = "status.jsonl"
+K = TypeVar("K")
 
 
 def job_key(source: Source, config: KeyframeConfig) -> str:
@@ -111,6 +112,7 @@ def prepare_output(out_root: Path) -> None:
         raise InputError(f"{out_root}: output folder is not writable: {reason}") from exc
 
 
+@overload
 def extract_batch(
     inputs: Sequence[Path],
     out_root: Path,
@@ -120,21 +122,12 @@ def extract_batch(
     progress: ProgressCallback | None = None,
     on_result: Callable[[KeyframeResult], None] | None = None,
     executor: ExecutorOptions | None = None,
-) -> list[KeyframeResult]:
-    """Keyframes of every input (videos, folders, datasets, manifests) into `out_root`.
-
-    The output folder is checked before any work; each input that cannot be used becomes one
-    FAILED result and the others go on. What the `unidomain keyframes` command runs.
-    """
-    if workers < 1:
-        raise InputError(f"--workers must be >= 1, got {workers}")
-    prepare_output(out_root)
-    items = discover(inputs, camera=config.camera, decode_threads=config.decode_threads)
-    return run_batch(items, out_root, config, workers, force, progress, on_result, executor)
+) -> list[KeyframeResult]: ...
 
 
-def run_batch(
-    items: Sequence[Source | BadInput],
+@overload
+def extract_batch(
+    inputs: Sequence[Path],
     out_root: Path,
     config: KeyframeConfig,
     workers: int = 1,
@@ -142,61 +135,149 @@ def run_batch(
     progress: ProgressCallback | None = None,
     on_result: Callable[[KeyframeResult], None] | None = None,
     executor: ExecutorOptions | None = None,
-) -> list[KeyframeResult]:
+    *,
+    keep: Callable[[KeyframeResult], K],
+) -> list[K]: ...
+
+
+def extract_batch(
+    inputs: Sequence[Path],
+    out_root: Path,
+    config: KeyframeConfig,
+    workers: int = 1,
+    force: bool = False,
+    progress: ProgressCallback | None = None,
+    on_result: Callable[[KeyframeResult], None] | None = None,
+    executor: ExecutorOptions | None = None,
+    *,
+    keep: Callable[[KeyframeResult], Any] | None = None,
+) -> list[Any]:
+    """Keyframes of every input (videos, folders, datasets, manifests) into `out_root`.
+
+    The output folder is checked before any work; each input that cannot be used becomes one
+    FAILED result and the others go on. Inputs are discovered as the workers take them (one
+    pass counts them first, for the progress total), so a manifest of any length streams;
+    `keep` says what is kept of each result (default: all of it). What the `unidomain
+    keyframes` command runs.
+    """
+    if workers < 1:
+        raise InputError(f"--workers must be >= 1, got {workers}")
+    prepare_output(out_root)
+
+    def sources() -> Iterator[Source | BadInput]:
+        return iter_sources(inputs, camera=config.camera, decode_threads=config.decode_threads)
+
+    total = sum(1 for _ in sources())
+    return run_batch(
+        sources(),
+        out_root,
+        config,
+        workers,
+        force,
+        progress,
+        on_result,
+        executor,
+        keep=keep,
+        total=total,
+    )
+
+
+def run_batch(
+    items: Iterable[Source | BadInput],
+    out_root: Path,
+    config: KeyframeConfig,
+    workers: int = 1,
+    force: bool = False,
+    progress: ProgressCallback | None = None,
+    on_result: Callable[[KeyframeResult], None] | None = None,
+    executor: ExecutorOptions | None = None,
+    *,
+    keep: Callable[[KeyframeResult], Any] | None = None,
+    total: int | None = None,
+) -> list[Any]:
     """Process `items` into `out_root`, skipping inputs finished by an earlier run.
 
-    `progress(label, done, total)` is called once per input as it finishes (label: its id and
-    status); `on_result` gets each result as it comes. Inputs run through the executor
-    `executor` names (default: the local one with `workers` processes).
+    `items` are taken as the executor has room for them (a generator streams; the driver keeps
+    the status ledger, the ids and what `keep` keeps of each result, by default all of it).
+    `progress(label, done, total)` is called once per input as it finishes (`total`: given,
+    or the length of `items`, else 0 for unknown); `on_result` gets each result as it comes.
+    The kept results come back in input order. Inputs run through the executor `executor`
+    names (default: the local one with `workers` processes).
     """
     if workers < 1:
         raise InputError(f"--workers must be >= 1, got {workers}")
     out_root.mkdir(parents=True, exist_ok=True)
-    status_path = out_root / STATUS_FILE
-    status = load_status(status_path)
-    results: dict[str, KeyframeResult] = {}
-    keys: dict[str, str] = {}
-    todo: list[Source] = []
-
-    def record(result: KeyframeResult, written: bool = False) -> None:
-        results[result.id] = result
-        if result.status is not ItemStatus.SKIPPED and not written:
-            try:
-                append_status(status_path, _status_line(result, keys.get(result.id)))
-            except OSError as exc:
-                raise InputError(
-                    f"{status_path}: cannot record the result of {result.id}: {exc.strerror or exc}"
-                ) from exc
-        if on_result is not None:
-            on_result(result)
-        if progress is not None:
-            progress(f"{result.id} {result.status.value}", len(results), len(items))
-
-    for item in items:
-        if isinstance(item, BadInput):
-            record(_failed(item, item.error))
-            continue
-        keys[item.id] = key = job_key(item, config)
-        previous = status.get(item.id)
-        if previous is not None and not force and _finished(previous, key, out_root, item.id):
-            record(_skipped(item, previous))
-        else:
-            todo.append(item)
-
-    options = executor_options(executor, min(workers, max(1, len(todo))))
-    runner = make_executor(options)
+    if total is None:
+        total = len(items) if isinstance(items, Sized) else 0
+    record = _Recorder(out_root / STATUS_FILE, keep or _whole, on_result, progress, total)
+    status = load_status(record.status_path)
 
     def jobs() -> Iterator[tuple[Source, str]]:
-        for source in todo:
-            yield source, keys[source.id]
+        for item in items:
+            record.seen(item.id)
+            if isinstance(item, BadInput):
+                record(_failed(item, item.error))
+                continue
+            key = job_key(item, config)
+            previous = status.get(item.id)
+            if previous is not None and not force and _finished(previous, key, out_root, item.id):
+                record(_skipped(item, previous))
+            else:
+                yield item, key
 
-    done = _reporter(record)
-
+    runner = make_executor(executor_options(executor, min(workers, total or workers)))
     try:
-        runner.run(KeyframeWork(out_root, config), jobs(), done)
+        runner.run(KeyframeWork(out_root, config), jobs(), _reporter(record))
     finally:
         runner.close()
-    return [results[item.id] for item in items]
+    return record.in_order()
+
+
+class _Recorder:
+    """The driver's record of finished inputs: the status ledger, callbacks, kept results."""
+
+    def __init__(
+        self,
+        status_path: Path,
+        keep: Callable[[KeyframeResult], Any],
+        on_result: Callable[[KeyframeResult], None] | None,
+        progress: ProgressCallback | None,
+        total: int,
+    ) -> None:
+        self.status_path = status_path
+        self.keep, self.on_result = keep, on_result
+        self.progress, self.total = progress, total
+        self.kept: dict[str, Any] = {}
+        self.order: list[str] = []
+        self.finished = 0
+
+    def seen(self, item_id: str) -> None:
+        """An input read (its place in the results)."""
+        self.order.append(item_id)
+
+    def __call__(self, result: KeyframeResult, written: bool = False) -> None:
+        self.finished += 1
+        self.kept[result.id] = self.keep(result)
+        if result.status is not ItemStatus.SKIPPED and not written:
+            try:
+                append_status(self.status_path, _status_line(result, None))
+            except OSError as exc:
+                raise InputError(
+                    f"{self.status_path}: cannot record the result of {result.id}: "
+                    f"{exc.strerror or exc}"
+                ) from exc
+        if self.on_result is not None:
+            self.on_result(result)
+        if self.progress is not None:
+            self.progress(f"{result.id} {result.status.value}", self.finished, self.total)
+
+    def in_order(self) -> list[Any]:
+        """The kept results, in input order."""
+        return [self.kept[i] for i in self.order]
+
+
+def _whole(result: KeyframeResult) -> KeyframeResult:
+    return result
 
 
 def _reporter(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import typer
 
@@ -93,24 +93,37 @@ def keyframes(
             decode_threads=0 if workers == 1 else 1,
             allow_truncated=allow_truncated,
         )
+        failed = [False]
+
+        def on_result(result: KeyframeResult) -> None:
+            _report(result)
+            failed[0] = failed[0] or result.status is ItemStatus.FAILED
+
+        def shown(result: KeyframeResult) -> Any:
+            # Only what is printed is kept of each result: its line, or its JSON.
+            return result.to_json() if json_out else _row(result)
+
         with progress("keyframes", enabled=not quiet) as callback:
-            results = extract_batch(
+            lines = extract_batch(
                 inputs,
                 output,
                 config,
                 workers=workers,
                 force=force,
                 progress=callback,
-                on_result=_report,
+                on_result=on_result,
                 executor=cli_options(executor, address, workers),
+                keep=shown,
             )
     except InputError as exc:
         fail(str(exc))
     if json_out:
-        print_json([r.to_json() for r in results])
+        print_json(lines)
     else:
-        _print_table(results)
-    if any(r.status is ItemStatus.FAILED for r in results):
+        from unidomain.console import print_table
+
+        print_table(lines, header=("id", "frames", "K", "keyframes", "status", "output"))
+    if failed[0]:
         raise typer.Exit(EXIT_USAGE)
 
 
@@ -124,21 +137,16 @@ def _report(result: KeyframeResult) -> None:
         print(f"warning: {warning}", file=sys.stderr, flush=True)
 
 
-def _print_table(results: list[KeyframeResult]) -> None:
-    from unidomain.console import print_table
-
-    rows = [
-        (
-            r.id,
-            r.frames if r.frames is not None else "-",
-            r.window if r.window is not None else "-",
-            len(r.keyframes),
-            r.status.value,
-            r.output or (r.error or ""),
-        )
-        for r in results
-    ]
-    print_table(rows, header=("id", "frames", "K", "keyframes", "status", "output"))
+def _row(r: KeyframeResult) -> tuple[object, ...]:
+    """A result as a line of the table."""
+    return (
+        r.id,
+        r.frames if r.frames is not None else "-",
+        r.window if r.window is not None else "-",
+        len(r.keyframes),
+        r.status.value,
+        r.output or (r.error or ""),
+    )
 
 
 def register(app: typer.Typer) -> None:

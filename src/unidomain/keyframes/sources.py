@@ -8,7 +8,7 @@ import json
 import os
 import re
 from collections import deque
-from collections.abc import Generator, Sequence
+from collections.abc import Generator, Iterable, Iterator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from enum import Enum
@@ -25,7 +25,7 @@ from unidomain.errors import InputError
 from unidomain.files import check_json_depth, loads_json, read_text_limited
 from unidomain.images import open_image
 from unidomain.keyframes.energy import image_energy, video_frame_energy
-from unidomain.manifest import manifest_rows
+from unidomain.manifest import iter_manifest_rows
 
 IMAGE_SUFFIXES = frozenset({".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm"})
 VIDEO_SUFFIXES = frozenset(
@@ -531,6 +531,23 @@ def expand_input(
     Raises SourceError when the input as a whole cannot be used (missing, not a file or folder,
     an unreadable manifest or dataset, a folder with nothing to extract).
     """
+    return list(iter_input(path, camera, decode_threads, sid))
+
+
+def iter_input(
+    path: Path, camera: str | None = None, decode_threads: int = 0, sid: str | None = None
+) -> Iterator[Source | BadInput]:
+    """`expand_input`, one source at a time: a manifest's items are read as they are taken
+    (after one pass that checks the manifest as a whole, so its errors come before any item)."""
+    if path.is_file() and path.suffix.lower() in MANIFEST_SUFFIXES:
+        yield from iter_manifest_sources(path, camera, decode_threads)
+        return
+    yield from _expand(path, camera, decode_threads, sid)
+
+
+def _expand(
+    path: Path, camera: str | None, decode_threads: int, sid: str | None
+) -> list[Source | BadInput]:
     if not path.exists():
         raise SourceError(f"{path}: no such file or folder")
     if not path.is_file() and not path.is_dir():
@@ -600,26 +617,37 @@ def read_manifest(path: Path, camera: str | None, decode_threads: int) -> list[S
 
     An item that cannot be used is one BadInput; the manifest's other items go on.
     """
+    return list(iter_manifest_sources(path, camera, decode_threads))
+
+
+def iter_manifest_sources(
+    path: Path, camera: str | None, decode_threads: int
+) -> Iterator[Source | BadInput]:
+    """`read_manifest`, one item at a time (a first pass checks that every line reads)."""
     try:
-        rows = manifest_rows(path)
+        for _ in iter_manifest_rows(path):
+            pass
+        rows = iter_manifest_rows(path)
+        for number, (where, row) in enumerate(rows, start=1):
+            yield from _manifest_item(path, number, where, row, camera, decode_threads)
     except InputError as exc:
         raise SourceError(str(exc)) from None
-    found: list[Source | BadInput] = []
-    for number, (where, row) in enumerate(rows, start=1):
-        if not isinstance(row, dict) or not isinstance(row.get("path"), str) or not row["path"]:
-            found.append(BadInput(f"{path.stem}/item_{number}", path, f"{where} has no 'path'"))
-            continue
-        item_path = (path.parent / row["path"]).resolve()
-        item_id = str(row.get("id") or item_path.stem)
-        try:
-            items_found = expand_input(item_path, camera, decode_threads, sid=item_id)
-        except SourceError as exc:
-            found.append(BadInput(item_id, item_path, str(exc)))
-            continue
-        for item in items_found:
-            if isinstance(item, Source) and row.get("instruction") and item.instruction is None:
-                item.instruction = str(row["instruction"])
-            found.append(item)
+
+
+def _manifest_item(
+    path: Path, number: int, where: str, row: Any, camera: str | None, decode_threads: int
+) -> list[Source | BadInput]:
+    if not isinstance(row, dict) or not isinstance(row.get("path"), str) or not row["path"]:
+        return [BadInput(f"{path.stem}/item_{number}", path, f"{where} has no 'path'")]
+    item_path = (path.parent / row["path"]).resolve()
+    item_id = str(row.get("id") or item_path.stem)
+    try:
+        found = expand_input(item_path, camera, decode_threads, sid=item_id)
+    except SourceError as exc:
+        return [BadInput(item_id, item_path, str(exc))]
+    for item in found:
+        if isinstance(item, Source) and row.get("instruction") and item.instruction is None:
+            item.instruction = str(row["instruction"])
     return found
 
 
@@ -632,19 +660,28 @@ def discover(
     inputs: Sequence[Path], camera: str | None = None, decode_threads: int = 0
 ) -> list[Source | BadInput]:
     """Expand command-line inputs into sources with unique, filesystem-safe ids."""
-    found: list[Source | BadInput] = []
+    return list(iter_sources(inputs, camera, decode_threads))
+
+
+def iter_sources(
+    inputs: Iterable[Path], camera: str | None = None, decode_threads: int = 0
+) -> Iterator[Source | BadInput]:
+    """`discover`, one source at a time (only the ids seen so far are kept)."""
+    seen: dict[str, int] = {}
     for path in inputs:
         try:
-            found.extend(expand_input(path, camera, decode_threads))
+            for item in iter_input(path, camera, decode_threads):
+                yield _unique(item, seen)
         except SourceError as exc:
-            found.append(BadInput(path.stem or path.name, path, str(exc)))
+            yield _unique(BadInput(path.stem or path.name, path, str(exc)), seen)
         except Exception as exc:  # one input that breaks in an unforeseen way never stops a batch
             problem = f"{path}: unexpected {type(exc).__name__}: {exc}"
-            found.append(BadInput(path.stem or path.name, path, problem))
-    seen: dict[str, int] = {}
-    for item in found:
-        base = _safe_id(item.id)
-        count = seen.get(base, 0) + 1
-        seen[base] = count
-        item.id = base if count == 1 else f"{base}-{count}"
-    return found
+            yield _unique(BadInput(path.stem or path.name, path, problem), seen)
+
+
+def _unique(item: Source | BadInput, seen: dict[str, int]) -> Source | BadInput:
+    base = _safe_id(item.id)
+    count = seen.get(base, 0) + 1
+    seen[base] = count
+    item.id = base if count == 1 else f"{base}-{count}"
+    return item
