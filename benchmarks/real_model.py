@@ -47,8 +47,8 @@ LLMP = DATA / "llm-plus-p" / "domains"
 VILAIN = DATA / "vilain-prodg" / "data"
 SUITE = ROOT / "data" / "bench"
 META = ROOT / "data" / "meta"
-FORMS = ("pddl", "json")  # free text, constrained
-FORM_LABEL = {"pddl": "free", "json": "constrained"}
+FORMS = ["pddl", "json"]  # free text, constrained (--forms adds stated)
+FORM_LABEL = {"pddl": "free", "json": "constrained", "stated": "by statement"}
 SECTIONS = ("llmp-blocksworld", "llmp-grippers", "llmp-storage", "vilain", "e2e", "pretrain")
 
 
@@ -357,10 +357,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-tokens", type=int, default=1200)
     ap.add_argument("--json", action="store_true", help="also print the rows as JSON")
     ap.add_argument(
+        "--forms",
+        default=",".join(FORMS),
+        help="answer forms, comma separated: pddl (free), json (constrained), stated "
+        "(constrained, facts keyed by the task's sentences)",
+    )
+    ap.add_argument(
         "--deadline", type=float, default=None, help="wall seconds after which no task starts"
     )
     args = ap.parse_args(argv)
     sections = [s for s in args.only.split(",") if s]
+    forms = [f for f in args.forms.split(",") if f]
+    if not forms or set(forms) - set(FORM_LABEL):
+        ap.error(f"--forms: use some of {', '.join(FORM_LABEL)}")
+    FORMS[:] = forms
     unknown = set(sections) - set(SECTIONS)
     if unknown:
         ap.error(f"unknown sections {sorted(unknown)} (use {', '.join(SECTIONS)})")

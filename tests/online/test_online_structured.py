@@ -6,12 +6,14 @@ import json
 from pathlib import Path
 from typing import Any
 
+import pytest
 from online_testutil import DEMO, DEMO_PASS2, META
 
 from unidomain.llm.backend import RawCompletion
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import LLMConfig
 from unidomain.llm.errors import TransportError
+from unidomain.online.grounding import split_statements
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl.jsonforms import problem_to_json
 from unidomain.pddl.reader import parse_problem
@@ -166,3 +168,59 @@ def test_a_small_context_gets_the_compact_listing_of_the_domain(tmp_path: Path) 
     assert ":precondition" in prompts[None]
     assert ":precondition" not in prompts[2600] and "take_from_rack(" in prompts[2600]
     assert len(prompts[2600]) < len(prompts[None]) / 2
+
+
+def _schema_payloads(server: SchemaServer) -> list[dict[str, Any]]:
+    """The grounding requests (their schema has objects), not the probe's."""
+    return [
+        p
+        for p in server.payloads
+        if "objects" in (p.get("response_format") or {}).get("schema", {}).get("properties", {})
+    ]
+
+
+def test_stated_answers_key_the_facts_by_each_sentence_of_the_task(tmp_path: Path) -> None:
+    import jsonschema
+
+    gold = _gold_json()
+    scene_text = (DEMO / "scene.txt").read_text()
+    sentences = split_statements(scene_text, INSTRUCTION)
+    keys = [f"{i}. {' '.join(s.split())}" for i, s in enumerate(sentences, start=1)]
+
+    def stated(answer: dict[str, Any]) -> dict[str, Any]:
+        # Init facts under the first statement, goals under the last, the rest empty.
+        facts = {k: {"init": [], "goal": []} for k in keys}
+        facts[keys[0]]["init"] = answer["init"]
+        facts[keys[-1]]["goal"] = answer["goal"]
+        return {"objects": answer["objects"], "facts": facts}
+
+    server = SchemaServer(stated(gold), stated(gold))
+    task = TaskInput(META, INSTRUCTION, scene_text=scene_text, task_id="demo")
+    with _client(tmp_path, server) as client:
+        result = plan_task(task, PlanConfig(answer_format="stated"), client=client)
+    assert result.status is TaskStatus.SOLVED, result.reason
+    sent = _schema_payloads(server)
+    assert len(sent) == 2
+    for payload in sent:
+        schema = payload["response_format"]["schema"]
+        assert schema["properties"]["facts"]["required"] == keys  # every sentence, in order
+        jsonschema.validate(stated(gold), schema)
+        prompt = payload["messages"][-1]["content"]
+        assert all(k in prompt for k in keys)
+    # A statement left out is refused by the schema, so a model under it cannot skip one.
+    skipped = stated(gold)
+    del skipped["facts"][keys[1]]
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(skipped, sent[0]["response_format"]["schema"])
+
+
+def test_the_stated_form_falls_back_to_json_when_an_image_is_sent(tmp_path: Path) -> None:
+    gold = _gold_json()
+    server = SchemaServer(gold, gold)
+    task = TaskInput(META, INSTRUCTION, image=DEMO / "scene.png", task_id="demo")
+    config = LLMConfig(model="m", json_mode="auto", cache_dir=tmp_path / "c", vision=True)
+    with LLMClient(config, backend=server) as client:
+        result = plan_task(task, PlanConfig(answer_format="stated"), client=client)
+    assert result.status is TaskStatus.SOLVED, result.reason
+    schema = _schema_payloads(server)[0]["response_format"]["schema"]
+    assert set(schema["properties"]) == {"objects", "init", "goal"}

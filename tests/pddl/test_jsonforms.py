@@ -149,3 +149,49 @@ def test_types_in_an_untyped_domain_are_read_untyped():
     assert not has_errors(diags), [str(d) for d in diags]
     assert problem is not None and problem.objects == {"b1": "object", "b2": "object"}
     assert "declares no types" in " ".join(d.message for d in diags)
+
+
+def test_statement_keys_number_join_and_cut_the_statements() -> None:
+    from unidomain.pddl.jsonforms import (
+        MAX_STATEMENT_CHARS,
+        MAX_STATEMENTS,
+        flatten_statements,
+        statement_keys,
+    )
+
+    assert statement_keys(["The cup  is\nred.", " ", "Open it."]) == [
+        "1. The cup is red.",
+        "2. Open it.",
+    ]
+    many = statement_keys([f"Fact {i}." for i in range(2 * MAX_STATEMENTS + 1)])
+    assert len(many) <= MAX_STATEMENTS and many[0] == "1. Fact 0. Fact 1. Fact 2."
+    assert len(statement_keys(["x" * 1000])[0]) == MAX_STATEMENT_CHARS
+    # The facts of every statement, in order, make the flat answer; a bad slot is skipped.
+    answer = {
+        "objects": [{"name": "a", "type": "block"}],
+        "facts": {
+            "1. A.": {"init": [{"predicate": "p", "args": ["a"]}], "goal": []},
+            "2. B.": "not an object",
+            "3. C.": {"init": [], "goal": [{"predicate": "q", "args": [], "negated": False}]},
+        },
+    }
+    assert flatten_statements(answer) == {
+        "objects": [{"name": "a", "type": "block"}],
+        "init": [{"predicate": "p", "args": ["a"]}],
+        "goal": [{"predicate": "q", "args": [], "negated": False}],
+    }
+    assert flatten_statements({"init": []}) == {"init": []}
+
+
+def test_sentences_of_the_scene_and_instruction_become_statements() -> None:
+    from unidomain.online.grounding import split_statements
+
+    scene = "The b1 is on the b5.\nThe table is clean. The hand is free!"
+    assert split_statements(scene, "Stack b1 on b2; then b2 on b3.") == [
+        "The b1 is on the b5.",
+        "The table is clean.",
+        "The hand is free!",
+        "Stack b1 on b2;",
+        "then b2 on b3.",
+    ]
+    assert split_statements(None, "  ") == []

@@ -22,8 +22,10 @@ _MAX_REPAIRS = typer.Option(_DEFAULTS.max_repairs, "--max-repairs", help="Repair
 _ANSWER_FORMAT = typer.Option(
     _DEFAULTS.answer_format,
     "--answer-format",
-    help="How the model answers: json (the JSON object under the domain's schema), pddl (a "
-    "problem form), or auto (json when the endpoint enforces a schema).",
+    help="How the model answers: json (the JSON object under the domain's schema), stated "
+    "(that object with the facts of each sentence of the instruction and scene text under "
+    "it; json when an image is sent), pddl (a problem form), or auto (json when the endpoint "
+    "enforces a schema).",
 )
 _SEARCH = typer.Option(
     _DEFAULTS.planner, "--search", help=f"Planner search, one of: {', '.join(planner_searches())}."

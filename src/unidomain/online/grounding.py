@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import re
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +22,13 @@ from unidomain.llm.messages import (
 )
 from unidomain.llm.structured import extract_json, extract_pddl, extract_pddl_blocks
 from unidomain.pddl.diagnostics import Diagnostic, Severity
-from unidomain.pddl.jsonforms import problem_from_json, problem_schema, problem_to_json
+from unidomain.pddl.jsonforms import (
+    problem_from_json,
+    problem_schema,
+    problem_to_json,
+    statement_keys,
+    statement_schema,
+)
 from unidomain.pddl.model import Domain, Problem
 from unidomain.pddl.problem_repair import repair_problem
 from unidomain.pddl.reader import parse_problem
@@ -123,16 +130,50 @@ class Scene:
         return user(text, image_from_file(self.image, self.image_max_side))
 
 
+_SENTENCE_END = re.compile(r"(?<=[.!?;])\s+|\s*\n\s*")
+
+
+def split_statements(*texts: str | None) -> list[str]:
+    """The sentences of the instruction and the scene text, in order (a line break or a
+    sentence's final punctuation ends one)."""
+    out: list[str] = []
+    for text in texts:
+        if text:
+            out += [p.strip() for p in _SENTENCE_END.split(text.strip()) if p.strip()]
+    return out
+
+
 @dataclass(frozen=True)
 class Form:
     """How a grounding request asks for its answer, and how much of the domain it shows."""
 
     json: bool = False  # the JSON object of the schema (else a (define (problem ...)) form)
     compact_listing: bool = False  # actions as one-line signatures (a small context window)
+    # The statement form (JSON only): the facts keyed by these numbered statements.
+    statements: tuple[str, ...] = ()
 
     def prompt(self, name: str) -> str:
         """The prompt file of this form."""
+        if self.json and self.statements:
+            return load_prompt(f"{name}_stated")
         return load_prompt(f"{name}_json" if self.json else name)
+
+    def schema(self, domain: Domain) -> dict[str, object]:
+        """The JSON schema an answer of this form follows."""
+        if self.statements:
+            return statement_schema(domain, list(self.statements))
+        return problem_schema(domain)
+
+    def statements_text(self) -> str:
+        """The numbered statements, one a line (the keys of the answer)."""
+        return "\n".join(self.statements)
+
+
+def statement_form(form: Form, instruction: str, scene_text: str | None) -> Form:
+    """`form` answering by statement: keyed by the scene text's and the instruction's
+    sentences."""
+    keys = statement_keys(split_statements(scene_text, instruction))
+    return dataclasses.replace(form, json=True, statements=tuple(keys))
 
 
 def _fill(
@@ -144,6 +185,7 @@ def _fill(
         predicates=predicates_text(domain, meta, grouping),
         grouping_note=" (grouped)" if grouping and meta is not None else "",
         operators=operators_text(domain, form.compact_listing),
+        statements=form.statements_text(),
         **extra,
     )
 
@@ -225,7 +267,8 @@ def _json_value(text: str, finish_reason: str | None) -> object | None:
         value = extract_json(text, finish_reason)
     except (ExtractionError, ValueError):
         return None
-    return value if isinstance(value, dict) and ("init" in value or "goal" in value) else None
+    keys = ("init", "goal", "facts")
+    return value if isinstance(value, dict) and any(k in value for k in keys) else None
 
 
 def read_answer(
@@ -296,7 +339,7 @@ def ask(
     form = form or Form()
     fmt = None
     if form.json and domain is not None:
-        fmt = client.response_format(STAGE, problem_schema(domain), "problem")
+        fmt = client.response_format(STAGE, form.schema(domain), "problem")
     resp = client.complete_whole(messages, stage=STAGE, prompt_id=prompt_id, response_format=fmt)
     problem, diags = read_answer(resp.text, label, resp.finish_reason, domain)
     return Answer(

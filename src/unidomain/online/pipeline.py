@@ -39,7 +39,7 @@ def planner_searches() -> list[str]:
     return planner_configs.SEARCHES.names()
 
 
-ANSWER_FORMATS = ("auto", "json", "pddl")
+ANSWER_FORMATS = ("auto", "json", "stated", "pddl")
 
 
 class TaskStatus(str, enum.Enum):
@@ -69,9 +69,10 @@ class PlanConfig:
     planner: str = DEFAULT_OPTIMAL
     time_limit_s: float = 120.0
     memory_limit_mb: int = 2048
-    # json: the JSON object under the domain's schema; pddl: a (define (problem ...)) form;
-    # auto: json when the endpoint enforces a schema (json_mode json_schema, json_object_schema
-    # or auto after the probe), else pddl
+    # json: the JSON object under the domain's schema; stated: that object with the facts keyed
+    # by the task's statements (when the scene is text; json with an image); pddl: a
+    # (define (problem ...)) form; auto: json when the endpoint enforces a schema (json_mode
+    # json_schema, json_object_schema or auto after the probe), else pddl
     answer_format: str = "auto"
 
     def __post_init__(self) -> None:
@@ -214,10 +215,12 @@ class _Run:
         self.last: grounding.Answer | None = None
         self.sent: set[str] = set()
         self.form = grounding.Form(json=self._wants_json())
+        if config.answer_format == "stated" and self.scene.image is None:
+            self.form = grounding.statement_form(self.form, task.instruction, task.scene_text)
 
     def _wants_json(self) -> bool:
         if self.config.answer_format != "auto" or self.client is None:
-            return self.config.answer_format == "json"
+            return self.config.answer_format in ("json", "stated")
         from unidomain.llm.config import JSONMode
 
         mode = self.client.json_mode(grounding.STAGE)

@@ -6,6 +6,11 @@ names; in the per-predicate form each atom is one `anyOf` branch per predicate t
 number of arguments (minItems = maxItems = arity). A model answering under this schema cannot
 write a syntax error, an undeclared type or predicate, or the wrong number of arguments; we write
 the PDDL ourselves.
+
+The statement form keys the facts by the task's own statements, `{"objects": [...], "facts":
+{"1. The cup is on the table.": {"init": [...], "goal": [...]}, ...}}`: the schema makes the
+model write each statement (in order) before its atoms, so none is skipped; the facts of all
+statements together are the init and the goal.
 """
 
 from __future__ import annotations
@@ -113,6 +118,87 @@ def problem_schema(
     }
 
 
+MAX_STATEMENTS = 40
+"""Statements keyed at most (more are joined in groups, so the schema stays small)."""
+MAX_STATEMENT_CHARS = 240
+
+
+def statement_keys(statements: list[str]) -> list[str]:
+    """The statements as numbered keys ("1. ..."), at most MAX_STATEMENTS of them, each cut to
+    MAX_STATEMENT_CHARS."""
+    items = [" ".join(s.split()) for s in statements if s.strip()]
+    if len(items) > MAX_STATEMENTS:
+        size = -(-len(items) // MAX_STATEMENTS)
+        items = [" ".join(items[i : i + size]) for i in range(0, len(items), size)]
+    keys = []
+    for i, text in enumerate(items, start=1):
+        key = f"{i}. {text}"
+        keys.append(
+            key if len(key) <= MAX_STATEMENT_CHARS else key[: MAX_STATEMENT_CHARS - 3] + "..."
+        )
+    return keys
+
+
+def statement_schema(
+    domain: Domain,
+    keys: list[str],
+    *,
+    per_predicate: bool = True,
+    max_objects: int | None = None,
+    max_atoms: int | None = None,
+) -> dict[str, Any]:
+    """The schema of the statement form: objects, then per statement key its init and goal
+    atoms (the atom shapes defined once, under `$defs`)."""
+    flat = problem_schema(
+        domain, per_predicate=per_predicate, max_objects=max_objects, max_atoms=max_atoms
+    )
+    init = dict(flat["properties"]["init"], items={"$ref": "#/$defs/init_atom"})
+    goal = dict(flat["properties"]["goal"], items={"$ref": "#/$defs/goal_atom"})
+    goal.pop("minItems", None)  # most statements ask for nothing
+    slot = {
+        "type": "object",
+        "properties": {"init": init, "goal": goal},
+        "required": ["init", "goal"],
+        "additionalProperties": False,
+    }
+    return {
+        "type": "object",
+        "$defs": {
+            "init_atom": flat["properties"]["init"]["items"],
+            "goal_atom": flat["properties"]["goal"]["items"],
+            "statement": slot,
+        },
+        "properties": {
+            "objects": flat["properties"]["objects"],
+            "facts": {
+                "type": "object",
+                "properties": {k: {"$ref": "#/$defs/statement"} for k in keys},
+                "required": list(keys),
+                "additionalProperties": False,
+            },
+        },
+        "required": ["objects", "facts"],
+        "additionalProperties": False,
+    }
+
+
+def flatten_statements(value: Any) -> Any:
+    """A statement-form answer as the flat form (facts of all statements joined, in order);
+    any other value as it is."""
+    if not isinstance(value, dict) or not isinstance(value.get("facts"), dict):
+        return value
+    init: list[Any] = []
+    goal: list[Any] = []
+    for slot in value["facts"].values():
+        if not isinstance(slot, dict):
+            continue
+        for key, into in (("init", init), ("goal", goal)):
+            atoms = slot.get(key)
+            if isinstance(atoms, list):
+                into.extend(atoms)
+    return {"objects": value.get("objects", []), "init": init, "goal": goal}
+
+
 def _error(code: str, message: str, file: str | None) -> Diagnostic:
     return Diagnostic(Severity.ERROR, code, message, file)
 
@@ -203,6 +289,7 @@ def problem_from_json(
     value, notes = parse_json_answer(data, file)
     if value is None:
         return None, notes
+    value = flatten_statements(value)
     if not isinstance(value, dict):
         return None, [
             *notes,
