@@ -119,6 +119,16 @@ class LLMResponse:
         return self.finish_reason == "length"
 
 
+@dataclass
+class _Sending:
+    """What the attempts of one call share: its backend, attempt count, start and deadline."""
+
+    backend: Any
+    attempts: Attempts
+    started: float
+    deadline: float | None
+
+
 @dataclass(frozen=True)
 class _Call:
     """A prepared request."""
@@ -663,65 +673,68 @@ class LLMClient:
             self.limiter.pause(wait)
 
     # -- text calls --------------------------------------------------------------------------
-    def _run(self, call: _Call) -> LLMResponse:
+    def _start(self, call: _Call) -> tuple[LLMResponse | None, _Sending]:
+        """A cached answer, or what the attempts of a call share (its backend, clock, count)."""
         started = time.monotonic()
-        cached = self._lookup(call, started)
+        sending = _Sending(
+            self._backend_for(call), Attempts(), started, self.policy.deadline_from(started)
+        )
+        return self._lookup(call, started), sending
+
+    def _attempt_kwargs(self, call: _Call, sending: _Sending) -> dict[str, Any]:
+        return {
+            "stage": call.stage,
+            "prompt_id": call.prompt_id,
+            "timeout": _attempt_timeout(call.settings.timeout, sending.deadline),
+        }
+
+    def _send_error(self, call: _Call, error: TransportError) -> TransportError:
+        """What a failed attempt raises: the server's pause honoured, a refused format final."""
+        self._pause_for(error)
+        return self._format_refusal(call, error)
+
+    def _run(self, call: _Call) -> LLMResponse:
+        cached, sending = self._start(call)
         if cached is not None:
             return cached
-        backend = self._backend_for(call)
-        attempts = Attempts()
-        deadline = self.policy.deadline_from(started)
 
         def send() -> RawCompletion:
             with self.limiter.slot():
                 try:
-                    raw = backend.send(
-                        call.payload,
-                        stage=call.stage,
-                        prompt_id=call.prompt_id,
-                        timeout=_attempt_timeout(call.settings.timeout, deadline),
-                    )
+                    raw = sending.backend.send(call.payload, **self._attempt_kwargs(call, sending))
                 except TransportError as error:
-                    self._pause_for(error)
-                    raise self._format_refusal(call, error) from None
+                    raise self._send_error(call, error) from None
                 return self._checked(raw)
 
         try:
-            raw = call_with_retry(send, self.policy, attempts, rng=self._rng, deadline=deadline)
+            raw = call_with_retry(
+                send, self.policy, sending.attempts, rng=self._rng, deadline=sending.deadline
+            )
         except TransportError as error:
-            raise self._failed(call, error, attempts, started) from None
-        return self._store(call, raw, attempts, started)
+            raise self._failed(call, error, sending.attempts, sending.started) from None
+        return self._store(call, raw, sending.attempts, sending.started)
 
     async def _arun(self, call: _Call) -> LLMResponse:
-        started = time.monotonic()
-        cached = self._lookup(call, started)
+        cached, sending = self._start(call)
         if cached is not None:
             return cached
-        backend = self._backend_for(call)
-        attempts = Attempts()
-        deadline = self.policy.deadline_from(started)
 
         async def send() -> RawCompletion:
             async with self.limiter.aslot():
                 try:
-                    raw = await backend.asend(
-                        call.payload,
-                        stage=call.stage,
-                        prompt_id=call.prompt_id,
-                        timeout=_attempt_timeout(call.settings.timeout, deadline),
-                    )
+                    kwargs = self._attempt_kwargs(call, sending)
+                    raw = await sending.backend.asend(call.payload, **kwargs)
                 except TransportError as error:
-                    self._pause_for(error)
-                    raise self._format_refusal(call, error) from None
+                    raise self._send_error(call, error) from None
                 return self._checked(raw)
 
         try:
             raw = await acall_with_retry(
-                send, self.policy, attempts, rng=self._rng, deadline=deadline
+                send, self.policy, sending.attempts, rng=self._rng, deadline=sending.deadline
             )
         except TransportError as error:
-            raise self._failed(call, error, attempts, started) from None
-        return self._store(call, raw, attempts, started)
+            raise self._failed(call, error, sending.attempts, sending.started) from None
+        return self._store(call, raw, sending.attempts, sending.started)
 
     def complete(
         self,
