@@ -199,3 +199,49 @@ def test_large_operators_are_aligned_by_their_atoms_not_by_position() -> None:
     merged, flaws = union(left, mapped(right, al, left), "get", same)
     assert flaws == []
     assert (merged.precondition, merged.effect) == (left.precondition, left.effect)
+
+
+_POUR = """(define (domain {d}) (:requirements :strips :typing) (:types shaker liquid)
+  (:predicates (in ?l - liquid ?s - shaker) (held ?l - liquid) (used ?s - shaker)
+               (clean ?s - shaker))
+  (:action {name} :parameters (?l - liquid ?s - shaker)
+    :precondition (and (held ?l) {pre})
+    :effect (and (in ?l ?s) (not (held ?l)) {effect})))"""
+
+
+def _operators_after(left: str, right: str) -> tuple[int, list[dict[str, object]]]:
+    """Operators of the fused domain and the operator decisions (every pair a candidate)."""
+    cfg = FusionConfig(tau_operators=-1.0)
+    fused, report = fuse_pair(
+        leaf_of(atomic("a", left)), leaf_of(atomic("b", right)), StructuralJudge(),
+        HashEmbedder(), cfg, "n",
+    )  # fmt: skip
+    return len(fused.domain.operators), report.operator_decisions
+
+
+def test_operators_whose_effects_only_contain_each_other_stay_two() -> None:
+    """Pouring into a clean shaker also dirties it; pouring into a used one does not: the
+    structural judge would merge them (same skill, one's effects contain the other's)."""
+    left = _POUR.format(d="a", name="pour", pre="(clean ?s)", effect="(used ?s) (not (clean ?s))")
+    right = _POUR.format(d="b", name="pour", pre="(used ?s)", effect="")
+    n, decisions = _operators_after(left, right)
+    assert n == 2
+    (d,) = [x for x in decisions if x["left"] == "pour" and x["right"] == "pour"]
+    assert d["verdict"] == "separate" and d["judge"] == "structure"
+    assert str(d["reason"]).startswith("effects differ (structural: same skill (pour)")
+
+
+def test_equal_effects_merge_only_when_preconditions_or_skills_confirm() -> None:
+    """Identical effects under one skill merge with certainty whatever the preconditions;
+    under two skills with different preconditions they stay two, and with the same
+    preconditions they merge."""
+    same_skill = _POUR.format(d="b", name="pour", pre="(used ?s)", effect="")
+    other_skill = _POUR.format(d="b", name="push", pre="(used ?s)", effect="")
+    left = _POUR.format(d="a", name="pour", pre="(clean ?s)", effect="")
+    assert _operators_after(left, same_skill)[0] == 1
+    n, decisions = _operators_after(left, other_skill)
+    assert n == 2
+    (d,) = [x for x in decisions if x["right"] == "push"]
+    assert "preconditions differ and the skills do not confirm" in str(d["reason"])
+    alike = _POUR.format(d="b", name="push", pre="(clean ?s)", effect="")
+    assert _operators_after(left, alike)[0] == 1

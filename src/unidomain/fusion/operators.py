@@ -311,3 +311,15 @@ def merged_operator_info(
     return OperatorInfo(
         skill, sorted({*(left.sources if left else []), *(right.sources if right else [])})
     )
+
+
+def effects_refusal(left: Operator, right_aligned: Operator, certain: bool) -> str | None:
+    """Why two aligned operators a judge would merge stay two, or None: their effects differ
+    (effects that only contain each other are two actions: pouring into a clean or into a used
+    shaker), or, for a merge the judge is not certain of, only their effects coincide while
+    their preconditions differ (moving up or down one grid)."""
+    if left.effect != right_aligned.effect:
+        return "effects differ"
+    if not certain and left.precondition != right_aligned.precondition:
+        return "preconditions differ and the skills do not confirm"
+    return None

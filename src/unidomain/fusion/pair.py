@@ -5,7 +5,8 @@ normalize alike (`candidate_pairs`); the judge decides each pair (`Judge.judge_p
 the decisions are taken best first, one to one (`matching.match`); the merged predicates get
 one declaration and each side a rename (`_merge_predicates`). Then the same four steps for the
 operators, rewritten over the merged predicates: candidates, the judge, one-to-one matching,
-and the union of each merged pair (a union that contradicts itself is refused).
+and the union of each merged pair (a union that contradicts itself, or of operators whose
+effects differ, is refused).
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from unidomain.domains.fused import FusedDomain, Rename
-from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo, Skill
-from unidomain.domains.normalize import NameKey, name_key, written_apart
+from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo
+from unidomain.domains.normalize import NameKey, name_key
 from unidomain.domains.skills import verb_class
 from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.judges import (
@@ -27,7 +28,14 @@ from unidomain.fusion.judges import (
     type_orders,
 )
 from unidomain.fusion.matching import Match, Matching, OperatorMatch, match
-from unidomain.fusion.operators import align, full_mapping, mapped, merged_operator_info, union
+from unidomain.fusion.operators import (
+    align,
+    effects_refusal,
+    full_mapping,
+    mapped,
+    merged_operator_info,
+    union,
+)
 from unidomain.fusion.predicates import (
     Candidate,
     candidate_pairs,
@@ -35,9 +43,10 @@ from unidomain.fusion.predicates import (
     merged_info,
     rename_operator,
     tau_range,
+    vocabulary,
 )
 from unidomain.fusion.report import FusionConfig, NodeReport, decision_json, predicate_evidence
-from unidomain.fusion.roles import domain_roles
+from unidomain.fusion.roles import domain_roles, operator_skills
 from unidomain.fusion.typesystem import TypeSystem, merge_constants, merge_types
 from unidomain.pddl.model import Domain, Operator, Predicate
 
@@ -56,7 +65,7 @@ def fuse_pair(
     types, notes = merge_types(ld.types, rd.types)
     report.notes += notes
     ts = TypeSystem(types)
-    pair = _Pair(left, right, judge, embedder, config, ts, _vocab(ld, rd), report)
+    pair = _Pair(left, right, judge, embedder, config, ts, vocabulary(ld, rd), report)
     preds = _merge_predicates(pair)
     ops, ometa = _merge_operators(pair, preds)
     constants = merge_constants(ld, rd, ts, report.notes)
@@ -93,20 +102,11 @@ class _Pair:
     report: NodeReport
 
 
-def _vocab(*domains: Domain) -> frozenset[str]:
-    """Words that appear separated in some name: they help split run-together names."""
-    return written_apart([n for d in domains for n in [*d.predicates, *d.operators, *d.types]])
-
-
-def _skills(meta: DomainMeta) -> dict[str, Skill | None]:
-    return {n: info.skill for n, info in meta.operators.items()}
-
-
 def _match_predicates(pair: _Pair) -> Matching[Match]:
     """Judge the candidate predicate pairs and name the predicates of the fused domain."""
     ld, rd, report = pair.left.domain, pair.right.domain, pair.report
-    lroles = domain_roles(ld, _skills(pair.left.meta))
-    rroles = domain_roles(rd, _skills(pair.right.meta))
+    lroles = domain_roles(ld, operator_skills(pair.left.meta))
+    rroles = domain_roles(rd, operator_skills(pair.right.meta))
     lnames, rnames = sorted(ld.predicates), sorted(rd.predicates)
     lkeys: dict[str, NameKey] = {n: name_key(n, pair.vocab) for n in lnames}
     rkeys: dict[str, NameKey] = {n: name_key(n, pair.vocab) for n in rnames}
@@ -247,6 +247,8 @@ def _match_operators(
         lop, rop, al, raligned = oq.left, oq.right, oq.alignment, oq.right_aligned
         contra = list(oq.contradictions)
         d = pair.judge.judge_operators(oq)
+        if d.merge and (why := effects_refusal(lop, raligned, d.certain)) is not None:
+            d = Decision(Verdict.SEPARATE, False, "structure", f"{why} ({d.judge}: {d.reason})")
         entry = decision_json(c.left, c.right, c.similarity, d)
         entry["alignment"] = al.to_json()
         entry["evidence"] = {

@@ -17,7 +17,8 @@ import numpy as np
 from unidomain.domains.fused import Rename
 from unidomain.domains.grouping import majority_group
 from unidomain.domains.meta import PredicateInfo
-from unidomain.pddl.model import Atom, Literal, Operator, Predicate, Problem, TypedName
+from unidomain.domains.normalize import written_apart
+from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
 
 Renames = Mapping[str, Rename]
 
@@ -270,3 +271,8 @@ def merged_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateIn
         if info and info.group:
             votes[info.group] += max(1, len(info.sources))
     return PredicateInfo(majority_group(votes), sources)
+
+
+def vocabulary(*domains: Domain) -> frozenset[str]:
+    """Words that appear separated in some name: they help split run-together names."""
+    return written_apart([n for d in domains for n in [*d.predicates, *d.operators, *d.types]])

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from unidomain.domains.meta import Skill
+from unidomain.domains.meta import DomainMeta, Skill
 from unidomain.domains.normalize import name_key
 from unidomain.domains.skills import verb_class
 from unidomain.pddl.model import EQUALITY, Domain, Literal, Operator
@@ -161,3 +161,8 @@ def position_similarity(a: PredicateRoles, b: PredicateRoles, order: tuple[int, 
         union = fa | fb
         total += len(fa & fb) / len(union) if union else 0.0
     return total / len(order)
+
+
+def operator_skills(meta: DomainMeta) -> dict[str, Skill | None]:
+    """Each operator's skill annotation (None where it has none), by operator name."""
+    return {n: info.skill for n, info in meta.operators.items()}
