@@ -7,6 +7,7 @@ import base64
 import io
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -409,3 +410,36 @@ def test_null_content_from_a_script_fails_clearly() -> None:
         "after 2 attempt(s): the server's answer has no text (message content is null)"
     )
     assert Reply.from_json({"null_content": True}, "script") == Reply.null()
+
+
+def test_the_answer_limit_is_fitted_to_the_models_context(
+    fake_server: FakeOpenAIServer, tmp_path: Path
+) -> None:
+    from unidomain.llm.client import MIN_ANSWER_TOKENS
+    from unidomain.llm.config import LLMConfig
+    from unidomain.llm.errors import ContextOverflowError
+
+    fake_server.add("ok", repeat_last=True)
+
+    def client(length: int | None) -> LLMClient:
+        config = LLMConfig(
+            base_url=fake_server.base_url,
+            model=fake_server._state.model,
+            cache_dir=tmp_path / f"c{length}",
+            context_length=length,
+            max_tokens=2000,
+        )
+        return LLMClient(config)
+
+    prompt = "word " * 700  # 3,500 characters: about 1,100 tokens with the margin
+    with client(None) as c:
+        c.complete(prompt, stage="ask", prompt_id="free")
+    with client(2000) as c:
+        c.complete(prompt, stage="ask", prompt_id="fitted")
+        with pytest.raises(ContextOverflowError, match="no room for an answer") as err:
+            c.complete("word " * 2000, stage="ask", prompt_id="too-long")
+    sent = {r.prompt_id: r.body for r in fake_server.chat_requests}
+    assert sent["free"]["max_tokens"] == 2000
+    assert MIN_ANSWER_TOKENS <= sent["fitted"]["max_tokens"] < 2000 - 1000
+    assert "too-long" not in sent  # never sent
+    assert err.value.attempts == 0

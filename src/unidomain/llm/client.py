@@ -31,6 +31,7 @@ from unidomain.llm.config import (
     load_config,
 )
 from unidomain.llm.errors import (
+    ContextOverflowError,
     LLMAuthError,
     LLMCallError,
     ReplayMissError,
@@ -39,9 +40,11 @@ from unidomain.llm.errors import (
 from unidomain.llm.ledger import CacheUse, CallRecord, Ledger, Outcome
 from unidomain.llm.limits import Limiter, RequestLimiter
 from unidomain.llm.messages import (
+    IMAGE_TOKENS,
     Message,
     as_messages,
     assistant,
+    estimate_tokens,
     summarize_payload,
     to_openai,
     user,
@@ -289,6 +292,12 @@ def server_context_length(base_url: str, model: str, timeout: float = 3.0) -> in
     return None
 
 
+MIN_ANSWER_TOKENS = 256
+"""Fewest answer tokens a request leaves room for; a longer prompt is not sent."""
+PROMPT_MARGIN = 1.1
+"""The prompt's token estimate grown by this factor (tokenizers differ; better safe)."""
+
+
 CONTINUE_PROMPT = (
     "Your answer was cut off by the length limit. Continue it exactly where it stopped: "
     "write only the rest, do not repeat anything."
@@ -404,7 +413,8 @@ class LLMClient:
             settings = replace(settings, temperature=temperature)
         if max_tokens is not None:
             settings = replace(settings, max_tokens=max_tokens)
-        messages = to_openai(as_messages(prompt))
+        turns = as_messages(prompt)
+        messages = to_openai(turns)
         if not self.config.vision:
             messages = _strip_images(messages)
         payload: dict[str, Any] = {
@@ -417,8 +427,37 @@ class LLMClient:
             payload["seed"] = self.config.seed
         if response_format is not None:
             payload["response_format"] = response_format
+        # The key is the request as asked, so a replay without the server's context length
+        # finds it; the answer limit sent is fitted to the context below.
         key = request_key(payload, sample)
-        return _Call(stage, prompt_id or key[:12], settings, payload, sample, key)
+        call = _Call(stage, prompt_id or key[:12], settings, payload, sample, key)
+        room = self._answer_room(call, turns)
+        if room is not None and room < settings.max_tokens:
+            settings = replace(settings, max_tokens=room)
+            payload[self.config.token_limit_param] = room
+            call = _Call(stage, call.prompt_id, settings, payload, sample, key)
+        return call
+
+    def _answer_room(self, call: _Call, turns: tuple[Message, ...]) -> int | None:
+        """Tokens left for the answer in the model's context (None when the context length is
+        unknown); a prompt that leaves less than MIN_ANSWER_TOKENS is not sent."""
+        length = self.context_length(call.stage)
+        if length is None:
+            return None
+        images = 0 if self.config.vision else IMAGE_TOKENS * sum(len(t.images) for t in turns)
+        prompt = int(estimate_tokens(turns) * PROMPT_MARGIN) - images
+        room = length - prompt
+        if room < MIN_ANSWER_TOKENS:
+            raise ContextOverflowError(
+                f"stage '{call.stage}', prompt '{call.prompt_id}': the prompt is about {prompt} "
+                f"tokens and the model's context holds {length}, which leaves no room for an "
+                f"answer (at least {MIN_ANSWER_TOKENS}); use a model with a longer context "
+                "(context_length) or a smaller input",
+                stage=call.stage,
+                prompt_id=call.prompt_id,
+                attempts=0,
+            )
+        return room
 
     def _backend_for(self, call: _Call) -> Backend:  # noqa: ARG002 - one backend per client
         return self._backend

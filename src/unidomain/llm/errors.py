@@ -46,6 +46,10 @@ def _rebuild(cls: type[LLMCallError], message: str, fields: dict[str, Any]) -> L
     return cls(message, **fields)
 
 
+class ContextOverflowError(LLMCallError):
+    """The prompt does not fit the model's context window with room for an answer: not sent."""
+
+
 class LLMAuthError(LLMCallError):
     """The endpoint refused the credentials (401/403): a configuration problem."""
 

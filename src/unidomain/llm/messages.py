@@ -112,6 +112,16 @@ def as_messages(prompt: str | Message | Sequence[Message]) -> tuple[Message, ...
     return messages
 
 
+CHARS_PER_TOKEN = 3.5
+IMAGE_TOKENS = 800
+
+
+def estimate_tokens(messages: Sequence[Message]) -> int:
+    """A cautious token count of messages (about 3.5 characters a token, an image ~ 800)."""
+    chars = sum(len(m.text) for m in messages)
+    return int(chars / CHARS_PER_TOKEN) + IMAGE_TOKENS * sum(len(m.images) for m in messages)
+
+
 def to_openai(messages: Sequence[Message]) -> list[dict[str, Any]]:
     """Messages in the OpenAI chat format."""
     return [m.to_openai() for m in messages]

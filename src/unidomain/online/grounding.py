@@ -100,12 +100,6 @@ def operators_text(domain: Domain, compact: bool = False) -> str:
     )
 
 
-def estimate_tokens(messages: list[Message]) -> int:
-    """A cautious token count of messages (about 3.5 characters a token, images ~ 800)."""
-    chars = sum(len(m.text) for m in messages)
-    return int(chars / 3.5) + 800 * sum(len(m.images) for m in messages)
-
-
 @dataclass(frozen=True)
 class Scene:
     """What the model is shown of the scene: an image, a description in words, or both."""

@@ -17,7 +17,7 @@ from unidomain.domains import DomainFolder, read_domain_folder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.inputs import check_text
-from unidomain.llm.messages import Message
+from unidomain.llm.messages import Message, estimate_tokens
 from unidomain.online import grounding
 from unidomain.online.feedback import repair_details, root_cause, unsolvable_details
 from unidomain.online.filtering import Filtering, filter_domain, no_filtering
@@ -230,7 +230,7 @@ class _Run:
         """Messages from `build(form)` that fit the model's context (compact listing if not)."""
         messages: list[Message] = build(self.form)
         limit = self.context_limit()
-        if limit is not None and grounding.estimate_tokens(messages) > limit:
+        if limit is not None and estimate_tokens(messages) > limit:
             self.form = dataclasses.replace(self.form, compact_listing=True)
             messages = build(self.form)
             self.trace("budget", limit=limit, compact_listing=True)
