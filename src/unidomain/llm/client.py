@@ -440,8 +440,9 @@ class LLMClient:
 
     def _answer_room(self, call: _Call, turns: tuple[Message, ...]) -> int | None:
         """Tokens left for the answer in the model's context (None when the context length is
-        unknown); a prompt that leaves less than MIN_ANSWER_TOKENS is not sent."""
-        length = self.context_length(call.stage)
+        not known: neither set nor asked of the server yet); a prompt that leaves less than
+        MIN_ANSWER_TOKENS is not sent."""
+        length = self.known_context_length(call.stage)
         if length is None:
             return None
         images = 0 if self.config.vision else IMAGE_TOKENS * sum(len(t.images) for t in turns)
@@ -895,6 +896,15 @@ class LLMClient:
         with self._lock:
             self._probed[ident] = result
         return result
+
+    def known_context_length(self, stage: str = "ask") -> int | None:
+        """The context window if known without a request: the setting, or what the server
+        said when asked earlier (`context_length`)."""
+        if self.config.context_length is not None:
+            return self.config.context_length
+        settings = self.config.for_stage(stage)
+        with self._lock:
+            return self._context.get((settings.base_url, settings.model))
 
     def context_length(self, stage: str = "ask") -> int | None:
         """The model's context window: the setting, else what the server says, else None.

@@ -17,6 +17,7 @@ LLM cache, so already answered calls are not sent again).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -394,7 +395,12 @@ def pretrain_batch(
         # when it has room, and finished items are counted as the reading passes them.
         todo = _todo(iter_items(manifest), status, root, batch, config, model)
         batch.report()
-        work = PretrainWork(root, config, client.config)
+        # Asked of the server once here, so every worker fits its prompts to the same window.
+        length = client.context_length("proposal")
+        llm_config = client.config
+        if length is not None and llm_config.context_length is None:
+            llm_config = dataclasses.replace(llm_config, context_length=length)
+        work = PretrainWork(root, config, llm_config)
 
         def jobs() -> Iterator[tuple[ManifestItem, str]]:
             for job in todo:
