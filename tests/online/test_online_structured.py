@@ -188,10 +188,11 @@ def test_stated_answers_key_the_facts_by_each_sentence_of_the_task(tmp_path: Pat
     keys = [f"{i}. {' '.join(s.split())}" for i, s in enumerate(sentences, start=1)]
 
     def stated(answer: dict[str, Any]) -> dict[str, Any]:
-        # Init facts under the first statement, goals under the last, the rest empty.
-        facts = {k: {"init": [], "goal": []} for k in keys}
-        facts[keys[0]]["init"] = answer["init"]
-        facts[keys[-1]]["goal"] = answer["goal"]
+        # Init facts under the first statement, goals under the last (the instruction).
+        facts: dict[str, Any] = {k: {"says": "nothing", "atoms": []} for k in keys}
+        now = [{**a, "negated": False} for a in answer["init"]]
+        facts[keys[0]] = {"says": "true now", "atoms": now}
+        facts[keys[-1]] = {"says": "to make true", "atoms": answer["goal"]}
         return {"objects": answer["objects"], "facts": facts}
 
     server = SchemaServer(stated(gold), stated(gold))

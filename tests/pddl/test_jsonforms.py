@@ -166,13 +166,19 @@ def test_statement_keys_number_join_and_cut_the_statements() -> None:
     many = statement_keys([f"Fact {i}." for i in range(2 * MAX_STATEMENTS + 1)])
     assert len(many) <= MAX_STATEMENTS and many[0] == "1. Fact 0. Fact 1. Fact 2."
     assert len(statement_keys(["x" * 1000])[0]) == MAX_STATEMENT_CHARS
-    # The facts of every statement, in order, make the flat answer; a bad slot is skipped.
+    # Statements true now give the init (a negated atom dropped), those to make true the goal;
+    # "nothing" and a bad slot give nothing.
+    p = {"predicate": "p", "args": ["a"], "negated": False}
     answer = {
         "objects": [{"name": "a", "type": "block"}],
         "facts": {
-            "1. A.": {"init": [{"predicate": "p", "args": ["a"]}], "goal": []},
+            "1. A.": {"says": "true now", "atoms": [p, {**p, "args": ["b"], "negated": True}]},
             "2. B.": "not an object",
-            "3. C.": {"init": [], "goal": [{"predicate": "q", "args": [], "negated": False}]},
+            "3. C.": {
+                "says": "to make true",
+                "atoms": [{"predicate": "q", "args": [], "negated": False}],
+            },
+            "4. D.": {"says": "nothing", "atoms": [p]},
         },
     }
     assert flatten_statements(answer) == {

@@ -8,9 +8,11 @@ write a syntax error, an undeclared type or predicate, or the wrong number of ar
 the PDDL ourselves.
 
 The statement form keys the facts by the task's own statements, `{"objects": [...], "facts":
-{"1. The cup is on the table.": {"init": [...], "goal": [...]}, ...}}`: the schema makes the
-model write each statement (in order) before its atoms, so none is skipped; the facts of all
-statements together are the init and the goal.
+{"1. The cup is on the table.": {"says": "true now", "atoms": [...]}, ...}}`: the schema makes
+the model write each statement (in order), then say what kind of statement it is (a fact of
+the scene now, something to make true, or neither), then its atoms, so none is skipped and
+each is classified before it is written; the atoms of the facts are the init, those of the
+statements to make true the goal.
 """
 
 from __future__ import annotations
@@ -123,6 +125,11 @@ MAX_STATEMENTS = 40
 MAX_STATEMENT_CHARS = 240
 
 
+NOW, TO_MAKE_TRUE, NOTHING = "true now", "to make true", "nothing"
+SAYS = (NOW, TO_MAKE_TRUE, NOTHING)
+"""What a statement says: a fact of the scene now, something to make true, or neither."""
+
+
 def statement_keys(statements: list[str]) -> list[str]:
     """The statements as numbered keys ("1. ..."), at most MAX_STATEMENTS of them, each cut to
     MAX_STATEMENT_CHARS."""
@@ -152,22 +159,17 @@ def statement_schema(
     flat = problem_schema(
         domain, per_predicate=per_predicate, max_objects=max_objects, max_atoms=max_atoms
     )
-    init = dict(flat["properties"]["init"], items={"$ref": "#/$defs/init_atom"})
-    goal = dict(flat["properties"]["goal"], items={"$ref": "#/$defs/goal_atom"})
-    goal.pop("minItems", None)  # most statements ask for nothing
+    atoms = dict(flat["properties"]["goal"], items={"$ref": "#/$defs/atom"})
+    atoms.pop("minItems", None)  # a statement may express nothing
     slot = {
         "type": "object",
-        "properties": {"init": init, "goal": goal},
-        "required": ["init", "goal"],
+        "properties": {"says": {"type": "string", "enum": list(SAYS)}, "atoms": atoms},
+        "required": ["says", "atoms"],
         "additionalProperties": False,
     }
     return {
         "type": "object",
-        "$defs": {
-            "init_atom": flat["properties"]["init"]["items"],
-            "goal_atom": flat["properties"]["goal"]["items"],
-            "statement": slot,
-        },
+        "$defs": {"atom": flat["properties"]["goal"]["items"], "statement": slot},
         "properties": {
             "objects": flat["properties"]["objects"],
             "facts": {
@@ -183,19 +185,24 @@ def statement_schema(
 
 
 def flatten_statements(value: Any) -> Any:
-    """A statement-form answer as the flat form (facts of all statements joined, in order);
-    any other value as it is."""
+    """A statement-form answer as the flat form: the atoms of statements saying what is true
+    now are the init (a negated one is dropped: the init lists what is true), those of
+    statements saying what to make true the goal; any other value as it is."""
     if not isinstance(value, dict) or not isinstance(value.get("facts"), dict):
         return value
     init: list[Any] = []
     goal: list[Any] = []
     for slot in value["facts"].values():
-        if not isinstance(slot, dict):
+        if not isinstance(slot, dict) or not isinstance(slot.get("atoms"), list):
             continue
-        for key, into in (("init", init), ("goal", goal)):
-            atoms = slot.get(key)
-            if isinstance(atoms, list):
-                into.extend(atoms)
+        if slot.get("says") == NOW:
+            init += [
+                {k: v for k, v in a.items() if k != "negated"} if isinstance(a, dict) else a
+                for a in slot["atoms"]
+                if not (isinstance(a, dict) and a.get("negated"))
+            ]
+        elif slot.get("says") == TO_MAKE_TRUE:
+            goal += slot["atoms"]
     return {"objects": value.get("objects", []), "init": init, "goal": goal}
 
 
