@@ -7,7 +7,9 @@ the domain's schema, passed the way the endpoint accepts it, found by the probe)
   grounding LLM+P  the even-numbered natural-language tasks p02..p20 of blocksworld, grippers
                    and storage (../shared/data/llm-plus-p), one pass on the given domain, up to
                    one repair call: share well-formed, valid against the domain, equivalent to
-                   the gold problem up to renaming (bench.grounding_accuracy);
+                   the gold problem up to renaming (bench.grounding_accuracy), solved (a plan
+                   for the problem written), and gold-plan (that plan also solves the gold
+                   problem);
   grounding ViLaIn the ViLaIn tasks (../shared/data/vilain-prodg), scene from the annotations
                    as text (object names, phrases and boxes);
   end to end       the shipped suite with LLM grounding, 2 tasks per class: SR, SPL, calls/task;
@@ -17,7 +19,8 @@ Every call goes through the LLM cache (--cache), so a run cut off resumes where 
 Model, server, settings and wall time are printed with the table.
 
     python benchmarks/real_model.py --base-url http://127.0.0.1:8088/v1 [--model M] [--limit N]
-        [--only llmp-blocksworld,llmp-grippers,llmp-storage,vilain,e2e,pretrain] [--json]
+        [--only llmp-blocksworld,llmp-grippers,llmp-storage,vilain,e2e,pretrain]
+        [--forms pddl,json,stated] [--per-class N] [--json]
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from unidomain.llm.config import LLMConfig
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl import read_domain, read_problem
 from unidomain.pddl.reader import parse_problem
+from unidomain.pddl.simulate import parse_plan, validate_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data"
@@ -63,6 +67,7 @@ class Row:
     valid: int = 0
     equivalent: int = 0
     solved: int = 0
+    gold_plans: int = 0  # grounding: a plan found, and it solves the gold problem too
     spl: float = 0.0
     calls: int = 0
     seconds: float = 0.0
@@ -78,6 +83,7 @@ class Row:
             "valid": self.valid,
             "equivalent": self.equivalent,
             "solved": self.solved,
+            "gold_plans": self.gold_plans,
             "spl": round(self.spl, 3),
             "calls": self.calls,
             "seconds": round(self.seconds, 1),
@@ -135,6 +141,10 @@ def ground_one(
     valid = result.status is not TaskStatus.INVALID_PROBLEM
     row.valid += valid
     row.solved += result.status.solved
+    if result.status.solved:
+        plan = parse_plan("\n".join(result.plan) + "\n", "plan")
+        gold_domain = read_domain(folder / "domain.pddl")
+        row.gold_plans += validate_plan(gold_domain, read_problem(gold), plan).valid
     problem = _final_problem(out) if valid else None
     if problem is not None:
         match = compare_problems(read_domain(folder / "domain.pddl"), problem, read_problem(gold))
@@ -298,7 +308,7 @@ def print_table(rows: list[Row]) -> None:
     """One table: per group, free and constrained side by side."""
     head = (
         f"{'group':40} {'answers':12} {'n':>3} {'well-formed':>13} {'valid':>13} "
-        f"{'gold-equiv':>13} {'SR':>12} {'SPL':>5} {'calls/task':>10}"
+        f"{'gold-equiv':>13} {'SR':>12} {'gold-plan':>12} {'SPL':>5} {'calls/task':>10}"
     )
     print(head)
     print("-" * len(head))
@@ -310,7 +320,9 @@ def print_table(rows: list[Row]) -> None:
             f"{_share(r.well_formed, r.n) if grounding else '-':>13} "
             f"{_share(r.valid, r.n):>13} "
             f"{_share(r.equivalent, r.n) if grounding else '-':>13} "
-            f"{_share(r.solved, r.n):>12} {r.spl if not grounding else 0:>5.2f} {per:>10}"
+            f"{_share(r.solved, r.n):>12} "
+            f"{_share(r.gold_plans, r.n) if grounding else '-':>12} "
+            f"{r.spl if not grounding else 0:>5.2f} {per:>10}"
         )
 
 
