@@ -39,7 +39,8 @@ from unidomain.bench.grounding_accuracy import compare_problems
 from unidomain.bench.suite import read_suite
 from unidomain.domains import write_domain_folder
 from unidomain.llm.client import LLMClient
-from unidomain.llm.config import LLMConfig
+from unidomain.llm.config import CacheMode, LLMConfig
+from unidomain.llm.errors import ReplayMissError
 from unidomain.online.pipeline import PlanConfig, TaskInput, TaskStatus, plan_task
 from unidomain.pddl import read_domain, read_problem
 from unidomain.pddl.reader import parse_problem
@@ -340,6 +341,7 @@ def run_sections(
 ) -> tuple[list[str], str]:
     """Run each section in turn (rows are added as they start); stop at the deadline."""
     done: list[str] = []
+    cuts: list[str] = []
     for section in sections:
         try:
             if section.startswith("llmp-"):
@@ -352,8 +354,10 @@ def run_sections(
                 rows += run_pretrain(client, args.limit, args.work)
             done.append(section)
         except OutOfTime:
-            return done, f"cut by --deadline in {section}; "
-    return done, ""
+            return done, "".join(cuts) + f"cut by --deadline in {section}; "
+        except ReplayMissError as exc:  # --replay: the rest of this section was never recorded
+            cuts.append(f"{section} ends where the recording ends ({exc.prompt_id}); ")
+    return done, "".join(cuts)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -376,6 +380,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument(
         "--deadline", type=float, default=None, help="wall seconds after which no task starts"
+    )
+    ap.add_argument(
+        "--replay",
+        action="store_true",
+        help="answer only from the cache: a group ends at its first request never recorded",
     )
     args = ap.parse_args(argv)
     sections = [s for s in args.only.split(",") if s]
@@ -403,6 +412,7 @@ def main(argv: list[str] | None = None) -> int:
         max_concurrency=1,
         vision=False,
         cache_path=args.cache,
+        cache_mode=CacheMode.REPLAY if args.replay else CacheMode.READ_WRITE,
     )
     args.work.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
