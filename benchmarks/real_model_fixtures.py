@@ -4,8 +4,8 @@ Reads a run's work folder (`runs/<domain>/<form>/<task>/`: each call's answer fi
 summary.json) and writes tests/fixtures/real-runs/<name>.json: per task and answer form, the
 model's answers by prompt id, the status the run ended with, its calls and whether its problem
 is equivalent to the gold one. tests/online/test_recorded_llmp_runs.py replays them. Runs that
-needed a continuation, were cut off or ended in a planner failure (a time limit, which a loaded machine may
-not reproduce) are left out.
+needed a continuation, were cut off or ended in a planner failure (a time limit, which a
+loaded machine may not reproduce) are left out.
 
     python benchmarks/real_model_fixtures.py WORK DOMAIN MODEL OUT.json
 """
