@@ -433,9 +433,8 @@ class LLMClient:
         call = _Call(stage, prompt_id or key[:12], settings, payload, sample, key)
         room = self._answer_room(call, turns)
         if room is not None and room < settings.max_tokens:
-            settings = replace(settings, max_tokens=room)
             payload[self.config.token_limit_param] = room
-            call = _Call(stage, call.prompt_id, settings, payload, sample, key)
+            call = replace(call, settings=replace(settings, max_tokens=room))
         return call
 
     def _answer_room(self, call: _Call, turns: tuple[Message, ...]) -> int | None:

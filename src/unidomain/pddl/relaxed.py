@@ -119,9 +119,11 @@ def _ground(atom: Atom, binding: dict[str, str]) -> Atom:
     return Atom(atom.predicate, tuple(binding.get(a, a) for a in atom.args))
 
 
-def reachable(domain: Domain, problem: Problem) -> frozenset[Atom] | None:
+def reachable(
+    domain: Domain, problem: Problem, grounder: _Grounder | None = None
+) -> frozenset[Atom] | None:
     """The atoms reachable under the delete relaxation (None past MAX_ATOMS)."""
-    grounder = _Grounder(domain, problem)
+    grounder = grounder or _Grounder(domain, problem)
     facts: dict[str, set[tuple[str, ...]]] = {}
     for atom in problem.init:
         facts.setdefault(atom.predicate, set()).add(atom.args)
@@ -151,10 +153,10 @@ def reachable(domain: Domain, problem: Problem) -> frozenset[Atom] | None:
 def unreached_goals(domain: Domain, problem: Problem) -> list[Unreached] | None:
     """Positive goal facts outside the relaxed reachable set, each with its blockers (None when
     the problem is too large to tell)."""
-    reach = reachable(domain, problem)
+    grounder = _Grounder(domain, problem)
+    reach = reachable(domain, problem, grounder)
     if reach is None:
         return None
-    grounder = _Grounder(domain, problem)
     out = []
     for lit in sorted(problem.goal, key=Literal.sort_key):
         if not lit.positive or lit.predicate == EQUALITY or lit.atom in reach:
