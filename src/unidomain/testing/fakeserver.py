@@ -148,6 +148,7 @@ class _State:
 class _Handler(BaseHTTPRequestHandler):
     server: _Server
     protocol_version = "HTTP/1.1"
+    _counted = False  # this request is in the in-flight total
 
     def log_message(self, format: str, *args: Any) -> None:  # keep test output clean
         pass
@@ -157,6 +158,7 @@ class _Handler(BaseHTTPRequestHandler):
         self._send_bytes(status, data, headers)
 
     def _send_bytes(self, status: int, data: bytes, headers: dict[str, str] | None = None) -> None:
+        self._leave()  # before the answer leaves: its client cannot send a next call sooner
         self.send_response(status)
         self.send_header("Content-Type", "application/json")
         self.send_header("Content-Length", str(len(data)))
@@ -164,6 +166,13 @@ class _Handler(BaseHTTPRequestHandler):
             self.send_header(name, value)
         self.end_headers()
         self.wfile.write(data)
+
+    def _leave(self) -> None:
+        """Count this request out of the in-flight total, once."""
+        if self._counted:
+            self._counted = False
+            with self.server.state.lock:
+                self.server.state.in_flight -= 1
 
     def _error(
         self,
@@ -229,13 +238,13 @@ class _Handler(BaseHTTPRequestHandler):
         with state.lock:
             state.in_flight += 1
             state.max_in_flight = max(state.max_in_flight, state.in_flight)
+        self._counted = True
         try:
             self._chat()
         except (BrokenPipeError, ConnectionResetError):
             pass  # the client gave up (timeout); nothing to answer
         finally:
-            with state.lock:
-                state.in_flight -= 1
+            self._leave()
 
     def _chat(self) -> None:
         state = self.server.state
