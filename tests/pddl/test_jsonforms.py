@@ -197,7 +197,6 @@ def test_sentences_of_the_scene_and_instruction_become_statements() -> None:
         "The b1 is on the b5.",
         "The table is clean.",
         "The hand is free!",
-        "Stack b1 on b2;",
-        "then b2 on b3.",
+        "Stack b1 on b2; then b2 on b3.",  # a semicolon joins clauses of one sentence
     ]
     assert split_statements(None, "  ") == []

@@ -124,7 +124,7 @@ class Scene:
         return user(text, image_from_file(self.image, self.image_max_side))
 
 
-_SENTENCE_END = re.compile(r"(?<=[.!?;])\s+|\s*\n\s*")
+_SENTENCE_END = re.compile(r"(?<=[.!?])\s+|\s*\n\s*")
 
 
 def split_statements(*texts: str | None) -> list[str]:
