@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from unidomain.domains.normalize import Relation, name_key, relation, segment, stem, tokens
@@ -97,3 +99,27 @@ def test_loosen_and_tighten_are_antonyms() -> None:
     swapped; only the antonym names keep them two."""
     assert relation(name_key("loosen"), name_key("tighten")) is Relation.ANTONYM
     assert relation(name_key("nut_loose"), name_key("nut-tight")) is Relation.ANTONYM
+
+
+def test_every_word_of_the_word_tables_is_one_the_tokenizer_can_produce() -> None:
+    """A table entry with `_`, a space or a capital can never match a token: it would be dead."""
+    from importlib import resources
+
+    from unidomain.domains.words import table
+
+    folder = resources.files("unidomain.domains.words")
+    names = sorted(
+        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
+    )
+    assert len(names) >= 10
+    bad: list[str] = []
+    for name in names:
+        data = table(name)
+        entries: list[str] = list(data.get("words", []))
+        entries += [w for pair in data.get("pairs", []) for w in pair]
+        entries += [w for ws in data.get("concepts", {}).values() for w in ws]
+        entries += [w for phrase in data.get("phrases", {}) for w in phrase.split()]
+        entries += [w for row in data.get("skills", []) for p in row["phrases"] for w in p.split()]
+        assert entries, f"{name}.toml has no entry this test reads"
+        bad += [f"{name}: {w!r}" for w in entries if not re.fullmatch(r"[a-z0-9]+", w)]
+    assert bad == []

@@ -15,177 +15,21 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
 
-# Words that carry no meaning of their own in a predicate or action name.
-STOPWORDS = frozenset(
-    {
-        "is",
-        "are",
-        "be",
-        "being",
-        "been",
-        "was",
-        "the",
-        "a",
-        "an",
-        "of",
-        "currently",
-        "now",
-        "state",
-        "status",
-        "has",
-        "have",
-        "does",
-        "do",
-        "can",
-        "it",
-        "its",
-        "to",
-        "that",
-        "with",
-        "and",
-        "by",
-        "for",
-        "than",
-    }
-)
-# Words naming the subject rather than the relation (`robot_holding` = `holding`).
-WEAK = frozenset({"robot", "object", "obj", "item", "thing", "entity", "agent", "target"})
-# `nothing` / `none` negate what follows (`nothing_held` = not holding); phrases such as
-# `nothing_on` (= clear) are read first.
-NEGATIONS = frozenset({"not", "no", "non", "never", "isnt", "nt", "nothing", "none"})
+from unidomain.domains.words import pairs, table, words
 
-# Multi-word phrases that mean one concept; applied to token runs before synonyms.
+# The lexicon lives in word tables (domains/words/*.toml), one file per table.
+STOPWORDS = words("stopwords")
+WEAK = words("weak_words")
+NEGATIONS = words("negations")
 PHRASES: dict[tuple[str, ...], str] = {
-    ("on", "top", "of"): "on",
-    ("on", "top"): "on",
-    ("turned", "on"): "active",
-    ("turn", "on"): "active",
-    ("switched", "on"): "active",
-    ("switch", "on"): "active",
-    ("powered", "on"): "active",
-    ("turned", "off"): "inactive",
-    ("turn", "off"): "inactive",
-    ("switched", "off"): "inactive",
-    ("switch", "off"): "inactive",
-    ("powered", "off"): "inactive",
-    ("pick", "up"): "pick",
-    ("put", "down"): "place",
-    ("set", "down"): "place",
-    ("take", "out"): "take",
-    ("put", "in"): "place",
-    ("put", "on"): "place",
-    ("in", "hand"): "hold",
-    ("nothing", "on"): "clear",
-    ("nothing", "on", "top"): "clear",
-    ("nothing", "above"): "clear",
-    ("nothing", "atop"): "clear",
-    ("nothing", "over"): "clear",
-    ("other", "than"): "not",  # at other than two hours: not at two hours
+    tuple(phrase.split()): concept for phrase, concept in table("phrases")["phrases"].items()
 }
-
-# concept -> words that express it (base forms; inflections are handled by `stem`).
 _CONCEPTS: dict[str, tuple[str, ...]] = {
-    "hold": (
-        "hold",
-        "holding",
-        "held",
-        "grasp",
-        "grasped",
-        "grasping",
-        "grip",
-        "gripped",
-        "carry",
-        "carrying",
-        "carried",
-        "clutch",
-    ),
-    "hand": ("hand", "gripper", "arm", "manipulator", "effector", "claw"),
-    "free": ("free", "empty", "vacant", "idle", "unoccupied"),
-    "full": ("full", "filled", "loaded"),
-    "occupied": ("occupied", "busy"),
-    "in": ("in", "inside", "within", "into", "contained", "inner", "contain", "contains"),
-    "on": ("on", "onto", "atop", "upon"),
-    # `over` is a relation between heights (`over ?f1 ?f2` of floors), as `above` is
-    "above": ("above", "over", "higher"),
-    "under": ("under", "below", "beneath", "underneath"),
-    "at": ("at", "located", "location", "position", "positioned", "placed_at"),
-    "open": ("open", "opened", "ajar"),
-    "close": ("close", "closed", "shut"),
-    "clean": ("clean", "cleaned", "spotless", "wiped"),
-    "dirty": ("dirty", "stained", "soiled", "messy", "grimy"),
-    "slice": ("slice", "sliced", "cut", "chopped", "diced"),
-    "whole": ("whole", "intact", "uncut"),
-    "clear": ("clear", "uncovered", "unobstructed"),
-    "lock": ("lock", "locked"),
-    "fold": ("fold", "folded"),
-    "flat": ("flat", "spread", "unfolded_flat"),
-    "scrunch": ("scrunch", "scrunched", "crumpled", "crumple", "wrinkled"),
-    "stir": ("stir", "stirred", "mixed", "mix"),
-    "pour": ("pour", "poured"),
-    "lid": ("lid", "cover", "cap"),
-    "cup": ("cup", "mug"),
-    "table": ("table", "tabletop"),
-    "block": ("block", "cube", "brick"),
-    "cloth": ("cloth", "towel", "rag"),
-    "pick": ("pick", "grab", "lift", "take"),
-    "place": ("place", "put", "drop", "release", "deposit"),
-    "active": ("active", "running", "lit"),
-    "inactive": ("inactive", "unlit"),
-    "wet": ("wet", "damp", "soaked"),
-    "dry": ("dry", "dried"),
-    "hot": ("hot", "heated", "warm"),
-    "cold": ("cold", "cool", "chilled"),
-    "up": ("up", "upright", "raised"),
-    "down": ("down", "lowered"),
-    "inside": ("insert", "inserted"),
-    "near": ("near", "beside", "next", "adjacent", "close_to"),
-    "stack": ("stack", "stacked", "piled"),
-    "graspable": ("graspable", "pickable", "pickupable", "liftable", "grabbable"),
-    "openable": ("openable",),
-    "movable": ("movable", "moveable", "pushable"),
-    # ordinals: `part1` and `first_part` number one thing alike
-    "1": ("1", "first", "one"),
-    "2": ("2", "second", "two"),
-    "3": ("3", "third", "three"),
-    "4": ("4", "fourth", "four"),
+    c: tuple(ws) for c, ws in table("concepts")["concepts"].items()
 }
-SYNONYMS: dict[str, str] = {w: c for c, words in _CONCEPTS.items() for w in words}
-
-# Concepts that exclude each other: a predicate named with one is never the other.
-ANTONYMS = frozenset(
-    frozenset(p)
-    for p in [
-        ("open", "close"),
-        ("free", "full"),
-        ("free", "occupied"),
-        ("free", "hold"),
-        ("clean", "dirty"),
-        ("slice", "whole"),
-        ("active", "inactive"),
-        ("wet", "dry"),
-        ("hot", "cold"),
-        ("up", "down"),
-        ("in", "out"),
-        ("on", "off"),
-        ("on", "under"),
-        ("fold", "flat"),
-        ("near", "far"),
-        ("lock", "unlock"),
-        ("clear", "covered"),
-        ("pick", "place"),
-        ("inside", "outside"),
-        ("stack", "unstack"),
-        ("left", "right"),
-        ("north", "south"),
-        ("east", "west"),
-        ("above", "under"),
-        ("tight", "loose"),
-    ]
-)
-# Antonyms that are converse relations: (on ?a ?b) is (under ?b ?a).
-CONVERSES = frozenset(frozenset(p) for p in [("on", "under"), ("in", "around")])
-
-# Base words used to split run-together compounds (`ontable`, `handempty`).
+SYNONYMS: dict[str, str] = {w: c for c, ws in _CONCEPTS.items() for w in ws}
+ANTONYMS = pairs("antonyms")
+CONVERSES = pairs("converses")
 _BASE_WORDS = frozenset(
     set(SYNONYMS)
     | set(_CONCEPTS)
@@ -193,79 +37,7 @@ _BASE_WORDS = frozenset(
     | STOPWORDS
     | WEAK
     | NEGATIONS
-    | {
-        "drawer",
-        "bowl",
-        "plate",
-        "pot",
-        "pan",
-        "rack",
-        "shelf",
-        "sink",
-        "counter",
-        "box",
-        "basket",
-        "bottle",
-        "glass",
-        "spoon",
-        "fork",
-        "knife",
-        "sponge",
-        "towel",
-        "door",
-        "cabinet",
-        "fridge",
-        "oven",
-        "stove",
-        "microwave",
-        "light",
-        "lamp",
-        "button",
-        "switch",
-        "water",
-        "food",
-        "fruit",
-        "apple",
-        "banana",
-        "top",
-        "side",
-        "surface",
-        "floor",
-        "container",
-        "receptacle",
-        "tool",
-        "robot",
-        "at",
-        "off",
-        "out",
-        "up",
-        "down",
-        "wipe",
-        "push",
-        "slide",
-        "press",
-        "turn",
-        "pull",
-        "lean",
-        "move",
-        "go",
-        "goto",
-        "nothing",
-        "unstack",
-        "remove",
-        "lift",
-        "set",
-        "stack",
-        "drop",
-        "grab",
-        "left",
-        "right",
-        "above",
-        "north",
-        "south",
-        "east",
-        "west",
-    }
+    | words("compound_words")
 )
 
 
@@ -366,7 +138,7 @@ def _segment_cached(token: str, extra: frozenset[str]) -> tuple[str, ...]:
     return found if found is not None and len(found) > 1 else (token,)
 
 
-_DIRECTIONS = frozenset({"left", "right", "up", "down", "back", "east", "west", "north", "south"})
+_DIRECTIONS = words("directions")
 
 
 def _direction(word: str) -> str | None:

@@ -12,73 +12,15 @@ from typing import Protocol
 
 from unidomain.domains.meta import Skill
 from unidomain.domains.normalize import name_key, raw_tokens, segment, stem
+from unidomain.domains.words import table, words
 from unidomain.pddl.model import Domain, Operator
 
-# Checked in order: the first verb whose words appear in the operator name wins, so the
-# two-word skills come before the one-word verbs they contain.
-_VERB_WORDS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = (
-    (
-        "turn_on",
-        (("turn", "on"), ("switch", "on"), ("power", "on"), ("activate",), ("start",), ("ignite",)),
-    ),
-    (
-        "turn_off",
-        (
-            ("turn", "off"),
-            ("switch", "off"),
-            ("power", "off"),
-            ("deactivate",),
-            ("stop",),
-            ("extinguish",),
-        ),
-    ),
-    (
-        "pick_up",
-        (
-            ("pick",),
-            ("grab",),
-            ("grasp",),
-            ("lift",),
-            ("take",),
-            ("unstack",),
-            ("remove",),
-            ("fetch",),
-            ("get",),
-            ("retrieve",),
-            ("unload",),
-        ),
-    ),
-    (
-        "put_down",
-        (
-            ("put",),
-            ("place",),
-            ("drop",),
-            ("release",),
-            ("stack",),
-            ("set",),
-            ("insert",),
-            ("deposit",),
-            ("load",),
-            ("return",),
-            ("hang",),
-            ("store",),
-        ),
-    ),
-    ("open", (("open",), ("unlock",), ("uncover",))),
-    ("close", (("close",), ("shut",), ("lock",), ("cover",))),
-    ("fold", (("fold",),)),
-    ("wipe", (("wipe",), ("clean",), ("scrub",), ("mop",), ("dust",), ("polish",))),
-    ("scrunch", (("scrunch",), ("crumple",), ("crush",), ("wrinkle",))),
-    ("stir", (("stir",), ("mix",), ("whisk",))),
-    ("push", (("push",), ("shove",))),
-    ("slide", (("slide",),)),
-    ("press", (("press",), ("tap",), ("click",))),
-    ("pull", (("pull",), ("drag",), ("yank",))),
-    ("pour", (("pour",), ("empty",), ("transfer",))),
-    ("lean", (("lean",), ("tilt",), ("prop",))),
+# Checked in order (skill_verbs.toml): the first skill one of whose phrases is in the name wins.
+_VERB_WORDS: tuple[tuple[str, tuple[tuple[str, ...], ...]], ...] = tuple(
+    (row["skill"], tuple(tuple(phrase.split()) for phrase in row["phrases"]))
+    for row in table("skill_verbs")["skills"]
 )
-_ROBOT_WORDS = frozenset({"robot", "arm", "gripper", "hand", "agent", "manipulator"})
+_ROBOT_WORDS = words("robot_words")
 
 
 @lru_cache(maxsize=1 << 14)

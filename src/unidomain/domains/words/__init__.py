@@ -6,7 +6,10 @@ from functools import cache
 from importlib import resources
 from typing import Any
 
-import tomllib
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
+    import tomli as tomllib
 
 
 @cache
@@ -19,6 +22,11 @@ def table(name: str) -> dict[str, Any]:
 def words(name: str) -> frozenset[str]:
     """The `words` list of the table `<name>.toml`."""
     return frozenset(table(name)["words"])
+
+
+def pairs(name: str) -> frozenset[frozenset[str]]:
+    """The `pairs` list of the table `<name>.toml`, each pair order-free."""
+    return frozenset(frozenset(p) for p in table(name)["pairs"])
 
 
 # Concept words that state where a thing is relative to another (in a pot, on a pot).
