@@ -200,3 +200,27 @@ def test_sentences_of_the_scene_and_instruction_become_statements() -> None:
         "Stack b1 on b2; then b2 on b3.",  # a semicolon joins clauses of one sentence
     ]
     assert split_statements(None, "  ") == []
+
+
+def test_object_is_a_type_choice_only_where_the_domain_takes_plain_objects() -> None:
+    from unidomain.pddl.jsonforms import object_types
+
+    plain = parse_domain(
+        "(define (domain carry) (:requirements :typing) (:types room robot hand)"
+        " (:predicates (in ?o - object ?r - room) (robot_in ?b - robot ?r - room)"
+        " (empty ?b - robot ?h - hand))"
+        " (:action grab :parameters (?b - robot ?o - object ?r - room ?h - hand)"
+        " :precondition (and (in ?o ?r) (robot_in ?b ?r) (empty ?b ?h))"
+        " :effect (and (not (in ?o ?r)) (not (empty ?b ?h)))))"
+    ).model
+    typed = parse_domain(
+        "(define (domain d) (:requirements :typing) (:types cup - item shelf)"
+        " (:predicates (on ?c - cup ?s - shelf)))"
+    ).model
+    untyped = parse_domain("(define (domain u) (:predicates (on ?x ?y)))").model
+    # A ball is none of room, robot, hand: the answer must be able to say `- object`.
+    assert object_types(plain) == ["hand", "object", "robot", "room"]
+    assert object_types(typed) == ["cup", "item", "shelf"]
+    assert object_types(untyped) == ["object"]
+    enum = problem_schema(plain)["properties"]["objects"]["items"]["properties"]["type"]["enum"]
+    assert "object" in enum

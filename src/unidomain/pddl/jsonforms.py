@@ -33,9 +33,15 @@ _NAME = {"type": "string", "pattern": NAME_PATTERN}
 
 
 def object_types(domain: Domain) -> list[str]:
-    """Types an object may be declared with: the domain's types (`object` when untyped)."""
-    types = sorted(set(domain.types) | {p for p in domain.types.values() if p != OBJECT})
-    return types or [OBJECT]
+    """Types an object may be declared with: the domain's types, and `object` when the domain
+    is untyped or a predicate or action takes plain objects (`?o - object`: a thing of none of
+    the declared types, such as a ball beside rooms, robots and grippers)."""
+    types = set(domain.types) | {p for p in domain.types.values() if p != OBJECT}
+    params = [p for pred in domain.predicates.values() for p in pred.params]
+    params += [p for op in domain.operators.values() for p in op.parameters]
+    if not types or any(p.type == OBJECT for p in params):
+        types.add(OBJECT)
+    return sorted(types)
 
 
 def _args_schema(arity: int | None) -> dict[str, Any]:
