@@ -224,3 +224,35 @@ def test_object_is_a_type_choice_only_where_the_domain_takes_plain_objects() -> 
     assert object_types(untyped) == ["object"]
     enum = problem_schema(plain)["properties"]["objects"]["items"]["properties"]["type"]["enum"]
     assert "object" in enum
+
+
+def test_a_plain_object_where_the_domain_takes_one_is_no_error() -> None:
+    from unidomain.online.problem_checks import check_grounded
+
+    domain = parse_domain(
+        "(define (domain carry) (:requirements :typing) (:types room robot)"
+        " (:predicates (in ?o - object ?r - room) (robot_in ?b - robot ?r - room)"
+        " (near ?b - robot ?c - robot)))"
+    ).model
+    answer = {
+        "objects": [
+            {"name": "ball", "type": "object"},
+            {"name": "odd", "type": "object"},
+            {"name": "hall", "type": "room"},
+            {"name": "bot", "type": "robot"},
+        ],
+        "init": [
+            {"predicate": "in", "args": ["ball", "hall"]},
+            {"predicate": "robot_in", "args": ["bot", "hall"]},
+            {"predicate": "in", "args": ["odd", "hall"]},
+            {"predicate": "near", "args": ["odd", "bot"]},
+        ],
+        "goal": [{"predicate": "robot_in", "args": ["bot", "hall"], "negated": True}],
+    }
+    problem, notes = problem_from_json(answer, domain, "t")
+    assert problem is not None
+    assert problem.objects["ball"] == "object"  # kept: (in ?o - object ...) takes it
+    # `odd` is also where a robot must be: it is typed from that use, not left plain.
+    assert problem.objects["odd"] == "robot"
+    assert "untyped-object" not in [d.code for d in check_grounded(domain, problem)]
+    assert not has_errors(notes)

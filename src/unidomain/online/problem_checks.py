@@ -27,6 +27,12 @@ def _error(code: str, message: str, file: str | None) -> Diagnostic:
 def _untyped_objects(domain: Domain, problem: Problem, file: str | None) -> list[Diagnostic]:
     if not domain.types:
         return []
+    # A plain object is right where a fact takes one (`?o - object`); elsewhere it lacks a type.
+    plain: set[str] = set()
+    for atom in [*problem.init, *(lit.atom for lit in problem.goal)]:
+        pred = domain.predicates.get(atom.predicate)
+        if pred is not None and len(pred.params) == len(atom.args):
+            plain.update(a for a, p in zip(atom.args, pred.params) if p.type == OBJECT)
     return [
         _error(
             "untyped-object",
@@ -35,7 +41,7 @@ def _untyped_objects(domain: Domain, problem: Problem, file: str | None) -> list
             file,
         )
         for name, tp in sorted(problem.objects.items())
-        if tp == OBJECT and name not in domain.constants
+        if tp == OBJECT and name not in domain.constants and name not in plain
     ]
 
 

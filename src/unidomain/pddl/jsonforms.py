@@ -33,13 +33,10 @@ _NAME = {"type": "string", "pattern": NAME_PATTERN}
 
 
 def object_types(domain: Domain) -> list[str]:
-    """Types an object may be declared with: the domain's types, and `object` when the domain
-    is untyped or a predicate or action takes plain objects (`?o - object`: a thing of none of
-    the declared types, such as a ball beside rooms, robots and grippers)."""
+    """Types an object may be declared with: the domain's types, and `object` where the domain
+    takes plain objects (see `Domain.takes_plain_objects`)."""
     types = set(domain.types) | {p for p in domain.types.values() if p != OBJECT}
-    params = [p for pred in domain.predicates.values() for p in pred.params]
-    params += [p for op in domain.operators.values() for p in op.parameters]
-    if not types or any(p.type == OBJECT for p in params):
+    if domain.takes_plain_objects():
         types.add(OBJECT)
     return sorted(types)
 

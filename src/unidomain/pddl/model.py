@@ -160,6 +160,16 @@ class Domain:
         """Every declared type plus `object`."""
         return {OBJECT, *self.types, *self.types.values()}
 
+    def takes_plain_objects(self) -> bool:
+        """Whether an object of no declared type has a use: the domain is untyped, or a
+        predicate or action takes a parameter of type `object` (a ball beside rooms, robots
+        and grippers)."""
+        if not self.types:
+            return True
+        params = [p for pred in self.predicates.values() for p in pred.params]
+        params += [p for op in self.operators.values() for p in op.parameters]
+        return any(p.type == OBJECT for p in params)
+
     def supertypes(self, name: str) -> list[str]:
         """`name` and its ancestors up to `object` (cycle-safe)."""
         chain = [name]

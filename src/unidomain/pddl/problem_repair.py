@@ -175,6 +175,8 @@ def _type_objects(
         new, why = infer_type(domain, name, wants)
         if new is None and name in domain.types:
             new = name
+        if new is None and tp == OBJECT and wants and all(w == OBJECT for w in wants):
+            continue  # a plain object, used only where the domain takes plain objects
         if new is None:
             notes.append(
                 Diagnostic(
