@@ -28,7 +28,7 @@ from typing import Any
 
 from fusion_quality import SHIPPED, SHIPPED_TRUTH, _fused_groups, _pairs, _prf
 from unidomain.domains.atomic import load_all
-from unidomain.fusion.embeddings import Embedder, make_embedder
+from unidomain.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import BATCH_SIZE, CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree

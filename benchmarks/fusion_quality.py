@@ -59,7 +59,7 @@ from typing import Any
 
 from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.fused import FusedDomain
-from unidomain.fusion.embeddings import Embedder, make_embedder
+from unidomain.embeddings import Embedder, make_embedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree

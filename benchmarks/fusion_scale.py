@@ -143,7 +143,7 @@ def run_ours(n: int, workers: int = 1) -> dict[str, object]:
     """Tree fusion of n generated domains (structural judge, hashing embedder)."""
     import hashlib
 
-    from unidomain.fusion.embeddings import HashEmbedder
+    from unidomain.embeddings import HashEmbedder
     from unidomain.fusion.judges import StructuralJudge
     from unidomain.fusion.tree import TreeConfig, fuse_tree
 
@@ -174,7 +174,7 @@ def run_ours(n: int, workers: int = 1) -> dict[str, object]:
 
 def run_naive(n: int, cap_s: float) -> dict[str, object]:
     """All pairs of predicate occurrences, embeddings recomputed per pair, until the cap."""
-    from unidomain.fusion.embeddings import HashEmbedder, predicate_text
+    from unidomain.embeddings import HashEmbedder, predicate_text
 
     atomics = generate(n)
     nodes = [(a.id, p) for a in atomics for p in a.domain.predicates.values()]

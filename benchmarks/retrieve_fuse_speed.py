@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from unidomain.fusion.embeddings import minilm_available, sentence_transformers_available
+from unidomain.embeddings import minilm_available, sentence_transformers_available
 
 ROOT = Path(__file__).resolve().parents[1]
 ATOMIC = sorted(str(p) for p in (ROOT / "data" / "atomic").iterdir() if p.is_dir())

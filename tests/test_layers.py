@@ -2,9 +2,10 @@
 
 Layers, bottom up: the base modules (errors, files, inputs, images, console, registry, ...);
 pddl / llm / planner (with testing, the doubles of the llm layer; executors, which run batches
-under one llm budget; and doctor, whose sections they register); domains; keyframes; pretrain;
-fusion; online; bench; the CLI (cli.py and every `commands.py`). `viz` and `prompts` are
-leaves: any layer may use them, and they use only the data layers below (base, pddl, domains).
+under one llm budget; and doctor, whose sections they register); domains; embeddings (text
+vectors of PDDL names, for retrieval and fusion); keyframes; pretrain; fusion; online; bench;
+the CLI (cli.py and every `commands.py`). `viz` and `prompts` are leaves: any layer may use
+them, and they use only the data layers below (base, pddl, domains).
 Every import counts, also one inside a function or under TYPE_CHECKING.
 """
 
@@ -23,6 +24,7 @@ ORDER = (
     ("base",),
     ("pddl", "llm", "planner", "testing", "doctor", "executors"),
     ("domains",),
+    ("embeddings",),
     ("keyframes",),
     ("pretrain",),
     ("fusion",),

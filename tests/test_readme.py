@@ -35,7 +35,7 @@ Block = tuple[str, str, str]  # (where, language, code)
 
 
 def _minilm() -> bool:
-    from unidomain.fusion.embeddings import minilm_available
+    from unidomain.embeddings import minilm_available
 
     return minilm_available()
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from unidomain.fusion.embeddings import Embedder, make_embedder, minilm_available
+from unidomain.embeddings import Embedder, make_embedder, minilm_available
 
 
 @pytest.fixture(scope="session")

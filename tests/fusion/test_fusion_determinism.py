@@ -20,7 +20,7 @@ _FUSE = """
 import hashlib, sys
 from pathlib import Path
 from unidomain.domains.atomic import load_all
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree

@@ -8,7 +8,7 @@ from typing import ClassVar
 import pytest
 from fusion_testutil import atomic, domain, judge_pair
 
-from unidomain.fusion.embeddings import make_embedder
+from unidomain.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.report import FusionConfig

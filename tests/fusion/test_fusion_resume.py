@@ -12,8 +12,8 @@ import pytest
 from fusion_testutil import SHIPPED_ATOMIC, atomic
 
 from unidomain.domains.atomic import AtomicDomain
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion import tree
-from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree
 from unidomain.fusion.verify import NodeCheck

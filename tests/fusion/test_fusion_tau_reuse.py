@@ -17,8 +17,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from unidomain.domains.atomic import AtomicDomain, load_all
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion import nodes, tree
-from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.predicates import (
     STORED_DIGITS,

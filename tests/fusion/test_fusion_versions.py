@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
+from unidomain.embeddings import make_embedder
 from unidomain.fusion import behaviour, tree
-from unidomain.fusion.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.nodes import node_id
 from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree

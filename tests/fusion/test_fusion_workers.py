@@ -19,9 +19,9 @@ from fusion_testutil import domain, problem
 
 from unidomain.domains import write_domain_folder
 from unidomain.domains.atomic import default_meta
+from unidomain.embeddings import HashEmbedder
 from unidomain.errors import InputError
 from unidomain.fusion import subtrees
-from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.tree import (
     FusionError,

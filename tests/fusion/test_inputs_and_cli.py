@@ -12,8 +12,8 @@ import pytest
 from fusion_testutil import ROOT, SHIPPED_ATOMIC
 
 from unidomain.domains.atomic import load_all, load_atomic
+from unidomain.embeddings import HashEmbedder
 from unidomain.errors import InputError
-from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.retrieval import automatic, manual, top_k
 
 DEMO = SHIPPED_ATOMIC / "demo_10_store_in_drawer"

@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 from fusion_testutil import atomic
 
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     BatchAnswer,
     CascadeJudge,

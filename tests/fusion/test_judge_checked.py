@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fusion_testutil import atomic
 
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     JUDGES,
     Decision,

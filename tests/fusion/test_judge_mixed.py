@@ -7,7 +7,7 @@ from typing import Any
 from fusion_testutil import atomic
 from test_llm_judge import A, B
 
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     JUDGES,
     CascadeJudge,

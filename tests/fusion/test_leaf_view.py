@@ -8,7 +8,7 @@ from fusion_testutil import SHIPPED_ATOMIC
 
 from unidomain.domains.atomic import load_atomic
 from unidomain.domains.fused import FusedDomain
-from unidomain.fusion.embeddings import make_embedder
+from unidomain.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.predicates import rename_problem

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import CascadeJudge, LLMJudge, StructuralJudge
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.report import FusionConfig

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fusion_testutil import atomic, domain
 
 from unidomain.domains.fused import Rename
-from unidomain.fusion.embeddings import HashEmbedder
+from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     Decision,
     OperatorQuestion,

@@ -13,7 +13,7 @@ from fusion_testutil import SHIPPED_ATOMIC, SHIPPED_META
 
 from unidomain.domains.atomic import load_all
 from unidomain.domains.meta import GROUPS, SKILLS, meta_from_json
-from unidomain.fusion.embeddings import Embedder, HashEmbedder
+from unidomain.embeddings import Embedder, HashEmbedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import TreeConfig, fuse_tree, plan_tree

@@ -9,8 +9,8 @@ from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.fused import FusedDomain
 from unidomain.domains.meta import DomainMeta
 from unidomain.domains.normalize import humanize
+from unidomain.embeddings import Embedder, similarity
 from unidomain.errors import InputError
-from unidomain.fusion.embeddings import Embedder, similarity
 from unidomain.fusion.unify import unify
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors

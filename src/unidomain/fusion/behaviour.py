@@ -2,9 +2,10 @@
 
 The package version alone does not change between development commits, so a run resumed after
 a `git pull` would reuse nodes the old merge rules computed. The digest covers the source of the
-packages a node's content depends on (fusion, the PDDL model, reader and writer, domain folders)
-as parsed syntax trees without docstrings, so comments, docstrings and formatting leave node
-ids alone and any change to the code itself recomputes the nodes. The trees are written out by
+packages a node's content depends on (fusion, the PDDL model, reader and writer, domain folders,
+the embeddings that propose candidate pairs) as parsed syntax trees without docstrings, so
+comments, docstrings and formatting leave node ids alone and any change to the code itself
+recomputes the nodes. The trees are written out by
 `_dump`, not `ast.dump`, which skips empty fields: `ast.dump` adds fields from one Python
 version to the next (`type_params` in 3.12), and the shipped data/meta must keep its node ids
 on every supported Python.
@@ -20,11 +21,11 @@ from pathlib import Path
 import unidomain
 
 # Packages under src/unidomain whose code decides a fused node's content.
-BEHAVIOUR_PACKAGES = ("fusion", "pddl", "domains")
+BEHAVIOUR_PACKAGES = ("fusion", "pddl", "domains", "embeddings")
 # Modules in those packages whose output a node already names: the numpy MiniLM computes the
 # vectors of the model id in the node's settings, pinned to sentence-transformers' by
-# tests/fusion/test_embeddings_minilm.py.
-NOT_BEHAVIOUR = frozenset({"fusion/minilm.py"})
+# tests/embeddings/test_embeddings_minilm.py.
+NOT_BEHAVIOUR = frozenset({"embeddings/minilm.py"})
 
 
 def _without_docstrings(tree: ast.Module) -> ast.Module:

@@ -7,7 +7,7 @@ from pathlib import Path
 import typer
 
 from unidomain.console import print_json, progress, summary_text
-from unidomain.fusion.embeddings import AUTO, EMBEDDERS
+from unidomain.embeddings import AUTO, EMBEDDERS
 from unidomain.fusion.judges import JUDGES
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.retrieval import AUTO_TOP_K, MANUAL_THRESHOLD, RETRIEVERS

@@ -17,7 +17,7 @@ from unidomain.domains.fused import FusedDomain, Rename
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo
 from unidomain.domains.normalize import NameKey, name_key
 from unidomain.domains.skills import verb_class
-from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
+from unidomain.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,

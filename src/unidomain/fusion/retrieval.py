@@ -14,8 +14,8 @@ from pydantic import BaseModel
 from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain
 from unidomain.domains.normalize import humanize
+from unidomain.embeddings import Embedder, operator_text, similarity
 from unidomain.errors import InputError
-from unidomain.fusion.embeddings import Embedder, operator_text, similarity
 from unidomain.fusion.judges import StructuredLLM
 from unidomain.prompts import load_prompt
 from unidomain.registry import Registry
@@ -194,7 +194,7 @@ def run_retrieval(
     LLM client is built, and its configuration checked, before any domain is read.
     """
     from unidomain.domains.atomic import discover, load_atomic
-    from unidomain.fusion.embeddings import make_embedder
+    from unidomain.embeddings import make_embedder
 
     RETRIEVERS.lookup(method, "--method")
     if llm_config_file is not None and not Path(llm_config_file).is_file():

@@ -15,10 +15,10 @@ from typing import Any
 from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain, discover, load_all
 from unidomain.domains.meta import DomainMeta, write_meta
+from unidomain.embeddings import AUTO, Embedder, make_embedder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
 from unidomain.fusion.ablations import naive_union, no_fusion, one_shot
-from unidomain.fusion.embeddings import AUTO, Embedder, make_embedder
 from unidomain.fusion.judges import JUDGES, Judge
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import Leaf, TreeConfig, TreeNode, fuse_tree

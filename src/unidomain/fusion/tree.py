@@ -27,10 +27,10 @@ from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain, load_atomic
 from unidomain.domains.fused import FusedDomain, Rename
 from unidomain.domains.meta import META_FILENAME, write_meta
+from unidomain.embeddings import Embedder, operator_text, predicate_text
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_text, read_json
 from unidomain.fusion.behaviour import behaviour_digest
-from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.nodes import (
     TAU_SETTINGS,

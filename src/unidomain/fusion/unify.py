@@ -10,9 +10,9 @@ from typing import TYPE_CHECKING, Any
 from unidomain.domains import write_domain_folder
 from unidomain.domains.atomic import AtomicDomain, discover, load_atomic
 from unidomain.domains.fused import FusedDomain
+from unidomain.embeddings import HashEmbedder
 from unidomain.errors import InputError
 from unidomain.files import atomic_folder, atomic_write_json, read_json
-from unidomain.fusion.embeddings import HashEmbedder
 from unidomain.fusion.judges import Decision, OperatorQuestion, PredicateQuestion, Verdict
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.report import FusionConfig

@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 from unidomain.domains.atomic import discover, load_atomic
-from unidomain.errors import ConfigError
-from unidomain.fusion.embeddings import (
+from unidomain.embeddings import (
     HashEmbedder,
     MiniLMEmbedder,
     make_embedder,
     minilm_available,
     sentence_transformers_available,
 )
+from unidomain.errors import ConfigError
 from unidomain.fusion.tree import leaf_texts
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -64,7 +64,7 @@ def test_numpy_matches_sentence_transformers_on_every_name_of_data_atomic() -> N
 def test_the_default_is_the_numpy_minilm_and_imports_no_torch() -> None:
     probe = (
         "import sys\n"
-        "from unidomain.fusion.embeddings import make_embedder\n"
+        "from unidomain.embeddings import make_embedder\n"
         "e = make_embedder('auto')\n"
         "v = e.embed(['pick up (item, table)'])\n"
         "print(type(e).__name__, e.model_id, v.shape, 'torch' in sys.modules)\n"
@@ -105,7 +105,7 @@ def test_without_weights_minilm_is_a_clear_error_and_auto_falls_back(
 
 
 def test_a_model_folder_without_weights_is_named(tmp_path: Path) -> None:
-    from unidomain.fusion.minilm import MiniLMEncoder
+    from unidomain.embeddings.minilm import MiniLMEncoder
 
     (tmp_path / "tokenizer.json").write_text("{}")
     with pytest.raises(ConfigError, match=r"model\.safetensors: missing"):

@@ -238,7 +238,7 @@ class _CachedEmbedder:
 
 
 class MiniLMEmbedder(_CachedEmbedder):
-    """all-MiniLM-L6-v2 computed with numpy (`fusion/minilm.py`): no torch, same vectors."""
+    """all-MiniLM-L6-v2 computed with numpy (`embeddings/minilm.py`): no torch, same vectors."""
 
     # The model's name, not the runtime's: the vectors agree with sentence-transformers' to
     # cosine 1 - 1e-7, so fusion nodes, caches and `data/meta` are shared by both.
@@ -253,7 +253,7 @@ class MiniLMEmbedder(_CachedEmbedder):
     def _load_locked(self) -> None:
         if self._encoder is None:
             try:
-                from unidomain.fusion.minilm import encoder
+                from unidomain.embeddings.minilm import encoder
             except ImportError as exc:
                 raise ConfigError(
                     f"the numpy MiniLM embedder needs {exc.name}: "
