@@ -8,10 +8,7 @@ from pathlib import Path
 import pytest
 from fusion_testutil import atomic
 
-from unidomain.domains.grouping import HeuristicGrouper
-from unidomain.domains.meta import Skill
-from unidomain.domains.skills import HeuristicAnnotator
-from unidomain.fusion.annotations import (
+from unidomain.domains.annotations import (
     LLMGrouper,
     LLMSkillAnnotator,
     ReportStatus,
@@ -20,6 +17,9 @@ from unidomain.fusion.annotations import (
     grouping_prompt,
     skills_prompt,
 )
+from unidomain.domains.grouping import HeuristicGrouper
+from unidomain.domains.meta import Skill
+from unidomain.domains.skills import HeuristicAnnotator
 
 fakeserver = pytest.importorskip("unidomain.testing.fakeserver")
 

@@ -16,7 +16,7 @@ from unidomain.domains.atomic import AtomicDomain
 from unidomain.domains.normalize import humanize
 from unidomain.embeddings import Embedder, operator_text, similarity
 from unidomain.errors import InputError
-from unidomain.fusion.judges import StructuredLLM
+from unidomain.llm.structured import StructuredLLM
 from unidomain.prompts import load_prompt
 from unidomain.registry import Registry
 

@@ -217,7 +217,7 @@ def _heuristic_annotations(run: FusionRun, _domain: Domain, _meta: DomainMeta) -
 
 def _llm_annotations(run: FusionRun, domain: Domain, meta: DomainMeta) -> Any:
     """one LLM call per kind; items the model gets wrong keep the heuristic value"""
-    from unidomain.fusion.annotations import llm_annotate
+    from unidomain.domains.annotations import llm_annotate
 
     new, reports = llm_annotate(domain, meta, run.client())
     write_meta(run.out / "domain.meta.json", new)

@@ -7,7 +7,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from enum import Enum
-from typing import Any, Generic, Literal, TypeVar
+from typing import Any, Generic, Literal, Protocol, TypeVar
 
 from pydantic import TypeAdapter, ValidationError
 
@@ -18,6 +18,17 @@ from unidomain.llm.errors import ExtractionError, StructuredOutputError
 from unidomain.llm.messages import Message, TextPart, assistant, system, user
 
 T = TypeVar("T")
+
+
+class StructuredLLM(Protocol):
+    """What a stage needs from a client: one validated JSON answer per prompt."""
+
+    def complete_json(
+        self, prompt: Any, schema: Any, *, stage: str = ..., prompt_id: str | None = ...
+    ) -> Any:
+        """An object whose `.value` is an instance of `schema`."""
+        ...
+
 
 JSON_INSTRUCTION = "Reply with one JSON value and nothing else: no explanation before or after it."
 SCHEMA_INSTRUCTION = "The JSON must conform to this JSON Schema:"

@@ -15,12 +15,12 @@ from unidomain.fusion.judges.question import (
     Judge,
     OperatorQuestion,
     PredicateQuestion,
-    StructuredLLM,
     Verdict,
     pick_name,
 )
 from unidomain.fusion.roles import PredicateRoles, position_similarity
 from unidomain.llm.errors import LLMAuthError, LLMCallError, StructuredOutputError
+from unidomain.llm.structured import StructuredLLM
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
 

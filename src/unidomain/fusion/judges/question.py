@@ -114,16 +114,6 @@ def pick_name(left: str, right: str, lw: int, rw: int) -> str:
     return right if rw > lw else left
 
 
-class StructuredLLM(Protocol):
-    """What the LLM judge needs from a client: one validated JSON answer per prompt."""
-
-    def complete_json(
-        self, prompt: Any, schema: Any, *, stage: str = ..., prompt_id: str | None = ...
-    ) -> Any:
-        """An object whose `.value` is an instance of `schema`."""
-        ...
-
-
 @runtime_checkable
 class BatchingJudge(Protocol):
     """A judge that can answer the candidate pairs of a step in batches before they are read."""

@@ -17,8 +17,8 @@ from pydantic import BaseModel
 from unidomain.domains.grouping import Grouper, HeuristicGrouper
 from unidomain.domains.meta import GROUPS, SKILLS, DomainMeta, OperatorInfo, PredicateInfo, Skill
 from unidomain.domains.skills import HeuristicAnnotator, SkillAnnotator
-from unidomain.fusion.judges import StructuredLLM
 from unidomain.llm.errors import StructuredOutputError
+from unidomain.llm.structured import StructuredLLM
 from unidomain.pddl.model import Domain, Operator
 from unidomain.pddl.writer import operator_text, predicate_text
 from unidomain.prompts import load_prompt
