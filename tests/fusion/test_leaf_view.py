@@ -7,11 +7,10 @@ from dataclasses import replace
 from fusion_testutil import SHIPPED_ATOMIC
 
 from unidomain.domains.atomic import load_atomic
-from unidomain.domains.fused import FusedDomain
+from unidomain.domains.fused import FusedDomain, rename_problem
 from unidomain.embeddings import make_embedder
 from unidomain.fusion.judges import StructuralJudge
 from unidomain.fusion.pair import fuse_pair
-from unidomain.fusion.predicates import rename_problem
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 from unidomain.fusion.verify import LeafTests, leaf_view, smoke_tests

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fusion_testutil import atomic, domain
 
-from unidomain.domains.fused import Rename
+from unidomain.domains.fused import Rename, rename_operator
 from unidomain.embeddings import HashEmbedder
 from unidomain.fusion.judges import (
     Decision,
@@ -14,7 +14,6 @@ from unidomain.fusion.judges import (
     Verdict,
 )
 from unidomain.fusion.pair import fuse_pair
-from unidomain.fusion.predicates import rename_operator
 from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.tree import leaf_of
 from unidomain.fusion.verify import structural_problems

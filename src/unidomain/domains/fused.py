@@ -1,12 +1,18 @@
-"""The fused-domain type and renames: what fusion hands on to planning and evaluation."""
+"""The fused-domain type and renames: what fusion hands on to planning and evaluation.
+
+A rename acts on parsed atoms — `Atom.predicate` compared as a whole name — so renaming `on`
+can never touch `open_drawer`, and it can reorder arguments when two predicates list them
+differently (`(under ?b ?a)` as `(on ?a ?b)`).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from typing import Any
 
 from unidomain.domains.meta import DomainMeta
-from unidomain.pddl.model import Atom, Domain
+from unidomain.pddl.model import Atom, Domain, Literal, Operator, Problem
 
 
 @dataclass(frozen=True)
@@ -44,6 +50,38 @@ class Rename:
         name, order = value
         assert isinstance(name, str) and isinstance(order, list)
         return cls(name, tuple(int(i) for i in order))
+
+
+Renames = Mapping[str, Rename]
+
+
+def rename_atom(atom: Atom, renames: Renames) -> Atom:
+    """`atom` under `renames` (unchanged when its predicate is not renamed)."""
+    r = renames.get(atom.predicate)
+    return r.apply(atom) if r is not None else atom
+
+
+def rename_literal(lit: Literal, renames: Renames) -> Literal:
+    """`lit` under `renames`."""
+    return Literal(rename_atom(lit.atom, renames), lit.positive)
+
+
+def rename_operator(op: Operator, renames: Renames) -> Operator:
+    """The operator with every predicate occurrence renamed by structure."""
+    return replace(
+        op,
+        precondition=frozenset(rename_literal(x, renames) for x in op.precondition),
+        effect=frozenset(rename_literal(x, renames) for x in op.effect),
+    )
+
+
+def rename_problem(problem: Problem, renames: Renames) -> Problem:
+    """A problem's initial state and goal under `renames`."""
+    return replace(
+        problem,
+        init=frozenset(rename_atom(a, renames) for a in problem.init),
+        goal=frozenset(rename_literal(x, renames) for x in problem.goal),
+    )
 
 
 @dataclass

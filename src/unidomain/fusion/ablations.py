@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any, Protocol
 
 from unidomain.domains.atomic import AtomicDomain, default_meta
 from unidomain.domains.fused import FusedDomain
 from unidomain.domains.meta import DomainMeta
-from unidomain.domains.normalize import humanize
-from unidomain.embeddings import Embedder, similarity
+from unidomain.embeddings import Embedder
 from unidomain.errors import InputError
+from unidomain.fusion.retrieval import manual
 from unidomain.fusion.unify import unify
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.diagnostics import has_errors
@@ -29,12 +30,10 @@ class TextLLM(Protocol):
 
 
 def no_fusion(atomics: Sequence[AtomicDomain], task_class: str, embedder: Embedder) -> AtomicDomain:
-    """The single atomic domain whose instruction is closest to the task class."""
-    ordered = sorted(atomics, key=lambda a: a.id)
-    texts = [a.instruction or humanize(a.id) for a in ordered]
-    scores = similarity(embedder.embed([task_class]), embedder.embed(texts))[0]
-    best = min(range(len(ordered)), key=lambda i: (-round(float(scores[i]), 6), ordered[i].id))
-    return ordered[best]
+    """The single atomic domain whose instruction is closest to the task class (the first of
+    manual retrieval's ranking, whatever its score)."""
+    best = manual(atomics, task_class, embedder, threshold=-math.inf, k=1).domains[0]
+    return next(a for a in atomics if a.id == best)
 
 
 def naive_union(atomics: Sequence[AtomicDomain], name: str = "union") -> FusedDomain:

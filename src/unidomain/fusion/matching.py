@@ -7,8 +7,9 @@ from dataclasses import dataclass
 from typing import Generic, TypeVar
 
 from unidomain.fusion.judges import Decision
-from unidomain.fusion.predicates import Candidate, unique_names
+from unidomain.fusion.predicates import Candidate
 from unidomain.pddl.model import Operator
+from unidomain.pddl.names import unique_names
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from unidomain.domains.meta import OperatorInfo
 from unidomain.pddl.model import EQUALITY, Atom, Literal, Operator, TypedName
+from unidomain.pddl.names import unique_names
 
 TypeRel = Callable[[str, str], str | None]  # more specific common type, or None if unrelated
 
@@ -31,11 +32,7 @@ class Alignment:
     shared: int  # literals the two operators have in common under this alignment
 
     def mapping(self) -> dict[str, str]:
-        """right parameter -> left parameter."""
-        return dict(self.pairs)
-
-    def to_json(self) -> dict[str, str]:
-        """`{right param: left param}`."""
+        """right parameter -> left parameter (also its JSON form)."""
         return dict(self.pairs)
 
 
@@ -62,8 +59,8 @@ def align(left: Operator, right: Operator, specific: TypeRel) -> Alignment:
     Ties prefer more aligned parameters, then equal parameter names, then the first in
     parameter order, so the result is deterministic.
     """
-    lparams = [p for p in left.parameters]
-    rparams = [p for p in right.parameters]
+    lparams = list(left.parameters)
+    rparams = list(right.parameters)
     options: list[list[str | None]] = []
     for rp in rparams:
         opts: list[str | None] = [lp.name for lp in lparams if specific(lp.type, rp.type)]
@@ -209,19 +206,9 @@ def _literal_binding(left: Operator, right: Operator, specific: TypeRel) -> dict
 
 def full_mapping(mapping: dict[str, str], left: Operator, right: Operator) -> dict[str, str]:
     """`mapping` plus fresh names for unaligned right parameters that clash with left names."""
-    out = dict(mapping)
-    used = set(left.parameter_names) | set(mapping.values())
-    for p in right.parameters:
-        if p.name in out:
-            continue
-        name = p.name
-        k = 2
-        while name in used:
-            name = f"{p.name}_{k}"
-            k += 1
-        used.add(name)
-        out[p.name] = name
-    return out
+    taken = set(left.parameter_names) | set(mapping.values())
+    fresh = [(p.name, p.name) for p in right.parameters if p.name not in mapping]
+    return {**mapping, **unique_names(fresh, taken)}
 
 
 def mapped(right: Operator, alignment: Alignment, left: Operator) -> Operator:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from unidomain.domains.fused import FusedDomain, Rename
+from unidomain.domains.fused import FusedDomain, Rename, rename_operator
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo
 from unidomain.domains.normalize import NameKey, name_key
 from unidomain.domains.skills import verb_class
@@ -41,7 +41,6 @@ from unidomain.fusion.predicates import (
     candidate_pairs,
     merged_declaration,
     merged_info,
-    rename_operator,
     tau_range,
     vocabulary,
 )
@@ -250,7 +249,7 @@ def _match_operators(
         if d.merge and (why := effects_refusal(lop, raligned, d.certain)) is not None:
             d = Decision(Verdict.SEPARATE, False, "structure", f"{why} ({d.judge}: {d.reason})")
         entry = decision_json(c.left, c.right, c.similarity, d)
-        entry["alignment"] = al.to_json()
+        entry["alignment"] = al.mapping()
         entry["evidence"] = {
             "skills": [verb_class(c.left), verb_class(c.right)],
             "contradictions": len(contra),

@@ -1,55 +1,18 @@
-"""Predicate merging: candidate pairs, one-to-one decisions, and renaming by parsed structure.
-
-A rename acts on parsed atoms — `Atom.predicate` compared as a whole name — so renaming `on`
-can never touch `open_drawer`, and it can reorder arguments when two predicates list them
-differently (`(under ?b ?a)` as `(on ?a ?b)`).
-"""
+"""Predicate merging: candidate pairs, their threshold ranges, merged declarations and metadata."""
 
 from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
-from unidomain.domains.fused import Rename
 from unidomain.domains.grouping import majority_group
 from unidomain.domains.meta import PredicateInfo
 from unidomain.domains.normalize import written_apart
-from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
-
-Renames = Mapping[str, Rename]
-
-
-def rename_atom(atom: Atom, renames: Renames) -> Atom:
-    """`atom` under `renames` (unchanged when its predicate is not renamed)."""
-    r = renames.get(atom.predicate)
-    return r.apply(atom) if r is not None else atom
-
-
-def rename_literal(lit: Literal, renames: Renames) -> Literal:
-    """`lit` under `renames`."""
-    return Literal(rename_atom(lit.atom, renames), lit.positive)
-
-
-def rename_operator(op: Operator, renames: Renames) -> Operator:
-    """The operator with every predicate occurrence renamed by structure."""
-    return replace(
-        op,
-        precondition=frozenset(rename_literal(x, renames) for x in op.precondition),
-        effect=frozenset(rename_literal(x, renames) for x in op.effect),
-    )
-
-
-def rename_problem(problem: Problem, renames: Renames) -> Problem:
-    """A problem's initial state and goal under `renames`."""
-    return replace(
-        problem,
-        init=frozenset(rename_atom(a, renames) for a in problem.init),
-        goal=frozenset(rename_literal(x, renames) for x in problem.goal),
-    )
+from unidomain.pddl.model import Domain, Predicate, TypedName
 
 
 def merged_declaration(
@@ -244,23 +207,6 @@ def tau_range(
         float(kept.min()) if kept.size else None,
         dtype,
     )
-
-
-def unique_names(
-    wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
-) -> dict[str, str]:
-    """Give each item (key, wanted name) a distinct final name: the wanted one, or `name_2`, ..."""
-    used = set(taken or ())
-    out: dict[str, str] = {}
-    for key, name in wanted:
-        final = name
-        k = 2
-        while final in used:
-            final = f"{name}_{k}"
-            k += 1
-        used.add(final)
-        out[key] = final
-    return out
 
 
 def merged_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:

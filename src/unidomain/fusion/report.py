@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from unidomain.domains.normalize import relation
@@ -22,12 +22,7 @@ class FusionConfig:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form (recorded in tree.json; all but the thresholds are part of every node id)."""
-        return {
-            "tau_predicates": self.tau_predicates,
-            "tau_operators": self.tau_operators,
-            "merge_predicates": self.merge_predicates,
-            "merge_operators": self.merge_operators,
-        }
+        return asdict(self)
 
 
 @dataclass

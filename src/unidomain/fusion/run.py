@@ -14,7 +14,7 @@ from typing import Any
 
 from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain, discover, load_all
-from unidomain.domains.meta import DomainMeta, write_meta
+from unidomain.domains.meta import META_FILENAME, DomainMeta, write_meta
 from unidomain.embeddings import AUTO, Embedder, make_embedder
 from unidomain.errors import InputError
 from unidomain.files import atomic_write_json, atomic_write_text
@@ -106,8 +106,22 @@ ModeResult = tuple[dict[str, Any], Domain, DomainMeta]
 
 def _write_flat(out: Path, domain: Domain, meta: DomainMeta, info: dict[str, Any]) -> None:
     atomic_write_text(out / "domain.pddl", write_domain(domain))
-    write_meta(out / "domain.meta.json", meta)
+    write_meta(out / META_FILENAME, meta)
     atomic_write_json(out / "tree.json", info)
+
+
+def _flat(
+    run: FusionRun, mode: str, domain: Domain, meta: DomainMeta, atomics: list[AtomicDomain]
+) -> ModeResult:
+    """Write a domain made from all `atomics` at once (no tree); its summary."""
+    ids = sorted(a.id for a in atomics)
+    _write_flat(run.out, domain, meta, {"mode": mode, "atomic_domains": ids})
+    summary = {
+        "mode": mode,
+        "predicates": len(domain.predicates),
+        "operators": len(domain.operators),
+    }
+    return summary, domain, meta
 
 
 def _read(run: FusionRun, folders: list[Path]) -> list[AtomicDomain]:
@@ -166,14 +180,7 @@ def _union_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> Mo
     """naive union: identical nodes merged, clashing names suffixed"""
     atomics = _read(run, folders)
     fd = naive_union(atomics, run.config.name)
-    ids = sorted(a.id for a in atomics)
-    _write_flat(run.out, fd.domain, fd.meta, {"mode": "union", "atomic_domains": ids})
-    summary = {
-        "mode": "union",
-        "predicates": len(fd.domain.predicates),
-        "operators": len(fd.domain.operators),
-    }
-    return summary, fd.domain, fd.meta
+    return _flat(run, "union", fd.domain, fd.meta, atomics)
 
 
 def _none_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> ModeResult:
@@ -189,14 +196,7 @@ def _oneshot_mode(run: FusionRun, folders: list[Path], _judge: Judge | None) -> 
     """one LLM merge of everything"""
     atomics = _read(run, folders)
     dom, meta = one_shot(atomics, run.client(), run.config.name)
-    ids = sorted(a.id for a in atomics)
-    _write_flat(run.out, dom, meta, {"mode": "oneshot", "atomic_domains": ids})
-    summary = {
-        "mode": "oneshot",
-        "predicates": len(dom.predicates),
-        "operators": len(dom.operators),
-    }
-    return summary, dom, meta
+    return _flat(run, "oneshot", dom, meta, atomics)
 
 
 Mode = Callable[[FusionRun, list[Path], "Judge | None"], ModeResult]
@@ -220,7 +220,7 @@ def _llm_annotations(run: FusionRun, domain: Domain, meta: DomainMeta) -> Any:
     from unidomain.domains.annotations import llm_annotate
 
     new, reports = llm_annotate(domain, meta, run.client())
-    write_meta(run.out / "domain.meta.json", new)
+    write_meta(run.out / META_FILENAME, new)
     atomic_write_json(
         run.out / ANNOTATION_FILE, {"annotate": "llm", "reports": [r.to_json() for r in reports]}
     )

@@ -45,7 +45,7 @@ from unidomain.fusion.nodes import (
 )
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.predicates import TauRange
-from unidomain.fusion.report import FusionConfig, NodeReport
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,
@@ -428,7 +428,10 @@ def _fuse_checked(
                 "mode": label,
                 "stage": check.failed_stage,
                 "problems": check.problems,
-                "report": _brief(report),
+                "report": {
+                    "merged_predicates": report.merged_predicates,
+                    "merged_operators": report.merged_operators,
+                },
             }
         )
     raise FusionError(
@@ -490,13 +493,6 @@ def _resolve(source: _Source) -> FusedDomain:
     if stored is None:
         raise FusionError(f"node {folder}: changed on disk during the run")
     return stored[0]
-
-
-def _brief(report: NodeReport) -> dict[str, Any]:
-    return {
-        "merged_predicates": report.merged_predicates,
-        "merged_operators": report.merged_operators,
-    }
 
 
 def leaf_tests(

@@ -9,9 +9,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from unidomain.domains.fused import FusedDomain, Rename
+from unidomain.domains.fused import FusedDomain, Rename, rename_problem
 from unidomain.domains.meta import OperatorInfo, PredicateInfo
-from unidomain.fusion.predicates import rename_problem
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.model import EQUALITY, OBJECT, Domain, Literal, Operator, Plan, Problem
 from unidomain.pddl.simulate import validate_plan

@@ -1,4 +1,5 @@
-"""Valid PDDL names from any text: check (`is_pddl_name`) and sanitise (`pddl_name`).
+"""Valid PDDL names from any text: check (`is_pddl_name`), sanitise (`pddl_name`), tell apart
+(`unique_names`).
 
 A name we write is lower-case ASCII, matches `[a-z][a-z0-9_-]*`, does not end in '-' or '_'
 and is not a reserved word of PDDL (`RESERVED_WORDS`). Names given by users or models (a
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from collections.abc import Iterable
 
 RESERVED_WORDS = frozenset(
     {
@@ -74,3 +76,20 @@ def pddl_name(text: str, fallback: str = DEFAULT_NAME) -> str:
     if name in RESERVED_WORDS:
         name += "_name"
     return name
+
+
+def unique_names(
+    wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
+) -> dict[str, str]:
+    """Give each item (key, wanted name) a distinct final name: the wanted one, or `name_2`, ..."""
+    used = set(taken or ())
+    out: dict[str, str] = {}
+    for key, name in wanted:
+        final = name
+        k = 2
+        while final in used:
+            final = f"{name}_{k}"
+            k += 1
+        used.add(final)
+        out[key] = final
+    return out
