@@ -25,7 +25,6 @@ from unidomain.fusion.predicates import (
     Candidate,
     TauRange,
     candidate_pairs,
-    tau_range,
 )
 from unidomain.fusion.report import FusionConfig, NodeReport
 from unidomain.fusion.tree import TreeConfig, TreeResult, fuse_tree
@@ -278,7 +277,7 @@ def test_the_range_is_exactly_the_thresholds_that_give_the_same_candidates(
     met = TauRange()
     results = []
     for left, right, sims, keys in (first, second):
-        r = tau_range(left, right, sims, tau, keys, keys)
+        r = candidate_pairs(left, right, sims, tau, keys, keys)[1]
         assert r.admits(tau)
         # stored: rounded inwards, never admitting more, and still admitting tau
         stored = TauRange.from_json(json.loads(json.dumps(r.to_json(tau))))
@@ -286,22 +285,22 @@ def test_the_range_is_exactly_the_thresholds_that_give_the_same_candidates(
         for mine, exact in ((stored.below, r.below), (stored.above, r.above)):
             assert (mine is None) == (exact is None)
             assert mine is None or exact is None or abs(mine - exact) <= 10**-STORED_DIGITS
-        want = _key(candidate_pairs(left, right, sims, tau, keys, keys))
+        want = _key(candidate_pairs(left, right, sims, tau, keys, keys)[0])
         for probe in _probes(sims, r):
-            same = _key(candidate_pairs(left, right, sims, probe, keys, keys)) == want
+            same = _key(candidate_pairs(left, right, sims, probe, keys, keys)[0]) == want
             assert r.admits(probe) == same, (probe, r)
             assert not stored.admits(probe) or same, (probe, stored)
         if r.below is not None:  # just outside: the highest similarity left out comes in
-            assert _key(candidate_pairs(left, right, sims, r.below, keys, keys)) != want
+            assert _key(candidate_pairs(left, right, sims, r.below, keys, keys)[0]) != want
         if r.above is not None:  # just outside: the lowest one taken drops out
             up = float(np.nextafter(np.float32(r.above), np.float32(np.inf)))
-            assert _key(candidate_pairs(left, right, sims, up, keys, keys)) != want
+            assert _key(candidate_pairs(left, right, sims, up, keys, keys)[0]) != want
         met = met.meet(r)
         results.append((left, right, sims, keys, want))
     # Met over two calls (as over a node's attempts): both lists stay the same, or not.
     for probe in _probes(np.concatenate([first[2].ravel(), second[2].ravel()]), met):
         same = all(
-            _key(candidate_pairs(left, right, sims, probe, keys, keys)) == want
+            _key(candidate_pairs(left, right, sims, probe, keys, keys)[0]) == want
             for left, right, sims, keys, want in results
         )
         assert met.admits(probe) == same, (probe, met)

@@ -41,7 +41,6 @@ from unidomain.fusion.predicates import (
     candidate_pairs,
     merged_declaration,
     merged_info,
-    tau_range,
     vocabulary,
 )
 from unidomain.fusion.report import FusionConfig, NodeReport, decision_json, predicate_evidence
@@ -113,11 +112,8 @@ def _match_predicates(pair: _Pair) -> Matching[Match]:
         pair.embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
         pair.embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
     )
-    tau = pair.config.tau_predicates
-    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
-    report.tau_predicates = report.tau_predicates.meet(
-        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
-    )
+    cands, taus = candidate_pairs(lnames, rnames, sims, pair.config.tau_predicates, lkeys, rkeys)
+    report.tau_predicates = report.tau_predicates.meet(taus)
     report.candidate_pairs += len(cands)
 
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
@@ -226,11 +222,8 @@ def _match_operators(
         pair.embedder.embed([operator_text(lops[n]) for n in lnames]),
         pair.embedder.embed([operator_text(rops[n]) for n in rnames]),
     )
-    tau = pair.config.tau_operators
-    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
-    report.tau_operators = report.tau_operators.meet(
-        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
-    )
+    cands, taus = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
+    report.tau_operators = report.tau_operators.meet(taus)
     report.candidate_pairs += len(cands)
     asked: dict[tuple[str, str], OperatorQuestion] = {}
 

@@ -58,23 +58,30 @@ def candidate_pairs(
     tau: float | None,
     keys_left: Mapping[str, object],
     keys_right: Mapping[str, object],
-) -> list[Candidate]:
-    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked.
+) -> tuple[list[Candidate], TauRange]:
+    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked; and the
+    thresholds under which exactly these pairs are proposed.
 
     `tau` None: similarity proposes nothing, only equal names and keys are candidates.
     """
+    dtype = str(sims.dtype)
     out: list[Candidate] = []
     if not left or not right:
-        return out
-    chosen = _by_name(left, right, keys_left, keys_right)
-    if tau is not None:
-        chosen |= sims >= tau
-    rows, cols = np.nonzero(chosen)
+        return out, TauRange(dtype=dtype)
+    named = _by_name(left, right, keys_left, keys_right)
+    taken = sims >= tau if tau is not None else np.zeros(sims.shape, dtype=bool)
+    rows, cols = np.nonzero(named | taken)
     for i, j in zip(rows.tolist(), cols.tolist()):
         ln, rn = left[i], right[j]
         out.append(Candidate(ln, rn, float(sims[i, j]), ln == rn, keys_left[ln] == keys_right[rn]))
     out.sort(key=Candidate.rank_key)
-    return out
+    free = ~named & ~np.isnan(sims)
+    below, above = sims[free & ~taken], sims[free & taken]
+    return out, TauRange(
+        float(below.max()) if below.size else None,
+        float(above.min()) if above.size else None,
+        dtype,
+    )
 
 
 def _by_name(
@@ -184,29 +191,6 @@ def _bound(value: object) -> float | None:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"a threshold bound must be a number or null, not {value!r}")
     return float(value)
-
-
-def tau_range(
-    left: list[str],
-    right: list[str],
-    sims: np.ndarray,
-    tau: float | None,
-    keys_left: Mapping[str, object],
-    keys_right: Mapping[str, object],
-) -> TauRange:
-    """The thresholds under which `candidate_pairs` with these arguments proposes exactly the
-    pairs it proposes under `tau`."""
-    dtype = str(sims.dtype)
-    if not left or not right:
-        return TauRange(dtype=dtype)
-    free = ~_by_name(left, right, keys_left, keys_right) & ~np.isnan(sims)
-    taken = sims >= tau if tau is not None else np.zeros(sims.shape, dtype=bool)
-    out, kept = sims[free & ~taken], sims[free & taken]
-    return TauRange(
-        float(out.max()) if out.size else None,
-        float(kept.min()) if kept.size else None,
-        dtype,
-    )
 
 
 def merged_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:

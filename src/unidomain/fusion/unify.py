@@ -47,15 +47,6 @@ def _canonical(op: Operator) -> tuple[Any, ...]:
     )
 
 
-def _same_schema(a: Operator, b: Operator) -> bool:
-    return (
-        a.parameters == b.parameters
-        and a.precondition == b.precondition
-        and a.effect == b.effect
-        and a.cost == b.cost
-    )
-
-
 class IdentityJudge:
     """Merges only identical nodes: same predicate name and types; same-name operators that
     are equal up to parameter renaming."""
@@ -72,10 +63,7 @@ class IdentityJudge:
 
     def judge_operators(self, q: OperatorQuestion) -> Decision:
         """Merge two same-name operators when they are one schema up to parameter names."""
-        same = q.left.name == q.right.name and (
-            _same_schema(q.left, q.right_aligned)
-            or _canonical(q.left) == _canonical(q.right_aligned)
-        )
+        same = q.left.name == q.right.name and _canonical(q.left) == _canonical(q.right_aligned)
         if same:
             return Decision(Verdict.MERGE, True, self.name, "identical", q.left.name)
         return Decision(Verdict.SEPARATE, True, self.name, "not identical")
