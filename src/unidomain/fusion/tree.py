@@ -55,7 +55,6 @@ from unidomain.fusion.verify import (
     TestSet,
     check_node,
     solve_all,
-    used_predicates,
 )
 from unidomain.pddl.model import Plan
 from unidomain.pddl.writer import write_domain
@@ -321,7 +320,7 @@ def record_text(record: dict[str, Any]) -> str:
 def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     """An atomic domain as a tree leaf."""
     dom = atomic.domain
-    used = used_predicates(dom)
+    used = dom.used_predicates()
     renames = {atomic.id: {n: Rename.identity(n, p.arity) for n, p in dom.predicates.items()}}
     used_sources = frozenset(
         s for n in used if n in atomic.meta.predicates for s in atomic.meta.predicates[n].sources

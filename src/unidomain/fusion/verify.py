@@ -55,20 +55,10 @@ class NodeCheck:
         return {"ok": self.ok, "problems": self.problems, "tests": self.tests}
 
 
-def used_predicates(domain: Domain) -> set[str]:
-    """Predicates some operator mentions."""
-    return {
-        lit.predicate
-        for op in domain.operators.values()
-        for lit in op.literals()
-        if lit.predicate != EQUALITY
-    }
-
-
 def _dangling_predicates(fused: FusedDomain) -> list[str]:
     """Predicates used but not declared, or declared and no longer used though once they were."""
     dom = fused.domain
-    used = used_predicates(dom)
+    used = dom.used_predicates()
     out = [
         f"dangling predicate: '{name}' is used but not declared"
         for name in sorted(used - set(dom.predicates))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from unidomain.pddl.model import EQUALITY, Domain, Literal, Operator, Problem
+from unidomain.pddl.model import EQUALITY, Domain, Literal, Problem
 
 
 @dataclass(frozen=True)
@@ -51,10 +51,6 @@ def select_operators(domain: Domain, problem: Problem) -> Filtering:
     return Filtering(tuple(sorted(used)), o_pre, o_eff, kept, len(domain.operators))
 
 
-def _operator_predicates(op: Operator) -> set[str]:
-    return {lit.predicate for lit in op.literals()} - {EQUALITY}
-
-
 def compact_domain(domain: Domain, keep: tuple[str, ...], extra_predicates: set[str]) -> Domain:
     """The domain restricted to the operators `keep` and the predicates they (or the problem) use.
 
@@ -63,7 +59,7 @@ def compact_domain(domain: Domain, keep: tuple[str, ...], extra_predicates: set[
     operators = {name: domain.operators[name] for name in keep}
     names = set(extra_predicates)
     for op in operators.values():
-        names |= _operator_predicates(op)
+        names |= op.predicates()
     predicates = {n: p for n, p in domain.predicates.items() if n in names}
     return domain.copy(operators=operators, predicates=predicates)
 

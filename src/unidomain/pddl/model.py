@@ -135,6 +135,10 @@ class Operator:
         """Every precondition and effect literal."""
         return [*self.precondition, *self.effect]
 
+    def predicates(self) -> set[str]:
+        """The predicates this operator mentions (equality left out)."""
+        return {lit.predicate for lit in self.literals()} - {EQUALITY}
+
 
 @dataclass
 class Domain:
@@ -155,6 +159,10 @@ class Domain:
     def typed(self) -> bool:
         """Whether the domain declares types (and so writes parameter types)."""
         return ":typing" in self.requirements or bool(self.types)
+
+    def used_predicates(self) -> set[str]:
+        """The predicates some operator mentions (equality left out)."""
+        return {name for op in self.operators.values() for name in op.predicates()}
 
     def all_types(self) -> set[str]:
         """Every declared type plus `object`."""
