@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from unidomain.domains.fused import FusedDomain, Rename
+from unidomain.domains.fused import FusedDomain, Rename, rename_operator
 from unidomain.domains.meta import DomainMeta, OperatorInfo, PredicateInfo
 from unidomain.domains.normalize import NameKey, name_key
 from unidomain.domains.skills import verb_class
-from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text, similarity
+from unidomain.embeddings import Embedder, operator_text, predicate_text, similarity
 from unidomain.fusion.judges import (
     BatchingJudge,
     Decision,
@@ -41,8 +41,6 @@ from unidomain.fusion.predicates import (
     candidate_pairs,
     merged_declaration,
     merged_info,
-    rename_operator,
-    tau_range,
     vocabulary,
 )
 from unidomain.fusion.report import FusionConfig, NodeReport, decision_json, predicate_evidence
@@ -114,11 +112,8 @@ def _match_predicates(pair: _Pair) -> Matching[Match]:
         pair.embedder.embed([predicate_text(ld.predicates[n]) for n in lnames]),
         pair.embedder.embed([predicate_text(rd.predicates[n]) for n in rnames]),
     )
-    tau = pair.config.tau_predicates
-    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
-    report.tau_predicates = report.tau_predicates.meet(
-        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
-    )
+    cands, taus = candidate_pairs(lnames, rnames, sims, pair.config.tau_predicates, lkeys, rkeys)
+    report.tau_predicates = report.tau_predicates.meet(taus)
     report.candidate_pairs += len(cands)
 
     def question(left: str, right: str, sim: float) -> PredicateQuestion:
@@ -227,11 +222,8 @@ def _match_operators(
         pair.embedder.embed([operator_text(lops[n]) for n in lnames]),
         pair.embedder.embed([operator_text(rops[n]) for n in rnames]),
     )
-    tau = pair.config.tau_operators
-    cands = candidate_pairs(lnames, rnames, sims, tau, lkeys, rkeys)
-    report.tau_operators = report.tau_operators.meet(
-        tau_range(lnames, rnames, sims, tau, lkeys, rkeys)
-    )
+    cands, taus = candidate_pairs(lnames, rnames, sims, pair.config.tau_operators, lkeys, rkeys)
+    report.tau_operators = report.tau_operators.meet(taus)
     report.candidate_pairs += len(cands)
     asked: dict[tuple[str, str], OperatorQuestion] = {}
 
@@ -250,7 +242,7 @@ def _match_operators(
         if d.merge and (why := effects_refusal(lop, raligned, d.certain)) is not None:
             d = Decision(Verdict.SEPARATE, False, "structure", f"{why} ({d.judge}: {d.reason})")
         entry = decision_json(c.left, c.right, c.similarity, d)
-        entry["alignment"] = al.to_json()
+        entry["alignment"] = al.mapping()
         entry["evidence"] = {
             "skills": [verb_class(c.left), verb_class(c.right)],
             "contradictions": len(contra),

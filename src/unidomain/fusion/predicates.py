@@ -1,55 +1,18 @@
-"""Predicate merging: candidate pairs, one-to-one decisions, and renaming by parsed structure.
-
-A rename acts on parsed atoms — `Atom.predicate` compared as a whole name — so renaming `on`
-can never touch `open_drawer`, and it can reorder arguments when two predicates list them
-differently (`(under ?b ?a)` as `(on ?a ?b)`).
-"""
+"""Predicate merging: candidate pairs, their threshold ranges, merged declarations and metadata."""
 
 from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
-from unidomain.domains.fused import Rename
 from unidomain.domains.grouping import majority_group
 from unidomain.domains.meta import PredicateInfo
 from unidomain.domains.normalize import written_apart
-from unidomain.pddl.model import Atom, Domain, Literal, Operator, Predicate, Problem, TypedName
-
-Renames = Mapping[str, Rename]
-
-
-def rename_atom(atom: Atom, renames: Renames) -> Atom:
-    """`atom` under `renames` (unchanged when its predicate is not renamed)."""
-    r = renames.get(atom.predicate)
-    return r.apply(atom) if r is not None else atom
-
-
-def rename_literal(lit: Literal, renames: Renames) -> Literal:
-    """`lit` under `renames`."""
-    return Literal(rename_atom(lit.atom, renames), lit.positive)
-
-
-def rename_operator(op: Operator, renames: Renames) -> Operator:
-    """The operator with every predicate occurrence renamed by structure."""
-    return replace(
-        op,
-        precondition=frozenset(rename_literal(x, renames) for x in op.precondition),
-        effect=frozenset(rename_literal(x, renames) for x in op.effect),
-    )
-
-
-def rename_problem(problem: Problem, renames: Renames) -> Problem:
-    """A problem's initial state and goal under `renames`."""
-    return replace(
-        problem,
-        init=frozenset(rename_atom(a, renames) for a in problem.init),
-        goal=frozenset(rename_literal(x, renames) for x in problem.goal),
-    )
+from unidomain.pddl.model import Domain, Predicate, TypedName
 
 
 def merged_declaration(
@@ -95,23 +58,30 @@ def candidate_pairs(
     tau: float | None,
     keys_left: Mapping[str, object],
     keys_right: Mapping[str, object],
-) -> list[Candidate]:
-    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked.
+) -> tuple[list[Candidate], TauRange]:
+    """Pairs with similarity >= tau, equal names, or equal normalized keys, ranked; and the
+    thresholds under which exactly these pairs are proposed.
 
     `tau` None: similarity proposes nothing, only equal names and keys are candidates.
     """
+    dtype = str(sims.dtype)
     out: list[Candidate] = []
     if not left or not right:
-        return out
-    chosen = _by_name(left, right, keys_left, keys_right)
-    if tau is not None:
-        chosen |= sims >= tau
-    rows, cols = np.nonzero(chosen)
+        return out, TauRange(dtype=dtype)
+    named = _by_name(left, right, keys_left, keys_right)
+    taken = sims >= tau if tau is not None else np.zeros(sims.shape, dtype=bool)
+    rows, cols = np.nonzero(named | taken)
     for i, j in zip(rows.tolist(), cols.tolist()):
         ln, rn = left[i], right[j]
         out.append(Candidate(ln, rn, float(sims[i, j]), ln == rn, keys_left[ln] == keys_right[rn]))
     out.sort(key=Candidate.rank_key)
-    return out
+    free = ~named & ~np.isnan(sims)
+    below, above = sims[free & ~taken], sims[free & taken]
+    return out, TauRange(
+        float(below.max()) if below.size else None,
+        float(above.min()) if above.size else None,
+        dtype,
+    )
 
 
 def _by_name(
@@ -221,46 +191,6 @@ def _bound(value: object) -> float | None:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"a threshold bound must be a number or null, not {value!r}")
     return float(value)
-
-
-def tau_range(
-    left: list[str],
-    right: list[str],
-    sims: np.ndarray,
-    tau: float | None,
-    keys_left: Mapping[str, object],
-    keys_right: Mapping[str, object],
-) -> TauRange:
-    """The thresholds under which `candidate_pairs` with these arguments proposes exactly the
-    pairs it proposes under `tau`."""
-    dtype = str(sims.dtype)
-    if not left or not right:
-        return TauRange(dtype=dtype)
-    free = ~_by_name(left, right, keys_left, keys_right) & ~np.isnan(sims)
-    taken = sims >= tau if tau is not None else np.zeros(sims.shape, dtype=bool)
-    out, kept = sims[free & ~taken], sims[free & taken]
-    return TauRange(
-        float(out.max()) if out.size else None,
-        float(kept.min()) if kept.size else None,
-        dtype,
-    )
-
-
-def unique_names(
-    wanted: Iterable[tuple[str, str]], taken: set[str] | None = None
-) -> dict[str, str]:
-    """Give each item (key, wanted name) a distinct final name: the wanted one, or `name_2`, ..."""
-    used = set(taken or ())
-    out: dict[str, str] = {}
-    for key, name in wanted:
-        final = name
-        k = 2
-        while final in used:
-            final = f"{name}_{k}"
-            k += 1
-        used.add(final)
-        out[key] = final
-    return out
 
 
 def merged_info(a: PredicateInfo | None, b: PredicateInfo | None) -> PredicateInfo:

@@ -27,10 +27,10 @@ from unidomain.console import ProgressCallback
 from unidomain.domains.atomic import AtomicDomain, load_atomic
 from unidomain.domains.fused import FusedDomain, Rename
 from unidomain.domains.meta import META_FILENAME, write_meta
+from unidomain.embeddings import Embedder, operator_text, predicate_text
 from unidomain.errors import InputError, UnidomainError
 from unidomain.files import atomic_write_text, read_json
 from unidomain.fusion.behaviour import behaviour_digest
-from unidomain.fusion.embeddings import Embedder, operator_text, predicate_text
 from unidomain.fusion.judges import Judge
 from unidomain.fusion.nodes import (
     TAU_SETTINGS,
@@ -45,7 +45,7 @@ from unidomain.fusion.nodes import (
 )
 from unidomain.fusion.pair import fuse_pair
 from unidomain.fusion.predicates import TauRange
-from unidomain.fusion.report import FusionConfig, NodeReport
+from unidomain.fusion.report import FusionConfig
 from unidomain.fusion.verify import (
     SMOKE_LIMITS,
     SMOKE_PLANNER,
@@ -55,7 +55,6 @@ from unidomain.fusion.verify import (
     TestSet,
     check_node,
     solve_all,
-    used_predicates,
 )
 from unidomain.pddl.model import Plan
 from unidomain.pddl.writer import write_domain
@@ -321,7 +320,7 @@ def record_text(record: dict[str, Any]) -> str:
 def leaf_of(atomic: AtomicDomain) -> FusedDomain:
     """An atomic domain as a tree leaf."""
     dom = atomic.domain
-    used = used_predicates(dom)
+    used = dom.used_predicates()
     renames = {atomic.id: {n: Rename.identity(n, p.arity) for n, p in dom.predicates.items()}}
     used_sources = frozenset(
         s for n in used if n in atomic.meta.predicates for s in atomic.meta.predicates[n].sources
@@ -428,7 +427,10 @@ def _fuse_checked(
                 "mode": label,
                 "stage": check.failed_stage,
                 "problems": check.problems,
-                "report": _brief(report),
+                "report": {
+                    "merged_predicates": report.merged_predicates,
+                    "merged_operators": report.merged_operators,
+                },
             }
         )
     raise FusionError(
@@ -490,13 +492,6 @@ def _resolve(source: _Source) -> FusedDomain:
     if stored is None:
         raise FusionError(f"node {folder}: changed on disk during the run")
     return stored[0]
-
-
-def _brief(report: NodeReport) -> dict[str, Any]:
-    return {
-        "merged_predicates": report.merged_predicates,
-        "merged_operators": report.merged_operators,
-    }
 
 
 def leaf_tests(

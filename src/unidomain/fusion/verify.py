@@ -9,9 +9,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from unidomain.domains.fused import FusedDomain, Rename
+from unidomain.domains.fused import FusedDomain, Rename, rename_problem
 from unidomain.domains.meta import OperatorInfo, PredicateInfo
-from unidomain.fusion.predicates import rename_problem
 from unidomain.pddl.checks import check_domain
 from unidomain.pddl.model import EQUALITY, OBJECT, Domain, Literal, Operator, Plan, Problem
 from unidomain.pddl.simulate import validate_plan
@@ -56,20 +55,10 @@ class NodeCheck:
         return {"ok": self.ok, "problems": self.problems, "tests": self.tests}
 
 
-def used_predicates(domain: Domain) -> set[str]:
-    """Predicates some operator mentions."""
-    return {
-        lit.predicate
-        for op in domain.operators.values()
-        for lit in op.literals()
-        if lit.predicate != EQUALITY
-    }
-
-
 def _dangling_predicates(fused: FusedDomain) -> list[str]:
     """Predicates used but not declared, or declared and no longer used though once they were."""
     dom = fused.domain
-    used = used_predicates(dom)
+    used = dom.used_predicates()
     out = [
         f"dangling predicate: '{name}' is used but not declared"
         for name in sorted(used - set(dom.predicates))
