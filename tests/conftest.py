@@ -93,6 +93,8 @@ def _outside_head(
     """The construct a list opened at token `k` starts when it is outside the subset."""
     nxt = tokens[k + 2][0] if k + 2 < len(tokens) else ""
     after = tokens[k + 3][0] if k + 3 < len(tokens) else ""
+    if head == "either" and section == ":predicates":
+        return None  # a predicate's (either ...) is read as the members' common supertype
     if head in _OUTSIDE_HEADS:
         return head
     if head == "increase" and not (nxt == "(" and after == "total-cost"):

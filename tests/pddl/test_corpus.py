@@ -344,7 +344,6 @@ ALTERNATIVES = {
     "satellite-time-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
     "satellite-complex-*/additional-notes/domain-adl.pddl": {"(:durative-action)"},
     "assembly-round-1-adl/additional-notes/domain-source-2.pddl": {
-        "'either'",
         "(forall)",
         "(or)",
         "(when)",
@@ -408,8 +407,6 @@ def test_llm_written_problem(corpus: Any, name: str) -> None:
     diags = list(prob.diagnostics)
     if prob.ok:
         assert isinstance(prob.model, Problem)
-        # The storage domain is outside the subset (either-types); its partial model still
-        # declares every predicate and type, which is all the problem check needs.
         diags += check_problem(dom.model, prob.model)
     errors = [d for d in diags if d.is_error]
     if name not in LLM_IC_FAILURES:

@@ -258,6 +258,22 @@ def _fd_cost(action: Any) -> object:
     return (expr.symbol, tuple(expr.args))
 
 
+def _widened(type_name: Any, parents: dict[str, str]) -> Any:
+    """A translator argument type as we read it: `(either t1 t2)` of a predicate becomes the
+    members' closest common supertype (our reader widens it so, with a warning)."""
+    if not (isinstance(type_name, list) and type_name[:1] == ["either"]):
+        return type_name
+
+    def chain(t: str) -> list[str]:
+        out = [t]
+        while out[-1] in parents and parents[out[-1]] not in out:
+            out.append(parents[out[-1]])
+        return out if "object" in out else [*out, "object"]
+
+    chains = [chain(t) for t in type_name[1:]]
+    return next(t for t in chains[0] if all(t in c for c in chains[1:]))
+
+
 def translator_model(domain_text: str, problem_text: str) -> dict[str, Any]:
     """The translator's parse of a task, as plain sets and dicts."""
     from fast_downward.translate import options, pddl
@@ -269,11 +285,12 @@ def translator_model(domain_text: str, problem_text: str) -> dict[str, Any]:
         prob.write_text(problem_text, encoding="utf-8")
         options.set_options([str(dom), str(prob)])
         task = pddl_file.open(str(dom), str(prob))
+    parents = {t.name: t.basetype_name for t in task.types if t.name != "object"}
     return {
-        "types": {t.name: t.basetype_name for t in task.types if t.name != "object"},
+        "types": parents,
         "objects": {o.name: o.type_name for o in task.objects},
         "predicates": {
-            p.name: tuple(a.type_name for a in p.arguments)
+            p.name: tuple(_widened(a.type_name, parents) for a in p.arguments)
             for p in task.predicates
             if p.name != "="
         },

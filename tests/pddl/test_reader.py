@@ -263,3 +263,24 @@ and the domain:
     assert isinstance(p.model, Problem) and p.model.name == "p"
     assert d.ok and p.ok, [str(x) for x in d.diagnostics + p.diagnostics]
     assert "repair-prose" in codes(p)
+
+
+def test_a_predicates_either_type_is_read_as_the_common_supertype() -> None:
+    text = (
+        "(define (domain store) (:requirements :typing)\n"
+        " (:types area crate - surface depot - place storearea - area)\n"
+        " (:predicates (in ?x - (either storearea crate) ?p - place) (loose ?x - (either crate)))\n"
+        " (:action lift :parameters (?c - crate ?p - place)\n"
+        "  :precondition (in ?c ?p) :effect (not (in ?c ?p))))"
+    )
+    for lenient in (True, False):
+        res = parse_domain(text, "store.pddl", lenient=lenient)
+        assert res.ok and isinstance(res.model, Domain)
+        assert res.model.predicates["in"].types == ("surface", "place")
+        assert res.model.predicates["loose"].types == ("crate",)
+        (note, _) = [d for d in res.diagnostics if d.code == "either-type"]
+        assert note.line == 3 and "'surface'" in note.message and not note.is_error
+    # In an action's parameters a union would change which actions exist: still refused.
+    odd = text.replace("(?c - crate ?p - place)", "(?c - (either crate area) ?p - place)")
+    errors = [d for d in parse_domain(odd, "odd.pddl").diagnostics if d.is_error]
+    assert [(d.code, d.line) for d in errors] == [("unsupported", 4)]

@@ -94,6 +94,18 @@ _ACTION_SECTIONS = (":action", ":derived", ":durative-action")
 _PROBLEM_ORDER = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
 RESERVED_TYPES = frozenset({"number"})
 """Type names a domain may not declare (Fast Downward refuses them)."""
+
+
+def _ancestors(name: str, parents: dict[str, str]) -> list[str]:
+    """`name`, its parents up to `object` (cycle-safe)."""
+    chain, seen = [name], {name}
+    while name in parents and parents[name] not in seen:
+        name = parents[name]
+        chain.append(name)
+        seen.add(name)
+    return chain if OBJECT in seen else [*chain, OBJECT]
+
+
 _KEYWORDS = frozenset({"define", "domain", "problem", "and", "not", "either", "-", "number"})
 
 
@@ -121,6 +133,7 @@ class _Builder:
         self.used_equality = False
         self.used_costs = False
         self.used_types = False
+        self.type_parents: dict[str, str] = {}  # the domain's :types so far (name -> parent)
 
     # -- diagnostics ---------------------------------------------------------------------
     def error(self, code: str, message: str, pos: SourcePos | None) -> None:
@@ -145,8 +158,11 @@ class _Builder:
         )
 
     # -- shared pieces -------------------------------------------------------------------
-    def typed_list(self, items: list[SExpr], what: str, variables: bool | None) -> list[TypedName]:
-        """Parse `a b - t c` into typed names; `variables` True/False demands ?-names."""
+    def typed_list(
+        self, items: list[SExpr], what: str, variables: bool | None, either: bool = False
+    ) -> list[TypedName]:
+        """Parse `a b - t c` into typed names; `variables` True/False demands ?-names; with
+        `either`, an `(either t1 t2)` type is read as the types' common supertype."""
         out: list[TypedName] = []
         pending: list[Symbol] = []
         items = self._split_dash_types(items, what)
@@ -166,7 +182,9 @@ class _Builder:
                     break
                 tp = items[i + 1]
                 if isinstance(tp, SList):
-                    if tp.head == "either":
+                    if tp.head == "either" and either:
+                        tname = self.either_type(tp, what)
+                    elif tp.head == "either":
                         self.unsupported("'either' type", tp.pos)
                         tname = OBJECT
                     else:
@@ -189,6 +207,26 @@ class _Builder:
             i += 1
         out.extend(TypedName(s.text, OBJECT, s.pos) for s in pending)
         return out
+
+    def either_type(self, tp: SList, what: str) -> str:
+        """The closest common supertype of `(either t1 t2 ...)`, with a warning.
+
+        Only where types restrict which facts are well typed (a predicate's arguments): the
+        planner grounds actions by their parameters' types, so widening there changes nothing
+        a plan can do. An action parameter's `either` stays unsupported.
+        """
+        members = [m.text for m in tp.items[1:] if isinstance(m, Symbol)]
+        if not members:
+            self.error("syntax", f"(either) names no type in {what}", tp.pos)
+            return OBJECT
+        chains = [_ancestors(m, self.type_parents) for m in members]
+        common = next((t for t in chains[0] if all(t in c for c in chains[1:])), OBJECT)
+        self.warn(
+            "either-type",
+            f"in {what}, (either {' '.join(members)}) is read as their common supertype '{common}'",
+            tp.pos,
+        )
+        return common
 
     def _split_dash_types(self, items: list[SExpr], what: str) -> list[SExpr]:
         """`?x -ball` written for `?x - ball`: split; warning when lenient, error when strict."""
@@ -478,6 +516,7 @@ class _Builder:
         if name is None:
             return None
         dom = Domain(name=name, pos=form.pos)
+        self.type_parents = dom.types
         declared_reqs: set[str] = set()
         seen_sections: dict[str, SourcePos] = {}
         raw_predicates: list[Predicate] = []
@@ -648,7 +687,9 @@ class _Builder:
         if not isinstance(item, SList) or item.head is None:
             self.error("syntax", f"expected (name ?param ...) in {where}", item.pos)
             return None
-        params = self.typed_list(item.items[1:], f"predicate '{item.head}'", variables=None)
+        params = self.typed_list(
+            item.items[1:], f"predicate '{item.head}'", variables=None, either=True
+        )
         for p in params:
             if not p.name.startswith("?"):
                 self.repair(
