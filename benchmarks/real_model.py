@@ -38,6 +38,7 @@ from unidomain.bench.evaluate import evaluate_text
 from unidomain.bench.grounding_accuracy import compare_problems
 from unidomain.bench.suite import read_suite
 from unidomain.domains import write_domain_folder
+from unidomain.errors import PDDLError
 from unidomain.llm.client import LLMClient
 from unidomain.llm.config import CacheMode, LLMConfig
 from unidomain.llm.errors import ReplayMissError
@@ -357,6 +358,8 @@ def run_sections(
             return done, "".join(cuts) + f"cut by --deadline in {section}; "
         except ReplayMissError as exc:  # --replay: the rest of this section was never recorded
             cuts.append(f"{section} ends where the recording ends ({exc.prompt_id}); ")
+        except PDDLError as exc:  # a benchmark input we cannot read: say so, run the rest
+            cuts.append(f"{section} not run: {str(exc).splitlines()[0]}; ")
     return done, "".join(cuts)
 
 
