@@ -38,7 +38,8 @@ from unidomain.llm.errors import LLMCallError
 
 # Not shaped like any known key format: only the registry of read keys can mask it.
 KEY = "fault-KEY-7f3a9c1e5b0d2468"
-TIMEOUT = 1.0
+TIMEOUT = 1.0  # the deadline the deadline tests set
+ANSWERED = 30.0  # every other call's: under load a 1 s deadline could fire before an answer
 SLACK = 1.5  # scheduling on a loaded 2-core machine (7 agents), thread start-up, closing
 
 
@@ -47,7 +48,7 @@ def client(base_url: str, tmp_path: Path, **settings: Any) -> LLMClient:
         "base_url": base_url,
         "model": "raw-model",
         "cache_dir": tmp_path / "cache",
-        "timeout": TIMEOUT,
+        "timeout": ANSWERED,
         "max_attempts": 1,
         "backoff_base": 0.01,
         "backoff_max": 0.02,
@@ -71,7 +72,7 @@ def failure(
 def test_a_trickling_server_cannot_hold_a_call_past_its_deadline(
     behaviour: Behaviour, tmp_path: Path
 ) -> None:
-    error, took, _ = failure(behaviour, tmp_path)
+    error, took, _ = failure(behaviour, tmp_path, timeout=TIMEOUT)
     assert TIMEOUT - 0.05 <= took < TIMEOUT + SLACK
     assert "request timed out: no complete answer within 1 s" in str(error)
 
@@ -80,7 +81,10 @@ def test_the_deadline_holds_for_async_calls(tmp_path: Path) -> None:
     async def ask(c: LLMClient) -> None:
         await asyncio.gather(c.acomplete("one?"), c.acomplete("two?"))
 
-    with raw_server(trickle_body) as server, client(server.base_url, tmp_path) as c:
+    with (
+        raw_server(trickle_body) as server,
+        client(server.base_url, tmp_path, timeout=TIMEOUT) as c,
+    ):
         started = time.monotonic()
         with pytest.raises(LLMCallError, match="no complete answer within 1 s"):
             asyncio.run(ask(c))
@@ -125,7 +129,9 @@ def test_a_half_closed_connection_is_reported_at_once(tmp_path: Path) -> None:
 
 
 def test_a_huge_body_is_cut_off(tmp_path: Path) -> None:
-    error, took, seen = failure(huge_body, tmp_path, max_attempts=3, max_response_bytes=2**20)
+    error, took, seen = failure(
+        huge_body, tmp_path, max_attempts=3, max_response_bytes=2**20, timeout=TIMEOUT
+    )
     assert seen == 1  # not retried: the same server would send the same flood
     assert took < TIMEOUT + SLACK
     assert "larger than 1048576 bytes (max_response_bytes); cut off" in str(error)
@@ -303,7 +309,12 @@ def test_redaction_shapes() -> None:
 def test_a_call_deadline_bounds_every_attempt_and_wait_together(tmp_path: Path) -> None:
     # Six attempts of 1 s each would take over 6 s; the call deadline stops it at 1.5 s.
     error, took, requests = failure(
-        trickle_body, tmp_path, max_attempts=6, call_deadline=1.5, backoff_base=0.05
+        trickle_body,
+        tmp_path,
+        max_attempts=6,
+        call_deadline=1.5,
+        backoff_base=0.05,
+        timeout=TIMEOUT,
     )
     assert took < 1.5 + SLACK
     assert 1 <= requests <= 2
@@ -311,7 +322,9 @@ def test_a_call_deadline_bounds_every_attempt_and_wait_together(tmp_path: Path) 
 
 
 def test_without_a_call_deadline_attempts_are_the_bound(tmp_path: Path) -> None:
-    _, took, requests = failure(trickle_body, tmp_path, max_attempts=2, backoff_base=0.05)
+    _, took, requests = failure(
+        trickle_body, tmp_path, max_attempts=2, backoff_base=0.05, timeout=TIMEOUT
+    )
     assert requests == 2 and took >= 2 * TIMEOUT - 0.1
 
 
