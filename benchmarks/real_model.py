@@ -30,6 +30,8 @@ import json
 import sys
 import time
 import urllib.request
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -153,6 +155,27 @@ def ground_one(
         row.equivalent += match.equivalent
 
 
+class _Misses:
+    """Under --replay, a request never recorded ends one form's tasks, not the section: the
+    other forms still replay, and the first miss is raised when the section ends."""
+
+    def __init__(self) -> None:
+        self.first: ReplayMissError | None = None
+
+    @contextmanager
+    def form(self) -> Iterator[None]:
+        """Run one form's tasks; a replay miss ends them."""
+        try:
+            yield
+        except ReplayMissError as exc:
+            self.first = self.first or exc
+
+    def close(self) -> None:
+        """Raise the first miss, if any."""
+        if self.first is not None:
+            raise self.first
+
+
 def run_llmp(
     client: LLMClient, domain: str, limit: int | None, work: Path, table: list[Row]
 ) -> None:
@@ -165,12 +188,16 @@ def run_llmp(
     # One form after the other: consecutive prompts then share the domain's listing, which a
     # server such as llama.cpp reuses instead of reading it again (a run cut off resumes
     # through the cache).
+    misses = _Misses()
     for form in FORMS:
-        for tid in tasks:
-            text = (base / f"{tid}.nl").read_text().strip()
-            out = work / "runs" / domain / form / tid
-            ground_one(client, folder, text, None, base / f"{tid}.pddl", tid, form, out, rows[form])
-            _progress(rows[form], tid)
+        with misses.form():
+            for tid in tasks:
+                text = (base / f"{tid}.nl").read_text().strip()
+                out = work / "runs" / domain / form / tid
+                gold = base / f"{tid}.pddl"
+                ground_one(client, folder, text, None, gold, tid, form, out, rows[form])
+                _progress(rows[form], tid)
+    misses.close()
 
 
 def _vilain_scene(boxes: Path) -> str:
@@ -186,6 +213,7 @@ def run_vilain(client: LLMClient, limit: int | None, work: Path, table: list[Row
     """Grounding rows on ViLaIn's tasks, the scene from the annotations as text."""
     rows = {f: Row("grounding ViLaIn (scene as text)", f) for f in FORMS}
     table += rows.values()
+    misses = _Misses()
     for domain in sorted(p.name for p in VILAIN.iterdir() if (p / "domain.pddl").is_file()):
         base = VILAIN / domain
         folder = _domain_folder(base / "domain.pddl", work)
@@ -194,14 +222,17 @@ def run_vilain(client: LLMClient, limit: int | None, work: Path, table: list[Row
             key=lambda s: int(s.removeprefix("problem")),
         )[:limit]
         for form in FORMS:
-            for name in names:
-                instruction = (base / "instructions" / f"{name}.txt").read_text().strip()
-                scene = _vilain_scene(base / "annotated_bboxes" / f"{name}.json")
-                out = work / "runs" / f"vilain-{domain}" / form / name
-                gold = base / "problems" / f"{name}.pddl"
-                tid = f"{domain}-{name}"
-                ground_one(client, folder, instruction, scene, gold, tid, form, out, rows[form])
-                _progress(rows[form], tid)
+            with misses.form():
+                for name in names:
+                    instruction = (base / "instructions" / f"{name}.txt").read_text().strip()
+                    scene = _vilain_scene(base / "annotated_bboxes" / f"{name}.json")
+                    out = work / "runs" / f"vilain-{domain}" / form / name
+                    gold = base / "problems" / f"{name}.pddl"
+                    tid = f"{domain}-{name}"
+                    row = rows[form]
+                    ground_one(client, folder, instruction, scene, gold, tid, form, out, row)
+                    _progress(row, tid)
+    misses.close()
 
 
 def run_e2e(client: LLMClient, per_class: int, work: Path, table: list[Row]) -> None:
@@ -220,29 +251,35 @@ def run_e2e(client: LLMClient, per_class: int, work: Path, table: list[Row]) -> 
 
 
 def _e2e_tasks(client: LLMClient, chosen: list[Any], work: Path, rows: dict[str, Row]) -> None:
+    misses = _Misses()
     for form in FORMS:
-        for task in chosen:
-            scene_file = task.path / "scene.txt"
-            scene = scene_file.read_text() if scene_file.is_file() else None
-            row = rows[form]
-            started = time.monotonic()
-            result = plan_task(
-                TaskInput(META, task.instruction, scene_text=scene, task_id=task.id),
-                PlanConfig(max_repairs=2, answer_format=form, time_limit_s=60.0),
-                client=client,
-                out_dir=work / "runs" / "e2e" / form / task.id,
-            )
-            row.seconds += time.monotonic() - started
-            row.n += 1
-            row.calls += result.llm_calls
-            row.valid += result.status is not TaskStatus.INVALID_PROBLEM
-            if result.status.solved:
-                ev = evaluate_text(task, "\n".join(result.plan) + "\n", _meta_folder())
-                if ev.success and ev.cost:
-                    row.solved += 1
-                    row.spl += task.optimal_cost / max(ev.cost, task.optimal_cost)
-                    row.notes.append(f"{task.cls}:{task.id}")
-            _progress(row, task.id)
+        with misses.form():
+            _e2e_form(client, chosen, work, rows[form], form)
+    misses.close()
+
+
+def _e2e_form(client: LLMClient, chosen: list[Any], work: Path, row: Row, form: str) -> None:
+    for task in chosen:
+        scene_file = task.path / "scene.txt"
+        scene = scene_file.read_text() if scene_file.is_file() else None
+        started = time.monotonic()
+        result = plan_task(
+            TaskInput(META, task.instruction, scene_text=scene, task_id=task.id),
+            PlanConfig(max_repairs=2, answer_format=form, time_limit_s=60.0),
+            client=client,
+            out_dir=work / "runs" / "e2e" / form / task.id,
+        )
+        row.seconds += time.monotonic() - started
+        row.n += 1
+        row.calls += result.llm_calls
+        row.valid += result.status is not TaskStatus.INVALID_PROBLEM
+        if result.status.solved:
+            ev = evaluate_text(task, "\n".join(result.plan) + "\n", _meta_folder())
+            if ev.success and ev.cost:
+                row.solved += 1
+                row.spl += task.optimal_cost / max(ev.cost, task.optimal_cost)
+                row.notes.append(f"{task.cls}:{task.id}")
+        _progress(row, task.id)
 
 
 _META_FOLDER: Any = None
