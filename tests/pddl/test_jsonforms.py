@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 from unidomain.pddl.diagnostics import has_errors
@@ -256,3 +257,7 @@ def test_a_plain_object_where_the_domain_takes_one_is_no_error() -> None:
     assert problem.objects["odd"] == "robot"
     assert "untyped-object" not in [d.code for d in check_grounded(domain, problem)]
     assert not has_errors(notes)
+    # Written as PDDL, untyped `odd` in a robot's slot is refused by the checks alike.
+    untyped = dataclasses.replace(problem, objects={**problem.objects, "odd": "object"})
+    flagged = [d.message for d in check_grounded(domain, untyped) if d.code == "untyped-object"]
+    assert [m.split("'")[1] for m in flagged] == ["odd"]

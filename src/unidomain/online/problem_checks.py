@@ -8,6 +8,7 @@ import re
 from unidomain.pddl.checks import check_problem
 from unidomain.pddl.diagnostics import Diagnostic, Severity, sort_diagnostics
 from unidomain.pddl.model import EQUALITY, OBJECT, Atom, Domain, Literal, Operator, Problem
+from unidomain.pddl.problem_repair import object_uses, plain_objects
 
 _TOKENS = re.compile(r"[_\-\s]+")
 
@@ -27,12 +28,8 @@ def _error(code: str, message: str, file: str | None) -> Diagnostic:
 def _untyped_objects(domain: Domain, problem: Problem, file: str | None) -> list[Diagnostic]:
     if not domain.types:
         return []
-    # A plain object is right where a fact takes one (`?o - object`); elsewhere it lacks a type.
-    plain: set[str] = set()
-    for atom in [*problem.init, *(lit.atom for lit in problem.goal)]:
-        pred = domain.predicates.get(atom.predicate)
-        if pred is not None and len(pred.params) == len(atom.args):
-            plain.update(a for a, p in zip(atom.args, pred.params) if p.type == OBJECT)
+    atoms = [*problem.init, *(lit.atom for lit in problem.goal)]
+    plain = plain_objects(object_uses(domain, atoms))
     return [
         _error(
             "untyped-object",

@@ -76,7 +76,7 @@ def _map_predicates(
     return out, notes
 
 
-def _uses(domain: Domain, atoms: list[Atom]) -> dict[str, list[tuple[str, str]]]:
+def object_uses(domain: Domain, atoms: list[Atom]) -> dict[str, list[tuple[str, str]]]:
     """For each name used in an atom: (type the predicate wants there, the atom text)."""
     uses: dict[str, list[tuple[str, str]]] = {}
     for atom in atoms:
@@ -120,6 +120,11 @@ def infer_type(domain: Domain, name: str, wants: list[str]) -> tuple[str | None,
 Uses = dict[str, list[tuple[str, str]]]
 
 
+def plain_objects(uses: Uses) -> set[str]:
+    """Names used only where a predicate takes a plain object (`?o - object`): right untyped."""
+    return {name for name, found in uses.items() if all(w == OBJECT for w, _ in found)}
+
+
 def _drop_type_objects(
     domain: Domain, objects: dict[str, str], uses: Uses, file: str | None
 ) -> list[Diagnostic]:
@@ -156,6 +161,7 @@ def _type_objects(
     """Give untyped (or wrongly typed) objects the type their use implies, or say why not."""
     notes = []
     declared_types = domain.all_types()
+    plain = plain_objects(uses)
     for name in sorted(objects):
         tp = objects[name]
         if not domain.types and tp != OBJECT:
@@ -175,7 +181,7 @@ def _type_objects(
         new, why = infer_type(domain, name, wants)
         if new is None and name in domain.types:
             new = name
-        if new is None and tp == OBJECT and wants and all(w == OBJECT for w in wants):
+        if new is None and tp == OBJECT and name in plain:
             continue  # a plain object, used only where the domain takes plain objects
         if new is None:
             notes.append(
@@ -245,7 +251,7 @@ def repair_problem(
     goal_atoms, more = _map_predicates(domain, [lit.atom for lit in goal_lits], file, mapped)
     notes += more
     goal = [Literal(a, lit.positive) for a, lit in zip(goal_atoms, goal_lits)]
-    uses = _uses(domain, [*init, *goal_atoms])
+    uses = object_uses(domain, [*init, *goal_atoms])
     objects = dict(problem.objects)
     notes += _drop_type_objects(domain, objects, uses, file)
     notes += _type_objects(domain, objects, uses, file)
