@@ -96,16 +96,6 @@ RESERVED_TYPES = frozenset({"number"})
 """Type names a domain may not declare (Fast Downward refuses them)."""
 
 
-def _ancestors(name: str, parents: dict[str, str]) -> list[str]:
-    """`name`, its parents up to `object` (cycle-safe)."""
-    chain, seen = [name], {name}
-    while name in parents and parents[name] not in seen:
-        name = parents[name]
-        chain.append(name)
-        seen.add(name)
-    return chain if OBJECT in seen else [*chain, OBJECT]
-
-
 _KEYWORDS = frozenset({"define", "domain", "problem", "and", "not", "either", "-", "number"})
 
 
@@ -133,7 +123,7 @@ class _Builder:
         self.used_equality = False
         self.used_costs = False
         self.used_types = False
-        self.type_parents: dict[str, str] = {}  # the domain's :types so far (name -> parent)
+        self.reading = Domain(name="")  # the domain being read (its :types so far)
 
     # -- diagnostics ---------------------------------------------------------------------
     def error(self, code: str, message: str, pos: SourcePos | None) -> None:
@@ -219,7 +209,7 @@ class _Builder:
         if not members:
             self.error("syntax", f"(either) names no type in {what}", tp.pos)
             return OBJECT
-        chains = [_ancestors(m, self.type_parents) for m in members]
+        chains = [self.reading.supertypes(m) for m in members]
         common = next((t for t in chains[0] if all(t in c for c in chains[1:])), OBJECT)
         self.warn(
             "either-type",
@@ -516,7 +506,7 @@ class _Builder:
         if name is None:
             return None
         dom = Domain(name=name, pos=form.pos)
-        self.type_parents = dom.types
+        self.reading = dom
         declared_reqs: set[str] = set()
         seen_sections: dict[str, SourcePos] = {}
         raw_predicates: list[Predicate] = []
